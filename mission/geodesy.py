@@ -1,0 +1,43 @@
+"""Geodetic <-> scenario-local frame (x north, y east, h up; metres), via pymap3d.
+
+Local ``(x, y)`` are the north/east components, on the origin's tangent plane (ENU), of the
+point's footprint at the origin's altitude; ``h`` is the geodetic altitude above the origin's.
+Keeping ``h`` an altitude (not the ENU "up", which drops ~385 m below the tangent plane at 70 km)
+means an aircraft holding 3000 m flies level in local coordinates, as in the paper's flat-earth
+model, while horizontal positions stay exact on the WGS-84 ellipsoid.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import pymap3d
+
+
+@dataclass(frozen=True)
+class GeoOrigin:
+    """Scenario origin: latitude/longitude in degrees, altitude in metres (WGS-84 ellipsoid)."""
+
+    lat_deg: float = 31.2
+    lon_deg: float = 121.5
+    alt_m: float = 0.0
+
+    def to_local(self, lat_deg, lon_deg, alt_m):
+        """(lat, lon, alt) -> (x_north_m, y_east_m, h_up_m); accepts floats or numpy arrays."""
+        e, n, _u = pymap3d.geodetic2enu(lat_deg, lon_deg, self.alt_m, self.lat_deg,
+                                        self.lon_deg, self.alt_m)
+        if hasattr(n, "shape") and n.shape == ():
+            return float(n), float(e), float(alt_m - self.alt_m)
+        return n, e, alt_m - self.alt_m
+
+    def to_geodetic(self, x_north_m: float, y_east_m: float, h_up_m: float) -> tuple[float, float, float]:
+        """(x_north, y_east, h_up) -> (lat_deg, lon_deg, alt_m); exact inverse of to_local (< 1 mm)."""
+        up = 0.0
+        for _ in range(6):
+            lat, lon, alt = pymap3d.enu2geodetic(y_east_m, x_north_m, up, self.lat_deg,
+                                                 self.lon_deg, self.alt_m)
+            err = float(alt) - self.alt_m
+            if abs(err) < 1e-4:
+                break
+            up -= err
+        return float(lat), float(lon), float(h_up_m + self.alt_m)

@@ -1,0 +1,123 @@
+"""`formation vehicle`: one JSBSim F-15 with onboard NDI as a MAVLink system over UDP."""
+
+from __future__ import annotations
+
+import argparse
+import logging
+import math
+import signal
+import sys
+
+from mission.configio import ConfigError
+
+from .autopilot import Mode
+from .config import load_settings
+from .plant import Atmosphere
+from .udp import LinkError, UdpLink, UdpTransport, run_realtime
+from .vehicle import Traffic, Vehicle, VehicleSpec
+
+log = logging.getLogger("vehicle")
+BASE_PORT = 14560
+
+
+def default_link(sysid: int) -> str:
+    return f"udpin:127.0.0.1:{BASE_PORT + sysid}"
+
+
+def spec_from_scenario(path: str, sysid: int, seed: int) -> VehicleSpec:
+    """The VehicleSpec of aircraft ``sysid`` in scenario file ``path``."""
+    from mission.scenario import load_scenario
+
+    sc = load_scenario(path)
+    try:
+        ac = sc.aircraft_by_sysid(sysid)
+    except KeyError:
+        ids = ", ".join(str(a.sysid) for a in sc.aircraft)
+        raise ConfigError(path, "aircraft", f"an aircraft with sysid {sysid} (have {ids})") from None
+    i = ac.initial
+    w = sc.world
+    traffic = tuple(
+        Traffic(icao=0xF00000 + k, callsign=f"OBST{k + 1 + len(sc.static_obstacles)}",
+                x_m=o.x_m, y_m=o.y_m, h_m=o.report_h_m, vx_m_s=o.vx_m_s, vy_m_s=o.vy_m_s)
+        for k, o in enumerate(sc.moving_obstacles))
+    origin = sc.origin.geo() if hasattr(sc.origin, "geo") else sc.origin
+    return VehicleSpec(
+        sysid=sysid, x_m=i.x_m, y_m=i.y_m, h_m=i.h_m, speed_m_s=i.speed_m_s,
+        heading_rad=math.radians(i.heading_deg), mode=Mode[i.mode], origin=origin,
+        atmosphere=Atmosphere(w.wind_north_m_s, w.wind_east_m_s, w.wind_down_m_s, w.turbulence),
+        traffic=traffic, seed=seed + sysid)
+
+
+def add_parser(sub) -> argparse.ArgumentParser:
+    p = sub.add_parser(
+        "vehicle", help="run one simulated F-15 (JSBSim + onboard NDI) as a MAVLink vehicle",
+        description="Start one JSBSim F-15 flown by the onboard NDI autopilot, speaking MAVLink 2 "
+                    "over UDP like an ArduPlane SITL instance (ArduPlane mode numbers, parameters, "
+                    "missions, GUIDED attitude setpoints, GCS failsafe). It starts airborne, trimmed "
+                    "and armed, in GUIDED holding course unless the scenario says otherwise.",
+        epilog="Example: formation vehicle --sysid 1 &  mavproxy.py --master udpout:127.0.0.1:14561")
+    p.add_argument("--sysid", type=int, required=True, help="MAVLink system id (1..250)")
+    p.add_argument("--link", help="connection string (default udpin:127.0.0.1:14560+SYSID)")
+    p.add_argument("--scenario", help="scenario YAML: initial state, origin, wind, traffic")
+    p.add_argument("--speedup", type=float, default=1.0,
+                   help="simulation time per wall time (default 1 = real time)")
+    p.add_argument("--seed", type=int, default=0, help="seed for turbulence (default 0)")
+    p.add_argument("--config-dir", help="directory with vehicle.yaml, ndi.yaml, failsafe.yaml "
+                                        "(default: the project's config/)")
+    p.add_argument("--duration", type=float, help="stop after this much simulation time (s)")
+    p.set_defaults(func=run)
+    return p
+
+
+def run(args) -> int:
+    if not 1 <= args.sysid <= 250:
+        print(f"formation vehicle: --sysid {args.sysid}: expected 1..250", file=sys.stderr)
+        return 2
+    if not (math.isfinite(args.speedup) and 0.01 <= args.speedup <= 1000):
+        print(f"formation vehicle: --speedup {args.speedup}: expected 0.01..1000", file=sys.stderr)
+        return 2
+    settings = load_settings(args.config_dir)
+    if args.scenario:
+        spec = spec_from_scenario(args.scenario, args.sysid, args.seed)
+    else:
+        v = settings.vehicle
+        spec = VehicleSpec(sysid=args.sysid, h_m=v.initial_alt_m, speed_m_s=v.initial_speed_m_s,
+                           heading_rad=math.radians(v.initial_heading_deg), seed=args.seed)
+    conn = args.link or default_link(args.sysid)
+    try:
+        link = UdpLink.parse(conn)
+    except LinkError as exc:
+        print(f"formation vehicle: {exc}", file=sys.stderr)
+        return 2
+    transport = UdpTransport(link, settings.vehicle.max_peers, settings.vehicle.peer_timeout_s)
+    vehicle = Vehicle(spec, settings, lambda frame: transport.send(frame))
+    try:
+        transport.start()
+    except OSError as exc:
+        print(f"formation vehicle: cannot open {conn}: {exc.strerror}", file=sys.stderr)
+        return 1
+    stop = {"flag": False}
+
+    def on_signal(signum, frame):
+        stop["flag"] = True
+
+    signal.signal(signal.SIGTERM, on_signal)
+    signal.signal(signal.SIGINT, on_signal)
+    try:
+        vehicle.start()
+        log.info("sysid %d on %s, speedup %g, trim thrust %.3f", spec.sysid, conn, args.speedup,
+                 vehicle.trim.thrust)
+        print(f"vehicle sysid={spec.sysid} link={conn}", flush=True)
+        stats = run_realtime(vehicle, transport, args.speedup, lambda: stop["flag"],
+                             args.duration)
+    finally:
+        transport.close()
+    log.info("stopped at t=%.1f s sim (%.1f s wall, max lag %.3f s)", stats.sim_s, stats.wall_s,
+             stats.max_lag_s)
+    return 0
+
+
+def main(argv=None) -> int:
+    from tools.cli import main as formation_main
+
+    return formation_main(["vehicle", *(argv if argv is not None else sys.argv[1:])])

@@ -1,0 +1,174 @@
+"""COMMAND_LONG / COMMAND_INT / SET_MODE handling, each answered with a COMMAND_ACK.
+
+Unknown commands get MAV_RESULT_UNSUPPORTED; a required parameter that is NaN, inf or out of
+range gets MAV_RESULT_DENIED; NaN is accepted where MAVLink means "unset" (e.g. DO_CHANGE_SPEED
+throttle, DO_REPOSITION yaw).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import TYPE_CHECKING
+
+from .autopilot import Mode
+from .framing import mavlink2
+from .telemetry import ID_AUTOPILOT_VERSION, ID_HOME_POSITION
+
+if TYPE_CHECKING:
+    from .vehicle import Vehicle
+
+ACCEPTED = mavlink2.MAV_RESULT_ACCEPTED
+DENIED = mavlink2.MAV_RESULT_DENIED
+UNSUPPORTED = mavlink2.MAV_RESULT_UNSUPPORTED
+FAILED = mavlink2.MAV_RESULT_FAILED
+FORCE_DISARM_MAGIC = 21196
+MODES = {m.value for m in Mode}
+
+
+def _finite(*vals: float) -> bool:
+    return all(math.isfinite(v) for v in vals)
+
+
+class CommandHandler:
+    def __init__(self, vehicle: "Vehicle"):
+        self.v = vehicle
+
+    def handle(self, msg) -> None:
+        v = self.v
+        kind = msg.get_type()
+        if kind == "SET_MODE":
+            result = self._set_mode(msg.custom_mode, msg.base_mode)
+            self._ack(mavlink2.MAVLINK_MSG_ID_SET_MODE, result, msg)
+            return
+        cmd = msg.command
+        p = (msg.param1, msg.param2, msg.param3, msg.param4)
+        if kind == "COMMAND_INT":
+            pos = (msg.x * 1e-7, msg.y * 1e-7, msg.z)
+            pos_ok = _finite(msg.z)
+        else:
+            pos = (msg.param5, msg.param6, msg.param7)
+            pos_ok = _finite(*pos)
+        handler = _HANDLERS.get(cmd)
+        if handler is None:
+            v.counters["command_unsupported"] += 1
+            result = UNSUPPORTED
+        else:
+            result = handler(self, p, pos, pos_ok)
+        v.counters[f"command_result_{result}"] += 1
+        self._ack(cmd, result, msg)
+
+    def _ack(self, command: int, result: int, msg) -> None:
+        self.v.framing.send(mavlink2.MAVLink_command_ack_message(
+            command, result, 0, 0, msg.get_srcSystem(), msg.get_srcComponent()))
+
+    # -- individual commands ------------------------------------------------------------------
+    def _set_mode(self, custom_mode: float, base_mode: float) -> int:
+        if not _finite(custom_mode, base_mode) or custom_mode != int(custom_mode):
+            return DENIED
+        if not int(base_mode) & mavlink2.MAV_MODE_FLAG_CUSTOM_MODE_ENABLED:
+            return DENIED
+        if int(custom_mode) not in MODES:
+            return DENIED
+        self.v.set_mode(Mode(int(custom_mode)))
+        return ACCEPTED
+
+    def do_set_mode(self, p, pos, pos_ok) -> int:
+        return self._set_mode(p[1], p[0])
+
+    def arm_disarm(self, p, pos, pos_ok) -> int:
+        if not _finite(p[0]) or p[0] not in (0.0, 1.0):
+            return DENIED
+        if p[0] == 1.0:
+            self.v.armed = True
+            return ACCEPTED
+        if p[1] != FORCE_DISARM_MAGIC:  # refuse to disarm in flight, as ArduPlane does
+            return DENIED
+        self.v.armed = False
+        self.v.statustext(mavlink2.MAV_SEVERITY_WARNING, "Disarmed in flight (forced)")
+        return ACCEPTED
+
+    def set_message_interval(self, p, pos, pos_ok) -> int:
+        if not _finite(p[0], p[1]):
+            return DENIED
+        return ACCEPTED if self.v.streams.set_interval_us(int(p[0]), p[1]) else UNSUPPORTED
+
+    def get_message_interval(self, p, pos, pos_ok) -> int:
+        if not _finite(p[0]):
+            return DENIED
+        mid = int(p[0])
+        self.v.framing.send(mavlink2.MAVLink_message_interval_message(
+            mid, self.v.streams.interval_us(mid) if self.v.streams.supports(mid) else 0))
+        return ACCEPTED
+
+    def request_message(self, p, pos, pos_ok) -> int:
+        if not _finite(p[0]):
+            return DENIED
+        msg = self.v.telemetry.build(int(p[0]))
+        if msg is None:
+            return UNSUPPORTED
+        self.v.framing.send(msg)
+        return ACCEPTED
+
+    def request_autopilot_version(self, p, pos, pos_ok) -> int:
+        self.v.framing.send(self.v.telemetry.build(ID_AUTOPILOT_VERSION))
+        return ACCEPTED
+
+    def get_home_position(self, p, pos, pos_ok) -> int:
+        self.v.framing.send(self.v.telemetry.build(ID_HOME_POSITION))
+        return ACCEPTED
+
+    def mission_start(self, p, pos, pos_ok) -> int:
+        v = self.v
+        if not v.mission.items(0):
+            return DENIED
+        if _finite(p[0]) and p[0] > 0:
+            v.mission.set_current(int(p[0]))
+        v.set_mode(Mode.AUTO)
+        return ACCEPTED
+
+    def set_home(self, p, pos, pos_ok) -> int:
+        v = self.v
+        if _finite(p[0]) and p[0] == 1.0:
+            s = v.plant.state
+            v.home = (s.lat_deg, s.lon_deg, v.origin.alt_m)
+        else:
+            lat, lon, alt = pos
+            if not pos_ok or not (-90 <= lat <= 90 and -180 <= lon <= 180) or (lat == 0 and lon == 0):
+                return DENIED
+            v.home = (lat, lon, alt)
+        v.autopilot.home_xyh = v.origin.to_local(*v.home)
+        v.framing.send(v.telemetry.build(ID_HOME_POSITION))
+        return ACCEPTED
+
+    def return_to_launch(self, p, pos, pos_ok) -> int:
+        self.v.set_mode(Mode.RTL)
+        return ACCEPTED
+
+    def loiter_unlimited(self, p, pos, pos_ok) -> int:
+        self.v.set_mode(Mode.LOITER)
+        return ACCEPTED
+
+    def change_speed(self, p, pos, pos_ok) -> int:
+        speed = p[1]
+        if not _finite(speed) or not 80.0 <= speed <= 450.0:  # speed is required; throttle may be NaN
+            return DENIED
+        ap = self.v.autopilot
+        ap.cruise_speed_m_s = speed
+        ap.hold.speed_m_s = speed
+        return ACCEPTED
+
+
+_HANDLERS = {
+    mavlink2.MAV_CMD_DO_SET_MODE: CommandHandler.do_set_mode,
+    mavlink2.MAV_CMD_COMPONENT_ARM_DISARM: CommandHandler.arm_disarm,
+    mavlink2.MAV_CMD_SET_MESSAGE_INTERVAL: CommandHandler.set_message_interval,
+    mavlink2.MAV_CMD_GET_MESSAGE_INTERVAL: CommandHandler.get_message_interval,
+    mavlink2.MAV_CMD_REQUEST_MESSAGE: CommandHandler.request_message,
+    mavlink2.MAV_CMD_REQUEST_AUTOPILOT_CAPABILITIES: CommandHandler.request_autopilot_version,
+    mavlink2.MAV_CMD_GET_HOME_POSITION: CommandHandler.get_home_position,
+    mavlink2.MAV_CMD_MISSION_START: CommandHandler.mission_start,
+    mavlink2.MAV_CMD_DO_SET_HOME: CommandHandler.set_home,
+    mavlink2.MAV_CMD_NAV_RETURN_TO_LAUNCH: CommandHandler.return_to_launch,
+    mavlink2.MAV_CMD_NAV_LOITER_UNLIM: CommandHandler.loiter_unlimited,
+    mavlink2.MAV_CMD_DO_CHANGE_SPEED: CommandHandler.change_speed,
+}

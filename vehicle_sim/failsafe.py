@@ -1,0 +1,61 @@
+"""GCS-link failsafe for GUIDED flight (ArduPlane-like short / long actions).
+
+It arms with the first valid setpoint received in GUIDED. In GUIDED, no valid setpoint for
+``short_timeout_s`` -> short action (hold course, reported as CRUISE); still none after
+``long_timeout_s`` -> long action (RTL at an altitude stacked by sysid, or LOITER). Fresh
+setpoints alone do not end a failsafe: an explicit mode change does (the GCS sends GUIDED when
+the link recovers). Times are simulation seconds; this class never reads a clock.
+"""
+
+from __future__ import annotations
+
+import enum
+from dataclasses import dataclass
+
+from .config import FailsafeConfig
+
+
+class FailsafeState(enum.Enum):
+    OK = "ok"
+    SHORT = "short"
+    LONG = "long"
+
+
+@dataclass(frozen=True)
+class FailsafeEvent:
+    t_s: float
+    state: FailsafeState
+    action: str  # "hold_course" | "rtl" | "loiter" | "none"
+
+
+class LinkFailsafe:
+    def __init__(self, cfg: FailsafeConfig):
+        self.cfg = cfg
+        self.armed = False
+        self.state = FailsafeState.OK
+        self.last_setpoint_s = 0.0
+
+    def on_setpoint(self, t_s: float, in_guided: bool) -> None:
+        self.last_setpoint_s = t_s
+        if in_guided and self.state == FailsafeState.OK:
+            self.armed = True
+
+    def on_mode_command(self, t_s: float) -> None:
+        """An explicit mode change ends any failsafe; re-arms with the next setpoint."""
+        self.state = FailsafeState.OK
+        self.armed = False
+        self.last_setpoint_s = t_s
+
+    def check(self, t_s: float, in_guided: bool) -> FailsafeEvent | None:
+        """Call every step; returns an event when the failsafe escalates."""
+        if not self.armed:
+            return None
+        silent = t_s - self.last_setpoint_s
+        cfg = self.cfg
+        if self.state == FailsafeState.OK and in_guided and silent >= cfg.short_timeout_s:
+            self.state = FailsafeState.SHORT
+            return FailsafeEvent(t_s, self.state, cfg.short_action)
+        if self.state == FailsafeState.SHORT and silent >= cfg.long_timeout_s:
+            self.state = FailsafeState.LONG
+            return FailsafeEvent(t_s, self.state, cfg.long_action)
+        return None

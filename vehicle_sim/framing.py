@@ -1,0 +1,85 @@
+"""MAVLink 2 framing for a datagram endpoint: one parser per peer, one packer for all.
+
+Each UDP datagram is parsed on its own: a truncated or corrupt datagram cannot leave half a
+frame in the parser to swallow the next one (the parser's buffer is dropped after every
+datagram). Bad frames are counted, never raised.
+"""
+
+from __future__ import annotations
+
+import os
+from collections import Counter, OrderedDict
+from typing import Callable, Hashable
+
+os.environ.setdefault("MAVLINK20", "1")
+from pymavlink.dialects.v20 import ardupilotmega as mavlink2  # noqa: E402
+
+Peer = Hashable
+
+
+class _Writer:
+    """File-like sink the pymavlink packer writes finished frames to."""
+
+    def __init__(self, write: Callable[[bytes], None]):
+        self.write = write
+
+
+class Framing:
+    """Packs outgoing messages (shared sequence number) and parses incoming datagrams."""
+
+    def __init__(self, sysid: int, compid: int, write: Callable[[bytes], None], max_peers: int = 16):
+        self.sysid = sysid
+        self.compid = compid
+        self.mav = mavlink2.MAVLink(_Writer(write), sysid, compid)
+        self.mav.robust_parsing = True
+        self._parsers: OrderedDict[Peer, mavlink2.MAVLink] = OrderedDict()
+        self.max_peers = max_peers
+        self.counters: Counter[str] = Counter()
+
+    def send(self, msg) -> None:
+        self.mav.send(msg)
+
+    def pack(self, msg) -> bytes:
+        """Frame ``msg`` without sending it (used by tests and tools)."""
+        buf = msg.pack(self.mav)
+        self.mav.seq = (self.mav.seq + 1) % 256
+        return bytes(buf)
+
+    def _parser(self, peer: Peer) -> mavlink2.MAVLink:
+        p = self._parsers.get(peer)
+        if p is None:
+            p = mavlink2.MAVLink(None, self.sysid, self.compid)
+            p.robust_parsing = True
+            self._parsers[peer] = p
+            if len(self._parsers) > self.max_peers:
+                self._parsers.popitem(last=False)
+        else:
+            self._parsers.move_to_end(peer)
+        return p
+
+    def parse(self, data: bytes, peer: Peer) -> list:
+        """All valid messages in one datagram; everything else is counted and dropped."""
+        p = self._parser(peer)
+        out = []
+        try:
+            msgs = p.parse_buffer(data) or []
+        except (mavlink2.MAVError, ValueError, TypeError, IndexError, KeyError) as exc:
+            self.counters["rx_malformed"] += 1
+            self.counters[f"rx_malformed:{type(exc).__name__}"] += 1
+            msgs = []
+        for m in msgs:
+            kind = m.get_type()
+            if kind == "BAD_DATA":
+                reason = getattr(m, "reason", "")
+                self.counters["rx_bad_crc" if "CRC" in reason.upper() else "rx_bad_data"] += 1
+            elif kind == "UNKNOWN" or kind.startswith("UNKNOWN"):
+                self.counters["rx_unknown_id"] += 1
+            else:
+                self.counters["rx_ok"] += 1
+                out.append(m)
+        # drop any partial frame left by a truncated datagram
+        p.buf = bytearray()
+        p.buf_index = 0
+        p.expected_length = mavlink2.HEADER_LEN_V1 + 2
+        p.have_prefix_error = False
+        return out

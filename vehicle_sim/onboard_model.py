@@ -1,0 +1,234 @@
+"""The autopilot's own model of the F-15: control effectiveness from the f15 data, not the plant.
+
+The NDI fast loop is *incremental* NDI (INDI): it inverts only the control-effectiveness part of
+the moment equations and takes the rest (aerodynamic damping, stability, gyroscopic terms,
+turbulence) from the measured angular acceleration. We chose INDI over classical NDI because:
+
+- classical NDI needs the full onboard moment model (about 15 of the f15's 25 coefficient
+  functions, several of them alpha/Mach tables) evaluated every step, and its tracking error
+  is proportional to every one of their mismatches; INDI depends only on the effectiveness
+  terms and is robust to the rest, which is what a real F-15 autopilot with an imperfect model
+  needs and what the model-mismatch knob exercises;
+- it has no integrator to wind up: each command is the *measured* surface position plus an
+  increment, so rate and position limits never accumulate error.
+
+The model here is read once from ``aircraft/f15/f15.xml`` of the jsbsim package (geometry,
+inertia, the control-derivative coefficients and tables, surface travel) and then lives apart
+from the plant: scaling it with ``effectiveness_scale`` makes the mismatch real.
+All outputs are SI: angular acceleration (rad/s^2) per radian of surface deflection.
+"""
+
+from __future__ import annotations
+
+import bisect
+import xml.etree.ElementTree as ET
+from dataclasses import dataclass
+from functools import lru_cache
+from pathlib import Path
+
+import jsbsim
+
+FT = 0.3048
+SLUGFT2_TO_KGM2 = 1.3558179483
+PSF_TO_PA = 47.880258
+
+
+@dataclass(frozen=True)
+class Table1D:
+    """Piecewise-linear table, clamped at its ends."""
+
+    xs: tuple[float, ...]
+    ys: tuple[float, ...]
+
+    def __call__(self, x: float) -> float:
+        xs, ys = self.xs, self.ys
+        if x <= xs[0]:
+            return ys[0]
+        if x >= xs[-1]:
+            return ys[-1]
+        i = bisect.bisect_right(xs, x) - 1
+        w = (x - xs[i]) / (xs[i + 1] - xs[i])
+        return ys[i] + w * (ys[i + 1] - ys[i])
+
+
+@dataclass(frozen=True)
+class Table2D:
+    """Row (x) by column (y) piecewise-linear table, clamped, as JSBSim's 2-D <table>."""
+
+    xs: tuple[float, ...]
+    ys: tuple[float, ...]
+    rows: tuple[Table1D, ...]  # one Table1D over xs per column y
+
+    def __call__(self, x: float, y: float) -> float:
+        ys = self.ys
+        if y <= ys[0]:
+            return self.rows[0](x)
+        if y >= ys[-1]:
+            return self.rows[-1](x)
+        j = bisect.bisect_right(ys, y) - 1
+        w = (y - ys[j]) / (ys[j + 1] - ys[j])
+        return (1.0 - w) * self.rows[j](x) + w * self.rows[j + 1](x)
+
+
+@dataclass(frozen=True)
+class SurfaceTravel:
+    """Deflection (rad) at normalised +1 and -1 (JSBSim aerosurface_scale, zero-centred)."""
+
+    pos_rad: float
+    neg_rad: float  # magnitude of the deflection at -1
+
+    def to_rad(self, norm: float) -> float:
+        return norm * (self.pos_rad if norm >= 0.0 else self.neg_rad)
+
+    def to_norm(self, rad: float) -> float:
+        n = rad / (self.pos_rad if rad >= 0.0 else self.neg_rad)
+        return min(max(n, -1.0), 1.0)
+
+
+@dataclass(frozen=True)
+class F15Data:
+    """What the onboard model takes from f15.xml (SI units)."""
+
+    wing_area_m2: float
+    span_m: float
+    chord_m: float
+    ixx_kgm2: float
+    iyy_kgm2: float
+    izz_kgm2: float
+    ixz_kgm2: float
+    empty_mass_kg: float
+    cl_alpha: Table2D  # lift coefficient vs (alpha rad, Mach)
+    cl_de: float  # lift per rad elevator
+    cl_da: Table1D  # roll moment per rad left aileron, vs alpha
+    cl_dr: float  # roll per rad rudder
+    cm_de: float  # pitch per rad elevator
+    cn_da: float  # yaw per rad aileron
+    cn_dr: Table1D  # yaw per rad rudder, vs alpha
+    aileron: SurfaceTravel
+    elevator: SurfaceTravel
+    rudder: SurfaceTravel
+
+
+def _f15_xml() -> Path:
+    return Path(jsbsim.get_default_root_dir()) / "aircraft" / "f15" / "f15.xml"
+
+
+def _table(fn: ET.Element) -> Table1D:
+    rows = fn.find("product/table/tableData").text.split()
+    vals = [float(v) for v in rows]
+    return Table1D(tuple(vals[0::2]), tuple(vals[1::2]))
+
+
+def _table2d(fn: ET.Element) -> Table2D:
+    lines = [ln.split() for ln in fn.find("product/table/tableData").text.strip().splitlines()]
+    cols = tuple(float(v) for v in lines[0])
+    body = [[float(v) for v in ln] for ln in lines[1:]]
+    xs = tuple(r[0] for r in body)
+    return Table2D(xs, cols, tuple(Table1D(xs, tuple(r[j + 1] for r in body))
+                                   for j in range(len(cols))))
+
+
+def _value(fn: ET.Element) -> float:
+    return float(fn.find("product/value").text)
+
+
+@lru_cache(maxsize=1)
+def load_f15_data() -> F15Data:
+    root = ET.parse(_f15_xml()).getroot()
+    m = root.find("metrics")
+    mb = root.find("mass_balance")
+    fns = {f.get("name").split("/")[-1]: f for f in root.iter("function")}
+    travel = {}
+    for scale in root.iter("aerosurface_scale"):
+        out = scale.find("output").text.strip()
+        lo = abs(float(scale.find("range/min").text))
+        hi = abs(float(scale.find("range/max").text))
+        gain = abs(float(scale.find("gain").text))
+        travel[out] = SurfaceTravel(pos_rad=hi * gain, neg_rad=lo * gain)
+    return F15Data(
+        wing_area_m2=float(m.find("wingarea").text) * FT * FT,
+        span_m=float(m.find("wingspan").text) * FT,
+        chord_m=float(m.find("chord").text) * FT,
+        ixx_kgm2=float(mb.find("ixx").text) * SLUGFT2_TO_KGM2,
+        iyy_kgm2=float(mb.find("iyy").text) * SLUGFT2_TO_KGM2,
+        izz_kgm2=float(mb.find("izz").text) * SLUGFT2_TO_KGM2,
+        ixz_kgm2=float(mb.find("ixz").text) * SLUGFT2_TO_KGM2,
+        empty_mass_kg=(float(mb.find("emptywt").text)
+                       + sum(float(pm.find("weight").text) for pm in mb.findall("pointmass")))
+        * 0.45359237,
+        cl_alpha=_table2d(fns["CLalpha"]),
+        cl_de=_value(fns["CLDe"]),
+        cl_da=_table(fns["ClDa"]),
+        cl_dr=_value(fns["ClDr"]),
+        cm_de=_value(fns["Cmde"]),
+        cn_da=_value(fns["Cnda"]),
+        cn_dr=_table(fns["Cndr"]),
+        aileron=travel["fcs/left-aileron-pos-rad"],
+        elevator=travel["fcs/elevator-pos-rad"],
+        rudder=travel["fcs/rudder-pos-rad"],
+    )
+
+
+@dataclass(frozen=True)
+class Effectiveness:
+    """Angular acceleration (rad/s^2) per rad of deflection: rows p, q, r; cols a, e, r."""
+
+    p_a: float
+    p_r: float
+    q_e: float
+    r_a: float
+    r_r: float
+
+
+class OnboardModel:
+    """Control effectiveness of the f15 at a flight condition, scaled by the mismatch knob."""
+
+    def __init__(self, effectiveness_scale: float = 1.0, lift_scale: float = 1.0,
+                 data: F15Data | None = None):
+        self.data = data or load_f15_data()
+        self.scale = effectiveness_scale
+        self.lift_scale = lift_scale
+        d = self.data
+        det = d.ixx_kgm2 * d.izz_kgm2 - d.ixz_kgm2 ** 2
+        # Inverse of the lateral inertia block [[Ixx, -Ixz], [-Ixz, Izz]] (JSBSim's convention).
+        self._i11 = d.izz_kgm2 / det
+        self._i13 = d.ixz_kgm2 / det
+        self._i33 = d.ixx_kgm2 / det
+
+    def effectiveness(self, alpha_rad: float, qbar_pa: float) -> Effectiveness:
+        d = self.data
+        k = self.scale * qbar_pa * d.wing_area_m2
+        l_a = k * d.span_m * d.cl_da(alpha_rad)
+        l_r = k * d.span_m * d.cl_dr
+        n_a = k * d.span_m * d.cn_da
+        n_r = k * d.span_m * d.cn_dr(alpha_rad)
+        m_e = k * d.chord_m * d.cm_de
+        return Effectiveness(
+            p_a=self._i11 * l_a + self._i13 * n_a,
+            p_r=self._i11 * l_r + self._i13 * n_r,
+            q_e=m_e / d.iyy_kgm2,
+            r_a=self._i13 * l_a + self._i33 * n_a,
+            r_r=self._i13 * l_r + self._i33 * n_r,
+        )
+
+    def alpha_for_lift(self, cl: float, mach: float) -> float:
+        """Angle of attack (rad) giving lift coefficient ``cl`` at ``mach`` (linear branch).
+
+        Inverts the CLalpha table between -0.349 and 0.559 rad (its monotonic part) by bisection
+        on the segment; the model's ``lift_scale`` mismatch knob is applied here.
+        """
+        tab = self.data.cl_alpha
+        target = cl / self.lift_scale
+        lo, hi = -0.349, 0.559
+        f_lo, f_hi = tab(lo, mach), tab(hi, mach)
+        if target <= f_lo:
+            return lo
+        if target >= f_hi:
+            return hi
+        for _ in range(30):
+            mid = 0.5 * (lo + hi)
+            if tab(mid, mach) < target:
+                lo = mid
+            else:
+                hi = mid
+        return 0.5 * (lo + hi)

@@ -1,0 +1,276 @@
+"""The plant: JSBSim's ``f15`` (from the jsbsim wheel), airborne, trimmed, stepped at 120 Hz.
+
+JSBSim is the truth model only; the autopilot never reads its tables (it has its own onboard
+model, :mod:`vehicle_sim.onboard_model`). Every JSBSim property the project touches is declared
+once below with its unit, and the wrapper converts to SI at the boundary.
+
+Thrust convention: the F100 engines use JSBSim augmentation method 2, where
+``fcs/throttle-cmd-norm`` 0..1 spans idle..military power and 1..2 the afterburner. The
+MAVLink thrust setpoint 0..1 maps linearly onto 0..2 (see :func:`thrust_to_throttle`), so 0.5 is
+military power and 1.0 full afterburner; trim at 3000 m / 200 m/s is thrust ~0.30. The f15's
+speed brake actuator exists (``fcs/speedbrake-cmd-norm``) but ``f15.xml`` has no drag term for
+it (measured: identical speed after 5 s with it fully out), so a thrust of 0 means idle, whose
+net thrust is slightly negative at 200 m/s.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Literal
+
+import jsbsim
+
+FT = 0.3048  # m per ft
+KTS = 0.514444  # m/s per knot
+G0_M_S2 = 9.80665
+
+# --- JSBSim properties used (name, unit) --------------------------------------------------
+P_LAT = "position/lat-geod-deg"  # deg
+P_LON = "position/long-gc-deg"  # deg
+P_ALT = "position/h-sl-ft"  # ft
+P_PHI = "attitude/phi-rad"  # rad
+P_THETA = "attitude/theta-rad"  # rad
+P_PSI = "attitude/psi-rad"  # rad
+P_P = "velocities/p-rad_sec"  # rad/s
+P_Q = "velocities/q-rad_sec"  # rad/s
+P_R = "velocities/r-rad_sec"  # rad/s
+P_VN = "velocities/v-north-fps"  # ft/s
+P_VE = "velocities/v-east-fps"  # ft/s
+P_VD = "velocities/v-down-fps"  # ft/s
+P_VT = "velocities/vt-fps"  # ft/s, true airspeed
+P_VC = "velocities/vc-kts"  # kt, calibrated airspeed
+P_MACH = "velocities/mach"  # -
+P_ALPHA = "aero/alpha-rad"  # rad
+P_BETA = "aero/beta-rad"  # rad
+P_QBAR = "aero/qbar-psf"  # lbf/ft^2
+P_NZ = "accelerations/Nz"  # g (positive up in body)
+P_TIME = "simulation/sim-time-sec"  # s
+P_CMD_AIL = "fcs/aileron-cmd-norm"  # -1..1
+P_CMD_ELE = "fcs/elevator-cmd-norm"  # -1..1 (positive: trailing edge down, nose down)
+P_CMD_RUD = "fcs/rudder-cmd-norm"  # -1..1
+P_CMD_THR = ("fcs/throttle-cmd-norm[0]", "fcs/throttle-cmd-norm[1]")  # 0..2 (1..2 afterburner)
+P_CMD_SPDBRK = "fcs/speedbrake-cmd-norm"  # 0..1
+P_POS_AIL = "fcs/aileron-pos-norm"  # -1..1
+P_POS_ELE = "fcs/elevator-pos-norm"  # -1..1
+P_POS_RUD = "fcs/rudder-pos-norm"  # -1..1
+P_PITCH_TRIM = "fcs/pitch-trim-cmd-norm"  # -1..1
+P_ROLL_TRIM = "fcs/roll-trim-cmd-norm"
+P_YAW_TRIM = "fcs/yaw-trim-cmd-norm"
+P_FUEL = ("propulsion/tank[0]/contents-lbs", "propulsion/tank[1]/contents-lbs")
+P_WIND_N = "atmosphere/wind-north-fps"
+P_WIND_E = "atmosphere/wind-east-fps"
+P_WIND_D = "atmosphere/wind-down-fps"
+P_TURB_TYPE = "atmosphere/turb-type"  # 0 none, 3 MIL-F-8785C (Dryden)
+P_TURB_SEVERITY = "atmosphere/turbulence/milspec/severity"  # probability-of-exceedance index
+P_TURB_W20 = "atmosphere/turbulence/milspec/windspeed_at_20ft_AGL-fps"
+P_SEED = "simulation/randomseed"
+
+MAX_THROTTLE_NORM = 2.0
+TURBULENCE_SEVERITY = {"none": 0, "light": 1, "moderate": 3, "severe": 6}
+Turbulence = Literal["none", "light", "moderate", "severe"]
+
+
+def thrust_to_throttle(thrust: float) -> float:
+    """MAVLink thrust 0..1 -> JSBSim throttle 0..2 (1 = military power)."""
+    return min(max(thrust, 0.0), 1.0) * MAX_THROTTLE_NORM
+
+
+def throttle_to_thrust(throttle_norm: float) -> float:
+    return throttle_norm / MAX_THROTTLE_NORM
+
+
+class PlantError(RuntimeError):
+    """JSBSim failed to load, initialise, trim or run."""
+
+
+@dataclass(frozen=True)
+class PlantInit:
+    """Initial condition: geodetic position, airspeed, heading; trimmed level at start."""
+
+    lat_deg: float
+    lon_deg: float
+    alt_m: float
+    speed_m_s: float = 200.0
+    heading_rad: float = 0.0
+    fuel_kg_per_tank: float = 1134.0  # the f15.xml default, 2500 lb each
+
+
+@dataclass(frozen=True)
+class Atmosphere:
+    """Steady wind (m/s, NED, the direction the air moves towards) and Dryden turbulence."""
+
+    wind_north_m_s: float = 0.0
+    wind_east_m_s: float = 0.0
+    wind_down_m_s: float = 0.0
+    turbulence: Turbulence = "none"
+
+
+@dataclass(frozen=True)
+class TrimResult:
+    alpha_rad: float
+    throttle_norm: float  # JSBSim 0..2
+    elevator_norm: float
+
+    @property
+    def thrust(self) -> float:
+        """Trim thrust as a MAVLink 0..1 setpoint."""
+        return throttle_to_thrust(self.throttle_norm)
+
+
+@dataclass
+class PlantState:
+    """One sample of the truth state (SI units, NED velocities, body rates)."""
+
+    t_s: float = 0.0
+    lat_deg: float = 0.0
+    lon_deg: float = 0.0
+    alt_m: float = 0.0
+    vn_m_s: float = 0.0
+    ve_m_s: float = 0.0
+    vd_m_s: float = 0.0
+    roll_rad: float = 0.0
+    pitch_rad: float = 0.0
+    yaw_rad: float = 0.0
+    p_rad_s: float = 0.0
+    q_rad_s: float = 0.0
+    r_rad_s: float = 0.0
+    tas_m_s: float = 0.0
+    cas_m_s: float = 0.0
+    mach: float = 0.0
+    alpha_rad: float = 0.0
+    beta_rad: float = 0.0
+    qbar_pa: float = 0.0
+    nz_g: float = 1.0
+    aileron_norm: float = 0.0
+    elevator_norm: float = 0.0
+    rudder_norm: float = 0.0
+    throttle_norm: float = 0.0
+    fuel_kg: float = 0.0
+
+    @property
+    def ground_speed_m_s(self) -> float:
+        return math.hypot(self.vn_m_s, self.ve_m_s)
+
+    @property
+    def course_rad(self) -> float:
+        """Ground track angle chi, 0 = north, clockwise positive, in (-pi, pi]."""
+        return math.atan2(self.ve_m_s, self.vn_m_s)
+
+    @property
+    def gamma_rad(self) -> float:
+        """Flight-path angle (inertial), positive climbing."""
+        return math.atan2(-self.vd_m_s, max(self.ground_speed_m_s, 1e-3))
+
+
+class F15Plant:
+    """JSBSim f15 at a fixed step. Nothing is loaded until :meth:`start`."""
+
+    RATE_HZ = 120.0
+
+    def __init__(self, init: PlantInit, atmosphere: Atmosphere = Atmosphere(), seed: int = 0):
+        self.init = init
+        self.atmosphere = atmosphere
+        self.seed = seed
+        self.dt_s = 1.0 / self.RATE_HZ
+        self._fdm = None
+        self._get = None
+        self.trim: TrimResult | None = None
+        self.state = PlantState()
+
+    # -- life cycle ------------------------------------------------------------------------
+    def start(self) -> TrimResult:
+        jsbsim.FGJSBBase().debug_lvl = 0
+        fdm = jsbsim.FGFDMExec(None)
+        fdm.set_debug_level(0)
+        if not fdm.load_model("f15"):
+            raise PlantError("JSBSim could not load model 'f15' from the jsbsim package")
+        fdm.set_dt(self.dt_s)
+        i = self.init
+        fdm["ic/lat-geod-deg"] = i.lat_deg
+        fdm["ic/long-gc-deg"] = i.lon_deg
+        fdm["ic/h-sl-ft"] = i.alt_m / FT
+        fdm["ic/vt-fps"] = i.speed_m_s / FT
+        fdm["ic/psi-true-deg"] = math.degrees(i.heading_rad)
+        fdm["ic/gamma-deg"] = 0.0
+        for name in P_FUEL:
+            fdm[name] = i.fuel_kg_per_tank / 0.45359237
+        fdm["gear/gear-cmd-norm"] = 0.0
+        for k in range(2):
+            fdm[f"propulsion/engine[{k}]/set-running"] = 1
+        fdm[P_SEED] = float(self.seed)
+        if not fdm.run_ic():
+            raise PlantError("JSBSim run_ic() failed for f15 at the initial condition")
+        try:
+            fdm["simulation/do_simple_trim"] = 1
+        except RuntimeError as exc:  # JSBSim raises TrimFailureException as RuntimeError
+            raise PlantError(f"JSBSim trim failed at {i}: {exc}") from exc
+        # Fold the trim's pitch-trim into the elevator command so the autopilot owns it all.
+        elevator = fdm[P_PITCH_TRIM] + fdm[P_CMD_ELE]
+        fdm[P_PITCH_TRIM] = 0.0
+        fdm[P_CMD_ELE] = elevator
+        self.trim = TrimResult(alpha_rad=fdm[P_ALPHA], throttle_norm=fdm[P_CMD_THR[0]],
+                               elevator_norm=elevator)
+        a = self.atmosphere
+        fdm[P_WIND_N] = a.wind_north_m_s / FT
+        fdm[P_WIND_E] = a.wind_east_m_s / FT
+        fdm[P_WIND_D] = a.wind_down_m_s / FT
+        if a.turbulence != "none":
+            fdm[P_TURB_TYPE] = 3
+            fdm[P_TURB_SEVERITY] = TURBULENCE_SEVERITY[a.turbulence]
+            fdm[P_TURB_W20] = 15.0 * KTS / FT
+        self._fdm = fdm
+        self._read()
+        return self.trim
+
+    def stop(self) -> None:
+        self._fdm = None
+
+    # -- stepping --------------------------------------------------------------------------
+    def set_controls(self, aileron_norm: float, elevator_norm: float, rudder_norm: float,
+                     throttle_norm: float, speedbrake_norm: float = 0.0) -> None:
+        """Actuator commands; clipped to the surfaces' travel and the throttle's 0..2."""
+        fdm = self._fdm
+        fdm[P_CMD_AIL] = min(max(aileron_norm, -1.0), 1.0)
+        fdm[P_CMD_ELE] = min(max(elevator_norm, -1.0), 1.0)
+        fdm[P_CMD_RUD] = min(max(rudder_norm, -1.0), 1.0)
+        thr = min(max(throttle_norm, 0.0), MAX_THROTTLE_NORM)
+        fdm[P_CMD_THR[0]] = thr
+        fdm[P_CMD_THR[1]] = thr
+        fdm[P_CMD_SPDBRK] = min(max(speedbrake_norm, 0.0), 1.0)
+
+    def step(self) -> PlantState:
+        """Advance one 1/120 s step and return the (reused, mutable) state sample."""
+        if not self._fdm.run():
+            raise PlantError(f"JSBSim run() failed at t={self.state.t_s:.3f} s")
+        self._read()
+        return self.state
+
+    def _read(self) -> None:
+        f = self._fdm
+        s = self.state
+        s.t_s = f[P_TIME]
+        s.lat_deg = f[P_LAT]
+        s.lon_deg = f[P_LON]
+        s.alt_m = f[P_ALT] * FT
+        s.vn_m_s = f[P_VN] * FT
+        s.ve_m_s = f[P_VE] * FT
+        s.vd_m_s = f[P_VD] * FT
+        s.roll_rad = f[P_PHI]
+        s.pitch_rad = f[P_THETA]
+        s.yaw_rad = f[P_PSI]
+        s.p_rad_s = f[P_P]
+        s.q_rad_s = f[P_Q]
+        s.r_rad_s = f[P_R]
+        s.tas_m_s = f[P_VT] * FT
+        s.cas_m_s = f[P_VC] * KTS
+        s.mach = f[P_MACH]
+        s.alpha_rad = f[P_ALPHA]
+        s.beta_rad = f[P_BETA]
+        s.qbar_pa = f[P_QBAR] * 47.880258
+        s.nz_g = f[P_NZ]
+        s.aileron_norm = f[P_POS_AIL]
+        s.elevator_norm = f[P_POS_ELE]
+        s.rudder_norm = f[P_POS_RUD]
+        s.throttle_norm = f[P_CMD_THR[0]]
+        s.fuel_kg = (f[P_FUEL[0]] + f[P_FUEL[1]]) * 0.45359237

@@ -1,0 +1,181 @@
+"""Builders for the vehicle's outgoing messages, from the plant state (SI -> MAVLink units)."""
+
+from __future__ import annotations
+
+import math
+import struct
+from typing import TYPE_CHECKING
+
+from mission.items import MISSION_TYPE_MISSION
+
+from .autopilot import Mode
+from .framing import mavlink2
+from .telemetry import (ID_ADSB_VEHICLE, ID_ATTITUDE, ID_AUTOPILOT_VERSION, ID_GLOBAL_POSITION_INT,
+                        ID_HEARTBEAT, ID_HOME_POSITION, ID_LOCAL_POSITION_NED, ID_MISSION_CURRENT,
+                        ID_SYS_STATUS, ID_VFR_HUD)
+
+if TYPE_CHECKING:
+    from .vehicle import Vehicle
+
+FLIGHT_SW_VERSION = (0 << 24) | (1 << 16) | (0 << 8) | 255  # 0.1.0 official
+CAPABILITIES = (mavlink2.MAV_PROTOCOL_CAPABILITY_MISSION_INT
+                | mavlink2.MAV_PROTOCOL_CAPABILITY_PARAM_FLOAT
+                | mavlink2.MAV_PROTOCOL_CAPABILITY_COMMAND_INT
+                | mavlink2.MAV_PROTOCOL_CAPABILITY_SET_ATTITUDE_TARGET
+                | mavlink2.MAV_PROTOCOL_CAPABILITY_SET_POSITION_TARGET_GLOBAL_INT
+                | mavlink2.MAV_PROTOCOL_CAPABILITY_MAVLINK2
+                | mavlink2.MAV_PROTOCOL_CAPABILITY_MISSION_FENCE)
+_MODE_FLAGS = {
+    Mode.MANUAL: mavlink2.MAV_MODE_FLAG_MANUAL_INPUT_ENABLED,
+    Mode.FBWA: mavlink2.MAV_MODE_FLAG_STABILIZE_ENABLED,
+    Mode.CRUISE: mavlink2.MAV_MODE_FLAG_STABILIZE_ENABLED,
+    Mode.AUTO: mavlink2.MAV_MODE_FLAG_STABILIZE_ENABLED | mavlink2.MAV_MODE_FLAG_AUTO_ENABLED
+    | mavlink2.MAV_MODE_FLAG_GUIDED_ENABLED,
+    Mode.GUIDED: mavlink2.MAV_MODE_FLAG_STABILIZE_ENABLED | mavlink2.MAV_MODE_FLAG_GUIDED_ENABLED,
+}
+_DEFAULT_FLAGS = mavlink2.MAV_MODE_FLAG_STABILIZE_ENABLED | mavlink2.MAV_MODE_FLAG_AUTO_ENABLED \
+    | mavlink2.MAV_MODE_FLAG_GUIDED_ENABLED
+FTP_NAK = 129
+FTP_ERR_UNKNOWN_COMMAND = 7
+SENSORS = (mavlink2.MAV_SYS_STATUS_SENSOR_3D_GYRO | mavlink2.MAV_SYS_STATUS_SENSOR_3D_ACCEL
+           | mavlink2.MAV_SYS_STATUS_SENSOR_ABSOLUTE_PRESSURE
+           | mavlink2.MAV_SYS_STATUS_SENSOR_DIFFERENTIAL_PRESSURE | mavlink2.MAV_SYS_STATUS_SENSOR_GPS
+           | mavlink2.MAV_SYS_STATUS_SENSOR_ANGULAR_RATE_CONTROL
+           | mavlink2.MAV_SYS_STATUS_SENSOR_ATTITUDE_STABILIZATION
+           | mavlink2.MAV_SYS_STATUS_SENSOR_XY_POSITION_CONTROL
+           | mavlink2.MAV_SYS_STATUS_SENSOR_MOTOR_OUTPUTS)
+
+
+def _i32(v: float) -> int:
+    return max(-2147483648, min(2147483647, int(round(v))))
+
+
+def _i16(v: float) -> int:
+    return max(-32768, min(32767, int(round(v))))
+
+
+class TelemetryBuilder:
+    def __init__(self, vehicle: "Vehicle"):
+        self.v = vehicle
+        self._builders = {
+            ID_HEARTBEAT: self.heartbeat, ID_SYS_STATUS: self.sys_status,
+            ID_ATTITUDE: self.attitude, ID_GLOBAL_POSITION_INT: self.global_position_int,
+            ID_LOCAL_POSITION_NED: self.local_position_ned, ID_VFR_HUD: self.vfr_hud,
+            ID_MISSION_CURRENT: self.mission_current, ID_HOME_POSITION: self.home_position,
+            ID_AUTOPILOT_VERSION: self.autopilot_version,
+        }
+
+    def build(self, msg_id: int):
+        """One message of id ``msg_id``, or None if this vehicle cannot produce it."""
+        b = self._builders.get(msg_id)
+        return b() if b else None
+
+    def messages(self, msg_id: int) -> list:
+        """Every message a periodic stream of ``msg_id`` sends now (ADS-B: one per target)."""
+        if msg_id == ID_ADSB_VEHICLE:
+            return self.adsb_vehicles()
+        m = self.build(msg_id)
+        return [m] if m is not None else []
+
+    def heartbeat(self):
+        v = self.v
+        mode = v.mode
+        base = mavlink2.MAV_MODE_FLAG_CUSTOM_MODE_ENABLED | _MODE_FLAGS.get(mode, _DEFAULT_FLAGS)
+        if v.armed:
+            base |= mavlink2.MAV_MODE_FLAG_SAFETY_ARMED
+        status = (mavlink2.MAV_STATE_CRITICAL if v.failsafe.state.value != "ok"
+                  else mavlink2.MAV_STATE_ACTIVE)
+        return mavlink2.MAVLink_heartbeat_message(
+            mavlink2.MAV_TYPE_FIXED_WING, mavlink2.MAV_AUTOPILOT_ARDUPILOTMEGA, base, int(mode),
+            status, 3)
+
+    def sys_status(self):
+        c = self.v.framing.counters
+        errors = c["rx_bad_crc"] + c["rx_bad_data"] + c["rx_malformed"]
+        ok = c["rx_ok"]
+        drop = int(10000 * errors / max(ok + errors, 1))
+        return mavlink2.MAVLink_sys_status_message(
+            SENSORS, SENSORS, SENSORS, 100, 0xFFFF, -1, -1, min(drop, 10000), min(errors, 65535),
+            0, 0, 0, 0)
+
+    def attitude(self):
+        v = self.v
+        s = v.plant.state
+        return mavlink2.MAVLink_attitude_message(v.time_boot_ms, s.roll_rad, s.pitch_rad,
+                                                 s.yaw_rad, s.p_rad_s, s.q_rad_s, s.r_rad_s)
+
+    def global_position_int(self):
+        v = self.v
+        s = v.plant.state
+        hdg = math.degrees(s.yaw_rad) % 360.0
+        return mavlink2.MAVLink_global_position_int_message(
+            v.time_boot_ms, _i32(s.lat_deg * 1e7), _i32(s.lon_deg * 1e7), _i32(s.alt_m * 1000),
+            _i32((s.alt_m - v.home[2]) * 1000), _i16(s.vn_m_s * 100), _i16(s.ve_m_s * 100),
+            _i16(s.vd_m_s * 100), int(hdg * 100) % 36000)
+
+    def local_position_ned(self):
+        v = self.v
+        s = v.plant.state
+        x, y, h = v.xyh()
+        return mavlink2.MAVLink_local_position_ned_message(v.time_boot_ms, x, y, -h, s.vn_m_s,
+                                                           s.ve_m_s, s.vd_m_s)
+
+    def vfr_hud(self):
+        v = self.v
+        s = v.plant.state
+        return mavlink2.MAVLink_vfr_hud_message(
+            s.cas_m_s, s.ground_speed_m_s, int(math.degrees(s.yaw_rad) % 360.0),
+            int(round(100 * v.autopilot.last_thrust)), s.alt_m, -s.vd_m_s)
+
+    def mission_current(self):
+        v = self.v
+        total = len(v.mission.items(MISSION_TYPE_MISSION))
+        return mavlink2.MAVLink_mission_current_message(v.mission.current_seq, total, 0, 0)
+
+    def home_position(self):
+        v = self.v
+        lat, lon, alt = v.home
+        hx, hy, hh = v.origin.to_local(lat, lon, alt)
+        return mavlink2.MAVLink_home_position_message(
+            _i32(lat * 1e7), _i32(lon * 1e7), _i32(alt * 1000), hx, hy, -hh, [1.0, 0.0, 0.0, 0.0],
+            0.0, 0.0, 0.0, int(v.t_s * 1e6))
+
+    def autopilot_version(self):
+        v = self.v
+        return mavlink2.MAVLink_autopilot_version_message(
+            CAPABILITIES, FLIGHT_SW_VERSION, 0, 0, 0, b"fsitl\x00\x00\x00", b"\x00" * 8,
+            b"\x00" * 8, 0x1209, 0x5741, v.sysid, b"\x00" * 18)
+
+    def adsb_vehicles(self) -> list:
+        v = self.v
+        x, y, _h = v.xyh()
+        rng = v.settings.vehicle.adsb_range_m
+        out = []
+        t = v.t_s
+        for tr in v.spec.traffic:
+            tx, ty = tr.x_m + tr.vx_m_s * t, tr.y_m + tr.vy_m_s * t
+            if math.hypot(tx - x, ty - y) > rng:
+                continue
+            lat, lon, alt = v.origin.to_geodetic(tx, ty, tr.h_m)
+            heading = math.degrees(math.atan2(tr.vy_m_s, tr.vx_m_s)) % 360.0
+            flags = (mavlink2.ADSB_FLAGS_VALID_COORDS | mavlink2.ADSB_FLAGS_VALID_ALTITUDE
+                     | mavlink2.ADSB_FLAGS_VALID_HEADING | mavlink2.ADSB_FLAGS_VALID_VELOCITY
+                     | mavlink2.ADSB_FLAGS_VALID_CALLSIGN)
+            out.append(mavlink2.MAVLink_adsb_vehicle_message(
+                tr.icao, _i32(lat * 1e7), _i32(lon * 1e7), mavlink2.ADSB_ALTITUDE_TYPE_GEOMETRIC,
+                _i32(alt * 1000), int(heading * 100) % 36000,
+                min(int(math.hypot(tr.vx_m_s, tr.vy_m_s) * 100), 65535), 0,
+                tr.callsign.encode()[:8], mavlink2.ADSB_EMITTER_TYPE_POINT_OBSTACLE, 1, flags, 0))
+        return out
+
+    def ftp_nak(self, msg):
+        """Answer any MAVFTP request with NAK (UnknownCommand): clients fall back at once."""
+        payload = bytes(msg.payload)
+        seq = struct.unpack_from("<H", payload, 0)[0] if len(payload) >= 2 else 0
+        session = payload[2] if len(payload) > 2 else 0
+        req_opcode = payload[3] if len(payload) > 3 else 0
+        body = struct.pack("<HBBBBBBI", (seq + 1) & 0xFFFF, session, FTP_NAK, 1, req_opcode, 0, 0, 0)
+        body += bytes([FTP_ERR_UNKNOWN_COMMAND])
+        body = body.ljust(251, b"\x00")
+        return mavlink2.MAVLink_file_transfer_protocol_message(
+            0, msg.get_srcSystem(), msg.get_srcComponent(), list(body))

@@ -1,0 +1,164 @@
+"""Real-time UDP transport for a :class:`~vehicle_sim.vehicle.Vehicle`.
+
+Connection strings as pymavlink/MAVProxy take them: ``udpin:HOST:PORT`` (bind and answer every
+peer that talks to us: a peer set, not pymavlink's last-sender-only), ``udpout:HOST:PORT``
+(send to that address, answer it from an ephemeral port), ``udp:`` = ``udpin:``. Peers silent
+for ``peer_timeout_s`` stop receiving telemetry; at most ``max_peers`` are kept.
+
+Pacing: simulation time advances at ``speedup`` times wall time; the loop sleeps in select()
+until the next step is due or a datagram arrives. If the CPU cannot keep up the runner steps
+as fast as it can and counts the lag (``stats``).
+"""
+
+from __future__ import annotations
+
+import logging
+import select
+import socket
+import time
+from collections import OrderedDict
+from dataclasses import dataclass
+from typing import Callable
+
+log = logging.getLogger("vehicle.udp")
+MAX_DATAGRAMS_PER_WAKE = 256
+MAX_CATCHUP_STEPS = 240
+
+
+class LinkError(ValueError):
+    """A connection string this transport cannot use."""
+
+
+@dataclass(frozen=True)
+class UdpLink:
+    mode: str  # "in" or "out"
+    host: str
+    port: int
+
+    @classmethod
+    def parse(cls, conn: str) -> "UdpLink":
+        scheme, _, rest = conn.partition(":")
+        if scheme not in ("udpin", "udpout", "udp") or not rest:
+            raise LinkError(f"link {conn!r}: expected udpin:HOST:PORT, udpout:HOST:PORT or "
+                            "udp:HOST:PORT")
+        host, _, port = rest.rpartition(":")
+        try:
+            port_n = int(port)
+        except ValueError:
+            raise LinkError(f"link {conn!r}: port {port!r} is not a number") from None
+        if not 0 < port_n < 65536:
+            raise LinkError(f"link {conn!r}: port {port_n} out of range 1..65535")
+        return cls("out" if scheme == "udpout" else "in", host or "127.0.0.1", port_n)
+
+
+@dataclass
+class RunStats:
+    wall_s: float = 0.0
+    sim_s: float = 0.0
+    steps: int = 0
+    max_lag_s: float = 0.0  # worst simulation-time lag behind the real-time target
+    lagging_steps: int = 0
+    datagrams_in: int = 0
+    datagrams_out: int = 0
+
+
+class UdpTransport:
+    """The socket and the peer set; ``send`` fans a frame out to every live peer."""
+
+    def __init__(self, link: UdpLink, max_peers: int = 8, peer_timeout_s: float = 10.0):
+        self.link = link
+        self.max_peers = max_peers
+        self.peer_timeout_s = peer_timeout_s
+        self.sock: socket.socket | None = None
+        self.peers: OrderedDict[tuple, float] = OrderedDict()
+        self.fixed_peer: tuple | None = None
+        self.sent = 0
+
+    def start(self) -> None:
+        sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+        sock.setsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF, 1 << 20)
+        if self.link.mode == "in":
+            sock.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
+            sock.bind((self.link.host, self.link.port))
+        else:
+            sock.bind(("0.0.0.0", 0))
+            self.fixed_peer = (socket.gethostbyname(self.link.host), self.link.port)
+        sock.setblocking(False)
+        self.sock = sock
+
+    def close(self) -> None:
+        if self.sock is not None:
+            self.sock.close()
+            self.sock = None
+
+    def send(self, frame: bytes) -> None:
+        now = time.monotonic()
+        targets = [p for p, seen in self.peers.items() if now - seen < self.peer_timeout_s]
+        if self.fixed_peer is not None and self.fixed_peer not in self.peers:
+            targets.append(self.fixed_peer)
+        for peer in targets:
+            try:
+                self.sock.sendto(frame, peer)
+                self.sent += 1
+            except OSError:  # peer gone (ICMP unreachable) or buffer full: UDP drops
+                pass
+
+    def receive(self) -> list[tuple[bytes, tuple]]:
+        out = []
+        now = time.monotonic()
+        for _ in range(MAX_DATAGRAMS_PER_WAKE):
+            try:
+                data, addr = self.sock.recvfrom(65535)
+            except (BlockingIOError, InterruptedError):
+                break
+            except OSError:
+                continue
+            self.peers[addr] = now
+            self.peers.move_to_end(addr)
+            while len(self.peers) > self.max_peers:
+                self.peers.popitem(last=False)
+            out.append((data, addr))
+        return out
+
+
+def run_realtime(vehicle, transport: UdpTransport, speedup: float,
+                 should_stop: Callable[[], bool], duration_s: float | None = None,
+                 on_tick: Callable[[RunStats], None] | None = None) -> RunStats:
+    """Step ``vehicle`` at ``speedup`` x real time, feeding it datagrams, until told to stop."""
+    stats = RunStats()
+    dt = vehicle.plant.dt_s
+    wall0 = time.monotonic()
+    sim0 = vehicle.t_s
+    next_tick = wall0 + 1.0
+    while not should_stop():
+        now = time.monotonic()
+        target = sim0 + (now - wall0) * speedup
+        if duration_s is not None and vehicle.t_s - sim0 >= duration_s:
+            break
+        n = 0
+        while vehicle.t_s + 0.5 * dt < target and n < MAX_CATCHUP_STEPS:
+            vehicle.step()
+            n += 1
+        stats.steps += n
+        lag = target - vehicle.t_s
+        if lag > stats.max_lag_s:
+            stats.max_lag_s = lag
+        if n >= 2:
+            stats.lagging_steps += n - 1
+        timeout = max(0.0, (vehicle.t_s + dt - target) / speedup)
+        try:
+            ready, _, _ = select.select([transport.sock], [], [], timeout)
+        except InterruptedError:
+            ready = []
+        if ready:
+            for data, addr in transport.receive():
+                stats.datagrams_in += 1
+                vehicle.receive(data, addr)
+        if on_tick is not None and now >= next_tick:
+            next_tick = now + 1.0
+            stats.wall_s, stats.sim_s = now - wall0, vehicle.t_s - sim0
+            on_tick(stats)
+    stats.wall_s = time.monotonic() - wall0
+    stats.sim_s = vehicle.t_s - sim0
+    stats.datagrams_out = transport.sent
+    return stats

@@ -1,0 +1,320 @@
+"""One simulated aircraft as a MAVLink system, independent of transport and wall clock.
+
+``Vehicle.step()`` advances the plant one step (1/120 s) with the autopilot, runs the
+failsafe, and emits whatever telemetry is due; ``Vehicle.receive(datagram, peer)`` parses and
+handles incoming bytes. Time is the plant's simulation time: ``time_boot_ms`` and every timeout
+(failsafe, mission protocol) use it, so the same object runs in real time behind a UDP socket
+(:mod:`vehicle_sim.udp`) or in lockstep inside ``formation sim``.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+from collections import Counter
+from dataclasses import dataclass, field
+from typing import Callable
+
+from mission.geodesy import GeoOrigin
+from mission.items import MISSION_TYPE_MISSION, MissionItem
+from mission.protocol import MissionServer
+
+from .autopilot import Autopilot, Mode, NavWaypoint
+from .commands import CommandHandler
+from .config import VehicleSettings
+from .failsafe import FailsafeState, LinkFailsafe
+from .framing import Framing, mavlink2
+from .params import ParamTable
+from .plant import Atmosphere, F15Plant, PlantInit
+from .setpoints import attitude_target, position_target
+from .telemetry import StreamScheduler
+from .telemetry_msgs import TelemetryBuilder
+from .vehicle_params import build_params
+
+log = logging.getLogger("vehicle")
+
+NAV_COMMANDS = (mavlink2.MAV_CMD_NAV_WAYPOINT, mavlink2.MAV_CMD_NAV_LOITER_UNLIM,
+                mavlink2.MAV_CMD_NAV_LOITER_TURNS, mavlink2.MAV_CMD_NAV_LOITER_TIME)
+GLOBAL_ITEM_FRAMES = (mavlink2.MAV_FRAME_GLOBAL, mavlink2.MAV_FRAME_GLOBAL_INT,
+                      mavlink2.MAV_FRAME_GLOBAL_RELATIVE_ALT,
+                      mavlink2.MAV_FRAME_GLOBAL_RELATIVE_ALT_INT)
+RELATIVE_FRAMES = (mavlink2.MAV_FRAME_GLOBAL_RELATIVE_ALT,
+                   mavlink2.MAV_FRAME_GLOBAL_RELATIVE_ALT_INT)
+
+
+@dataclass(frozen=True)
+class Traffic:
+    """A moving obstacle broadcasting ADS-B: local start (m), velocity (m/s), top height (m)."""
+
+    icao: int
+    callsign: str
+    x_m: float
+    y_m: float
+    h_m: float
+    vx_m_s: float
+    vy_m_s: float
+
+
+@dataclass(frozen=True)
+class VehicleSpec:
+    """Who the aircraft is and where it starts."""
+
+    sysid: int
+    x_m: float = 0.0
+    y_m: float = 0.0
+    h_m: float = 3000.0
+    speed_m_s: float = 200.0
+    heading_rad: float = 0.0
+    mode: Mode = Mode.GUIDED
+    origin: GeoOrigin = GeoOrigin()
+    atmosphere: Atmosphere = Atmosphere()
+    traffic: tuple[Traffic, ...] = ()
+    seed: int = 0
+    compid: int = 1
+    extra: dict = field(default_factory=dict)
+
+
+class Vehicle:
+    def __init__(self, spec: VehicleSpec, settings: VehicleSettings,
+                 send_bytes: Callable[[bytes], None]):
+        self.spec = spec
+        self.settings = settings
+        self.sysid = spec.sysid
+        self.framing = Framing(spec.sysid, spec.compid, send_bytes, settings.vehicle.max_peers)
+        self.counters: Counter[str] = Counter()
+        self.events: list[tuple[float, str]] = []  # (t_s, STATUSTEXT) for logs and tests
+        self.origin = spec.origin
+        lat, lon, _ = spec.origin.to_geodetic(spec.x_m, spec.y_m, 0.0)
+        self.plant = F15Plant(PlantInit(lat, lon, spec.h_m + spec.origin.alt_m, spec.speed_m_s,
+                                        spec.heading_rad), spec.atmosphere, spec.seed)
+        self.plant.dt_s = 1.0 / settings.vehicle.rate_hz
+        self.home = (lat, lon, spec.origin.alt_m)  # ground level below the start point
+        self.armed = True
+        self.failsafe = LinkFailsafe(settings.failsafe)
+        self.streams = StreamScheduler(settings.vehicle.streams)
+        self.autopilot: Autopilot | None = None
+        self.mission: MissionServer | None = None
+        self.params: ParamTable | None = None
+        self.commands = CommandHandler(self)
+        self.telemetry = TelemetryBuilder(self)
+        self._xyh_cache_t = -1.0
+        self._xyh = (spec.x_m, spec.y_m, spec.h_m)
+        self._steps = 0
+
+    # -- life cycle ---------------------------------------------------------------------------
+    def start(self) -> None:
+        trim = self.plant.start()
+        self.trim = trim
+        self.autopilot = Autopilot(self.settings.ndi, trim.thrust, self.spec.speed_m_s)
+        ap = self.autopilot
+        ap.home_xyh = self.origin.to_local(*self.home)
+        ap.rtl_alt_m = self.rtl_alt_m()
+        self.mission = MissionServer(self.framing.send, lambda: self.t_s, own_sysid=self.sysid,
+                                     own_compid=self.spec.compid,
+                                     max_items=self.settings.vehicle.max_mission_items,
+                                     on_change=self._on_mission_change)
+        self.params = build_params(self)
+        ap.set_mode(self.spec.mode, self.plant.state, self.xyh())
+        self.statustext(mavlink2.MAV_SEVERITY_INFO,
+                        f"F-15 SITL sysid {self.sysid} ready, trim thrust {trim.thrust:.3f}")
+
+    @property
+    def t_s(self) -> float:
+        return self.plant.state.t_s
+
+    @property
+    def time_boot_ms(self) -> int:
+        return int(self.plant.state.t_s * 1000.0) & 0xFFFFFFFF
+
+    @property
+    def mode(self) -> Mode:
+        return self.autopilot.mode
+
+    def rtl_alt_m(self) -> float:
+        fs = self.settings.failsafe
+        return fs.rtl_alt_m + self.sysid * fs.rtl_alt_stack_m
+
+    def xyh(self) -> tuple[float, float, float]:
+        """Local position (m), computed at most once per step."""
+        s = self.plant.state
+        if s.t_s != self._xyh_cache_t:
+            self._xyh = self.origin.to_local(s.lat_deg, s.lon_deg, s.alt_m)
+            self._xyh_cache_t = s.t_s
+        return self._xyh
+
+    # -- stepping -----------------------------------------------------------------------------
+    def step(self) -> None:
+        s = self.plant.state
+        ap = self.autopilot
+        needs_pos = not (ap.mode == Mode.GUIDED and ap.attitude_target is not None)
+        xyh = self.xyh() if needs_pos else self._xyh
+        ail, ele, rud, thr = ap.step(s, xyh, self.plant.dt_s)
+        if not self.armed:
+            thr = 0.0
+        self.plant.set_controls(ail, ele, rud, thr)
+        self.plant.step()
+        self._steps += 1
+        t = self.t_s
+        ev = self.failsafe.check(t, ap.mode == Mode.GUIDED)
+        if ev is not None:
+            self._apply_failsafe(ev)
+        if ap.reached:
+            for seq in ap.reached:
+                self.mission.item_reached(seq)
+                self.statustext(mavlink2.MAV_SEVERITY_INFO, f"Reached waypoint #{seq}")
+            ap.reached.clear()
+            self._sync_mission_current()
+        if self._steps % 4 == 0:
+            self.mission.tick()
+            self.params.pump()
+        for mid in self.streams.due(t):
+            for msg in self.telemetry.messages(mid):
+                self.framing.send(msg)
+
+    def _apply_failsafe(self, ev) -> None:
+        ap = self.autopilot
+        s, xyh = self.plant.state, self.xyh()
+        if ev.state == FailsafeState.SHORT:
+            if ev.action == "hold_course":
+                ap.set_mode(Mode.CRUISE, s, xyh)
+            self.statustext(mavlink2.MAV_SEVERITY_WARNING,
+                            f"Failsafe: no GCS setpoint for {self.failsafe.cfg.short_timeout_s:g}s,"
+                            f" {ev.action}")
+        else:
+            if ev.action == "rtl":
+                ap.rtl_alt_m = self.rtl_alt_m()
+                ap.set_mode(Mode.RTL, s, xyh)
+            elif ev.action == "loiter":
+                ap.set_mode(Mode.LOITER, s, xyh)
+            self.statustext(mavlink2.MAV_SEVERITY_CRITICAL,
+                            f"Failsafe long: no GCS setpoint for {self.failsafe.cfg.long_timeout_s:g}s,"
+                            f" {ev.action}")
+        self.counters[f"failsafe_{ev.state.value}"] += 1
+
+    # -- incoming -----------------------------------------------------------------------------
+    def receive(self, data: bytes, peer) -> None:
+        for msg in self.framing.parse(data, peer):
+            try:
+                self.handle(msg)
+            except (ValueError, TypeError, OverflowError, AttributeError, KeyError) as exc:
+                # a field the handler could not use: drop the message, never the vehicle
+                self.counters["rx_handler_error"] += 1
+                log.debug("dropped %s: %s", msg.get_type(), exc)
+
+    def _for_us(self, msg) -> bool:
+        target = getattr(msg, "target_system", 0)
+        if target not in (0, self.sysid):
+            self.counters["rx_wrong_target"] += 1
+            return False
+        return True
+
+    def handle(self, msg) -> None:
+        kind = msg.get_type()
+        if kind == "HEARTBEAT":
+            return
+        if kind in ("SET_ATTITUDE_TARGET", "SET_POSITION_TARGET_GLOBAL_INT"):
+            if self._for_us(msg):
+                self._handle_setpoint(kind, msg)
+            return
+        if kind in ("COMMAND_LONG", "COMMAND_INT", "SET_MODE"):
+            if self._for_us(msg):
+                self.commands.handle(msg)
+            return
+        if kind.startswith("PARAM_"):
+            if self._for_us(msg):
+                self.params.handle(msg)
+            return
+        if kind.startswith("MISSION_"):
+            if self.mission.handle(msg) and kind == "MISSION_SET_CURRENT":
+                self._sync_autopilot_to_current()
+            return
+        if kind == "REQUEST_DATA_STREAM":
+            if self._for_us(msg):
+                self.streams.set_group_rate(msg.req_stream_id, msg.req_message_rate,
+                                            bool(msg.start_stop))
+            return
+        if kind == "FILE_TRANSFER_PROTOCOL":
+            if self._for_us(msg):
+                self.framing.send(self.telemetry.ftp_nak(msg))
+            return
+        if kind == "TIMESYNC":
+            if msg.tc1 == 0:
+                self.framing.send(mavlink2.MAVLink_timesync_message(
+                    int(self.t_s * 1e9), msg.ts1, msg.get_srcSystem(), msg.get_srcComponent()))
+            return
+        self.counters[f"rx_ignored:{kind}"] += 1
+
+    def _handle_setpoint(self, kind: str, msg) -> None:
+        ap = self.autopilot
+        if kind == "SET_ATTITUDE_TARGET":
+            result = attitude_target(msg, ap.last_thrust)
+        else:
+            result = position_target(msg, self.home[2])
+        if isinstance(result, str):
+            self.counters[f"setpoint_rejected:{result}"] += 1
+            self.counters["setpoint_rejected"] += 1
+            return
+        if ap.mode != Mode.GUIDED:
+            self.counters["setpoint_not_guided"] += 1
+            self.failsafe.on_setpoint(self.t_s, False)
+            return
+        self.counters["setpoint_ok"] += 1
+        self.failsafe.on_setpoint(self.t_s, True)
+        if kind == "SET_ATTITUDE_TARGET":
+            ap.attitude_target = result
+        else:
+            ap.attitude_target = None
+            ap.guided_point = self.origin.to_local(*result)
+
+    # -- mode and mission ---------------------------------------------------------------------
+    def set_mode(self, mode: Mode) -> None:
+        """An explicit mode change (command or SET_MODE): ends any failsafe."""
+        self.failsafe.on_mode_command(self.t_s)
+        ap = self.autopilot
+        if mode == Mode.RTL:
+            ap.rtl_alt_m = self.rtl_alt_m()
+        if mode == Mode.AUTO:
+            self._load_waypoints()
+        ap.set_mode(mode, self.plant.state, self.xyh())
+        self.statustext(mavlink2.MAV_SEVERITY_INFO, f"Mode {mode.name}")
+
+    def _on_mission_change(self, mission_type: int) -> None:
+        if mission_type == MISSION_TYPE_MISSION:
+            self._load_waypoints()
+            self.statustext(mavlink2.MAV_SEVERITY_INFO,
+                            f"Mission stored: {len(self.mission.items(MISSION_TYPE_MISSION))} items")
+
+    def _load_waypoints(self) -> None:
+        items = self.mission.items(MISSION_TYPE_MISSION)
+        wps = tuple(w for w in (self._nav_waypoint(it) for it in items if it.seq > 0) if w)
+        self.autopilot.set_waypoints(wps, self.plant.state, self.xyh())
+        self._sync_autopilot_to_current()
+
+    def _nav_waypoint(self, it: MissionItem) -> NavWaypoint | None:
+        if it.command not in NAV_COMMANDS or it.frame not in GLOBAL_ITEM_FRAMES:
+            return None
+        alt = it.z + (self.home[2] if it.frame in RELATIVE_FRAMES else 0.0)
+        x, y, h = self.origin.to_local(it.lat_deg, it.lon_deg, alt)
+        radius = it.param2 if (it.command == mavlink2.MAV_CMD_NAV_WAYPOINT
+                               and math.isfinite(it.param2) and it.param2 > 0) else \
+            self.settings.vehicle.wp_acceptance_radius_m
+        return NavWaypoint(it.seq, x, y, h, radius)
+
+    def _sync_autopilot_to_current(self) -> None:
+        """Point AUTO at the mission server's current item."""
+        ap = self.autopilot
+        cur = self.mission.current_seq
+        idx = next((i for i, w in enumerate(ap.waypoints) if w.seq >= cur), len(ap.waypoints))
+        ap.set_current_waypoint(idx, self.xyh())
+
+    def _sync_mission_current(self) -> None:
+        ap = self.autopilot
+        if ap.wp_index < len(ap.waypoints):
+            self.mission.set_current(ap.waypoints[ap.wp_index].seq)
+
+    # -- output -------------------------------------------------------------------------------
+    def statustext(self, severity: int, text: str) -> None:
+        self.events.append((self.t_s, text))
+        if len(self.events) > 1000:
+            del self.events[:500]
+        self.framing.send(mavlink2.MAVLink_statustext_message(severity, text[:50].encode()))
