@@ -194,7 +194,8 @@ class MissionServer:
     ``send(msg)`` transmits a pymavlink message; ``clock()`` returns seconds (simulation time
     on the vehicle). ``validate_item(item) -> MAV_MISSION_RESULT | None`` adds vehicle rules to
     the built-in ones; ``on_change(mission_type)`` is called after an accepted upload or a clear.
-    ``rejected`` counts dropped or refused input by reason (a :class:`collections.Counter`).
+    ``rejected`` counts dropped or refused input by reason and ``stats`` the recoveries from
+    loss (both :class:`collections.Counter`). Times in seconds of ``clock``.
     """
 
     def __init__(self, send: Callable[[object], None], clock: Callable[[], float], *,
@@ -217,7 +218,8 @@ class MissionServer:
         self._upload: _Upload | None = None
         self._last_commit: tuple[tuple[int, int], int, int] | None = None  # peer, type, count
         self._current_seq = 0
-        self.rejected: Counter[str] = Counter()
+        self.rejected: Counter[str] = Counter()  # refused or dropped input, by reason
+        self.stats: Counter[str] = Counter()  # duplicate_item, re_request, repeated_ack, cancelled_by_client
         self._handlers = {
             "MISSION_COUNT": self._on_count,
             "MISSION_ITEM_INT": self._on_item,
@@ -288,6 +290,7 @@ class MissionServer:
         if now >= up.give_up_s:
             self._fail(up, OPERATION_CANCELLED, "upload_timeout")
         elif now >= up.resend_s:
+            self.stats["re_request"] += 1
             self._request(up)
 
     # --- upload ----------------------------------------------------------------------------
@@ -318,12 +321,13 @@ class MissionServer:
         up = self._upload
         if up is None or up.peer != peer or msg.mission_type != up.mission_type:
             if self._last_commit == (peer, msg.mission_type, msg.seq + 1):
+                self.stats["repeated_ack"] += 1
                 self._ack(peer, ACCEPTED, msg.mission_type)  # our final ACK was lost
             else:
                 self.rejected["stray_item"] += 1
             return
         if msg.seq < up.next_seq:  # a resend of an item we have: ask again for the next one
-            self.rejected["duplicate_item"] += 1
+            self.stats["duplicate_item"] += 1
             self._request(up)
             return
         if msg.seq > up.next_seq:
@@ -334,7 +338,7 @@ class MissionServer:
         if item is not None and self._validate_item is not None:
             code = self._validate_item(item)
         if code is not None and code != ACCEPTED:
-            self._fail(up, code, result_name(code))
+            self._fail(up, code, result_name(code).removeprefix("MAV_MISSION_").lower())
             return
         up.staged.append(item)
         up.give_up_s = self._give_up_time()
@@ -380,7 +384,7 @@ class MissionServer:
         if up is not None and up.peer == peer and msg.mission_type == up.mission_type \
                 and msg.type != ACCEPTED:
             self._upload = None  # the client cancelled (or failed) its upload
-            self.rejected["cancelled_by_client"] += 1
+            self.stats["cancelled_by_client"] += 1
         # otherwise: the client's end-of-download ACK; nothing to do
 
     # --- download, clear, set current ------------------------------------------------------

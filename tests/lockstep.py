@@ -83,3 +83,24 @@ class Lockstep:
 
     def deg(self, rad: float) -> float:
         return math.degrees(rad)
+
+
+def mission_client(ls: Lockstep, **kw):
+    """A MissionClient whose messages travel as bytes to the lockstep vehicle and back."""
+    from mission.protocol import MissionClient
+
+    cursor = {"i": len(ls.client.received)}
+
+    def recv(timeout_s: float):
+        end = ls.t + timeout_s
+        while True:
+            if cursor["i"] < len(ls.client.received):
+                m = ls.client.received[cursor["i"]]
+                cursor["i"] += 1
+                return m
+            if ls.t >= end:
+                return None
+            ls.vehicle.step()
+
+    return MissionClient(ls.send, recv, lambda: ls.t, target_system=ls.vehicle.sysid,
+                         own_sysid=255, **kw)

@@ -70,9 +70,8 @@ class UdpVehicle:
                 if data:
                     self.peer = addr
                     for msg in self.parser.parse_buffer(data) or ():
-                        if msg.get_type() == "HEARTBEAT" and time.monotonic() >= next_beat - 0.9:
+                        if msg.get_type() == "HEARTBEAT":
                             self._heartbeat()  # answer at once: the CLI is waiting for it
-                            next_beat = time.monotonic() + 1.0
                         self.server.handle(msg)
                 self.server.tick()
                 if self.peer is not None and time.monotonic() >= next_beat:
@@ -115,12 +114,14 @@ def test_upload_download_clear_round_trip(tmp_path, capsys):
 
         plan = tmp_path / "back.plan"
         assert main(["mission", "download", "--to", vehicle.conn, "-o", str(plan)]) == 0
-        assert_same(read_mission_file(plan).mission, expected.mission)
+        back = read_mission_file(plan).mission  # .plan holds item 0 as plannedHomePosition
+        assert_same(back[1:], expected.mission[1:])
+        assert (back[0].x, back[0].y) == (expected.mission[0].x, expected.mission[0].y)
 
         capsys.readouterr()
         assert main(["mission", "download", "--to", vehicle.conn]) == 0
         table = capsys.readouterr().out
-        assert "NAV_WAYPOINT" in table and "31.2000290" in table
+        assert "NAV_WAYPOINT" in table and "31.2029000" in table
 
         assert main(["mission", "clear", "--to", vehicle.conn]) == 0
         assert vehicle.items() == ()

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import math
 from collections import deque
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -18,8 +19,8 @@ from pymavlink.dialects.v20 import ardupilotmega as mavlink2
 
 from mission.items import (CMD_FORMATION_CHANGE, CMD_FORMATION_SLOT, MISSION_TYPE_FENCE,
                            MISSION_TYPE_MISSION, MISSION_TYPE_RALLY, MissionItem)
-from mission.protocol import (DEFAULT_RETRIES, SUPPORTED_FRAMES, GLOBAL_FRAMES, MissionClient,
-                              MissionProtocolError, MissionServer)
+from mission.protocol import (DEFAULT_RETRIES, GLOBAL_FRAMES, SUPPORTED_FRAMES, MissionClient,
+                              MissionProtocolError, MissionServer, legacy_item_msg)
 
 VEHICLE = 1
 GCS = 255
@@ -198,11 +199,11 @@ def _bad_item_case(kind: str):
     """(message for seq 1 of a 3-item upload, expected MISSION_ACK code)."""
     good = waypoints(3)[1]
     if kind == "unknown_frame":
-        return good.__class__(**{**good.__dict__, "frame": 42}).to_msg(VEHICLE, 1), \
+        return replace(good, frame=42).to_msg(VEHICLE, 1), \
             R.MAV_MISSION_UNSUPPORTED_FRAME
     if kind == "local_frame":
-        return good.__class__(**{**good.__dict__, "frame": R.MAV_FRAME_LOCAL_NED}).to_msg(
-            VEHICLE, 1), R.MAV_MISSION_UNSUPPORTED_FRAME
+        return replace(good, frame=R.MAV_FRAME_LOCAL_NED).to_msg(VEHICLE, 1), \
+            R.MAV_MISSION_UNSUPPORTED_FRAME
     if kind == "nan_latitude":
         return R.MAVLink_mission_item_message(VEHICLE, 1, 1, R.MAV_FRAME_GLOBAL_RELATIVE_ALT, 16,
                                               0, 1, 0, 0, 0, math.nan, math.nan, 121.5, 3000.0), \
@@ -222,8 +223,8 @@ def _bad_item_case(kind: str):
     if kind == "out_of_order":
         return waypoints(3)[2].to_msg(VEHICLE, 1), R.MAV_MISSION_INVALID_SEQUENCE
     if kind == "fence_command_in_mission":
-        return fence(1)[0].__class__(**{**fence(1)[0].__dict__, "seq": 1, "mission_type": 0}) \
-            .to_msg(VEHICLE, 1), R.MAV_MISSION_UNSUPPORTED
+        return replace(fence(1)[0], seq=1, mission_type=0).to_msg(VEHICLE, 1), \
+            R.MAV_MISSION_UNSUPPORTED
     raise AssertionError(kind)
 
 
@@ -312,7 +313,7 @@ def test_fence_round_trip_is_independent_of_the_mission():
 def test_fence_rejects_non_fence_commands_and_rally_is_unsupported():
     link = MemoryLink()
     client = link.client()
-    wrong = [MissionItem(**{**waypoints(1)[0].__dict__, "mission_type": MISSION_TYPE_FENCE})]
+    wrong = [replace(waypoints(1)[0], mission_type=MISSION_TYPE_FENCE)]
     with pytest.raises(MissionProtocolError, match=r"upload \(FENCE\) to system 1.*UNSUPPORTED"):
         client.upload(wrong, mission_type=MISSION_TYPE_FENCE)
     with pytest.raises(MissionProtocolError, match="MAV_MISSION_UNSUPPORTED"):
@@ -376,7 +377,6 @@ def test_duplicate_items_lost_ack_and_legacy_messages_are_tolerated():
     link.inject(items[0].to_msg(VEHICLE, 1))  # resend
     assert link.sent_by_server[-1].get_type() == "MISSION_REQUEST_INT"
     assert link.sent_by_server[-1].seq == 1
-    from mission.protocol import legacy_item_msg
     link.inject(legacy_item_msg(items[1], VEHICLE, 1))  # legacy MISSION_ITEM is fine too
     link.inject(items[2].to_msg(VEHICLE, 1))
     assert link.acks()[-1] == (R.MAV_MISSION_ACCEPTED, 0)

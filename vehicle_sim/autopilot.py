@@ -11,6 +11,8 @@ import enum
 import math
 from dataclasses import dataclass
 
+from mission.encoding import RouteWaypoint
+
 from .config import NdiConfig
 from .flight_path import FlightPathCommand, FlightPathLoop, Navigator
 from .ndi import FastLoop, SlowLoop
@@ -42,17 +44,6 @@ class AttitudeTarget:
     pitch_rate_rad_s: float = 0.0
 
 
-@dataclass(frozen=True)
-class NavWaypoint:
-    """A waypoint in the local frame (m) with its acceptance radius (m) and mission seq."""
-
-    seq: int
-    x_m: float
-    y_m: float
-    h_m: float
-    radius_m: float
-
-
 @dataclass
 class _Hold:
     """What a hold-course / loiter / fly-to mode captured on entry."""
@@ -79,7 +70,7 @@ class Autopilot:
         self.mode = Mode.GUIDED
         self.attitude_target: AttitudeTarget | None = None
         self.guided_point: tuple[float, float, float] | None = None  # (x, y, h)
-        self.waypoints: tuple[NavWaypoint, ...] = ()
+        self.waypoints: tuple[RouteWaypoint, ...] = ()
         self.wp_index = 0
         self.home_xyh = (0.0, 0.0, 0.0)
         self.rtl_alt_m = 3000.0
@@ -107,7 +98,7 @@ class Autopilot:
             self.hold.h_m = self.rtl_alt_m
             self.hold.speed_m_s = self.cruise_speed_m_s
 
-    def set_waypoints(self, wps: tuple[NavWaypoint, ...], s: PlantState,
+    def set_waypoints(self, wps: tuple[RouteWaypoint, ...], s: PlantState,
                       xyh: tuple[float, float, float]) -> None:
         self.waypoints = wps
         self.wp_index = 0 if self.wp_index >= len(wps) else self.wp_index
@@ -150,7 +141,7 @@ class Autopilot:
             x0, y0 = self._leg_start
             along = ((x - x0) * (wp.x_m - x0) + (y - y0) * (wp.y_m - y0))
             leg2 = (wp.x_m - x0) ** 2 + (wp.y_m - y0) ** 2
-            if d <= wp.radius_m or (leg2 > 0 and along >= leg2):
+            if d <= wp.acceptance_radius_m or (leg2 > 0 and along >= leg2):
                 self.reached.append(wp.seq)
                 self._leg_start = (wp.x_m, wp.y_m)
                 self.wp_index += 1

@@ -10,16 +10,16 @@ handles incoming bytes. Time is the plant's simulation time: ``time_boot_ms`` an
 from __future__ import annotations
 
 import logging
-import math
 from collections import Counter
 from dataclasses import dataclass, field
 from typing import Callable
 
 from mission.geodesy import GeoOrigin
-from mission.items import MISSION_TYPE_MISSION, MissionItem
+from mission.encoding import MissionDecodeError, route_from_items
+from mission.items import MISSION_TYPE_MISSION
 from mission.protocol import MissionServer
 
-from .autopilot import Autopilot, Mode, NavWaypoint
+from .autopilot import Autopilot, Mode
 from .commands import CommandHandler
 from .config import VehicleSettings
 from .failsafe import FailsafeState, LinkFailsafe
@@ -32,15 +32,6 @@ from .telemetry_msgs import TelemetryBuilder
 from .vehicle_params import build_params
 
 log = logging.getLogger("vehicle")
-
-NAV_COMMANDS = (mavlink2.MAV_CMD_NAV_WAYPOINT, mavlink2.MAV_CMD_NAV_LOITER_UNLIM,
-                mavlink2.MAV_CMD_NAV_LOITER_TURNS, mavlink2.MAV_CMD_NAV_LOITER_TIME)
-GLOBAL_ITEM_FRAMES = (mavlink2.MAV_FRAME_GLOBAL, mavlink2.MAV_FRAME_GLOBAL_INT,
-                      mavlink2.MAV_FRAME_GLOBAL_RELATIVE_ALT,
-                      mavlink2.MAV_FRAME_GLOBAL_RELATIVE_ALT_INT)
-RELATIVE_FRAMES = (mavlink2.MAV_FRAME_GLOBAL_RELATIVE_ALT,
-                   mavlink2.MAV_FRAME_GLOBAL_RELATIVE_ALT_INT)
-
 
 @dataclass(frozen=True)
 class Traffic:
@@ -286,19 +277,13 @@ class Vehicle:
 
     def _load_waypoints(self) -> None:
         items = self.mission.items(MISSION_TYPE_MISSION)
-        wps = tuple(w for w in (self._nav_waypoint(it) for it in items if it.seq > 0) if w)
+        try:
+            wps = route_from_items(items, self.origin, self.settings.vehicle.wp_acceptance_radius_m)
+        except MissionDecodeError as exc:
+            self.statustext(mavlink2.MAV_SEVERITY_ERROR, f"Mission not flyable: {exc}"[:50])
+            wps = ()
         self.autopilot.set_waypoints(wps, self.plant.state, self.xyh())
         self._sync_autopilot_to_current()
-
-    def _nav_waypoint(self, it: MissionItem) -> NavWaypoint | None:
-        if it.command not in NAV_COMMANDS or it.frame not in GLOBAL_ITEM_FRAMES:
-            return None
-        alt = it.z + (self.home[2] if it.frame in RELATIVE_FRAMES else 0.0)
-        x, y, h = self.origin.to_local(it.lat_deg, it.lon_deg, alt)
-        radius = it.param2 if (it.command == mavlink2.MAV_CMD_NAV_WAYPOINT
-                               and math.isfinite(it.param2) and it.param2 > 0) else \
-            self.settings.vehicle.wp_acceptance_radius_m
-        return NavWaypoint(it.seq, x, y, h, radius)
 
     def _sync_autopilot_to_current(self) -> None:
         """Point AUTO at the mission server's current item."""
