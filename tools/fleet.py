@@ -1,0 +1,147 @@
+"""`formation fleet SCENARIO`: one `formation vehicle` process per aircraft of a scenario.
+
+Prints each vehicle's sysid and link, then waits; Ctrl-C or SIGTERM stops them all (SIGTERM,
+then SIGKILL after a grace period), so no process is left behind. If a vehicle dies on its own,
+the fleet says so and stops the rest.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import signal
+import subprocess
+import sys
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+from mission.scenario import load_scenario
+from vehicle_sim.cli import default_link
+
+ROOT = Path(__file__).resolve().parent.parent
+GRACE_S = 5.0
+PR_SET_PDEATHSIG = 1
+
+
+def _die_with_parent() -> None:
+    """In the child: get SIGTERM if the fleet process dies, even by SIGKILL (Linux)."""
+    try:
+        import ctypes
+
+        ctypes.CDLL("libc.so.6", use_errno=True).prctl(PR_SET_PDEATHSIG, signal.SIGTERM)
+    except OSError:
+        pass
+
+
+@dataclass
+class Member:
+    sysid: int
+    link: str
+    proc: subprocess.Popen
+
+
+def vehicle_command(scenario: str, sysid: int, link: str, speedup: float, seed: int,
+                    extra: tuple[str, ...] = ()) -> list[str]:
+    return [sys.executable, "-m", "tools.cli", "vehicle", "--sysid", str(sysid), "--link", link,
+            "--scenario", scenario, "--speedup", str(speedup), "--seed", str(seed), *extra]
+
+
+class Fleet:
+    """Start, watch and stop the vehicle processes of one scenario."""
+
+    def __init__(self, scenario_path: str, speedup: float = 1.0, seed: int = 0,
+                 links: dict[int, str] | None = None, log_dir: Path | None = None):
+        self.scenario_path = str(scenario_path)
+        self.scenario = load_scenario(scenario_path)
+        self.speedup = speedup
+        self.seed = seed
+        self.links = links or {}
+        self.log_dir = log_dir
+        self.members: list[Member] = []
+
+    def start(self) -> list[Member]:
+        env = {**os.environ, "PYTHONPATH": str(ROOT) + os.pathsep + os.environ.get("PYTHONPATH", "")}
+        try:
+            for ac in self.scenario.aircraft:
+                link = self.links.get(ac.sysid, default_link(ac.sysid))
+                out = subprocess.DEVNULL
+                if self.log_dir is not None:
+                    self.log_dir.mkdir(parents=True, exist_ok=True)
+                    out = open(self.log_dir / f"vehicle{ac.sysid}.log", "w")  # noqa: SIM115
+                proc = subprocess.Popen(
+                    vehicle_command(self.scenario_path, ac.sysid, link, self.speedup, self.seed),
+                    cwd=ROOT, env=env, stdout=subprocess.PIPE, stderr=out, text=True,
+                    start_new_session=True, preexec_fn=_die_with_parent)
+                self.members.append(Member(ac.sysid, link, proc))
+            for m in self.members:  # each prints one line once its socket is open
+                line = m.proc.stdout.readline()
+                if not line.startswith("vehicle "):
+                    raise RuntimeError(f"vehicle {m.sysid} failed to start (exit {m.proc.poll()})")
+        except BaseException:
+            self.stop()
+            raise
+        return self.members
+
+    def dead(self) -> list[Member]:
+        return [m for m in self.members if m.proc.poll() is not None]
+
+    def stop(self) -> None:
+        for m in self.members:
+            if m.proc.poll() is None:
+                m.proc.send_signal(signal.SIGTERM)
+        end = time.monotonic() + GRACE_S
+        for m in self.members:
+            try:
+                m.proc.wait(timeout=max(0.0, end - time.monotonic()))
+            except subprocess.TimeoutExpired:
+                os.killpg(m.proc.pid, signal.SIGKILL)
+                m.proc.wait()
+            if m.proc.stdout:
+                m.proc.stdout.close()
+
+
+def add_parser(sub) -> argparse.ArgumentParser:
+    p = sub.add_parser(
+        "fleet", help="start one vehicle process per aircraft of a scenario",
+        description="Start `formation vehicle` for every aircraft in SCENARIO (each on its "
+                    "default link udpin:127.0.0.1:14560+SYSID), print their sysids and links, and "
+                    "keep them running until Ctrl-C or SIGTERM, which stops them all.")
+    p.add_argument("scenario", help="scenario YAML (e.g. config/missions/paper_wedge.yaml)")
+    p.add_argument("--speedup", type=float, default=1.0, help="simulation speed-up (default 1)")
+    p.add_argument("--seed", type=int, default=0, help="base seed (vehicle seed = seed + sysid)")
+    p.set_defaults(func=run)
+    return p
+
+
+def run(args) -> int:
+    fleet = Fleet(args.scenario, args.speedup, args.seed)
+    stop = {"flag": False}
+
+    def on_signal(signum, frame):
+        stop["flag"] = True
+
+    signal.signal(signal.SIGTERM, on_signal)
+    signal.signal(signal.SIGINT, on_signal)
+    try:
+        fleet.start()
+    except RuntimeError as exc:
+        print(f"formation fleet: {exc}", file=sys.stderr)
+        return 1
+    for m in fleet.members:
+        print(f"sysid {m.sysid}: {m.link} (pid {m.proc.pid})", flush=True)
+    code = 0
+    try:
+        while not stop["flag"]:
+            dead = fleet.dead()
+            if dead:
+                for m in dead:
+                    print(f"formation fleet: vehicle {m.sysid} exited with code {m.proc.returncode}",
+                          file=sys.stderr)
+                code = 1
+                break
+            time.sleep(0.2)
+    finally:
+        fleet.stop()
+    print("fleet stopped", flush=True)
+    return code
