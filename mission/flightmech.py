@@ -20,3 +20,71 @@ def euler_to_quaternion(roll: float, pitch: float, yaw: float) -> tuple[float, f
     cy, sy = math.cos(yaw / 2), math.sin(yaw / 2)
     return (cr * cp * cy + sr * sp * sy, sr * cp * cy - cr * sp * sy,
             cr * sp * cy + sr * cp * sy, cr * cp * sy - sr * sp * cy)
+
+
+def _dcm_ned_to_body(roll: float, pitch: float, yaw: float):
+    """Rows: body x, y, z axes expressed in NED (ZYX Euler)."""
+    cr, sr = math.cos(roll), math.sin(roll)
+    cp, sp = math.cos(pitch), math.sin(pitch)
+    cy, sy = math.cos(yaw), math.sin(yaw)
+    return ((cp * cy, cp * sy, -sp),
+            (sr * sp * cy - cr * sy, sr * sp * sy + cr * cy, sr * cp),
+            (cr * sp * cy + sr * sy, cr * sp * sy - sr * cy, cr * cp))
+
+
+def wind_angles(roll: float, pitch: float, yaw: float, vn: float, ve: float, vd: float
+                ) -> tuple[float, float, float, float, float, float]:
+    """Attitude (rad) + velocity (m/s NED) -> (V m/s, gamma, chi, alpha, beta, mu) rad.
+
+    Uses the inertial velocity (no wind known to the GCS), so alpha/beta/mu are the
+    ground-referenced angles; they equal the aerodynamic ones in still air. mu is the bank of
+    the lift plane about the velocity vector, measured from the vertical plane through it.
+    """
+    v = math.sqrt(vn * vn + ve * ve + vd * vd)
+    if v < 1e-6:
+        return 0.0, 0.0, yaw, 0.0, 0.0, roll
+    gamma = math.asin(max(-1.0, min(1.0, -vd / v)))
+    chi = math.atan2(ve, vn)
+    bx, by, bz = _dcm_ned_to_body(roll, pitch, yaw)
+    u = bx[0] * vn + bx[1] * ve + bx[2] * vd
+    vb = by[0] * vn + by[1] * ve + by[2] * vd
+    w = bz[0] * vn + bz[1] * ve + bz[2] * vd
+    alpha = math.atan2(w, u)
+    beta = math.asin(max(-1.0, min(1.0, vb / v)))
+    t = (vn / v, ve / v, vd / v)
+    # "up" references perpendicular to the velocity: body -z, and world up (-D)
+    def perp(a):
+        d = a[0] * t[0] + a[1] * t[1] + a[2] * t[2]
+        p = (a[0] - d * t[0], a[1] - d * t[1], a[2] - d * t[2])
+        n = math.sqrt(p[0] ** 2 + p[1] ** 2 + p[2] ** 2) or 1.0
+        return (p[0] / n, p[1] / n, p[2] / n)
+    lift = perp((-bz[0], -bz[1], -bz[2]))
+    up = perp((0.0, 0.0, -1.0))
+    cross = (up[1] * lift[2] - up[2] * lift[1], up[2] * lift[0] - up[0] * lift[2],
+             up[0] * lift[1] - up[1] * lift[0])
+    sin_mu = cross[0] * t[0] + cross[1] * t[1] + cross[2] * t[2]
+    cos_mu = up[0] * lift[0] + up[1] * lift[1] + up[2] * lift[2]
+    return v, gamma, chi, alpha, beta, math.atan2(sin_mu, cos_mu)
+
+
+def attitude_from_wind_angles(alpha: float, mu: float, gamma: float, chi: float,
+                              beta: float = 0.0) -> tuple[float, float, float]:
+    """(alpha, mu, gamma, chi[, beta]) rad -> Euler (roll, pitch, yaw) rad.
+
+    DCM(NED -> body) = R_z(-beta) R_y(alpha) W, with W = R_x(mu) R_y(gamma) R_z(chi) the wind
+    frame; written out in closed form (called for every aircraft at every guidance tick).
+    """
+    ca, sa = math.cos(alpha), math.sin(alpha)
+    cm, sm = math.cos(mu), math.sin(mu)
+    cg, sg = math.cos(gamma), math.sin(gamma)
+    cc, sc = math.cos(chi), math.sin(chi)
+    cb, sb = math.cos(beta), math.sin(beta)
+    w0 = (cg * cc, cg * sc, -sg)
+    w1 = (sm * sg * cc - cm * sc, sm * sg * sc + cm * cc, sm * cg)
+    w2 = (cm * sg * cc + sm * sc, cm * sg * sc - sm * cc, cm * cg)
+    a0 = (ca * w0[0] - sa * w2[0], ca * w0[1] - sa * w2[1], ca * w0[2] - sa * w2[2])
+    a2 = (sa * w0[0] + ca * w2[0], sa * w0[1] + ca * w2[1], sa * w0[2] + ca * w2[2])
+    c00, c01, c02 = cb * a0[0] - sb * w1[0], cb * a0[1] - sb * w1[1], cb * a0[2] - sb * w1[2]
+    c12 = sb * a0[2] + cb * w1[2]
+    pitch = -math.asin(max(-1.0, min(1.0, c02)))
+    return math.atan2(c12, a2[2]), pitch, math.atan2(c01, c00)

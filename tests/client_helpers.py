@@ -152,13 +152,15 @@ class SniffProxy:
                     data, addr = sock.recvfrom(65535)
                 except OSError:
                     continue
+                # record before forwarding: once a client has acted on a reply, the reply
+                # is already in ``captured``
                 if sock is self.front:
                     self.client = addr
-                    self.back.sendto(data, self.vehicle)
                     self._record("up", data)
+                    self.back.sendto(data, self.vehicle)
                 elif self.client is not None:
-                    self.front.sendto(data, self.client)
                     self._record("down", data)
+                    self.front.sendto(data, self.client)
 
     def messages(self, direction: str, kind: str | None = None, cond=lambda m: True) -> list:
         with self._lock:

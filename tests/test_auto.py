@@ -7,7 +7,7 @@ from mission.items import MissionItem
 from tests.lockstep import Lockstep, mission_client
 from vehicle_sim.autopilot import Mode
 
-GLOBAL_REL = 6  # MAV_FRAME_GLOBAL_RELATIVE_ALT_INT, as MAVProxy writes
+GLOBAL_REL = 6  # MAV_FRAME_GLOBAL_RELATIVE_ALT_INT
 NAV_WAYPOINT = 16
 ROUTE = [(0.0, 0.0), (20000.0, 0.0), (30000.0, 15000.0), (15000.0, 30000.0), (0.0, 15000.0)]
 ALT_M = 3000.0

@@ -11,7 +11,7 @@ import math
 from typing import TYPE_CHECKING
 
 from .autopilot import Mode
-from .framing import mavlink2
+from mission.framing import mavlink2
 from .telemetry import ID_AUTOPILOT_VERSION, ID_HOME_POSITION
 
 if TYPE_CHECKING:

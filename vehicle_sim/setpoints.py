@@ -16,7 +16,7 @@ import math
 from mission.flightmech import quaternion_to_euler
 
 from .autopilot import AttitudeTarget
-from .framing import mavlink2
+from mission.framing import mavlink2
 
 _ROLL_RATE_IGNORE = mavlink2.ATTITUDE_TARGET_TYPEMASK_BODY_ROLL_RATE_IGNORE
 _PITCH_RATE_IGNORE = mavlink2.ATTITUDE_TARGET_TYPEMASK_BODY_PITCH_RATE_IGNORE

@@ -10,7 +10,7 @@ import math
 from dataclasses import dataclass
 
 from .config import StreamRates
-from .framing import mavlink2
+from mission.framing import mavlink2
 
 ID_HEARTBEAT = mavlink2.MAVLINK_MSG_ID_HEARTBEAT
 ID_SYS_STATUS = mavlink2.MAVLINK_MSG_ID_SYS_STATUS
@@ -22,6 +22,7 @@ ID_MISSION_CURRENT = mavlink2.MAVLINK_MSG_ID_MISSION_CURRENT
 ID_HOME_POSITION = mavlink2.MAVLINK_MSG_ID_HOME_POSITION
 ID_AUTOPILOT_VERSION = mavlink2.MAVLINK_MSG_ID_AUTOPILOT_VERSION
 ID_ADSB_VEHICLE = mavlink2.MAVLINK_MSG_ID_ADSB_VEHICLE
+ID_EXTENDED_SYS_STATE = mavlink2.MAVLINK_MSG_ID_EXTENDED_SYS_STATE
 
 # REQUEST_DATA_STREAM groups (ArduPilot's mapping of MAV_DATA_STREAM to messages)
 STREAM_GROUPS = {
@@ -54,6 +55,7 @@ class StreamScheduler:
             ID_VFR_HUD: rates.vfr_hud_hz,
             ID_MISSION_CURRENT: rates.mission_current_hz,
             ID_ADSB_VEHICLE: rates.adsb_vehicle_hz,
+            ID_EXTENDED_SYS_STATE: 0.0,  # off unless a client asks (MAVSDK does)
         }
         self.streams = {mid: _Stream(hz, hz) for mid, hz in defaults.items()}
 

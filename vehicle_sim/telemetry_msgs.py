@@ -9,8 +9,8 @@ from typing import TYPE_CHECKING
 from mission.items import MISSION_TYPE_MISSION
 
 from .autopilot import Mode
-from .framing import mavlink2
-from .telemetry import (ID_ADSB_VEHICLE, ID_ATTITUDE, ID_AUTOPILOT_VERSION, ID_GLOBAL_POSITION_INT,
+from mission.framing import mavlink2
+from .telemetry import (ID_ADSB_VEHICLE, ID_ATTITUDE, ID_AUTOPILOT_VERSION, ID_EXTENDED_SYS_STATE, ID_GLOBAL_POSITION_INT,
                         ID_HEARTBEAT, ID_HOME_POSITION, ID_LOCAL_POSITION_NED, ID_MISSION_CURRENT,
                         ID_SYS_STATUS, ID_VFR_HUD)
 
@@ -43,7 +43,8 @@ SENSORS = (mavlink2.MAV_SYS_STATUS_SENSOR_3D_GYRO | mavlink2.MAV_SYS_STATUS_SENS
            | mavlink2.MAV_SYS_STATUS_SENSOR_ANGULAR_RATE_CONTROL
            | mavlink2.MAV_SYS_STATUS_SENSOR_ATTITUDE_STABILIZATION
            | mavlink2.MAV_SYS_STATUS_SENSOR_XY_POSITION_CONTROL
-           | mavlink2.MAV_SYS_STATUS_SENSOR_MOTOR_OUTPUTS)
+           | mavlink2.MAV_SYS_STATUS_SENSOR_MOTOR_OUTPUTS
+           | mavlink2.MAV_SYS_STATUS_GEOFENCE)  # healthy fence: MAVProxy warns "breach" otherwise
 
 
 def _i32(v: float) -> int:
@@ -63,6 +64,7 @@ class TelemetryBuilder:
             ID_LOCAL_POSITION_NED: self.local_position_ned, ID_VFR_HUD: self.vfr_hud,
             ID_MISSION_CURRENT: self.mission_current, ID_HOME_POSITION: self.home_position,
             ID_AUTOPILOT_VERSION: self.autopilot_version,
+            ID_EXTENDED_SYS_STATE: self.extended_sys_state,
         }
 
     def build(self, msg_id: int):
@@ -88,6 +90,10 @@ class TelemetryBuilder:
         return mavlink2.MAVLink_heartbeat_message(
             mavlink2.MAV_TYPE_FIXED_WING, mavlink2.MAV_AUTOPILOT_ARDUPILOTMEGA, base, int(mode),
             status, 3)
+
+    def extended_sys_state(self):
+        return mavlink2.MAVLink_extended_sys_state_message(
+            mavlink2.MAV_VTOL_STATE_FW, mavlink2.MAV_LANDED_STATE_IN_AIR)
 
     def sys_status(self):
         c = self.v.framing.counters
@@ -143,7 +149,7 @@ class TelemetryBuilder:
     def autopilot_version(self):
         v = self.v
         return mavlink2.MAVLink_autopilot_version_message(
-            CAPABILITIES, FLIGHT_SW_VERSION, 0, 0, 0, b"fsitl\x00\x00\x00", b"\x00" * 8,
+            CAPABILITIES, FLIGHT_SW_VERSION, 0, 0, 0, b"\x00" * 8, b"\x00" * 8,
             b"\x00" * 8, 0x1209, 0x5741, v.sysid, b"\x00" * 18)
 
     def adsb_vehicles(self) -> list:

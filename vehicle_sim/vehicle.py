@@ -23,7 +23,7 @@ from .autopilot import Autopilot, Mode
 from .commands import CommandHandler
 from .config import VehicleSettings
 from .failsafe import FailsafeState, LinkFailsafe
-from .framing import Framing, mavlink2
+from mission.framing import Framing, mavlink2
 from .params import ParamTable
 from .plant import Atmosphere, F15Plant, PlantInit
 from .setpoints import attitude_target, position_target

@@ -1,0 +1,21 @@
+# Ground station (formation gcs): loop rates, link health, leader route guidance.
+guidance_rate_hz: 50.0        # guidance loop, in simulation time
+telemetry_rate_hz: 50.0       # ATTITUDE and GLOBAL_POSITION_INT requested from every vehicle
+heartbeat_timeout_s: 3.0      # no heartbeat this long (simulation time) -> link lost
+leader_dead_reckon_s: 10.0    # leader lost: dead-reckon it this long, then command a safe hold
+adsb_obstacle_radius_m: 150.0 # ADS-B carries no size: threat radius assumed for traffic
+adsb_obstacle_safe_distance_m: 30.0
+adsb_obstacle_height_m: 5000.0
+leader:
+  k_chi_1_s: 0.3
+  max_bank_deg: 45.0
+  cross_track_gain_1_m: 0.002
+  max_intercept_deg: 45.0
+  altitude_time_constant_s: 12.0
+  max_gamma_deg: 8.0
+  k_gamma: 1.0
+  ki_gamma_1_s: 0.3
+  k_speed_1_m_s: 0.03
+  ki_speed: 0.005
+  trim_thrust: 0.30
+  max_alpha_deg: 12.0

@@ -1,0 +1,42 @@
+"""GCS configuration (``config/gcs.yaml``): loop rate, links, leader guidance, failsafe logic."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from mission.configio import config_path, load_yaml, rng
+
+
+@dataclass(frozen=True)
+class LeaderGuidanceConfig:
+    """Route following for the leader (by attitude setpoints, like the followers)."""
+
+    k_chi_1_s: float = field(metadata=rng(0.01, 5.0))  # course error -> turn rate
+    max_bank_deg: float = field(metadata=rng(5.0, 80.0))
+    cross_track_gain_1_m: float = field(metadata=rng(1e-5, 0.1))
+    max_intercept_deg: float = field(metadata=rng(5.0, 90.0))
+    altitude_time_constant_s: float = field(metadata=rng(1.0, 120.0))
+    max_gamma_deg: float = field(metadata=rng(1.0, 30.0))
+    k_gamma: float = field(metadata=rng(0.0, 10.0))  # rad alpha per rad gamma error
+    ki_gamma_1_s: float = field(metadata=rng(0.0, 10.0))
+    k_speed_1_m_s: float = field(metadata=rng(0.0, 1.0))  # thrust per m/s
+    ki_speed: float = field(metadata=rng(0.0, 1.0))
+    trim_thrust: float = field(metadata=rng(0.0, 1.0))
+    max_alpha_deg: float = field(metadata=rng(1.0, 25.0))
+
+
+@dataclass(frozen=True)
+class GcsConfig:
+    guidance_rate_hz: float = field(metadata=rng(1.0, 200.0))
+    telemetry_rate_hz: float = field(metadata=rng(1.0, 120.0))
+    heartbeat_timeout_s: float = field(metadata=rng(0.2, 60.0))
+    leader_dead_reckon_s: float = field(metadata=rng(0.0, 120.0))
+    adsb_obstacle_radius_m: float = field(metadata=rng(1.0, 10000.0))
+    adsb_obstacle_safe_distance_m: float = field(metadata=rng(0.0, 10000.0))
+    adsb_obstacle_height_m: float = field(metadata=rng(1.0, 30000.0))
+    leader: LeaderGuidanceConfig
+
+
+def load_gcs_config(path: str | Path | None = None) -> GcsConfig:
+    return load_yaml(GcsConfig, path or config_path("gcs.yaml"))

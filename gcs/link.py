@@ -1,0 +1,149 @@
+"""One MAVLink link per aircraft: transport, framing, and link health.
+
+A link sends pymavlink messages as the GCS (sysid 255, compid 190) and returns what arrived.
+Two transports share the same framing and health code:
+
+- :class:`UdpLink`: a pymavlink connection string (``udpout:127.0.0.1:14561`` by default, any
+  ``udpin:``/``udpout:``/``tcp:`` that pymavlink takes) for real vehicles over UDP;
+- :class:`BytesLink`: an in-memory pipe of encoded MAVLink 2 bytes for ``formation sim``, so the
+  lockstep runner exercises exactly the same parser.
+
+Health: heartbeat timeout, message counts, loss estimated from sequence-number gaps, and RTT
+from TIMESYNC round trips (issue "Link loss and latency" builds on these).
+"""
+
+from __future__ import annotations
+
+import os
+from collections import deque
+from dataclasses import dataclass
+from typing import Callable
+
+os.environ.setdefault("MAVLINK20", "1")
+from mission.framing import Framing, mavlink2  # noqa: E402
+
+GCS_SYSID = 255
+GCS_COMPID = 190
+MAX_QUEUE = 4096  # incoming messages kept between polls; older ones are dropped (counted)
+
+
+@dataclass
+class LinkHealth:
+    """Counters and timings of one link; times are the GCS's simulation-time estimate (s)."""
+
+    sent: int = 0
+    received: int = 0
+    lost: int = 0  # sequence gaps
+    last_heartbeat_s: float | None = None
+    last_message_s: float | None = None
+    rtt_s: list = None  # recent TIMESYNC round trips
+
+    def __post_init__(self):
+        self.rtt_s = deque(maxlen=64)
+
+    @property
+    def loss_pct(self) -> float:
+        total = self.received + self.lost
+        return 100.0 * self.lost / total if total else 0.0
+
+    def rtt_ms_median(self) -> float | None:
+        if not self.rtt_s:
+            return None
+        vals = sorted(self.rtt_s)
+        return 1000.0 * vals[len(vals) // 2]
+
+
+class _LinkBase:
+    def __init__(self, sysid: int):
+        self.sysid = sysid
+        self.health = LinkHealth()
+        self._last_seq: int | None = None
+        self.dropped_overflow = 0
+
+    def _account(self, msgs: list, now_s: float) -> list:
+        out = []
+        for m in msgs:
+            if m.get_srcSystem() != self.sysid:
+                continue  # another system on a shared port (e.g. MAVProxy forwarding)
+            seq = m.get_seq()
+            if self._last_seq is not None:
+                gap = (seq - self._last_seq - 1) % 256
+                if gap < 128:  # larger jumps are reordering or a restart, not loss
+                    self.health.lost += gap
+            self._last_seq = seq
+            self.health.received += 1
+            self.health.last_message_s = now_s
+            if m.get_type() == "HEARTBEAT":
+                self.health.last_heartbeat_s = now_s
+            out.append(m)
+        return out
+
+
+class BytesLink(_LinkBase):
+    """In-memory link: ``write`` carries our frames to the vehicle; ``feed`` brings its frames."""
+
+    def __init__(self, sysid: int, write: Callable[[bytes], None]):
+        super().__init__(sysid)
+        self.framing = Framing(GCS_SYSID, GCS_COMPID, write)
+        self._inbox: deque = deque()
+
+    def feed(self, frame: bytes) -> None:
+        if len(self._inbox) >= MAX_QUEUE:
+            self._inbox.popleft()
+            self.dropped_overflow += 1
+        self._inbox.append(frame)
+
+    def send(self, msg) -> None:
+        self.framing.send(msg)
+        self.health.sent += 1
+
+    def poll(self, now_s: float) -> list:
+        msgs = []
+        while self._inbox:
+            msgs.extend(self.framing.parse(self._inbox.popleft(), "vehicle"))
+        return self._account(msgs, now_s)
+
+
+class UdpLink(_LinkBase):
+    """A pymavlink connection to one vehicle."""
+
+    def __init__(self, sysid: int, conn: str):
+        super().__init__(sysid)
+        self.conn_str = conn
+        self.conn = None
+
+    def start(self) -> None:
+        from pymavlink import mavutil
+
+        self.conn = mavutil.mavlink_connection(self.conn_str, source_system=GCS_SYSID,
+                                               source_component=GCS_COMPID,
+                                               dialect="ardupilotmega")
+        self.conn.mav.robust_parsing = True
+
+    def close(self) -> None:
+        if self.conn is not None:
+            self.conn.close()
+            self.conn = None
+
+    def fileno(self) -> int:
+        return self.conn.port.fileno()
+
+    def send(self, msg) -> None:
+        try:
+            self.conn.mav.send(msg)
+            self.health.sent += 1
+        except OSError:  # vehicle port closed: UDP send errors are link loss, not a crash
+            pass
+
+    def poll(self, now_s: float) -> list:
+        msgs = []
+        for _ in range(MAX_QUEUE):
+            try:
+                m = self.conn.recv_msg()
+            except (OSError, mavlink2.MAVError):
+                continue
+            if m is None:
+                break
+            if m.get_type() not in ("BAD_DATA", "UNKNOWN"):
+                msgs.append(m)
+        return self._account(msgs, now_s)

@@ -1,0 +1,113 @@
+"""Metrics of a flight (SPEC sections 2 and 5), from the recorded series and the scenario.
+
+Formation-change response, per follower and axis (dx, dy, dh of the leader's track frame),
+measured from the command time t_c of the scenario's first formation change on the follower's
+position relative to the leader, r(t), which moves from the old slot r0 to the new slot r1:
+- rise time t_r: first time r reaches 90 % of the step (null if never, or no step);
+- settling time t_s: time after which |r - r1| stays within 2 % of |step| (null if it never
+  settles, or no step);
+- overshoot: largest excursion past r1 as % of |step| (0 if none; null if no step);
+- steady-state error e_ss: mean |r - r1| over [t_c + 90 s, t_c + 100 s] (the paper's
+  [140, 150] s for its change at 50 s, before the first obstacle); null if the run is shorter.
+Distances: between every pair of aircraft (3-D), and from every aircraft to every obstacle's
+threat surface (horizontal distance to the axis minus threat radius while below the top;
+above it, the distance to the top disc's edge). Obstacles are numbered static first, then
+moving, from 1, as in the scenario file.
+"""
+
+from __future__ import annotations
+
+
+import numpy as np
+
+SETTLE_BAND = 0.02
+RISE_LEVEL = 0.9
+ESS_WINDOW_S = (90.0, 100.0)
+
+
+def step_response(t: np.ndarray, r: np.ndarray, t_c: float, r0: float, r1: float) -> dict:
+    step = r1 - r0
+    after = t >= t_c
+    tt, rr = t[after] - t_c, r[after]
+    e_ss = None
+    lo, hi = ESS_WINDOW_S
+    win = (tt >= lo) & (tt <= hi) & np.isfinite(rr)
+    if np.any(win) and tt[-1] >= hi - 1e-6:
+        e_ss = float(np.mean(np.abs(rr[win] - r1)))
+    if abs(step) < 1e-6 or tt.size == 0:
+        return {"rise_time_s": None, "settling_time_s": None, "overshoot_pct": None,
+                "steady_state_error_m": e_ss}
+    progress = (rr - r0) / step
+    reached = np.nonzero(progress >= RISE_LEVEL)[0]
+    rise = float(tt[reached[0]]) if reached.size else None
+    outside = np.nonzero(~(np.abs(rr - r1) <= SETTLE_BAND * abs(step)))[0]
+    if outside.size == 0:
+        settle = 0.0
+    elif outside[-1] == tt.size - 1:
+        settle = None
+    else:
+        settle = float(tt[outside[-1] + 1])
+    finite = progress[np.isfinite(progress)]
+    overshoot = float(max(0.0, finite.max() - 1.0) * 100.0) if finite.size else None
+    return {"rise_time_s": rise, "settling_time_s": settle, "overshoot_pct": overshoot,
+            "steady_state_error_m": e_ss}
+
+
+def cylinder_distance(x, y, h, cx, cy, radius_m: float, top_m: float):
+    """Distance (m) from points to a ground-to-top cylinder's surface (negative inside)."""
+    d_axis = np.hypot(np.subtract(x, cx), np.subtract(y, cy)) - radius_m
+    above = np.subtract(h, top_m)
+    return np.where(above <= 0.0, d_axis, np.hypot(np.maximum(d_axis, 0.0), above))
+
+
+
+def compute_metrics(series: dict, scenario) -> dict:
+    t = series["t"]
+    sysids = [int(s) for s in series["sysids"]]
+    followers = [int(s) for s in series["follower_ids"]]
+    x, y, h = series["x"], series["y"], series["h"]
+    out: dict = {"formation_change": {}, "min_separation_m": {}, "min_obstacle_distance_m": {},
+                 "safety_violations": []}
+    if scenario.formation_changes:
+        change = scenario.formation_changes[0]
+        old = scenario.formations[scenario.initial_formation].slots
+        new = scenario.formations[change.formation].slots
+        for j, s in enumerate(followers):
+            fc = {}
+            for axis, key, attr in (("dx", "r_x", "dx_m"), ("dy", "r_y", "dy_m"),
+                                    ("dh", "r_z", "dh_m")):
+                fc[axis] = step_response(t, series[key][:, j], change.t_s,
+                                         getattr(old[s], attr), getattr(new[s], attr))
+            out["formation_change"][str(s)] = fc
+    for a in range(len(sysids)):
+        for b in range(a + 1, len(sysids)):
+            d = np.sqrt((x[:, a] - x[:, b]) ** 2 + (y[:, a] - y[:, b]) ** 2
+                        + (h[:, a] - h[:, b]) ** 2)
+            if not np.any(np.isfinite(d)):
+                continue
+            k = int(np.nanargmin(d))
+            key = f"{min(sysids[a], sysids[b])}-{max(sysids[a], sysids[b])}"
+            out["min_separation_m"][key] = float(d[k])
+            if d[k] < scenario.min_separation_m:
+                out["safety_violations"].append({"kind": "separation", "t_s": float(t[k]),
+                                                 "who": key, "distance_m": float(d[k])})
+    obstacles = []
+    for o in scenario.static_obstacles:
+        obstacles.append((np.full_like(t, o.x_m), np.full_like(t, o.y_m), o.threat_radius_m,
+                          o.height_m, o.safe_distance_m))
+    for o in scenario.moving_obstacles:
+        obstacles.append((o.x_m + o.vx_m_s * t, o.y_m + o.vy_m_s * t, o.radius_m, o.height_m,
+                          o.safe_distance_m))
+    for k, (cx, cy, radius, top, safe) in enumerate(obstacles, start=1):
+        per = {}
+        for a, s in enumerate(sysids):
+            d = cylinder_distance(x[:, a], y[:, a], h[:, a], cx, cy, radius, top)
+            if not np.any(np.isfinite(d)):
+                continue
+            i = int(np.nanargmin(d))
+            per[str(s)] = float(d[i])
+            if d[i] < safe:
+                out["safety_violations"].append({"kind": "obstacle", "t_s": float(t[i]),
+                                                 "who": f"{s}-obstacle{k}", "distance_m": float(d[i])})
+        out["min_obstacle_distance_m"][str(k)] = per
+    return out

@@ -1,0 +1,237 @@
+"""Obstacle geometry for the APF: vertical cylinders, distances to their threat surface, pair search.
+
+Frame: the scenario's local frame, x north, y east, h up (metres), as everywhere in the project.
+
+An obstacle is a vertical cylinder of threat radius ``radius_m`` about a (possibly moving) axis,
+spanning heights ``bottom_m`` .. ``top_m``:
+
+- static obstacles (Table 5; the GCS learns them from the leader's FENCE as
+  MAV_CMD_NAV_FENCE_CIRCLE_EXCLUSION items): ground (``bottom_m = -inf``) to their height;
+- moving obstacles (learned from ADSB_VEHICLE): the same, with a horizontal velocity;
+- other aircraft: a *point* (radius 0, ``bottom_m == top_m ==`` its altitude) moving with its
+  velocity, so that the distance below is the plain 3-D distance between the two aircraft.
+
+Distance to the threat surface (``rho``, m), i.e. the Euclidean distance from a point to the solid
+cylinder (negative inside it)::
+
+    r  = horizontal distance from the point to the axis
+    dz = bottom_m - h  if h < bottom_m;  h - top_m  if h > top_m;  0 otherwise
+    rho = r - radius_m                       if dz == 0   (beside it: SPEC section 2's definition;
+                                                           negative = inside the threat radius)
+    rho = hypot(max(r - radius_m, 0), dz)    if dz > 0    (above the top: distance to the top disc,
+                                                           i.e. straight down onto it when r <= R,
+                                                           to its rim edge when r > R)
+
+``rho`` is continuous everywhere; its gradient is continuous except on the rim edge and on the
+axis. Pairs within a cutoff are found with :class:`scipy.spatial.cKDTree` (never all pairs).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Iterable
+
+import numpy as np
+from scipy.spatial import cKDTree
+
+KIND_STATIC = 0
+KIND_MOVING = 1
+KIND_AIRCRAFT = 2
+
+_EPS_M = 1e-9
+
+
+@dataclass(frozen=True, eq=False)
+class ObstacleSet:
+    """M obstacles as parallel numpy arrays (metres, m/s, local frame).
+
+    ``x_m, y_m, h_m`` is the axis position (``h_m``: reference altitude, used to move the vertical
+    extent with ``vh_m_s``; 0 for ground obstacles) at the time the set describes;
+    ``vx_m_s, vy_m_s, vh_m_s`` its velocity; ``bottom_m, top_m`` the vertical extent at that time;
+    ``radius_m`` the threat radius; ``safe_m`` the required clearance from the threat surface;
+    ``kind`` one of KIND_STATIC / KIND_MOVING / KIND_AIRCRAFT; ``ident`` an id for reports (the
+    obstacle number, ADS-B ICAO address or aircraft index).
+    """
+
+    x_m: np.ndarray
+    y_m: np.ndarray
+    vx_m_s: np.ndarray
+    vy_m_s: np.ndarray
+    vh_m_s: np.ndarray
+    bottom_m: np.ndarray
+    top_m: np.ndarray
+    radius_m: np.ndarray
+    safe_m: np.ndarray
+    kind: np.ndarray
+    ident: np.ndarray
+
+    def __len__(self) -> int:
+        return int(self.x_m.shape[0])
+
+    @property
+    def xy_m(self) -> np.ndarray:
+        """(M, 2) horizontal axis positions (m)."""
+        return np.stack([self.x_m, self.y_m], axis=-1)
+
+    @property
+    def vxy_m_s(self) -> np.ndarray:
+        """(M, 2) horizontal velocities (m/s)."""
+        return np.stack([self.vx_m_s, self.vy_m_s], axis=-1)
+
+    def advanced(self, dt_s: float) -> "ObstacleSet":
+        """The set ``dt_s`` seconds later (straight-line motion)."""
+        return ObstacleSet(self.x_m + self.vx_m_s * dt_s, self.y_m + self.vy_m_s * dt_s,
+                           self.vx_m_s, self.vy_m_s, self.vh_m_s,
+                           self.bottom_m + self.vh_m_s * dt_s, self.top_m + self.vh_m_s * dt_s,
+                           self.radius_m, self.safe_m, self.kind, self.ident)
+
+    def subset(self, mask: np.ndarray) -> "ObstacleSet":
+        """The obstacles selected by a boolean mask or index array."""
+        return ObstacleSet(*(getattr(self, f)[mask] for f in _FIELDS))
+
+    @staticmethod
+    def empty() -> "ObstacleSet":
+        """A set with no obstacles."""
+        return _make(np.zeros(0), np.zeros(0), kind=KIND_STATIC)
+
+    @staticmethod
+    def concat(*sets: "ObstacleSet") -> "ObstacleSet":
+        """All obstacles of ``sets`` in one set (order kept)."""
+        if not sets:
+            return ObstacleSet.empty()
+        return ObstacleSet(*(np.concatenate([getattr(s, f) for s in sets]) for f in _FIELDS))
+
+
+_FIELDS = ("x_m", "y_m", "vx_m_s", "vy_m_s", "vh_m_s", "bottom_m", "top_m", "radius_m", "safe_m",
+           "kind", "ident")
+
+
+def _make(x_m, y_m, *, kind: int, vx_m_s=0.0, vy_m_s=0.0, vh_m_s=0.0, bottom_m=-np.inf,
+          top_m=np.inf, radius_m=0.0, safe_m=0.0, ident=None) -> ObstacleSet:
+    x = np.atleast_1d(np.asarray(x_m, dtype=float))
+    m = x.shape[0]
+
+    def arr(v):
+        return np.broadcast_to(np.asarray(v, dtype=float), (m,)).copy()
+
+    idents = np.arange(m) if ident is None else np.asarray(ident, dtype=np.int64).reshape(m)
+    return ObstacleSet(x, arr(y_m), arr(vx_m_s), arr(vy_m_s), arr(vh_m_s), arr(bottom_m),
+                       arr(top_m), arr(radius_m), arr(safe_m), np.full(m, kind, dtype=np.int8),
+                       idents)
+
+
+def static_obstacles(x_m, y_m, radius_m, top_m, safe_m=30.0, ident=None) -> ObstacleSet:
+    """Static cylinders from the ground to ``top_m`` (arrays or scalars, metres).
+
+    This is what a FENCE circle exclusion carries (threat radius in param1, safe distance in
+    param3, top altitude in z; lat/lon converted to the local frame by the caller).
+    """
+    return _make(x_m, y_m, kind=KIND_STATIC, radius_m=radius_m, top_m=top_m, safe_m=safe_m,
+                 ident=ident)
+
+
+def static_from_specs(specs: Iterable) -> ObstacleSet:
+    """From objects with ``x_m, y_m, height_m, threat_radius_m, safe_distance_m`` (such as
+    :class:`mission.scenario.StaticObstacle`); idents are 1-based list positions."""
+    specs = list(specs)
+    if not specs:
+        return ObstacleSet.empty()
+    return static_obstacles([s.x_m for s in specs], [s.y_m for s in specs],
+                            [s.threat_radius_m for s in specs], [s.height_m for s in specs],
+                            [s.safe_distance_m for s in specs], ident=np.arange(1, len(specs) + 1))
+
+
+def moving_obstacles(x_m, y_m, vx_m_s, vy_m_s, radius_m, top_m, safe_m=30.0,
+                     ident=None) -> ObstacleSet:
+    """Moving ground-to-``top_m`` cylinders at (x_m, y_m) with velocity (vx, vy) m/s (ADS-B)."""
+    return _make(x_m, y_m, kind=KIND_MOVING, vx_m_s=vx_m_s, vy_m_s=vy_m_s, radius_m=radius_m,
+                 top_m=top_m, safe_m=safe_m, ident=ident)
+
+
+def moving_from_specs(specs: Iterable, t_s: float, first_ident: int = 1) -> ObstacleSet:
+    """From objects like :class:`mission.scenario.MovingObstacle`, positioned at time ``t_s`` (s)."""
+    specs = list(specs)
+    if not specs:
+        return ObstacleSet.empty()
+    xy = np.array([s.position_at(t_s) for s in specs], dtype=float)
+    return moving_obstacles(xy[:, 0], xy[:, 1], [s.vx_m_s for s in specs],
+                            [s.vy_m_s for s in specs], [s.radius_m for s in specs],
+                            [s.height_m for s in specs], [s.safe_distance_m for s in specs],
+                            ident=np.arange(first_ident, first_ident + len(specs)))
+
+
+def aircraft_obstacles(pos_m: np.ndarray, vel_m_s: np.ndarray, safe_m: float = 100.0,
+                       ident=None) -> ObstacleSet:
+    """Aircraft as moving points: (N, 3) positions (x, y, h; m) and velocities (m/s)."""
+    pos = np.asarray(pos_m, dtype=float).reshape(-1, 3)
+    vel = np.asarray(vel_m_s, dtype=float).reshape(-1, 3)
+    return _make(pos[:, 0], pos[:, 1], kind=KIND_AIRCRAFT, vx_m_s=vel[:, 0], vy_m_s=vel[:, 1],
+                 vh_m_s=vel[:, 2], bottom_m=pos[:, 2], top_m=pos[:, 2], radius_m=0.0,
+                 safe_m=safe_m, ident=ident)
+
+
+def surface_distance(px, py, ph, ox, oy, radius, bottom, top, *, with_grad: bool = False):
+    """Distance (m) from points (px, py, ph) to cylinders' threat surfaces (module doc), broadcast.
+
+    With ``with_grad`` also returns the gradient (d rho/dx, d rho/dy, d rho/dh) with respect to the
+    *point* (dimensionless, unit length away from the surface; on the axis the horizontal part is
+    taken as 0).
+    """
+    dx = px - ox
+    dy = py - oy
+    r = np.hypot(dx, dy)
+    dz = np.maximum(np.maximum(bottom - ph, ph - top), 0.0)
+    dr = r - radius
+    beside = dz <= 0.0
+    drp = np.maximum(dr, 0.0)
+    outside = np.hypot(drp, dz)
+    rho = np.where(beside, dr, outside)
+    if not with_grad:
+        return rho
+    r_safe = np.maximum(r, _EPS_M)
+    ux = np.where(r > _EPS_M, dx / r_safe, 0.0)
+    uy = np.where(r > _EPS_M, dy / r_safe, 0.0)
+    o_safe = np.maximum(outside, _EPS_M)
+    k_h = np.where(beside, 1.0, drp / o_safe)           # d rho / d r
+    s_v = np.where(ph > top, 1.0, -1.0)                 # dz grows upwards above, downwards below
+    g_h = np.where(beside, 0.0, s_v * dz / o_safe)      # d rho / d h
+    return rho, (k_h * ux, k_h * uy, g_h)
+
+
+def pairs_within(a_xy_m: np.ndarray, b_xy_m: np.ndarray, radius_m: float,
+                 same: bool = False) -> tuple[np.ndarray, np.ndarray]:
+    """Index pairs (i, j) with |a_i - b_j| <= radius_m (horizontal, m), found with cKDTree.
+
+    With ``same`` (``a`` is ``b``) the pairs i != j are returned in both orders.
+    """
+    a = np.asarray(a_xy_m, dtype=float).reshape(-1, 2)
+    empty = (np.zeros(0, dtype=np.intp), np.zeros(0, dtype=np.intp))
+    if same:
+        if a.shape[0] < 2:
+            return empty
+        pr = cKDTree(a).query_pairs(radius_m, output_type="ndarray")
+        if pr.size == 0:
+            return empty
+        return (np.concatenate([pr[:, 0], pr[:, 1]]).astype(np.intp),
+                np.concatenate([pr[:, 1], pr[:, 0]]).astype(np.intp))
+    b = np.asarray(b_xy_m, dtype=float).reshape(-1, 2)
+    if a.shape[0] == 0 or b.shape[0] == 0:
+        return empty
+    lists = cKDTree(b).query_ball_point(a, radius_m, return_sorted=False)
+    counts = np.fromiter((len(x) for x in lists), dtype=np.intp, count=len(lists))
+    if counts.sum() == 0:
+        return empty
+    i = np.repeat(np.arange(a.shape[0], dtype=np.intp), counts)
+    j = np.fromiter((k for x in lists for k in x), dtype=np.intp, count=int(counts.sum()))
+    return i, j
+
+
+def min_surface_distance(pos_m: np.ndarray, obstacles: ObstacleSet) -> np.ndarray:
+    """(N, M) distances (m) from aircraft positions (N, 3) to every obstacle's threat surface.
+
+    Dense: meant for metrics and tests on small sets, not for the guidance loop.
+    """
+    p = np.asarray(pos_m, dtype=float).reshape(-1, 3)
+    o = obstacles
+    return surface_distance(p[:, 0:1], p[:, 1:2], p[:, 2:3], o.x_m[None], o.y_m[None],
+                            o.radius_m[None], o.bottom_m[None], o.top_m[None])

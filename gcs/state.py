@@ -1,0 +1,106 @@
+"""What the GCS knows of each aircraft: telemetry turned into the scenario's local frame.
+
+GLOBAL_POSITION_INT (position, NED velocity) and ATTITUDE (Euler angles, body rates) are
+combined into one :class:`AircraftState`, stamped with the aircraft's ``time_boot_ms``
+(simulation time) and converted to local metres with pymap3d (:mod:`mission.geodesy`).
+Derived: V, gamma, chi, alpha, beta, mu (:func:`mission.flightmech.wind_angles`).
+:meth:`StateTracker.predict` carries a state forward to the guidance time (constant velocity and
+turn rate), which is how stale or delayed samples are used.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, replace
+
+from mission.flightmech import wind_angles
+from mission.geodesy import GeoOrigin
+
+G0 = 9.80665
+
+
+@dataclass(frozen=True)
+class AircraftState:
+    """One aircraft at simulation time ``t_s`` (local frame: x north, y east, h up; SI units)."""
+
+    sysid: int
+    t_s: float
+    x_m: float
+    y_m: float
+    h_m: float
+    vn_m_s: float
+    ve_m_s: float
+    vd_m_s: float
+    roll_rad: float
+    pitch_rad: float
+    yaw_rad: float
+    speed_m_s: float  # |v|, inertial
+    gamma_rad: float
+    chi_rad: float
+    alpha_rad: float
+    beta_rad: float
+    mu_rad: float
+    age_s: float = 0.0  # how far it was predicted forward from the last sample
+
+    @property
+    def ground_speed_m_s(self) -> float:
+        return math.hypot(self.vn_m_s, self.ve_m_s)
+
+
+class StateTracker:
+    """Latest state of one aircraft from its telemetry; never reads a clock."""
+
+    def __init__(self, sysid: int, origin: GeoOrigin):
+        self.sysid = sysid
+        self.origin = origin
+        self._pos = None  # (t_s, x, y, h, vn, ve, vd)
+        self._att = None  # (t_s, roll, pitch, yaw)
+        self.state: AircraftState | None = None
+        self.samples = 0
+
+    def on_message(self, msg) -> bool:
+        """Feed GLOBAL_POSITION_INT / ATTITUDE; True when the state was updated."""
+        kind = msg.get_type()
+        if kind == "GLOBAL_POSITION_INT":
+            vals = (msg.lat, msg.lon, msg.alt, msg.vx, msg.vy, msg.vz)
+            if not -900_000_000 <= msg.lat <= 900_000_000 or not -1_800_000_000 <= msg.lon <= 1_800_000_000:
+                return False
+            x, y, h = self.origin.to_local(msg.lat * 1e-7, msg.lon * 1e-7, msg.alt * 1e-3)
+            self._pos = (msg.time_boot_ms * 1e-3, x, y, h, vals[3] * 0.01, vals[4] * 0.01,
+                         vals[5] * 0.01)
+        elif kind == "ATTITUDE":
+            vals = (msg.roll, msg.pitch, msg.yaw)
+            if not all(math.isfinite(v) for v in vals):
+                return False
+            self._att = (msg.time_boot_ms * 1e-3, *vals)
+        else:
+            return False
+        if self._pos is None or self._att is None:
+            return False
+        t, x, y, h, vn, ve, vd = self._pos
+        _, roll, pitch, yaw = self._att
+        v, gamma, chi, alpha, beta, mu = wind_angles(roll, pitch, yaw, vn, ve, vd)
+        self.state = AircraftState(self.sysid, max(t, self._att[0]), x, y, h, vn, ve, vd, roll,
+                                   pitch, yaw, v, gamma, chi, alpha, beta, mu)
+        self.samples += 1
+        return True
+
+    def predict(self, t_s: float) -> AircraftState | None:
+        """The state carried forward to ``t_s`` (coordinated turn at the current bank)."""
+        s = self.state
+        if s is None:
+            return None
+        dt = t_s - s.t_s
+        if dt <= 0.0:
+            return s
+        vg = s.ground_speed_m_s
+        chi_dot = G0 * math.tan(max(-1.3, min(1.3, s.mu_rad))) / max(s.speed_m_s, 50.0)
+        chi = s.chi_rad + chi_dot * dt
+        if abs(chi_dot) > 1e-6:
+            dx = vg * (math.sin(chi) - math.sin(s.chi_rad)) / chi_dot
+            dy = -vg * (math.cos(chi) - math.cos(s.chi_rad)) / chi_dot
+        else:
+            dx, dy = s.vn_m_s * dt, s.ve_m_s * dt
+        return replace(s, t_s=t_s, x_m=s.x_m + dx, y_m=s.y_m + dy, h_m=s.h_m - s.vd_m_s * dt,
+                       vn_m_s=vg * math.cos(chi), ve_m_s=vg * math.sin(chi), chi_rad=chi,
+                       yaw_rad=s.yaw_rad + chi_dot * dt, age_s=s.age_s + dt)

@@ -1,0 +1,225 @@
+"""The ground station's core: links in, guidance at 50 Hz of simulation time, setpoints out.
+
+Transport- and clock-agnostic: ``tick(now_s)`` is called with the current simulation-time
+estimate by the UDP runner (:mod:`gcs.runner`) or by the lockstep runner (``formation sim``).
+
+Each guidance tick:
+1. every tracked state is predicted forward to ``now_s``;
+2. the leader's route guidance (+ APF course bias) gives its (alpha_c, mu_c, T_c);
+3. each follower's slot error (desired - current, in the leader's track frame) and the
+   speed / flight-path / track / bank differences form the error matrix E (SPEC section 2),
+   one row per follower, fed to the formation controller in one vectorised call;
+4. every (alpha_c, mu_c) becomes an attitude quaternion from the wind angles and the
+   aircraft's current track (:func:`mission.flightmech.attitude_from_wind_angles`) and is sent
+   as SET_ATTITUDE_TARGET with the thrust.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from mission.flightmech import attitude_from_wind_angles, euler_to_quaternion
+from mission.formation import slot_error
+from mission.framing import mavlink2
+from mission.geodesy import GeoOrigin
+
+from .config import GcsConfig
+from .leader import LeaderGuidance, WindCommand, wrap_pi
+from .mission_knowledge import MissionKnowledge
+from .state import AircraftState, StateTracker
+
+log = logging.getLogger("gcs")
+GUIDED = 15
+TYPE_MASK_IGNORE_RATES = 0b111
+N_ERRORS = 7  # e_x, e_y, e_z, e_V, e_gamma, e_chi, e_mu
+
+
+@dataclass
+class VehicleStatus:
+    sysid: int
+    mode: int | None = None
+    lost: bool = False
+    lost_since_s: float | None = None
+    last_setpoint_s: float | None = None
+    mode_request_s: float = -1e9
+    stream_request_s: float = -1e9
+
+
+class GroundStation:
+    def __init__(self, cfg: GcsConfig, origin: GeoOrigin, leader_sysid: int,
+                 knowledge: MissionKnowledge, links: dict, controller, avoidance=None,
+                 recorder=None):
+        self.cfg = cfg
+        self.origin = origin
+        self.leader_sysid = leader_sysid
+        self.knowledge = knowledge
+        self.links = links
+        self.follower_ids = tuple(s for s in knowledge.followers if s in links)
+        self.controller = controller
+        self.avoidance = avoidance
+        self.recorder = recorder
+        self.trackers = {sysid: StateTracker(sysid, origin) for sysid in links}
+        self.status = {sysid: VehicleStatus(sysid) for sysid in links}
+        self.leader = LeaderGuidance(cfg.leader, knowledge.route, knowledge.speed_m_s)
+        self.period_s = 1.0 / cfg.guidance_rate_hz
+        self.next_tick_s: float | None = None
+        self.ticks = 0
+        self.traffic: dict[int, tuple] = {}  # ICAO -> (t_s, x, y, h, vn, ve)
+        self.last_errors = np.zeros((len(self.follower_ids), N_ERRORS))
+        self.last_commands: dict[int, WindCommand] = {}
+        self.events: list[tuple[float, str]] = []
+        self._engaged: set[int] = set()
+
+    # -- input ------------------------------------------------------------------------------
+    def ingest(self, now_s: float) -> None:
+        for sysid, link in self.links.items():
+            for msg in link.poll(now_s):
+                self._on_message(sysid, msg, now_s)
+
+    def _on_message(self, sysid: int, msg, now_s: float) -> None:
+        kind = msg.get_type()
+        if kind in ("GLOBAL_POSITION_INT", "ATTITUDE"):
+            self.trackers[sysid].on_message(msg)
+        elif kind == "HEARTBEAT":
+            self.status[sysid].mode = msg.custom_mode
+        elif kind == "ADSB_VEHICLE":
+            self._on_adsb(msg)
+        elif kind == "STATUSTEXT":
+            self.events.append((now_s, f"{sysid}: {msg.text}"))
+
+    def _on_adsb(self, msg) -> None:
+        if not (msg.flags & mavlink2.ADSB_FLAGS_VALID_COORDS):
+            return
+        x, y, h = self.origin.to_local(msg.lat * 1e-7, msg.lon * 1e-7, msg.altitude * 1e-3)
+        hdg = math.radians(msg.heading * 0.01)
+        v = msg.hor_velocity * 0.01
+        t = self.trackers[self.leader_sysid].state.t_s if self.trackers[self.leader_sysid].state \
+            else 0.0
+        self.traffic[msg.ICAO_address] = (t, x, y, h, v * math.cos(hdg), v * math.sin(hdg))
+
+    # -- link management ----------------------------------------------------------------------
+    def request_streams(self, now_s: float) -> None:
+        interval_us = 1e6 / self.cfg.telemetry_rate_hz
+        for sysid, link in self.links.items():
+            for mid in (mavlink2.MAVLINK_MSG_ID_ATTITUDE, mavlink2.MAVLINK_MSG_ID_GLOBAL_POSITION_INT):
+                link.send(mavlink2.MAVLink_command_long_message(
+                    sysid, 1, mavlink2.MAV_CMD_SET_MESSAGE_INTERVAL, 0, mid, interval_us, 0, 0, 0,
+                    0, 0))
+            self.status[sysid].stream_request_s = now_s
+
+    def heartbeat(self) -> None:
+        for link in self.links.values():
+            link.send(mavlink2.MAVLink_heartbeat_message(
+                mavlink2.MAV_TYPE_GCS, mavlink2.MAV_AUTOPILOT_INVALID, 0, 0,
+                mavlink2.MAV_STATE_ACTIVE, 3))
+
+    def _check_links(self, now_s: float) -> None:
+        for sysid, link in self.links.items():
+            st = self.status[sysid]
+            hb = link.health.last_heartbeat_s
+            lost = hb is None or now_s - hb > self.cfg.heartbeat_timeout_s
+            if lost and not st.lost and hb is not None:
+                st.lost, st.lost_since_s = True, now_s
+                self.events.append((now_s, f"link to {sysid} lost"))
+                self._engaged.discard(sysid)
+            elif not lost and st.lost:
+                st.lost, st.lost_since_s = False, None
+                self.events.append((now_s, f"link to {sysid} back"))
+            if not lost and st.mode is not None and st.mode != GUIDED \
+                    and now_s - st.mode_request_s > 1.0:
+                # hold (or re-take after a failsafe) every vehicle in GUIDED
+                link.send(mavlink2.MAVLink_command_long_message(
+                    sysid, 1, mavlink2.MAV_CMD_DO_SET_MODE, 0,
+                    mavlink2.MAV_MODE_FLAG_CUSTOM_MODE_ENABLED, GUIDED, 0, 0, 0, 0, 0))
+                st.mode_request_s = now_s
+                self._engaged.discard(sysid)
+
+    # -- guidance -----------------------------------------------------------------------------
+    def tick(self, now_s: float) -> bool:
+        """Ingest telemetry; run one guidance step if one is due. True if it ran."""
+        self.ingest(now_s)
+        if self.next_tick_s is None:
+            self.next_tick_s = now_s
+        if now_s + 1e-9 < self.next_tick_s:
+            return False
+        self.next_tick_s += self.period_s
+        if self.next_tick_s < now_s:  # fell behind (e.g. paused): do not burst
+            self.next_tick_s = now_s + self.period_s
+        if self.ticks % int(max(1, round(self.cfg.guidance_rate_hz))) == 0:
+            self.heartbeat()
+            self._check_links(now_s)
+        self.ticks += 1
+        self._guidance(now_s)
+        return True
+
+    def _guidance(self, t: float) -> None:
+        lt = self.trackers[self.leader_sysid]
+        leader = lt.predict(t)
+        if leader is None:
+            return
+        states = {sid: self.trackers[sid].predict(t) for sid in self.links}
+        bias = self.avoidance.leader_bias(states, self.traffic, t) if self.avoidance else (0.0, 0.0)
+        lead_cmd = self.leader.update(leader, self.period_s, *bias)
+        self._send(self.leader_sysid, leader, lead_cmd, t)
+
+        fid = self.knowledge.formation_at(t)
+        slots = self.knowledge.formations[fid]
+        ids = self.follower_ids
+        n = len(ids)
+        if n == 0:
+            return
+        fs = [states[s] for s in ids]
+        ok = np.array([f is not None and not self.status[s].lost for s, f in zip(ids, fs)])
+        dx = np.array([slots[s].dx_m for s in ids])
+        dy = np.array([slots[s].dy_m for s in ids])
+        dh = np.array([slots[s].dh_m for s in ids])
+        if self.avoidance is not None:
+            ddx, ddy, ddh = self.avoidance.slot_bias(leader, states, ids, (dx, dy, dh),
+                                                     self.traffic, t)
+            dx, dy, dh = dx + ddx, dy + ddy, dh + ddh
+        E = np.zeros((n, N_ERRORS))
+        for i, f in enumerate(fs):
+            if f is None:
+                continue
+            ex, ey, ez = slot_error(leader.x_m, leader.y_m, leader.h_m, leader.chi_rad,
+                                    f.x_m, f.y_m, f.h_m, dx[i], dy[i], dh[i])
+            E[i] = (ex, ey, ez, leader.speed_m_s - f.speed_m_s, leader.gamma_rad - f.gamma_rad,
+                    wrap_pi(leader.chi_rad - f.chi_rad), leader.mu_rad - f.mu_rad)
+        for i, s in enumerate(ids):
+            if ok[i] and s not in self._engaged:
+                self._engage(i, s, fs[i])
+        out = self.controller.update(E, self.period_s)
+        self.last_errors = E
+        for i, s in enumerate(ids):
+            if not ok[i]:
+                continue
+            cmd = WindCommand(float(out[i, 0]), float(out[i, 2]), float(out[i, 1]))
+            self._send(s, fs[i], cmd, t)
+        if self.recorder is not None:
+            self.recorder.record(t, states, E, ids, self.last_commands, fid)
+
+    def _engage(self, i: int, sysid: int, f: AircraftState) -> None:
+        """Bumpless take-over of follower ``i``: its current alpha/thrust/bank."""
+        last = self.last_commands.get(sysid)
+        thrust = last.thrust if last else self.cfg.leader.trim_thrust
+        current = np.array([f.alpha_rad, thrust, f.mu_rad])
+        mask = np.zeros(len(self.follower_ids), dtype=bool)
+        mask[i] = True
+        self.controller.handover(current, mask)
+        self._engaged.add(sysid)
+
+    def _send(self, sysid: int, s: AircraftState, cmd: WindCommand, t: float) -> None:
+        if self.status[sysid].lost:
+            return
+        roll, pitch, _ = attitude_from_wind_angles(cmd.alpha_rad, cmd.mu_rad, s.gamma_rad,
+                                                   s.chi_rad)
+        q = euler_to_quaternion(roll, pitch, s.yaw_rad)
+        self.links[sysid].send(mavlink2.MAVLink_set_attitude_target_message(
+            int(t * 1000) & 0xFFFFFFFF, sysid, 1, TYPE_MASK_IGNORE_RATES, list(q), 0.0, 0.0, 0.0,
+            min(max(cmd.thrust, 0.0), 1.0)))
+        self.last_commands[sysid] = cmd
+        self.status[sysid].last_setpoint_s = t

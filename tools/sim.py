@@ -1,0 +1,129 @@
+"""`formation sim`: the same vehicles and GCS code in one process, in lockstep, on a virtual clock.
+
+Every vehicle is a :class:`vehicle_sim.vehicle.Vehicle`; the GCS is a
+:class:`gcs.station.GroundStation`; between them run in-memory links that carry *encoded*
+MAVLink 2 bytes through the same parsers as UDP. The mission is uploaded to the leader and
+downloaded back by the GCS with the real mission protocol. Time advances one plant step
+(1/120 s) at a time for all aircraft, then the GCS ticks; nothing reads the wall clock except
+the progress display, so a seed gives the same flight bit for bit.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Callable
+
+from gcs.config import load_gcs_config
+from gcs.link import BytesLink
+from gcs.mission_knowledge import knowledge_from_items
+from gcs.station import GroundStation
+from mission.encoding import encode_scenario
+from mission.items import MISSION_TYPE_FENCE, MISSION_TYPE_MISSION
+from mission.protocol import MissionClient
+from mission.scenario import Scenario, load_scenario
+from vehicle_sim.cli import spec_from_scenario
+from vehicle_sim.config import load_settings
+from vehicle_sim.vehicle import Vehicle
+
+
+@dataclass
+class World:
+    """Vehicles, links and the GCS of one lockstep run."""
+
+    scenario: Scenario
+    vehicles: dict[int, Vehicle]
+    links: dict[int, BytesLink]
+    station: GroundStation | None = None
+    steps: int = 0
+    wall_start_s: float = field(default_factory=time.perf_counter)
+
+    @property
+    def t_s(self) -> float:
+        return self.vehicles[self.scenario.leader().sysid].t_s
+
+    def step(self) -> None:
+        for v in self.vehicles.values():
+            v.step()
+        self.steps += 1
+        if self.station is not None:
+            self.station.tick(self.t_s)
+
+    def client(self, sysid: int) -> MissionClient:
+        """A mission client on the GCS side of ``sysid``'s link, advancing the world to wait."""
+        link = self.links[sysid]
+        inbox: list = []
+
+        def recv(timeout_s: float):
+            end = self.t_s + timeout_s
+            while True:
+                if not inbox:
+                    inbox.extend(link.poll(self.t_s))
+                while inbox:
+                    m = inbox.pop(0)
+                    if m.get_type().startswith("MISSION"):
+                        return m
+                if self.t_s >= end:
+                    return None
+                self.step()
+
+        return MissionClient(link.send, recv, lambda: self.t_s, target_system=sysid,
+                             own_sysid=255)
+
+
+def build_world(scenario_path: str | Path, seed: int = 0, controller_factory: Callable | None = None,
+                gcs_config=None, recorder=None, avoidance=None) -> World:
+    scenario = load_scenario(scenario_path)
+    settings = load_settings()
+    vehicles: dict[int, Vehicle] = {}
+    links: dict[int, BytesLink] = {}
+    for ac in scenario.aircraft:
+        spec = spec_from_scenario(str(scenario_path), ac.sysid, seed)
+        holder: dict = {}
+        link = BytesLink(ac.sysid, lambda frame, h=holder: h["v"].receive(frame, "gcs"))
+        v = Vehicle(spec, settings, link.feed)
+        holder["v"] = v
+        v.start()
+        vehicles[ac.sysid], links[ac.sysid] = v, link
+    world = World(scenario, vehicles, links)
+    leader = scenario.leader().sysid
+    ms = encode_scenario(scenario)
+    client = world.client(leader)
+    client.upload(ms.mission, MISSION_TYPE_MISSION)
+    if ms.fence:
+        client.upload(ms.fence, MISSION_TYPE_FENCE)
+    mission = client.download(MISSION_TYPE_MISSION)
+    fence = client.download(MISSION_TYPE_FENCE)
+    knowledge = knowledge_from_items(mission, fence, scenario.origin, scenario.route.speed_m_s)
+    cfg = gcs_config or load_gcs_config()
+    controller = controller_factory(len(knowledge.followers)) if controller_factory else None
+    world.station = GroundStation(cfg, scenario.origin, leader, knowledge, links, controller,
+                                  avoidance, recorder)
+    world.station.request_streams(world.t_s)
+    return world
+
+
+def target_reached(world: World) -> bool:
+    sc = world.scenario
+    st = world.station.trackers[sc.leader().sysid].state
+    if st is None:
+        return False
+    tgt = sc.route.target
+    return (st.x_m - tgt.x_m) ** 2 + (st.y_m - tgt.y_m) ** 2 <= sc.route.target_radius_m ** 2
+
+
+def fly(world: World, until_s: float | None = None,
+        progress: Callable[[World], None] | None = None) -> str:
+    """Step until the scenario's end condition; returns the end reason."""
+    limit = until_s if until_s is not None else world.scenario.route.time_limit_s
+    every = int(round(1.0 / world.vehicles[world.scenario.leader().sysid].plant.dt_s))
+    while True:
+        world.step()
+        if world.steps % every == 0:
+            if progress is not None:
+                progress(world)
+            if target_reached(world):
+                return "target_reached"
+        if world.t_s >= limit:
+            return "time_limit"
