@@ -10,9 +10,10 @@ $(STAMP): pyproject.toml
 	$(PY) -m venv $(VENV)
 	$(BIN)/pip install -q --upgrade pip
 	$(BIN)/pip install -q -e '.[dev,clients]'
-	# MAVProxy headless: its full install pulls ~1 GB of GUI libraries it does not need here.
-	$(BIN)/pip install -q --no-deps mavproxy
+	# MAVProxy headless (for the client tests): its full install pulls ~1 GB of GUI libraries
+	# it does not need here, so install what its console mode uses, then it without deps.
 	$(BIN)/pip install -q pyserial defusedxml pynmeagps lxml fastcrc pillow
+	$(BIN)/pip install -q --no-deps mavproxy
 	touch $(STAMP)
 
 install: $(STAMP)

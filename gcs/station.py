@@ -73,11 +73,14 @@ class GroundStation:
         self.last_commands: dict[int, WindCommand] = {}
         self.events: list[tuple[float, str]] = []
         self._engaged: set[int] = set()
+        self.tap = None  # callable(msg, sysid, incoming: bool): tlog, forwarding
 
     # -- input ------------------------------------------------------------------------------
     def ingest(self, now_s: float) -> None:
         for sysid, link in self.links.items():
             for msg in link.poll(now_s):
+                if self.tap is not None:
+                    self.tap(msg, sysid, True)
                 self._on_message(sysid, msg, now_s)
 
     def _on_message(self, sysid: int, msg, now_s: float) -> None:
@@ -218,8 +221,11 @@ class GroundStation:
         roll, pitch, _ = attitude_from_wind_angles(cmd.alpha_rad, cmd.mu_rad, s.gamma_rad,
                                                    s.chi_rad)
         q = euler_to_quaternion(roll, pitch, s.yaw_rad)
-        self.links[sysid].send(mavlink2.MAVLink_set_attitude_target_message(
+        msg = mavlink2.MAVLink_set_attitude_target_message(
             int(t * 1000) & 0xFFFFFFFF, sysid, 1, TYPE_MASK_IGNORE_RATES, list(q), 0.0, 0.0, 0.0,
-            min(max(cmd.thrust, 0.0), 1.0)))
+            min(max(cmd.thrust, 0.0), 1.0))
+        self.links[sysid].send(msg)
+        if self.tap is not None:
+            self.tap(msg, sysid, False)
         self.last_commands[sysid] = cmd
         self.status[sysid].last_setpoint_s = t

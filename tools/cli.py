@@ -18,6 +18,8 @@ SUBCOMMAND_MODULES = (
     "vehicle_sim.cli",
     "tools.fleet",
     "tools.mission_cli",
+    "gcs.cli",
+    "tools.sim_cli",
 )
 
 

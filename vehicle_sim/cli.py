@@ -118,6 +118,13 @@ def run(args) -> int:
 
 
 def main(argv=None) -> int:
-    from tools.cli import main as formation_main
-
-    return formation_main(["vehicle", *(argv if argv is not None else sys.argv[1:])])
+    parser = argparse.ArgumentParser(prog="python -m vehicle_sim")
+    add_parser(parser.add_subparsers(dest="command"))
+    logging.basicConfig(level=logging.INFO,
+                        format="%(asctime)s %(name)s %(levelname)s: %(message)s")
+    args = parser.parse_args(["vehicle", *(argv if argv is not None else sys.argv[1:])])
+    try:
+        return args.func(args)
+    except ConfigError as exc:
+        print(f"formation vehicle: config error: {exc}", file=sys.stderr)
+        return 2

@@ -10,7 +10,7 @@
 name: table1_pid_gains
 description: "SPEC Table 1: dKp/dKi/dKd corrections from (e, ec)"
 defuzz_method: centroid
-grid_points: 121          # lookup grid: 121 x 121 nodes, spacing 0.05 over [-3, 3]
+grid_points: 241          # lookup grid: 241 x 241 nodes, spacing 0.025 over [-3, 3] (121 gives 1.1 % max error on dKd)
 inputs:
   - name: e
     universe: [-3.0, 3.0]

@@ -14,7 +14,7 @@
 name: table2_factor
 description: "SPEC Table 2: adaptive factor for k_e and k_ec (k_u inversely)"
 defuzz_method: centroid
-grid_points: 121
+grid_points: 241          # lookup grid 241 x 241 (spacing 0.025)
 inputs:
   - name: e
     universe: [-3.0, 3.0]

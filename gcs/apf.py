@@ -1,0 +1,538 @@
+"""Improved artificial potential field (APF) obstacle avoidance (SPEC section 2, paper Eq. 23).
+
+Two modes, selected by ``config/apf.yaml`` ``mode`` (or per call):
+
+``paper``
+    Eq. 23 literally, at the aircraft's *current* position::
+
+        E_rep = 0.5 K_rep (1/rho - 1/d0)^2 rho_g^n exp(-zeta rho / L)   rho < d0, else 0
+        E_att = 0.5 K_att rho_g^2,        F = -grad(E_att + sum E_rep)
+
+    with rho the distance to the threat surface (:mod:`gcs.obstacles`, 3-D), rho_g the 3-D distance
+    to the goal and the exact analytic gradient with respect to the aircraft position (x, y, h).
+    ``L`` is ``exponent_distance``: ``metres`` (L = 1 m, the paper's literal text: e^-40 at 100 m,
+    SPEC fact (a)) or ``d0`` (L = d0, default). rho is floored at ``min_rho_m``; below the floor
+    the force is held at its value at the floor (no longer a gradient: the aircraft is inside).
+    The force is a direction of travel: its deflection ``dchi`` from the pure attraction direction
+    is the command, mapped to a lateral displacement ``L_c tan(dchi)`` (see below). This mode is
+    kept to show SPEC fact (b): a 200 m influence radius at 200 m/s leaves about a second.
+
+``lookahead`` (default)
+    For every aircraft and every obstacle (KD-tree pairs, :func:`gcs.obstacles.pairs_within`) the
+    straight-line predicted path of the aircraft (``path_pos_m`` + ``path_vel_m_s`` t, defaulting
+    to its current position and velocity) is compared with the obstacle's predicted position over
+    t in [-hold_after_s, horizon_s] (velocity-aware: relative motion). The exact horizontal closest
+    approach (time ``t*``, miss vector ``b``) and the field's distance ``rho`` sampled along the path
+    (3-D, so passing above a top counts) give, per pair:
+
+    - the threat: the pair acts if min rho < d0; its rank is the Eq. 23 field shape
+      ``(1/rho - 1/d0)^2 exp(-zeta rho / d0)`` at that minimum times the time weight below; per
+      aircraft the most threatening obstacle and the most threatening other aircraft act;
+    - the side: ``m = b . p`` is the signed lateral miss (``p`` the unit normal to the relative
+      velocity). If ``|m| >= on_axis_band_m`` the aircraft passes on the side it is already on
+      (the radial push). Inside the band -- the head-on trap, where a radial field only pushes
+      backwards -- the push is made *tangential* on a preferred side: other aircraft: both to
+      their right (``aircraft.head_on_side``, rules of the air); a moving obstacle crossing faster
+      than ``behind_speed_m_s``: behind it (against its lateral velocity); otherwise the side
+      ``side_hint`` gives, which the GCS sets to the side of the leader's track the aircraft's slot
+      is on (sign of the slot's dy: away from the formation centre), else ``default_side``;
+    - the magnitude: the shift of the predicted path that puts the closest approach at
+      ``clearance_*_m`` from the threat surface: ``dm = s (R + clearance) - m``, shared between a
+      lateral shift ``d_lat`` and an along-track shift ``d_al`` by least squares
+      (``g d_lat + a d_al = dm``, g and a the effectiveness of each, cost d_lat^2 + d_al^2 / w,
+      w = ``along_track_weight``), times the time weight: 0 at ``horizon_s`` to go, 1 from
+      ``full_weight_s``, back to 0 ``hold_after_s`` after the closest approach.
+
+    Obstacles are evaluated on the *reference* path the GCS passes (slot reference moving with the
+    leader for followers, route line for the leader), so the command does not chase the aircraft's
+    own avoidance manoeuvre; other aircraft always on actual positions and velocities.
+
+Output (:class:`AvoidanceCommand`), one representation for both modes: a displacement of the
+aircraft's reference in its horizontal track frame (``lateral_m`` right-positive, ``along_m``
+forward) plus ``speed_bias_m_s``. :func:`slot_reference` turns it into a modified slot reference for
+a follower, :func:`leader_course` into a modified course (and speed) for the leader.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Literal
+
+import numpy as np
+
+from gcs.obstacles import (KIND_AIRCRAFT, KIND_MOVING, ObstacleSet, aircraft_obstacles,
+                           moving_obstacles, pairs_within, static_obstacles, surface_distance)
+from mission.configio import config_path, load_yaml, rng
+
+_POS = rng(0.0, None, lo_open=True)
+
+
+@dataclass(frozen=True)
+class ApfGains:
+    """Table 6: K_att, K_rep, influence radii d01 (static) / d02 (moving) in m, n, zeta."""
+
+    k_att: float = field(default=0.8, metadata=rng(0.0, None))
+    k_rep: float = field(default=1.2, metadata=rng(0.0, None))
+    d0_static_m: float = field(default=200.0, metadata=_POS)
+    d0_dynamic_m: float = field(default=150.0, metadata=_POS)
+    n: float = field(default=1.6, metadata=rng(0.0, 10.0))
+    zeta: float = field(default=0.4, metadata=rng(0.0, None))
+
+
+@dataclass(frozen=True)
+class LookaheadConfig:
+    """Look-ahead mode: horizon and ramps (s), samples, clearances (m), side rule, sharing."""
+
+    horizon_s: float = field(default=30.0, metadata=rng(1.0, 600.0))
+    full_weight_s: float = field(default=20.0, metadata=rng(0.0, 600.0))
+    hold_after_s: float = field(default=10.0, metadata=rng(0.0, 600.0, lo_open=True))
+    samples: int = field(default=41, metadata=rng(2, 2000))
+    clearance_static_m: float = field(default=120.0, metadata=rng(0.0, None))
+    clearance_dynamic_m: float = field(default=120.0, metadata=rng(0.0, None))
+    on_axis_band_m: float = field(default=100.0, metadata=rng(0.0, None))
+    default_side: Literal["left", "right"] = "left"
+    behind_speed_m_s: float = field(default=5.0, metadata=rng(0.0, None))
+    along_track_weight: float = field(default=0.25, metadata=rng(0.0, 100.0))
+    min_time_to_go_s: float = field(default=5.0, metadata=_POS)
+
+    def __post_init__(self):
+        if self.full_weight_s >= self.horizon_s:
+            raise ValueError("full_weight_s < horizon_s")
+
+
+@dataclass(frozen=True)
+class AircraftRepulsion:
+    """Other aircraft as moving points: influence radius, clearance aimed for, required minimum (m)."""
+
+    influence_m: float = field(default=300.0, metadata=_POS)
+    clearance_m: float = field(default=200.0, metadata=rng(0.0, None))
+    min_separation_m: float = field(default=100.0, metadata=rng(0.0, None))
+    head_on_side: Literal["left", "right"] = "right"
+
+
+@dataclass(frozen=True)
+class OutputLimits:
+    """Command limits (m, m/s, rad) and the displacement <-> course conversion length L_c (m)."""
+
+    max_lateral_m: float = field(default=1500.0, metadata=rng(0.0, None))
+    max_along_m: float = field(default=500.0, metadata=rng(0.0, None))
+    max_speed_bias_m_s: float = field(default=20.0, metadata=rng(0.0, None))
+    max_course_bias_rad: float = field(default=1.0, metadata=rng(0.0, 1.5))
+    course_lookahead_m: float = field(default=1500.0, metadata=_POS)
+
+
+@dataclass(frozen=True)
+class ApfConfig:
+    """``config/apf.yaml``: mode, Eq. 23 exponent normalisation, gains and the look-ahead knobs."""
+
+    mode: Literal["lookahead", "paper"] = "lookahead"
+    exponent_distance: Literal["d0", "metres"] = "d0"
+    min_rho_m: float = field(default=1.0, metadata=_POS)
+    gains: ApfGains = ApfGains()
+    lookahead: LookaheadConfig = LookaheadConfig()
+    aircraft: AircraftRepulsion = AircraftRepulsion()
+    limits: OutputLimits = OutputLimits()
+
+    def d0_by_kind(self) -> np.ndarray:
+        """Influence radius d0 (m) indexed by obstacle kind (static, moving, aircraft)."""
+        g = self.gains
+        return np.array([g.d0_static_m, g.d0_dynamic_m, self.aircraft.influence_m])
+
+    def clearance_by_kind(self) -> np.ndarray:
+        """Look-ahead clearance target (m) indexed by obstacle kind."""
+        la = self.lookahead
+        return np.array([la.clearance_static_m, la.clearance_dynamic_m, self.aircraft.clearance_m])
+
+
+def load_apf_config(path: str | Path | None = None) -> ApfConfig:
+    """Load ``config/apf.yaml`` (or ``path``); raises :class:`mission.configio.ConfigError`."""
+    return load_yaml(ApfConfig, config_path("apf.yaml") if path is None else path)
+
+
+@dataclass(frozen=True, eq=False)
+class AvoidanceCommand:
+    """Per aircraft (arrays of N): displacement of its reference in its track frame and speed bias.
+
+    ``lateral_m`` (right of track positive), ``along_m`` (forward), ``speed_bias_m_s``;
+    diagnostics: ``threat_kind`` (-1 none, else obstacle kind), ``threat_ident``,
+    ``time_to_go_s`` and ``predicted_rho_m`` of the acting obstacle threat (NaN if none), and in
+    paper mode the total APF ``force`` (N, 3).
+    """
+
+    lateral_m: np.ndarray
+    along_m: np.ndarray
+    speed_bias_m_s: np.ndarray
+    threat_kind: np.ndarray
+    threat_ident: np.ndarray
+    time_to_go_s: np.ndarray
+    predicted_rho_m: np.ndarray
+    force: np.ndarray | None = None
+
+
+@dataclass(frozen=True, eq=False)
+class PaperField:
+    """Eq. 23 at N points: total potential ``energy`` (N,), force -grad (N, 3), repulsive part."""
+
+    energy: np.ndarray
+    force: np.ndarray
+    force_rep: np.ndarray
+    force_att: np.ndarray
+
+
+def _as3(a, n: int | None = None) -> np.ndarray:
+    arr = np.asarray(a, dtype=float)
+    arr = arr.reshape(-1, 3) if arr.ndim <= 2 else arr
+    if n is not None and arr.shape[0] == 1 and n != 1:
+        arr = np.broadcast_to(arr, (n, 3))
+    return arr
+
+
+def _exp_length(cfg: ApfConfig, d0: np.ndarray) -> np.ndarray:
+    return d0 if cfg.exponent_distance == "d0" else np.ones_like(d0)
+
+
+def _drop_self(kind_j: np.ndarray, ident_j: np.ndarray, i: np.ndarray) -> np.ndarray:
+    return ~((kind_j == KIND_AIRCRAFT) & (ident_j == i))
+
+
+# --------------------------------------------------------------------------- paper mode (Eq. 23)
+
+def paper_field(cfg: ApfConfig, pos_m, goal_m, obstacles: ObstacleSet) -> PaperField:
+    """Eq. 23 potential and its exact gradient at N points (x, y, h; m), vectorised over pairs.
+
+    ``goal_m`` is (3,) or (N, 3). Aircraft entries of ``obstacles`` whose ``ident`` equals the
+    point's index are skipped (an aircraft does not repel itself).
+    """
+    p = _as3(pos_m)
+    n_pts = p.shape[0]
+    g = _as3(goal_m, n_pts)
+    gn = cfg.gains
+    dg = p - g
+    rho_g = np.linalg.norm(dg, axis=1)
+    e_att = 0.5 * gn.k_att * rho_g ** 2
+    f_att = -gn.k_att * dg
+    f_rep = np.zeros((n_pts, 3))
+    e_rep = np.zeros(n_pts)
+    obs = obstacles
+    if len(obs) and n_pts:
+        d0_all = cfg.d0_by_kind()[obs.kind]
+        i, j = pairs_within(p[:, :2], obs.xy_m, float(np.max(obs.radius_m + d0_all)))
+        keep = _drop_self(obs.kind[j], obs.ident[j], i)
+        i, j = i[keep], j[keep]
+        rho, (gx, gy, gh) = surface_distance(p[i, 0], p[i, 1], p[i, 2], obs.x_m[j], obs.y_m[j],
+                                             obs.radius_m[j], obs.bottom_m[j], obs.top_m[j],
+                                             with_grad=True)
+        d0 = d0_all[j]
+        act = rho < d0
+        i, rho, d0, gx, gy, gh = i[act], rho[act], d0[act], gx[act], gy[act], gh[act]
+        rr = np.maximum(rho, cfg.min_rho_m)
+        length = _exp_length(cfg, d0)
+        u = 1.0 / rr - 1.0 / d0
+        ex = np.exp(-gn.zeta * rr / length)
+        rg = rho_g[i]
+        big_g = rg ** gn.n
+        e = 0.5 * gn.k_rep * u * u * big_g * ex
+        de_drho = 0.5 * gn.k_rep * big_g * ex * (-2.0 * u / rr ** 2 - gn.zeta / length * u * u)
+        rg_safe = np.maximum(rg, 1e-12)
+        de_drg = np.where(rg > 1e-12, 0.5 * gn.k_rep * u * u * ex * gn.n * rg ** (gn.n - 1.0), 0.0)
+        grad = (de_drho[:, None] * np.stack([gx, gy, gh], axis=1)
+                + (de_drg / rg_safe)[:, None] * dg[i])
+        e_rep = np.bincount(i, weights=e, minlength=n_pts)
+        for k in range(3):
+            f_rep[:, k] = -np.bincount(i, weights=grad[:, k], minlength=n_pts)
+    return PaperField(e_att + e_rep, f_att + f_rep, f_rep, f_att)
+
+
+def _angle_from(a_xy: np.ndarray, b_xy: np.ndarray) -> np.ndarray:
+    """Signed horizontal angle (rad) from a to b, positive clockwise seen from above (to the right)."""
+    cross = a_xy[:, 0] * b_xy[:, 1] - a_xy[:, 1] * b_xy[:, 0]
+    dot = np.einsum("ij,ij->i", a_xy, b_xy)
+    return np.arctan2(cross, dot)
+
+
+def paper_commands(cfg: ApfConfig, pos_m, obstacles: ObstacleSet, goal_m, *,
+                   ref_course_rad=None) -> AvoidanceCommand:
+    """Paper mode as guidance: deflection of F from the attraction direction -> lateral displacement.
+
+    dchi = angle(F_att -> F_att + F_rep) clipped to ``max_course_bias_rad``;
+    ``lateral_m = course_lookahead_m * tan(dchi)`` (a line-following guidance with that look-ahead
+    length turns it back into a course bias of dchi). No along-track or speed command.
+    """
+    p = _as3(pos_m)
+    n_pts = p.shape[0]
+    fld = paper_field(cfg, p, goal_m, obstacles)
+    ref = fld.force_att[:, :2].copy()
+    if ref_course_rad is not None:
+        chi = np.broadcast_to(np.asarray(ref_course_rad, dtype=float), (n_pts,))
+        no_att = np.hypot(ref[:, 0], ref[:, 1]) < 1e-12
+        ref[no_att] = np.stack([np.cos(chi), np.sin(chi)], axis=1)[no_att]
+    dchi = _angle_from(ref, fld.force[:, :2])
+    lim = cfg.limits
+    dchi = np.clip(dchi, -lim.max_course_bias_rad, lim.max_course_bias_rad)
+    lateral = np.clip(lim.course_lookahead_m * np.tan(dchi), -lim.max_lateral_m, lim.max_lateral_m)
+    rep = np.linalg.norm(fld.force_rep, axis=1) > 0
+    nan = np.full(n_pts, np.nan)
+    return AvoidanceCommand(lateral, np.zeros(n_pts), np.zeros(n_pts),
+                            np.where(rep, 0, -1).astype(np.int8), np.full(n_pts, -1), nan,
+                            nan.copy(), fld.force)
+
+
+# --------------------------------------------------------------------------- look-ahead mode
+
+@dataclass(frozen=True, eq=False)
+class _Best:
+    """Per aircraft: command of its most threatening pair (zeros / NaN where none)."""
+
+    lateral_m: np.ndarray
+    along_m: np.ndarray
+    t_star_s: np.ndarray
+    rho_m: np.ndarray
+    kind: np.ndarray
+    ident: np.ndarray
+
+
+def _side_sign(side: str) -> float:
+    return 1.0 if side == "right" else -1.0
+
+
+def _threats(cfg: ApfConfig, path_pos: np.ndarray, path_vel: np.ndarray, t_hat: np.ndarray,
+             n_hat: np.ndarray, side_n: np.ndarray, obs: ObstacleSet, same: bool) -> _Best:
+    """Look-ahead evaluation of N predicted paths against ``obs`` (module doc); best pair each."""
+    la = cfg.lookahead
+    n_ac = path_pos.shape[0]
+    best = _Best(np.zeros(n_ac), np.zeros(n_ac), np.full(n_ac, np.nan), np.full(n_ac, np.nan),
+                 np.full(n_ac, -1, dtype=np.int8), np.full(n_ac, -1, dtype=np.int64))
+    if n_ac == 0 or len(obs) == 0:
+        return best
+    t_lo, t_hi = -la.hold_after_s, la.horizon_s
+    t_mid, half = 0.5 * (t_hi + t_lo), 0.5 * (t_hi - t_lo)
+    d0_all = cfg.d0_by_kind()[obs.kind]
+    ext = obs.radius_m + d0_all
+    mid_a = path_pos[:, :2] + path_vel[:, :2] * t_mid
+    len_a = np.hypot(path_vel[:, 0], path_vel[:, 1]) * half
+    ovel = obs.vxy_m_s
+    mid_o = obs.xy_m + ovel * t_mid
+    len_o = np.hypot(ovel[:, 0], ovel[:, 1]) * half
+    cutoff = float(len_a.max() + np.max(len_o + ext))
+    i, j = pairs_within(mid_a, mid_o, cutoff, same=same)
+    if same:
+        keep = np.ones(i.shape[0], dtype=bool)
+    else:
+        keep = _drop_self(obs.kind[j], obs.ident[j], i)
+    keep &= np.hypot(*(mid_a[i] - mid_o[j]).T) <= len_a[i] + len_o[j] + ext[j]
+    i, j = i[keep], j[keep]
+    if i.size == 0:
+        return best
+    # exact horizontal closest approach of the straight relative motion
+    r0 = path_pos[i, :2] - obs.xy_m[j]
+    vr = path_vel[i, :2] - ovel[j]
+    vv = np.einsum("ij,ij->i", vr, vr)
+    moving = vv > 1e-6
+    t_star = np.where(moving, np.clip(-np.einsum("ij,ij->i", r0, vr) / np.where(moving, vv, 1.0),
+                                      t_lo, t_hi), 0.0)
+    b = r0 + vr * t_star[:, None]
+    vn = np.sqrt(np.where(moving, vv, 1.0))
+    p_hat = np.stack([-vr[:, 1] / vn, vr[:, 0] / vn], axis=1)
+    bn = np.hypot(b[:, 0], b[:, 1])
+    p_still = np.where((bn > 1e-9)[:, None], b / np.maximum(bn, 1e-9)[:, None], n_hat[i])
+    p_hat = np.where(moving[:, None], p_hat, p_still)
+    m = np.einsum("ij,ij->i", b, p_hat)
+    # |b| is the minimum horizontal distance over the window, a lower bound of the 3-D rho: pairs
+    # that stay beyond d0 horizontally cannot threaten (this prunes before the sampling)
+    d0 = d0_all[j]
+    near = bn - obs.radius_m[j] < d0
+    if not near.any():
+        return best
+    i, j, t_star, b, p_hat, m, d0 = i[near], j[near], t_star[near], b[near], p_hat[near], m[near], d0[near]
+    # the field's distance sampled along the predicted paths (3-D), plus t*
+    times = np.concatenate([np.broadcast_to(np.linspace(t_lo, t_hi, la.samples), (i.size, la.samples)),
+                            t_star[:, None]], axis=1)
+    obs_vh = obs.vh_m_s[j, None] * times
+    rho = surface_distance(path_pos[i, 0, None] + path_vel[i, 0, None] * times,
+                           path_pos[i, 1, None] + path_vel[i, 1, None] * times,
+                           path_pos[i, 2, None] + path_vel[i, 2, None] * times,
+                           obs.x_m[j, None] + ovel[j, 0, None] * times,
+                           obs.y_m[j, None] + ovel[j, 1, None] * times,
+                           obs.radius_m[j, None], obs.bottom_m[j, None] + obs_vh,
+                           obs.top_m[j, None] + obs_vh)
+    rho_min = rho.min(axis=1)
+    kind = obs.kind[j]
+    # side: natural (already on that side) outside the band, preferred inside it
+    g = np.einsum("ij,ij->i", n_hat[i], p_hat)
+    a = np.einsum("ij,ij->i", t_hat[i], p_hat)
+    w_lat = np.einsum("ij,ij->i", n_hat[i], ovel[j])
+    pref_n = side_n[i].copy()
+    behind = (kind == KIND_MOVING) & (np.abs(w_lat) >= la.behind_speed_m_s)
+    pref_n = np.where(behind, -np.sign(w_lat), pref_n)
+    pref_n = np.where(kind == KIND_AIRCRAFT, _side_sign(cfg.aircraft.head_on_side), pref_n)
+    pref_p = pref_n * np.where(np.abs(g) > 1e-6, np.sign(g), 1.0)
+    natural = np.sign(m)
+    s = np.where((np.abs(m) < la.on_axis_band_m) | (natural == 0), pref_p, natural)
+    target = obs.radius_m[j] + cfg.clearance_by_kind()[kind]
+    dm = np.where(s * m < target, s * target - m, 0.0)
+    wa = la.along_track_weight
+    den = np.maximum(g * g + wa * a * a, 1e-2)
+    d_lat = g * dm / den
+    d_al = wa * a * dm / den
+    # time weight: ramp in over [horizon, full_weight], out over hold_after after closest approach
+    w_in = np.clip((t_hi - t_star) / (t_hi - la.full_weight_s), 0.0, 1.0)
+    w_out = np.clip(1.0 + t_star / la.hold_after_s, 0.0, 1.0)
+    w = w_in * w_out * (rho_min < d0)
+    rr = np.maximum(rho_min, cfg.min_rho_m)
+    shape = (1.0 / rr - 1.0 / d0) ** 2 * np.exp(-cfg.gains.zeta * rr / d0)
+    score = shape * w
+    act = score > 0
+    if not act.any():
+        return best
+    idx = np.flatnonzero(act)
+    order = idx[np.lexsort((score[idx], i[idx]))]      # by aircraft, then score ascending
+    last = np.r_[i[order][1:] != i[order][:-1], True]
+    sel = order[last]
+    ac = i[sel]
+    best.lateral_m[ac] = d_lat[sel] * w[sel]
+    best.along_m[ac] = d_al[sel] * w[sel]
+    best.t_star_s[ac] = t_star[sel]
+    best.rho_m[ac] = rho_min[sel]
+    best.kind[ac] = kind[sel]
+    best.ident[ac] = obs.ident[j[sel]]
+    return best
+
+
+def track_axes(course_rad) -> tuple[np.ndarray, np.ndarray]:
+    """Unit forward ``t`` and right ``n`` horizontal vectors (N, 2) for track angles (rad from north)."""
+    chi = np.atleast_1d(np.asarray(course_rad, dtype=float))
+    c, s = np.cos(chi), np.sin(chi)
+    return np.stack([c, s], axis=1), np.stack([-s, c], axis=1)
+
+
+def lookahead_commands(cfg: ApfConfig, pos_m, vel_m_s, obstacles: ObstacleSet, *,
+                       path_pos_m=None, path_vel_m_s=None, ref_course_rad=None, side_hint=None,
+                       include_aircraft: bool = True) -> AvoidanceCommand:
+    """Look-ahead mode (module doc) for N aircraft.
+
+    ``pos_m``, ``vel_m_s``: (N, 3) actual states (x, y, h in m; m/s), used for aircraft-aircraft
+    conflicts. ``path_pos_m``, ``path_vel_m_s``: (N, 3) reference paths evaluated against
+    ``obstacles`` (default: the actual states). ``ref_course_rad`` (N,): track frame of the output
+    (default: the path velocity's track). ``side_hint`` (N,): preferred side on axis, +1 right,
+    -1 left, 0 -> ``default_side``.
+    """
+    pos = _as3(pos_m)
+    n_ac = pos.shape[0]
+    vel = _as3(vel_m_s, n_ac)
+    path_pos = pos if path_pos_m is None else _as3(path_pos_m, n_ac)
+    path_vel = vel if path_vel_m_s is None else _as3(path_vel_m_s, n_ac)
+    if ref_course_rad is None:
+        chi = np.arctan2(path_vel[:, 1], path_vel[:, 0])
+    else:
+        chi = np.broadcast_to(np.asarray(ref_course_rad, dtype=float), (n_ac,))
+    t_hat, n_hat = track_axes(chi)
+    la, lim = cfg.lookahead, cfg.limits
+    hint = (np.zeros(n_ac) if side_hint is None
+            else np.broadcast_to(np.sign(np.asarray(side_hint, dtype=float)), (n_ac,)))
+    side_n = np.where(hint == 0, _side_sign(la.default_side), hint)
+    obs_best = _threats(cfg, path_pos, path_vel, t_hat, n_hat, side_n, obstacles, same=False)
+    lateral, along = obs_best.lateral_m.copy(), obs_best.along_m.copy()
+    tgo_min = la.min_time_to_go_s
+    speed = obs_best.along_m / np.maximum(np.nan_to_num(obs_best.t_star_s, nan=tgo_min), tgo_min)
+    if include_aircraft and n_ac > 1:
+        ac_obs = aircraft_obstacles(pos, vel, cfg.aircraft.min_separation_m, ident=np.arange(n_ac))
+        ac_best = _threats(cfg, pos, vel, t_hat, n_hat, side_n, ac_obs, same=True)
+        lateral += ac_best.lateral_m
+        along += ac_best.along_m
+        speed += ac_best.along_m / np.maximum(np.nan_to_num(ac_best.t_star_s, nan=tgo_min), tgo_min)
+    return AvoidanceCommand(np.clip(lateral, -lim.max_lateral_m, lim.max_lateral_m),
+                            np.clip(along, -lim.max_along_m, lim.max_along_m),
+                            np.clip(speed, -lim.max_speed_bias_m_s, lim.max_speed_bias_m_s),
+                            obs_best.kind, obs_best.ident, obs_best.t_star_s, obs_best.rho_m)
+
+
+# --------------------------------------------------------------------------- front end and outputs
+
+class Apf:
+    """The GCS's APF: holds the config, dispatches on the mode (config or per call)."""
+
+    def __init__(self, cfg: ApfConfig | None = None):
+        self.cfg = load_apf_config() if cfg is None else cfg
+
+    def commands(self, pos_m, vel_m_s, obstacles: ObstacleSet, *, goal_m=None, path_pos_m=None,
+                 path_vel_m_s=None, ref_course_rad=None, side_hint=None,
+                 mode: str | None = None) -> AvoidanceCommand:
+        """Avoidance commands for N aircraft (see :func:`lookahead_commands`, :func:`paper_commands`).
+
+        Paper mode needs ``goal_m`` ((3,) or (N, 3), m) and adds the other aircraft (at their
+        current positions) to ``obstacles``.
+        """
+        mode = self.cfg.mode if mode is None else mode
+        if mode == "lookahead":
+            return lookahead_commands(self.cfg, pos_m, vel_m_s, obstacles, path_pos_m=path_pos_m,
+                                      path_vel_m_s=path_vel_m_s, ref_course_rad=ref_course_rad,
+                                      side_hint=side_hint)
+        if mode != "paper":
+            raise ValueError(f"unknown APF mode {mode!r}")
+        if goal_m is None:
+            raise ValueError("paper mode needs goal_m")
+        pos = _as3(pos_m)
+        vel = _as3(vel_m_s, pos.shape[0])
+        ac = aircraft_obstacles(pos, vel, self.cfg.aircraft.min_separation_m,
+                                ident=np.arange(pos.shape[0]))
+        return paper_commands(self.cfg, pos, ObstacleSet.concat(obstacles, ac), goal_m,
+                              ref_course_rad=ref_course_rad)
+
+
+def slot_reference(ref_pos_m, course_rad, cmd: AvoidanceCommand) -> np.ndarray:
+    """Follower slot references (N, 3; m) displaced by ``cmd`` in the track frame ``course_rad``
+    (the leader's track angle, rad): ``ref + along_m t + lateral_m n``."""
+    ref = _as3(ref_pos_m).copy()
+    t_hat, n_hat = track_axes(np.broadcast_to(np.asarray(course_rad, dtype=float), (ref.shape[0],)))
+    ref[:, :2] += t_hat * cmd.along_m[:, None] + n_hat * cmd.lateral_m[:, None]
+    return ref
+
+
+def leader_course(pos_m, line_point_m, course_rad, cmd: AvoidanceCommand,
+                  lookahead_m: float = 1500.0) -> tuple[np.ndarray, np.ndarray]:
+    """Leader course (rad) and speed bias (m/s) to fly the route line displaced by ``cmd``.
+
+    The route segment passes through ``line_point_m`` with track ``course_rad``; with ``e`` the
+    aircraft's cross-track offset (m, right positive), the command is
+    ``course_rad + atan2(lateral_m - e, lookahead_m)``.
+    """
+    p = _as3(pos_m)
+    lp = _as3(line_point_m, p.shape[0])
+    chi = np.broadcast_to(np.asarray(course_rad, dtype=float), (p.shape[0],))
+    _, n_hat = track_axes(chi)
+    e = np.einsum("ij,ij->i", p[:, :2] - lp[:, :2], n_hat)
+    return chi + np.arctan2(cmd.lateral_m - e, lookahead_m), cmd.speed_bias_m_s.copy()
+
+
+def benchmark_apf(n_aircraft: int = 1000, n_obstacles: int = 50, repeats: int = 20,
+                  seed: int = 0, area_m: float = 100_000.0) -> dict[str, float]:
+    """Median wall time (ms) of one evaluation of each mode for random aircraft and obstacles.
+
+    Aircraft uniform over an ``area_m`` square at 2500-3500 m, 200 m/s on random tracks; half the
+    obstacles static, half moving at 50 m/s. Returns ``{"lookahead_ms", "paper_ms", ...}``.
+    """
+    rng_ = np.random.default_rng(seed)
+    cfg = load_apf_config()
+    pos = np.column_stack([rng_.uniform(0, area_m, (n_aircraft, 2)),
+                           rng_.uniform(2500, 3500, n_aircraft)])
+    chi = rng_.uniform(-np.pi, np.pi, n_aircraft)
+    vel = np.column_stack([200 * np.cos(chi), 200 * np.sin(chi), np.zeros(n_aircraft)])
+    ns = n_obstacles // 2
+    xy = rng_.uniform(0, area_m, (n_obstacles, 2))
+    obs = ObstacleSet.concat(
+        static_obstacles(xy[:ns, 0], xy[:ns, 1], 200.0, 4000.0),
+        moving_obstacles(xy[ns:, 0], xy[ns:, 1], 50.0 * np.cos(chi[: n_obstacles - ns]),
+                         50.0 * np.sin(chi[: n_obstacles - ns]), 150.0, 5000.0))
+    apf = Apf(cfg)
+    goal = np.array([area_m, area_m / 2, 3000.0])
+    out = {"n_aircraft": float(n_aircraft), "n_obstacles": float(n_obstacles)}
+    for mode in ("lookahead", "paper"):
+        times = []
+        for _ in range(repeats):
+            t0 = time.perf_counter()
+            apf.commands(pos, vel, obs, goal_m=goal, mode=mode, side_hint=np.sign(pos[:, 1]))
+            times.append(time.perf_counter() - t0)
+        out[f"{mode}_ms"] = 1e3 * float(np.median(times))
+    return out

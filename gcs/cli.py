@@ -1,0 +1,176 @@
+"""`formation gcs`: the formation ground station over real MAVLink links."""
+
+from __future__ import annotations
+
+import argparse
+import logging
+import math
+import signal
+import sys
+import time
+from pathlib import Path
+
+from mission.configio import ConfigError
+from mission.protocol import MissionProtocolError
+from mission.scenario import load_scenario
+
+from .config import load_gcs_config
+from .link import UdpLink
+from .mission_knowledge import knowledge_from_items
+from .recorder import Recorder
+from .runner import (GcsError, SimClock, download_mission, fly_realtime, metrics_record,
+                     upload_scenario, wait_for_heartbeats, write_json_atomic)
+from .station import GroundStation
+from .tlog import TlogWriter
+
+log = logging.getLogger("gcs")
+BASE_PORT = 14560
+
+
+def parse_vehicle_args(items: list[str]) -> dict[int, str]:
+    out = {}
+    for item in items or []:
+        sysid, sep, conn = item.partition("=")
+        if not sep or not sysid.isdigit() or not conn:
+            raise ConfigError("--vehicle", item, "SYSID=CONNECTION, e.g. 2=udpout:127.0.0.1:14562")
+        out[int(sysid)] = conn
+    return out
+
+
+def add_parser(sub) -> argparse.ArgumentParser:
+    p = sub.add_parser(
+        "gcs", help="run the formation ground station (leader-follower guidance + APF)",
+        description="Connect to every aircraft of the scenario, download the formation mission and "
+                    "fence from the leader, and fly the formation by SET_ATTITUDE_TARGET at 50 Hz "
+                    "of simulation time, until the leader reaches the target or the time limit. "
+                    "Writes gcs.tlog, series.npz and metrics.json to --log.")
+    p.add_argument("--scenario", required=True, help="scenario YAML (roles, origin, obstacles)")
+    p.add_argument("--vehicle", action="append", metavar="SYSID=CONN",
+                   help="link of one vehicle (default udpout:127.0.0.1:14560+SYSID); repeatable")
+    p.add_argument("--controller", choices=("pid", "fc", "affc"),
+                   help="follower controller (default: the scenario's)")
+    p.add_argument("--apf", choices=("lookahead", "paper", "off"),
+                   help="obstacle avoidance mode (default: the scenario's)")
+    p.add_argument("--forward", metavar="CONN",
+                   help="mirror all traffic to a GCS such as QGroundControl or MAVProxy, e.g. "
+                        "udpout:127.0.0.1:14550; its commands are routed to the vehicles")
+    p.add_argument("--log", metavar="DIR", help="run folder (default runs/<scenario>-gcs-<time>)")
+    p.add_argument("--speedup", type=float, default=1.0,
+                   help="the vehicles' speed-up, used to estimate simulation time (default 1)")
+    p.add_argument("--upload", action="store_true",
+                   help="upload the scenario's mission and fence to the leader first")
+    p.add_argument("--timeout", type=float, default=20.0,
+                   help="seconds to wait for every vehicle's heartbeat (default 20)")
+    p.add_argument("--seed", type=int, default=0, help="recorded in metrics.json")
+    p.set_defaults(func=run)
+    return p
+
+
+class Forwarder:
+    """Mirror vehicle traffic to an external GCS and route its messages to the vehicles."""
+
+    def __init__(self, conn: str, links: dict[int, UdpLink]):
+        from pymavlink import mavutil
+
+        self.links = links
+        self.conn = mavutil.mavlink_connection(conn, source_system=255, source_component=191,
+                                               dialect="ardupilotmega")
+
+    def outgoing(self, msg) -> None:
+        try:
+            self.conn.write(msg.get_msgbuf())
+        except OSError:
+            pass
+
+    def pump(self) -> None:
+        for _ in range(200):
+            m = self.conn.recv_msg()
+            if m is None:
+                break
+            target = getattr(m, "target_system", 0)
+            for sysid, link in self.links.items():
+                if target in (0, sysid):
+                    link.conn.write(m.get_msgbuf())
+
+
+def run(args) -> int:
+    from .controllers import make_controller
+    from .apf import make_avoidance
+
+    scenario = load_scenario(args.scenario)
+    cfg = load_gcs_config()
+    controller_kind = args.controller or scenario.guidance.controller
+    apf_mode = args.apf or scenario.guidance.apf_mode
+    conns = {ac.sysid: f"udpout:127.0.0.1:{BASE_PORT + ac.sysid}" for ac in scenario.aircraft}
+    conns.update(parse_vehicle_args(args.vehicle))
+    links = {sysid: UdpLink(sysid, conn) for sysid, conn in conns.items()}
+    out_dir = Path(args.log or f"runs/{scenario.name}-gcs-{time.strftime('%Y%m%d-%H%M%S')}")
+    out_dir.mkdir(parents=True, exist_ok=True)
+    stop = {"flag": False}
+    signal.signal(signal.SIGTERM, lambda *a: stop.update(flag=True))
+    signal.signal(signal.SIGINT, lambda *a: stop.update(flag=True))
+    tlog = TlogWriter(out_dir / "gcs.tlog")
+    forwarder = None
+    try:
+        for link in links.values():
+            link.start()
+        wait_for_heartbeats(links, args.timeout)
+        leader = scenario.leader().sysid
+        if args.upload:
+            upload_scenario(links[leader], scenario)
+            print(f"gcs: uploaded {scenario.name} to sysid {leader}", flush=True)
+        mission, fence = download_mission(links[leader])
+        knowledge = knowledge_from_items(mission, fence, scenario.origin, scenario.route.speed_m_s)
+        recorder = Recorder(tuple(sorted(links)), leader)
+        station = GroundStation(cfg, scenario.origin, leader, knowledge, links,
+                                make_controller(controller_kind, len(knowledge.followers)),
+                                make_avoidance(apf_mode, knowledge, cfg), recorder)
+        tlog.start()
+        if args.forward:
+            forwarder = Forwarder(args.forward, links)
+
+        def tap(msg, sysid, incoming):
+            tlog.write(msg, time.time())
+            if forwarder is not None and incoming:
+                forwarder.outgoing(msg)
+
+        station.tap = tap
+        station.request_streams(0.0)
+        print(f"gcs: flying {scenario.name} with {controller_kind}, apf {apf_mode}, "
+              f"{len(knowledge.followers)} followers", flush=True)
+        clock = SimClock(args.speedup)
+
+        def end_condition():
+            st = station.trackers[leader].state
+            tgt = scenario.route.target
+            if st is not None and math.hypot(st.x_m - tgt.x_m, st.y_m - tgt.y_m) \
+                    <= scenario.route.target_radius_m:
+                return "target_reached"
+            return None
+
+        def progress(now_s):
+            if forwarder is not None:
+                forwarder.pump()
+            if int(now_s) % 10 == 0 or args.speedup > 5:
+                err = station.last_errors[:, :3]
+                worst = float(abs(err).max()) if err.size else 0.0
+                lost = [s for s, st in station.status.items() if st.lost]
+                print(f"gcs: t={now_s:7.1f} s  max offset error {worst:7.1f} m"
+                      + (f"  LOST {lost}" if lost else ""), flush=True)
+
+        result = fly_realtime(station, links, clock, leader, end_condition,
+                              scenario.route.time_limit_s, lambda: stop["flag"], progress)
+        recorder.save(out_dir / "series.npz")
+        record = metrics_record(scenario, controller_kind, "run", args.seed, result,
+                                recorder.arrays(), station)
+        write_json_atomic(out_dir / "metrics.json", record)
+        print(f"gcs: {result.end_reason} at t={result.sim_time_s:.1f} s; run folder {out_dir}",
+              flush=True)
+        return 0
+    except (GcsError, MissionProtocolError) as exc:
+        print(f"formation gcs: {exc}", file=sys.stderr)
+        return 1
+    finally:
+        tlog.close()
+        for link in links.values():
+            link.close()

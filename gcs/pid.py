@@ -1,0 +1,181 @@
+"""Vectorised bank of PID channels summed into a few outputs (simple-pid style).
+
+:class:`PIDBank` holds ``n`` rows (followers) x ``m`` channels. Channel ``j`` produces
+``p + i + d`` (clipped to its own limits) and adds into output ``out_index[j]``; each output is
+``bias + sum(channels)`` clipped to the output limits. It takes ``dt_s`` and never reads a clock.
+
+- Integrator: forward Euler on the I-term itself, ``I += ki * e * dt`` *after* the output is
+  formed (so the I-term is in output units: gain changes by a fuzzy scheduler never make the
+  output jump, and a hand-over is exact on the next step).
+- Anti-windup: conditional integration. An increment is refused when it would push further
+  into a saturated channel, a saturated output, or past ``|I| <= i_limit``.
+- Derivative: of the error rate ``ec``, either supplied by the caller (derivative on
+  measurement, e.g. relative velocities: no set-point kick) or estimated by a first-order
+  filtered difference (time constant ``d_filter_tau_s``); the raw difference is clipped to
+  ``+-rate_limit`` first, so a set-point step gives a bounded kick.
+- ``reset(mask)`` clears integrators and derivative state; ``handover(target, ...)`` sets the
+  integrators so that the outputs equal ``target`` for the current errors (bumpless transfer).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from mission.configio import rng
+
+
+@dataclass(frozen=True, kw_only=True)
+class PIDChannelConfig:
+    """One channel. Units: output unit per error unit (kp), per error unit-second (ki), per
+    error unit/s (kd); limits in output units; ``rate_limit`` in error units/s."""
+
+    kp: float = field(metadata=rng(0.0, None))
+    ki: float = field(default=0.0, metadata=rng(0.0, None))
+    kd: float = field(default=0.0, metadata=rng(0.0, None))
+    out_min: float
+    out_max: float
+    i_limit: float | None = field(default=None, metadata=rng(0.0, None))
+    d_filter_tau_s: float = field(default=0.2, metadata=rng(0.0, None))
+    rate_limit: float = field(metadata=rng(0.0, None, lo_open=True))
+
+    def __post_init__(self) -> None:
+        if not self.out_min < self.out_max:
+            raise ValueError("out_min must be < out_max")
+
+    @property
+    def i_bound(self) -> float:
+        """|I-term| bound (output units): ``i_limit`` or the larger output limit."""
+        if self.i_limit is not None:
+            return self.i_limit
+        return max(abs(self.out_min), abs(self.out_max))
+
+
+def _mask(mask: np.ndarray | Sequence[bool] | None, n: int) -> np.ndarray:
+    if mask is None:
+        return np.ones(n, dtype=bool)
+    m = np.asarray(mask, dtype=bool)
+    if m.shape != (n,):
+        raise ValueError(f"mask must have shape ({n},)")
+    return m
+
+
+class PIDBank:
+    """``n`` x ``m`` vectorised PID channels summed into ``k`` outputs (see module doc)."""
+
+    def __init__(self, n_rows: int, channels: Sequence[PIDChannelConfig],
+                 out_index: Sequence[int], out_min: Sequence[float], out_max: Sequence[float],
+                 handover_order: Sequence[Sequence[int]]):
+        self.n = int(n_rows)
+        self.m = len(channels)
+        self.k = len(out_min)
+        self.out_index = np.asarray(out_index, dtype=np.intp)
+        if self.out_index.shape != (self.m,) or self.out_index.max() >= self.k:
+            raise ValueError("out_index must map every channel to an output")
+        self.kp0 = np.array([c.kp for c in channels])
+        self.ki0 = np.array([c.ki for c in channels])
+        self.kd0 = np.array([c.kd for c in channels])
+        self.ch_min = np.array([c.out_min for c in channels])
+        self.ch_max = np.array([c.out_max for c in channels])
+        self.i_bound = np.array([c.i_bound for c in channels])
+        self.tau_s = np.array([c.d_filter_tau_s for c in channels])
+        self.rate_limit = np.array([c.rate_limit for c in channels])
+        self.out_min = np.asarray(out_min, dtype=np.float64)
+        self.out_max = np.asarray(out_max, dtype=np.float64)
+        self.handover_order = tuple(tuple(int(j) for j in o) for o in handover_order)
+        self._sum = np.zeros((self.m, self.k))
+        self._sum[np.arange(self.m), self.out_index] = 1.0
+        self.integ = np.zeros((self.n, self.m))
+        self.e_prev = np.zeros((self.n, self.m))
+        self.ec_filt = np.zeros((self.n, self.m))
+        self.primed = np.zeros(self.n, dtype=bool)
+
+    # -- state -------------------------------------------------------------------------------
+    def reset(self, mask: np.ndarray | Sequence[bool] | None = None) -> None:
+        """Clear integrators and derivative state of the rows in ``mask`` (all by default)."""
+        m = _mask(mask, self.n)
+        self.integ[m] = 0.0
+        self.ec_filt[m] = 0.0
+        self.e_prev[m] = 0.0
+        self.primed[m] = False
+
+    def snapshot(self) -> tuple[np.ndarray, ...]:
+        return (self.integ.copy(), self.e_prev.copy(), self.ec_filt.copy(), self.primed.copy())
+
+    def restore_rows(self, snap: tuple[np.ndarray, ...], rows: np.ndarray) -> None:
+        """Put rows ``rows`` (bool mask) back to the state in ``snap``."""
+        for arr, old in zip((self.integ, self.e_prev, self.ec_filt, self.primed), snap):
+            arr[rows] = old[rows]
+
+    # -- derivative --------------------------------------------------------------------------
+    def update_rate(self, e: np.ndarray, dt_s: float,
+                    error_rates: np.ndarray | None = None) -> np.ndarray:
+        """Advance the derivative estimate with errors ``e`` (n, m); returns ``ec`` (n, m).
+
+        Finite entries of ``error_rates`` are used as they are (clipped to ``rate_limit``);
+        the filtered difference is used elsewhere. The first sample after a reset gives 0.
+        """
+        if not dt_s > 0.0:
+            raise ValueError("dt_s must be > 0")
+        raw = np.clip((e - self.e_prev) / dt_s, -self.rate_limit, self.rate_limit)
+        raw[~self.primed] = 0.0
+        a = dt_s / (self.tau_s + dt_s)
+        self.ec_filt = np.where(self.primed[:, None], self.ec_filt + a * (raw - self.ec_filt), 0.0)
+        self.e_prev = e.copy()
+        self.primed[:] = True
+        ec = self.ec_filt
+        if error_rates is not None:
+            r = np.asarray(error_rates, dtype=np.float64)
+            ec = np.where(np.isfinite(r), np.clip(r, -self.rate_limit, self.rate_limit), ec)
+        return ec
+
+    def prime(self, e: np.ndarray, rows: np.ndarray) -> None:
+        """Restart the derivative estimate of ``rows`` at errors ``e`` with zero rate."""
+        self.e_prev[rows] = e[rows]
+        self.ec_filt[rows] = 0.0
+        self.primed[rows] = True
+
+    # -- output ------------------------------------------------------------------------------
+    def channel_raw(self, e: np.ndarray, ec: np.ndarray, kp: np.ndarray,
+                    kd: np.ndarray) -> np.ndarray:
+        """Unclipped channel values ``kp e + I + kd ec`` (n, m)."""
+        return kp * e + self.integ + kd * ec
+
+    def compute(self, e: np.ndarray, ec: np.ndarray, kp: np.ndarray, ki: np.ndarray,
+                kd: np.ndarray, bias: np.ndarray, dt_s: float) -> np.ndarray:
+        """Outputs (n, k) for errors ``e`` and rates ``ec``; then integrate (anti-windup)."""
+        ch_raw = self.channel_raw(e, ec, kp, kd)
+        ch = np.clip(ch_raw, self.ch_min, self.ch_max)
+        out_raw = bias + ch @ self._sum
+        out = np.clip(out_raw, self.out_min, self.out_max)
+        d_i = ki * e * dt_s
+        hi = (ch_raw >= self.ch_max) | (out_raw >= self.out_max)[:, self.out_index]
+        lo = (ch_raw <= self.ch_min) | (out_raw <= self.out_min)[:, self.out_index]
+        new = self.integ + d_i
+        blocked = ((d_i > 0) & (hi | (new > self.i_bound))) | (
+            (d_i < 0) & (lo | (new < -self.i_bound)))
+        self.integ = np.where(blocked, self.integ, new)
+        return out
+
+    def handover(self, target: np.ndarray, e: np.ndarray, ec: np.ndarray, kp: np.ndarray,
+                 kd: np.ndarray, bias: np.ndarray, rows: np.ndarray) -> None:
+        """Set the I-terms of ``rows`` so that the outputs for (e, ec) equal ``target``.
+
+        The residual of each output goes into its channels in ``handover_order`` (each takes
+        what its limits allow). Exact unless ``target`` is outside what the limits can reach.
+        """
+        target = np.clip(target, self.out_min, self.out_max)
+        p_d = kp * e + kd * ec
+        ch = np.clip(p_d + self.integ, self.ch_min, self.ch_max)
+        resid = target - (bias + ch @ self._sum)
+        integ = self.integ.copy()
+        for o, order in enumerate(self.handover_order):
+            r = resid[:, o].copy()
+            for j in order:
+                new = np.clip(ch[:, j] + r, self.ch_min[j], self.ch_max[j])
+                take = r != 0.0
+                integ[take, j] = new[take] - p_d[take, j]
+                r = np.where(take, r - (new - ch[:, j]), r)
+        self.integ[rows] = integ[rows]
