@@ -43,9 +43,11 @@ Two modes, selected by ``config/apf.yaml`` ``mode`` (or per call):
       w = ``along_track_weight``), times the time weight: 0 at ``horizon_s`` to go, 1 from
       ``full_weight_s``, back to 0 ``hold_after_s`` after the closest approach.
 
-    Obstacles are evaluated on the *reference* path the GCS passes (slot reference moving with the
-    leader for followers, route line for the leader), so the command does not chase the aircraft's
-    own avoidance manoeuvre; other aircraft always on actual positions and velocities.
+    The aircraft's own predicted path is the *reference* path the GCS passes (slot reference moving
+    with the leader for followers, route line for the leader), so the command -- a displacement of
+    that reference -- does not chase the aircraft's own avoidance manoeuvre (evaluated from the
+    actual state, the miss would grow as the aircraft turns away and the command would shrink).
+    Other aircraft are obstacles at their *actual* positions and velocities.
 
 Output (:class:`AvoidanceCommand`), one representation for both modes: a displacement of the
 aircraft's reference in its horizontal track frame (``lateral_m`` right-positive, ``along_m``
@@ -55,6 +57,7 @@ a follower, :func:`leader_course` into a modified course (and speed) for the lea
 
 from __future__ import annotations
 
+import math
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -63,7 +66,8 @@ from typing import Literal
 import numpy as np
 
 from gcs.obstacles import (KIND_AIRCRAFT, KIND_MOVING, ObstacleSet, aircraft_obstacles,
-                           moving_obstacles, pairs_within, static_obstacles, surface_distance)
+                           angle_from, closest_approach, moving_obstacles, pairs_within,
+                           static_obstacles, surface_distance, track_axes)
 from mission.configio import config_path, load_yaml, rng
 
 _POS = rng(0.0, None, lo_open=True)
@@ -245,13 +249,6 @@ def paper_field(cfg: ApfConfig, pos_m, goal_m, obstacles: ObstacleSet) -> PaperF
     return PaperField(e_att + e_rep, f_att + f_rep, f_rep, f_att)
 
 
-def _angle_from(a_xy: np.ndarray, b_xy: np.ndarray) -> np.ndarray:
-    """Signed horizontal angle (rad) from a to b, positive clockwise seen from above (to the right)."""
-    cross = a_xy[:, 0] * b_xy[:, 1] - a_xy[:, 1] * b_xy[:, 0]
-    dot = np.einsum("ij,ij->i", a_xy, b_xy)
-    return np.arctan2(cross, dot)
-
-
 def paper_commands(cfg: ApfConfig, pos_m, obstacles: ObstacleSet, goal_m, *,
                    ref_course_rad=None) -> AvoidanceCommand:
     """Paper mode as guidance: deflection of F from the attraction direction -> lateral displacement.
@@ -268,7 +265,7 @@ def paper_commands(cfg: ApfConfig, pos_m, obstacles: ObstacleSet, goal_m, *,
         chi = np.broadcast_to(np.asarray(ref_course_rad, dtype=float), (n_pts,))
         no_att = np.hypot(ref[:, 0], ref[:, 1]) < 1e-12
         ref[no_att] = np.stack([np.cos(chi), np.sin(chi)], axis=1)[no_att]
-    dchi = _angle_from(ref, fld.force[:, :2])
+    dchi = angle_from(ref, fld.force[:, :2])
     lim = cfg.limits
     dchi = np.clip(dchi, -lim.max_course_bias_rad, lim.max_course_bias_rad)
     lateral = np.clip(lim.course_lookahead_m * np.tan(dchi), -lim.max_lateral_m, lim.max_lateral_m)
@@ -325,19 +322,9 @@ def _threats(cfg: ApfConfig, path_pos: np.ndarray, path_vel: np.ndarray, t_hat: 
     i, j = i[keep], j[keep]
     if i.size == 0:
         return best
-    # exact horizontal closest approach of the straight relative motion
-    r0 = path_pos[i, :2] - obs.xy_m[j]
-    vr = path_vel[i, :2] - ovel[j]
-    vv = np.einsum("ij,ij->i", vr, vr)
-    moving = vv > 1e-6
-    t_star = np.where(moving, np.clip(-np.einsum("ij,ij->i", r0, vr) / np.where(moving, vv, 1.0),
-                                      t_lo, t_hi), 0.0)
-    b = r0 + vr * t_star[:, None]
-    vn = np.sqrt(np.where(moving, vv, 1.0))
-    p_hat = np.stack([-vr[:, 1] / vn, vr[:, 0] / vn], axis=1)
+    t_star, b, p_hat = closest_approach(path_pos[i, :2] - obs.xy_m[j], path_vel[i, :2] - ovel[j],
+                                        t_lo, t_hi, n_hat[i])
     bn = np.hypot(b[:, 0], b[:, 1])
-    p_still = np.where((bn > 1e-9)[:, None], b / np.maximum(bn, 1e-9)[:, None], n_hat[i])
-    p_hat = np.where(moving[:, None], p_hat, p_still)
     m = np.einsum("ij,ij->i", b, p_hat)
     # |b| is the minimum horizontal distance over the window, a lower bound of the 3-D rho: pairs
     # that stay beyond d0 horizontally cannot threaten (this prunes before the sampling)
@@ -345,10 +332,10 @@ def _threats(cfg: ApfConfig, path_pos: np.ndarray, path_vel: np.ndarray, t_hat: 
     near = bn - obs.radius_m[j] < d0
     if not near.any():
         return best
-    i, j, t_star, b, p_hat, m, d0 = i[near], j[near], t_star[near], b[near], p_hat[near], m[near], d0[near]
+    i, j, t_star, b, p_hat, m, d0 = (x[near] for x in (i, j, t_star, b, p_hat, m, d0))
     # the field's distance sampled along the predicted paths (3-D), plus t*
-    times = np.concatenate([np.broadcast_to(np.linspace(t_lo, t_hi, la.samples), (i.size, la.samples)),
-                            t_star[:, None]], axis=1)
+    grid = np.broadcast_to(np.linspace(t_lo, t_hi, la.samples), (i.size, la.samples))
+    times = np.concatenate([grid, t_star[:, None]], axis=1)
     obs_vh = obs.vh_m_s[j, None] * times
     rho = surface_distance(path_pos[i, 0, None] + path_vel[i, 0, None] * times,
                            path_pos[i, 1, None] + path_vel[i, 1, None] * times,
@@ -400,21 +387,15 @@ def _threats(cfg: ApfConfig, path_pos: np.ndarray, path_vel: np.ndarray, t_hat: 
     return best
 
 
-def track_axes(course_rad) -> tuple[np.ndarray, np.ndarray]:
-    """Unit forward ``t`` and right ``n`` horizontal vectors (N, 2) for track angles (rad from north)."""
-    chi = np.atleast_1d(np.asarray(course_rad, dtype=float))
-    c, s = np.cos(chi), np.sin(chi)
-    return np.stack([c, s], axis=1), np.stack([-s, c], axis=1)
-
-
 def lookahead_commands(cfg: ApfConfig, pos_m, vel_m_s, obstacles: ObstacleSet, *,
                        path_pos_m=None, path_vel_m_s=None, ref_course_rad=None, side_hint=None,
                        include_aircraft: bool = True) -> AvoidanceCommand:
     """Look-ahead mode (module doc) for N aircraft.
 
-    ``pos_m``, ``vel_m_s``: (N, 3) actual states (x, y, h in m; m/s), used for aircraft-aircraft
-    conflicts. ``path_pos_m``, ``path_vel_m_s``: (N, 3) reference paths evaluated against
-    ``obstacles`` (default: the actual states). ``ref_course_rad`` (N,): track frame of the output
+    ``pos_m``, ``vel_m_s``: (N, 3) actual states (x, y, h in m; m/s): the other aircraft, as
+    obstacles, are always there. ``path_pos_m``, ``path_vel_m_s``: (N, 3) the predicted paths of the
+    aircraft themselves, evaluated against ``obstacles`` and the other aircraft (default: the
+    actual states). ``ref_course_rad`` (N,): track frame of the output
     (default: the path velocity's track). ``side_hint`` (N,): preferred side on axis, +1 right,
     -1 left, 0 -> ``default_side``.
     """
@@ -438,7 +419,8 @@ def lookahead_commands(cfg: ApfConfig, pos_m, vel_m_s, obstacles: ObstacleSet, *
     speed = obs_best.along_m / np.maximum(np.nan_to_num(obs_best.t_star_s, nan=tgo_min), tgo_min)
     if include_aircraft and n_ac > 1:
         ac_obs = aircraft_obstacles(pos, vel, cfg.aircraft.min_separation_m, ident=np.arange(n_ac))
-        ac_best = _threats(cfg, pos, vel, t_hat, n_hat, side_n, ac_obs, same=True)
+        ac_best = _threats(cfg, path_pos, path_vel, t_hat, n_hat, side_n, ac_obs,
+                           same=path_pos_m is None and path_vel_m_s is None)
         lateral += ac_best.lateral_m
         along += ac_best.along_m
         speed += ac_best.along_m / np.maximum(np.nan_to_num(ac_best.t_star_s, nan=tgo_min), tgo_min)
@@ -461,8 +443,9 @@ class Apf:
                  mode: str | None = None) -> AvoidanceCommand:
         """Avoidance commands for N aircraft (see :func:`lookahead_commands`, :func:`paper_commands`).
 
-        Paper mode needs ``goal_m`` ((3,) or (N, 3), m) and adds the other aircraft (at their
-        current positions) to ``obstacles``.
+        Paper mode needs ``goal_m`` ((3,) or (N, 3), m), adds the other aircraft (at their
+        current positions) to ``obstacles`` and ignores the path and side arguments (Eq. 23 acts
+        at the current position and has no side rule).
         """
         mode = self.cfg.mode if mode is None else mode
         if mode == "lookahead":

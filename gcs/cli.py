@@ -95,7 +95,7 @@ class Forwarder:
 
 def run(args) -> int:
     from .controllers import make_controller
-    from .apf import make_avoidance
+    from .avoidance import make_avoidance
 
     scenario = load_scenario(args.scenario)
     cfg = load_gcs_config()

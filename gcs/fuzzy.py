@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import functools
 import time
+import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Literal
@@ -367,6 +368,14 @@ def reference_outputs(cfg: FuzzySystemConfig, e: np.ndarray, ec: np.ndarray, *,
     sim = ctrl.ControlSystemSimulation(system or build_control_system(cfg), cache=False)
     names = [o.name for o in cfg.outputs]
     e_name, ec_name = cfg.inputs[0].name, cfg.inputs[1].name
+    with warnings.catch_warnings():
+        # skfuzzy 0.5 calls np.maximum(a, b, out) positionally (numpy DeprecationWarning)
+        warnings.filterwarnings("ignore", category=DeprecationWarning, module="skfuzzy")
+        return _run_reference(sim, names, e_name, ec_name, e, ec, array_inputs)
+
+
+def _run_reference(sim: Any, names: list[str], e_name: str, ec_name: str, e: np.ndarray,
+                   ec: np.ndarray, array_inputs: bool) -> tuple[np.ndarray, float]:
     t0 = time.perf_counter()
     if array_inputs:
         sim.input[e_name] = np.asarray(e, dtype=np.float64)

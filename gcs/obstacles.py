@@ -226,6 +226,41 @@ def pairs_within(a_xy_m: np.ndarray, b_xy_m: np.ndarray, radius_m: float,
     return i, j
 
 
+def track_axes(course_rad) -> tuple[np.ndarray, np.ndarray]:
+    """Unit forward ``t`` and right ``n`` horizontal vectors (N, 2) for track angles (rad from north)."""
+    chi = np.atleast_1d(np.asarray(course_rad, dtype=float))
+    c, s = np.cos(chi), np.sin(chi)
+    return np.stack([c, s], axis=1), np.stack([-s, c], axis=1)
+
+
+def angle_from(a_xy: np.ndarray, b_xy: np.ndarray) -> np.ndarray:
+    """Signed horizontal angle (rad) from a to b, positive clockwise seen from above (to the right)."""
+    cross = a_xy[:, 0] * b_xy[:, 1] - a_xy[:, 1] * b_xy[:, 0]
+    dot = np.einsum("ij,ij->i", a_xy, b_xy)
+    return np.arctan2(cross, dot)
+
+
+def closest_approach(r0_m: np.ndarray, vrel_m_s: np.ndarray, t_lo_s: float, t_hi_s: float,
+                     fallback: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Horizontal closest approach of straight relative motion ``r0 + vrel t``, t in [t_lo, t_hi].
+
+    Returns per pair the time ``t*`` (s), the miss vector ``b`` (m, at t*) and the unit normal
+    ``p`` to the relative velocity (rotated 90 deg to the right of it); with no relative motion
+    t* = 0 and ``p`` is the direction of ``b`` (``fallback`` if b = 0). ``|b|`` is the minimum
+    horizontal distance over the window (|r(t)| is convex).
+    """
+    vv = np.einsum("ij,ij->i", vrel_m_s, vrel_m_s)
+    moving = vv > 1e-6
+    t_star = np.where(moving, np.clip(-np.einsum("ij,ij->i", r0_m, vrel_m_s)
+                                      / np.where(moving, vv, 1.0), t_lo_s, t_hi_s), 0.0)
+    b = r0_m + vrel_m_s * t_star[:, None]
+    vn = np.sqrt(np.where(moving, vv, 1.0))
+    p_rel = np.stack([-vrel_m_s[:, 1] / vn, vrel_m_s[:, 0] / vn], axis=1)
+    bn = np.hypot(b[:, 0], b[:, 1])
+    p_still = np.where((bn > 1e-9)[:, None], b / np.maximum(bn, 1e-9)[:, None], fallback)
+    return t_star, b, np.where(moving[:, None], p_rel, p_still)
+
+
 def min_surface_distance(pos_m: np.ndarray, obstacles: ObstacleSet) -> np.ndarray:
     """(N, M) distances (m) from aircraft positions (N, 3) to every obstacle's threat surface.
 

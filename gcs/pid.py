@@ -8,7 +8,9 @@
   formed (so the I-term is in output units: gain changes by a fuzzy scheduler never make the
   output jump, and a hand-over is exact on the next step).
 - Anti-windup: conditional integration. An increment is refused when it would push further
-  into a saturated channel, a saturated output, or past ``|I| <= i_limit``.
+  into a saturated channel, a saturated output, or past ``|I| <= i_limit``, and while the
+  error is outside ``i_zone`` (integral action only near the set point: a large step does not
+  charge the integrator on the way).
 - Derivative: of the error rate ``ec``, either supplied by the caller (derivative on
   measurement, e.g. relative velocities: no set-point kick) or estimated by a first-order
   filtered difference (time constant ``d_filter_tau_s``); the raw difference is clipped to
@@ -30,7 +32,8 @@ from mission.configio import rng
 @dataclass(frozen=True, kw_only=True)
 class PIDChannelConfig:
     """One channel. Units: output unit per error unit (kp), per error unit-second (ki), per
-    error unit/s (kd); limits in output units; ``rate_limit`` in error units/s."""
+    error unit/s (kd); limits and ``i_limit`` in output units; ``rate_limit`` in error
+    units/s; ``i_zone`` (error units): integrate only while |e| <= i_zone (None: always)."""
 
     kp: float = field(metadata=rng(0.0, None))
     ki: float = field(default=0.0, metadata=rng(0.0, None))
@@ -38,6 +41,7 @@ class PIDChannelConfig:
     out_min: float
     out_max: float
     i_limit: float | None = field(default=None, metadata=rng(0.0, None))
+    i_zone: float | None = field(default=None, metadata=rng(0.0, None, lo_open=True))
     d_filter_tau_s: float = field(default=0.2, metadata=rng(0.0, None))
     rate_limit: float = field(metadata=rng(0.0, None, lo_open=True))
 
@@ -82,6 +86,7 @@ class PIDBank:
         self.i_bound = np.array([c.i_bound for c in channels])
         self.tau_s = np.array([c.d_filter_tau_s for c in channels])
         self.rate_limit = np.array([c.rate_limit for c in channels])
+        self.i_zone = np.array([np.inf if c.i_zone is None else c.i_zone for c in channels])
         self.out_min = np.asarray(out_min, dtype=np.float64)
         self.out_max = np.asarray(out_max, dtype=np.float64)
         self.handover_order = tuple(tuple(int(j) for j in o) for o in handover_order)
@@ -155,7 +160,7 @@ class PIDBank:
         lo = (ch_raw <= self.ch_min) | (out_raw <= self.out_min)[:, self.out_index]
         new = self.integ + d_i
         blocked = ((d_i > 0) & (hi | (new > self.i_bound))) | (
-            (d_i < 0) & (lo | (new < -self.i_bound)))
+            (d_i < 0) & (lo | (new < -self.i_bound))) | (np.abs(e) > self.i_zone)
         self.integ = np.where(blocked, self.integ, new)
         return out
 

@@ -165,36 +165,39 @@ class GroundStation:
         if leader is None:
             return
         states = {sid: self.trackers[sid].predict(t) for sid in self.links}
-        bias = self.avoidance.leader_bias(states, self.traffic, t) if self.avoidance else (0.0, 0.0)
-        lead_cmd = self.leader.update(leader, self.period_s, *bias)
-        self._send(self.leader_sysid, leader, lead_cmd, t)
-
         fid = self.knowledge.formation_at(t)
         slots = self.knowledge.formations[fid]
         ids = self.follower_ids
         n = len(ids)
-        if n == 0:
-            return
         fs = [states[s] for s in ids]
-        ok = np.array([f is not None and not self.status[s].lost for s, f in zip(ids, fs)])
+        ok = np.array([f is not None and not self.status[s].lost for s, f in zip(ids, fs)],
+                      dtype=bool)
         dx = np.array([slots[s].dx_m for s in ids])
         dy = np.array([slots[s].dy_m for s in ids])
         dh = np.array([slots[s].dh_m for s in ids])
+        course_bias = h_bias = 0.0
         if self.avoidance is not None:
-            ddx, ddy, ddh = self.avoidance.slot_bias(leader, states, ids, (dx, dy, dh),
-                                                     self.traffic, t)
-            dx, dy, dh = dx + ddx, dy + ddy, dh + ddh
+            b = self.avoidance.update(leader, states, ids, (dx, dy, dh), self.traffic, t)
+            course_bias, h_bias = b.leader_course_rad, b.leader_h_m
+            dx, dy, dh = dx + b.ddx_m, dy + b.ddy_m, dh + b.ddh_m
+        lead_cmd = self.leader.update(leader, self.period_s, course_bias, h_bias)
+        self._send(self.leader_sysid, leader, lead_cmd, t)
+        if n == 0:
+            return
         E = np.zeros((n, N_ERRORS))
-        for i, f in enumerate(fs):
-            if f is None:
-                continue
+        have = np.array([f is not None for f in fs])
+        if have.any():
+            cols = np.array([(f.x_m, f.y_m, f.h_m, f.speed_m_s, f.gamma_rad, f.chi_rad, f.mu_rad)
+                             for f in fs if f is not None]).T
             ex, ey, ez = slot_error(leader.x_m, leader.y_m, leader.h_m, leader.chi_rad,
-                                    f.x_m, f.y_m, f.h_m, dx[i], dy[i], dh[i])
-            E[i] = (ex, ey, ez, leader.speed_m_s - f.speed_m_s, leader.gamma_rad - f.gamma_rad,
-                    wrap_pi(leader.chi_rad - f.chi_rad), leader.mu_rad - f.mu_rad)
+                                    cols[0], cols[1], cols[2], dx[have], dy[have], dh[have])
+            e_chi = (leader.chi_rad - cols[5] + np.pi) % (2.0 * np.pi) - np.pi
+            E[have] = np.column_stack((ex, ey, ez, leader.speed_m_s - cols[3],
+                                       leader.gamma_rad - cols[4], e_chi,
+                                       leader.mu_rad - cols[6]))
         for i, s in enumerate(ids):
             if ok[i] and s not in self._engaged:
-                self._engage(i, s, fs[i])
+                self._engage(i, s, fs[i], E)
         out = self.controller.update(E, self.period_s)
         self.last_errors = E
         for i, s in enumerate(ids):
@@ -205,14 +208,14 @@ class GroundStation:
         if self.recorder is not None:
             self.recorder.record(t, states, E, ids, self.last_commands, fid)
 
-    def _engage(self, i: int, sysid: int, f: AircraftState) -> None:
+    def _engage(self, i: int, sysid: int, f: AircraftState, errors: np.ndarray) -> None:
         """Bumpless take-over of follower ``i``: its current alpha/thrust/bank."""
         last = self.last_commands.get(sysid)
         thrust = last.thrust if last else self.cfg.leader.trim_thrust
         current = np.array([f.alpha_rad, thrust, f.mu_rad])
         mask = np.zeros(len(self.follower_ids), dtype=bool)
         mask[i] = True
-        self.controller.handover(current, mask)
+        self.controller.handover(current, mask, errors=errors)
         self._engaged.add(sysid)
 
     def _send(self, sysid: int, s: AircraftState, cmd: WindCommand, t: float) -> None:

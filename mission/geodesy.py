@@ -9,7 +9,9 @@ model, while horizontal positions stay exact on the WGS-84 ellipsoid.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
+from functools import cached_property
 
 import pymap3d
 
@@ -22,11 +24,27 @@ class GeoOrigin:
     lon_deg: float = 121.5
     alt_m: float = 0.0
 
+    @cached_property
+    def _frame(self) -> tuple:
+        """Origin ECEF (m) and the ECEF->ENU rotation terms, computed once per origin."""
+        x0, y0, z0 = pymap3d.geodetic2ecef(self.lat_deg, self.lon_deg, self.alt_m)
+        lat, lon = math.radians(self.lat_deg), math.radians(self.lon_deg)
+        return (float(x0), float(y0), float(z0), math.sin(lat), math.cos(lat), math.sin(lon),
+                math.cos(lon))
+
     def to_local(self, lat_deg, lon_deg, alt_m):
-        """(lat, lon, alt) -> (x_north_m, y_east_m, h_up_m); accepts floats or numpy arrays."""
-        e, n, _u = pymap3d.geodetic2enu(lat_deg, lon_deg, self.alt_m, self.lat_deg,
-                                        self.lon_deg, self.alt_m)
-        if hasattr(n, "shape") and n.shape == ():
+        """(lat, lon, alt) -> (x_north_m, y_east_m, h_up_m); accepts floats or numpy arrays.
+
+        pymap3d's geodetic2enu, with the origin's ECEF position and rotation cached (this runs
+        for every telemetry sample).
+        """
+        x0, y0, z0, slat, clat, slon, clon = self._frame
+        x, y, z = pymap3d.geodetic2ecef(lat_deg, lon_deg, self.alt_m)
+        dx, dy, dz = x - x0, y - y0, z - z0
+        t = clon * dx + slon * dy
+        e = -slon * dx + clon * dy
+        n = -slat * t + clat * dz
+        if not hasattr(n, "shape") or n.shape == ():
             return float(n), float(e), float(alt_m - self.alt_m)
         return n, e, alt_m - self.alt_m
 

@@ -212,23 +212,33 @@ class OnboardModel:
         )
 
     def alpha_for_lift(self, cl: float, mach: float) -> float:
-        """Angle of attack (rad) giving lift coefficient ``cl`` at ``mach`` (linear branch).
+        """Angle of attack (rad) giving lift coefficient ``cl`` at ``mach``.
 
-        Inverts the CLalpha table between -0.349 and 0.559 rad (its monotonic part) by bisection
-        on the segment; the model's ``lift_scale`` mismatch knob is applied here.
+        Exact inverse of the CLalpha table (linear in alpha between breakpoints, interpolated
+        in Mach) on its monotonic branch, -0.349..0.559 rad; clamped outside it. The model's
+        ``lift_scale`` mismatch knob is applied here.
         """
         tab = self.data.cl_alpha
         target = cl / self.lift_scale
-        lo, hi = -0.349, 0.559
-        f_lo, f_hi = tab(lo, mach), tab(hi, mach)
-        if target <= f_lo:
-            return lo
-        if target >= f_hi:
-            return hi
-        for _ in range(30):
-            mid = 0.5 * (lo + hi)
-            if tab(mid, mach) < target:
-                lo = mid
-            else:
-                hi = mid
-        return 0.5 * (lo + hi)
+        ys = tab.ys
+        if mach <= ys[0]:
+            j, w = 0, 0.0
+        elif mach >= ys[-1]:
+            j, w = len(ys) - 2, 1.0
+        else:
+            j = bisect.bisect_right(ys, mach) - 1
+            w = (mach - ys[j]) / (ys[j + 1] - ys[j])
+        xs = tab.xs
+        lo_col, hi_col = tab.rows[j].ys, tab.rows[min(j + 1, len(ys) - 1)].ys
+        prev_x = prev_c = None
+        for k, x in enumerate(xs):
+            if x > 0.559 + 1e-9:
+                break
+            c = (1.0 - w) * lo_col[k] + w * hi_col[k]
+            if prev_x is not None and x >= -0.349 - 1e-9 and c >= target:
+                return prev_x + (target - prev_c) * (x - prev_x) / (c - prev_c)
+            if x >= -0.349 - 1e-9:
+                if prev_x is None and c >= target:
+                    return x
+                prev_x, prev_c = x, c
+        return prev_x

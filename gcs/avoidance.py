@@ -1,0 +1,108 @@
+"""The station's obstacle avoidance: the APF of :mod:`gcs.apf` fed with what the GCS knows.
+
+Static obstacles come from the downloaded FENCE (``knowledge.static_obstacles``), moving ones
+from ADS-B traffic ``{icao: (t_s, x, y, h, vn, ve)}`` (a ground-to-reported-altitude cylinder of
+``traffic_radius_m``, advanced to the tick time), the other aircraft from their states. Each
+tick gives the leader a course bias and every follower a slot displacement.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from .apf import Apf
+from .obstacles import ObstacleSet, moving_obstacles, static_obstacles, track_axes
+
+
+@dataclass(frozen=True)
+class AvoidanceBias:
+    """Leader course bias (rad) and altitude bias (m); follower slot shifts (m, track frame)."""
+
+    leader_course_rad: float
+    leader_h_m: float
+    ddx_m: np.ndarray
+    ddy_m: np.ndarray
+    ddh_m: np.ndarray
+
+
+class StationAvoidance:
+    """Avoidance for :class:`gcs.station.GroundStation`: one :meth:`update` per guidance tick.
+
+    Static obstacles from the downloaded FENCE (``knowledge.static_obstacles``), moving ones from
+    ADS-B traffic ``{icao: (t_s, x, y, h, vn, ve)}`` (a ground-to-reported-altitude cylinder of
+    ``traffic_radius_m``, advanced to the tick time), the other aircraft from their states.
+    Followers' paths are their slot references moving with the leader; the leader's path is its
+    position moving along the course to the next route point.
+    """
+
+    def __init__(self, apf: Apf, knowledge, mode: str, leader_cfg=None,
+                 traffic_radius_m: float = 150.0, traffic_safe_m: float = 30.0):
+        self.apf, self.knowledge, self.mode, self.leader_cfg = apf, knowledge, mode, leader_cfg
+        self.static = ObstacleSet.concat(*(
+            static_obstacles(o.x_m, o.y_m, o.threat_radius_m, o.height_m, o.safe_distance_m,
+                             ident=[k + 1]) for k, o in enumerate(knowledge.static_obstacles)))
+        self.traffic_radius_m, self.traffic_safe_m = traffic_radius_m, traffic_safe_m
+
+    def _evaluate(self, leader, states: dict, ids, slots, traffic: dict, t: float):
+        sys_ids = [leader.sysid] + [s for s in ids if states.get(s) is not None]
+        st = [leader] + [states[s] for s in sys_ids[1:]]
+        pos = np.array([(s.x_m, s.y_m, s.h_m) for s in st])
+        vel = np.array([(s.vn_m_s, s.ve_m_s, -s.vd_m_s) for s in st])
+        chi_l = leader.chi_rad
+        for wp in self.knowledge.route:
+            dxy = np.array([wp.x_m - leader.x_m, wp.y_m - leader.y_m])
+            if np.hypot(*dxy) > wp.acceptance_radius_m and dxy @ vel[0, :2] > 0:
+                chi_l = math.atan2(dxy[1], dxy[0])
+                break
+        t_hat, n_hat = track_axes(leader.chi_rad)
+        dx, dy, dh = (np.asarray(a, dtype=float) for a in slots)
+        k = np.array([list(ids).index(s) for s in sys_ids[1:]], dtype=int)
+        path = pos.copy()
+        path[1:, :2] = pos[0, :2] + t_hat * dx[k, None] + n_hat * dy[k, None]
+        path[1:, 2] = pos[0, 2] + dh[k]
+        v_l = math.hypot(vel[0, 0], vel[0, 1])
+        pvel = np.tile(vel[0], (len(st), 1))
+        pvel[0, :2] = v_l * np.array([math.cos(chi_l), math.sin(chi_l)])
+        course = np.r_[chi_l, np.full(len(st) - 1, leader.chi_rad)]
+        hint = np.r_[0.0, np.sign(dy[k])]
+        movers = [v for v in traffic.values()]
+        mov = ObstacleSet.empty() if not movers else moving_obstacles(
+            [m[1] + m[4] * (t - m[0]) for m in movers], [m[2] + m[5] * (t - m[0]) for m in movers],
+            [m[4] for m in movers], [m[5] for m in movers], self.traffic_radius_m,
+            [m[3] for m in movers], self.traffic_safe_m, ident=np.arange(100, 100 + len(movers)))
+        goal = self.knowledge.route[-1] if self.knowledge.route else None
+        goal_m = None if goal is None else np.array([goal.x_m, goal.y_m, goal.h_m])
+        cmd = self.apf.commands(pos, vel, ObstacleSet.concat(self.static, mov), goal_m=goal_m,
+                                path_pos_m=path, path_vel_m_s=pvel, ref_course_rad=course,
+                                side_hint=hint, mode=self.mode)
+        return cmd, {s: n for n, s in enumerate(sys_ids)}
+
+    def update(self, leader, states: dict, ids, slots, traffic: dict, t: float) -> AvoidanceBias:
+        """One evaluation per guidance tick, for the leader and every follower."""
+        cmd, index = self._evaluate(leader, states, ids, slots, traffic, t)
+        lat = float(cmd.lateral_m[0])
+        lc = self.leader_cfg
+        if lc is not None:
+            # inverse of the leader's cross-track law: it settles on the displaced line
+            course = (math.radians(lc.max_intercept_deg) * (2 / math.pi)
+                      * math.atan(lc.cross_track_gain_1_m * lat))
+        else:
+            course = math.atan2(lat, self.apf.cfg.limits.course_lookahead_m)
+        ddx, ddy = np.zeros(len(ids)), np.zeros(len(ids))
+        for n, s in enumerate(ids):
+            if s in index:
+                ddx[n], ddy[n] = cmd.along_m[index[s]], cmd.lateral_m[index[s]]
+        return AvoidanceBias(course, 0.0, ddx, ddy, np.zeros(len(ids)))
+
+
+def make_avoidance(mode: str, knowledge, gcs_cfg=None) -> StationAvoidance | None:
+    """The station's avoidance for ``mode`` (``lookahead`` | ``paper`` | ``off`` -> None)."""
+    if mode == "off":
+        return None
+    if gcs_cfg is None:
+        return StationAvoidance(Apf(), knowledge, mode)
+    return StationAvoidance(Apf(), knowledge, mode, gcs_cfg.leader, gcs_cfg.adsb_obstacle_radius_m,
+                            gcs_cfg.adsb_obstacle_safe_distance_m)

@@ -1,0 +1,346 @@
+"""Formation controllers PID, FC (fuzzy PID) and AFFC behind one interface (SPEC section 2).
+
+Every controller maps the error matrix ``errors`` (n_followers, 7), columns in the order of
+SPEC's E = (e_x, e_y, e_z, e_V, e_gamma, e_chi, e_mu) (m, m, m, m/s, rad, rad, rad; position
+errors in the leader's track frame, x forward, y right, z up), to commands (n_followers, 3):
+``(alpha_c rad, T_c thrust 0..1, mu_c bank rad)``, vectorised over followers, per Eq. 12:
+
+    alpha_c = trim_alpha + PID_z(e_z) + PID_gamma(e_gamma)
+    T_c     = trim_T     + PID_x(e_x) + PID_V(e_V)
+    mu_c    = trim_mu    + PID_y(e_y) + PID_chi(e_chi) + PID_mu(e_mu)
+
+e_chi is its own channel summed into the bank command: for a leader flying straight,
+d(e_y)/dt ~ V e_chi, so PID_chi is the lateral damping (as PID_V is for x and PID_gamma for z).
+The trims (config ``commands``) can be replaced per call by ``feedforward`` (n, 3), e.g. an
+alpha trim raised by 1/cos(bank) in turns. Each channel is a :class:`gcs.pid.PIDBank` channel
+(own limits, conditional-integration anti-windup, filtered or supplied derivative, reset,
+bumpless hand-over); the three commands are clipped to the ``commands`` limits.
+
+FC: per channel, e* = k_e e and ec* = k_ec ec with k_e = n/e_max, k_ec = n/ec_max (n = 3, the
+half-width of the Table 1 universe) feed Table 1, whose (dKp, dKi, dKd) in [-3, 3] are scaled
+by k_u = u_max/n (u_max = dkp_max, dki_max, dkd_max) and added to the base gains (floored at 0).
+AFFC: FC whose k_e, k_ec are multiplied, and k_u divided, by the Table 2 factor f(k_e0 e,
+k_ec0 ec) evaluated with the nominal factors; f is about 1.53 near zero error, 0.47 for large
+|e| and |ec| (config/fuzzy/table2_factor.yaml).
+"""
+
+from __future__ import annotations
+
+import abc
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Literal
+
+import numpy as np
+
+from gcs.fuzzy import FuzzyTable, load_table
+from gcs.pid import PIDBank, PIDChannelConfig, _mask
+from mission.configio import config_path, load_yaml, rng
+
+CHANNELS = ("x", "y", "z", "v", "gamma", "chi", "mu")   # columns of the error matrix
+COMMANDS = ("alpha_rad", "thrust", "bank_rad")           # columns of the command matrix
+CHANNEL_COMMAND = (1, 2, 0, 1, 0, 2, 2)                  # command fed by each channel
+HANDOVER_ORDER = ((2, 4), (0, 3), (1, 5, 6))             # I-terms that absorb a hand-over
+CONTROLLER_DIR = config_path("controllers")
+
+
+@dataclass(frozen=True, kw_only=True)
+class CommandLimit:
+    """Trim (default bias) and limits of one command, in its unit."""
+
+    trim: float
+    min: float
+    max: float
+
+    def __post_init__(self) -> None:
+        if not (self.min < self.max and self.min <= self.trim <= self.max):
+            raise ValueError("need min < max and min <= trim <= max")
+
+
+@dataclass(frozen=True, kw_only=True)
+class CommandLimits:
+    alpha_rad: CommandLimit
+    thrust: CommandLimit
+    bank_rad: CommandLimit
+
+    def as_tuple(self) -> tuple[CommandLimit, CommandLimit, CommandLimit]:
+        return (self.alpha_rad, self.thrust, self.bank_rad)
+
+
+@dataclass(frozen=True, kw_only=True)
+class PIDChannels:
+    """One PID channel per error component (units in config/controllers/pid.yaml)."""
+
+    x: PIDChannelConfig
+    y: PIDChannelConfig
+    z: PIDChannelConfig
+    v: PIDChannelConfig
+    gamma: PIDChannelConfig
+    chi: PIDChannelConfig
+    mu: PIDChannelConfig
+
+    def as_tuple(self) -> tuple[PIDChannelConfig, ...]:
+        return tuple(getattr(self, c) for c in CHANNELS)
+
+
+@dataclass(frozen=True, kw_only=True)
+class PIDConfig:
+    description: str = ""
+    commands: CommandLimits
+    channels: PIDChannels
+
+
+@dataclass(frozen=True, kw_only=True)
+class FuzzyChannelConfig:
+    """Quantisation ranges (error units, error units/s) and gain-correction ranges u_max."""
+
+    e_max: float = field(metadata=rng(0.0, None, lo_open=True))
+    ec_max: float = field(metadata=rng(0.0, None, lo_open=True))
+    dkp_max: float = field(metadata=rng(0.0, None))
+    dki_max: float = field(metadata=rng(0.0, None))
+    dkd_max: float = field(metadata=rng(0.0, None))
+
+
+@dataclass(frozen=True, kw_only=True)
+class FuzzyChannels:
+    x: FuzzyChannelConfig
+    y: FuzzyChannelConfig
+    z: FuzzyChannelConfig
+    v: FuzzyChannelConfig
+    gamma: FuzzyChannelConfig
+    chi: FuzzyChannelConfig
+    mu: FuzzyChannelConfig
+
+    def as_tuple(self) -> tuple[FuzzyChannelConfig, ...]:
+        return tuple(getattr(self, c) for c in CHANNELS)
+
+
+@dataclass(frozen=True, kw_only=True)
+class FCConfig:
+    """Fuzzy PID: base PID file and Table 1 file (paths relative to this file's folder)."""
+
+    description: str = ""
+    pid_config: str = "pid.yaml"
+    gain_table: str = "../fuzzy/table1_pid_gains.yaml"
+    channels: FuzzyChannels
+
+
+@dataclass(frozen=True, kw_only=True)
+class AFFCConfig:
+    """AFFC: an FC file plus the Table 2 file (paths relative to this file's folder)."""
+
+    description: str = ""
+    fc_config: str = "fc.yaml"
+    factor_table: str = "../fuzzy/table2_factor.yaml"
+    adapt_k_u: bool = True      # divide k_u by the factor (SPEC); False: adapt k_e, k_ec only
+
+
+def _resolve(base_file: Path, ref: str) -> Path:
+    p = Path(ref)
+    return p if p.is_absolute() else (base_file.parent / p).resolve()
+
+
+def load_pid_config(path: str | Path | None = None) -> PIDConfig:
+    return load_yaml(PIDConfig, path or CONTROLLER_DIR / "pid.yaml")
+
+
+def load_fc_config(path: str | Path | None = None) -> tuple[FCConfig, PIDConfig, FuzzyTable]:
+    """FC config with the base PID config and the compiled Table 1 it references."""
+    p = Path(path or CONTROLLER_DIR / "fc.yaml")
+    fc = load_yaml(FCConfig, p)
+    return fc, load_pid_config(_resolve(p, fc.pid_config)), load_table(_resolve(p, fc.gain_table))
+
+
+def _as_errors(errors: np.ndarray, n: int) -> np.ndarray:
+    e = np.asarray(errors, dtype=np.float64)
+    if e.shape != (n, len(CHANNELS)):
+        raise ValueError(f"errors must have shape ({n}, {len(CHANNELS)}), got {e.shape}")
+    return e
+
+
+class FormationController(abc.ABC):
+    """Common interface: ``update`` / ``reset`` / ``handover``, vectorised over followers."""
+
+    kind: str = ""
+
+    def __init__(self, n_followers: int, pid: PIDConfig):
+        self.n_followers = int(n_followers)
+        self.config = pid
+        lim = pid.commands.as_tuple()
+        self.trim = np.array([c.trim for c in lim])
+        self.bank = PIDBank(self.n_followers, pid.channels.as_tuple(), CHANNEL_COMMAND,
+                            [c.min for c in lim], [c.max for c in lim], HANDOVER_ORDER)
+        shape = (self.n_followers, len(CHANNELS))
+        self.last_gains = tuple(np.broadcast_to(k, shape)
+                                for k in (self.bank.kp0, self.bank.ki0, self.bank.kd0))
+        self.last_outputs = np.tile(self.trim, (self.n_followers, 1))
+        self._pending = np.zeros(self.n_followers, dtype=bool)        # deferred hand-overs
+        self._pending_target = np.zeros((self.n_followers, 3))
+
+    @abc.abstractmethod
+    def gains(self, e: np.ndarray, ec: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(kp, ki, kd), each (n, 7), scheduled at errors ``e`` and rates ``ec``."""
+
+    def _bias(self, feedforward: np.ndarray | None) -> np.ndarray:
+        if feedforward is None:
+            return self.trim
+        ff = np.asarray(feedforward, dtype=np.float64)
+        return np.where(np.isfinite(ff), ff, self.trim)
+
+    def update(self, errors: np.ndarray, dt_s: float, *, error_rates: np.ndarray | None = None,
+               feedforward: np.ndarray | None = None) -> np.ndarray:
+        """Commands (n, 3) = (alpha_c rad, T_c 0..1, mu_c rad) for ``errors`` (n, 7).
+
+        ``dt_s`` (s) is the time since the previous call. ``error_rates`` (n, 7, error units/s;
+        NaN = not known) replaces the filtered difference where finite. ``feedforward`` (n, 3)
+        replaces the configured trims where finite. Rows with a non-finite error give NaN
+        commands and leave their state untouched.
+        """
+        e = _as_errors(errors, self.n_followers)
+        bad = ~np.isfinite(e).all(axis=1)
+        snap = self.bank.snapshot() if bad.any() else None
+        if snap is not None:
+            e = np.where(bad[:, None], 0.0, e)
+        pend = self._pending & ~bad
+        if pend.any():
+            self.bank.prime(e, pend)
+        ec = self.bank.update_rate(e, float(dt_s), error_rates)
+        kp, ki, kd = self.gains(e, ec)
+        self.last_gains = (kp, ki, kd)
+        bias = self._bias(feedforward)
+        if pend.any():
+            self.bank.handover(self._pending_target, e, ec, kp, kd, bias, pend)
+            self._pending[pend] = False
+        out = self.bank.compute(e, ec, kp, ki, kd, bias, float(dt_s))
+        if snap is not None:
+            self.bank.restore_rows(snap, bad)
+            out[bad] = np.nan
+        self.last_outputs = out
+        return out
+
+    def reset(self, mask: np.ndarray | None = None) -> None:
+        """Clear integrators, derivative state and pending hand-overs in ``mask`` (default all)."""
+        self.bank.reset(mask)
+        self._pending[_mask(mask, self.n_followers)] = False
+
+    def handover(self, current_outputs: np.ndarray, mask: np.ndarray | None = None, *,
+                 errors: np.ndarray | None = None, error_rates: np.ndarray | None = None,
+                 feedforward: np.ndarray | None = None) -> None:
+        """Bumpless transfer of the followers in ``mask`` (default all) at ``current_outputs``.
+
+        ``current_outputs``: (n, 3) or (3,) commands in force (alpha rad, thrust, bank rad).
+        Without ``errors`` the transfer completes on the next :meth:`update`, which returns
+        ``current_outputs`` for these followers whatever errors it gets (derivative restarted
+        there at zero rate, or at its ``error_rates``). With ``errors`` (n, 7) it completes now
+        and an update with these errors (and the same ``feedforward``) returns them. Exact
+        within the limits; integrators are set, nothing else changes.
+        """
+        rows = _mask(mask, self.n_followers)
+        target = np.broadcast_to(np.asarray(current_outputs, dtype=np.float64),
+                                 (self.n_followers, 3))
+        if errors is None:
+            self._pending[rows] = True
+            self._pending_target[rows] = target[rows]
+            return
+        e = np.where(rows[:, None], _as_errors(errors, self.n_followers), self.bank.e_prev)
+        self.bank.prime(e, rows)
+        ec = self.bank.ec_filt.copy()
+        if error_rates is not None:
+            r = np.asarray(error_rates, dtype=np.float64)
+            ec = np.where(np.isfinite(r), np.clip(r, -self.bank.rate_limit,
+                                                  self.bank.rate_limit), ec)
+        kp, _, kd = self.gains(e, ec)
+        self.bank.handover(target, e, ec, kp, kd, self._bias(feedforward), rows)
+        self._pending[rows] = False
+
+
+class PIDController(FormationController):
+    """Eq. 12 with fixed base gains."""
+
+    kind = "pid"
+
+    def gains(self, e, ec):
+        shape = (self.n_followers, len(CHANNELS))
+        b = self.bank
+        return (np.broadcast_to(b.kp0, shape), np.broadcast_to(b.ki0, shape),
+                np.broadcast_to(b.kd0, shape))
+
+
+class FCController(FormationController):
+    """Fuzzy PID: Table 1 corrections on top of the base gains."""
+
+    kind = "fc"
+
+    def __init__(self, n_followers: int, pid: PIDConfig, fc: FCConfig, gain_table: FuzzyTable):
+        super().__init__(n_followers, pid)
+        if gain_table.output_names != ("dkp", "dki", "dkd"):
+            raise ValueError("the gain table must have outputs dkp, dki, dkd")
+        self.fc_config = fc
+        self.gain_table = gain_table
+        self.levels = float(max(abs(v) for v in gain_table.e_range))   # n = 3
+        ch = fc.channels.as_tuple()
+        self.k_e0 = self.levels / np.array([c.e_max for c in ch])
+        self.k_ec0 = self.levels / np.array([c.ec_max for c in ch])
+        self.k_u0 = np.array([[c.dkp_max, c.dki_max, c.dkd_max] for c in ch]) / self.levels
+
+    def scales(self, e: np.ndarray, ec: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(k_e (n, 7), k_ec (n, 7), k_u (n, 7, 3)) at (e, ec): fixed for FC."""
+        shape = e.shape
+        return (np.broadcast_to(self.k_e0, shape), np.broadcast_to(self.k_ec0, shape),
+                np.broadcast_to(self.k_u0, shape + (3,)))
+
+    def gains(self, e, ec):
+        k_e, k_ec, k_u = self.scales(e, ec)
+        d = self.gain_table.evaluate(k_e * e, k_ec * ec) * k_u            # (n, 7, 3)
+        b = self.bank
+        return (np.maximum(b.kp0 + d[..., 0], 0.0), np.maximum(b.ki0 + d[..., 1], 0.0),
+                np.maximum(b.kd0 + d[..., 2], 0.0))
+
+
+class AFFCController(FCController):
+    """FC whose k_e, k_ec (times f) and k_u (divided by f) adapt through Table 2."""
+
+    kind = "affc"
+
+    def __init__(self, n_followers: int, pid: PIDConfig, fc: FCConfig, gain_table: FuzzyTable,
+                 affc: AFFCConfig, factor_table: FuzzyTable):
+        super().__init__(n_followers, pid, fc, gain_table)
+        if factor_table.n_outputs != 1:
+            raise ValueError("the factor table must have one output")
+        self.affc_config = affc
+        self.factor_table = factor_table
+        self.last_factor = np.ones((self.n_followers, len(CHANNELS)))
+
+    def factor(self, e: np.ndarray, ec: np.ndarray) -> np.ndarray:
+        """Table 2 factor (n, 7) from the nominally quantised (e, ec)."""
+        return self.factor_table.evaluate(self.k_e0 * e, self.k_ec0 * ec)[..., 0]
+
+    def scales(self, e, ec):
+        f = self.factor(e, ec)
+        self.last_factor = f
+        k_u = self.k_u0 / f[..., None] if self.affc_config.adapt_k_u else \
+            np.broadcast_to(self.k_u0, f.shape + (3,))
+        return self.k_e0 * f, self.k_ec0 * f, k_u
+
+
+def make_controller(kind: Literal["pid", "fc", "affc"], n_followers: int,
+                    path: str | Path | None = None) -> FormationController:
+    """Build a controller from ``path`` (default config/controllers/<kind>.yaml)."""
+    if kind == "pid":
+        return PIDController(n_followers, load_pid_config(path))
+    if kind == "fc":
+        fc, pid, table1 = load_fc_config(path)
+        return FCController(n_followers, pid, fc, table1)
+    if kind == "affc":
+        p = Path(path or CONTROLLER_DIR / "affc.yaml")
+        affc = load_yaml(AFFCConfig, p)
+        fc, pid, table1 = load_fc_config(_resolve(p, affc.fc_config))
+        return AFFCController(n_followers, pid, fc, table1, affc,
+                              load_table(_resolve(p, affc.factor_table)))
+    raise ValueError(f"unknown controller kind {kind!r} (pid, fc, affc)")
+
+
+__all__ = ["AFFCConfig", "AFFCController", "CHANNELS", "COMMANDS", "CommandLimit",
+           "CommandLimits", "FCConfig", "FCController", "FormationController",
+           "FuzzyChannelConfig", "PIDConfig", "PIDController", "load_fc_config",
+           "load_pid_config", "make_controller"]
