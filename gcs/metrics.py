@@ -9,6 +9,8 @@ position relative to the leader, r(t), which moves from the old slot r0 to the n
 - overshoot: largest excursion past r1 as % of |step| (0 if none; null if no step);
 - steady-state error e_ss: mean |r - r1| over [t_c + 90 s, t_c + 100 s] (the paper's
   [140, 150] s for its change at 50 s, before the first obstacle); null if the run is shorter.
+All four are judged on [t_c, t_c + 100 s] only, so that the later obstacle passage (where the
+APF displaces the slots on purpose) does not count as a failure to settle.
 Distances: between every pair of aircraft (3-D), and from every aircraft to every obstacle's
 threat surface (horizontal distance to the axis minus threat radius while below the top;
 above it, the distance to the top disc's edge). Obstacles are numbered static first, then
@@ -26,8 +28,9 @@ ESS_WINDOW_S = (90.0, 100.0)
 
 
 def step_response(t: np.ndarray, r: np.ndarray, t_c: float, r0: float, r1: float) -> dict:
+    """Rise/settling/overshoot/e_ss of one axis, judged on [t_c, t_c + 100 s]."""
     step = r1 - r0
-    after = t >= t_c
+    after = (t >= t_c) & (t <= t_c + ESS_WINDOW_S[1] + 1e-6)
     tt, rr = t[after] - t_c, r[after]
     e_ss = None
     lo, hi = ESS_WINDOW_S

@@ -74,6 +74,7 @@ class GroundStation:
         self.events: list[tuple[float, str]] = []
         self._engaged: set[int] = set()
         self.tap = None  # callable(msg, sysid, incoming: bool): tlog, forwarding
+        self.alpha_trim_rad = getattr(controller, "trim", (0.032,))[0] if controller else 0.032
 
     # -- input ------------------------------------------------------------------------------
     def ingest(self, now_s: float) -> None:
@@ -185,20 +186,33 @@ class GroundStation:
         if n == 0:
             return
         E = np.zeros((n, N_ERRORS))
-        have = np.array([f is not None for f in fs])
+        rates = np.full((n, N_ERRORS), np.nan)  # NaN: the controller differentiates itself
+        ff = np.full((n, 3), np.nan)  # NaN: the controller's configured trim
+        have = np.array([f is not None for f in fs], dtype=bool)
         if have.any():
-            cols = np.array([(f.x_m, f.y_m, f.h_m, f.speed_m_s, f.gamma_rad, f.chi_rad, f.mu_rad)
-                             for f in fs if f is not None]).T
+            cols = np.array([(f.x_m, f.y_m, f.h_m, f.speed_m_s, f.gamma_rad, f.chi_rad, f.mu_rad,
+                              f.vn_m_s, f.ve_m_s, f.vd_m_s) for f in fs if f is not None]).T
             ex, ey, ez = slot_error(leader.x_m, leader.y_m, leader.h_m, leader.chi_rad,
                                     cols[0], cols[1], cols[2], dx[have], dy[have], dh[have])
             e_chi = (leader.chi_rad - cols[5] + np.pi) % (2.0 * np.pi) - np.pi
             E[have] = np.column_stack((ex, ey, ez, leader.speed_m_s - cols[3],
                                        leader.gamma_rad - cols[4], e_chi,
                                        leader.mu_rad - cols[6]))
+            # slot-error rates from the relative velocity in the (turning) track frame
+            c, sn = math.cos(leader.chi_rad), math.sin(leader.chi_rad)
+            dvn, dve = cols[7] - leader.vn_m_s, cols[8] - leader.ve_m_s
+            chi_dot = 9.80665 * math.tan(max(-1.3, min(1.3, leader.mu_rad))) / max(
+                leader.speed_m_s, 50.0)
+            rx, ry = dx[have] - ex, dy[have] - ey
+            rates[have, 0] = -(c * dvn + sn * dve + chi_dot * ry)
+            rates[have, 1] = -(-sn * dvn + c * dve - chi_dot * rx)
+            rates[have, 2] = -(leader.vd_m_s - cols[9])
+            # alpha trim raised with the load factor of the current bank
+            ff[have, 0] = self.alpha_trim_rad / np.maximum(np.cos(cols[6]), 0.5)
         for i, s in enumerate(ids):
             if ok[i] and s not in self._engaged:
-                self._engage(i, s, fs[i], E)
-        out = self.controller.update(E, self.period_s)
+                self._engage(i, s, fs[i], E, rates, ff)
+        out = self.controller.update(E, self.period_s, error_rates=rates, feedforward=ff)
         self.last_errors = E
         for i, s in enumerate(ids):
             if not ok[i]:
@@ -208,14 +222,15 @@ class GroundStation:
         if self.recorder is not None:
             self.recorder.record(t, states, E, ids, self.last_commands, fid)
 
-    def _engage(self, i: int, sysid: int, f: AircraftState, errors: np.ndarray) -> None:
+    def _engage(self, i: int, sysid: int, f: AircraftState, errors: np.ndarray,
+                rates: np.ndarray, ff: np.ndarray) -> None:
         """Bumpless take-over of follower ``i``: its current alpha/thrust/bank."""
         last = self.last_commands.get(sysid)
         thrust = last.thrust if last else self.cfg.leader.trim_thrust
         current = np.array([f.alpha_rad, thrust, f.mu_rad])
         mask = np.zeros(len(self.follower_ids), dtype=bool)
         mask[i] = True
-        self.controller.handover(current, mask, errors=errors)
+        self.controller.handover(current, mask, errors=errors, error_rates=rates, feedforward=ff)
         self._engaged.add(sysid)
 
     def _send(self, sysid: int, s: AircraftState, cmd: WindCommand, t: float) -> None:

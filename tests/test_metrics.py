@@ -1,0 +1,42 @@
+"""Metric definitions (SPEC section 2) against analytic responses."""
+
+import numpy as np
+from numpy.testing import assert_allclose
+
+from gcs.metrics import cylinder_distance, step_response
+
+
+def test_first_order_step_response():
+    t = np.arange(0.0, 300.0, 0.02)
+    tau = 5.0
+    r = np.where(t < 50, -1000.0, -1000.0 + 500.0 * (1 - np.exp(-(t - 50) / tau)))
+    m = step_response(t, r, 50.0, -1000.0, -500.0)
+    assert_allclose(m["rise_time_s"], tau * np.log(10), atol=0.03)
+    assert_allclose(m["settling_time_s"], tau * np.log(50), atol=0.03)
+    assert m["overshoot_pct"] == 0.0
+    assert m["steady_state_error_m"] < 1e-6
+
+
+def test_overshoot_and_never_settling():
+    t = np.arange(0.0, 200.0, 0.1)
+    r = np.where(t < 10, 0.0, 500.0 * (1 - np.exp(-(t - 10) / 3) * np.cos(0.5 * (t - 10))))
+    m = step_response(t, r, 10.0, 0.0, 500.0)
+    assert 10.0 < m["overshoot_pct"] < 30.0
+    wobble = np.where(t < 10, 0.0, 500.0 + 50 * np.sin(t))
+    assert step_response(t, wobble, 10.0, 0.0, 500.0)["settling_time_s"] is None
+
+
+def test_no_step_axis_reports_only_ess_and_short_run_has_no_ess():
+    t = np.arange(0.0, 200.0, 0.1)
+    m = step_response(t, np.full_like(t, 3.0), 50.0, 0.0, 0.0)
+    assert m["rise_time_s"] is None and m["overshoot_pct"] is None
+    assert_allclose(m["steady_state_error_m"], 3.0)
+    short = step_response(t[t < 100], np.zeros(1000), 50.0, 0.0, 500.0)
+    assert short["steady_state_error_m"] is None and short["rise_time_s"] is None
+
+
+def test_cylinder_distance_beside_and_above():
+    assert_allclose(cylinder_distance(1000.0, 0.0, 100.0, 0.0, 0.0, 200.0, 4000.0), 800.0)
+    assert_allclose(cylinder_distance(100.0, 0.0, 4300.0, 0.0, 0.0, 200.0, 4000.0), 300.0)
+    assert_allclose(cylinder_distance(600.0, 0.0, 4300.0, 0.0, 0.0, 200.0, 4000.0), 500.0)
+    assert cylinder_distance(50.0, 0.0, 100.0, 0.0, 0.0, 200.0, 4000.0) < 0
