@@ -5,7 +5,7 @@ measured from the command time t_c of the scenario's first formation change on t
 position relative to the leader, r(t), which moves from the old slot r0 to the new slot r1:
 - rise time t_r: first time r reaches 90 % of the step (null if never, or no step);
 - settling time t_s: time after which |r - r1| stays within 2 % of |step| (null if it never
-  settles, or no step);
+  settles, if it is not inside the band for the whole e_ss window, or no step);
 - overshoot: largest excursion past r1 as % of |step| (0 if none; null if no step);
 - steady-state error e_ss: mean |r - r1| over [t_c + 90 s, t_c + 100 s] (the paper's
   [140, 150] s for its change at 50 s, before the first obstacle); null if the run is shorter.
@@ -50,6 +50,8 @@ def step_response(t: np.ndarray, r: np.ndarray, t_c: float, r0: float, r1: float
         settle = None
     else:
         settle = float(tt[outside[-1] + 1])
+    if settle is not None and settle > ESS_WINDOW_S[0]:
+        settle = None  # not seen inside the band for the whole e_ss window: not settled
     finite = progress[np.isfinite(progress)]
     overshoot = float(max(0.0, finite.max() - 1.0) * 100.0) if finite.size else None
     return {"rise_time_s": rise, "settling_time_s": settle, "overshoot_pct": overshoot,

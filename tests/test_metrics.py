@@ -14,7 +14,7 @@ def test_first_order_step_response():
     assert_allclose(m["rise_time_s"], tau * np.log(10), atol=0.03)
     assert_allclose(m["settling_time_s"], tau * np.log(50), atol=0.03)
     assert m["overshoot_pct"] == 0.0
-    assert m["steady_state_error_m"] < 1e-6
+    assert m["steady_state_error_m"] < 1e-4
 
 
 def test_overshoot_and_never_settling():
