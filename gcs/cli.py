@@ -148,15 +148,21 @@ def run(args) -> int:
                 return "target_reached"
             return None
 
+        shown = {"wall": 0.0}
+
         def progress(now_s):
             if forwarder is not None:
                 forwarder.pump()
-            if int(now_s) % 10 == 0 or args.speedup > 5:
-                err = station.last_errors[:, :3]
-                worst = float(abs(err).max()) if err.size else 0.0
-                lost = [s for s, st in station.status.items() if st.lost]
-                print(f"gcs: t={now_s:7.1f} s  max offset error {worst:7.1f} m"
-                      + (f"  LOST {lost}" if lost else ""), flush=True)
+            if time.monotonic() - shown["wall"] < 5.0:
+                return
+            shown["wall"] = time.monotonic()
+            err = station.last_errors[:, :3]
+            worst = float(abs(err).max()) if err.size else 0.0
+            health = " ".join(
+                f"{s}:{'LOST' if station.status[s].lost else f'{link.health.loss_pct:.0f}%'}"
+                for s, link in sorted(links.items()))
+            print(f"gcs: t={now_s:7.1f} s  max offset error {worst:7.1f} m  links {health}",
+                  flush=True)
 
         result = fly_realtime(station, links, clock, leader, end_condition,
                               scenario.route.time_limit_s, lambda: stop["flag"], progress)

@@ -23,7 +23,8 @@ _ATTRS = ("x_m", "y_m", "h_m", "speed_m_s", "roll_rad", "pitch_rad", "yaw_rad", 
 
 
 class Recorder:
-    def __init__(self, sysids: tuple[int, ...], leader_sysid: int, every_n_ticks: int = 1):
+    def __init__(self, sysids: tuple[int, ...], leader_sysid: int, every_n_ticks: int = 1,
+                 stale_s: float = 3.0):
         self.sysids = tuple(sysids)
         self.leader = leader_sysid
         self.every = every_n_ticks
@@ -32,6 +33,7 @@ class Recorder:
                                                        "e_z", "r_x", "r_y", "r_z", "cmd_alpha",
                                                        "cmd_mu", "cmd_thrust")}
         self.follower_ids: tuple[int, ...] = ()
+        self.stale_s = stale_s  # states predicted further than this are not data: NaN
 
     def record(self, t: float, states: dict, errors: np.ndarray, follower_ids, commands: dict,
                formation_id: int) -> None:
@@ -40,6 +42,8 @@ class Recorder:
             return
         self.follower_ids = tuple(follower_ids)
         nan = float("nan")
+        states = {k: (v if v is not None and v.age_s <= self.stale_s else None)
+                  for k, v in states.items()}
         r = self.rows
         r["t"].append(t)
         r["formation"].append(formation_id)
@@ -78,5 +82,6 @@ class Recorder:
         os.close(fd)
         with open(tmp, "wb") as f:
             np.savez_compressed(f, **self.arrays())
+        os.chmod(tmp, 0o644)
         os.replace(tmp, path)
         return path

@@ -164,7 +164,18 @@ def write_json_atomic(path: Path, data: dict) -> None:
     with os.fdopen(fd, "w") as f:
         json.dump(data, f, indent=2, sort_keys=False)
         f.write("\n")
+    os.chmod(tmp, 0o644)
     os.replace(tmp, path)
+
+
+def _rounded(obj, digits: int = 4):
+    if isinstance(obj, float):
+        return round(obj, digits)
+    if isinstance(obj, dict):
+        return {k: _rounded(v, digits) for k, v in obj.items()}
+    if isinstance(obj, list):
+        return [_rounded(v, digits) for v in obj]
+    return obj
 
 
 def metrics_record(scenario, controller: str, mode: str, seed: int, result: RunResult,
@@ -177,6 +188,7 @@ def metrics_record(scenario, controller: str, mode: str, seed: int, result: RunR
                              "loss_pct": round(h.loss_pct, 3), "rtt_ms_median": h.rtt_ms_median()}
     failsafes = [{"sysid": int(text.split(":", 1)[0]), "t_s": t, "action": text.rsplit(" ", 1)[-1]}
                  for t, text in station.events if "ailsafe" in text and ":" in text]
-    return {"scenario": scenario.name, "controller": controller, "mode": mode, "seed": seed,
-            "sim_time_s": round(result.sim_time_s, 3), "wall_time_s": round(result.wall_time_s, 3),
-            "end_reason": result.end_reason, **m, "failsafe_events": failsafes, "links": links}
+    return _rounded({"scenario": scenario.name, "controller": controller, "mode": mode,
+                     "seed": seed, "sim_time_s": result.sim_time_s,
+                     "wall_time_s": result.wall_time_s, "end_reason": result.end_reason, **m,
+                     "failsafe_events": failsafes, "links": links})

@@ -20,6 +20,7 @@ SUBCOMMAND_MODULES = (
     "tools.mission_cli",
     "gcs.cli",
     "tools.sim_cli",
+    "tools.run",
 )
 
 

@@ -1,0 +1,145 @@
+"""`formation run SCENARIO`: the paper's experiment flown by real processes over real UDP.
+
+1. `formation fleet`-style: one `formation vehicle` process per aircraft (logs in the run
+   folder); the vehicles also broadcast the scenario's moving obstacles as ADS-B traffic;
+2. the scenario's mission and fence are uploaded to the leader over MAVLink (mission protocol);
+3. `formation gcs` is started as its own process on the same links, downloads the mission
+   and flies it (its progress lines are shown here);
+4. when the GCS ends (target reached / time limit) every process is stopped; on Ctrl-C, or
+   when the GCS dies, too. A vehicle that dies is reported and the run goes on without it (the
+   GCS treats its link as lost);
+5. the run folder holds metrics.json, series.npz, gcs.tlog, vehicle<N>.log and the report.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+from gcs.link import UdpLink
+from gcs.runner import GcsError, upload_scenario, wait_for_heartbeats
+from mission.protocol import MissionProtocolError
+from mission.scenario import load_scenario
+from vehicle_sim.cli import BASE_PORT
+
+from .fleet import ROOT, Fleet
+
+
+def add_parser(sub) -> argparse.ArgumentParser:
+    p = sub.add_parser(
+        "run", help="fly a scenario with real vehicle processes, the GCS and real UDP links",
+        description="Start one vehicle process per aircraft, upload the scenario's mission over "
+                    "MAVLink, start the GCS process, fly until the scenario's end condition, stop "
+                    "every process and write the run folder (metrics.json, series.npz, gcs.tlog, "
+                    "vehicle logs, report).")
+    p.add_argument("scenario", help="scenario YAML (e.g. config/missions/paper_wedge.yaml)")
+    p.add_argument("--controller", choices=("pid", "fc", "affc"),
+                   help="follower controller (default: the scenario's)")
+    p.add_argument("--apf", choices=("lookahead", "paper", "off"), help="avoidance mode")
+    p.add_argument("--speedup", type=float, default=1.0,
+                   help="simulation time per wall time for every process (default 1)")
+    p.add_argument("--seed", type=int, default=0, help="base seed (default 0)")
+    p.add_argument("--out", metavar="DIR", help="run folder (default runs/<scenario>-<controller>-<time>)")
+    p.add_argument("--forward", metavar="CONN",
+                   help="let QGroundControl/MAVProxy watch live, e.g. udpout:127.0.0.1:14550")
+    p.set_defaults(func=run)
+    return p
+
+
+def gcs_command(args, scenario_path: str, out: Path, kind: str) -> list[str]:
+    cmd = [sys.executable, "-m", "tools.cli", "gcs", "--scenario", scenario_path, "--controller",
+           kind, "--speedup", str(args.speedup), "--log", str(out), "--seed", str(args.seed)]
+    if args.apf:
+        cmd += ["--apf", args.apf]
+    if args.forward:
+        cmd += ["--forward", args.forward]
+    return cmd
+
+
+def run(args) -> int:
+    scenario = load_scenario(args.scenario)
+    kind = args.controller or scenario.guidance.controller
+    out = Path(args.out or f"runs/{scenario.name}-{kind}-{time.strftime('%Y%m%d-%H%M%S')}")
+    out.mkdir(parents=True, exist_ok=True)
+    stop = {"flag": False}
+    signal.signal(signal.SIGTERM, lambda *a: stop.update(flag=True))
+    signal.signal(signal.SIGINT, lambda *a: stop.update(flag=True))
+    fleet = Fleet(args.scenario, args.speedup, args.seed, log_dir=out)
+    gcs = None
+    code = 0
+    try:
+        fleet.start()
+        print(f"run: {len(fleet.members)} vehicles up: "
+              + ", ".join(f"{m.sysid}@{m.link.split(':', 1)[1]}" for m in fleet.members), flush=True)
+        leader = scenario.leader().sysid
+        link = UdpLink(leader, f"udpout:127.0.0.1:{BASE_PORT + leader}")
+        link.start()
+        try:
+            wait_for_heartbeats({leader: link}, 20.0)
+            upload_scenario(link, scenario)
+        finally:
+            link.close()
+        print(f"run: mission and fence uploaded to the leader (sysid {leader})", flush=True)
+        env = {**os.environ, "PYTHONPATH": str(ROOT) + os.pathsep + os.environ.get("PYTHONPATH", "")}
+        gcs = subprocess.Popen(gcs_command(args, args.scenario, out, kind), cwd=ROOT, env=env,
+                               stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+                               bufsize=1, start_new_session=True)
+        os.set_blocking(gcs.stdout.fileno(), False)
+        reported_dead: set[int] = set()
+        while gcs.poll() is None:
+            if stop["flag"]:
+                gcs.send_signal(signal.SIGTERM)
+                stop["flag"] = False
+            for line in _lines(gcs):
+                print(line, flush=True)
+            for m in fleet.dead():
+                if m.sysid not in reported_dead:
+                    reported_dead.add(m.sysid)
+                    print(f"run: vehicle {m.sysid} exited (code {m.proc.returncode}); the GCS "
+                          "flies on without it", file=sys.stderr, flush=True)
+            time.sleep(0.1)
+        for line in _lines(gcs, final=True):
+            print(line, flush=True)
+        if gcs.returncode != 0:
+            print(f"run: the GCS exited with code {gcs.returncode}", file=sys.stderr)
+            code = 1
+    except (GcsError, MissionProtocolError, RuntimeError) as exc:
+        print(f"formation run: {exc}", file=sys.stderr)
+        code = 1
+    finally:
+        if gcs is not None and gcs.poll() is None:
+            gcs.send_signal(signal.SIGTERM)
+            try:
+                gcs.wait(timeout=10)
+            except subprocess.TimeoutExpired:
+                gcs.kill()
+        fleet.stop()
+    if (out / "metrics.json").exists():
+        _write_report(out)
+        print(f"run: run folder {out}", flush=True)
+    return code
+
+
+def _lines(proc: subprocess.Popen, final: bool = False) -> list[str]:
+    if final:
+        os.set_blocking(proc.stdout.fileno(), True)
+        return [ln.rstrip() for ln in proc.stdout.read().splitlines()]
+    out = []
+    while True:
+        ln = proc.stdout.readline()
+        if not ln:
+            return out
+        out.append(ln.rstrip())
+
+
+def _write_report(out: Path) -> None:
+    try:
+        from .report import write_report
+    except ImportError:  # the report module is optional in a minimal install
+        return
+    write_report(out)
