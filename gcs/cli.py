@@ -10,6 +10,8 @@ import sys
 import time
 from pathlib import Path
 
+import numpy as np
+
 from mission.configio import ConfigError
 from mission.protocol import MissionProtocolError
 from mission.scenario import load_scenario
@@ -111,6 +113,8 @@ def run(args) -> int:
     signal.signal(signal.SIGINT, lambda *a: stop.update(flag=True))
     tlog = TlogWriter(out_dir / "gcs.tlog")
     forwarder = None
+    n_followers = len([a for a in scenario.aircraft if a.role == "follower"])
+    controller = make_controller(controller_kind, n_followers)  # compiles the fuzzy tables
     try:
         for link in links.values():
             link.start()
@@ -121,9 +125,12 @@ def run(args) -> int:
             print(f"gcs: uploaded {scenario.name} to sysid {leader}", flush=True)
         mission, fence = download_mission(links[leader])
         knowledge = knowledge_from_items(mission, fence, scenario.origin, scenario.route.speed_m_s)
+        if len(knowledge.followers) != n_followers:
+            raise GcsError(f"the leader's mission has slots for {len(knowledge.followers)} "
+                           f"followers, the scenario has {n_followers}")
         recorder = Recorder(tuple(sorted(links)), leader)
         station = GroundStation(cfg, scenario.origin, leader, knowledge, links,
-                                make_controller(controller_kind, len(knowledge.followers)),
+                                controller,
                                 make_avoidance(apf_mode, knowledge, cfg), recorder)
         tlog.start()
         if args.forward:
@@ -157,7 +164,7 @@ def run(args) -> int:
                 return
             shown["wall"] = time.monotonic()
             err = station.last_errors[:, :3]
-            worst = float(abs(err).max()) if err.size else 0.0
+            worst = float(np.nanmax(np.abs(err))) if np.isfinite(err).any() else 0.0
             health = " ".join(
                 f"{s}:{'LOST' if station.status[s].lost else f'{link.health.loss_pct:.0f}%'}"
                 for s, link in sorted(links.items()))

@@ -10,8 +10,7 @@
 - Anti-windup: conditional integration. An increment is refused when it would push further
   into a saturated channel, a saturated output, or past ``|I| <= i_limit``, and while the
   error is outside ``i_zone`` (integral action only near the set point: a large step does not
-  charge the integrator on the way); outside ``i_zone`` it may still unwind towards zero (an
-  I-term set by a hand-over, e.g. at take-over with a large altitude error, is not frozen).
+  charge the integrator on the way).
 - Derivative: of the error rate ``ec``, either supplied by the caller (derivative on
   measurement, e.g. relative velocities: no set-point kick) or estimated by a first-order
   filtered difference (time constant ``d_filter_tau_s``); the raw difference is clipped to
@@ -161,14 +160,8 @@ class PIDBank:
         lo = (ch_raw <= self.ch_min) | (out_raw <= self.out_min)[:, self.out_index]
         new = self.integ + d_i
         blocked = ((d_i > 0) & (hi | (new > self.i_bound))) | (
-            (d_i < 0) & (lo | (new < -self.i_bound)))
-        # outside i_zone the integrator may only unwind (towards 0, not past it): an I-term
-        # charged by a hand-over or left from an earlier slot is not frozen in place
-        outside = np.abs(e) > self.i_zone
-        unwind = np.where(self.integ > 0, np.maximum(new, 0.0), np.minimum(new, 0.0))
-        unwinds = outside & (d_i * self.integ < 0)
-        self.integ = np.where(unwinds, unwind,
-                              np.where(blocked | outside, self.integ, new))
+            (d_i < 0) & (lo | (new < -self.i_bound))) | (np.abs(e) > self.i_zone)
+        self.integ = np.where(blocked, self.integ, new)
         return out
 
     def handover(self, target: np.ndarray, e: np.ndarray, ec: np.ndarray, kp: np.ndarray,

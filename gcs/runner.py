@@ -133,6 +133,7 @@ def fly_realtime(station, links: dict[int, UdpLink], clock: SimClock, leader_sys
     leader_tracker = station.trackers[leader_sysid]
     next_progress = wall0
     reason = "stopped"
+    started = False
     while not should_stop():
         wall = time.monotonic()
         station.ingest(clock.now(wall))
@@ -140,6 +141,9 @@ def fly_realtime(station, links: dict[int, UdpLink], clock: SimClock, leader_sys
         if st is not None:
             clock.observe(st.t_s, wall)
         now = clock.now(wall)
+        if clock.started and not started:
+            started = True  # messages so far were stamped before the clock ran
+            station.restart_link_clocks(now)
         station.tick(now)
         if clock.started:
             r = end_condition()

@@ -121,6 +121,12 @@ class GroundStation:
                 mavlink2.MAV_TYPE_GCS, mavlink2.MAV_AUTOPILOT_INVALID, 0, 0,
                 mavlink2.MAV_STATE_ACTIVE, 3))
 
+    def restart_link_clocks(self, now_s: float) -> None:
+        """Count every link as heard at ``now_s`` (when the simulation clock starts)."""
+        for link in self.links.values():
+            if link.health.last_heartbeat_s is not None:
+                link.health.last_heartbeat_s = now_s
+
     def _check_links(self, now_s: float) -> None:
         for sysid, link in self.links.items():
             st = self.status[sysid]
@@ -209,6 +215,7 @@ class GroundStation:
             rates[have, 2] = -(leader.vd_m_s - cols[9])
             # alpha trim raised with the load factor of the current bank
             ff[have, 0] = self.alpha_trim_rad / np.maximum(np.cos(cols[6]), 0.5)
+        E[~ok] = np.nan  # lost followers: the controller leaves their rows alone
         for i, s in enumerate(ids):
             if ok[i] and s not in self._engaged:
                 self._engage(i, s, fs[i], E, rates, ff)

@@ -6,6 +6,8 @@ import argparse
 import time
 from pathlib import Path
 
+import numpy as np
+
 from gcs.avoidance import make_avoidance
 from gcs.config import load_gcs_config
 from gcs.controllers import make_controller
@@ -90,7 +92,7 @@ def run(args) -> int:
 
         def progress(world):
             err = world.station.last_errors[:, :3]
-            worst = float(abs(err).max()) if err.size else 0.0
+            worst = float(np.nanmax(np.abs(err))) if np.isfinite(err).any() else 0.0
             bar.update(task, completed=world.t_s, err=f"max offset error {worst:6.1f} m")
     try:
         record = simulate(args.scenario, args.controller, args.apf, args.seed, out, args.duration,

@@ -34,5 +34,5 @@ channels:
   y:     {kp: 0.0092, ki: 0.0001, kd: 0.0, out_min: -6.0, out_max: 6.0, i_limit: 0.2, i_zone: 30.0, d_filter_tau_s: 0.2, rate_limit: 200.0}
   chi:   {kp: 11.0,   ki: 0.0,    kd: 0.0, out_min: -6.0, out_max: 6.0, d_filter_tau_s: 0.2, rate_limit: 0.5}
   mu:    {kp: 0.1,    ki: 0.0,    kd: 0.0, out_min: -0.3,  out_max: 0.3,  d_filter_tau_s: 0.2, rate_limit: 2.0}
-  z:     {kp: 0.00027, ki: 0.00002, kd: 0.0, out_min: -0.5, out_max: 0.5, i_limit: 0.05, i_zone: 10.0, d_filter_tau_s: 0.2, rate_limit: 50.0}
+  z:     {kp: 0.00027, ki: 0.00002, kd: 0.0, out_min: -0.5, out_max: 0.5, i_limit: 0.05, i_zone: 100.0, d_filter_tau_s: 0.2, rate_limit: 50.0}
   gamma: {kp: 0.6,    ki: 0.0,    kd: 0.0, out_min: -0.5,  out_max: 0.5,  d_filter_tau_s: 0.2, rate_limit: 0.5}
