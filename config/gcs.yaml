@@ -1,6 +1,8 @@
 # Ground station (formation gcs): loop rates, link health, leader route guidance.
 guidance_rate_hz: 50.0        # guidance loop, in simulation time
+avoidance_rate_hz: 10.0       # APF re-evaluated (30 s look-ahead); its output held in between
 telemetry_rate_hz: 50.0       # ATTITUDE and GLOBAL_POSITION_INT requested from every vehicle
+unused_streams: [LOCAL_POSITION_NED]  # turned off on every vehicle (the GCS does not use them)
 heartbeat_timeout_s: 3.0      # no heartbeat this long (simulation time) -> link lost
 leader_dead_reckon_s: 10.0    # leader lost: dead-reckon it this long, then command a safe hold
 adsb_obstacle_radius_m: 150.0 # ADS-B carries no size: threat radius assumed for traffic

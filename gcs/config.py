@@ -29,6 +29,7 @@ class LeaderGuidanceConfig:
 @dataclass(frozen=True)
 class GcsConfig:
     guidance_rate_hz: float = field(metadata=rng(1.0, 200.0))
+    avoidance_rate_hz: float = field(metadata=rng(0.5, 200.0))
     telemetry_rate_hz: float = field(metadata=rng(1.0, 120.0))
     heartbeat_timeout_s: float = field(metadata=rng(0.2, 60.0))
     leader_dead_reckon_s: float = field(metadata=rng(0.0, 120.0))
@@ -36,6 +37,14 @@ class GcsConfig:
     adsb_obstacle_safe_distance_m: float = field(metadata=rng(0.0, 10000.0))
     adsb_obstacle_height_m: float = field(metadata=rng(1.0, 30000.0))
     leader: LeaderGuidanceConfig
+    unused_streams: tuple[str, ...] = ()  # MAVLink message names turned off on every vehicle
+
+    def __post_init__(self):
+        from mission.framing import mavlink2
+
+        for name in self.unused_streams:
+            if not hasattr(mavlink2, f"MAVLINK_MSG_ID_{name}"):
+                raise ValueError(f"unused_streams: {name!r} is not a MAVLink message name")
 
 
 def load_gcs_config(path: str | Path | None = None) -> GcsConfig:

@@ -53,37 +53,45 @@ class StateTracker:
     def __init__(self, sysid: int, origin: GeoOrigin):
         self.sysid = sysid
         self.origin = origin
-        self._pos = None  # (t_s, x, y, h, vn, ve, vd)
+        self._pos = None  # raw GLOBAL_POSITION_INT fields (t_s, lat, lon, alt, vn, ve, vd)
         self._att = None  # (t_s, roll, pitch, yaw)
-        self.state: AircraftState | None = None
+        self._state: AircraftState | None = None
+        self._dirty = False
         self.samples = 0
 
     def on_message(self, msg) -> bool:
-        """Feed GLOBAL_POSITION_INT / ATTITUDE; True when the state was updated."""
+        """Feed GLOBAL_POSITION_INT / ATTITUDE; True if it was usable. The state itself is
+        derived lazily, once per new sample, when :attr:`state` or :meth:`predict` asks."""
         kind = msg.get_type()
         if kind == "GLOBAL_POSITION_INT":
-            vals = (msg.lat, msg.lon, msg.alt, msg.vx, msg.vy, msg.vz)
-            if not -900_000_000 <= msg.lat <= 900_000_000 or not -1_800_000_000 <= msg.lon <= 1_800_000_000:
+            if not (-900_000_000 <= msg.lat <= 900_000_000
+                    and -1_800_000_000 <= msg.lon <= 1_800_000_000):
                 return False
-            x, y, h = self.origin.to_local(msg.lat * 1e-7, msg.lon * 1e-7, msg.alt * 1e-3)
-            self._pos = (msg.time_boot_ms * 1e-3, x, y, h, vals[3] * 0.01, vals[4] * 0.01,
-                         vals[5] * 0.01)
+            self._pos = (msg.time_boot_ms * 1e-3, msg.lat * 1e-7, msg.lon * 1e-7, msg.alt * 1e-3,
+                         msg.vx * 0.01, msg.vy * 0.01, msg.vz * 0.01)
         elif kind == "ATTITUDE":
-            vals = (msg.roll, msg.pitch, msg.yaw)
-            if not all(math.isfinite(v) for v in vals):
+            if not (math.isfinite(msg.roll) and math.isfinite(msg.pitch)
+                    and math.isfinite(msg.yaw)):
                 return False
-            self._att = (msg.time_boot_ms * 1e-3, *vals)
+            self._att = (msg.time_boot_ms * 1e-3, msg.roll, msg.pitch, msg.yaw)
         else:
             return False
-        if self._pos is None or self._att is None:
-            return False
-        t, x, y, h, vn, ve, vd = self._pos
-        _, roll, pitch, yaw = self._att
-        v, gamma, chi, alpha, beta, mu = wind_angles(roll, pitch, yaw, vn, ve, vd)
-        self.state = AircraftState(self.sysid, max(t, self._att[0]), x, y, h, vn, ve, vd, roll,
-                                   pitch, yaw, v, gamma, chi, alpha, beta, mu)
+        self._dirty = True
         self.samples += 1
         return True
+
+    @property
+    def state(self) -> AircraftState | None:
+        """The latest state (position and attitude combined), or None before both arrived."""
+        if self._dirty and self._pos is not None and self._att is not None:
+            t, lat, lon, alt, vn, ve, vd = self._pos
+            x, y, h = self.origin.to_local(lat, lon, alt)
+            _, roll, pitch, yaw = self._att
+            v, gamma, chi, alpha, beta, mu = wind_angles(roll, pitch, yaw, vn, ve, vd)
+            self._state = AircraftState(self.sysid, max(t, self._att[0]), x, y, h, vn, ve, vd,
+                                        roll, pitch, yaw, v, gamma, chi, alpha, beta, mu)
+            self._dirty = False
+        return self._state
 
     def predict(self, t_s: float) -> AircraftState | None:
         """The state carried forward to ``t_s`` (coordinated turn at the current bank)."""

@@ -74,6 +74,8 @@ class GroundStation:
         self.events: list[tuple[float, str]] = []
         self._engaged: set[int] = set()
         self.tap = None  # callable(msg, sysid, incoming: bool): tlog, forwarding
+        self._bias = None  # the avoidance's last output, held between its evaluations
+        self._next_avoidance_s = 0.0
         self.alpha_trim_rad = getattr(controller, "trim", (0.032,))[0] if controller else 0.032
 
     # -- input ------------------------------------------------------------------------------
@@ -113,6 +115,10 @@ class GroundStation:
                 link.send(mavlink2.MAVLink_command_long_message(
                     sysid, 1, mavlink2.MAV_CMD_SET_MESSAGE_INTERVAL, 0, mid, interval_us, 0, 0, 0,
                     0, 0))
+            for name in self.cfg.unused_streams:
+                link.send(mavlink2.MAVLink_command_long_message(
+                    sysid, 1, mavlink2.MAV_CMD_SET_MESSAGE_INTERVAL, 0,
+                    getattr(mavlink2, f"MAVLINK_MSG_ID_{name}"), -1, 0, 0, 0, 0, 0))
             self.status[sysid].stream_request_s = now_s
 
     def heartbeat(self) -> None:
@@ -184,7 +190,11 @@ class GroundStation:
         dh = np.array([slots[s].dh_m for s in ids])
         course_bias = h_bias = 0.0
         if self.avoidance is not None:
-            b = self.avoidance.update(leader, states, ids, (dx, dy, dh), self.traffic, t)
+            if t >= self._next_avoidance_s or self._bias is None:
+                self._bias = self.avoidance.update(leader, states, ids, (dx, dy, dh),
+                                                   self.traffic, t)
+                self._next_avoidance_s = t + 1.0 / self.cfg.avoidance_rate_hz - 1e-9
+            b = self._bias
             course_bias, h_bias = b.leader_course_rad, b.leader_h_m
             dx, dy, dh = dx + b.ddx_m, dy + b.ddy_m, dh + b.ddh_m
         lead_cmd = self.leader.update(leader, self.period_s, course_bias, h_bias)

@@ -16,14 +16,16 @@ from pathlib import Path
 import numpy as np
 from matplotlib.figure import Figure
 from matplotlib.patches import Circle
+from matplotlib.ticker import MaxNLocator
 
-from .report_data import CONTROLLER_NAMES, PAPER_TABLE7, RunData
+from .report_data import CONTROLLER_NAMES, PAPER_TABLE7, RunData, publish
 
 DPI = 110
 FOLLOWER_COLORS = ("tab:blue", "tab:orange", "tab:green", "tab:purple", "tab:brown", "tab:pink",
                    "tab:olive", "tab:cyan", "tab:gray")
 CONTROLLER_COLORS = {"pid": "tab:red", "fc": "tab:blue", "affc": "tab:green"}
 AXES = (("dx", "r_x", 0), ("dy", "r_y", 1))
+_LABEL_BOX = {"boxstyle": "round,pad=0.15", "fc": "white", "ec": "none", "alpha": 0.8}
 
 
 def save_figure(fig: Figure, path: Path) -> Path:
@@ -32,7 +34,7 @@ def save_figure(fig: Figure, path: Path) -> Path:
     try:
         with os.fdopen(fd, "wb") as f:
             fig.savefig(f, format="png", dpi=DPI)
-        os.replace(tmp, path)
+        publish(tmp, path)
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
         raise
@@ -68,13 +70,13 @@ def mark_time(ax, run: RunData, label: bool = True) -> None:
     for ev in run.formation_events():
         ax.axvline(ev.t_s, color="0.4", ls="--", lw=1.0)
         if label:
-            ax.text(ev.t_s, 1.01, ev.label, transform=tr, fontsize=8, ha="center", va="bottom",
-                    color="0.3")
+            ax.text(ev.t_s, 0.97, f" {ev.label}", transform=tr, fontsize=8, ha="left", va="top",
+                    color="0.3", bbox=_LABEL_BOX)
     for number, t_s, _ in passages(run):
         ax.axvline(t_s, color="tab:red", ls=":", lw=1.0)
         if label:
-            ax.text(t_s, 1.01, f"obst. {number}", transform=tr, fontsize=8, ha="center",
-                    va="bottom", color="tab:red")
+            ax.text(t_s, 0.97, f"obst. {number}", transform=tr, fontsize=8, ha="center",
+                    va="top", color="tab:red", bbox=_LABEL_BOX)
 
 
 def draw_obstacles(ax, run: RunData, i: int | None, track: bool = True) -> None:
@@ -88,7 +90,9 @@ def draw_obstacles(ax, run: RunData, i: int | None, track: bool = True) -> None:
         ax.add_patch(Circle((cx, cy), (ob.radius_m + ob.safe_distance_m) / 1e3, fill=False,
                             color="tab:red", ls="--", lw=0.8))
         name = f"{ob.number}" + (f" (t={run.t[k]:.0f} s)" if ob.moving and i is None else "")
-        ax.annotate(name, (cx, cy), fontsize=8, color="darkred", ha="center", va="center")
+        ax.annotate(name, (cx, cy - (ob.radius_m + ob.safe_distance_m) / 1e3), fontsize=8,
+                    color="darkred", ha="center", va="bottom", xytext=(0, 2),
+                    textcoords="offset points")
         if ob.moving and track:
             ax.plot(ob.x_m / 1e3, ob.y_m / 1e3, color="tab:red", ls="--", lw=0.9)
 
@@ -103,8 +107,10 @@ def _closest_index(run: RunData, number: int) -> int | None:
 def fig_trajectories_3d(run: RunData, path: Path) -> Path:
     """Figure 7: 3-D trajectories with the obstacles (clipped to the flight band)."""
     s = run.series
-    fig = Figure(figsize=(12, 6.5), layout="constrained")
+    fig = Figure(figsize=(12, 5.5))
     ax = fig.add_subplot(projection="3d")
+    fig.subplots_adjust(left=0.0, right=1.0, bottom=0.0, top=1.0)
+    ylim = _track_ylim(run)
     for sysid in run.sysids:
         a = run.column(sysid)
         ax.plot(s["x"][:, a] / 1e3, s["y"][:, a] / 1e3, s["h"][:, a], color=color(run, sysid),
@@ -126,18 +132,21 @@ def fig_trajectories_3d(run: RunData, path: Path) -> Path:
         ax.text(ob.x_m[k] / 1e3, ob.y_m[k] / 1e3, top + 20, f"obst. {ob.number}"
                 + (f" @ t={run.t[k]:.0f} s" if ob.moving else ""), fontsize=8, color="darkred")
         if ob.moving:
-            ax.plot(ob.x_m / 1e3, ob.y_m / 1e3, np.full(ob.x_m.size, h_lo), color="tab:red",
-                    ls="--", lw=0.8)
-    ylim = _track_ylim(run)
-    ax.set_ylim(ylim[1] / 1e3, ylim[0] / 1e3)  # east towards the viewer's right when looking north
+            inside = (ob.y_m >= ylim[0]) & (ob.y_m <= ylim[1])
+            ax.plot(ob.x_m[inside] / 1e3, ob.y_m[inside] / 1e3, np.full(inside.sum(), h_lo),
+                    color="tab:red", ls="--", lw=0.8)
+    ax.set_ylim(ylim[1] / 1e3, ylim[0] / 1e3)  # east on the viewer's right, looking north
     ax.set_zlim(h_lo, h_hi)
-    ax.set_box_aspect((4.0, 1.3, 0.8))
-    ax.view_init(elev=22, azim=-65)
+    ax.set_box_aspect((4.0, 1.3, 0.9), zoom=1.45)
+    ax.view_init(elev=24, azim=-70)
+    ax.yaxis.set_major_locator(MaxNLocator(5))
     ax.set_xlabel("x north (km)")
     ax.set_ylabel("y east (km)")
     ax.set_zlabel("h (m)")
-    ax.set_title("3-D trajectories (obstacle cylinders clipped to the flight band)")
-    ax.legend(loc="upper left", fontsize=8)
+    fig.suptitle("3-D trajectories (obstacle cylinders clipped to the flight band; the moving "
+                 "obstacle at its closest approach, its track dashed)", y=0.96)
+    fig.legend(*ax.get_legend_handles_labels(), loc="upper left", fontsize=8,
+               bbox_to_anchor=(0.01, 0.92))
     return save_figure(fig, path)
 
 
@@ -211,7 +220,7 @@ def fig_moving_snapshots(run: RunData, path: Path, number: int) -> Path | None:
             ax.plot(s["x"][i, a] / 1e3, s["y"][i, a] / 1e3, "o", color=color(run, sysid), ms=6,
                     label=run.label(sysid))
         draw_obstacles(ax, run, i)
-        cx, cy = np.nanmean(s["x"][i]), np.nanmean(s["y"][i])
+        cx, cy = np.nanmean(s["x"][i]) + 1500.0, np.nanmean(s["y"][i])
         ax.set_xlim((cx - 5500) / 1e3, (cx + 5500) / 1e3)
         ax.set_ylim((cy + 3000) / 1e3, (cy - 3000) / 1e3)
         ax.set_aspect("equal")
@@ -245,9 +254,11 @@ def fig_states(run: RunData, path: Path) -> Path:
         ax.set_ylabel(ylabel)
         ax.grid(alpha=0.3)
         mark_time(ax, run, label=ax is axs[0])
-    axs[0].legend(loc="lower left", fontsize=8, ncol=3)
+    fig.legend(*axs[0].get_legend_handles_labels(), loc="outside lower center", fontsize=8,
+               ncol=len(run.sysids))
     axs[-1].set_xlabel("t (s)")
-    fig.suptitle("Airspeed and Euler angles")
+    fig.suptitle("Airspeed and Euler angles (grey dashed: formation change; red dotted: closest "
+                 "approach to each obstacle)")
     return save_figure(fig, path)
 
 
@@ -371,7 +382,8 @@ def fig_offset_errors(run: RunData, path: Path) -> Path:
         ax.set_ylabel(f"error {name} (m)")
         ax.grid(alpha=0.3)
         mark_time(ax, run, label=ax is axs[0])
-    axs[0].legend(loc="upper right", fontsize=8, ncol=2)
+    fig.legend(*axs[0].get_legend_handles_labels(), loc="outside lower center", fontsize=8,
+               ncol=len(run.followers))
     axs[-1].set_xlabel("t (s)")
     fig.suptitle("Offset errors (commanded slot − actual, leader's track frame; "
                  "symmetric log scale, linear within ±10 m, shaded)")
@@ -379,38 +391,53 @@ def fig_offset_errors(run: RunData, path: Path) -> Path:
 
 
 def fig_obstacle_distances(run: RunData, path: Path) -> Path | None:
-    """Figure 14: distance of every aircraft to each obstacle's threat surface vs time."""
+    """Figure 14: distance of every aircraft to each obstacle's threat surface vs time.
+
+    Left: the whole run (symmetric log scale); right: +-30 s around the closest approach,
+    linear, with each aircraft's minimum marked.
+    """
     obstacles = run.obstacles()
     if not obstacles:
         return None
     t = run.t
-    fig = Figure(figsize=(12, 1.5 + 3.0 * len(obstacles)), layout="constrained")
-    axs = fig.subplots(len(obstacles), 1, sharex=True, squeeze=False)[:, 0]
-    for ax, ob in zip(axs, obstacles):
+    when = {n: t_s for n, t_s, _ in passages(run)}
+    fig = Figure(figsize=(13, 1.2 + 3.0 * len(obstacles)), layout="constrained")
+    axs = fig.subplots(len(obstacles), 2, squeeze=False, width_ratios=(1.1, 1.0))
+    for (full, zoom), ob in zip(axs, obstacles):
+        t0 = when.get(ob.number, float(t[len(t) // 2]))
+        near = (t >= t0 - 30.0) & (t <= t0 + 30.0)
         lows = []
-        for sysid in run.sysids:
+        for n, sysid in enumerate(run.sysids):
             d = run.obstacle_distance(ob, sysid)
-            ax.plot(t, d, color=color(run, sysid), lw=1.0, label=run.label(sysid))
+            c = color(run, sysid)
+            full.plot(t, d, color=c, lw=1.0, label=run.label(sysid))
+            zoom.plot(t[near], d[near], color=c, lw=1.2)
             if np.any(np.isfinite(d)):
                 i = int(np.nanargmin(d))
-                lows.append(d[i])
-                ax.plot(t[i], d[i], "o", color=color(run, sysid), ms=4)
-                ax.annotate(f"{d[i]:.0f} m", (t[i], d[i]), textcoords="offset points",
-                            xytext=(3, -10), fontsize=7, color=color(run, sysid))
-        ax.axhline(ob.safe_distance_m, color="tab:red", ls="--", lw=1.0,
-                   label=f"safe distance {ob.safe_distance_m:.0f} m")
-        ax.axhline(0.0, color="darkred", lw=1.0)
-        lo = min([0.0] + lows) - 60.0
-        hi = min(6000.0, max([1500.0] + [3.0 * v for v in lows]))
-        ax.set_ylim(lo, hi)
+                lows.append(float(d[i]))
+                zoom.plot(t[i], d[i], "o", color=c, ms=5)
+                zoom.annotate(f"{d[i]:.0f} m", (t[i], d[i]), textcoords="offset points",
+                              xytext=(6, -12 + 9 * (n % 3)), fontsize=8, color=c,
+                              bbox=_LABEL_BOX)
         kind = "moving" if ob.moving else "static"
-        ax.set_title(f"Obstacle {ob.number} ({kind}, threat radius {ob.radius_m:.0f} m)",
-                     fontsize=10)
-        ax.set_ylabel("to threat surface (m)")
-        ax.grid(alpha=0.3)
-        mark_time(ax, run, label=ax is axs[0])
-    axs[0].legend(loc="upper right", fontsize=7, ncol=2)
-    axs[-1].set_xlabel("t (s)")
+        for ax in (full, zoom):
+            ax.axhline(ob.safe_distance_m, color="tab:red", ls="--", lw=1.0,
+                       label=f"safe distance {ob.safe_distance_m:.0f} m" if ax is full else None)
+            ax.axhline(0.0, color="darkred", lw=1.0)
+            ax.grid(alpha=0.3)
+        full.set_yscale("symlog", linthresh=100.0)
+        full.set_ylabel("to threat surface (m)")
+        full.set_title(f"Obstacle {ob.number} ({kind}, threat radius {ob.radius_m:.0f} m): "
+                       "whole run, symlog", fontsize=10)
+        mark_time(full, run)
+        zoom.set_ylim(min([0.0] + lows) - 60.0, max([1000.0] + [1.5 * v + 300.0 for v in lows]))
+        full.set_ylim(bottom=min([0.0] + lows) - 60.0)
+        zoom.set_title(f"Obstacle {ob.number}: ±30 s around the closest approach "
+                       f"(t = {t0:.1f} s), linear", fontsize=10)
+    for ax in axs[-1]:
+        ax.set_xlabel("t (s)")
+    fig.legend(*axs[0, 0].get_legend_handles_labels(), loc="outside lower center", fontsize=8,
+               ncol=len(run.sysids) + 1)
     fig.suptitle("Distance to each obstacle's threat surface (dots: minimum per aircraft)")
     return save_figure(fig, path)
 

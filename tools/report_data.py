@@ -18,7 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
-from gcs.metrics import cylinder_distance
+from gcs.metrics import compute_metrics, cylinder_distance
 from mission.configio import ConfigError
 from mission.scenario import Scenario, load_scenario
 
@@ -131,6 +131,22 @@ class RunData:
     def fcolumn(self, sysid: int) -> int:
         return self.followers.index(int(sysid))
 
+    # -- metrics -------------------------------------------------------------------------
+    def recomputed(self) -> dict | None:
+        """The distance/response metrics recomputed by :mod:`gcs.metrics` from series.npz."""
+        if self.scenario is None or not self.has_series:
+            return None
+        try:
+            return compute_metrics(self.series, self.scenario)
+        except (KeyError, ValueError, IndexError):
+            return None
+
+    def stale_keys(self, fresh: dict | None) -> list[str]:
+        """metrics.json keys whose values differ from ``fresh`` (beyond rounding)."""
+        if fresh is None:
+            return []
+        return [k for k in RECOMPUTED_KEYS if not _close(self.metrics.get(k), fresh.get(k))]
+
     # -- scenario ------------------------------------------------------------------------
     def obstacles(self) -> list[Obstacle]:
         if self.scenario is None:
@@ -197,6 +213,21 @@ class RunData:
                 np.array([new.dx_m, new.dy_m, new.dh_m]))
 
 
+RECOMPUTED_KEYS = ("formation_change", "min_separation_m", "min_obstacle_distance_m",
+                   "safety_violations")
+
+
+def _close(a, b, rel: float = 1e-3) -> bool:
+    """Deep comparison of JSON-like values; numbers within ``rel`` (metrics.json is rounded)."""
+    if isinstance(a, dict) and isinstance(b, dict):
+        return a.keys() == b.keys() and all(_close(a[k], b[k], rel) for k in a)
+    if isinstance(a, list) and isinstance(b, list):
+        return len(a) == len(b) and all(_close(x, y, rel) for x, y in zip(a, b))
+    if isinstance(a, (int, float)) and isinstance(b, (int, float)):
+        return abs(a - b) <= rel * max(1.0, abs(a), abs(b))
+    return a == b
+
+
 def _find_scenario(run_dir: Path, metrics: dict, scenario) -> Scenario | None:
     if isinstance(scenario, Scenario):
         return scenario
@@ -231,13 +262,21 @@ def load_run(run_dir: str | Path, scenario: str | Path | Scenario | None = None)
     return RunData(run_dir, metrics, series, _find_scenario(run_dir, metrics, scenario))
 
 
+def publish(tmp: str | Path, path: Path) -> None:
+    """Give a finished temp file the usual permissions (mkstemp makes it 0600), rename it."""
+    mask = os.umask(0)
+    os.umask(mask)
+    os.chmod(tmp, 0o666 & ~mask)
+    os.replace(tmp, path)
+
+
 def write_text_atomic(path: Path, text: str) -> Path:
     """Write a text file via a temp file in the same folder and a rename."""
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
     try:
         with os.fdopen(fd, "w", encoding="utf-8") as f:
             f.write(text)
-        os.replace(tmp, path)
+        publish(tmp, path)
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
         raise

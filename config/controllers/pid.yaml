@@ -29,8 +29,8 @@ commands:
   thrust:    {trim: 0.30, min: 0.0, max: 1.0}           # trim ~0.30 at 3000 m / 200 m/s
   bank_rad:  {trim: 0.0, min: -1.0472, max: 1.0472}     # +-60 deg
 channels:
-  x:     {kp: 0.005,  ki: 0.0002, kd: 0.0, out_min: -5.0, out_max: 5.0, i_limit: 0.3, i_zone: 30.0,  d_filter_tau_s: 0.2, rate_limit: 100.0}
-  v:     {kp: 0.05,   ki: 0.0,    kd: 0.0, out_min: -2.0,  out_max: 2.0,  d_filter_tau_s: 0.2, rate_limit: 20.0}
+  x:     {kp: 0.0075, ki: 0.0002, kd: 0.0, out_min: -1.0, out_max: 1.0, i_limit: 0.3, i_zone: 30.0,  d_filter_tau_s: 0.2, rate_limit: 100.0}
+  v:     {kp: 0.0333,  ki: 0.0,    kd: 0.0, out_min: -2.0,  out_max: 2.0,  d_filter_tau_s: 0.2, rate_limit: 20.0}
   y:     {kp: 0.0092, ki: 0.0001, kd: 0.0, out_min: -6.0, out_max: 6.0, i_limit: 0.2, i_zone: 30.0, d_filter_tau_s: 0.2, rate_limit: 200.0}
   chi:   {kp: 11.0,   ki: 0.0,    kd: 0.0, out_min: -6.0, out_max: 6.0, d_filter_tau_s: 0.2, rate_limit: 0.5}
   mu:    {kp: 0.1,    ki: 0.0,    kd: 0.0, out_min: -0.3,  out_max: 0.3,  d_filter_tau_s: 0.2, rate_limit: 2.0}

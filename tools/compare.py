@@ -1,0 +1,210 @@
+"""`formation compare SCENARIO`: fly PID, FC and AFFC and set Table 7 beside the paper's.
+
+Each controller is flown with :func:`tools.sim_cli.simulate` (lockstep, same seed), one after
+another, into ``DIR/<controller>/`` with its own report; then ``DIR/compare.md`` gets Table 7 for
+Follower 2 (ours for pid/fc/affc beside the paper's, the best of ours per metric marked), the
+other followers' values, safety per controller, and ``DIR/compare_follower2_response.png``
+overlays the three Follower 2 dx/dy error responses.
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+from pathlib import Path
+
+from matplotlib.figure import Figure
+
+from . import plots
+from .report import safety_verdict, write_report
+from .report_data import (CONTROLLER_NAMES, METRICS, PAPER_TABLE7, RunData, fmt, load_run,
+                          md_table, write_text_atomic)
+
+CONTROLLERS = ("pid", "fc", "affc")
+WINNER = "🏆"
+
+
+def add_parser(sub) -> argparse.ArgumentParser:
+    p = sub.add_parser(
+        "compare", help="fly pid, fc and affc on a scenario and compare them with the paper",
+        description="Fly SCENARIO in lockstep with each follower controller (pid, fc, affc; same "
+                    "seed), write each run folder with its report under DIR/<controller>/, and "
+                    "DIR/compare.md with Table 7 for Follower 2 beside the paper's values.")
+    p.add_argument("scenario", help="scenario YAML (e.g. config/missions/paper_wedge.yaml)")
+    p.add_argument("--seed", type=int, default=0, help="seed for all three runs (default 0)")
+    p.add_argument("--out", metavar="DIR",
+                   help="output folder (default runs/compare-<scenario>-<time>)")
+    p.add_argument("--duration", type=float, help="stop each run after this simulation time (s)")
+    p.add_argument("--apf", choices=("lookahead", "paper", "off"),
+                   help="obstacle avoidance (default: the scenario's)")
+    p.add_argument("--quiet", action="store_true", help="no progress display")
+    p.set_defaults(func=run)
+    return p
+
+
+def run(args) -> int:
+    from mission.scenario import load_scenario
+
+    scenario = load_scenario(args.scenario)
+    out = Path(args.out or f"runs/compare-{scenario.name}-{time.strftime('%Y%m%d-%H%M%S')}")
+    path = compare(args.scenario, out, seed=args.seed, duration_s=args.duration, apf=args.apf,
+                   show_progress=not args.quiet)
+    print(f"comparison: {path}")
+    return 0
+
+
+def compare(scenario_path: str | Path, out_dir: str | Path, seed: int = 0,
+            duration_s: float | None = None, apf: str | None = None,
+            show_progress: bool = True, controllers=CONTROLLERS) -> Path:
+    """Fly every controller, write the run folders, reports and compare.md; return its path."""
+    from mission.scenario import load_scenario
+
+    from .sim_cli import simulate
+
+    scenario = load_scenario(scenario_path)
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    limit = duration_s or scenario.route.time_limit_s
+    bar = None
+    if show_progress:
+        from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
+
+        bar = Progress(TextColumn("[bold]{task.fields[ctrl]:>4}[/]"), BarColumn(),
+                       TextColumn("t={task.completed:6.1f}/{task.total:.0f} s"),
+                       TextColumn("{task.fields[note]}"), TimeElapsedColumn())
+        tasks = {c: bar.add_task(c, total=limit, ctrl=c, note="waiting") for c in controllers}
+        bar.start()
+    runs: dict[str, RunData] = {}
+    try:
+        for c in controllers:
+            progress = None
+            if bar is not None:
+                task = tasks[c]
+                bar.update(task, note="flying")
+
+                def progress(world, task=task):
+                    bar.update(task, completed=world.t_s)
+
+            record = simulate(str(scenario_path), c, apf, seed, out_dir / c, duration_s, progress)
+            write_report(out_dir / c, scenario)
+            runs[c] = load_run(out_dir / c, scenario)
+            if bar is not None:
+                bar.update(tasks[c], completed=record["sim_time_s"],
+                           note=f"{record['end_reason']}, {safety_verdict(record).split()[0]}")
+    finally:
+        if bar is not None:
+            bar.stop()
+    figure = overlay_figure(runs, out_dir / "compare_follower2_response.png")
+    text = render_compare(runs, scenario_path, seed, duration_s, apf, figure)
+    return write_text_atomic(out_dir / "compare.md", text)
+
+
+def overlay_figure(runs: dict[str, RunData], path: Path) -> Path | None:
+    """The three Follower 2 dx/dy responses on one figure."""
+    fig = Figure(figsize=(13, 8), layout="constrained")
+    axs = fig.subplots(2, 2, sharex=True)
+    drawn = False
+    label = None
+    for i, (c, r) in enumerate(runs.items()):
+        sysid = r.focus()
+        if sysid is None:
+            continue
+        label = r.label(sysid)
+        m = (r.metrics.get("formation_change") or {}).get(str(sysid), {})
+        tags = ", ".join(f"{ax} t_r {fmt(m.get(ax, {}).get('rise_time_s'), 1)} s"
+                         for ax in ("dx", "dy"))
+        drawn |= plots.draw_response(axs, r, sysid, plots.CONTROLLER_COLORS.get(c, f"C{i}"),
+                                     f"{CONTROLLER_NAMES.get(c, c)} ({tags})",
+                                     markers=i == len(runs) - 1)
+    if not drawn:
+        return None
+    plots.finish_response_axes(fig, axs, f"{label}: offset error after the formation change, "
+                                         "PID vs FC vs AFFC (markers: last controller)")
+    return plots.save_figure(fig, path)
+
+
+def _best(values: list[float | None]) -> set[int]:
+    """Indices of the smallest defined value(s) (all four metrics: lower is better)."""
+    ok = [(abs(v) if v is not None else None) for v in values]
+    defined = [v for v in ok if v is not None]
+    if not defined:
+        return set()
+    low = min(defined)
+    return {i for i, v in enumerate(ok) if v is not None and abs(v - low) <= 1e-9 + 1e-6 * low}
+
+
+def _fc(r: RunData, sysid) -> dict:
+    return (r.metrics.get("formation_change") or {}).get(str(sysid), {})
+
+
+def render_compare(runs: dict[str, RunData], scenario_path, seed, duration_s, apf,
+                   figure: Path | None) -> str:
+    ctrls = list(runs)
+    names = [CONTROLLER_NAMES.get(c, c) for c in ctrls]
+    first = next(iter(runs.values()))
+    focus = first.focus()
+    out = [f"# Controller comparison: {first.metrics.get('scenario', scenario_path)}",
+           md_table(["", ""], [["scenario", f"`{scenario_path}`"], ["seed", str(seed)],
+                               ["duration", fmt(duration_s, 0, " s") if duration_s else
+                                "scenario's end condition"],
+                               ["APF", apf or "scenario's"],
+                               ["runs", ", ".join(f"[{c}]({c}/report.md)" for c in ctrls)]], "ll")]
+    if focus is None:
+        out.append("No followers: nothing to compare.")
+        return "\n\n".join(out) + "\n"
+    rows = []
+    for axis in ("dx", "dy"):
+        for key, label in METRICS:
+            vals = [_fc(runs[c], focus).get(axis, {}).get(key) for c in ctrls]
+            best = _best(vals)
+            row = [label, axis]
+            for i, c in enumerate(ctrls):
+                cell = fmt(vals[i])
+                row.append(f"**{cell}** {WINNER}" if i in best and len(ctrls) > 1 else cell)
+                p = PAPER_TABLE7.get(c, {}).get(axis, {}).get(key)
+                row.append(f"*{fmt(p)}*" if p is not None else "n/a")
+            rows.append(row)
+    heads = ["metric", "axis"]
+    for n in names:
+        heads += [f"{n} ours", f"{n} paper"]
+    note = ""
+    if first.metrics.get("scenario") != "paper_wedge":
+        note = ("\n\n*The paper's columns are for its own scenario (paper_wedge); here they are "
+                "for orientation only.*")
+    out.append(f"## Table 7: {first.label(focus)} after the formation change\n\nOurs beside the "
+               f"paper's for each controller; {WINNER} marks the best of ours per metric (lower is "
+               "better for all four). A dash: undefined (no step, never reached, not settled "
+               "within 100 s, or the run too short)." + note + "\n\n"
+               + md_table(heads, rows, "ll" + "r" * (len(heads) - 2)))
+    others = [s for s in sorted(first.followers) if s != focus]
+    if others:
+        rows = []
+        for s in others:
+            for axis in ("dx", "dy", "dh"):
+                for key, label in METRICS:
+                    vals = [_fc(runs[c], s).get(axis, {}).get(key) for c in ctrls]
+                    if all(v is None for v in vals) and key != "steady_state_error_m":
+                        continue
+                    best = _best(vals)
+                    rows.append([first.label(s), axis, label] + [
+                        f"**{fmt(v)}**" if i in best and len(ctrls) > 1 else fmt(v)
+                        for i, v in enumerate(vals)])
+        out.append("## Other followers\n\nBold: the best of ours per row. Rows where every "
+                   "controller is undefined are left out.\n\n"
+                   + md_table(["follower", "axis", "metric"] + names, rows, "lll" + "r" * len(names)))
+    rows = []
+    for c, n in zip(ctrls, names):
+        m = runs[c].metrics
+        sep = m.get("min_separation_m") or {}
+        dmin = [d for per in (m.get("min_obstacle_distance_m") or {}).values()
+                for d in per.values() if d is not None]
+        rows.append([n, f"`{m.get('end_reason')}`", fmt(m.get("sim_time_s"), 1),
+                     safety_verdict(m), fmt(min([v for v in sep.values() if v is not None],
+                                                default=None), 0),
+                     fmt(min(dmin, default=None), 0), str(len(m.get("failsafe_events") or []))])
+    out.append("## Safety per controller\n\n" + md_table(
+        ["controller", "end reason", "sim time (s)", "safety", "min separation (m)",
+         "min obstacle distance (m)", "failsafes"], rows, "llrlrrr"))
+    if figure is not None:
+        out.append(f"## Follower 2 responses\n\n![Follower 2 responses]({figure.name})")
+    return "\n\n".join(out) + "\n"
