@@ -111,15 +111,14 @@ def overlay_figure(runs: dict[str, RunData], path: Path) -> Path | None:
             continue
         label = r.label(sysid)
         m = (r.metrics.get("formation_change") or {}).get(str(sysid), {})
-        tags = ", ".join(f"{ax} t_r {fmt(m.get(ax, {}).get('rise_time_s'), 1)} s"
+        tags = ", ".join(f"{ax} t_r {fmt(m.get(ax, {}).get('rise_time_s'), 1)}"
                          for ax in ("dx", "dy"))
         drawn |= plots.draw_response(axs, r, sysid, plots.CONTROLLER_COLORS.get(c, f"C{i}"),
-                                     f"{CONTROLLER_NAMES.get(c, c)} ({tags})",
-                                     markers=i == len(runs) - 1)
+                                     f"{CONTROLLER_NAMES.get(c, c)} ({tags} s)", guides=not drawn)
     if not drawn:
         return None
     plots.finish_response_axes(fig, axs, f"{label}: offset error after the formation change, "
-                                         "PID vs FC vs AFFC (markers: last controller)")
+                                         "PID vs FC vs AFFC (dotted: t_r, dashed: t_s)")
     return plots.save_figure(fig, path)
 
 
@@ -130,7 +129,8 @@ def _best(values: list[float | None]) -> set[int]:
     if not defined:
         return set()
     low = min(defined)
-    return {i for i, v in enumerate(ok) if v is not None and abs(v - low) <= 1e-9 + 1e-6 * low}
+    best = {i for i, v in enumerate(ok) if v is not None and abs(v - low) <= 1e-9 + 1e-6 * low}
+    return set() if len(best) == len(values) > 1 else best  # a tie across all: no winner
 
 
 def _fc(r: RunData, sysid) -> dict:
@@ -183,7 +183,7 @@ def render_compare(runs: dict[str, RunData], scenario_path, seed, duration_s, ap
             for axis in ("dx", "dy", "dh"):
                 for key, label in METRICS:
                     vals = [_fc(runs[c], s).get(axis, {}).get(key) for c in ctrls]
-                    if all(v is None for v in vals) and key != "steady_state_error_m":
+                    if all(v is None for v in vals):
                         continue
                     best = _best(vals)
                     rows.append([first.label(s), axis, label] + [
@@ -191,7 +191,8 @@ def render_compare(runs: dict[str, RunData], scenario_path, seed, duration_s, ap
                         for i, v in enumerate(vals)])
         out.append("## Other followers\n\nBold: the best of ours per row. Rows where every "
                    "controller is undefined are left out.\n\n"
-                   + md_table(["follower", "axis", "metric"] + names, rows, "lll" + "r" * len(names)))
+                   + (md_table(["follower", "axis", "metric"] + names, rows, "lll" + "r" * len(names))
+                      if rows else "Every metric undefined (run too short?)."))
     rows = []
     for c, n in zip(ctrls, names):
         m = runs[c].metrics

@@ -189,7 +189,7 @@ def fig_top_view(run: RunData, path: Path) -> Path:
     if statics:
         ax = axs[1]
         x0 = min(ob.x_m[0] for ob in statics) - 4000.0
-        x1 = max(ob.x_m[0] for ob in statics) + 3000.0
+        x1 = max(ob.x_m[0] for ob in statics) + 5000.0
         win = (s["x"] >= x0) & (s["x"] <= x1)
         ys = np.where(win, s["y"], np.nan)
         y0 = min(np.nanmin(ys) if np.any(win) else 0.0, min(ob.y_m[0] for ob in statics)) - 600
@@ -291,11 +291,13 @@ def fig_relative_tracking(run: RunData, path: Path) -> Path:
 
 
 def draw_response(axs, run: RunData, sysid: int, line_color: str, label: str,
-                  markers: bool = True, paper: str | None = None) -> bool:
+                  guides: bool = True, paper: str | None = None) -> bool:
     """Offset error r1 - r(t) on dx and dy after the first formation change.
 
     ``axs``: 2 x 2 (row 0 full scale, row 1 zoom on the +-2 % band; columns dx, dy). Rise and
-    settling times come from metrics.json. Returns False if there is no change to show.
+    settling times (vertical lines in ``line_color``) come from metrics.json; ``guides`` draws
+    the +-2 % band and the 10 % level (once per figure); ``paper``: a controller whose paper
+    t_r/t_s to draw in grey. Returns False if there is no change to show.
     """
     step = run.change_step(sysid)
     if step is None or not run.has_series:
@@ -312,8 +314,6 @@ def draw_response(axs, run: RunData, sysid: int, line_color: str, label: str,
         for row in (0, 1):
             ax = axs[row, c]
             ax.plot(t[win], err, color=line_color, lw=1.3, label=label)
-            if not markers:
-                continue
             for key_m, ls, name in (("rise_time_s", ":", "t_r"), ("settling_time_s", "--", "t_s")):
                 v = m.get(key_m)
                 if v is not None and v <= 110.0:
@@ -328,13 +328,12 @@ def draw_response(axs, run: RunData, sysid: int, line_color: str, label: str,
                                      f"{pm[key_m]:.1f} s" if row == 0 else None)
         if abs(size) > 1e-6:
             band = 0.02 * abs(size)
-            for row in (0, 1):
+            for row in (0, 1) if guides else ():
                 ax = axs[row, c]
                 ax.axhspan(-band, band, color="tab:green", alpha=0.15,
-                           label="±2 % band" if row == 0 and markers else None)
-                if markers:
-                    ax.axhline(0.1 * size, color="0.5", lw=0.8, ls="-.",
-                               label="10 % of step (rise)" if row == 0 else None)
+                           label="±2 % band" if row == 0 else None)
+                ax.axhline(0.1 * size, color="0.5", lw=0.8, ls="-.",
+                           label="10 % of step (rise)" if row == 0 else None)
             axs[1, c].set_ylim(-6 * band, 6 * band)
         axs[0, c].set_title(f"{axis}: step {r0[q]:+.0f} → {r1[q]:+.0f} m at t = {t_c:.0f} s",
                             fontsize=10)

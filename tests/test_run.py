@@ -1,0 +1,61 @@
+"""`formation run` and `formation gcs` with real processes over UDP on loopback."""
+
+import json
+import os
+import signal
+import subprocess
+import time
+
+import pytest
+
+from tests.udp_helpers import ROOT, formation_cmd
+
+pytestmark = pytest.mark.udp
+ENV = {**os.environ, "PYTHONPATH": str(ROOT)}
+
+
+def test_run_survives_a_killed_vehicle_and_writes_its_folder(tmp_path):
+    out = tmp_path / "run"
+    proc = subprocess.Popen(formation_cmd("run", "config/missions/quick_trio.yaml", "--speedup", "3",
+                                          "--out", str(out)), cwd=ROOT, env=ENV, text=True,
+                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT)
+    lines = []
+    try:
+        end = time.monotonic() + 150
+        killed = False
+        while time.monotonic() < end:
+            line = proc.stdout.readline()
+            if not line:
+                break
+            lines.append(line)
+            if line.startswith("gcs: flying") and not killed:
+                time.sleep(3.0)
+                subprocess.run(["pkill", "-f", "vehicle --sysid 3 "], check=False)
+                killed = True
+        proc.wait(timeout=30)
+    finally:
+        if proc.poll() is None:
+            proc.send_signal(signal.SIGINT)
+            proc.wait(timeout=30)
+    text = "".join(lines)
+    assert proc.returncode == 0, text
+    assert "vehicle 3 exited" in text and "3:LOST" in text
+    m = json.loads((out / "metrics.json").read_text())
+    assert m["mode"] == "run" and m["end_reason"] == "target_reached"
+    assert (out / "gcs.tlog").stat().st_size > 0 and (out / "vehicle1.log").exists()
+    # the other follower kept flying its slot through the formation change
+    assert m["formation_change"]["2"]["dy"]["rise_time_s"] is not None
+    assert not [v for v in m["safety_violations"] if "3" not in v["who"]]
+    # no process left behind
+    left = subprocess.run(["pgrep", "-f", f"--out {out}"], capture_output=True, text=True)
+    assert left.stdout.strip() == ""
+
+
+def test_gcs_without_vehicles_fails_clearly(tmp_path):
+    r = subprocess.run(formation_cmd("gcs", "--scenario", "config/missions/quick_trio.yaml",
+                                     "--vehicle", "1=udpout:127.0.0.1:9", "--vehicle",
+                                     "2=udpout:127.0.0.1:9", "--vehicle", "3=udpout:127.0.0.1:9",
+                                     "--timeout", "1", "--log", str(tmp_path / "g")),
+                       cwd=ROOT, env=ENV, capture_output=True, text=True, timeout=60)
+    assert r.returncode == 1
+    assert "no heartbeat within 1 s from sysid 1 on udpout:127.0.0.1:9" in r.stderr
