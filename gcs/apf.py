@@ -308,17 +308,24 @@ def _threats(cfg: ApfConfig, path_pos: np.ndarray, path_vel: np.ndarray, t_hat: 
     d0_all = cfg.d0_by_kind()[obs.kind]
     ext = obs.radius_m + d0_all
     mid_a = path_pos[:, :2] + path_vel[:, :2] * t_mid
-    len_a = np.hypot(path_vel[:, 0], path_vel[:, 1]) * half
     ovel = obs.vxy_m_s
     mid_o = obs.xy_m + ovel * t_mid
-    len_o = np.hypot(ovel[:, 0], ovel[:, 1]) * half
-    cutoff = float(len_a.max() + np.max(len_o + ext))
+    # Only relative motion matters. Bound it through a common reference velocity v (the mean
+    # path velocity): |v_a - v_o| <= |v_a - v| + |v_o - v|. A pair can come within ext of each
+    # other over the window only if their mid-window positions are within that bound plus
+    # ext, so a formation flying together queries a small radius whatever its size (O(N)),
+    # while static obstacles still get the full path length.
+    v_ref = path_vel[:, :2].mean(axis=0)
+    dev_a = np.hypot(*(path_vel[:, :2] - v_ref).T)
+    dev_o = np.hypot(*(ovel - v_ref).T)
+    cutoff = float((dev_a.max() + dev_o.max()) * half + np.max(ext))
     i, j = pairs_within(mid_a, mid_o, cutoff, same=same)
     if same:
         keep = np.ones(i.shape[0], dtype=bool)
     else:
         keep = _drop_self(obs.kind[j], obs.ident[j], i)
-    keep &= np.hypot(*(mid_a[i] - mid_o[j]).T) <= len_a[i] + len_o[j] + ext[j]
+    rel_len = np.hypot(*(path_vel[i, :2] - ovel[j]).T) * half
+    keep &= np.hypot(*(mid_a[i] - mid_o[j]).T) <= rel_len + ext[j]
     i, j = i[keep], j[keep]
     if i.size == 0:
         return best

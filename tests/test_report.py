@@ -33,7 +33,7 @@ SCENARIO = {
     "formation_changes": [{"t_s": 10.0, "formation": "vee"}],
     "route": {"waypoints": [{"x_m": 40000, "y_m": 0, "h_m": 3000}], "time_limit_s": 200},
     "static_obstacles": [{"x_m": 6000, "y_m": 900, "height_m": 4000, "threat_radius_m": 200}],
-    "moving_obstacles": [{"x_m": 9000, "y_m": -3000, "vx_m_s": 0, "vy_m_s": 50,
+    "moving_obstacles": [{"x_m": 9000, "y_m": -4000, "vx_m_s": 0, "vy_m_s": 50,
                           "radius_m": 150, "height_m": 5000}],
 }
 FIGURES = ("fig07_trajectories_3d.png", "fig08_top_view.png", "fig09_moving_obstacle_2.png",
@@ -86,7 +86,7 @@ def test_report_of_a_synthetic_run(tmp_path):
     # header and the paper's values beside ours
     assert "synthetic_trio" in text and "AFFC" in text and "PASS" in text
     assert "20.36" in text and "13.29" in text  # paper's AFFC t_r
-    assert "165" in text and "71" in text  # paper's Table 8 and 9 smallest
+    assert "at 165 m" in text and "at 71 m" in text  # paper's Table 8 and 9 smallest
     assert "**Follower 2 (sysid 3)**" in text
     assert "Follower 1 (sysid 2)" in text and "Leader (sysid 1)" in text
     rise = metrics["formation_change"]["3"]["dy"]["rise_time_s"]

@@ -21,6 +21,7 @@ SUBCOMMAND_MODULES = (
     "gcs.cli",
     "tools.sim_cli",
     "tools.run",
+    "tools.bench",
     "tools.report",  # registers `report` and `compare` (tools.compare)
 )
 

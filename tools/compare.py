@@ -72,7 +72,8 @@ def compare(scenario_path: str | Path, out_dir: str | Path, seed: int = 0,
         bar = Progress(TextColumn("[bold]{task.fields[ctrl]:>4}[/]"), BarColumn(),
                        TextColumn("t={task.completed:6.1f}/{task.total:.0f} s"),
                        TextColumn("{task.fields[note]}"), TimeElapsedColumn())
-        tasks = {c: bar.add_task(c, total=limit, ctrl=c, note="waiting") for c in controllers}
+        tasks = {c: bar.add_task(c, total=limit, ctrl=c, note="waiting", start=False)
+                 for c in controllers}
         bar.start()
     runs: dict[str, RunData] = {}
     try:
@@ -80,17 +81,21 @@ def compare(scenario_path: str | Path, out_dir: str | Path, seed: int = 0,
             progress = None
             if bar is not None:
                 task = tasks[c]
+                bar.start_task(task)
                 bar.update(task, note="flying")
 
                 def progress(world, task=task):
                     bar.update(task, completed=world.t_s)
 
             record = simulate(str(scenario_path), c, apf, seed, out_dir / c, duration_s, progress)
+            if bar is not None:
+                bar.update(tasks[c], note="writing report")
             write_report(out_dir / c, scenario)
             runs[c] = load_run(out_dir / c, scenario)
             if bar is not None:
-                bar.update(tasks[c], completed=record["sim_time_s"],
+                bar.update(tasks[c], total=record["sim_time_s"], completed=record["sim_time_s"],
                            note=f"{record['end_reason']}, {safety_verdict(record).split()[0]}")
+                bar.stop_task(tasks[c])
     finally:
         if bar is not None:
             bar.stop()
@@ -111,10 +116,12 @@ def overlay_figure(runs: dict[str, RunData], path: Path) -> Path | None:
             continue
         label = r.label(sysid)
         m = (r.metrics.get("formation_change") or {}).get(str(sysid), {})
-        tags = ", ".join(f"{ax} t_r {fmt(m.get(ax, {}).get('rise_time_s'), 1)}"
+        tags = "; ".join(f"{ax} t_r {fmt(m.get(ax, {}).get('rise_time_s'), 1)}, "
+                         f"t_s {fmt(m.get(ax, {}).get('settling_time_s'), 1)}"
                          for ax in ("dx", "dy"))
         drawn |= plots.draw_response(axs, r, sysid, plots.CONTROLLER_COLORS.get(c, f"C{i}"),
-                                     f"{CONTROLLER_NAMES.get(c, c)} ({tags} s)", guides=not drawn)
+                                     f"{CONTROLLER_NAMES.get(c, c)} ({tags} s)", guides=not drawn,
+                                     marker_labels=False)
     if not drawn:
         return None
     plots.finish_response_axes(fig, axs, f"{label}: offset error after the formation change, "

@@ -209,6 +209,7 @@ def fig_moving_snapshots(run: RunData, path: Path, number: int) -> Path | None:
     s, t = run.series, run.t
     t0 = float(t[k0])
     times = sorted({float(np.clip(t0 + dt, t[0], t[-1])) for dt in (-25.0, -10.0, 0.0, 15.0)})
+    ob = next(o for o in run.obstacles() if o.number == number)
     fig = Figure(figsize=(13, 8.5), layout="constrained")
     axs = fig.subplots(2, 2).ravel()
     for ax, ts in zip(axs, times):
@@ -220,9 +221,14 @@ def fig_moving_snapshots(run: RunData, path: Path, number: int) -> Path | None:
             ax.plot(s["x"][i, a] / 1e3, s["y"][i, a] / 1e3, "o", color=color(run, sysid), ms=6,
                     label=run.label(sysid))
         draw_obstacles(ax, run, i)
-        cx, cy = np.nanmean(s["x"][i]) + 1500.0, np.nanmean(s["y"][i])
-        ax.set_xlim((cx - 5500) / 1e3, (cx + 5500) / 1e3)
-        ax.set_ylim((cy + 3000) / 1e3, (cy - 3000) / 1e3)
+        px = np.append(s["x"][i], ob.x_m[i])
+        py = np.append(s["y"][i], ob.y_m[i])
+        cx, cy = (np.nanmin(px) + np.nanmax(px)) / 2, (np.nanmin(py) + np.nanmax(py)) / 2
+        hx = max(5500.0, (np.nanmax(px) - np.nanmin(px)) / 2 + 1500.0)
+        hy = max(3000.0, (np.nanmax(py) - np.nanmin(py)) / 2 + 1000.0, hx * 3.0 / 5.5)
+        hx = max(hx, hy * 5.5 / 3.0)
+        ax.set_xlim((cx - hx) / 1e3, (cx + hx) / 1e3)
+        ax.set_ylim((cy + hy) / 1e3, (cy - hy) / 1e3)
         ax.set_aspect("equal")
         ax.grid(alpha=0.3)
         ax.set_title(f"t = {t[i]:.1f} s  (closest approach {t[i] - t0:+.0f} s)", fontsize=10)
@@ -291,13 +297,14 @@ def fig_relative_tracking(run: RunData, path: Path) -> Path:
 
 
 def draw_response(axs, run: RunData, sysid: int, line_color: str, label: str,
-                  guides: bool = True, paper: str | None = None) -> bool:
+                  guides: bool = True, paper: str | None = None,
+                  marker_labels: bool = True) -> bool:
     """Offset error r1 - r(t) on dx and dy after the first formation change.
 
     ``axs``: 2 x 2 (row 0 full scale, row 1 zoom on the +-2 % band; columns dx, dy). Rise and
     settling times (vertical lines in ``line_color``) come from metrics.json; ``guides`` draws
     the +-2 % band and the 10 % level (once per figure); ``paper``: a controller whose paper
-    t_r/t_s to draw in grey. Returns False if there is no change to show.
+    t_r/t_s to draw in grey; ``marker_labels``: t_r/t_s in the legend. Returns False if there is no change to show.
     """
     step = run.change_step(sysid)
     if step is None or not run.has_series:
@@ -318,7 +325,8 @@ def draw_response(axs, run: RunData, sysid: int, line_color: str, label: str,
                 v = m.get(key_m)
                 if v is not None and v <= 110.0:
                     ax.axvline(v, color=line_color, ls=ls, lw=1.0,
-                               label=f"{name} = {v:.1f} s" if row == 0 else None)
+                               label=f"{name} = {v:.1f} s" if row == 0 and marker_labels
+                               else None)
             if paper and axis in PAPER_TABLE7.get(paper, {}):
                 pm = PAPER_TABLE7[paper][axis]
                 for key_m, ls, name in (("rise_time_s", ":", "t_r"),

@@ -1,0 +1,200 @@
+"""`formation bench`: performance figures measured side by side in one run, printed as ratios.
+
+- vehicle_overhead: one vehicle step (plant + NDI + MAVLink I/O, in GUIDED with setpoints
+  arriving at 50 Hz and its telemetry packed) over a bare JSBSim f15 step;
+- fuzzy_speedup: the compiled fuzzy engine over scikit-fuzzy's ControlSystemSimulation;
+- gcs_tick_ms: one GCS guidance tick (states, AFFC, look-ahead APF, setpoints packed) for
+  1, 10, 100, 1000 followers, and the fitted growth exponent (slope of log t vs log N);
+- sim_realtime_factor: `formation sim` of the paper scenario, simulated over wall seconds;
+- mavlink_msgs_per_s: SET_ATTITUDE_TARGET + ATTITUDE packed and parsed per second on one core;
+- udp_realtime_max_aircraft: vehicle processes over UDP, ramped until one lags real time by
+  more than 10 % (skipped with --quick).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import time
+
+import numpy as np
+
+from mission.flightmech import euler_to_quaternion
+from mission.framing import mavlink2
+
+
+def _timeit(fn, min_time_s: float = 0.3) -> float:
+    """Seconds per call (best of 3 batches)."""
+    n = 1
+    while True:
+        t0 = time.perf_counter()
+        for _ in range(n):
+            fn()
+        dt = time.perf_counter() - t0
+        if dt >= min_time_s / 3:
+            break
+        n *= 2
+    best = dt / n
+    for _ in range(2):
+        t0 = time.perf_counter()
+        for _ in range(n):
+            fn()
+        best = min(best, (time.perf_counter() - t0) / n)
+    return best
+
+
+def bench_vehicle(steps: int = 2400) -> dict:
+    from vehicle_sim.config import load_settings
+    from vehicle_sim.plant import F15Plant, PlantInit
+    from vehicle_sim.vehicle import Vehicle, VehicleSpec
+
+    bare = F15Plant(PlantInit(31.2, 121.5, 3000.0))
+    bare.start()
+    fdm = bare._fdm
+    t0 = time.perf_counter()
+    for _ in range(steps):
+        fdm.run()
+    bare_us = (time.perf_counter() - t0) / steps * 1e6
+    sink = []
+    v = Vehicle(VehicleSpec(sysid=1), load_settings(), sink.append)
+    v.start()
+    packer = mavlink2.MAVLink(None, 255, 190)
+    q = list(euler_to_quaternion(0.0, v.trim.alpha_rad, 0.0))
+    frame = bytes(mavlink2.MAVLink_set_attitude_target_message(
+        0, 1, 1, 7, q, 0.0, 0.0, 0.0, v.trim.thrust).pack(packer))
+    frames = [frame] * steps
+    t0 = time.perf_counter()
+    for k in range(steps):
+        if k % 12 in (0, 2, 5, 7, 10):  # 50 setpoints per 120 steps: 50 Hz
+            v.receive(frames[k], "gcs")
+        v.step()
+    step_us = (time.perf_counter() - t0) / steps * 1e6
+    return {"bare_jsbsim_step_us": round(bare_us, 2), "vehicle_step_us": round(step_us, 2),
+            "vehicle_overhead": round(step_us / bare_us, 2), "frames_out": len(sink)}
+
+
+def _synthetic_station(n_followers: int):
+    from gcs.avoidance import make_avoidance
+    from gcs.config import load_gcs_config
+    from gcs.controllers import make_controller
+    from gcs.leader import RoutePoint
+    from gcs.link import BytesLink
+    from gcs.mission_knowledge import MissionKnowledge, SlotOffset, StaticObstacleInfo
+    from gcs.station import GroundStation
+    from mission.geodesy import GeoOrigin
+
+    origin = GeoOrigin()
+    ids = list(range(2, 2 + n_followers))
+    cols = max(1, int(math.ceil(math.sqrt(n_followers))))
+    slots = {s: SlotOffset(-500.0 * (1 + k // cols), 500.0 * (k % cols - cols // 2), 0.0)
+             for k, s in enumerate(ids)}
+    knowledge = MissionKnowledge((RoutePoint(70000.0, 0.0, 3000.0, 1000.0),), 200.0, {1: slots},
+                                 ((0.0, 1),), (StaticObstacleInfo(35000.0, 250.0, 4000.0, 200.0,
+                                                                  30.0),))
+    class SinkLink(BytesLink):
+        """Packs every setpoint like a real link (MAVLink sysids are 8 bit: beyond 255
+        followers the target is folded into 1..255, which costs the same to pack)."""
+
+        def send(self, msg) -> None:
+            if getattr(msg, "target_system", 0) > 255:
+                msg.target_system = 1 + msg.target_system % 255
+            super().send(msg)
+
+    links = {s: SinkLink(s, lambda b: None) for s in [1] + ids}
+    cfg = load_gcs_config()
+    st = GroundStation(cfg, origin, 1, knowledge, links, make_controller("affc", n_followers),
+                       make_avoidance("lookahead", knowledge, cfg))
+    for s in [1] + ids:  # telemetry straight into the trackers (sysids beyond MAVLink's 255)
+        x, y = (0.0, 0.0) if s == 1 else (slots[s].dx_m + 20.0, slots[s].dy_m - 10.0)
+        lat, lon, alt = origin.to_geodetic(x, y, 3000.0)
+        for m in (mavlink2.MAVLink_global_position_int_message(
+                      1000, int(lat * 1e7), int(lon * 1e7), int(alt * 1000), 0, 20000, 0, 0, 0),
+                  mavlink2.MAVLink_attitude_message(1000, 0.0, 0.03, 0.0, 0.0, 0.0, 0.0)):
+            st.trackers[s].on_message(m)
+        links[s].health.last_heartbeat_s = 1.0
+    return st
+
+
+def bench_gcs(ns=(1, 10, 100, 1000)) -> dict:
+    out = {}
+    for n in ns:
+        st = _synthetic_station(n)
+        t = [1.0]
+
+        def tick():
+            t[0] += 0.02
+            st.status[1].lost = False
+            st._next_avoidance_s = 0.0  # evaluate the APF every tick here (worst case)
+            st._guidance(t[0])
+
+        out[str(n)] = round(_timeit(tick, 0.5 if n < 1000 else 1.0) * 1e3, 4)
+    x = np.log([float(k) for k in out])
+    y = np.log(list(out.values()))
+    # growth where per-follower work dominates (N >= 10)
+    sel = x >= math.log(10)
+    slope = float(np.polyfit(x[sel], y[sel], 1)[0]) if sel.sum() >= 2 else float("nan")
+    return {"gcs_tick_ms": out, "gcs_growth_exponent": round(slope, 3)}
+
+
+def bench_mavlink() -> dict:
+    packer = mavlink2.MAVLink(None, 255, 190)
+    parser = mavlink2.MAVLink(None, 0, 0)
+    sat = mavlink2.MAVLink_set_attitude_target_message(0, 1, 1, 7, [1, 0, 0, 0], 0, 0, 0, 0.3)
+    att = mavlink2.MAVLink_attitude_message(0, 0.1, 0.2, 0.3, 0.0, 0.0, 0.0)
+
+    def one():
+        for m in (sat, att):
+            parser.parse_buffer(m.pack(packer))
+
+    per = _timeit(one)
+    return {"mavlink_msgs_per_s": round(2.0 / per)}
+
+
+def bench_sim(duration_s: float) -> dict:
+    from tools.sim_cli import simulate
+
+    rec = simulate("config/missions/paper_wedge.yaml", "affc", duration_s=duration_s)
+    return {"sim_realtime_factor": round(rec["sim_time_s"] / rec["wall_time_s"], 2),
+            "sim_seconds": rec["sim_time_s"]}
+
+
+def bench_fuzzy() -> dict:
+    from gcs.fuzzy import benchmark_fuzzy
+
+    b = benchmark_fuzzy(n=1000, n_reference=20)
+    return {"fuzzy_speedup": round(b["speedup"]), "fuzzy_max_diff_pct": b["max_abs_diff_pct_of_range"]}
+
+
+def add_parser(sub) -> argparse.ArgumentParser:
+    p = sub.add_parser("bench", help="measure performance figures and print their ratios",
+                       description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.add_argument("--quick", action="store_true",
+                   help="shorter sim, fewer GCS sizes, no UDP ramp (about a minute)")
+    p.set_defaults(func=run)
+    return p
+
+
+def run(args) -> int:
+    from . import bench_udp
+
+    res: dict = {}
+    res.update(bench_vehicle())
+    res.update(bench_fuzzy())
+    res.update(bench_gcs((1, 10, 100) if args.quick else (1, 10, 100, 1000)))
+    res.update(bench_mavlink())
+    res.update(bench_sim(30.0 if args.quick else 120.0))
+    res["udp_realtime_max_aircraft"] = None if args.quick else bench_udp.max_realtime_aircraft()
+    if args.json:
+        print(json.dumps(res))
+        return 0
+    print(f"vehicle step {res['vehicle_step_us']} us vs bare JSBSim {res['bare_jsbsim_step_us']} us"
+          f": overhead x{res['vehicle_overhead']} (target <= 4)")
+    print(f"fuzzy engine vs ControlSystemSimulation: x{res['fuzzy_speedup']} (target >= 1000)")
+    print("GCS tick (ms) by followers: " + ", ".join(f"{k}: {v}" for k, v in res["gcs_tick_ms"].items())
+          + f"; growth exponent {res['gcs_growth_exponent']} (target <= 1.2)")
+    print(f"MAVLink pack+parse: {res['mavlink_msgs_per_s']} msgs/s per core")
+    print(f"formation sim, paper scenario: x{res['sim_realtime_factor']} real time (target >= 50)")
+    print(f"UDP: most aircraft in real time: {res['udp_realtime_max_aircraft']} (target >= 20)")
+    return 0

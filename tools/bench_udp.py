@@ -1,0 +1,87 @@
+"""The UDP part of `formation bench`: how many vehicle processes keep real time here.
+
+N vehicle processes are started at speed-up 1, each with a pymavlink peer receiving its
+telemetry; over a measurement window each vehicle's simulation time (ATTITUDE.time_boot_ms)
+must advance at >= 90 % of wall time. N ramps until one lags.
+"""
+
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import sys
+import time
+
+os.environ.setdefault("MAVLINK20", "1")
+from pymavlink import mavutil  # noqa: E402
+
+from .fleet import ROOT  # noqa: E402
+
+BASE = 15600
+
+
+def _realtime_ratios(n: int, window_s: float = 8.0) -> list[float]:
+    procs, conns = [], []
+    env = {**os.environ, "PYTHONPATH": str(ROOT)}
+    try:
+        for k in range(n):
+            procs.append(subprocess.Popen(
+                [sys.executable, "-m", "tools.cli", "vehicle", "--sysid", str(k + 1), "--link",
+                 f"udpin:127.0.0.1:{BASE + k}"], cwd=ROOT, env=env, stdout=subprocess.PIPE,
+                stderr=subprocess.DEVNULL, text=True))
+        for p in procs:
+            p.stdout.readline()
+        for k in range(n):
+            c = mavutil.mavlink_connection(f"udpout:127.0.0.1:{BASE + k}", source_system=255)
+            c.mav.heartbeat_send(6, 8, 0, 0, 0)
+            conns.append(c)
+        time.sleep(3.0)  # start-up transient (trim, first telemetry)
+        first = [None] * n
+        last = [None] * n
+        end = time.monotonic() + window_s
+        next_hb = 0.0
+        while time.monotonic() < end:
+            now = time.monotonic()
+            for k, c in enumerate(conns):
+                if now > next_hb:
+                    c.mav.heartbeat_send(6, 8, 0, 0, 0)
+                while True:
+                    m = c.recv_match(type="ATTITUDE", blocking=False)
+                    if m is None:
+                        break
+                    if first[k] is None:
+                        first[k] = (m.time_boot_ms, now)
+                    last[k] = (m.time_boot_ms, now)
+            if now > next_hb:
+                next_hb = now + 1.0
+            time.sleep(0.01)
+        out = []
+        for f, l in zip(first, last):
+            if f is None or l is None or l[1] <= f[1]:
+                out.append(0.0)
+            else:
+                out.append((l[0] - f[0]) / 1000.0 / (l[1] - f[1]))
+        return out
+    finally:
+        for p in procs:
+            p.send_signal(signal.SIGTERM)
+        for p in procs:
+            try:
+                p.wait(timeout=10)
+            except subprocess.TimeoutExpired:
+                p.kill()
+        for c in conns:
+            c.close()
+
+
+def max_realtime_aircraft(start: int = 5, step: int = 5, limit: int = 60) -> int:
+    best = 0
+    n = start
+    while n <= limit:
+        ratios = _realtime_ratios(n)
+        if min(ratios) < 0.9:
+            break
+        best = n
+        n += step
+    return best
