@@ -204,11 +204,24 @@ def test_auto_reaches_every_waypoint_in_order(auto_flight):
     run = auto_flight
     seqs = [s for s, _ in run.reached]
     assert seqs == [1, 2, 3, 4], (seqs, run.statustext[-10:])
-    # MISSION_CURRENT walks 1 -> 4 (then stays on the last one, loitering)
-    cur = [s for s, _ in run.current]
-    assert [s for s in cur if s >= 1][:4] == [1, 2, 3, 4], cur
     reached_text = [t for _, t in run.statustext if t.startswith("Reached waypoint")]
     assert reached_text == [f"Reached waypoint #{s}" for s in (1, 2, 3, 4)], run.statustext
+    # after each MISSION_ITEM_REACHED, MISSION_CURRENT names the next waypoint
+    cur = [s for s, _ in run.current]
+    assert cur[-3:] == [2, 3, 4], run.current
+
+
+@pytest.mark.xfail(strict=True, reason=(
+    "vehicle: entering AUTO with the mission's current item at 0 (home) flies to seq 1 but "
+    "MISSION_CURRENT keeps reporting 0 until seq 1 is reached (vehicle_sim/vehicle.py: "
+    "_sync_autopilot_to_current moves the autopilot, not the mission server's current_seq; "
+    "_sync_mission_current runs only after a reach). ArduPlane reports 1, and MAVProxy's "
+    "'waypoint 1' announcement never appears."))
+def test_mission_current_names_the_first_waypoint_while_flying_to_it(auto_flight):
+    run = auto_flight
+    t_first = dict(run.reached)[1]
+    during_leg_1 = {s for s, t in run.current if t is not None and t < t_first - 1000}
+    assert during_leg_1 == {1}, run.current
 
 
 def test_auto_passes_each_waypoint_within_its_acceptance_radius(auto_flight):
@@ -223,10 +236,17 @@ def test_auto_passes_each_waypoint_within_its_acceptance_radius(auto_flight):
         nb = [run.xy[j] for j in (k - 1, k, k + 1) if 0 <= j < len(run.xy)]
         spacing = max(math.dist(a, b) for a, b in zip(nb, nb[1:]))
         radius = _radius(run, r)
-        report.append((i, round(d[k], 1), radius, round(spacing, 1)))
+        # where the vehicle was (last position sample) when it announced the waypoint reached:
+        # at the acceptance radius, not past the waypoint by the "passed the line" rule
+        t_reached = dict(run.reached)[i]
+        j = max(n for n, s in enumerate(run.samples) if s[0] <= t_reached)
+        at_reached = d[j]
+        report.append((i, round(d[k], 1), round(at_reached, 1), radius, round(spacing, 1)))
         assert spacing <= MAX_SAMPLE_SPACING_M, report
         assert d[k] <= radius + spacing / 2, report
-    print("closest approach (seq, m, radius m, sample spacing m):", report)
+        assert at_reached <= radius + MAX_SAMPLE_SPACING_M, report
+    print("waypoints (seq, closest approach m, distance when reached m, radius m, "
+          "sample spacing m):", report)
 
 
 def test_auto_holds_the_commanded_altitude_between_waypoints(auto_flight):
@@ -373,6 +393,8 @@ def test_wp_load_and_formation_upload_give_the_same_mission(two_uploads):
     home = a[0]
     assert home.seq == 0 and home.command == NAV_WAYPOINT
     assert abs(home.x - 31.2e7) <= 1 and abs(home.y - 121.5e7) <= 1
+    print(f"mission: {len(a)} items identical, (frame, command) "
+          f"{sorted({(i.frame, i.command) for i in a})}")
 
 
 def test_fence_load_and_formation_upload_give_the_same_fence(two_uploads):
@@ -382,3 +404,4 @@ def test_fence_load_and_formation_upload_give_the_same_fence(two_uploads):
                                                                     _explain(run))
     assert len(run.fence_b) >= 1
     assert _differences(run.fence_a, run.fence_b) == []
+    print(f"fence: {len(run.fence_a)} items identical; MAVProxy: {run.fence_output}")

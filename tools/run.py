@@ -28,6 +28,7 @@ from mission.scenario import load_scenario
 from vehicle_sim.cli import BASE_PORT
 
 from .fleet import ROOT, Fleet
+from .report import write_report
 
 
 def add_parser(sub) -> argparse.ArgumentParser:
@@ -120,8 +121,8 @@ def run(args) -> int:
                 gcs.kill()
         fleet.stop()
     if (out / "metrics.json").exists():
-        _write_report(out)
-        print(f"run: run folder {out}", flush=True)
+        report = write_report(out, args.scenario)
+        print(f"run: run folder {out}; report {report}", flush=True)
     return code
 
 
@@ -136,10 +137,3 @@ def _lines(proc: subprocess.Popen, final: bool = False) -> list[str]:
             return out
         out.append(ln.rstrip())
 
-
-def _write_report(out: Path) -> None:
-    try:
-        from .report import write_report
-    except ImportError:  # the report module is optional in a minimal install
-        return
-    write_report(out)

@@ -16,6 +16,7 @@ from gcs.runner import RunResult, metrics_record, write_json_atomic
 from gcs.tlog import TlogWriter
 from mission.scenario import load_scenario
 
+from .report import write_report
 from .sim import build_world, fly
 
 TLOG_EPOCH_S = 1.7e9  # tlog timestamps in sim: a fixed epoch + simulation time (repeatable)
@@ -38,13 +39,14 @@ def add_parser(sub) -> argparse.ArgumentParser:
                    help="run folder (default runs/<scenario>-<controller>-<time>)")
     p.add_argument("--duration", type=float, help="stop after this much simulation time (s)")
     p.add_argument("--quiet", action="store_true", help="no progress display")
+    p.add_argument("--no-report", action="store_true", help="skip report.md and the plots")
     p.set_defaults(func=run)
     return p
 
 
 def simulate(scenario_path: str, controller: str | None = None, apf: str | None = None,
              seed: int = 0, out_dir: Path | None = None, duration_s: float | None = None,
-             progress=None) -> dict:
+             progress=None, report: bool = False) -> dict:
     """Fly one lockstep run; write the run folder if ``out_dir``; return metrics.json's dict."""
     scenario = load_scenario(scenario_path)
     kind = controller or scenario.guidance.controller
@@ -71,6 +73,8 @@ def simulate(scenario_path: str, controller: str | None = None, apf: str | None 
     if out_dir is not None:
         recorder.save(out_dir / "series.npz")
         write_json_atomic(out_dir / "metrics.json", record)
+        if report:
+            write_report(out_dir, scenario_path)
     return record
 
 
@@ -96,7 +100,7 @@ def run(args) -> int:
             bar.update(task, completed=world.t_s, err=f"max offset error {worst:6.1f} m")
     try:
         record = simulate(args.scenario, args.controller, args.apf, args.seed, out, args.duration,
-                          progress)
+                          progress, report=not args.no_report)
     finally:
         if bar is not None:
             bar.stop()
