@@ -36,7 +36,8 @@ class LinkHealth:
     lost: int = 0  # sequence gaps
     last_heartbeat_s: float | None = None
     last_message_s: float | None = None
-    rtt_s: list = None  # recent TIMESYNC round trips
+    rtt_s: list = None  # recent TIMESYNC round trips (s)
+    clock_offset_s: float | None = None  # vehicle clock minus ours, from TIMESYNC
 
     def __post_init__(self):
         self.rtt_s = deque(maxlen=64)

@@ -34,6 +34,7 @@ from .state import AircraftState, StateTracker
 
 log = logging.getLogger("gcs")
 GUIDED = 15
+CRUISE = 7
 TYPE_MASK_IGNORE_RATES = 0b111
 N_ERRORS = 7  # e_x, e_y, e_z, e_V, e_gamma, e_chi, e_mu
 
@@ -74,6 +75,7 @@ class GroundStation:
         self.events: list[tuple[float, str]] = []
         self._engaged: set[int] = set()
         self.tap = None  # callable(msg, sysid, incoming: bool): tlog, forwarding
+        self.holding = False  # followers in safe hold because the leader is lost
         self._bias = None  # the avoidance's last output, held between its evaluations
         self._next_avoidance_s = 0.0
         self.alpha_trim_rad = getattr(controller, "trim", (0.032,))[0] if controller else 0.032
@@ -96,6 +98,12 @@ class GroundStation:
             self._on_adsb(msg)
         elif kind == "STATUSTEXT":
             self.events.append((now_s, f"{sysid}: {msg.text}"))
+        elif kind == "TIMESYNC" and msg.tc1 != 0:
+            rtt = now_s - msg.ts1 * 1e-9
+            if 0.0 <= rtt < 30.0:  # our own request coming back (a stale or foreign one is not)
+                h = self.links[sysid].health
+                h.rtt_s.append(rtt)
+                h.clock_offset_s = msg.tc1 * 1e-9 - (msg.ts1 * 1e-9 + 0.5 * rtt)
 
     def _on_adsb(self, msg) -> None:
         if not (msg.flags & mavlink2.ADSB_FLAGS_VALID_COORDS):
@@ -121,11 +129,13 @@ class GroundStation:
                     getattr(mavlink2, f"MAVLINK_MSG_ID_{name}"), -1, 0, 0, 0, 0, 0))
             self.status[sysid].stream_request_s = now_s
 
-    def heartbeat(self) -> None:
+    def heartbeat(self, now_s: float) -> None:
+        """GCS heartbeat and a TIMESYNC request (RTT and clock offset) on every link, 1 Hz."""
         for link in self.links.values():
             link.send(mavlink2.MAVLink_heartbeat_message(
                 mavlink2.MAV_TYPE_GCS, mavlink2.MAV_AUTOPILOT_INVALID, 0, 0,
                 mavlink2.MAV_STATE_ACTIVE, 3))
+            link.send(mavlink2.MAVLink_timesync_message(0, max(1, int(now_s * 1e9))))
 
     def restart_link_clocks(self, now_s: float) -> None:
         """Count every link as heard at ``now_s`` (when the simulation clock starts)."""
@@ -145,7 +155,12 @@ class GroundStation:
             elif not lost and st.lost:
                 st.lost, st.lost_since_s = False, None
                 self.events.append((now_s, f"link to {sysid} back"))
-            if not lost and st.mode is not None and st.mode != GUIDED \
+        self._leader_loss(now_s)
+        for sysid, link in self.links.items():
+            st = self.status[sysid]
+            if self.holding and sysid != self.leader_sysid:
+                continue  # followers stay in their safe hold until the leader is back
+            if not st.lost and st.mode is not None and st.mode != GUIDED \
                     and now_s - st.mode_request_s > 1.0:
                 # hold (or re-take after a failsafe) every vehicle in GUIDED
                 link.send(mavlink2.MAVLink_command_long_message(
@@ -153,6 +168,24 @@ class GroundStation:
                     mavlink2.MAV_MODE_FLAG_CUSTOM_MODE_ENABLED, GUIDED, 0, 0, 0, 0, 0))
                 st.mode_request_s = now_s
                 self._engaged.discard(sysid)
+
+    def _leader_loss(self, now_s: float) -> None:
+        """Leader lost: dead-reckon it for ``leader_dead_reckon_s``, then put every follower in a
+        safe hold (CRUISE: wings level on its current course, altitude and speed, which keeps
+        the formation's geometry); when the leader is back, they are re-taken in GUIDED."""
+        ls = self.status[self.leader_sysid]
+        if ls.lost and not self.holding and now_s - ls.lost_since_s >= self.cfg.leader_dead_reckon_s:
+            self.holding = True
+            self.events.append((now_s, "leader lost: followers to safe hold (CRUISE)"))
+            for sysid in self.follower_ids:
+                if not self.status[sysid].lost:
+                    self.links[sysid].send(mavlink2.MAVLink_command_long_message(
+                        sysid, 1, mavlink2.MAV_CMD_DO_SET_MODE, 0,
+                        mavlink2.MAV_MODE_FLAG_CUSTOM_MODE_ENABLED, CRUISE, 0, 0, 0, 0, 0))
+                self._engaged.discard(sysid)
+        elif self.holding and not ls.lost:
+            self.holding = False
+            self.events.append((now_s, "leader back: followers rejoin"))
 
     # -- guidance -----------------------------------------------------------------------------
     def tick(self, now_s: float) -> bool:
@@ -166,7 +199,7 @@ class GroundStation:
         if self.next_tick_s < now_s:  # fell behind (e.g. paused): do not burst
             self.next_tick_s = now_s + self.period_s
         if self.ticks % int(max(1, round(self.cfg.guidance_rate_hz))) == 0:
-            self.heartbeat()
+            self.heartbeat(now_s)
             self._check_links(now_s)
         self.ticks += 1
         self._guidance(now_s)
@@ -199,7 +232,7 @@ class GroundStation:
             dx, dy, dh = dx + b.ddx_m, dy + b.ddy_m, dh + b.ddh_m
         lead_cmd = self.leader.update(leader, self.period_s, course_bias, h_bias)
         self._send(self.leader_sysid, leader, lead_cmd, t)
-        if n == 0:
+        if n == 0 or self.holding:
             return
         E = np.zeros((n, N_ERRORS))
         rates = np.full((n, N_ERRORS), np.nan)  # NaN: the controller differentiates itself

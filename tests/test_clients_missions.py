@@ -29,6 +29,7 @@ from types import SimpleNamespace
 
 import pytest
 
+from mission.formats import read_wpl
 from mission.geodesy import GeoOrigin
 from mission.items import MISSION_TYPE_FENCE, MISSION_TYPE_MISSION
 from tests.client_helpers import (MAVPROXY, MavproxySession, Observer, SniffProxy,
@@ -113,7 +114,7 @@ def auto_flight(tmp_path_factory):
         pump = obs.idle
         try:
             run.detected = mp.expect(rf"Detected vehicle {AUTO_SYSID}:1", 0, 20, pump)
-            since = mp.send("set streamrate -1")
+            mp.send("set streamrate -1")  # no more REQUEST_DATA_STREAM ALL every 15 s
             run.params = mp.expect(r"Received (\d+) parameters", 0, 30, pump)
             run.wp_radius = obs.read_param("WP_RADIUS")
             run.gpi_interval_ok = _set_interval(obs, MSG_ID_GLOBAL_POSITION_INT, 50.0)
@@ -295,7 +296,7 @@ def two_uploads(tmp_path_factory):
     wpl = workdir / "paper_wedge.waypoints"
     run = SimpleNamespace(export=_formation("mission", "export", str(SCENARIO), "--format", "wpl",
                                             "-o", str(wpl)))
-    run.fence_wpl = workdir / "paper_wedge.fence.waypoints"
+    run.wpl, run.fence_wpl = wpl, workdir / "paper_wedge.fence.waypoints"
     assert run.export.returncode == 0, run.export.stderr
     with vehicle_process(SYSID_A) as (_pa, port_a), vehicle_process(SYSID_B) as (_pb, port_b), \
             SniffProxy(port_a) as sniff:
@@ -387,7 +388,12 @@ def test_our_cli_uploads_the_scenario(two_uploads):
 def test_wp_load_and_formation_upload_give_the_same_mission(two_uploads):
     run = two_uploads
     a, b = run.mission_a, run.mission_b
+    # vehicle A holds what the file says (read by our parser), vehicle B the same list
     assert len(b) >= 2, b
+    # (except "current": a download marks the vehicle's current item, seq 0 here, as ArduPilot
+    # does; the file has no current item)
+    assert [d for d in _differences(read_wpl(run.wpl), a)
+            if d != "seq 0 current: 0 != 1"] == []
     assert _differences(a, b) == []
     assert [i.x for i in a] == [i.x for i in b] and [i.y for i in a] == [i.y for i in b]  # exact
     home = a[0]

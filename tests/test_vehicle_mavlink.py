@@ -231,3 +231,11 @@ def test_ten_thousand_bad_datagrams_change_nothing():
     assert ls.vehicle.failsafe.cfg.short_timeout_s == 1.5
     c = ls.vehicle.framing.counters
     assert c["rx_bad_crc"] + c["rx_bad_data"] + c["rx_unknown_id"] + c["rx_malformed"] > 5000
+
+
+def test_timesync_is_answered_with_sim_time():
+    ls = Lockstep()
+    ls.run(2.0)
+    ls.send(M.MAVLink_timesync_message(0, 123456789))
+    reply = ls.client.of_type("TIMESYNC")[-1]
+    assert reply.ts1 == 123456789 and abs(reply.tc1 * 1e-9 - ls.t) < 0.01

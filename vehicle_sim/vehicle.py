@@ -230,8 +230,8 @@ class Vehicle:
             return
         if kind == "TIMESYNC":
             if msg.tc1 == 0:
-                self.framing.send(mavlink2.MAVLink_timesync_message(
-                    int(self.t_s * 1e9), msg.ts1, msg.get_srcSystem(), msg.get_srcComponent()))
+                self.framing.send(mavlink2.MAVLink_timesync_message(max(1, int(self.t_s * 1e9)),
+                                                                    msg.ts1))
             return
         self.counters[f"rx_ignored:{kind}"] += 1
 
