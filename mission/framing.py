@@ -3,16 +3,30 @@
 Each UDP datagram is parsed on its own: a truncated or corrupt datagram cannot leave half a
 frame in the parser to swallow the next one (the parser's buffer is dropped after every
 datagram). Bad frames are counted, never raised.
+
+Signing (:mod:`mission.signing`): with a :class:`~mission.signing.SigningPolicy` the packer
+signs every frame and every parser checks signatures against ONE pymavlink signing state shared
+by the packer and all per-peer parsers (stream timestamps per (link id, sysid, compid), our
+own timestamp). Frames refused by the policy are counted as ``rx_unsigned``,
+``rx_bad_signature`` or ``rx_replay`` (and ``rx_rejected_signing``), not as bad data.
+
+Counters: rx_ok, rx_bad_crc, rx_bad_data, rx_unknown_id, rx_malformed, rx_truncated (a
+datagram that ended inside a frame) and the signing ones above.
 """
 
 from __future__ import annotations
 
 import os
 from collections import Counter, OrderedDict
-from typing import Callable, Hashable
+from typing import TYPE_CHECKING, Callable, Hashable
 
 os.environ.setdefault("MAVLINK20", "1")
 from pymavlink.dialects.v20 import ardupilotmega as mavlink2  # noqa: E402
+
+from .signing import SigningMAVLink  # noqa: E402
+
+if TYPE_CHECKING:
+    from .signing import SigningPolicy
 
 Peer = Hashable
 
@@ -27,7 +41,8 @@ class _Writer:
 class Framing:
     """Packs outgoing messages (shared sequence number) and parses incoming datagrams."""
 
-    def __init__(self, sysid: int, compid: int, write: Callable[[bytes], None], max_peers: int = 16):
+    def __init__(self, sysid: int, compid: int, write: Callable[[bytes], None], max_peers: int = 16,
+                 signing: "SigningPolicy | None" = None):
         self.sysid = sysid
         self.compid = compid
         self.mav = mavlink2.MAVLink(_Writer(write), sysid, compid)
@@ -35,8 +50,31 @@ class Framing:
         self._parsers: OrderedDict[Peer, mavlink2.MAVLink] = OrderedDict()
         self.max_peers = max_peers
         self.counters: Counter[str] = Counter()
+        self.signing: "SigningPolicy | None" = None
+        self._sent = 0
+        self.set_signing(signing)
+
+    def set_signing(self, policy: "SigningPolicy | None") -> None:
+        """Start (policy) or stop (None) signing on the packer and every parser."""
+        self.signing = policy
+        if policy is not None:
+            policy.counters = self.counters
+            state = policy.state
+        else:
+            state = mavlink2.MAVLinkSigning()
+        self.mav.signing = state
+        for p in self._parsers.values():
+            p.signing = state
+
+    @property
+    def signing_required(self) -> bool:
+        return self.signing is not None
 
     def send(self, msg) -> None:
+        if self.signing is not None:
+            self._sent += 1
+            if self._sent % 256 == 1:
+                self.signing.refresh()
         self.mav.send(msg)
 
     def pack(self, msg) -> bytes:
@@ -48,8 +86,9 @@ class Framing:
     def _parser(self, peer: Peer) -> mavlink2.MAVLink:
         p = self._parsers.get(peer)
         if p is None:
-            p = mavlink2.MAVLink(None, self.sysid, self.compid)
+            p = SigningMAVLink(None, self.sysid, self.compid)
             p.robust_parsing = True
+            p.signing = self.mav.signing  # one signing state per endpoint, shared by all peers
             self._parsers[peer] = p
             if len(self._parsers) > self.max_peers:
                 self._parsers.popitem(last=False)
@@ -71,6 +110,8 @@ class Framing:
             kind = m.get_type()
             if kind == "BAD_DATA":
                 reason = getattr(m, "reason", "")
+                if reason == "Invalid signature":
+                    continue  # counted by the signing policy, per reason
                 self.counters["rx_bad_crc" if "CRC" in reason.upper() else "rx_bad_data"] += 1
             elif kind == "UNKNOWN" or kind.startswith("UNKNOWN"):
                 self.counters["rx_unknown_id"] += 1
@@ -78,6 +119,8 @@ class Framing:
                 self.counters["rx_ok"] += 1
                 out.append(m)
         # drop any partial frame left by a truncated datagram
+        if p.buf_len() > 0:
+            self.counters["rx_truncated"] += 1
         p.buf = bytearray()
         p.buf_index = 0
         p.expected_length = mavlink2.HEADER_LEN_V1 + 2

@@ -19,6 +19,11 @@ What it does (docs/tuning.md has the method, the results and the reasoning):
   for the other tuning followers: W_OS_OTHER * OS + W_TS_OTHER * t_s;
   for every follower: W_DH * e_ss(dh) (hold the altitude).
   An unsettled response counts t_s = T_UNSETTLED.
+  FC and AFFC add a dominance penalty (``dominance_penalty``): W_DOM * (shortfall + margin)
+  for each sysid-3 t_r, t_s, e_ss (dx, dy) that is not better than the controller they add a
+  layer to (FC over PID, AFFC over FC, flown once at the start with the current configs); a
+  fuzzy layer is only worth having if it improves on what it is added to (``--no-dominate``
+  drops it).
 - Parameters (``PARAMS``): per controller kind, the parameters that kind adds:
   pid  -> base gains of pid.yaml (shared by all three controllers): kp/ki of x, y, kp of the
           damping channels v and chi, the y-channel limit (largest intercept angle), z/gamma;
@@ -172,9 +177,30 @@ def fly_once(kind: str, cfgs: dict, scenario: str, duration_s: float = 150.0,
     return compute_metrics(rec.arrays(), sc)
 
 
-def score(m: dict, target: str = TARGET) -> float:
-    """The objective (module doc); lower is better."""
+DOMINATE = {"pid": None, "fc": "pid", "affc": "fc"}   # the layer each one must beat
+W_DOM = {"rise_time_s": 20.0, "settling_time_s": 20.0, "steady_state_error_m": 200.0}
+DOM_MARGIN = {"rise_time_s": 0.1, "settling_time_s": 0.1, "steady_state_error_m": 0.01}
+
+
+def dominance_penalty(m: dict, ref: dict | None, target: str = TARGET) -> float:
+    """W_DOM * (shortfall + margin) for every sysid-3 t_r, t_s, e_ss (dx, dy) not better than
+    in ``ref`` (the metrics of the controller this one adds a layer to)."""
+    if ref is None:
+        return 0.0
     j = 0.0
+    for ax in ("dx", "dy"):
+        c, r = m["formation_change"][target][ax], ref["formation_change"][target][ax]
+        for k, w in W_DOM.items():
+            cv = c[k] if c[k] is not None else T_UNSETTLED
+            rv = r[k] if r[k] is not None else T_UNSETTLED
+            if cv > rv - DOM_MARGIN[k]:
+                j += w * (cv - rv + DOM_MARGIN[k])
+    return j
+
+
+def score(m: dict, target: str = TARGET, ref: dict | None = None) -> float:
+    """The objective (module doc); lower is better."""
+    j = dominance_penalty(m, ref, target)
     for s, fc in m["formation_change"].items():
         for ax in ("dx", "dy"):
             r = fc[ax]
@@ -210,12 +236,13 @@ def summary(m: dict) -> str:
 
 # -- search -----------------------------------------------------------------------------------
 def coordinate_search(kind: str, cfgs: dict, scenario: str, budget: int, step: float = 1.5,
-                      min_step: float = 1.05, log=print) -> tuple[dict, float, dict]:
+                      min_step: float = 1.05, log=print,
+                      ref: dict | None = None) -> tuple[dict, float, dict]:
     """Multiplicative coordinate search over PARAMS[kind]; returns (cfgs, score, metrics)."""
     names = [p for p in PARAMS[kind] if get_param(cfgs, p) > 0.0]
     best = copy.deepcopy(cfgs)
     m = fly_once(kind, best, scenario)
-    j_best, m_best, n = score(m), m, 1
+    j_best, m_best, n = score(m, ref=ref), m, 1
     log(f"[0] start J={j_best:.2f}\n{summary(m)}")
     while n < budget and step > min_step:
         improved = False
@@ -228,7 +255,7 @@ def coordinate_search(kind: str, cfgs: dict, scenario: str, budget: int, step: f
                 set_param(cand, p, v)
                 try:
                     m = fly_once(kind, cand, scenario)
-                    j = score(m)
+                    j = score(m, ref=ref)
                 except Exception as exc:                 # a config the loader refuses
                     log(f"[{n}] {p}={v:.4g} failed: {exc}")
                     continue                             # not counted in the budget
@@ -283,6 +310,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--step", type=float, default=1.5, help="first multiplicative step")
     ap.add_argument("--evaluate", action="store_true", help="score the current config only")
     ap.add_argument("--no-write", action="store_true", help="do not write the tuned YAML")
+    ap.add_argument("--no-dominate", action="store_true",
+                    help="drop the penalty for not beating the underlying controller")
     a = ap.parse_args(argv)
     cfgs = load_configs()
     t0 = time.perf_counter()
@@ -290,8 +319,12 @@ def main(argv: list[str] | None = None) -> int:
         m = fly_once(a.controller, cfgs, a.scenario)
         print(f"J={score(m):.2f}\n{summary(m)}")
         return 0
+    ref = None
+    if DOMINATE[a.controller] and not a.no_dominate:
+        ref = fly_once(DOMINATE[a.controller], cfgs, a.scenario)
+        print(f"reference {DOMINATE[a.controller]}:\n{summary(ref)}", flush=True)
     best, j, m = coordinate_search(a.controller, cfgs, a.scenario, a.budget, a.step,
-                                   log=lambda s: print(s, flush=True))
+                                   log=lambda s: print(s, flush=True), ref=ref)
     print(f"best J={j:.2f} after {time.perf_counter() - t0:.0f} s\n{summary(m)}")
     for p in PARAMS[a.controller]:
         print(f"  {p} = {get_param(best, p):.4g}")

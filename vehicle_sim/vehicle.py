@@ -264,9 +264,9 @@ class Vehicle:
         ap = self.autopilot
         if mode == Mode.RTL:
             ap.rtl_alt_m = self.rtl_alt_m()
+        ap.set_mode(mode, self.plant.state, self.xyh())
         if mode == Mode.AUTO:
             self._load_waypoints()
-        ap.set_mode(mode, self.plant.state, self.xyh())
         self.statustext(mavlink2.MAV_SEVERITY_INFO, f"Mode {mode.name}")
 
     def _on_mission_change(self, mission_type: int) -> None:
@@ -286,11 +286,14 @@ class Vehicle:
         self._sync_autopilot_to_current()
 
     def _sync_autopilot_to_current(self) -> None:
-        """Point AUTO at the mission server's current item."""
+        """Point AUTO at the mission server's current item; in AUTO, announce the item flown to
+        (MISSION_CURRENT names the waypoint being flown to, as on ArduPlane)."""
         ap = self.autopilot
         cur = self.mission.current_seq
         idx = next((i for i, w in enumerate(ap.waypoints) if w.seq >= cur), len(ap.waypoints))
         ap.set_current_waypoint(idx, self.xyh())
+        if ap.mode == Mode.AUTO and idx < len(ap.waypoints) and ap.waypoints[idx].seq != cur:
+            self.mission.set_current(ap.waypoints[idx].seq)  # name the item being flown to
 
     def _sync_mission_current(self) -> None:
         ap = self.autopilot
