@@ -185,6 +185,8 @@ def run(args) -> int:
     res.update(bench_gcs((1, 10, 100) if args.quick else (1, 10, 100, 1000)))
     res.update(bench_mavlink())
     res.update(bench_sim(30.0 if args.quick else 120.0))
+    res["vehicle_realtime"] = bench_udp.vehicle_cost(1.0, 5.0 if args.quick else 10.0)
+    res["vehicle_speedup_20"] = bench_udp.vehicle_cost(20.0, 5.0 if args.quick else 10.0)
     res["udp_realtime_max_aircraft"] = None if args.quick else bench_udp.max_realtime_aircraft()
     if args.json:
         print(json.dumps(res))
@@ -196,5 +198,8 @@ def run(args) -> int:
           + f"; growth exponent {res['gcs_growth_exponent']} (target <= 1.2)")
     print(f"MAVLink pack+parse: {res['mavlink_msgs_per_s']} msgs/s per core")
     print(f"formation sim, paper scenario: x{res['sim_realtime_factor']} real time (target >= 50)")
+    vr, vs = res["vehicle_realtime"], res["vehicle_speedup_20"]
+    print(f"one vehicle process at real time: {vr['cpu_pct_of_core']} % of a core (target <= 15);"
+          f" at --speedup 20: x{vs['sim_per_wall']} sim/wall, {vs['cpu_pct_of_core']} % of a core")
     print(f"UDP: most aircraft in real time: {res['udp_realtime_max_aircraft']} (target >= 20)")
     return 0

@@ -85,3 +85,49 @@ def max_realtime_aircraft(start: int = 5, step: int = 5, limit: int = 60) -> int
         best = n
         n += step
     return best
+
+
+def _cpu_s(pid: int) -> float:
+    with open(f"/proc/{pid}/stat") as f:
+        fields = f.read().rsplit(")", 1)[1].split()
+    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+
+
+def vehicle_cost(speedup: float, window_s: float = 10.0) -> dict:
+    """One vehicle process at ``speedup`` with a peer taking its telemetry: CPU share of one
+    core (from /proc utime+stime) and simulation time per wall time (from time_boot_ms)."""
+    env = {**os.environ, "PYTHONPATH": str(ROOT)}
+    proc = subprocess.Popen([sys.executable, "-m", "tools.cli", "vehicle", "--sysid", "1",
+                             "--link", f"udpin:127.0.0.1:{BASE}", "--speedup", str(speedup)],
+                            cwd=ROOT, env=env, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL,
+                            text=True)
+    c = None
+    try:
+        proc.stdout.readline()
+        c = mavutil.mavlink_connection(f"udpout:127.0.0.1:{BASE}", source_system=255)
+        c.mav.heartbeat_send(6, 8, 0, 0, 0)
+        time.sleep(2.0)
+        while c.recv_match(blocking=False) is not None:
+            pass
+        cpu0, wall0 = _cpu_s(proc.pid), time.monotonic()
+        first = last = None
+        next_hb = wall0
+        while time.monotonic() - wall0 < window_s:
+            if time.monotonic() > next_hb:
+                c.mav.heartbeat_send(6, 8, 0, 0, 0)
+                next_hb += 1.0
+            m = c.recv_match(type="ATTITUDE", blocking=True, timeout=0.2)
+            if m is not None:
+                now = time.monotonic()
+                first = first or (m.time_boot_ms, now)
+                last = (m.time_boot_ms, now)
+        wall = time.monotonic() - wall0
+        cpu = _cpu_s(proc.pid) - cpu0
+        pace = ((last[0] - first[0]) / 1000.0 / (last[1] - first[1])) if first and last else 0.0
+        return {"speedup": speedup, "cpu_pct_of_core": round(100 * cpu / wall, 1),
+                "sim_per_wall": round(pace, 2)}
+    finally:
+        proc.send_signal(signal.SIGTERM)
+        proc.wait(timeout=10)
+        if c is not None:
+            c.close()

@@ -3,12 +3,15 @@
 from __future__ import annotations
 
 import argparse
+import json
 import logging
 import math
+import os
 import signal
 import sys
 
 from mission.configio import ConfigError
+from mission.signing import SigningKeyError, add_signing_args, key_from_args
 
 from .autopilot import Mode
 from .config import load_settings
@@ -65,6 +68,14 @@ def add_parser(sub) -> argparse.ArgumentParser:
     p.add_argument("--config-dir", help="directory with vehicle.yaml, ndi.yaml, failsafe.yaml "
                                         "(default: the project's config/)")
     p.add_argument("--duration", type=float, help="stop after this much simulation time (s)")
+    p.add_argument("--stats-file", metavar="FILE",
+                   help="write the receive counters (dropped / rejected input by reason) to FILE "
+                        "as JSON every second and at exit (used by tools/fuzz.py)")
+    add_signing_args(p, "the vehicle")
+    p.add_argument("--allow-setup-signing", action="store_true",
+                   help="with signing off, accept an unsigned SETUP_SIGNING (e.g. MAVProxy's "
+                        "`signing setup`) to install a key; with a key, SETUP_SIGNING is accepted "
+                        "only when signed with that key")
     p.set_defaults(func=run)
     return p
 
@@ -75,6 +86,11 @@ def run(args) -> int:
         return 2
     if not (math.isfinite(args.speedup) and 0.01 <= args.speedup <= 1000):
         print(f"formation vehicle: --speedup {args.speedup}: expected 0.01..1000", file=sys.stderr)
+        return 2
+    try:
+        key = key_from_args(args.signing_key, args.signing_passphrase)
+    except SigningKeyError as exc:
+        print(f"formation vehicle: {exc}", file=sys.stderr)
         return 2
     settings = load_settings(args.config_dir)
     if args.scenario:
@@ -90,7 +106,8 @@ def run(args) -> int:
         print(f"formation vehicle: {exc}", file=sys.stderr)
         return 2
     transport = UdpTransport(link, settings.vehicle.max_peers, settings.vehicle.peer_timeout_s)
-    vehicle = Vehicle(spec, settings, lambda frame: transport.send(frame))
+    vehicle = Vehicle(spec, settings, lambda frame: transport.send(frame), signing_key=key,
+                      allow_setup_signing=args.allow_setup_signing)
     try:
         transport.start()
     except OSError as exc:
@@ -105,16 +122,32 @@ def run(args) -> int:
     signal.signal(signal.SIGINT, on_signal)
     try:
         vehicle.start()
-        log.info("sysid %d on %s, speedup %g, trim thrust %.3f", spec.sysid, conn, args.speedup,
-                 vehicle.trim.thrust)
+        log.info("sysid %d on %s, speedup %g, trim thrust %.3f, signing %s", spec.sysid, conn,
+                 args.speedup, vehicle.trim.thrust, "required" if key else "off")
         print(f"vehicle sysid={spec.sysid} link={conn}", flush=True)
+        on_tick = None
+        if args.stats_file:
+            def on_tick(stats):
+                write_stats(args.stats_file, vehicle, stats)
         stats = run_realtime(vehicle, transport, args.speedup, lambda: stop["flag"],
-                             args.duration)
+                             args.duration, on_tick)
+        if args.stats_file:
+            write_stats(args.stats_file, vehicle, stats)
     finally:
         transport.close()
     log.info("stopped at t=%.1f s sim (%.1f s wall, max lag %.3f s)", stats.sim_s, stats.wall_s,
              stats.max_lag_s)
     return 0
+
+
+def write_stats(path: str, vehicle: Vehicle, stats) -> None:
+    """Receive counters as JSON, replaced atomically (readers never see half a file)."""
+    data = {"t_s": vehicle.t_s, "mode": vehicle.mode.name, "datagrams_in": stats.datagrams_in,
+            "signing": vehicle.framing.signing_required, **vehicle.rx_counters()}
+    tmp = f"{path}.tmp"
+    with open(tmp, "w") as f:
+        json.dump(data, f)
+    os.replace(tmp, path)
 
 
 def main(argv=None) -> int:

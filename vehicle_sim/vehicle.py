@@ -24,6 +24,7 @@ from .commands import CommandHandler
 from .config import VehicleSettings
 from .failsafe import FailsafeState, LinkFailsafe
 from mission.framing import Framing, mavlink2
+from mission.signing import VEHICLE_UNSIGNED_OK, SigningKey, SigningKeyError, SigningPolicy
 from .params import ParamTable
 from .plant import Atmosphere, F15Plant, PlantInit
 from .setpoints import attitude_target, position_target
@@ -67,11 +68,19 @@ class VehicleSpec:
 
 class Vehicle:
     def __init__(self, spec: VehicleSpec, settings: VehicleSettings,
-                 send_bytes: Callable[[bytes], None]):
+                 send_bytes: Callable[[bytes], None], signing_key: SigningKey | None = None,
+                 allow_setup_signing: bool = False, signing_clock: Callable[[], float] | None = None):
         self.spec = spec
         self.settings = settings
         self.sysid = spec.sysid
-        self.framing = Framing(spec.sysid, spec.compid, send_bytes, settings.vehicle.max_peers)
+        # signing (docs/security.md): with a key, everything sent is signed and everything but
+        # HEARTBEAT / ADSB_VEHICLE / RADIO_STATUS must be signed with it (Framing drops the rest)
+        self._signing_clock = signing_clock
+        self.allow_setup_signing = allow_setup_signing
+        policy = (SigningPolicy(signing_key, VEHICLE_UNSIGNED_OK, clock=signing_clock)
+                  if signing_key is not None else None)
+        self.framing = Framing(spec.sysid, spec.compid, send_bytes, settings.vehicle.max_peers,
+                               signing=policy)
         self.counters: Counter[str] = Counter()
         self.events: list[tuple[float, str]] = []  # (t_s, STATUSTEXT) for logs and tests
         self.origin = spec.origin
@@ -228,12 +237,66 @@ class Vehicle:
             if self._for_us(msg):
                 self.framing.send(self.telemetry.ftp_nak(msg))
             return
+        if kind == "SETUP_SIGNING":
+            if self._for_us(msg):
+                self._setup_signing(msg)
+            return
         if kind == "TIMESYNC":
             if msg.tc1 == 0:
                 self.framing.send(mavlink2.MAVLink_timesync_message(max(1, int(self.t_s * 1e9)),
                                                                     msg.ts1))
             return
         self.counters[f"rx_ignored:{kind}"] += 1
+
+    def _setup_signing(self, msg) -> None:
+        """SETUP_SIGNING: accepted only signed with the current key, or -- with signing off --
+        when started with ``allow_setup_signing`` (our stand-in for ArduPilot's secure link).
+        All-zero key and timestamp 0 turn signing off. The key is never logged."""
+        if self.framing.signing is not None:
+            allowed = msg.get_signed()  # Framing has already refused anything else
+        else:
+            allowed = self.allow_setup_signing
+        if not allowed:
+            self.counters["setup_signing_rejected"] += 1
+            self.statustext(mavlink2.MAV_SEVERITY_WARNING, "SETUP_SIGNING refused")
+            return
+        secret = bytes(int(b) & 0xFF for b in msg.secret_key)
+        if not any(secret) and msg.initial_timestamp == 0:
+            self.framing.set_signing(None)
+            self.counters["setup_signing_disabled"] += 1
+            self.statustext(mavlink2.MAV_SEVERITY_WARNING, "Signing disabled")
+            return
+        try:
+            key = SigningKey(secret, "SETUP_SIGNING")
+        except SigningKeyError:
+            self.counters["setup_signing_rejected"] += 1
+            return
+        policy = SigningPolicy(key, VEHICLE_UNSIGNED_OK, clock=self._signing_clock)
+        policy.install_key(key, int(msg.initial_timestamp))
+        old = self.framing.signing
+        if old is not None:  # our timestamp never goes backwards
+            policy.state.timestamp = max(policy.state.timestamp, old.state.timestamp)
+        self.framing.set_signing(policy)
+        self.counters["setup_signing_ok"] += 1
+        self.statustext(mavlink2.MAV_SEVERITY_NOTICE, "Signing key set")
+
+    def rx_counters(self) -> dict[str, int]:
+        """What was dropped or refused, by reason (framing + handlers), for stats and tests."""
+        f, c = self.framing.counters, self.counters
+        out = {k: int(v) for k, v in f.items() if ":" not in k}
+        out["rx_wrong_target"] = int(c["rx_wrong_target"])
+        out["rx_handler_error"] = int(c["rx_handler_error"])
+        out["setpoint_rejected"] = int(c["setpoint_rejected"])
+        out["setpoint_ok"] = int(c["setpoint_ok"])
+        out["setup_signing_rejected"] = int(c["setup_signing_rejected"])
+        out["command_denied"] = int(c[f"command_result_{mavlink2.MAV_RESULT_DENIED}"])
+        out["command_unsupported"] = int(c["command_unsupported"])
+        if self.mission is not None:
+            out["mission_rejected"] = int(sum(self.mission.rejected.values()))
+        if self.params is not None:
+            out["param_set_rejected"] = int(self.params.counters["param_set_rejected"])
+            out["param_set_ok"] = int(self.params.counters["param_set_ok"])
+        return out
 
     def _handle_setpoint(self, kind: str, msg) -> None:
         ap = self.autopilot
