@@ -36,6 +36,7 @@ class SimClock:
     """Simulation time estimated from telemetry timestamps (s)."""
 
     speedup: float = 1.0
+    latency_s: float = 0.0  # estimated one-way delay of the samples (simulation seconds)
     _t_boot_s: float | None = None
     _wall_s: float = 0.0
     _last_s: float = 0.0
@@ -51,7 +52,7 @@ class SimClock:
     def now(self, wall_s: float) -> float:
         if self._t_boot_s is None:
             return 0.0
-        t = self._t_boot_s + (wall_s - self._wall_s) * self.speedup
+        t = self._t_boot_s + self.latency_s + (wall_s - self._wall_s) * self.speedup
         self._last_s = max(self._last_s, t)
         return self._last_s
 
@@ -140,6 +141,9 @@ def fly_realtime(station, links: dict[int, UdpLink], clock: SimClock, leader_sys
         st = leader_tracker.state
         if st is not None:
             clock.observe(st.t_s, wall)
+        # the latest sample is a one-way latency old: lead the estimate by RTT/2 (TIMESYNC)
+        rtt_ms = station.links[leader_sysid].health.rtt_ms_median()
+        clock.latency_s = 0.5e-3 * rtt_ms if rtt_ms is not None else 0.0
         now = clock.now(wall)
         if clock.started and not started:
             started = True  # messages so far were stamped before the clock ran
@@ -183,15 +187,16 @@ def _rounded(obj, digits: int = 4):
 
 
 def metrics_record(scenario, controller: str, mode: str, seed: int, result: RunResult,
-                   series: dict, station) -> dict:
+                   series: dict, station, failsafes: list[dict] | None = None) -> dict:
+    """metrics.json's content. ``failsafes``: the vehicles' own record where known (sim);
+    by default the failsafes the GCS saw (mode changes to CRUISE/RTL it did not command)."""
     m = compute_metrics(series, scenario)
     links = {}
     for sysid, link in station.links.items():
         h = link.health
         links[str(sysid)] = {"sent": h.sent, "received": h.received,
                              "loss_pct": round(h.loss_pct, 3), "rtt_ms_median": h.rtt_ms_median()}
-    failsafes = [{"sysid": int(text.split(":", 1)[0]), "t_s": t, "action": text.rsplit(" ", 1)[-1]}
-                 for t, text in station.events if "ailsafe" in text and ":" in text]
+    failsafes = station.failsafes if failsafes is None else failsafes
     return _rounded({"scenario": scenario.name, "controller": controller, "mode": mode,
                      "seed": seed, "sim_time_s": result.sim_time_s,
                      "wall_time_s": result.wall_time_s, "end_reason": result.end_reason, **m,

@@ -35,6 +35,7 @@ from .state import AircraftState, StateTracker
 log = logging.getLogger("gcs")
 GUIDED = 15
 CRUISE = 7
+RTL = 11
 TYPE_MASK_IGNORE_RATES = 0b111
 N_ERRORS = 7  # e_x, e_y, e_z, e_V, e_gamma, e_chi, e_mu
 
@@ -76,6 +77,7 @@ class GroundStation:
         self._engaged: set[int] = set()
         self.tap = None  # callable(msg, sysid, incoming: bool): tlog, forwarding
         self.holding = False  # followers in safe hold because the leader is lost
+        self.failsafes: list[dict] = []  # vehicle failsafes seen (mode changes we did not ask)
         self._bias = None  # the avoidance's last output, held between its evaluations
         self._next_avoidance_s = 0.0
         self.alpha_trim_rad = getattr(controller, "trim", (0.032,))[0] if controller else 0.032
@@ -93,7 +95,14 @@ class GroundStation:
         if kind in ("GLOBAL_POSITION_INT", "ATTITUDE"):
             self.trackers[sysid].on_message(msg)
         elif kind == "HEARTBEAT":
-            self.status[sysid].mode = msg.custom_mode
+            st = self.status[sysid]
+            if st.mode is not None and msg.custom_mode != st.mode:
+                self.events.append((now_s, f"{sysid}: mode {st.mode} -> {msg.custom_mode}"))
+                commanded = self.holding and sysid != self.leader_sysid  # our safe hold
+                if msg.custom_mode in (CRUISE, RTL) and not commanded:
+                    action = "hold_course" if msg.custom_mode == CRUISE else "rtl"
+                    self.failsafes.append({"sysid": sysid, "t_s": round(now_s, 3), "action": action})
+            st.mode = msg.custom_mode
         elif kind == "ADSB_VEHICLE":
             self._on_adsb(msg)
         elif kind == "STATUSTEXT":
@@ -274,7 +283,20 @@ class GroundStation:
 
     def _engage(self, i: int, sysid: int, f: AircraftState, errors: np.ndarray,
                 rates: np.ndarray, ff: np.ndarray) -> None:
-        """Bumpless take-over of follower ``i``: its current alpha/thrust/bank."""
+        """Take over follower ``i`` (at start, or when it rejoins after a link loss).
+
+        Near its slot the take-over is bumpless (integrators set so the first command equals
+        the alpha/thrust/bank it flies now). Far from it (a rejoin), bumpless would park the
+        whole proportional action in integrators that, outside their zone, never unwind: the
+        controller restarts from zero integrators instead and the vehicle's attitude loop
+        smooths the step.
+        """
+        mask = np.zeros(len(self.follower_ids), dtype=bool)
+        mask[i] = True
+        if np.nanmax(np.abs(errors[i, :3])) > self.cfg.bumpless_max_error_m:
+            self.controller.reset(mask)
+            self._engaged.add(sysid)
+            return
         last = self.last_commands.get(sysid)
         thrust = last.thrust if last else self.cfg.leader.trim_thrust
         current = np.array([f.alpha_rad, thrust, f.mu_rad])

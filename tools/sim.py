@@ -23,6 +23,7 @@ from mission.encoding import encode_scenario
 from mission.items import MISSION_TYPE_FENCE, MISSION_TYPE_MISSION
 from mission.protocol import MissionClient
 from mission.scenario import Scenario, load_scenario
+from tools.impairment import LinkImpairment, LinkProfile, LinkProfiles
 from vehicle_sim.cli import spec_from_scenario
 from vehicle_sim.config import load_settings
 from vehicle_sim.vehicle import Vehicle
@@ -30,12 +31,18 @@ from vehicle_sim.vehicle import Vehicle
 
 @dataclass
 class World:
-    """Vehicles, links and the GCS of one lockstep run."""
+    """Vehicles, links and the GCS of one lockstep run.
+
+    ``impairments`` (sysid -> :class:`tools.impairment.LinkImpairment`) sit on the links of
+    the aircraft a link profile names: frames are submitted at simulation time and delivered
+    when due, every step, in a fixed order (repeatable for a seed).
+    """
 
     scenario: Scenario
     vehicles: dict[int, Vehicle]
     links: dict[int, BytesLink]
     station: GroundStation | None = None
+    impairments: dict[int, LinkImpairment] = field(default_factory=dict)
     steps: int = 0
     wall_start_s: float = field(default_factory=time.perf_counter)
 
@@ -47,6 +54,14 @@ class World:
         for v in self.vehicles.values():
             v.step()
         self.steps += 1
+        if self.impairments:
+            t = self.t_s
+            for sysid, imp in self.impairments.items():
+                v, link = self.vehicles[sysid], self.links[sysid]
+                for frame in imp.up.due(t):
+                    v.receive(frame, "gcs")
+                for frame in imp.down.due(t):
+                    link.feed(frame)
         if self.station is not None:
             self.station.tick(self.t_s)
 
@@ -73,20 +88,30 @@ class World:
 
 
 def build_world(scenario_path: str | Path, seed: int = 0, controller_factory: Callable | None = None,
-                gcs_config=None, recorder=None, avoidance=None) -> World:
+                gcs_config=None, recorder=None, avoidance=None,
+                link_profiles: LinkProfiles | None = None) -> World:
     scenario = load_scenario(scenario_path)
     settings = load_settings()
     vehicles: dict[int, Vehicle] = {}
     links: dict[int, BytesLink] = {}
+    impairments: dict[int, LinkImpairment] = {}
+    holder: dict = {}
     for ac in scenario.aircraft:
         spec = spec_from_scenario(str(scenario_path), ac.sysid, seed)
-        holder: dict = {}
-        link = BytesLink(ac.sysid, lambda frame, h=holder: h["v"].receive(frame, "gcs"))
-        v = Vehicle(spec, settings, link.feed)
-        holder["v"] = v
+        sysid = ac.sysid
+        prof = link_profiles.for_sysid(sysid) if link_profiles is not None else None
+        if prof is None or prof == LinkProfile():
+            link = BytesLink(sysid, lambda frame, s=sysid: holder[s].receive(frame, "gcs"))
+            v = Vehicle(spec, settings, link.feed)
+        else:
+            imp = impairments[sysid] = LinkImpairment(prof, seed, stream=sysid)
+            link = BytesLink(sysid, lambda frame, i=imp, s=sysid: i.up.submit(frame, holder[s].t_s))
+            v = Vehicle(spec, settings, lambda frame, i=imp, s=sysid: i.down.submit(
+                frame, holder[s].t_s))
+        holder[sysid] = v
         v.start()
-        vehicles[ac.sysid], links[ac.sysid] = v, link
-    world = World(scenario, vehicles, links)
+        vehicles[sysid], links[sysid] = v, link
+    world = World(scenario, vehicles, links, impairments=impairments)
     leader = scenario.leader().sysid
     ms = encode_scenario(scenario)
     client = world.client(leader)

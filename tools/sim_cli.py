@@ -16,6 +16,7 @@ from gcs.runner import RunResult, metrics_record, write_json_atomic
 from gcs.tlog import TlogWriter
 from mission.scenario import load_scenario
 
+from .impairment import load_link_profiles
 from .report import write_report
 from .sim import build_world, fly
 
@@ -35,6 +36,9 @@ def add_parser(sub) -> argparse.ArgumentParser:
     p.add_argument("--apf", choices=("lookahead", "paper", "off"),
                    help="obstacle avoidance (default: the scenario's)")
     p.add_argument("--seed", type=int, default=0, help="seed for turbulence and links (default 0)")
+    p.add_argument("--link-profile", metavar="FILE",
+                   help="link impairment profile (config/links/*.yaml or a bare name such as "
+                        "latency_100ms_loss_5); default: the scenario's, else clean links")
     p.add_argument("--out", metavar="DIR",
                    help="run folder (default runs/<scenario>-<controller>-<time>)")
     p.add_argument("--duration", type=float, help="stop after this much simulation time (s)")
@@ -46,16 +50,23 @@ def add_parser(sub) -> argparse.ArgumentParser:
 
 def simulate(scenario_path: str, controller: str | None = None, apf: str | None = None,
              seed: int = 0, out_dir: Path | None = None, duration_s: float | None = None,
-             progress=None, report: bool = False) -> dict:
-    """Fly one lockstep run; write the run folder if ``out_dir``; return metrics.json's dict."""
+             progress=None, report: bool = False, link_profile=None) -> dict:
+    """Fly one lockstep run; write the run folder if ``out_dir``; return metrics.json's dict.
+
+    ``link_profile``: a :class:`tools.impairment.LinkProfiles`, a profile file or name under
+    config/links/, or None (the scenario's ``links``, else clean links).
+    """
     scenario = load_scenario(scenario_path)
     kind = controller or scenario.guidance.controller
     mode = apf or scenario.guidance.apf_mode
     cfg = load_gcs_config()
     recorder = Recorder(tuple(sorted(a.sysid for a in scenario.aircraft)), scenario.leader().sysid)
     wall0 = time.perf_counter()
+    profiles = link_profile or scenario.links  # a LinkProfiles, a profile file/name, or None
+    if isinstance(profiles, (str, Path)):
+        profiles = load_link_profiles(profiles)
     world = build_world(scenario_path, seed, lambda n: make_controller(kind, n), cfg, recorder,
-                        None)
+                        None, profiles)
     world.station.avoidance = make_avoidance(mode, world.station.knowledge, cfg)
     tlog = None
     if out_dir is not None:
@@ -69,7 +80,12 @@ def simulate(scenario_path: str, controller: str | None = None, apf: str | None 
         if tlog is not None:
             tlog.close()
     result = RunResult(reason, world.t_s, time.perf_counter() - wall0)
-    record = metrics_record(scenario, kind, "sim", seed, result, recorder.arrays(), world.station)
+    failsafes = [{"sysid": sysid, "t_s": round(t, 3),
+                  "action": text.rsplit(" ", 1)[-1]}
+                 for sysid, v in world.vehicles.items() for t, text in v.events
+                 if text.startswith("Failsafe")]
+    record = metrics_record(scenario, kind, "sim", seed, result, recorder.arrays(), world.station,
+                            sorted(failsafes, key=lambda e: (e["t_s"], e["sysid"])))
     if out_dir is not None:
         recorder.save(out_dir / "series.npz")
         write_json_atomic(out_dir / "metrics.json", record)
@@ -100,7 +116,7 @@ def run(args) -> int:
             bar.update(task, completed=world.t_s, err=f"max offset error {worst:6.1f} m")
     try:
         record = simulate(args.scenario, args.controller, args.apf, args.seed, out, args.duration,
-                          progress, report=not args.no_report)
+                          progress, report=not args.no_report, link_profile=args.link_profile)
     finally:
         if bar is not None:
             bar.stop()

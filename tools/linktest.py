@@ -1,0 +1,252 @@
+"""`formation linktest SCENARIO [--matrix FILE]`: fly a matrix of link impairments.
+
+Each case is one `formation sim` run (lockstep, seeded) with every link, or one aircraft's,
+impaired by the same model as `formation linkem` (tools/impairment.py). Per case:
+Follower 2's (sysid 3) settling time and steady-state error in dx/dy; RMS and max offset error
+of all followers over the tracking window (from 60 s after the formation change to the end,
+aircraft whose link is down excluded); minimum separation and obstacle distance; safety
+violations; failsafe events; and, for outages, the time to rejoin (all followers' offset errors
+below 10 m after the link is back). Writes linktest.md, linktest.json and plots.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from mission.configio import config_path, load_yaml, rng
+from mission.scenario import load_scenario
+
+from .impairment import DirectionProfile, LinkProfile, LinkProfiles, load_link_profiles
+
+REJOIN_M = 10.0
+TRACK_AFTER_CHANGE_S = 60.0
+
+
+@dataclass(frozen=True)
+class OutageAxis:
+    durations_s: tuple[float, ...] = ()
+    who: tuple[str, ...] = ()
+    phases: tuple[str, ...] = ()
+
+    def __post_init__(self):
+        for w in self.who:
+            if w not in ("follower2", "leader", "all"):
+                raise ValueError(f"who: expected follower2, leader or all, got {w!r}")
+        for p in self.phases:
+            if p not in ("formation_change", "obstacles"):
+                raise ValueError(f"phases: expected formation_change or obstacles, got {p!r}")
+
+
+@dataclass(frozen=True)
+class Combined:
+    latency_s: float = field(default=0.0, metadata=rng(0.0, 60.0))
+    loss: float = field(default=0.0, metadata=rng(0.0, 1.0))
+
+
+@dataclass(frozen=True)
+class Matrix:
+    latency_s: tuple[float, ...] = ()
+    loss: tuple[float, ...] = ()
+    burst: tuple[str, ...] = ()
+    outages: OutageAxis = OutageAxis()
+    combined: tuple[Combined, ...] = ()
+
+
+@dataclass(frozen=True)
+class Case:
+    name: str
+    kind: str  # latency | loss | burst | outage | combined
+    profiles: LinkProfiles
+    outage: tuple[str, float, float] | None = None  # (who, start_s, duration_s)
+    value: float = 0.0  # the swept quantity (s or fraction) for the plots
+
+
+def load_matrix(name_or_path: str) -> Matrix:
+    p = Path(name_or_path)
+    if not p.exists():
+        p = config_path("linktest", p.name if p.suffix else f"{p.name}.yaml")
+    return load_yaml(Matrix, p)
+
+
+def _both(d: DirectionProfile) -> LinkProfile:
+    return LinkProfile(up=d, down=d)
+
+
+def phase_time_s(scenario, phase: str) -> float:
+    if phase == "formation_change":
+        return scenario.formation_changes[0].t_s if scenario.formation_changes else 30.0
+    if scenario.static_obstacles:  # 20 s before the leader reaches the first obstacle
+        o = min(scenario.static_obstacles, key=lambda o: o.x_m)
+        return max(0.0, o.x_m / scenario.route.speed_m_s - 20.0)
+    return 120.0
+
+
+def build_cases(matrix: Matrix, scenario) -> list[Case]:
+    cases = []
+    for lat in matrix.latency_s:
+        cases.append(Case(f"latency {lat * 1000:.0f} ms", "latency",
+                          LinkProfiles(default=_both(DirectionProfile(delay_s=lat))), value=lat))
+    for loss in matrix.loss:
+        cases.append(Case(f"loss {loss * 100:.0f} %", "loss",
+                          LinkProfiles(default=_both(DirectionProfile(loss_prob=loss))), value=loss))
+    for name in matrix.burst:
+        prof = load_link_profiles(name)
+        cases.append(Case(f"burst ({name})", "burst", prof,
+                          value=prof.default.down.burst.mean_loss() if prof.default.down.burst else 0))
+    leader = scenario.leader().sysid
+    f2 = 3 if any(a.sysid == 3 for a in scenario.followers()) else scenario.followers()[0].sysid
+    for who in matrix.outages.who:
+        for phase in matrix.outages.phases:
+            t0 = phase_time_s(scenario, phase)
+            for dur in matrix.outages.durations_s:
+                cut = _both(DirectionProfile(outages_s=((t0, dur),)))
+                if who == "all":
+                    prof = LinkProfiles(default=cut)
+                else:
+                    prof = LinkProfiles(aircraft={f2 if who == "follower2" else leader: cut})
+                cases.append(Case(f"outage {dur:g} s {who} at {phase}", "outage", prof,
+                                  (who, t0, dur), value=dur))
+    for c in matrix.combined:
+        cases.append(Case(f"{c.latency_s * 1000:.0f} ms + {c.loss * 100:.0f} % loss", "combined",
+                          LinkProfiles(default=_both(DirectionProfile(delay_s=c.latency_s,
+                                                                      loss_prob=c.loss))),
+                          value=c.latency_s))
+    return cases
+
+
+def case_metrics(record: dict, series: dict, scenario, case: Case) -> dict:
+    fc = record["formation_change"].get("3", {})
+    t = series["t"]
+    e = np.sqrt(series["e_x"] ** 2 + series["e_y"] ** 2 + series["e_z"] ** 2)
+    t_c = scenario.formation_changes[0].t_s if scenario.formation_changes else 0.0
+    win = t >= t_c + TRACK_AFTER_CHANGE_S
+    ew = e[win]
+    finite = ew[np.isfinite(ew)]
+    out = {
+        "case": case.name, "kind": case.kind, "value": case.value,
+        "f2_dx_settling_s": fc.get("dx", {}).get("settling_time_s"),
+        "f2_dy_settling_s": fc.get("dy", {}).get("settling_time_s"),
+        "f2_dx_ess_m": fc.get("dx", {}).get("steady_state_error_m"),
+        "f2_dy_ess_m": fc.get("dy", {}).get("steady_state_error_m"),
+        "rms_offset_error_m": float(np.sqrt(np.mean(finite ** 2))) if finite.size else None,
+        "max_offset_error_m": float(finite.max()) if finite.size else None,
+        "min_separation_m": min(record["min_separation_m"].values(), default=None),
+        "min_obstacle_distance_m": min((d for per in record["min_obstacle_distance_m"].values()
+                                        for d in per.values()), default=None),
+        "safety_violations": len(record["safety_violations"]),
+        "failsafe_events": len(record["failsafe_events"]),
+        "rejoin_s": None,
+        "end_reason": record["end_reason"],
+    }
+    if case.outage is not None:
+        _, start, dur = case.outage
+        back = start + dur
+        after = t >= back
+        ok = np.all(np.nan_to_num(e, nan=1e9) < REJOIN_M, axis=1)
+        idx = np.nonzero(after & ok)[0]
+        out["rejoin_s"] = float(t[idx[0]] - back) if idx.size else None
+    return out
+
+
+def run_matrix(scenario_path: str, matrix: Matrix, out_dir: Path, controller: str = "affc",
+               seed: int = 0, duration_s: float | None = None, show_progress: bool = True) -> list[dict]:
+    from .sim_cli import simulate
+
+    scenario = load_scenario(scenario_path)
+    cases = build_cases(matrix, scenario)
+    rows = []
+    out_dir.mkdir(parents=True, exist_ok=True)
+    for k, case in enumerate(cases, start=1):
+        run_dir = out_dir / f"case{k:02d}"
+        if show_progress:
+            print(f"linktest [{k}/{len(cases)}] {case.name}", flush=True)
+        record = simulate(scenario_path, controller, None, seed, run_dir, duration_s,
+                          link_profile=case.profiles)
+        series = dict(np.load(run_dir / "series.npz"))
+        rows.append(case_metrics(record, series, scenario, case))
+    _write(out_dir, scenario_path, controller, seed, rows)
+    return rows
+
+
+def _fmt(v) -> str:
+    if v is None:
+        return "—"
+    if isinstance(v, float):
+        return f"{v:.2f}" if abs(v) < 1000 else f"{v:.0f}"
+    return str(v)
+
+
+def _write(out_dir: Path, scenario_path: str, controller: str, seed: int, rows: list[dict]) -> None:
+    from .report_data import write_text_atomic
+
+    cols = ["case", "f2_dx_settling_s", "f2_dy_settling_s", "f2_dx_ess_m", "f2_dy_ess_m",
+            "rms_offset_error_m", "max_offset_error_m", "min_separation_m",
+            "min_obstacle_distance_m", "safety_violations", "failsafe_events", "rejoin_s"]
+    head = ["case", "F2 t_s dx (s)", "F2 t_s dy (s)", "F2 e_ss dx (m)", "F2 e_ss dy (m)",
+            "RMS err (m)", "max err (m)", "min sep (m)", "min obst (m)", "violations",
+            "failsafes", "rejoin (s)"]
+    lines = [f"# Link test: {Path(scenario_path).name}, {controller}, seed {seed}", "",
+             "Tracking window: from 60 s after the formation change to the end; rejoin: all "
+             f"followers within {REJOIN_M:g} m of their slots after the link is back.", "",
+             "| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    for r in rows:
+        lines.append("| " + " | ".join(_fmt(r[c]) for c in cols) + " |")
+    write_text_atomic(out_dir / "linktest.md", "\n".join(lines) + "\n")
+    write_text_atomic(out_dir / "linktest.json", json.dumps(rows, indent=2) + "\n")
+    _plots(out_dir, rows)
+
+
+def _plots(out_dir: Path, rows: list[dict]) -> None:
+    from matplotlib.figure import Figure
+
+    from .plots import save_figure
+
+    fig = Figure(figsize=(11, 4))
+    for ax, kind, label in ((fig.add_subplot(1, 2, 1), "latency", "one-way latency (ms)"),
+                            (fig.add_subplot(1, 2, 2), "loss", "loss (%)")):
+        sel = [r for r in rows if r["kind"] == kind and r["rms_offset_error_m"] is not None]
+        if not sel:
+            ax.set_visible(False)
+            continue
+        scale = 1000.0 if kind == "latency" else 100.0
+        xs = [r["value"] * scale for r in sel]
+        ax.plot(xs, [r["rms_offset_error_m"] for r in sel], "o-", label="RMS offset error")
+        ax.plot(xs, [r["max_offset_error_m"] for r in sel], "s--", label="max offset error")
+        ax.set_xlabel(label)
+        ax.set_ylabel("offset error (m)")
+        ax.set_yscale("log")
+        ax.grid(True, alpha=0.3)
+        ax.legend()
+    fig.suptitle("Formation offset error vs link quality (tracking window)")
+    save_figure(fig, out_dir / "linktest_error.png")
+
+
+def add_parser(sub) -> argparse.ArgumentParser:
+    p = sub.add_parser("linktest", help="fly a matrix of link latency/loss/outage cases",
+                       description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("scenario", help="scenario YAML")
+    p.add_argument("--matrix", default="matrix",
+                   help="matrix file or name under config/linktest/ (default: matrix; quick: small)")
+    p.add_argument("--controller", choices=("pid", "fc", "affc"), default="affc")
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--duration", type=float, help="simulation time per case (s)")
+    p.add_argument("--out", metavar="DIR", default=None, help="output folder (default runs/linktest-<scenario>)")
+    p.set_defaults(func=run)
+    return p
+
+
+def run(args) -> int:
+    scenario = load_scenario(args.scenario)
+    out = Path(args.out or f"runs/linktest-{scenario.name}")
+    rows = run_matrix(args.scenario, load_matrix(args.matrix), out, args.controller, args.seed,
+                      args.duration)
+    bad = [r["case"] for r in rows if r["safety_violations"]]
+    print(f"linktest: {len(rows)} cases, {len(bad)} with safety violations; {out / 'linktest.md'}")
+    if bad:
+        print("  violations in: " + "; ".join(bad))
+    return 0
