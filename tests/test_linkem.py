@@ -21,9 +21,8 @@ import numpy as np
 import pytest
 
 from tests.udp_helpers import ROOT, formation_cmd, free_udp_port
-from tools.impairment import LinkImpairment, LinkProfile
+from tools.impairment import LinkImpairment, LinkProfile, SettingError
 from tools.linkem import LinkEmulator, parse_udp
-from tools.impairment import SettingError
 
 PING = struct.Struct(">cId")  # kind, seq, client send time
 

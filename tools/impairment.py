@@ -57,7 +57,7 @@ CLI-style settings (:func:`parse_setting`, used by `formation linkem` and its co
 R = p_bad_to_good, and, as in Gilbert-Elliott's papers, K = probability a datagram gets
 through in the good state (default 100 %) and H = probability it gets through in the bad state
 (default 0 %): loss_good = 1 - K, loss_bad = 1 - H. Each is a percentage or fraction; ``off``
-disables. Example: ``--burst 1.3%,25%`` gives a mean loss of P/(P+R) = 5 % in bursts averaging
+disables. Example: ``--burst 1.3%,25%`` gives a mean loss of P/(P+R) = 4.9 % in bursts averaging
 1/R = 4 datagrams.
 """
 

@@ -111,7 +111,7 @@ def _g(v):
     """Number text YAML 1.1 reads as a float (a mantissa with a dot: 5.0e-05, not 5e-05)."""
     if not isinstance(v, float):
         return v
-    t = f"{v:.4g}"
+    t = f"{v:.6g}"
     if "e" in t and "." not in t.split("e")[0]:
         m, x = t.split("e")
         t = f"{m}.0e{x}"

@@ -4,6 +4,6 @@
 # (k_e0, k_ec0, k_u0 are the FC's fixed factors). f ~ 1.53 at zero error (fine gain
 # scheduling near the set point), ~0.47 for large |e| and |ec| (see the factor table).
 description: "AFFC over fc.yaml"
-fc_config: affc_fc.yaml   # the FC format: nominal factors k_e0, k_ec0, k_u0 (tools.tune --controller affc)
+fc_config: fc.yaml
 factor_table: ../fuzzy/table2_factor.yaml
 adapt_k_u: true
