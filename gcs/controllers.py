@@ -123,6 +123,11 @@ class FCConfig:
     pid_config: str = "pid.yaml"
     gain_table: str = "../fuzzy/table1_pid_gains.yaml"
     channels: FuzzyChannels
+    # Table 1 is antisymmetric in sign (row NL raises Kp where row PL lowers it), so applied
+    # to e = desired - current literally it speeds up negative steps and slows positive ones.
+    # "magnitude" evaluates it at (-|e*|, -sign(e) ec*): the same schedule for a step either
+    # way (error magnitude, and whether it is shrinking or growing); "signed" is the literal use.
+    error_sign: Literal["magnitude", "signed"] = "magnitude"
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -291,7 +296,11 @@ class FCController(FormationController):
 
     def gains(self, e, ec):
         k_e, k_ec, k_u = self.scales(e, ec)
-        d = self.gain_table.evaluate(k_e * e, k_ec * ec) * k_u            # (n, 7, 3)
+        es, ecs = k_e * e, k_ec * ec
+        if self.fc_config.error_sign == "magnitude":
+            flip = np.where(es > 0.0, -1.0, 1.0)
+            es, ecs = es * flip, ecs * flip
+        d = self.gain_table.evaluate(es, ecs) * k_u                       # (n, 7, 3)
         b = self.bank
         return (np.maximum(b.kp0 + d[..., 0], 0.0), np.maximum(b.ki0 + d[..., 1], 0.0),
                 np.maximum(b.kd0 + d[..., 2], 0.0))
