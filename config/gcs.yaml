@@ -5,6 +5,7 @@ telemetry_rate_hz: 50.0       # ATTITUDE and GLOBAL_POSITION_INT requested from 
 unused_streams: [LOCAL_POSITION_NED]  # turned off on every vehicle (the GCS does not use them)
 heartbeat_timeout_s: 3.0      # no heartbeat this long (simulation time) -> link lost
 leader_dead_reckon_s: 10.0    # leader lost: dead-reckon it this long, then command a safe hold
+lost_obstacle_s: 60.0         # a lost aircraft stays an obstacle (dead-reckoned) this long
 bumpless_max_error_m: 30.0    # take-over within this of the slot is bumpless; farther: fresh start
 adsb_obstacle_radius_m: 150.0 # ADS-B carries no size: threat radius assumed for traffic
 adsb_obstacle_safe_distance_m: 30.0

@@ -59,7 +59,8 @@ class StationAvoidance:
                 break
         t_hat, n_hat = track_axes(leader.chi_rad)
         dx, dy, dh = (np.asarray(a, dtype=float) for a in slots)
-        k = np.array([list(ids).index(s) for s in sys_ids[1:]], dtype=int)
+        where = {s: n for n, s in enumerate(ids)}
+        k = np.array([where[s] for s in sys_ids[1:]], dtype=int)
         path = pos.copy()
         path[1:, :2] = pos[0, :2] + t_hat * dx[k, None] + n_hat * dy[k, None]
         path[1:, 2] = pos[0, 2] + dh[k]

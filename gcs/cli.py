@@ -15,6 +15,7 @@ import numpy as np
 from mission.configio import ConfigError
 from mission.protocol import MissionProtocolError
 from mission.scenario import load_scenario
+from mission.signing import SigningKeyError, add_signing_args, key_from_args
 
 from .config import load_gcs_config
 from .link import UdpLink
@@ -64,6 +65,7 @@ def add_parser(sub) -> argparse.ArgumentParser:
     p.add_argument("--timeout", type=float, default=20.0,
                    help="seconds to wait for every vehicle's heartbeat (default 20)")
     p.add_argument("--seed", type=int, default=0, help="recorded in metrics.json")
+    add_signing_args(p, "the GCS")
     p.set_defaults(func=run)
     return p
 
@@ -99,13 +101,18 @@ def run(args) -> int:
     from .controllers import make_controller
     from .avoidance import make_avoidance
 
+    try:
+        key = key_from_args(args.signing_key, args.signing_passphrase)
+    except SigningKeyError as exc:
+        print(f"formation gcs: {exc}", file=sys.stderr)
+        return 2
     scenario = load_scenario(args.scenario)
     cfg = load_gcs_config()
     controller_kind = args.controller or scenario.guidance.controller
     apf_mode = args.apf or scenario.guidance.apf_mode
     conns = {ac.sysid: f"udpout:127.0.0.1:{BASE_PORT + ac.sysid}" for ac in scenario.aircraft}
     conns.update(parse_vehicle_args(args.vehicle))
-    links = {sysid: UdpLink(sysid, conn) for sysid, conn in conns.items()}
+    links = {sysid: UdpLink(sysid, conn, signing_key=key) for sysid, conn in conns.items()}
     out_dir = Path(args.log or f"runs/{scenario.name}-gcs-{time.strftime('%Y%m%d-%H%M%S')}")
     out_dir.mkdir(parents=True, exist_ok=True)
     stop = {"flag": False}
@@ -144,7 +151,8 @@ def run(args) -> int:
         station.tap = tap
         station.request_streams(0.0)
         print(f"gcs: flying {scenario.name} with {controller_kind}, apf {apf_mode}, "
-              f"{len(knowledge.followers)} followers", flush=True)
+              f"{len(knowledge.followers)} followers, signing {'on' if key else 'off'}",
+              flush=True)
         clock = SimClock(args.speedup)
 
         def end_condition():

@@ -33,6 +33,7 @@ class GcsConfig:
     telemetry_rate_hz: float = field(metadata=rng(1.0, 120.0))
     heartbeat_timeout_s: float = field(metadata=rng(0.2, 60.0))
     leader_dead_reckon_s: float = field(metadata=rng(0.0, 120.0))
+    lost_obstacle_s: float = field(metadata=rng(0.0, 3600.0))
     bumpless_max_error_m: float = field(metadata=rng(0.0, 100000.0))
     adsb_obstacle_radius_m: float = field(metadata=rng(1.0, 10000.0))
     adsb_obstacle_safe_distance_m: float = field(metadata=rng(0.0, 10000.0))

@@ -10,6 +10,11 @@ Two transports share the same framing and health code:
 
 Health: heartbeat timeout, message counts, loss estimated from sequence-number gaps, and RTT
 from TIMESYNC round trips (issue "Link loss and latency" builds on these).
+
+Signing (docs/security.md): given a :class:`~mission.signing.SigningKey`, a link signs all it
+sends (link id ``link_id``; distinct per tool so that several sysid-255 clients never share a
+signing stream) and drops what is unsigned or wrongly signed except RADIO / RADIO_STATUS;
+``signing_counters`` counts the refusals by reason.
 """
 
 from __future__ import annotations
@@ -21,10 +26,15 @@ from typing import Callable
 
 os.environ.setdefault("MAVLINK20", "1")
 from mission.framing import Framing, mavlink2  # noqa: E402
+from mission.signing import GCS_UNSIGNED_OK, SigningKey, SigningMAVLink, SigningPolicy  # noqa: E402
 
 GCS_SYSID = 255
 GCS_COMPID = 190
 MAX_QUEUE = 4096  # incoming messages kept between polls; older ones are dropped (counted)
+MAX_POLL = 256  # datagrams parsed per link per poll: a flood cannot stall the 50 Hz guidance loop
+LINK_ID_GCS = 1  # signing link ids: formation gcs
+LINK_ID_MISSION_CLI = 2  # formation mission
+LINK_ID_UPLOADER = 3  # formation run's mission upload before the GCS starts
 
 
 @dataclass
@@ -55,11 +65,18 @@ class LinkHealth:
 
 
 class _LinkBase:
-    def __init__(self, sysid: int):
+    def __init__(self, sysid: int, signing_key: SigningKey | None = None,
+                 link_id: int = LINK_ID_GCS):
         self.sysid = sysid
         self.health = LinkHealth()
         self._last_seq: int | None = None
         self.dropped_overflow = 0
+        self.signing = (SigningPolicy(signing_key, GCS_UNSIGNED_OK, link_id)
+                        if signing_key is not None else None)
+
+    @property
+    def signing_counters(self) -> dict[str, int]:
+        return {} if self.signing is None else {k: int(v) for k, v in self.signing.counters.items()}
 
     def _account(self, msgs: list, now_s: float) -> list:
         out = []
@@ -83,9 +100,10 @@ class _LinkBase:
 class BytesLink(_LinkBase):
     """In-memory link: ``write`` carries our frames to the vehicle; ``feed`` brings its frames."""
 
-    def __init__(self, sysid: int, write: Callable[[bytes], None]):
-        super().__init__(sysid)
-        self.framing = Framing(GCS_SYSID, GCS_COMPID, write)
+    def __init__(self, sysid: int, write: Callable[[bytes], None],
+                 signing_key: SigningKey | None = None, link_id: int = LINK_ID_GCS):
+        super().__init__(sysid, signing_key, link_id)
+        self.framing = Framing(GCS_SYSID, GCS_COMPID, write, signing=self.signing)
         self._inbox: deque = deque()
 
     def feed(self, frame: bytes) -> None:
@@ -100,7 +118,7 @@ class BytesLink(_LinkBase):
 
     def poll(self, now_s: float) -> list:
         msgs = []
-        while self._inbox:
+        for _ in range(min(MAX_POLL, len(self._inbox))):  # the rest waits (bounded inbox)
             msgs.extend(self.framing.parse(self._inbox.popleft(), "vehicle"))
         return self._account(msgs, now_s)
 
@@ -108,10 +126,12 @@ class BytesLink(_LinkBase):
 class UdpLink(_LinkBase):
     """A pymavlink connection to one vehicle."""
 
-    def __init__(self, sysid: int, conn: str):
-        super().__init__(sysid)
+    def __init__(self, sysid: int, conn: str, signing_key: SigningKey | None = None,
+                 link_id: int = LINK_ID_GCS):
+        super().__init__(sysid, signing_key, link_id)
         self.conn_str = conn
         self.conn = None
+        self._sent = 0
 
     def start(self) -> None:
         from pymavlink import mavutil
@@ -120,6 +140,8 @@ class UdpLink(_LinkBase):
                                                source_component=GCS_COMPID,
                                                dialect="ardupilotmega")
         self.conn.mav.robust_parsing = True
+        if self.signing is not None:
+            attach_signing(self.conn, self.signing)
 
     def close(self) -> None:
         if self.conn is not None:
@@ -130,6 +152,10 @@ class UdpLink(_LinkBase):
         return self.conn.port.fileno()
 
     def send(self, msg) -> None:
+        if self.signing is not None:
+            self._sent += 1
+            if self._sent % 256 == 1:
+                self.signing.refresh()
         try:
             self.conn.mav.send(msg)
             self.health.sent += 1
@@ -138,7 +164,7 @@ class UdpLink(_LinkBase):
 
     def poll(self, now_s: float) -> list:
         msgs = []
-        for _ in range(MAX_QUEUE):
+        for _ in range(MAX_POLL):  # the rest stays in the (bounded) kernel socket buffer
             try:
                 m = self.conn.recv_msg()
             except (OSError, mavlink2.MAVError):
@@ -148,3 +174,14 @@ class UdpLink(_LinkBase):
             if m.get_type() not in ("BAD_DATA", "UNKNOWN"):
                 msgs.append(m)
         return self._account(msgs, now_s)
+
+
+def attach_signing(conn, policy: SigningPolicy) -> None:
+    """Sign and check a pymavlink connection's traffic with ``policy``.
+
+    The connection's MAVLink object becomes a :class:`~mission.signing.SigningMAVLink` (the same
+    class plus the signature-before-timestamp check order; it adds no state), sharing the
+    policy's pymavlink signing state.
+    """
+    conn.mav.__class__ = SigningMAVLink
+    policy.attach(conn.mav)

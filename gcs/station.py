@@ -233,7 +233,10 @@ class GroundStation:
         course_bias = h_bias = 0.0
         if self.avoidance is not None:
             if t >= self._next_avoidance_s or self._bias is None:
-                self._bias = self.avoidance.update(leader, states, ids, (dx, dy, dh),
+                # a lost aircraft stays an obstacle at its dead-reckoned position for a while
+                seen = {k: v for k, v in states.items()
+                        if v is not None and v.age_s <= self.cfg.lost_obstacle_s}
+                self._bias = self.avoidance.update(leader, seen, ids, (dx, dy, dh),
                                                    self.traffic, t)
                 self._next_avoidance_s = t + 1.0 / self.cfg.avoidance_rate_hz - 1e-9
             b = self._bias
