@@ -17,6 +17,13 @@
   ``+-rate_limit`` first, so a set-point step gives a bounded kick.
 - ``reset(mask)`` clears integrators and derivative state; ``handover(target, ...)`` sets the
   integrators so that the outputs equal ``target`` for the current errors (bumpless transfer).
+- Hand-over offset decay (``handover_decay_s``, per channel): a channel with it set takes its
+  hand-over residual into a separate *transfer* term that decays exponentially with that time
+  constant (after each output is formed, so the first output is still exact), instead of into
+  the integrator. A hand-over residual is not a trim estimate: put into an integrator that is
+  frozen outside ``i_zone`` (or has ki = 0) it would cancel the proportional action for good
+  and hold the aircraft off its slot by the take-over error (a follower taken over 30 m low
+  stayed ~28 m low). Decaying, it fades the old command out smoothly.
 """
 
 from __future__ import annotations
@@ -44,6 +51,7 @@ class PIDChannelConfig:
     i_zone: float | None = field(default=None, metadata=rng(0.0, None, lo_open=True))
     d_filter_tau_s: float = field(default=0.2, metadata=rng(0.0, None))
     rate_limit: float = field(metadata=rng(0.0, None, lo_open=True))
+    handover_decay_s: float | None = field(default=None, metadata=rng(0.0, None, lo_open=True))
 
     def __post_init__(self) -> None:
         if not self.out_min < self.out_max:
@@ -87,12 +95,16 @@ class PIDBank:
         self.tau_s = np.array([c.d_filter_tau_s for c in channels])
         self.rate_limit = np.array([c.rate_limit for c in channels])
         self.i_zone = np.array([np.inf if c.i_zone is None else c.i_zone for c in channels])
+        self.decay_s = np.array([np.inf if c.handover_decay_s is None else c.handover_decay_s
+                                 for c in channels])
+        self.has_decay = np.isfinite(self.decay_s)
         self.out_min = np.asarray(out_min, dtype=np.float64)
         self.out_max = np.asarray(out_max, dtype=np.float64)
         self.handover_order = tuple(tuple(int(j) for j in o) for o in handover_order)
         self._sum = np.zeros((self.m, self.k))
         self._sum[np.arange(self.m), self.out_index] = 1.0
         self.integ = np.zeros((self.n, self.m))
+        self.xfer = np.zeros((self.n, self.m))        # decaying hand-over offsets
         self.e_prev = np.zeros((self.n, self.m))
         self.ec_filt = np.zeros((self.n, self.m))
         self.primed = np.zeros(self.n, dtype=bool)
@@ -102,16 +114,19 @@ class PIDBank:
         """Clear integrators and derivative state of the rows in ``mask`` (all by default)."""
         m = _mask(mask, self.n)
         self.integ[m] = 0.0
+        self.xfer[m] = 0.0
         self.ec_filt[m] = 0.0
         self.e_prev[m] = 0.0
         self.primed[m] = False
 
     def snapshot(self) -> tuple[np.ndarray, ...]:
-        return (self.integ.copy(), self.e_prev.copy(), self.ec_filt.copy(), self.primed.copy())
+        return (self.integ.copy(), self.e_prev.copy(), self.ec_filt.copy(), self.primed.copy(),
+                self.xfer.copy())
 
     def restore_rows(self, snap: tuple[np.ndarray, ...], rows: np.ndarray) -> None:
         """Put rows ``rows`` (bool mask) back to the state in ``snap``."""
-        for arr, old in zip((self.integ, self.e_prev, self.ec_filt, self.primed), snap):
+        for arr, old in zip((self.integ, self.e_prev, self.ec_filt, self.primed, self.xfer),
+                            snap):
             arr[rows] = old[rows]
 
     # -- derivative --------------------------------------------------------------------------
@@ -145,8 +160,8 @@ class PIDBank:
     # -- output ------------------------------------------------------------------------------
     def channel_raw(self, e: np.ndarray, ec: np.ndarray, kp: np.ndarray,
                     kd: np.ndarray) -> np.ndarray:
-        """Unclipped channel values ``kp e + I + kd ec`` (n, m)."""
-        return kp * e + self.integ + kd * ec
+        """Unclipped channel values ``kp e + I + X + kd ec`` (n, m), X the hand-over offsets."""
+        return kp * e + self.integ + self.xfer + kd * ec
 
     def compute(self, e: np.ndarray, ec: np.ndarray, kp: np.ndarray, ki: np.ndarray,
                 kd: np.ndarray, bias: np.ndarray, dt_s: float) -> np.ndarray:
@@ -162,6 +177,8 @@ class PIDBank:
         blocked = ((d_i > 0) & (hi | (new > self.i_bound))) | (
             (d_i < 0) & (lo | (new < -self.i_bound))) | (np.abs(e) > self.i_zone)
         self.integ = np.where(blocked, self.integ, new)
+        if self.has_decay.any():
+            self.xfer = self.xfer * np.exp(-dt_s / self.decay_s)
         return out
 
     def handover(self, target: np.ndarray, e: np.ndarray, ec: np.ndarray, kp: np.ndarray,
@@ -173,14 +190,19 @@ class PIDBank:
         """
         target = np.clip(target, self.out_min, self.out_max)
         p_d = kp * e + kd * ec
-        ch = np.clip(p_d + self.integ, self.ch_min, self.ch_max)
+        held = self.integ + self.xfer
+        ch = np.clip(p_d + held, self.ch_min, self.ch_max)
         resid = target - (bias + ch @ self._sum)
-        integ = self.integ.copy()
+        held = held.copy()
         for o, order in enumerate(self.handover_order):
             r = resid[:, o].copy()
             for j in order:
                 new = np.clip(ch[:, j] + r, self.ch_min[j], self.ch_max[j])
                 take = r != 0.0
-                integ[take, j] = new[take] - p_d[take, j]
+                held[take, j] = new[take] - p_d[take, j]
                 r = np.where(take, r - (new - ch[:, j]), r)
+        # channels with a decay keep their integrator and take the change as a transfer term
+        xfer = np.where(self.has_decay, held - self.integ, 0.0)
+        integ = np.where(self.has_decay, self.integ, held)
         self.integ[rows] = integ[rows]
+        self.xfer[rows] = xfer[rows]

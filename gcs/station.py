@@ -37,7 +37,9 @@ GUIDED = 15
 CRUISE = 7
 RTL = 11
 TYPE_MASK_IGNORE_RATES = 0b111
-N_ERRORS = 7  # e_x, e_y, e_z, e_V, e_gamma, e_chi, e_mu
+N_ERRORS = 7
+MAX_TRAFFIC = 256  # ADS-B targets tracked
+MAX_EVENTS = 2000  # e_x, e_y, e_z, e_V, e_gamma, e_chi, e_mu
 
 
 @dataclass
@@ -97,7 +99,7 @@ class GroundStation:
         elif kind == "HEARTBEAT":
             st = self.status[sysid]
             if st.mode is not None and msg.custom_mode != st.mode:
-                self.events.append((now_s, f"{sysid}: mode {st.mode} -> {msg.custom_mode}"))
+                self._event(now_s, f"{sysid}: mode {st.mode} -> {msg.custom_mode}")
                 commanded = self.holding and sysid != self.leader_sysid  # our safe hold
                 if msg.custom_mode in (CRUISE, RTL) and not commanded:
                     action = "hold_course" if msg.custom_mode == CRUISE else "rtl"
@@ -106,7 +108,7 @@ class GroundStation:
         elif kind == "ADSB_VEHICLE":
             self._on_adsb(msg)
         elif kind == "STATUSTEXT":
-            self.events.append((now_s, f"{sysid}: {msg.text}"))
+            self._event(now_s, f"{sysid}: {msg.text}")
         elif kind == "TIMESYNC" and msg.tc1 != 0:
             rtt = now_s - msg.ts1 * 1e-9
             if 0.0 <= rtt < 30.0:  # our own request coming back (a stale or foreign one is not)
@@ -123,6 +125,14 @@ class GroundStation:
         t = self.trackers[self.leader_sysid].state.t_s if self.trackers[self.leader_sysid].state \
             else 0.0
         self.traffic[msg.ICAO_address] = (t, x, y, h, v * math.cos(hdg), v * math.sin(hdg))
+        if len(self.traffic) > MAX_TRAFFIC:  # a flood of ICAO addresses: keep the freshest
+            for icao, _ in sorted(self.traffic.items(), key=lambda kv: kv[1][0])[:-MAX_TRAFFIC]:
+                del self.traffic[icao]
+
+    def _event(self, t_s: float, text: str) -> None:
+        self.events.append((t_s, text))
+        if len(self.events) > MAX_EVENTS:  # bounded under a STATUSTEXT flood
+            del self.events[: MAX_EVENTS // 2]
 
     # -- link management ----------------------------------------------------------------------
     def request_streams(self, now_s: float) -> None:
@@ -159,11 +169,11 @@ class GroundStation:
             lost = hb is None or now_s - hb > self.cfg.heartbeat_timeout_s
             if lost and not st.lost and hb is not None:
                 st.lost, st.lost_since_s = True, now_s
-                self.events.append((now_s, f"link to {sysid} lost"))
+                self._event(now_s, f"link to {sysid} lost")
                 self._engaged.discard(sysid)
             elif not lost and st.lost:
                 st.lost, st.lost_since_s = False, None
-                self.events.append((now_s, f"link to {sysid} back"))
+                self._event(now_s, f"link to {sysid} back")
         self._leader_loss(now_s)
         for sysid, link in self.links.items():
             st = self.status[sysid]
@@ -185,7 +195,7 @@ class GroundStation:
         ls = self.status[self.leader_sysid]
         if ls.lost and not self.holding and now_s - ls.lost_since_s >= self.cfg.leader_dead_reckon_s:
             self.holding = True
-            self.events.append((now_s, "leader lost: followers to safe hold (CRUISE)"))
+            self._event(now_s, "leader lost: followers to safe hold (CRUISE)")
             for sysid in self.follower_ids:
                 if not self.status[sysid].lost:
                     self.links[sysid].send(mavlink2.MAVLink_command_long_message(
@@ -194,7 +204,7 @@ class GroundStation:
                 self._engaged.discard(sysid)
         elif self.holding and not ls.lost:
             self.holding = False
-            self.events.append((now_s, "leader back: followers rejoin"))
+            self._event(now_s, "leader back: followers rejoin")
 
     # -- guidance -----------------------------------------------------------------------------
     def tick(self, now_s: float) -> bool:

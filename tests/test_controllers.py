@@ -1,5 +1,7 @@
 """PID / FC / AFFC formation controllers (SPEC section 2) on a vectorised point-mass plant."""
 
+import copy
+
 import numpy as np
 import pytest
 
@@ -52,9 +54,49 @@ def fly(ctrl, steps, t_s=150.0):
     return np.array(hist)          # (T, n, 3) position errors
 
 
+# Test-local gains for the point-mass plant above (the first-principles values of the SPEC
+# budget, which suit this plant's 15 m/s^2 idle deceleration). The production gains in
+# config/controllers/ are tuned on the JSBSim f15 (tools/tune.py) and are judged there, not
+# on this toy plant; the step test checks the MECHANICS (convergence, limits, anti-windup).
+_TOY_CH = {
+    "x": dict(kp=0.005, ki=0.0002, out_min=-5.0, out_max=5.0, i_limit=0.3, i_zone=30.0,
+              rate_limit=100.0),
+    "v": dict(kp=0.05, out_min=-2.0, out_max=2.0, rate_limit=20.0),
+    "y": dict(kp=0.0092, ki=0.0001, out_min=-6.0, out_max=6.0, i_limit=0.2, i_zone=30.0,
+              rate_limit=200.0),
+    "chi": dict(kp=11.0, out_min=-6.0, out_max=6.0, rate_limit=0.5),
+    "mu": dict(kp=0.1, out_min=-0.3, out_max=0.3, rate_limit=2.0),
+    "z": dict(kp=0.00027, ki=0.00002, out_min=-0.5, out_max=0.5, i_limit=0.05, i_zone=10.0,
+              rate_limit=50.0),
+    "gamma": dict(kp=0.6, out_min=-0.5, out_max=0.5, rate_limit=0.5),
+}
+_TOY_FC = {
+    "x": [500.0, 50.0, 0.0025, 0.0001, 0.015], "v": [30.0, 5.0, 0.025, 0.0, 0.0],
+    "y": [500.0, 60.0, 0.0046, 0.00005, 0.016], "chi": [0.5, 0.2, 5.5, 0.0, 0.0],
+    "mu": [1.0, 1.0, 0.05, 0.0, 0.0], "z": [100.0, 20.0, 0.000135, 0.00001, 0.00065],
+    "gamma": [0.1, 0.1, 0.2, 0.0, 0.0],
+}
+
+
+def toy_controller(kind, n, folder):
+    """``kind`` built from the test-local gains above (files written into ``folder``)."""
+    import yaml
+    from mission.configio import config_path
+    pid = read_yaml(C.CONTROLLER_DIR / "pid.yaml")
+    pid["channels"] = {c: dict(v, kd=0.0, d_filter_tau_s=0.2) for c, v in _TOY_CH.items()}
+    keys = ("e_max", "ec_max", "dkp_max", "dki_max", "dkd_max")
+    fc = {"pid_config": "pid.yaml", "gain_table": str(config_path("fuzzy", "table1_pid_gains.yaml")),
+          "channels": {c: dict(zip(keys, v)) for c, v in _TOY_FC.items()}}
+    affc = {"fc_config": "fc.yaml",
+            "factor_table": str(config_path("fuzzy", "table2_factor.yaml"))}
+    for name, data in (("pid", pid), ("fc", fc), ("affc", affc)):
+        (folder / f"{name}.yaml").write_text(yaml.safe_dump(data))
+    return C.make_controller(kind, n, folder / f"{kind}.yaml")
+
+
 @pytest.mark.parametrize("kind", KINDS)
-def test_step_500_m_converges_with_bounded_overshoot(kind):
-    ctrl = C.make_controller(kind, 2)
+def test_step_500_m_converges_with_bounded_overshoot(kind, tmp_path):
+    ctrl = toy_controller(kind, 2, tmp_path)
     steps = np.array([[500.0, -500.0, 50.0], [-500.0, 500.0, -50.0]])
     hist = fly(ctrl, steps)
     # all errors settle near zero, overshoot (past the target, % of step) bounded
@@ -137,11 +179,33 @@ def test_bumpless_handover(kind):
     new = C.make_controller(kind, 2)
     new.handover(u, errors=e)
     np.testing.assert_allclose(new.update(e, DT), u, rtol=0, atol=1e-9)
-    # rejoin of one follower: reset it, then hand over from its last command
+    # rejoin of one follower: reset it, then hand over from its last command; the other row
+    # carries on exactly as it would have without the rejoin (its own integrators and decaying
+    # hand-over offsets evolve, so it is compared with an untouched copy, not with u_now)
     u_now = new.update(e, DT)
+    untouched = copy.deepcopy(new)
     new.reset(mask=np.array([False, True]))
     new.handover(u_now, np.array([False, True]), errors=e)
-    np.testing.assert_allclose(new.update(e, DT), u_now, rtol=0, atol=1e-9)
+    out = new.update(e, DT)
+    np.testing.assert_allclose(out[1], u_now[1], rtol=0, atol=1e-9)
+    np.testing.assert_allclose(out[0], untouched.update(e, DT)[0], rtol=0, atol=1e-12)
+
+
+def test_handover_offset_decays():
+    """A hand-over residual (channels with handover_decay_s) fades out: it is not a trim
+    estimate, so it must not hold the aircraft off its slot once the transfer is done."""
+    ctrl = C.make_controller("pid", 1)
+    tau = ctrl.bank.decay_s
+    assert np.isfinite(tau).any()
+    e = np.array([[100.0, -80.0, 40.0, 0.0, 0.0, 0.0, 0.0]])   # outside every i_zone
+    fresh = C.make_controller("pid", 1).update(e, DT)
+    target = np.array([0.09, 0.7, 0.4])
+    ctrl.handover(target, errors=e)
+    np.testing.assert_allclose(ctrl.update(e, DT)[0], target, atol=1e-9)
+    for _ in range(int(8 * np.max(tau[np.isfinite(tau)]) / DT)):
+        out = ctrl.update(e, DT)
+    np.testing.assert_allclose(out, fresh, atol=1e-3)
+    assert np.abs(ctrl.bank.integ).max() == 0.0      # nothing went into the integrators
 
 
 def test_deferred_handover_completes_on_next_update():

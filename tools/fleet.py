@@ -17,6 +17,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from mission.scenario import load_scenario
+from mission.signing import SigningKey, SigningKeyError, add_signing_args, child_env, key_from_args
 from vehicle_sim.cli import default_link
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -51,7 +52,9 @@ class Fleet:
     """Start, watch and stop the vehicle processes of one scenario."""
 
     def __init__(self, scenario_path: str, speedup: float = 1.0, seed: int = 0,
-                 links: dict[int, str] | None = None, log_dir: Path | None = None):
+                 links: dict[int, str] | None = None, log_dir: Path | None = None,
+                 signing_key: SigningKey | None = None):
+        self.signing_key = signing_key  # handed to the vehicles in their environment, not argv
         self.scenario_path = str(scenario_path)
         self.scenario = load_scenario(scenario_path)
         self.speedup = speedup
@@ -61,7 +64,8 @@ class Fleet:
         self.members: list[Member] = []
 
     def start(self) -> list[Member]:
-        env = {**os.environ, "PYTHONPATH": str(ROOT) + os.pathsep + os.environ.get("PYTHONPATH", "")}
+        env = {**child_env(self.signing_key),
+               "PYTHONPATH": str(ROOT) + os.pathsep + os.environ.get("PYTHONPATH", "")}
         try:
             for ac in self.scenario.aircraft:
                 link = self.links.get(ac.sysid, default_link(ac.sysid))
@@ -110,12 +114,18 @@ def add_parser(sub) -> argparse.ArgumentParser:
     p.add_argument("scenario", help="scenario YAML (e.g. config/missions/paper_wedge.yaml)")
     p.add_argument("--speedup", type=float, default=1.0, help="simulation speed-up (default 1)")
     p.add_argument("--seed", type=int, default=0, help="base seed (vehicle seed = seed + sysid)")
+    add_signing_args(p, "every vehicle")
     p.set_defaults(func=run)
     return p
 
 
 def run(args) -> int:
-    fleet = Fleet(args.scenario, args.speedup, args.seed)
+    try:
+        key = key_from_args(args.signing_key, args.signing_passphrase)
+    except SigningKeyError as exc:
+        print(f"formation fleet: {exc}", file=sys.stderr)
+        return 2
+    fleet = Fleet(args.scenario, args.speedup, args.seed, signing_key=key)
     stop = {"flag": False}
 
     def on_signal(signum, frame):

@@ -170,6 +170,7 @@ def run_matrix(scenario_path: str, matrix: Matrix, out_dir: Path, controller: st
         series = dict(np.load(run_dir / "series.npz"))
         rows.append(case_metrics(record, series, scenario, case))
     _write(out_dir, scenario_path, controller, seed, rows)
+    _timelines(out_dir, cases, rows)
     return rows
 
 
@@ -224,6 +225,47 @@ def _plots(out_dir: Path, rows: list[dict]) -> None:
         ax.legend()
     fig.suptitle("Formation offset error vs link quality (tracking window)")
     save_figure(fig, out_dir / "linktest_error.png")
+
+
+def _timelines(out_dir: Path, cases: list[Case], rows: list[dict]) -> None:
+    """Event timelines of the outage cases: each follower's offset error, the outage shaded,
+    the failsafe events and the rejoin marked."""
+    from matplotlib.figure import Figure
+
+    from .plots import save_figure
+
+    outages = [(k, c) for k, c in enumerate(cases, start=1) if c.outage is not None]
+    if not outages:
+        return
+    cols = 3
+    nrows = (len(outages) + cols - 1) // cols
+    fig = Figure(figsize=(5 * cols, 2.8 * nrows))
+    for n, (k, case) in enumerate(outages):
+        ax = fig.add_subplot(nrows, cols, n + 1)
+        d = np.load(out_dir / f"case{k:02d}" / "series.npz")
+        t = d["t"]
+        e = np.sqrt(d["e_x"] ** 2 + d["e_y"] ** 2 + d["e_z"] ** 2)
+        for j, sysid in enumerate(d["follower_ids"]):
+            ax.plot(t, e[:, j], lw=0.9, label=f"sysid {sysid}")
+        _, start, dur = case.outage
+        ax.axvspan(start, start + dur, color="red", alpha=0.15, label="outage")
+        m = json.loads((out_dir / f"case{k:02d}" / "metrics.json").read_text())
+        for ev in m["failsafe_events"]:
+            ax.axvline(ev["t_s"], color="orange", ls=":", lw=1)
+        rejoin = rows[k - 1]["rejoin_s"]
+        if rejoin is not None:
+            ax.axvline(start + dur + rejoin, color="green", ls="--", lw=1, label="rejoined")
+        ax.set_yscale("symlog", linthresh=10.0)
+        ax.set_xlim(max(0.0, start - 20), min(t[-1], start + dur + 120))
+        ax.set_title(case.name, fontsize=9)
+        ax.set_xlabel("t (s)")
+        ax.set_ylabel("offset error (m)")
+        ax.grid(True, alpha=0.3)
+        if n == 0:
+            ax.legend(fontsize=7)
+    fig.suptitle("Outage timelines (failsafe events dotted orange)")
+    fig.tight_layout()
+    save_figure(fig, out_dir / "linktest_timelines.png")
 
 
 def add_parser(sub) -> argparse.ArgumentParser:

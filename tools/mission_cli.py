@@ -104,6 +104,9 @@ def _add_link_args(p: argparse.ArgumentParser) -> None:
                    help="vehicle component id (default 1, the autopilot)")
     p.add_argument("--timeout", type=float, default=10.0, metavar="S",
                    help="how long to wait for the vehicle's heartbeat, seconds (default 10)")
+    from mission.signing import add_signing_args
+
+    add_signing_args(p, "this tool")
 
 
 def _usage(parser: argparse.ArgumentParser) -> int:
@@ -260,12 +263,23 @@ def _with_vehicle(args, work, quiet: bool = False) -> int:
     os.environ["MAVLINK20"] = "1"  # before mavutil picks its dialect module
     from pymavlink import mavutil
 
+    from gcs.link import LINK_ID_MISSION_CLI, attach_signing
+    from mission.signing import GCS_UNSIGNED_OK, SigningKeyError, SigningPolicy, key_from_args
+
+    try:
+        key = key_from_args(getattr(args, "signing_key", None),
+                            getattr(args, "signing_passphrase", None))
+    except SigningKeyError as exc:
+        print(f"formation mission: {exc}", file=sys.stderr)
+        return 2
     try:
         conn = mavutil.mavlink_connection(args.to, source_system=GCS_SYSID,
                                           source_component=GCS_COMPID, dialect="ardupilotmega")
     except (OSError, ValueError) as exc:
         print(f"formation mission: cannot open {args.to}: {exc}", file=sys.stderr)
         return 1
+    if key is not None:
+        attach_signing(conn, SigningPolicy(key, GCS_UNSIGNED_OK, LINK_ID_MISSION_CLI))
     try:
         sysid, compid = wait_vehicle(conn, args.target_system, args.timeout)
         client = _client(conn, args.target_system or sysid, args.target_component)

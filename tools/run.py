@@ -21,10 +21,11 @@ import sys
 import time
 from pathlib import Path
 
-from gcs.link import UdpLink
+from gcs.link import LINK_ID_UPLOADER, UdpLink
 from gcs.runner import GcsError, upload_scenario, wait_for_heartbeats
 from mission.protocol import MissionProtocolError
 from mission.scenario import load_scenario
+from mission.signing import SigningKeyError, add_signing_args, child_env, key_from_args
 from vehicle_sim.cli import BASE_PORT
 
 from .fleet import ROOT, Fleet
@@ -48,6 +49,7 @@ def add_parser(sub) -> argparse.ArgumentParser:
     p.add_argument("--out", metavar="DIR", help="run folder (default runs/<scenario>-<controller>-<time>)")
     p.add_argument("--forward", metavar="CONN",
                    help="let QGroundControl/MAVProxy watch live, e.g. udpout:127.0.0.1:14550")
+    add_signing_args(p, "every vehicle and the GCS")
     p.set_defaults(func=run)
     return p
 
@@ -63,6 +65,11 @@ def gcs_command(args, scenario_path: str, out: Path, kind: str) -> list[str]:
 
 
 def run(args) -> int:
+    try:
+        key = key_from_args(args.signing_key, args.signing_passphrase)
+    except SigningKeyError as exc:
+        print(f"formation run: {exc}", file=sys.stderr)
+        return 2
     scenario = load_scenario(args.scenario)
     kind = args.controller or scenario.guidance.controller
     out = Path(args.out or f"runs/{scenario.name}-{kind}-{time.strftime('%Y%m%d-%H%M%S')}")
@@ -70,7 +77,7 @@ def run(args) -> int:
     stop = {"flag": False}
     signal.signal(signal.SIGTERM, lambda *a: stop.update(flag=True))
     signal.signal(signal.SIGINT, lambda *a: stop.update(flag=True))
-    fleet = Fleet(args.scenario, args.speedup, args.seed, log_dir=out)
+    fleet = Fleet(args.scenario, args.speedup, args.seed, log_dir=out, signing_key=key)
     gcs = None
     code = 0
     try:
@@ -78,7 +85,8 @@ def run(args) -> int:
         print(f"run: {len(fleet.members)} vehicles up: "
               + ", ".join(f"{m.sysid}@{m.link.split(':', 1)[1]}" for m in fleet.members), flush=True)
         leader = scenario.leader().sysid
-        link = UdpLink(leader, f"udpout:127.0.0.1:{BASE_PORT + leader}")
+        link = UdpLink(leader, f"udpout:127.0.0.1:{BASE_PORT + leader}", signing_key=key,
+                       link_id=LINK_ID_UPLOADER)
         link.start()
         try:
             wait_for_heartbeats({leader: link}, 20.0)
@@ -86,7 +94,8 @@ def run(args) -> int:
         finally:
             link.close()
         print(f"run: mission and fence uploaded to the leader (sysid {leader})", flush=True)
-        env = {**os.environ, "PYTHONPATH": str(ROOT) + os.pathsep + os.environ.get("PYTHONPATH", "")}
+        env = {**child_env(key),  # the key rides in the environment, never in argv (ps)
+               "PYTHONPATH": str(ROOT) + os.pathsep + os.environ.get("PYTHONPATH", "")}
         gcs = subprocess.Popen(gcs_command(args, args.scenario, out, kind), cwd=ROOT, env=env,
                                stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
                                bufsize=1, start_new_session=True)

@@ -62,14 +62,17 @@ from mission.scenario import load_scenario
 
 from .sim import build_world, fly
 
-DEFAULT_SCENARIO = "config/missions/tune_trio.yaml"
+DEFAULT_SCENARIO = "config/missions/paper_wedge.yaml"   # the full paper scenario (round 2)
 TARGET = "3"                 # Follower 2 of the paper (Table 7)
 W_ESS = 20.0                 # s per m of steady-state error
 W_OS = 20.0                  # s per % of overshoot above 0.5 % (sysid 3)
 W_OS_OTHER = 1.0             # s per % of overshoot (other followers)
 W_TS_OTHER = 0.25            # s per s of settling time (other followers)
+OS_OTHER_HI = 3.0            # % of overshoot above which the other followers pay more
+W_OS_OTHER_HI = 5.0          # s per % of overshoot above OS_OTHER_HI (other followers)
 W_DH = 2.0                   # s per m of altitude steady-state error (every follower)
 T_UNSETTLED = 120.0          # settling time counted for "never settled" (s)
+RUN = {"duration_s": 150.0, "apf": "off"}     # per-evaluation flight (command line)
 
 PARAMS = {
     "pid": ("pid:x.kp", "pid:v.kp", "pid:x.ki", "pid:x.lim", "pid:y.kp", "pid:chi.kp",
@@ -78,7 +81,8 @@ PARAMS = {
            "fc:y.e_max", "fc:y.ec_max", "fc:y.dkp_max", "fc:y.dki_max", "fc:y.dkd_max",
            "fc:v.dkp_max", "fc:chi.dkp_max"),
 }
-PARAMS["affc"] = tuple(p.replace("fc:", "affc:") for p in PARAMS["fc"])
+PARAMS["affc"] = tuple(p.replace("fc:", "affc:") for p in PARAMS["fc"]) + ("t2:out.spread",)
+T2_SPREAD_MAX = 1.4          # keeps the lowest Table 2 output peak (1 - 0.6 s) above 0.16
 FILES = {"pid": "pid.yaml", "fc": "fc.yaml", "affc": "affc_fc.yaml"}
 
 
@@ -86,11 +90,31 @@ FILES = {"pid": "pid.yaml", "fc": "fc.yaml", "affc": "affc_fc.yaml"}
 def load_configs(src: Path = CONTROLLER_DIR) -> dict:
     """The three editable config mappings: pid, fc (FC scalings), affc (AFFC nominal scalings)."""
     affc_fc = src / FILES["affc"]
+    t2 = read_yaml(config_path("fuzzy", "table2_factor.yaml"))
+    peaks = [st["params"][1] for st in t2["outputs"][0]["sets"]]
     return {"pid": read_yaml(src / FILES["pid"]), "fc": read_yaml(src / FILES["fc"]),
-            "affc": read_yaml(affc_fc if affc_fc.exists() else src / FILES["fc"])}
+            "affc": read_yaml(affc_fc if affc_fc.exists() else src / FILES["fc"]),
+            "t2_spread": (max(peaks) - min(peaks)) / 1.2}     # 1.0 = peaks 0.4 ... 1.6
+
+
+def table2_with_spread(spread: float) -> dict:
+    """config/fuzzy/table2_factor.yaml with its output sets placed at 1 + spread (p - 1),
+    p = the paper-shaped peaks 0.4, 0.6, ..., 1.6 (spread 1). Only the membership placement of
+    the output universe changes; the rules are the paper's."""
+    t2 = read_yaml(config_path("fuzzy", "table2_factor.yaml"))
+    peaks = [0.4 + 0.2 * k for k in range(7)]
+    f = [round(1.0 + spread * (p - 1.0), 6) for p in peaks]
+    out = t2["outputs"][0]
+    out["universe"] = [f[0], f[-1]]
+    out["step"] = round((f[-1] - f[0]) / 120.0, 6)
+    for k, st in enumerate(out["sets"]):
+        st["params"] = [f[max(k - 1, 0)], f[k], f[min(k + 1, 6)]]
+    return t2
 
 
 def get_param(cfgs: dict, name: str) -> float:
+    if name == "t2:out.spread":
+        return float(cfgs.get("t2_spread", 1.0))
     f, path = name.split(":")
     ch, key = path.split(".")
     c = cfgs[f]["channels"][ch]
@@ -98,6 +122,9 @@ def get_param(cfgs: dict, name: str) -> float:
 
 
 def set_param(cfgs: dict, name: str, value: float) -> None:
+    if name == "t2:out.spread":
+        cfgs["t2_spread"] = min(float(value), T2_SPREAD_MAX)
+        return
     f, path = name.split(":")
     ch, key = path.split(".")
     c = cfgs[f]["channels"][ch]
@@ -141,6 +168,10 @@ def write_folder(cfgs: dict, folder: Path) -> None:
     """pid.yaml, fc.yaml, affc_fc.yaml, affc.yaml in ``folder`` (tables by absolute path)."""
     t1 = str(config_path("fuzzy", "table1_pid_gains.yaml"))
     t2 = str(config_path("fuzzy", "table2_factor.yaml"))
+    if abs(cfgs.get("t2_spread", 1.0) - 1.0) > 1e-9:
+        t2 = str(folder / "table2_factor.yaml")
+        Path(t2).write_text(yaml.safe_dump(table2_with_spread(cfgs["t2_spread"]),
+                                           sort_keys=False))
     (folder / "pid.yaml").write_text(dump(cfgs["pid"]))
     for key in ("fc", "affc"):
         c = dict(cfgs[key], pid_config="pid.yaml", gain_table=t1)
@@ -161,9 +192,14 @@ def _gcs_config():
     return _GCS[0]
 
 
-def fly_once(kind: str, cfgs: dict, scenario: str, duration_s: float = 150.0,
-             seed: int = 0) -> dict:
-    """Fly ``scenario`` with controller ``kind`` built from ``cfgs``; gcs.metrics' dict."""
+def fly_once(kind: str, cfgs: dict, scenario: str, duration_s: float | None = None,
+             seed: int = 0, apf: str | None = None) -> dict:
+    """Fly ``scenario`` with controller ``kind`` built from ``cfgs``; gcs.metrics' dict.
+
+    ``duration_s`` defaults to RUN["duration_s"], ``apf`` to RUN["apf"] (set from the command
+    line: ``off`` for the reduced tuning scenarios, ``lookahead`` for the full paper one)."""
+    duration_s = RUN["duration_s"] if duration_s is None else duration_s
+    apf = RUN["apf"] if apf is None else apf
     sc = load_scenario(scenario)
     with tempfile.TemporaryDirectory(prefix="tune-") as tmp:
         folder = Path(tmp)
@@ -172,11 +208,13 @@ def fly_once(kind: str, cfgs: dict, scenario: str, duration_s: float = 150.0,
         rec = Recorder(tuple(sorted(a.sysid for a in sc.aircraft)), sc.leader().sysid)
         cfg = _gcs_config()
         world = build_world(scenario, seed, lambda n: make_controller(kind, n, path), cfg, rec)
-        world.station.avoidance = make_avoidance("off", world.station.knowledge, cfg)
+        world.station.avoidance = make_avoidance(apf, world.station.knowledge, cfg)
         fly(world, duration_s)
-    return compute_metrics(rec.arrays(), sc)
+    LAST["series"] = rec.arrays()
+    return compute_metrics(LAST["series"], sc)
 
 
+LAST: dict = {}              # the last evaluation's time series (for inspection)
 DOMINATE = {"pid": None, "fc": "pid", "affc": "fc"}   # the layer each one must beat
 W_DOM = {"rise_time_s": 20.0, "settling_time_s": 20.0, "steady_state_error_m": 200.0}
 DOM_MARGIN = {"rise_time_s": 0.1, "settling_time_s": 0.1, "steady_state_error_m": 0.01}
@@ -213,7 +251,8 @@ def score(m: dict, target: str = TARGET, ref: dict | None = None) -> float:
                 j += tr + ts + W_ESS * (r["steady_state_error_m"] or 0.0) \
                     + W_OS * max(0.0, os_ - 0.5)
             else:
-                j += W_OS_OTHER * os_ + W_TS_OTHER * ts
+                j += W_OS_OTHER * os_ + W_TS_OTHER * ts \
+                    + W_OS_OTHER_HI * max(0.0, os_ - OS_OTHER_HI)
         j += W_DH * (fc["dh"]["steady_state_error_m"] or 0.0)
     return j
 
@@ -291,13 +330,26 @@ def write_tuned(kind: str, cfgs: dict, j: float, m: dict, argv: list[str],
     c = dict(cfgs[key])
     if key != "pid":
         c = {"description": c.get("description", ""), "pid_config": "pid.yaml",
-             "gain_table": "../fuzzy/table1_pid_gains.yaml", "channels": c["channels"]}
+             "gain_table": "../fuzzy/table1_pid_gains.yaml",
+             "error_sign": c.get("error_sign", "magnitude"), "channels": c["channels"]}
     header = (HEADERS[key] + "\n\nTUNED by tools/tune.py (docs/tuning.md): python -m tools.tune "
               + " ".join(argv) + f"\nobjective J = {j:.2f} on the tuning scenario; sysid 3 etc.:\n"
               + summary(m).replace("  ", " ") + "\nUnits of the channel keys: see "
               "gcs/pid.py (PIDChannelConfig) and gcs/controllers.py.")
     out = dest / FILES[key]
     out.write_text(dump(c, header))
+    if key == "affc":
+        affc = read_yaml(dest / "affc.yaml")
+        if affc.get("fc_config") != FILES["affc"]:
+            affc.update(fc_config=FILES["affc"], description="AFFC over its own nominal "
+                        "scalings (affc_fc.yaml, tuned by tools/tune.py)")
+            (dest / "affc.yaml").write_text(dump(affc, "AFFC (SPEC section 2): the FC of "
+                                                 "fc_config with Table 2 adaptive factors."))
+        spread = cfgs.get("t2_spread", 1.0)
+        if abs(spread - 1.0) > 1e-9:       # membership placement only; the rules untouched
+            sets = table2_with_spread(spread)["outputs"][0]
+            print("Table 2 output universe to set in config/fuzzy/table2_factor.yaml:",
+                  sets["universe"], [st["params"] for st in sets["sets"]])
     return out
 
 
@@ -307,12 +359,19 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--controller", choices=("pid", "fc", "affc"), required=True)
     ap.add_argument("--scenario", default=DEFAULT_SCENARIO)
     ap.add_argument("--budget", type=int, default=40, help="simulations (default 40)")
+    ap.add_argument("--apf", choices=("lookahead", "paper", "off"), default="lookahead",
+                    help="avoidance during the evaluations (default lookahead, as the paper "
+                         "scenario is flown; off for the reduced tune_*.yaml scenarios)")
+    ap.add_argument("--duration", type=float, default=155.0,
+                    help="simulated time per evaluation, s (default 155: the formation-change "
+                         "metrics are judged on [50, 150] s)")
     ap.add_argument("--step", type=float, default=1.5, help="first multiplicative step")
     ap.add_argument("--evaluate", action="store_true", help="score the current config only")
     ap.add_argument("--no-write", action="store_true", help="do not write the tuned YAML")
     ap.add_argument("--no-dominate", action="store_true",
                     help="drop the penalty for not beating the underlying controller")
     a = ap.parse_args(argv)
+    RUN.update(duration_s=a.duration, apf=a.apf)
     cfgs = load_configs()
     t0 = time.perf_counter()
     if a.evaluate:

@@ -29,6 +29,13 @@ def _finite(*vals: float) -> bool:
     return all(math.isfinite(v) for v in vals)
 
 
+def _msg_id(value: float) -> int | None:
+    """A message id from a float param (integral, 0..65535 as MESSAGE_INTERVAL carries), or None."""
+    if not math.isfinite(value) or value != int(value) or not 0 <= value <= 0xFFFF:
+        return None
+    return int(value)
+
+
 class CommandHandler:
     def __init__(self, vehicle: "Vehicle"):
         self.v = vehicle
@@ -88,22 +95,24 @@ class CommandHandler:
         return ACCEPTED
 
     def set_message_interval(self, p, pos, pos_ok) -> int:
-        if not _finite(p[0], p[1]):
+        mid = _msg_id(p[0])
+        if mid is None or not _finite(p[1]):
             return DENIED
-        return ACCEPTED if self.v.streams.set_interval_us(int(p[0]), p[1]) else UNSUPPORTED
+        return ACCEPTED if self.v.streams.set_interval_us(mid, p[1]) else UNSUPPORTED
 
     def get_message_interval(self, p, pos, pos_ok) -> int:
-        if not _finite(p[0]):
+        mid = _msg_id(p[0])
+        if mid is None:
             return DENIED
-        mid = int(p[0])
         self.v.framing.send(mavlink2.MAVLink_message_interval_message(
             mid, self.v.streams.interval_us(mid) if self.v.streams.supports(mid) else 0))
         return ACCEPTED
 
     def request_message(self, p, pos, pos_ok) -> int:
-        if not _finite(p[0]):
+        mid = _msg_id(p[0])
+        if mid is None:
             return DENIED
-        msg = self.v.telemetry.build(int(p[0]))
+        msg = self.v.telemetry.build(mid)
         if msg is None:
             return UNSUPPORTED
         self.v.framing.send(msg)

@@ -2,8 +2,9 @@
 
 Connection strings as pymavlink/MAVProxy take them: ``udpin:HOST:PORT`` (bind and answer every
 peer that talks to us: a peer set, not pymavlink's last-sender-only), ``udpout:HOST:PORT``
-(send to that address, answer it from an ephemeral port), ``udp:`` = ``udpin:``. Peers silent
-for ``peer_timeout_s`` stop receiving telemetry; at most ``max_peers`` are kept.
+(send to that address, answer it from an ephemeral port), ``udp:`` = ``udpin:``. A sender becomes a peer (gets telemetry) once
+it has sent a message the vehicle accepted (a signed one when signing is required); peers
+silent for ``peer_timeout_s`` stop receiving telemetry; at most ``max_peers`` are kept.
 
 Pacing: simulation time advances at ``speedup`` times wall time; the loop sleeps in select()
 until the next step is due or a datagram arrives. If the CPU cannot keep up the runner steps
@@ -105,7 +106,6 @@ class UdpTransport:
 
     def receive(self) -> list[tuple[bytes, tuple]]:
         out = []
-        now = time.monotonic()
         for _ in range(MAX_DATAGRAMS_PER_WAKE):
             try:
                 data, addr = self.sock.recvfrom(65535)
@@ -113,12 +113,15 @@ class UdpTransport:
                 break
             except OSError:
                 continue
-            self.peers[addr] = now
-            self.peers.move_to_end(addr)
-            while len(self.peers) > self.max_peers:
-                self.peers.popitem(last=False)
             out.append((data, addr))
         return out
+
+    def add_peer(self, addr: tuple) -> None:
+        """Send telemetry to ``addr`` from now on (it sent a message the vehicle accepted)."""
+        self.peers[addr] = time.monotonic()
+        self.peers.move_to_end(addr)
+        while len(self.peers) > self.max_peers:
+            self.peers.popitem(last=False)
 
 
 def run_realtime(vehicle, transport: UdpTransport, speedup: float,
@@ -153,7 +156,8 @@ def run_realtime(vehicle, transport: UdpTransport, speedup: float,
         if ready:
             for data, addr in transport.receive():
                 stats.datagrams_in += 1
-                vehicle.receive(data, addr)
+                if vehicle.receive(data, addr):
+                    transport.add_peer(addr)
         if on_tick is not None and now >= next_tick:
             next_tick = now + 1.0
             stats.wall_s, stats.sim_s = now - wall0, vehicle.t_s - sim0

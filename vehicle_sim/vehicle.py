@@ -10,6 +10,7 @@ handles incoming bytes. Time is the plant's simulation time: ``time_boot_ms`` an
 from __future__ import annotations
 
 import logging
+import struct
 from collections import Counter
 from dataclasses import dataclass, field
 from typing import Callable
@@ -192,14 +193,21 @@ class Vehicle:
         self.counters[f"failsafe_{ev.state.value}"] += 1
 
     # -- incoming -----------------------------------------------------------------------------
-    def receive(self, data: bytes, peer) -> None:
-        for msg in self.framing.parse(data, peer):
+    def receive(self, data: bytes, peer) -> bool:
+        """Parse and handle one datagram. True if it makes its sender a peer (telemetry is sent
+        to it): it carried a message the framing accepted (with signing required: signed, or
+        one of the unsigned-allowed kinds such as HEARTBEAT). Junk, bad CRCs and refused
+        unsigned commands do not, so random datagrams cannot grow the peer set."""
+        msgs = self.framing.parse(data, peer)
+        for msg in msgs:
             try:
                 self.handle(msg)
-            except (ValueError, TypeError, OverflowError, AttributeError, KeyError) as exc:
+            except (ValueError, TypeError, OverflowError, AttributeError, KeyError,
+                    struct.error) as exc:
                 # a field the handler could not use: drop the message, never the vehicle
                 self.counters["rx_handler_error"] += 1
                 log.debug("dropped %s: %s", msg.get_type(), exc)
+        return bool(msgs)
 
     def _for_us(self, msg) -> bool:
         target = getattr(msg, "target_system", 0)

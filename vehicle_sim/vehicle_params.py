@@ -78,6 +78,13 @@ def build_params(v: "Vehicle") -> ParamTable:
         ParamSpec("TRIM_THROTTLE", lambda: round(100 * v.trim.thrust), None, 0, 100, INT32,
                   "trim thrust, % of the 0..1 setpoint"),
     ]
+    for pname, key in (("RX_BAD_CRC", "rx_bad_crc"), ("RX_MALFORMED", "rx_malformed"),
+                       ("RX_WRONG_TARGET", "rx_wrong_target"), ("RX_UNSIGNED", "rx_unsigned"),
+                       ("RX_BAD_SIGNATURE", "rx_bad_signature"),
+                       ("RX_SP_REJECTED", "setpoint_rejected")):
+        # read-only views of the receive counters (dropped or refused input, by reason)
+        specs.append(ParamSpec(pname, lambda k=key: float(v.rx_counters().get(k, 0)), None, 0,
+                               2 ** 31 - 1, INT32))
     for pname, loop, field in (
             ("NDI_P_BW", ap.fast, "k_p_1_s"), ("NDI_Q_BW", ap.fast, "k_q_1_s"),
             ("NDI_R_BW", ap.fast, "k_r_1_s"), ("NDI_ROLL_BW", ap.slow, "k_roll_1_s"),

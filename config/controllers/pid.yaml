@@ -29,10 +29,10 @@ commands:
   thrust:    {trim: 0.30, min: 0.0, max: 1.0}           # trim ~0.30 at 3000 m / 200 m/s
   bank_rad:  {trim: 0.0, min: -1.0472, max: 1.0472}     # +-60 deg
 channels:
-  x:     {kp: 0.005,  ki: 0.0002, kd: 0.0, out_min: -5.0, out_max: 5.0, i_limit: 0.3, i_zone: 30.0,  d_filter_tau_s: 0.2, rate_limit: 100.0}
-  v:     {kp: 0.05,   ki: 0.0,    kd: 0.0, out_min: -2.0,  out_max: 2.0,  d_filter_tau_s: 0.2, rate_limit: 20.0}
-  y:     {kp: 0.0092, ki: 0.0001, kd: 0.0, out_min: -6.0, out_max: 6.0, i_limit: 0.2, i_zone: 30.0, d_filter_tau_s: 0.2, rate_limit: 200.0}
-  chi:   {kp: 11.0,   ki: 0.0,    kd: 0.0, out_min: -6.0, out_max: 6.0, d_filter_tau_s: 0.2, rate_limit: 0.5}
-  mu:    {kp: 0.1,    ki: 0.0,    kd: 0.0, out_min: -0.3,  out_max: 0.3,  d_filter_tau_s: 0.2, rate_limit: 2.0}
-  z:     {kp: 0.00027, ki: 0.00002, kd: 0.0, out_min: -0.5, out_max: 0.5, i_limit: 0.05, i_zone: 10.0, d_filter_tau_s: 0.2, rate_limit: 50.0}
-  gamma: {kp: 0.6,    ki: 0.0,    kd: 0.0, out_min: -0.5,  out_max: 0.5,  d_filter_tau_s: 0.2, rate_limit: 0.5}
+  x:     {kp: 0.005,  ki: 0.0002, kd: 0.0, out_min: -5.0, out_max: 5.0, i_limit: 0.3, i_zone: 30.0,  d_filter_tau_s: 0.2, rate_limit: 100.0, handover_decay_s: 5.0}
+  v:     {kp: 0.05,   ki: 0.0,    kd: 0.0, out_min: -2.0,  out_max: 2.0,  d_filter_tau_s: 0.2, rate_limit: 20.0, handover_decay_s: 5.0}
+  y:     {kp: 0.0092, ki: 0.0001, kd: 0.0, out_min: -6.0, out_max: 6.0, i_limit: 0.2, i_zone: 30.0, d_filter_tau_s: 0.2, rate_limit: 200.0, handover_decay_s: 5.0}
+  chi:   {kp: 11.0,   ki: 0.0,    kd: 0.0, out_min: -6.0, out_max: 6.0, d_filter_tau_s: 0.2, rate_limit: 0.5, handover_decay_s: 5.0}
+  mu:    {kp: 0.1,    ki: 0.0,    kd: 0.0, out_min: -0.3,  out_max: 0.3,  d_filter_tau_s: 0.2, rate_limit: 2.0, handover_decay_s: 5.0}
+  z:     {kp: 0.00027, ki: 0.00002, kd: 0.0, out_min: -0.5, out_max: 0.5, i_limit: 0.05, i_zone: 10.0, d_filter_tau_s: 0.2, rate_limit: 50.0, handover_decay_s: 5.0}
+  gamma: {kp: 0.6,    ki: 0.0,    kd: 0.0, out_min: -0.5,  out_max: 0.5,  d_filter_tau_s: 0.2, rate_limit: 0.5, handover_decay_s: 5.0}

@@ -1,0 +1,61 @@
+"""A flood at the GCS (issue 7): 100,000 datagrams per second into its links while it flies.
+
+The lockstep world (three in-process vehicles, BytesLinks, the real GroundStation) is paced to
+wall clock; every 20 ms each link gets its share of a 100,000/s flood of fuzzed frames (bad
+CRC, truncated, unknown ids, other systems' messages...) before the station polls. Guidance
+must keep 50 Hz of wall time within 10 % (links parse at most MAX_POLL datagrams per poll;
+the inbox keeps at most MAX_QUEUE, dropping the oldest) and memory stays within 30 MB.
+"""
+
+from __future__ import annotations
+
+import time
+
+import pytest
+
+from gcs.link import MAX_QUEUE
+from tests.test_fuzz_live import rss_kb
+from tools.fuzz import Fuzzer
+
+FLOOD_PER_S = 100_000
+DURATION_S = 5.0
+
+
+@pytest.mark.timeout(60)
+def test_gcs_keeps_50_hz_and_bounded_memory_under_flood():
+    import os
+
+    from gcs.controllers import make_controller
+    from tools.sim import build_world
+
+    w = build_world("config/missions/quick_trio.yaml", 0, lambda n: make_controller("affc", n))
+    for _ in range(120):
+        w.step()
+    junk = [Fuzzer(s, 5).datagram()[1] for s in (1, 2, 3) for _ in range(700)]
+    links = list(w.links.values())
+    per_slot = int(FLOOD_PER_S * 0.02)
+    rss0 = rss_kb(os.getpid())
+    ticks0, t_sim0 = w.station.ticks, w.t_s
+    wall0 = time.monotonic()
+    fed = k = 0
+    while (elapsed := time.monotonic() - wall0) < DURATION_S:
+        for i in range(per_slot):  # this 20 ms slot's share of the flood
+            links[i % len(links)].feed(junk[k % len(junk)])
+            k += 1
+        fed += per_slot
+        while w.t_s - t_sim0 < elapsed:  # vehicles and the station catch up with wall time
+            w.step()
+        slot_end = wall0 + 0.02 * (int(elapsed / 0.02) + 1)
+        time.sleep(max(0.0, slot_end - time.monotonic()))
+    wall = time.monotonic() - wall0
+    rss1 = rss_kb(os.getpid())
+    ticks = w.station.ticks - ticks0
+    rate = ticks / wall
+    dropped = sum(link.dropped_overflow for link in links)
+    print(f"GCS flood: {fed} frames in {wall:.2f} s ({fed / wall:.0f}/s), {ticks} guidance ticks "
+          f"= {rate:.1f} Hz of wall time, sim {w.t_s - t_sim0:.2f} s; inbox drops {dropped}; "
+          f"RSS {rss0} -> {rss1} kB")
+    assert fed / wall > 0.9 * FLOOD_PER_S
+    assert abs(rate - 50.0) <= 5.0
+    assert all(len(link._inbox) <= MAX_QUEUE for link in links)
+    assert rss1 - rss0 < 30_000
