@@ -29,7 +29,10 @@ from mission.signing import SigningKeyError, add_signing_args, child_env, key_fr
 from vehicle_sim.cli import BASE_PORT
 
 from .fleet import ROOT, Fleet
+from .impairment import LinkProfile, load_link_profiles
 from .report import write_report
+
+LINKEM_BASE_PORT = 15560  # linkem for sysid N listens on 15560 + N
 
 
 def add_parser(sub) -> argparse.ArgumentParser:
@@ -49,14 +52,21 @@ def add_parser(sub) -> argparse.ArgumentParser:
     p.add_argument("--out", metavar="DIR", help="run folder (default runs/<scenario>-<controller>-<time>)")
     p.add_argument("--forward", metavar="CONN",
                    help="let QGroundControl/MAVProxy watch live, e.g. udpout:127.0.0.1:14550")
+    p.add_argument("--link-profile", metavar="FILE",
+                   help="link impairment profile (config/links/*.yaml or a name): one "
+                        "`formation linkem` proxy per impaired aircraft between it and the GCS; "
+                        "its delays and outages are in wall time")
     add_signing_args(p, "every vehicle and the GCS")
     p.set_defaults(func=run)
     return p
 
 
-def gcs_command(args, scenario_path: str, out: Path, kind: str) -> list[str]:
+def gcs_command(args, scenario_path: str, out: Path, kind: str,
+                links: dict[int, str] | None = None) -> list[str]:
     cmd = [sys.executable, "-m", "tools.cli", "gcs", "--scenario", scenario_path, "--controller",
            kind, "--speedup", str(args.speedup), "--log", str(out), "--seed", str(args.seed)]
+    for sysid, conn in sorted((links or {}).items()):
+        cmd += ["--vehicle", f"{sysid}={conn}"]
     if args.apf:
         cmd += ["--apf", args.apf]
     if args.forward:
@@ -79,6 +89,7 @@ def run(args) -> int:
     signal.signal(signal.SIGINT, lambda *a: stop.update(flag=True))
     fleet = Fleet(args.scenario, args.speedup, args.seed, log_dir=out, signing_key=key)
     gcs = None
+    proxies: list[subprocess.Popen] = []
     code = 0
     try:
         fleet.start()
@@ -96,7 +107,8 @@ def run(args) -> int:
         print(f"run: mission and fence uploaded to the leader (sysid {leader})", flush=True)
         env = {**child_env(key),  # the key rides in the environment, never in argv (ps)
                "PYTHONPATH": str(ROOT) + os.pathsep + os.environ.get("PYTHONPATH", "")}
-        gcs = subprocess.Popen(gcs_command(args, args.scenario, out, kind), cwd=ROOT, env=env,
+        proxies, gcs_links = start_linkems(args, scenario, env, out)
+        gcs = subprocess.Popen(gcs_command(args, args.scenario, out, kind, gcs_links), cwd=ROOT, env=env,
                                stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
                                bufsize=1, start_new_session=True)
         os.set_blocking(gcs.stdout.fileno(), False)
@@ -128,11 +140,41 @@ def run(args) -> int:
                 gcs.wait(timeout=10)
             except subprocess.TimeoutExpired:
                 gcs.kill()
+        for p in proxies:
+            if p.poll() is None:
+                p.send_signal(signal.SIGTERM)
+                try:
+                    p.wait(timeout=5)
+                except subprocess.TimeoutExpired:
+                    p.kill()
         fleet.stop()
     if (out / "metrics.json").exists():
         report = write_report(out, args.scenario)
         print(f"run: run folder {out}; report {report}", flush=True)
     return code
+
+
+def start_linkems(args, scenario, env: dict, out: Path) -> tuple[list, dict[int, str]]:
+    """One linkem proxy per aircraft whose profile is not clean; -> (processes, GCS links)."""
+    if not args.link_profile:
+        return [], {}
+    profiles = load_link_profiles(args.link_profile)
+    procs, links = [], {}
+    for ac in scenario.aircraft:
+        if profiles.for_sysid(ac.sysid) == LinkProfile():
+            continue
+        port = LINKEM_BASE_PORT + ac.sysid
+        cmd = [sys.executable, "-m", "tools.cli", "linkem", "--listen", f"udpin:127.0.0.1:{port}",
+               "--to", f"udpout:127.0.0.1:{BASE_PORT + ac.sysid}", "--profile",
+               str(args.link_profile), "--sysid", str(ac.sysid), "--seed", str(args.seed)]
+        log = open(out / f"linkem{ac.sysid}.log", "w")  # noqa: SIM115 - the child owns it
+        procs.append(subprocess.Popen(cmd, cwd=ROOT, env=env, stdout=log, stderr=log,
+                                      start_new_session=True))
+        links[ac.sysid] = f"udpout:127.0.0.1:{port}"
+    if procs:
+        print(f"run: link impairment ({args.link_profile}) on sysids "
+              + ", ".join(str(s) for s in links), flush=True)
+    return procs, links
 
 
 def _lines(proc: subprocess.Popen, final: bool = False) -> list[str]:
