@@ -220,8 +220,27 @@ class F15Plant:
             fdm[P_TURB_SEVERITY] = TURBULENCE_SEVERITY[a.turbulence]
             fdm[P_TURB_W20] = 15.0 * KTS / FT
         self._fdm = fdm
+        self._bind(fdm)
         self._read()
         return self.trim
+
+    def _bind(self, fdm) -> None:
+        """Property nodes for the per-step reads and writes (a node access costs ~0.1 us; the
+        FGFDMExec dict interface costs ~0.15 us to read and ~1.1 us to write)."""
+        pm = fdm.get_property_manager()
+
+        def node(name: str):
+            n = pm.get_node(name, False)
+            if n is None:
+                raise PlantError(f"JSBSim f15 has no property {name!r}")
+            return n
+
+        self._in = tuple(node(n).get_double_value for n in _READ)
+        self._out_ail, self._out_ele, self._out_rud = (node(P_CMD_AIL).set_double_value,
+                                                       node(P_CMD_ELE).set_double_value,
+                                                       node(P_CMD_RUD).set_double_value)
+        self._out_thr = tuple(node(n).set_double_value for n in P_CMD_THR)
+        self._out_spdbrk = node(P_CMD_SPDBRK).set_double_value
 
     def stop(self) -> None:
         self._fdm = None
@@ -230,14 +249,13 @@ class F15Plant:
     def set_controls(self, aileron_norm: float, elevator_norm: float, rudder_norm: float,
                      throttle_norm: float, speedbrake_norm: float = 0.0) -> None:
         """Actuator commands; clipped to the surfaces' travel and the throttle's 0..2."""
-        fdm = self._fdm
-        fdm[P_CMD_AIL] = min(max(aileron_norm, -1.0), 1.0)
-        fdm[P_CMD_ELE] = min(max(elevator_norm, -1.0), 1.0)
-        fdm[P_CMD_RUD] = min(max(rudder_norm, -1.0), 1.0)
+        self._out_ail(min(max(aileron_norm, -1.0), 1.0))
+        self._out_ele(min(max(elevator_norm, -1.0), 1.0))
+        self._out_rud(min(max(rudder_norm, -1.0), 1.0))
         thr = min(max(throttle_norm, 0.0), MAX_THROTTLE_NORM)
-        fdm[P_CMD_THR[0]] = thr
-        fdm[P_CMD_THR[1]] = thr
-        fdm[P_CMD_SPDBRK] = min(max(speedbrake_norm, 0.0), 1.0)
+        self._out_thr[0](thr)
+        self._out_thr[1](thr)
+        self._out_spdbrk(min(max(speedbrake_norm, 0.0), 1.0))
 
     def step(self) -> PlantState:
         """Advance one 1/120 s step and return the (reused, mutable) state sample."""
@@ -247,30 +265,37 @@ class F15Plant:
         return self.state
 
     def _read(self) -> None:
-        f = self._fdm
+        (t, lat, lon, alt_ft, vn, ve, vd, phi, theta, psi, p, q, r, vt, vc, mach, alpha, beta,
+         qbar, nz, ail, ele, rud, thr, fuel0, fuel1) = (g() for g in self._in)
         s = self.state
-        s.t_s = f[P_TIME]
-        s.lat_deg = f[P_LAT]
-        s.lon_deg = f[P_LON]
-        s.alt_m = f[P_ALT] * FT
-        s.vn_m_s = f[P_VN] * FT
-        s.ve_m_s = f[P_VE] * FT
-        s.vd_m_s = f[P_VD] * FT
-        s.roll_rad = f[P_PHI]
-        s.pitch_rad = f[P_THETA]
-        s.yaw_rad = f[P_PSI]
-        s.p_rad_s = f[P_P]
-        s.q_rad_s = f[P_Q]
-        s.r_rad_s = f[P_R]
-        s.tas_m_s = f[P_VT] * FT
-        s.cas_m_s = f[P_VC] * KTS
-        s.mach = f[P_MACH]
-        s.alpha_rad = f[P_ALPHA]
-        s.beta_rad = f[P_BETA]
-        s.qbar_pa = f[P_QBAR] * 47.880258
-        s.nz_g = f[P_NZ]
-        s.aileron_norm = f[P_POS_AIL]
-        s.elevator_norm = f[P_POS_ELE]
-        s.rudder_norm = f[P_POS_RUD]
-        s.throttle_norm = f[P_CMD_THR[0]]
-        s.fuel_kg = (f[P_FUEL[0]] + f[P_FUEL[1]]) * 0.45359237
+        s.t_s = t
+        s.lat_deg = lat
+        s.lon_deg = lon
+        s.alt_m = alt_ft * FT
+        s.vn_m_s = vn * FT
+        s.ve_m_s = ve * FT
+        s.vd_m_s = vd * FT
+        s.roll_rad = phi
+        s.pitch_rad = theta
+        s.yaw_rad = psi
+        s.p_rad_s = p
+        s.q_rad_s = q
+        s.r_rad_s = r
+        s.tas_m_s = vt * FT
+        s.cas_m_s = vc * KTS
+        s.mach = mach
+        s.alpha_rad = alpha
+        s.beta_rad = beta
+        s.qbar_pa = qbar * 47.880258
+        s.nz_g = nz
+        s.aileron_norm = ail
+        s.elevator_norm = ele
+        s.rudder_norm = rud
+        s.throttle_norm = thr
+        s.fuel_kg = (fuel0 + fuel1) * 0.45359237
+
+
+# Read every step, in the order _read unpacks them.
+_READ = (P_TIME, P_LAT, P_LON, P_ALT, P_VN, P_VE, P_VD, P_PHI, P_THETA, P_PSI, P_P, P_Q, P_R,
+         P_VT, P_VC, P_MACH, P_ALPHA, P_BETA, P_QBAR, P_NZ, P_POS_AIL, P_POS_ELE, P_POS_RUD,
+         P_CMD_THR[0], P_FUEL[0], P_FUEL[1])
