@@ -132,7 +132,7 @@ def ls():
 
 def snapshot(ls):
     v = ls.vehicle
-    names = list(v.params._order)
+    names = [n for n in v.params._order if not n.startswith("RX_")]  # RX_*: live counters
     return {"mode": v.mode, "armed": v.armed, "target": v.autopilot.attitude_target,
             "params": {n: v.params.value(n) for n in names},
             "mission": (v.mission.items(0), v.mission.items(1)),
