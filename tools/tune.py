@@ -7,6 +7,10 @@
 
 What it does (docs/tuning.md has the method, the results and the reasoning):
 
+- Round 2 (docs/tuning.md): the default is the full paper scenario
+  (config/missions/paper_wedge.yaml, ``--apf lookahead --duration 155``, exactly what
+  ``formation compare ... --duration 155`` flies); round 1's reduced setting below is
+  ``--scenario config/missions/tune_trio.yaml --apf off --duration 150``.
 - Each evaluation flies a short lockstep simulation (tools.sim.build_world / fly, the same
   vehicle and GCS code as ``formation sim``) of a reduced paper scenario with APF off, seed 0
   (deterministic): default ``config/missions/tune_trio.yaml`` = leader + Follower 2 (sysid 3,
