@@ -161,11 +161,18 @@ class GroundStation:
         for link in self.links.values():
             if link.health.last_heartbeat_s is not None:
                 link.health.last_heartbeat_s = now_s
+            if link.health.last_message_s is not None:
+                link.health.last_message_s = now_s
 
     def _check_links(self, now_s: float) -> None:
         for sysid, link in self.links.items():
             st = self.status[sysid]
+            # heard = a heartbeat or any other message of that vehicle: with 50 Hz telemetry a
+            # lossy link (20 %) is not mistaken for a dead one, as 1 Hz heartbeats alone would be
+            # (three in a row lost: 0.8 % of the seconds)
             hb = link.health.last_heartbeat_s
+            if hb is not None and link.health.last_message_s is not None:
+                hb = max(hb, link.health.last_message_s)
             lost = hb is None or now_s - hb > self.cfg.heartbeat_timeout_s
             if lost and not st.lost and hb is not None:
                 st.lost, st.lost_since_s = True, now_s
