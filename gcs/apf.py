@@ -57,7 +57,6 @@ a follower, :func:`leader_course` into a modified course (and speed) for the lea
 
 from __future__ import annotations
 
-import math
 import time
 from dataclasses import dataclass, field
 from pathlib import Path

@@ -35,7 +35,7 @@ def step_response(t: np.ndarray, r: np.ndarray, t_c: float, r0: float, r1: float
     e_ss = None
     lo, hi = ESS_WINDOW_S
     win = (tt >= lo) & (tt <= hi) & np.isfinite(rr)
-    if np.any(win) and tt[-1] >= hi - 1e-6:
+    if np.any(win) and tt[-1] >= hi - 0.1:  # the run covers the window (to a tick or so)
         e_ss = float(np.mean(np.abs(rr[win] - r1)))
     if abs(step) < 1e-6 or tt.size == 0:
         return {"rise_time_s": None, "settling_time_s": None, "overshoot_pct": None,

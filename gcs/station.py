@@ -28,7 +28,7 @@ from mission.framing import mavlink2
 from mission.geodesy import GeoOrigin
 
 from .config import GcsConfig
-from .leader import LeaderGuidance, WindCommand, wrap_pi
+from .leader import LeaderGuidance, WindCommand
 from .mission_knowledge import MissionKnowledge
 from .state import AircraftState, StateTracker
 

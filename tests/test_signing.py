@@ -19,7 +19,6 @@ os.environ.setdefault("MAVLINK20", "1")
 from pymavlink.dialects.v20 import ardupilotmega as mavlink2  # noqa: E402
 
 from gcs.link import BytesLink  # noqa: E402
-from mission.items import MissionItem  # noqa: E402
 from mission.signing import (ENV_KEY, SigningKey, SigningKeyError, key_from_args,  # noqa: E402
                              key_from_bytes, key_from_file, key_from_passphrase, wall_timestamp)
 from tests.lockstep import Client  # noqa: E402

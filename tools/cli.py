@@ -25,6 +25,7 @@ SUBCOMMAND_MODULES = (
     "tools.linktest",
     "tools.linkem",
     "tools.report",  # registers `report` and `compare` (tools.compare)
+    "tools.campaign",  # registers `campaign` and `campaign-report` (tools.campaign_report)
 )
 
 

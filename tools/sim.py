@@ -89,9 +89,10 @@ class World:
 
 def build_world(scenario_path: str | Path, seed: int = 0, controller_factory: Callable | None = None,
                 gcs_config=None, recorder=None, avoidance=None,
-                link_profiles: LinkProfiles | None = None) -> World:
+                link_profiles: LinkProfiles | None = None, settings=None) -> World:
+    """``settings``: the vehicles' VehicleSettings (default: the project's config/)."""
     scenario = load_scenario(scenario_path)
-    settings = load_settings()
+    settings = settings or load_settings()
     vehicles: dict[int, Vehicle] = {}
     links: dict[int, BytesLink] = {}
     impairments: dict[int, LinkImpairment] = {}

@@ -50,11 +50,13 @@ def add_parser(sub) -> argparse.ArgumentParser:
 
 def simulate(scenario_path: str, controller: str | None = None, apf: str | None = None,
              seed: int = 0, out_dir: Path | None = None, duration_s: float | None = None,
-             progress=None, report: bool = False, link_profile=None) -> dict:
+             progress=None, report: bool = False, link_profile=None, settings=None) -> dict:
     """Fly one lockstep run; write the run folder if ``out_dir``; return metrics.json's dict.
 
     ``link_profile``: a :class:`tools.impairment.LinkProfiles`, a profile file or name under
-    config/links/, or None (the scenario's ``links``, else clean links).
+    config/links/, or None (the scenario's ``links``, else clean links). ``settings``: the
+    vehicles' :class:`vehicle_sim.config.VehicleSettings` (e.g. NDI model mismatch); default
+    the project's config/.
     """
     scenario = load_scenario(scenario_path)
     kind = controller or scenario.guidance.controller
@@ -66,7 +68,7 @@ def simulate(scenario_path: str, controller: str | None = None, apf: str | None 
     if isinstance(profiles, (str, Path)):
         profiles = load_link_profiles(profiles)
     world = build_world(scenario_path, seed, lambda n: make_controller(kind, n), cfg, recorder,
-                        None, profiles)
+                        None, profiles, settings)
     world.station.avoidance = make_avoidance(mode, world.station.knowledge, cfg)
     tlog = None
     if out_dir is not None:

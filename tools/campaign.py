@@ -1,0 +1,277 @@
+"""`formation campaign CAMPAIGN.yaml`: many `formation sim` runs on dask.distributed.
+
+Each run is one :func:`tools.sim_cli.simulate` in a Dask worker *process* (JSBSim and the GIL:
+threads would not run in parallel). By default a :class:`distributed.LocalCluster` with one
+single-threaded worker process per core is started for the campaign; ``--scheduler
+tcp://HOST:8786`` submits to a running cluster (`dask scheduler` / `dask worker`) instead.
+
+Rows are appended to ``OUT/rows.jsonl`` as runs finish and materialised as ``results.parquet``
+and ``results.csv`` (:mod:`tools.campaign_results`). A run that raises or times out is a row with
+status ``failed`` / ``timeout``; a worker that dies has its runs rescheduled by the Dask scheduler
+on the remaining workers (up to ``distributed.scheduler.allowed-failures`` deaths per run, then a
+``failed`` row naming KilledWorker). Resuming: a run whose key (inputs + project fingerprint, see
+:mod:`tools.campaign_spec`) already has a row in OUT is not flown again (``--retry-failed`` flies
+the failed and timed-out ones again). Docs: docs/campaigns.md.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import logging
+import os
+import shutil
+import time
+from contextlib import contextmanager
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from .campaign_results import ResultStore, read_rows
+from .campaign_spec import RunSpec, campaign_file, expand, load_campaign
+from .campaign_worker import execute_run
+
+log = logging.getLogger(__name__)
+MATERIALISE_EVERY_S = 5.0
+
+
+@dataclass
+class CampaignSummary:
+    """What one invocation did."""
+
+    out_dir: Path
+    planned: int = 0
+    skipped: int = 0  # done before (resumed)
+    flown: int = 0
+    ok: int = 0
+    failed: int = 0
+    timeout: int = 0
+    wall_time_s: float = 0.0
+    phases: list[dict] = field(default_factory=list)
+
+
+def add_parser(sub) -> argparse.ArgumentParser:
+    p = sub.add_parser(
+        "campaign", help="fly many `formation sim` runs on dask.distributed (grid + random)",
+        description="Expand CAMPAIGN.yaml (scenario, controllers, parameter grids, random "
+                    "distributions, seeds) into runs and fly each as one lockstep sim in a Dask "
+                    "worker process. Rows go to OUT/rows.jsonl, results.parquet and results.csv "
+                    "as runs finish; runs already in OUT are not flown again.")
+    p.add_argument("campaign", help="campaign YAML (e.g. config/campaigns/small.yaml) or a bare "
+                                    "name under config/campaigns/")
+    p.add_argument("--scheduler", metavar="ADDR",
+                   help="submit to a running Dask scheduler (tcp://HOST:8786) instead of "
+                        "starting a LocalCluster")
+    p.add_argument("--workers", type=int, metavar="N",
+                   help="LocalCluster worker processes (default: one per core)")
+    p.add_argument("--out", metavar="DIR", help="results folder (default runs/campaigns/<name>)")
+    p.add_argument("--retry-failed", action="store_true",
+                   help="fly runs whose earlier row is failed or timeout again")
+    p.add_argument("--limit", type=int, metavar="N", help="fly at most N of the pending runs")
+    p.add_argument("--one-worker-first", type=int, metavar="N",
+                   help="scaling check: fly the first N pending runs on one worker only, then the "
+                        "rest on all workers; writes OUT/throughput.json (runs/s of each phase)")
+    p.add_argument("--dry-run", action="store_true", help="list the runs and exit")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.set_defaults(func=run)
+    from . import campaign_report
+
+    if "campaign-report" not in sub.choices:
+        campaign_report.add_parser(sub)
+    return p
+
+
+def run(args) -> int:
+    camp = load_campaign(args.campaign)
+    out = Path(args.out or f"runs/campaigns/{camp.name}")
+    if args.dry_run:
+        runs = expand(camp, campaign_file(args.campaign))
+        done = {r["key"] for r in read_rows(out)}
+        for spec in runs:
+            mark = "done" if spec.key in done else "todo"
+            print(f"{spec.index:5d} {spec.key} {mark} {json.dumps(spec.inputs(), default=str)}")
+        print(f"{len(runs)} runs, {sum(s.key in done for s in runs)} done in {out}")
+        return 0
+    s = run_campaign(args.campaign, out, scheduler=args.scheduler, workers=args.workers,
+                     retry_failed=args.retry_failed, limit=args.limit,
+                     one_worker_first=args.one_worker_first, show_progress=not args.quiet)
+    print(f"campaign {camp.name}: {s.planned} runs planned, {s.skipped} done before, "
+          f"{s.flown} flown now ({s.ok} ok, {s.failed} failed, {s.timeout} timeout) in "
+          f"{s.wall_time_s:.1f} s; results in {out}")
+    for ph in s.phases:
+        print(f"  phase {ph['name']}: {ph['runs']} runs on {ph['workers']} worker(s) in "
+              f"{ph['wall_time_s']:.1f} s = {ph['runs_per_s']:.3f} runs/s")
+    if len(s.phases) == 2 and s.phases[0]["runs_per_s"] > 0:
+        print(f"  speed-up {s.phases[1]['runs_per_s'] / s.phases[0]['runs_per_s']:.2f}x")
+    return 0
+
+
+@contextmanager
+def dask_client(scheduler: str | None, workers: int | None):
+    """A distributed Client: to ``scheduler``, or to a fresh process-based LocalCluster."""
+    from distributed import Client, LocalCluster
+
+    if not log.isEnabledFor(logging.DEBUG):  # dask's INFO chatter would bury the progress bar
+        logging.getLogger("distributed").setLevel(logging.WARNING)
+    if scheduler:
+        client = Client(scheduler, timeout="30s")
+        try:
+            yield client
+        finally:
+            client.close()
+        return
+    n = workers or os.cpu_count() or 1
+    cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
+                           dashboard_address=":0", silence_logs=logging.WARNING)
+    client = Client(cluster)
+    try:
+        yield client
+    finally:
+        client.close()
+        cluster.close()
+
+
+def failed_row(spec: RunSpec, exc: BaseException) -> dict:
+    """The row of a run whose task never returned (its worker died too often, cancelled...)."""
+    return {**spec.inputs(), "status": "failed", "error": f"{type(exc).__name__}: {exc}"[:2000],
+            "worker": "", "wall_time_s": None, "finished_at": time.time(), **spec.fingerprint}
+
+
+def warm_up(scenario_data: dict, name: str) -> str:
+    """Import the simulator and fly one second, so a worker's first timed run is not its first."""
+    import tempfile
+
+    import yaml
+
+    from .sim_cli import simulate
+
+    with tempfile.TemporaryDirectory(prefix="campaign-warm-") as tmp:
+        p = Path(tmp) / f"{name}.yaml"
+        p.write_text(yaml.safe_dump(scenario_data, sort_keys=False))
+        simulate(str(p), duration_s=1.0)
+    return "warm"
+
+
+def run_campaign(campaign_path, out_dir: Path, *, scheduler: str | None = None,
+                 workers: int | None = None, retry_failed: bool = False, limit: int | None = None,
+                 one_worker_first: int | None = None, show_progress: bool = False,
+                 on_row=None) -> CampaignSummary:
+    """Fly the campaign's pending runs; returns a :class:`CampaignSummary` (see module doc).
+
+    ``on_row(row)`` is called on the client after each row is stored (tests use it).
+    """
+    campaign_path = campaign_file(campaign_path)
+    camp = load_campaign(campaign_path)
+    runs = expand(camp, campaign_path)
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    if campaign_path.resolve() != (out_dir / "campaign.yaml").resolve():
+        shutil.copyfile(campaign_path, out_dir / "campaign.yaml")
+    done = {r["key"]: r for r in read_rows(out_dir)}
+    todo = [s for s in runs if s.key not in done
+            or (retry_failed and done[s.key].get("status") != "ok")]
+    if limit is not None:
+        todo = todo[:limit]
+    summary = CampaignSummary(out_dir, planned=len(runs), skipped=len(runs) - len(todo))
+    store = ResultStore(out_dir)
+    store.start()
+    t0 = time.perf_counter()
+    try:
+        if todo:
+            with dask_client(scheduler, workers) as client:
+                _fly(client, camp.name, todo, store, summary, one_worker_first, show_progress,
+                     on_row)
+    finally:
+        store.close()
+        store.materialise()
+    summary.wall_time_s = time.perf_counter() - t0
+    if summary.phases:
+        (out_dir / "throughput.json").write_text(json.dumps(summary.phases, indent=2) + "\n")
+    return summary
+
+
+def _fly(client, name, todo, store, summary, one_worker_first, show_progress, on_row) -> None:
+    from distributed import as_completed
+
+    bar = task = None
+    if show_progress:
+        from rich.progress import (BarColumn, MofNCompleteColumn, Progress, TextColumn,
+                                   TimeElapsedColumn, TimeRemainingColumn)
+
+        bar = Progress(TextColumn(f"[bold]campaign[/] {name}"), BarColumn(), MofNCompleteColumn(),
+                       TextColumn("failed {task.fields[failed]}"), TimeElapsedColumn(),
+                       TextColumn("ETA"), TimeRemainingColumn())
+        task = bar.add_task("runs", total=len(todo), failed=0)
+        bar.start()
+    last = time.monotonic()
+    rows: list[dict] = []
+
+    def collect(futures, by_key):
+        nonlocal last
+        for fut in as_completed(futures):
+            spec = by_key[fut.key]
+            try:
+                row = fut.result()
+            except Exception as exc:  # KilledWorker, CancelledError...: still a row
+                row = failed_row(spec, exc)
+            fut.release()
+            store.append(row)
+            rows.append(row)
+            summary.flown += 1
+            status = row.get("status")
+            if status == "ok":
+                summary.ok += 1
+            elif status == "timeout":
+                summary.timeout += 1
+            else:
+                summary.failed += 1
+            if bar is not None:
+                bar.update(task, advance=1, failed=summary.failed + summary.timeout)
+            if on_row is not None:
+                on_row(row)
+            if time.monotonic() - last > MATERIALISE_EVERY_S:
+                store.materialise()
+                last = time.monotonic()
+
+    def submit(specs, **kw):
+        futs = [client.submit(execute_run, s, key=f"formation-run-{s.key}", pure=False, **kw)
+                for s in specs]
+        return futs, {f.key: s for f, s in zip(futs, specs)}
+
+    try:
+        if one_worker_first:
+            _scaling(client, todo, one_worker_first, summary, submit, collect, rows)
+        else:
+            collect(*submit(todo))
+    finally:
+        if bar is not None:
+            bar.stop()
+
+
+def _scaling(client, todo, n_first, summary, submit, collect, summary_rows) -> None:
+    """Phase 1: the first runs pinned to one worker; phase 2: the rest on every worker.
+
+    Every worker flies a one-second warm-up first (imports, JSBSim load, fuzzy tables), so
+    neither phase pays start-up costs the other does not. Each phase's throughput is its runs
+    over the wall time from its first submission to its last result."""
+    spec0 = todo[0]
+    addrs = sorted(client.scheduler_info()["workers"])
+    client.run(warm_up, spec0.scenario_data, spec0.scenario_name)  # on every worker
+    for name, specs, kw in (("one-worker", todo[:n_first],
+                             {"workers": addrs[:1], "allow_other_workers": False}),
+                            ("all-workers", todo[n_first:], {})):
+        if not specs:
+            continue
+        t = time.perf_counter()
+        load0 = os.getloadavg()[0]
+        n0 = len(summary_rows)
+        collect(*submit(specs, **kw))
+        dt = time.perf_counter() - t
+        cpu = [r.get("cpu_time_s") for r in summary_rows[n0:] if r.get("cpu_time_s")]
+        summary.phases.append({"load_avg_1min_start": load0,
+                               "load_avg_1min_end": os.getloadavg()[0],
+                               "mean_run_cpu_time_s": round(sum(cpu) / len(cpu), 3) if cpu else None,
+                               "mean_run_wall_time_s": round(sum(
+                                   r.get("wall_time_s") or 0 for r in summary_rows[n0:])
+                                   / max(len(summary_rows) - n0, 1), 3),"name": name, "workers": 1 if kw else len(addrs),
+                               "runs": len(specs), "wall_time_s": round(dt, 3),
+                               "runs_per_s": round(len(specs) / dt, 4)})

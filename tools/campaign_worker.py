@@ -1,0 +1,179 @@
+"""What a Dask worker does for one campaign run: build its scenario, fly it, return one row.
+
+:func:`execute_run` never raises for a run's own failure: an exception in the simulation, an
+invalid per-run scenario, a missing link profile or a wall-clock time-out all come back as a row
+with ``status`` ``failed`` / ``timeout`` and the error text, so the campaign goes on. Only the
+death of the worker process itself escapes (Dask then reschedules the run on another worker).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import math
+import socket
+import tempfile
+import time
+import traceback
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+from mission.configio import ConfigError, to_mapping
+from mission.scenario import scenario_from_mapping
+
+from .campaign_spec import RunSpec, project_fingerprint
+from .impairment import DirectionProfile, LinkProfile, LinkProfiles
+
+
+
+class RunTimeout(Exception):
+    """The run exceeded its wall-clock budget."""
+
+
+def per_run_scenario(spec: RunSpec) -> dict:
+    """The scenario mapping for this run: world overrides and dispersed initial states."""
+    p = spec.params
+    base = scenario_from_mapping(spec.scenario_data, spec.scenario_name)
+    world = base.world
+    changes = {k: getattr(p, k) for k in ("wind_north_m_s", "wind_east_m_s", "wind_down_m_s",
+                                           "turbulence") if getattr(p, k) is not None}
+    world = dataclasses.replace(world, **changes)
+    aircraft = base.aircraft
+    if p.dispersion_pos_m or p.dispersion_alt_m or p.dispersion_speed_m_s or p.dispersion_heading_deg:
+        gen = np.random.default_rng([p.seed, 0xD15])
+        for _attempt in range(100):  # redraw until the scenario's separation rule holds
+            moved = []
+            for ac in base.aircraft:
+                i = ac.initial
+                dx, dy, dh, dv, dpsi = (float(v) for v in gen.normal(size=5))
+                moved.append(dataclasses.replace(ac, initial=dataclasses.replace(
+                    i, x_m=i.x_m + dx * p.dispersion_pos_m, y_m=i.y_m + dy * p.dispersion_pos_m,
+                    h_m=i.h_m + dh * p.dispersion_alt_m,
+                    speed_m_s=i.speed_m_s + dv * p.dispersion_speed_m_s,
+                    heading_deg=(i.heading_deg + dpsi * p.dispersion_heading_deg) % 360.0)))
+            if all(math.dist((a.initial.x_m, a.initial.y_m, a.initial.h_m),
+                             (b.initial.x_m, b.initial.y_m, b.initial.h_m)) >= base.min_separation_m
+                   for k, a in enumerate(moved) for b in moved[:k]):
+                aircraft = tuple(moved)
+                break
+        else:
+            raise ValueError("initial dispersion: no draw kept the minimum separation")
+    out = to_mapping(dataclasses.replace(base, world=world, aircraft=aircraft))
+    scenario_from_mapping(out, f"{spec.scenario_name} (run {spec.key})")  # still valid?
+    return out
+
+
+def link_profiles(spec: RunSpec):
+    """The run's link model: a profile name/file, a built profile, or None (scenario's links)."""
+    p = spec.params
+    if p.link_profile is not None:
+        from .impairment import load_link_profiles
+
+        return load_link_profiles(p.link_profile)
+    if spec.burst is None and not (p.latency_s or p.loss_prob or p.jitter_s):
+        return None
+    d = DirectionProfile(delay_s=p.latency_s, jitter_s=p.jitter_s, loss_prob=p.loss_prob,
+                         burst=spec.burst)
+    return LinkProfiles(default=LinkProfile(up=d, down=d))
+
+
+def vehicle_settings(effectiveness_scale: float, lift_scale: float):
+    """The vehicles' settings with these NDI model-mismatch scales (None: the defaults)."""
+    if effectiveness_scale == 1.0 and lift_scale == 1.0:
+        return None
+    from vehicle_sim.config import load_settings
+
+    s = load_settings()
+    ndi = dataclasses.replace(
+        s.ndi, fast=dataclasses.replace(s.ndi.fast, effectiveness_scale=effectiveness_scale),
+        very_slow=dataclasses.replace(s.ndi.very_slow, lift_scale=lift_scale))
+    return dataclasses.replace(s, ndi=ndi)
+
+
+def flatten_metrics(m: dict) -> dict:
+    """metrics.json's dict as flat columns (dotted names; lists as counts plus JSON text)."""
+    row = {"sim_time_s": m.get("sim_time_s"), "sim_wall_time_s": m.get("wall_time_s"),
+           "end_reason": m.get("end_reason"), "controller_flown": m.get("controller")}
+    for sysid, axes in (m.get("formation_change") or {}).items():
+        for axis, vals in axes.items():
+            for name, v in vals.items():
+                row[f"formation_change.{sysid}.{axis}.{name}"] = v
+    seps = m.get("min_separation_m") or {}
+    for pair, v in seps.items():
+        row[f"min_separation_m.{pair}"] = v
+    row["min_separation_overall_m"] = min((v for v in seps.values() if v is not None),
+                                          default=None)
+    obs = m.get("min_obstacle_distance_m") or {}
+    flat_obs = []
+    for a, inner in obs.items():
+        for b, v in inner.items():
+            row[f"min_obstacle_distance_m.{a}.{b}"] = v
+            if v is not None:
+                flat_obs.append(v)
+    row["min_obstacle_distance_overall_m"] = min(flat_obs, default=None)
+    for sysid, st in (m.get("links") or {}).items():
+        for name, v in st.items():
+            row[f"links.{sysid}.{name}"] = v
+    viol = m.get("safety_violations") or []
+    fs = m.get("failsafe_events") or []
+    row["n_safety_violations"] = len(viol)
+    row["safety_violations"] = json.dumps(viol)
+    row["n_failsafe_events"] = len(fs)
+    row["failsafe_events"] = json.dumps(fs)
+    row["safe"] = not viol
+    return row
+
+
+def _worker_name() -> str:
+    try:
+        from distributed import get_worker
+
+        w = get_worker()
+        return str(w.name if w.name is not None else w.address)
+    except (ImportError, ValueError):
+        return f"{socket.gethostname()}:local"
+
+
+def execute_run(spec: RunSpec) -> dict:
+    """Fly one run and return its row (inputs + status + metrics); see the module docstring."""
+    from .sim_cli import simulate
+
+    t0 = time.time()
+    wall0 = time.perf_counter()
+    cpu0 = time.process_time()
+    row = {**spec.inputs(), "burst_p_good_to_bad": spec.burst.p_good_to_bad if spec.burst else None,
+           "burst_p_bad_to_good": spec.burst.p_bad_to_good if spec.burst else None,
+           "status": "failed", "error": "", "worker": _worker_name(), "started_at": t0,
+           **spec.fingerprint}
+    fp = project_fingerprint()
+    if fp != spec.fingerprint:
+        row["worker_fingerprint"] = json.dumps(fp, sort_keys=True)
+
+    def watchdog(world):
+        if time.perf_counter() - wall0 > spec.timeout_s:
+            raise RunTimeout(f"wall time over {spec.timeout_s:g} s at t={world.t_s:.1f} s")
+
+    try:
+        with tempfile.TemporaryDirectory(prefix="campaign-") as tmp:
+            scen = Path(tmp) / f"{spec.scenario_name}.yaml"
+            scen.write_text(yaml.safe_dump(per_run_scenario(spec), sort_keys=False))
+            metrics = simulate(str(scen), controller=spec.params.controller, apf=spec.apf,
+                               seed=spec.params.seed, duration_s=spec.duration_s,
+                               progress=watchdog, link_profile=link_profiles(spec),
+                               settings=vehicle_settings(spec.params.effectiveness_scale,
+                                                         spec.params.lift_scale))
+        row.update(flatten_metrics(metrics))
+        row["status"] = "ok"
+    except RunTimeout as exc:
+        row.update(status="timeout", error=str(exc))
+    except ConfigError as exc:
+        row.update(status="failed", error=f"config error: {exc}")
+    except Exception as exc:  # a run's failure is a row, never the end of the campaign
+        tb = traceback.format_exception_only(type(exc), exc)
+        row.update(status="failed", error="".join(tb).strip()[-2000:])
+    row["wall_time_s"] = round(time.perf_counter() - wall0, 3)
+    row["cpu_time_s"] = round(time.process_time() - cpu0, 3)
+    row["finished_at"] = time.time()
+    return row
