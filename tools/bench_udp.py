@@ -22,57 +22,79 @@ BASE = 15600
 
 
 def _realtime_ratios(n: int, window_s: float = 8.0) -> list[float]:
-    procs, conns = [], []
+    """Each vehicle's simulation seconds per wall second over the window, from its own
+    --stats-file (written every wall second). A cheap peer per vehicle keeps its telemetry
+    flowing (heartbeats in, datagrams drained unparsed) so the load is the real one."""
+    import json
+    import socket
+    import tempfile
+
+    procs, socks = [], []
     env = {**os.environ, "PYTHONPATH": str(ROOT)}
-    try:
-        for k in range(n):
-            procs.append(subprocess.Popen(
-                [sys.executable, "-m", "tools.cli", "vehicle", "--sysid", str(k + 1), "--link",
-                 f"udpin:127.0.0.1:{BASE + k}"], cwd=ROOT, env=env, stdout=subprocess.PIPE,
-                stderr=subprocess.DEVNULL, text=True))
-        for p in procs:
-            p.stdout.readline()
-        for k in range(n):
-            c = mavutil.mavlink_connection(f"udpout:127.0.0.1:{BASE + k}", source_system=255)
-            c.mav.heartbeat_send(6, 8, 0, 0, 0)
-            conns.append(c)
-        time.sleep(3.0)  # start-up transient (trim, first telemetry)
-        first = [None] * n
-        last = [None] * n
-        end = time.monotonic() + window_s
-        next_hb = 0.0
-        while time.monotonic() < end:
-            now = time.monotonic()
-            for k, c in enumerate(conns):
-                if now > next_hb:
-                    c.mav.heartbeat_send(6, 8, 0, 0, 0)
-                while True:
-                    m = c.recv_match(type="ATTITUDE", blocking=False)
-                    if m is None:
-                        break
-                    if first[k] is None:
-                        first[k] = (m.time_boot_ms, now)
-                    last[k] = (m.time_boot_ms, now)
-            if now > next_hb:
-                next_hb = now + 1.0
-            time.sleep(0.01)
-        out = []
-        for f, l in zip(first, last):
-            if f is None or l is None or l[1] <= f[1]:
-                out.append(0.0)
-            else:
-                out.append((l[0] - f[0]) / 1000.0 / (l[1] - f[1]))
-        return out
-    finally:
-        for p in procs:
-            p.send_signal(signal.SIGTERM)
-        for p in procs:
-            try:
-                p.wait(timeout=10)
-            except subprocess.TimeoutExpired:
-                p.kill()
-        for c in conns:
-            c.close()
+    from mission.framing import mavlink2
+
+    packer = mavlink2.MAVLink(None, 255, 190)
+    hb_bytes = bytes(mavlink2.MAVLink_heartbeat_message(6, 8, 0, 0, 0, 3).pack(packer))
+    with tempfile.TemporaryDirectory(prefix="bench-udp-") as tmp:
+        stats = [os.path.join(tmp, f"v{k}.json") for k in range(n)]
+        try:
+            for k in range(n):
+                procs.append(subprocess.Popen(
+                    [sys.executable, "-m", "tools.cli", "vehicle", "--sysid", str(k + 1),
+                     "--link", f"udpin:127.0.0.1:{BASE + k}", "--stats-file", stats[k]],
+                    cwd=ROOT, env=env, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL,
+                    text=True))
+            for p in procs:
+                p.stdout.readline()
+            for k in range(n):
+                sk = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+                sk.setblocking(False)
+                sk.sendto(hb_bytes, ("127.0.0.1", BASE + k))
+                socks.append(sk)
+
+            def drain_and_beat(seconds: float) -> None:
+                end = time.monotonic() + seconds
+                next_hb = 0.0
+                while time.monotonic() < end:
+                    for k, sk in enumerate(socks):
+                        if time.monotonic() > next_hb:
+                            sk.sendto(hb_bytes, ("127.0.0.1", BASE + k))
+                        try:
+                            while True:
+                                sk.recv(65535)
+                        except (BlockingIOError, OSError):
+                            pass
+                    if time.monotonic() > next_hb:
+                        next_hb = time.monotonic() + 1.0
+                    time.sleep(0.02)
+
+            def snapshot() -> list[tuple[float, float]]:
+                out = []
+                for path in stats:
+                    try:
+                        with open(path) as f:
+                            d = json.load(f)
+                        out.append((d["sim_s"], d["wall_s"]))
+                    except (OSError, ValueError, KeyError):
+                        out.append((0.0, 0.0))
+                return out
+
+            drain_and_beat(3.0)  # start-up transient
+            a = snapshot()
+            drain_and_beat(window_s)
+            b = snapshot()
+            return [((s1 - s0) / (w1 - w0)) if w1 > w0 else 0.0
+                    for (s0, w0), (s1, w1) in zip(a, b)]
+        finally:
+            for p in procs:
+                p.send_signal(signal.SIGTERM)
+            for p in procs:
+                try:
+                    p.wait(timeout=10)
+                except subprocess.TimeoutExpired:
+                    p.kill()
+            for sk in socks:
+                sk.close()
 
 
 def max_realtime_aircraft(start: int = 5, step: int = 5, limit: int = 60) -> int:

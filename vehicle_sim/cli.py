@@ -143,6 +143,7 @@ def run(args) -> int:
 def write_stats(path: str, vehicle: Vehicle, stats) -> None:
     """Receive counters as JSON, replaced atomically (readers never see half a file)."""
     data = {"t_s": vehicle.t_s, "mode": vehicle.mode.name, "datagrams_in": stats.datagrams_in,
+            "wall_s": stats.wall_s, "sim_s": stats.sim_s, "max_lag_s": stats.max_lag_s,
             "signing": vehicle.framing.signing_required, **vehicle.rx_counters()}
     tmp = f"{path}.tmp"
     with open(tmp, "w") as f:
