@@ -47,10 +47,19 @@ class LinkHealth:
     last_heartbeat_s: float | None = None
     last_message_s: float | None = None
     rtt_s: list = None  # recent TIMESYNC round trips (s)
-    clock_offset_s: float | None = None  # vehicle clock minus ours, from TIMESYNC
+    clock_offsets_s: list = None  # recent TIMESYNC estimates of (vehicle clock - ours), s
 
     def __post_init__(self):
         self.rtt_s = deque(maxlen=64)
+        self.clock_offsets_s = deque(maxlen=32)
+
+    @property
+    def clock_offset_s(self) -> float:
+        """Median of the recent TIMESYNC offsets (vehicle clock minus ours, s); 0 before any."""
+        if not self.clock_offsets_s:
+            return 0.0
+        vals = sorted(self.clock_offsets_s)
+        return vals[len(vals) // 2]
 
     @property
     def loss_pct(self) -> float:

@@ -58,6 +58,9 @@ class StateTracker:
         self._state: AircraftState | None = None
         self._dirty = False
         self.samples = 0
+        # the vehicle's clock minus the GCS's (s, from TIMESYNC): every vehicle process keeps
+        # its own simulation clock, so its time_boot_ms is mapped onto ours before predicting
+        self.clock_offset_s = 0.0
 
     def on_message(self, msg) -> bool:
         """Feed GLOBAL_POSITION_INT / ATTITUDE; True if it was usable. The state itself is
@@ -98,7 +101,7 @@ class StateTracker:
         s = self.state
         if s is None:
             return None
-        dt = t_s - s.t_s
+        dt = t_s - (s.t_s - self.clock_offset_s)
         if dt <= 0.0:
             return s
         vg = s.ground_speed_m_s

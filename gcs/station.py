@@ -114,7 +114,7 @@ class GroundStation:
             if 0.0 <= rtt < 30.0:  # our own request coming back (a stale or foreign one is not)
                 h = self.links[sysid].health
                 h.rtt_s.append(rtt)
-                h.clock_offset_s = msg.tc1 * 1e-9 - (msg.ts1 * 1e-9 + 0.5 * rtt)
+                h.clock_offsets_s.append(msg.tc1 * 1e-9 - (msg.ts1 * 1e-9 + 0.5 * rtt))
 
     def _on_adsb(self, msg) -> None:
         if not (msg.flags & mavlink2.ADSB_FLAGS_VALID_COORDS):
@@ -233,9 +233,12 @@ class GroundStation:
 
     def _guidance(self, t: float) -> None:
         lt = self.trackers[self.leader_sysid]
+        lt.clock_offset_s = self.links[self.leader_sysid].health.clock_offset_s
         leader = lt.predict(t)
         if leader is None:
             return
+        for sid, link in self.links.items():  # each vehicle's clock, mapped onto ours
+            self.trackers[sid].clock_offset_s = link.health.clock_offset_s
         states = {sid: self.trackers[sid].predict(t) for sid in self.links}
         fid = self.knowledge.formation_at(t)
         slots = self.knowledge.formations[fid]
