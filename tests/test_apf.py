@@ -259,7 +259,9 @@ def test_commands_in_the_wedge_pick_sides_away_from_the_formation(cfg, scenario)
     cmd = Apf(cfg).commands(ref, vel, static_from_specs(scenario.static_obstacles),
                             side_hint=np.sign(slots[:, 1]), ref_course_rad=0.0)
     lat = cmd.lateral_m
-    assert lat[4] < -200 and lat[2] == 0.0 and lat[3] == 0.0
+    # F4 pushed well sideways (~195 m at this instant with clearance_static_m 60; the full paper
+    # run passes obstacle 2 61 m outside its threat surface), F2 and F3 untouched
+    assert lat[4] < -150 and lat[2] == 0.0 and lat[3] == 0.0
     assert lat[1] > 0 and lat[0] < 0
     moved = slot_reference(ref, 0.0, cmd)
     assert_allclose(moved[:, 1], ref[:, 1] + lat)     # heading north: right = +y

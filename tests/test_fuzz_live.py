@@ -78,8 +78,12 @@ def test_flood_100k_per_second_memory_bounded(tmp_path):
         # still alive and answering, still in its mode
         conn.mav.heartbeat_send(6, 8, 0, 0, 4)
         hb = wait_for(conn, "HEARTBEAT", lambda m: m.get_srcSystem() == 1, 5.0)
-        conn.mav.timesync_send(0, 12345)
-        ts = wait_for(conn, "TIMESYNC", lambda m: m.ts1 == 12345, 5.0)
+        ts = None
+        for _ in range(5):  # a request may meet a socket buffer still full of the flood: resend
+            conn.mav.timesync_send(0, 12345)
+            ts = wait_for(conn, "TIMESYNC", lambda m: m.ts1 == 12345, 1.0)
+            if ts is not None:
+                break
         rss2 = rss_kb(proc.pid)
         print(f"flood: {sent} datagrams in {flood_s:.2f} s ({sent / flood_s:.0f}/s); vehicle RSS "
               f"{rss0} kB before, {rss1} kB at the end, {rss2} kB after")
