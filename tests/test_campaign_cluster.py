@@ -53,8 +53,7 @@ def _stop(proc: subprocess.Popen) -> None:
 
 @pytest.fixture
 def cluster(tmp_path):
-    if not DASK.exists():
-        pytest.skip("dask CLI not installed")
+    assert DASK.exists(), f"dask CLI missing at {DASK}: run `make install` (dask[distributed])"
     port = _free_port()
     addr = f"tcp://127.0.0.1:{port}"
     procs = {"scheduler": _start(["scheduler", "--host", "127.0.0.1", "--port", str(port),

@@ -25,7 +25,7 @@ from hypothesis import strategies as st
 os.environ.setdefault("MAVLINK20", "1")
 from pymavlink.dialects.v20 import ardupilotmega as mavlink2  # noqa: E402
 
-from mission.configio import ConfigError, read_yaml  # noqa: E402
+from mission.configio import ConfigError, config_path, read_yaml  # noqa: E402
 from mission.scenario import scenario_from_mapping  # noqa: E402
 from tests.lockstep import Lockstep  # noqa: E402
 from vehicle_sim.autopilot import Mode  # noqa: E402
@@ -301,8 +301,7 @@ def test_gcs_on_message_properties(world):
 
 # --- scenario loader ------------------------------------------------------------------------
 
-BASE = read_yaml("config/missions/paper_wedge.yaml") if os.path.exists(
-    "config/missions/paper_wedge.yaml") else None
+BASE = read_yaml(config_path("missions", "paper_wedge.yaml"))
 LEAVES = st.one_of(st.none(), st.booleans(), st.integers(-10 ** 12, 10 ** 12), FLOATS,
                    st.text(max_size=8), st.lists(st.integers(), max_size=3),
                    st.dictionaries(st.text(max_size=4), st.integers(), max_size=2))
@@ -341,7 +340,6 @@ def mutated(draw):
     return data
 
 
-@pytest.mark.skipif(BASE is None, reason="paper_wedge.yaml missing")
 @settings(max_examples=400, deadline=None, derandomize=True)
 @given(mutated())
 def test_scenario_loader_raises_only_config_error(data):
