@@ -35,6 +35,18 @@ def _die_with_parent() -> None:
         pass
 
 
+def stop_process(proc: subprocess.Popen, grace_s: float = GRACE_S) -> None:
+    """SIGTERM a child, SIGKILL it if it is still there after ``grace_s``."""
+    if proc.poll() is not None:
+        return
+    proc.send_signal(signal.SIGTERM)
+    try:
+        proc.wait(timeout=grace_s)
+    except subprocess.TimeoutExpired:
+        proc.kill()
+        proc.wait()
+
+
 @dataclass
 class Member:
     sysid: int

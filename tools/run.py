@@ -28,7 +28,7 @@ from mission.scenario import load_scenario
 from mission.signing import SigningKeyError, add_signing_args, child_env, key_from_args
 from vehicle_sim.cli import BASE_PORT
 
-from .fleet import ROOT, Fleet
+from .fleet import ROOT, Fleet, stop_process
 from .impairment import LinkProfile, load_link_profiles
 from .report import write_report
 
@@ -134,19 +134,10 @@ def run(args) -> int:
         print(f"formation run: {exc}", file=sys.stderr)
         code = 1
     finally:
-        if gcs is not None and gcs.poll() is None:
-            gcs.send_signal(signal.SIGTERM)
-            try:
-                gcs.wait(timeout=10)
-            except subprocess.TimeoutExpired:
-                gcs.kill()
+        if gcs is not None:
+            stop_process(gcs, 10.0)  # lets it write its run folder
         for p in proxies:
-            if p.poll() is None:
-                p.send_signal(signal.SIGTERM)
-                try:
-                    p.wait(timeout=5)
-                except subprocess.TimeoutExpired:
-                    p.kill()
+            stop_process(p)
         fleet.stop()
     if (out / "metrics.json").exists():
         report = write_report(out, args.scenario)
