@@ -35,6 +35,8 @@ import skfuzzy
 
 from mission.configio import config_path, load_yaml, rng
 
+from .table_cache import cached_values
+
 TABLE1_PATH = config_path("fuzzy", "table1_pid_gains.yaml")
 TABLE2_PATH = config_path("fuzzy", "table2_factor.yaml")
 
@@ -307,17 +309,25 @@ def _compile_output(cfg: FuzzySystemConfig, k: int, fire: np.ndarray,
     return result.reshape(g_e, g_ec)
 
 
-@functools.lru_cache(maxsize=16)
-def compile_system(cfg: FuzzySystemConfig) -> FuzzyTable:
-    """Compile ``cfg`` into a :class:`FuzzyTable` (cached per config value)."""
+def _compile_values(cfg: FuzzySystemConfig) -> np.ndarray:
+    """The defuzzified outputs on the grid, shape (grid_points, grid_points, n_outputs)."""
     e_var, ec_var = cfg.inputs
     ge, gec = _grid(e_var, cfg.grid_points), _grid(ec_var, cfg.grid_points)
     mu_e = _input_memberships(e_var, ge)                    # (G, n_e)
     mu_ec = _input_memberships(ec_var, gec)                 # (G, n_ec)
     fire = np.minimum(mu_e[:, None, :, None], mu_ec[None, :, None, :])
     rule_idx = cfg.rule_index()
-    values = np.stack([_compile_output(cfg, k, fire, rule_idx)
-                       for k in range(len(cfg.outputs))], axis=-1)
+    return np.stack([_compile_output(cfg, k, fire, rule_idx)
+                     for k in range(len(cfg.outputs))], axis=-1)
+
+
+@functools.lru_cache(maxsize=16)
+def compile_system(cfg: FuzzySystemConfig) -> FuzzyTable:
+    """Compile ``cfg`` into a :class:`FuzzyTable` (cached per config value, in this process and
+    on disk: :mod:`gcs.table_cache`)."""
+    e_var, ec_var = cfg.inputs
+    shape = (cfg.grid_points, cfg.grid_points, len(cfg.outputs))
+    values = cached_values(repr(cfg), shape, lambda: _compile_values(cfg))
     return FuzzyTable(cfg.name, tuple(o.name for o in cfg.outputs),
                       tuple(o.universe for o in cfg.outputs), e_var.universe, ec_var.universe,
                       values)

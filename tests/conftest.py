@@ -5,3 +5,9 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 os.environ.setdefault("MAVLINK20", "1")
+
+# a fresh compiled-table cache per test session: the compiler itself is what the tests check,
+# and the vehicles / GCS processes the tests start share it through the environment
+import tempfile  # noqa: E402
+
+os.environ["FORMATION_CACHE_DIR"] = tempfile.mkdtemp(prefix="formation-cache-")
