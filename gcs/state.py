@@ -91,7 +91,10 @@ class StateTracker:
             x, y, h = self.origin.to_local(lat, lon, alt)
             _, roll, pitch, yaw = self._att
             v, gamma, chi, alpha, beta, mu = wind_angles(roll, pitch, yaw, vn, ve, vd)
-            self._state = AircraftState(self.sysid, max(t, self._att[0]), x, y, h, vn, ve, vd,
+            # stamped with the POSITION's time: at 200 m/s one 8 ms plant step is 1.7 m, so
+            # the position must be carried forward from its own sample time, not from a newer
+            # ATTITUDE's (with jitter the two arrive in either order); attitude changes slowly
+            self._state = AircraftState(self.sysid, t, x, y, h, vn, ve, vd,
                                         roll, pitch, yaw, v, gamma, chi, alpha, beta, mu)
             self._dirty = False
         return self._state
