@@ -12,7 +12,7 @@ from pathlib import Path
 
 import numpy as np
 
-from mission.configio import ConfigError
+from mission.configio import ConfigError, positive_seconds
 from mission.protocol import MissionProtocolError
 from mission.scenario import load_scenario
 from mission.signing import SigningKeyError, add_signing_args, key_from_args
@@ -65,6 +65,9 @@ def add_parser(sub) -> argparse.ArgumentParser:
     p.add_argument("--timeout", type=float, default=20.0,
                    help="seconds to wait for every vehicle's heartbeat (default 20)")
     p.add_argument("--seed", type=int, default=0, help="recorded in metrics.json")
+    p.add_argument("--duration", type=positive_seconds, metavar="S",
+                   help="stop after this much simulation time (default: the scenario's end "
+                        "condition or time limit)")
     add_signing_args(p, "the GCS")
     p.set_defaults(func=run)
     return p
@@ -179,8 +182,11 @@ def run(args) -> int:
             print(f"gcs: t={now_s:7.1f} s  max offset error {worst:7.1f} m  links {health}",
                   flush=True)
 
-        result = fly_realtime(station, links, clock, leader, end_condition,
-                              scenario.route.time_limit_s, lambda: stop["flag"], progress)
+        limit_s = scenario.route.time_limit_s
+        if args.duration is not None:
+            limit_s = min(limit_s, args.duration)
+        result = fly_realtime(station, links, clock, leader, end_condition, limit_s,
+                              lambda: stop["flag"], progress)
         recorder.save(out_dir / "series.npz")
         record = metrics_record(scenario, controller_kind, "run", args.seed, result,
                                 recorder.arrays(), station)

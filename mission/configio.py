@@ -18,6 +18,7 @@ A failure raises :class:`ConfigError` naming the file, the key path
 
 from __future__ import annotations
 
+import argparse
 import dataclasses
 import enum
 import math
@@ -222,3 +223,14 @@ CONFIG_DIR = Path(__file__).resolve().parent.parent / "config"
 def config_path(*parts: str) -> Path:
     """Path of a file under the project's ``config/`` directory."""
     return CONFIG_DIR.joinpath(*parts)
+
+
+def positive_seconds(text: str) -> float:
+    """argparse type: a finite positive number of seconds (``--duration 155``)."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected seconds, got {text!r}") from None
+    if not (math.isfinite(value) and value > 0.0):
+        raise argparse.ArgumentTypeError(f"expected a positive number of seconds, got {text!r}")
+    return value

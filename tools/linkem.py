@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import select
 import signal
 import socket
@@ -53,12 +54,17 @@ class LinkEmulator:
 
     def __init__(self, listen: tuple[str, int], to: tuple[str, int], link: LinkImpairment,
                  control: tuple[str, int] | None = None, out: TextIO = sys.stdout,
-                 clock=time.monotonic):
+                 clock=time.monotonic, clock_origin_s: float = 0.0, speedup: float = 1.0):
         self.listen_addr, self.to_addr, self.control_addr = listen, to, control
         self.link = link
         self.out = out
         self.clock = clock
         self.t0 = clock()
+        # the model's time base: clock_origin_s + speedup * (wall seconds since start); with
+        # the vehicles' simulation time at start and their speed-up, a profile's delays and
+        # outages are in simulation time, as in `formation sim`
+        self.clock_origin_s = clock_origin_s
+        self.speedup = speedup
         self.client: tuple[str, int] | None = None
         self.io = {"rx_client": 0, "rx_vehicle": 0, "no_client": 0, "send_errors": 0,
                    "control_commands": 0}
@@ -68,7 +74,7 @@ class LinkEmulator:
         self._want_stats = False
 
     def now_s(self) -> float:
-        return self.clock() - self.t0
+        return self.clock_origin_s + self.speedup * (self.clock() - self.t0)
 
     def _udp(self, bind: tuple[str, int] | None) -> socket.socket:
         s = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
@@ -282,6 +288,14 @@ control socket (--control udpin:127.0.0.1:PORT), one text command per datagram, 
     p.add_argument("--sysid", type=int, help="use the profile's entry for this aircraft")
     p.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
     p.add_argument("--control", metavar="CONN", help="control socket: udpin:HOST:PORT")
+    p.add_argument("--speedup", type=float, default=1.0,
+                   help="the vehicles' speed-up: delays and outages are then in simulation "
+                        "time (default 1: wall time)")
+    p.add_argument("--sim-epoch", type=float, metavar="UNIX_S",
+                   help="the wall time (Unix seconds) at which the vehicles' simulation time was "
+                        "0: the proxy's clock then reads simulation time (`formation run` passes "
+                        "it, so outages fall where `formation sim` puts them); default: the "
+                        "proxy's clock starts at 0")
     p.set_defaults(func=run)
     return p
 
@@ -311,8 +325,14 @@ def run(args) -> int:
     except (SettingError, ValueError) as exc:
         print(f"formation linkem: {exc}", file=sys.stderr)
         return 2
-    emu = LinkEmulator(listen, to, link, control)
+    if not (args.speedup > 0.0 and math.isfinite(args.speedup)):
+        print(f"formation linkem: --speedup: expected a positive number, got {args.speedup}",
+              file=sys.stderr)
+        return 2
+    emu = LinkEmulator(listen, to, link, control, speedup=args.speedup)
     try:
+        if args.sim_epoch is not None:
+            emu.clock_origin_s = args.speedup * (time.time() - args.sim_epoch)
         emu.start()
     except OSError as exc:
         print(f"formation linkem: cannot open sockets ({exc.strerror})", file=sys.stderr)

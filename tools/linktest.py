@@ -1,7 +1,10 @@
 """`formation linktest SCENARIO [--matrix FILE]`: fly a matrix of link impairments.
 
 Each case is one `formation sim` run (lockstep, seeded) with every link, or one aircraft's,
-impaired by the same model as `formation linkem` (tools/impairment.py). Per case:
+impaired by the same model as `formation linkem` (tools/impairment.py).
+With ``--udp`` each case is a `formation run` instead: real vehicle processes, one
+`formation linkem` proxy per impaired link (its clock on the vehicles' simulation time, so the
+outages fall at the same moments) and the GCS, over UDP. Per case:
 Follower 2's (sysid 3) settling time and steady-state error in dx/dy; RMS and max offset error
 of all followers over the tracking window (from 60 s after the formation change to the end,
 aircraft whose link is down excluded); minimum separation and obstacle distance; safety
@@ -13,12 +16,16 @@ from __future__ import annotations
 
 import argparse
 import json
+import subprocess
+import sys
+import time
+from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
-from mission.configio import config_path, load_yaml, rng
+from mission.configio import config_path, load_yaml, rng, to_mapping
 from mission.scenario import load_scenario
 
 from .impairment import DirectionProfile, LinkProfile, LinkProfiles, load_link_profiles
@@ -153,23 +160,85 @@ def case_metrics(record: dict, series: dict, scenario, case: Case) -> dict:
     return out
 
 
-def run_matrix(scenario_path: str, matrix: Matrix, out_dir: Path, controller: str = "affc",
-               seed: int = 0, duration_s: float | None = None, show_progress: bool = True) -> list[dict]:
+def write_profile(profiles: LinkProfiles, path: Path) -> Path:
+    """A case's link profile as a `config/links`-style YAML file (what `formation run` and
+    linkem read); it also documents the case in its folder."""
+    import yaml
+
+    from .report_data import write_text_atomic
+
+    write_text_atomic(path, yaml.safe_dump(to_mapping(profiles), sort_keys=False))
+    return path
+
+
+def fly_case_sim(scenario_path: str, case: Case, run_dir: Path, controller: str, seed: int,
+                 duration_s: float | None) -> dict:
+    """One case in `formation sim` (lockstep); returns metrics.json's dict."""
     from .sim_cli import simulate
 
+    write_profile(case.profiles, run_dir / "link_profile.yaml")
+    return simulate(scenario_path, controller, None, seed, run_dir, duration_s,
+                    link_profile=case.profiles)
+
+
+def fly_case_udp(scenario_path: str, case: Case, run_dir: Path, controller: str, seed: int,
+                 duration_s: float | None, speedup: float) -> dict:
+    """One case with `formation run`: vehicle processes, linkem proxies and the GCS over UDP."""
+    prof = write_profile(case.profiles, run_dir / "link_profile.yaml")
+    cmd = [sys.executable, "-m", "tools.cli", "run", scenario_path, "--controller", controller,
+           "--seed", str(seed), "--speedup", f"{speedup:g}", "--out", str(run_dir),
+           "--link-profile", str(prof)]
+    if duration_s is not None:
+        cmd += ["--duration", f"{duration_s:g}"]
+    with open(run_dir / "run.log", "w") as log:
+        subprocess.run(cmd, stdout=log, stderr=subprocess.STDOUT, check=False)
+    metrics = run_dir / "metrics.json"
+    if not metrics.exists():
+        raise RuntimeError(f"linktest --udp: {case.name}: no metrics.json, see {run_dir / 'run.log'}")
+    return json.loads(metrics.read_text())
+
+
+def _fly_and_measure(args: tuple) -> dict:
+    scenario_path, case, run_dir, controller, seed, duration_s, udp, speedup = args
+    run_dir.mkdir(parents=True, exist_ok=True)
+    if udp:
+        record = fly_case_udp(scenario_path, case, run_dir, controller, seed, duration_s, speedup)
+    else:
+        record = fly_case_sim(scenario_path, case, run_dir, controller, seed, duration_s)
+    series = dict(np.load(run_dir / "series.npz"))
+    return case_metrics(record, series, load_scenario(scenario_path), case)
+
+
+def run_matrix(scenario_path: str, matrix: Matrix, out_dir: Path, controller: str = "affc",
+               seed: int = 0, duration_s: float | None = None, show_progress: bool = True,
+               udp: bool = False, speedup: float = 1.0, jobs: int = 1) -> list[dict]:
+    """Fly every case; ``jobs`` lockstep cases at a time in worker processes (``udp``: one at a
+    time, as the vehicles' UDP ports are fixed)."""
     scenario = load_scenario(scenario_path)
     cases = build_cases(matrix, scenario)
-    rows = []
     out_dir.mkdir(parents=True, exist_ok=True)
-    for k, case in enumerate(cases, start=1):
-        run_dir = out_dir / f"case{k:02d}"
+    work = [(scenario_path, case, out_dir / f"case{k:02d}", controller, seed, duration_s, udp,
+             speedup) for k, case in enumerate(cases, start=1)]
+    rows: list[dict | None] = [None] * len(cases)
+    t0 = time.monotonic()
+
+    def done(k: int, row: dict) -> None:
+        rows[k] = row
         if show_progress:
-            print(f"linktest [{k}/{len(cases)}] {case.name}", flush=True)
-        record = simulate(scenario_path, controller, None, seed, run_dir, duration_s,
-                          link_profile=case.profiles)
-        series = dict(np.load(run_dir / "series.npz"))
-        rows.append(case_metrics(record, series, scenario, case))
-    _write(out_dir, scenario_path, controller, seed, rows)
+            n = sum(r is not None for r in rows)
+            print(f"linktest [{n}/{len(cases)}] {cases[k].name}: "
+                  f"{row['safety_violations']} violations, F2 e_ss dx "
+                  f"{_fmt(row['f2_dx_ess_m'])} m ({time.monotonic() - t0:.0f} s)", flush=True)
+
+    if jobs > 1 and not udp:
+        with ProcessPoolExecutor(max_workers=jobs) as pool:
+            futures = {pool.submit(_fly_and_measure, w): k for k, w in enumerate(work)}
+            for fut in as_completed(futures):
+                done(futures[fut], fut.result())
+    else:
+        for k, w in enumerate(work):
+            done(k, _fly_and_measure(w))
+    _write(out_dir, scenario_path, controller, seed, rows, "udp" if udp else "sim")
     _timelines(out_dir, cases, rows)
     return rows
 
@@ -182,7 +251,8 @@ def _fmt(v) -> str:
     return str(v)
 
 
-def _write(out_dir: Path, scenario_path: str, controller: str, seed: int, rows: list[dict]) -> None:
+def _write(out_dir: Path, scenario_path: str, controller: str, seed: int, rows: list[dict],
+           mode: str = "sim") -> None:
     from .report_data import write_text_atomic
 
     cols = ["case", "f2_dx_settling_s", "f2_dy_settling_s", "f2_dx_ess_m", "f2_dy_ess_m",
@@ -191,7 +261,9 @@ def _write(out_dir: Path, scenario_path: str, controller: str, seed: int, rows: 
     head = ["case", "F2 t_s dx (s)", "F2 t_s dy (s)", "F2 e_ss dx (m)", "F2 e_ss dy (m)",
             "RMS err (m)", "max err (m)", "min sep (m)", "min obst (m)", "violations",
             "failsafes", "rejoin (s)"]
-    lines = [f"# Link test: {Path(scenario_path).name}, {controller}, seed {seed}", "",
+    lines = [f"# Link test: {Path(scenario_path).name}, {controller}, seed {seed}, "
+             f"{'formation run over UDP through linkem' if mode == 'udp' else 'formation sim'}",
+             "",
              "Tracking window: from 60 s after the formation change to the end; rejoin: all "
              f"followers within {REJOIN_M:g} m of their slots after the link is back.", "",
              "| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
@@ -278,6 +350,15 @@ def add_parser(sub) -> argparse.ArgumentParser:
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--duration", type=float, help="simulation time per case (s)")
     p.add_argument("--out", metavar="DIR", default=None, help="output folder (default runs/linktest-<scenario>)")
+    p.add_argument("--jobs", type=int, default=1,
+                   help="lockstep cases flown at once, one process each (default 1; at most "
+                        "one per core helps)")
+    p.add_argument("--udp", action="store_true",
+                   help="fly each case with `formation run`: vehicle processes, one linkem "
+                        "proxy per impaired link and the GCS over UDP (real time unless "
+                        "--speedup; one case at a time)")
+    p.add_argument("--speedup", type=float, default=1.0,
+                   help="with --udp: the vehicles' speed-up (default 1)")
     p.set_defaults(func=run)
     return p
 
@@ -285,8 +366,11 @@ def add_parser(sub) -> argparse.ArgumentParser:
 def run(args) -> int:
     scenario = load_scenario(args.scenario)
     out = Path(args.out or f"runs/linktest-{scenario.name}")
+    if args.jobs < 1 or not args.speedup > 0.0:
+        print("formation linktest: --jobs must be >= 1 and --speedup > 0", file=sys.stderr)
+        return 2
     rows = run_matrix(args.scenario, load_matrix(args.matrix), out, args.controller, args.seed,
-                      args.duration)
+                      args.duration, udp=args.udp, speedup=args.speedup, jobs=args.jobs)
     bad = [r["case"] for r in rows if r["safety_violations"]]
     print(f"linktest: {len(rows)} cases, {len(bad)} with safety violations; {out / 'linktest.md'}")
     if bad:

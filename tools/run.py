@@ -23,6 +23,7 @@ from pathlib import Path
 
 from gcs.link import LINK_ID_UPLOADER, UdpLink
 from gcs.runner import GcsError, upload_scenario, wait_for_heartbeats
+from mission.configio import positive_seconds
 from mission.protocol import MissionProtocolError
 from mission.scenario import load_scenario
 from mission.signing import SigningKeyError, add_signing_args, child_env, key_from_args
@@ -50,12 +51,14 @@ def add_parser(sub) -> argparse.ArgumentParser:
                    help="simulation time per wall time for every process (default 1)")
     p.add_argument("--seed", type=int, default=0, help="base seed (default 0)")
     p.add_argument("--out", metavar="DIR", help="run folder (default runs/<scenario>-<controller>-<time>)")
+    p.add_argument("--duration", type=positive_seconds, metavar="S",
+                   help="stop after this much simulation time (default: the scenario's end)")
     p.add_argument("--forward", metavar="CONN",
                    help="let QGroundControl/MAVProxy watch live, e.g. udpout:127.0.0.1:14550")
     p.add_argument("--link-profile", metavar="FILE",
                    help="link impairment profile (config/links/*.yaml or a name): one "
                         "`formation linkem` proxy per impaired aircraft between it and the GCS; "
-                        "its delays and outages are in wall time")
+                        "its delays and outages are in simulation time, as in `formation sim`")
     add_signing_args(p, "every vehicle and the GCS")
     p.set_defaults(func=run)
     return p
@@ -69,6 +72,8 @@ def gcs_command(args, scenario_path: str, out: Path, kind: str,
         cmd += ["--vehicle", f"{sysid}={conn}"]
     if args.apf:
         cmd += ["--apf", args.apf]
+    if getattr(args, "duration", None):
+        cmd += ["--duration", str(args.duration)]
     if args.forward:
         cmd += ["--forward", args.forward]
     return cmd
@@ -102,12 +107,13 @@ def run(args) -> int:
         try:
             wait_for_heartbeats({leader: link}, 20.0)
             upload_scenario(link, scenario)
+            epoch = leader_epoch(link, args.speedup)
         finally:
             link.close()
         print(f"run: mission and fence uploaded to the leader (sysid {leader})", flush=True)
         env = {**child_env(key),  # the key rides in the environment, never in argv (ps)
                "PYTHONPATH": str(ROOT) + os.pathsep + os.environ.get("PYTHONPATH", "")}
-        proxies, gcs_links = start_linkems(args, scenario, env, out)
+        proxies, gcs_links = start_linkems(args, scenario, env, out, epoch)
         gcs = subprocess.Popen(gcs_command(args, args.scenario, out, kind, gcs_links), cwd=ROOT, env=env,
                                stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
                                bufsize=1, start_new_session=True)
@@ -145,8 +151,23 @@ def run(args) -> int:
     return code
 
 
-def start_linkems(args, scenario, env: dict, out: Path) -> tuple[list, dict[int, str]]:
-    """One linkem proxy per aircraft whose profile is not clean; -> (processes, GCS links)."""
+def leader_epoch(link: UdpLink, speedup: float, wait_s: float = 2.0) -> float | None:
+    """The wall time (Unix s) at which the leader's simulation time was 0, from its
+    telemetry's time_boot_ms; None if it sent none within ``wait_s``."""
+    t_end = time.monotonic() + wait_s
+    while time.monotonic() < t_end:
+        boot = [m.time_boot_ms for m in link.poll(0.0) if hasattr(m, "time_boot_ms")]
+        if boot:
+            return time.time() - max(boot) * 1e-3 / speedup
+        time.sleep(0.01)
+    return None
+
+
+def start_linkems(args, scenario, env: dict, out: Path,
+                  sim_epoch: float | None) -> tuple[list, dict[int, str]]:
+    """One linkem proxy per aircraft whose profile is not clean; -> (processes, GCS links).
+    With the leader's ``sim_epoch`` each proxy's clock reads simulation time, so the profile's
+    outages fall where `formation sim` puts them."""
     if not args.link_profile:
         return [], {}
     profiles = load_link_profiles(args.link_profile)
@@ -157,7 +178,10 @@ def start_linkems(args, scenario, env: dict, out: Path) -> tuple[list, dict[int,
         port = LINKEM_BASE_PORT + ac.sysid
         cmd = [sys.executable, "-m", "tools.cli", "linkem", "--listen", f"udpin:127.0.0.1:{port}",
                "--to", f"udpout:127.0.0.1:{BASE_PORT + ac.sysid}", "--profile",
-               str(args.link_profile), "--sysid", str(ac.sysid), "--seed", str(args.seed)]
+               str(args.link_profile), "--sysid", str(ac.sysid), "--seed", str(args.seed),
+               "--speedup", str(args.speedup)]
+        if sim_epoch is not None:
+            cmd += ["--sim-epoch", f"{sim_epoch:.3f}"]
         log = open(out / f"linkem{ac.sysid}.log", "w")  # noqa: SIM115 - the child owns it
         procs.append(subprocess.Popen(cmd, cwd=ROOT, env=env, stdout=log, stderr=log,
                                       start_new_session=True))
