@@ -5,3 +5,4 @@ short_action: hold_course  # wings level, current heading/altitude/speed; report
 long_action: rtl           # RTL at rtl_alt_m + sysid * rtl_alt_stack_m
 rtl_alt_m: 3000.0
 rtl_alt_stack_m: 150.0
+rtl_level_until_m: 30.0   # RTL climbs to its stacked altitude on its course before turning home (0: turn at once)

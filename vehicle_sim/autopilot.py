@@ -53,6 +53,7 @@ class _Hold:
     speed_m_s: float = 200.0
     xc_m: float = 0.0
     yc_m: float = 0.0
+    level_first: bool = False  # RTL: still on the entry course, climbing to the RTL altitude
 
 
 class Autopilot:
@@ -74,6 +75,13 @@ class Autopilot:
         self.wp_index = 0
         self.home_xyh = (0.0, 0.0, 0.0)
         self.rtl_alt_m = 3000.0
+        # RTL climbs (or descends) to its altitude on the entry course, wings level, before it
+        # turns home, when it starts further than this from it (ArduPlane's RTL_CLIMB_MIN taken
+        # to the whole climb). With altitudes stacked per sysid, the aircraft of a formation
+        # that lost its GCS together are stacked before they turn: turning at once, the two
+        # sides of a wedge turn towards each other to reach a home point behind them.
+        # None: turn at once.
+        self.rtl_level_until_m: float | None = 30.0
         self.hold = _Hold()
         self.last_thrust = trim_thrust
         self._leg_start = (0.0, 0.0)
@@ -97,6 +105,8 @@ class Autopilot:
             self.hold.xc_m, self.hold.yc_m = self.home_xyh[0], self.home_xyh[1]
             self.hold.h_m = self.rtl_alt_m
             self.hold.speed_m_s = self.cruise_speed_m_s
+            self.hold.level_first = (self.rtl_level_until_m is not None
+                                     and abs(h - self.rtl_alt_m) > self.rtl_level_until_m)
 
     def set_waypoints(self, wps: tuple[RouteWaypoint, ...], s: PlantState,
                       xyh: tuple[float, float, float]) -> None:
@@ -156,6 +166,12 @@ class Autopilot:
         if mode in (Mode.LOITER, Mode.CIRCLE):
             return self._loiter(x, y, h, v)
         if mode == Mode.RTL:
+            if hold.level_first:
+                if abs(h - hold.h_m) > self.rtl_level_until_m:
+                    return FlightPathCommand(hold.speed_m_s,
+                                             nav.gamma_for_altitude(h, hold.h_m, v),
+                                             hold.course_rad)
+                hold.level_first = False
             d = math.hypot(hold.xc_m - x, hold.yc_m - y)
             if d > 1.5 * self.loiter_radius_m:
                 course = nav.course_to_point(x, y, hold.xc_m, hold.yc_m)

@@ -80,6 +80,9 @@ class FailsafeConfig:
     long_action: Literal["rtl", "loiter", "none"] = "rtl"
     rtl_alt_m: float = field(default=3000.0, metadata=rng(100.0, 15000.0))
     rtl_alt_stack_m: float = field(default=150.0, metadata=rng(0.0, 2000.0))
+    # RTL flies its entry course, wings level, until within this of its altitude, then turns
+    # home (ArduPlane's RTL_CLIMB_MIN over the whole climb); 0: turn at once
+    rtl_level_until_m: float = field(default=30.0, metadata=rng(0.0, 5000.0))
 
     def __post_init__(self):
         if self.long_timeout_s <= self.short_timeout_s:

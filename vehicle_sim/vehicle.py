@@ -110,6 +110,8 @@ class Vehicle:
         ap = self.autopilot
         ap.home_xyh = self.origin.to_local(*self.home)
         ap.rtl_alt_m = self.rtl_alt_m()
+        level = self.settings.failsafe.rtl_level_until_m
+        ap.rtl_level_until_m = level if level > 0.0 else None
         self.mission = MissionServer(self.framing.send, lambda: self.t_s, own_sysid=self.sysid,
                                      own_compid=self.spec.compid,
                                      max_items=self.settings.vehicle.max_mission_items,
