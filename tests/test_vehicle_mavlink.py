@@ -181,6 +181,8 @@ def test_position_target_flies_to_point():
     ls.run(40.0)
     x, y, h = ls.vehicle.xyh()
     assert y > 2000.0 and abs(h - 3200.0) < 150.0  # turned east and climbing to 3200
+    # a position target is a standing order: no setpoint stream, no failsafe
+    assert ls.vehicle.mode == Mode.GUIDED and ls.vehicle.failsafe.state.value == "ok"
     bad = M.MAVLink_set_position_target_global_int_message(
         0, 1, 1, M.MAV_FRAME_GLOBAL_INT, 0, 2_000_000_000, 0, 3000.0, 0, 0, 0, 0, 0, 0, 0, 0)
     ls.send(bad)

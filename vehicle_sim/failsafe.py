@@ -40,6 +40,14 @@ class LinkFailsafe:
         if in_guided and self.state == FailsafeState.OK:
             self.armed = True
 
+    def on_standing_order(self, t_s: float) -> None:
+        """A position target in GUIDED: the vehicle flies to it on its own outer loops, so a
+        silent GCS is not a lost one (as ArduPlane's guided waypoint); disarms until the next
+        attitude setpoint."""
+        self.last_setpoint_s = t_s
+        if self.state == FailsafeState.OK:
+            self.armed = False
+
     def on_mode_command(self, t_s: float) -> None:
         """An explicit mode change ends any failsafe; re-arms with the next setpoint."""
         self.state = FailsafeState.OK

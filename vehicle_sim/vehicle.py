@@ -323,10 +323,11 @@ class Vehicle:
             self.failsafe.on_setpoint(self.t_s, False)
             return
         self.counters["setpoint_ok"] += 1
-        self.failsafe.on_setpoint(self.t_s, True)
         if kind == "SET_ATTITUDE_TARGET":
+            self.failsafe.on_setpoint(self.t_s, True)
             ap.attitude_target = result
         else:
+            self.failsafe.on_standing_order(self.t_s)
             ap.attitude_target = None
             ap.guided_point = self.origin.to_local(*result)
 
