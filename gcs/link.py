@@ -31,6 +31,7 @@ from mission.signing import GCS_UNSIGNED_OK, SigningKey, SigningMAVLink, Signing
 GCS_SYSID = 255
 GCS_COMPID = 190
 MAX_QUEUE = 4096  # incoming messages kept between polls; older ones are dropped (counted)
+MAX_TIMESYNC_OPEN = 8  # TIMESYNC requests awaiting their reply, per link
 MAX_POLL = 256  # datagrams parsed per link per poll: a flood cannot stall the 50 Hz guidance loop
 LINK_ID_GCS = 1  # signing link ids: formation gcs
 LINK_ID_MISSION_CLI = 2  # formation mission
@@ -52,6 +53,36 @@ class LinkHealth:
     def __post_init__(self):
         self.rtt_s = deque(maxlen=64)
         self.clock_offsets_s = deque(maxlen=32)
+        self.timesync_sent: dict[int, float] = {}  # ts1 (ns) of our open requests -> sent at (s)
+
+    def timesync_request(self, now_s: float) -> int:
+        """Register a TIMESYNC request sent at ``now_s``; returns its ts1 (ns). The last
+        ``MAX_TIMESYNC_OPEN`` stay open."""
+        ts1 = max(1, int(now_s * 1e9))
+        self.timesync_sent[ts1] = now_s
+        while len(self.timesync_sent) > MAX_TIMESYNC_OPEN:
+            del self.timesync_sent[next(iter(self.timesync_sent))]
+        return ts1
+
+    def timesync_reply(self, ts1: int, tc1: int, now_s: float) -> bool:
+        """A reply to one of our open requests: record the round trip and the clock offset
+        (vehicle minus ours, s). Replies to requests we did not send (another GCS's, or ours
+        from before :meth:`restart_clock`) are ignored: False."""
+        sent = self.timesync_sent.pop(ts1, None)
+        if sent is None:
+            return False
+        rtt = now_s - sent
+        if not 0.0 <= rtt < 30.0:
+            return False
+        self.rtt_s.append(rtt)
+        self.clock_offsets_s.append(tc1 * 1e-9 - (sent + 0.5 * rtt))
+        return True
+
+    def restart_clock(self) -> None:
+        """Our clock was (re)started: what was measured on the old one no longer holds."""
+        self.timesync_sent.clear()
+        self.rtt_s.clear()
+        self.clock_offsets_s.clear()
 
     @property
     def clock_offset_s(self) -> float:

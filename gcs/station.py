@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import logging
 import math
+from collections import Counter
 from dataclasses import dataclass
 
 import numpy as np
@@ -78,6 +79,7 @@ class GroundStation:
         self.events: list[tuple[float, str]] = []
         self._engaged: set[int] = set()
         self.tap = None  # callable(msg, sysid, incoming: bool): tlog, forwarding
+        self.counters: Counter[str] = Counter()  # inputs ignored, by reason
         self.holding = False  # followers in safe hold because the leader is lost
         self.failsafes: list[dict] = []  # vehicle failsafes seen (mode changes we did not ask)
         self._bias = None  # the avoidance's last output, held between its evaluations
@@ -110,11 +112,10 @@ class GroundStation:
         elif kind == "STATUSTEXT":
             self._event(now_s, f"{sysid}: {msg.text}")
         elif kind == "TIMESYNC" and msg.tc1 != 0:
-            rtt = now_s - msg.ts1 * 1e-9
-            if 0.0 <= rtt < 30.0:  # our own request coming back (a stale or foreign one is not)
-                h = self.links[sysid].health
-                h.rtt_s.append(rtt)
-                h.clock_offsets_s.append(msg.tc1 * 1e-9 - (msg.ts1 * 1e-9 + 0.5 * rtt))
+            # only a reply to one of our own open requests counts (not another GCS's, nor one
+            # sent before our clock started: its round trip would span the clock's jump)
+            if not self.links[sysid].health.timesync_reply(msg.ts1, msg.tc1, now_s):
+                self.counters["timesync_unmatched"] += 1
 
     def _on_adsb(self, msg) -> None:
         if not (msg.flags & mavlink2.ADSB_FLAGS_VALID_COORDS):
@@ -154,11 +155,12 @@ class GroundStation:
             link.send(mavlink2.MAVLink_heartbeat_message(
                 mavlink2.MAV_TYPE_GCS, mavlink2.MAV_AUTOPILOT_INVALID, 0, 0,
                 mavlink2.MAV_STATE_ACTIVE, 3))
-            link.send(mavlink2.MAVLink_timesync_message(0, max(1, int(now_s * 1e9))))
+            link.send(mavlink2.MAVLink_timesync_message(0, link.health.timesync_request(now_s)))
 
     def restart_link_clocks(self, now_s: float) -> None:
         """Count every link as heard at ``now_s`` (when the simulation clock starts)."""
         for link in self.links.values():
+            link.health.restart_clock()
             if link.health.last_heartbeat_s is not None:
                 link.health.last_heartbeat_s = now_s
             if link.health.last_message_s is not None:

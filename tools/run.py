@@ -155,12 +155,17 @@ def leader_epoch(link: UdpLink, speedup: float, wait_s: float = 2.0) -> float | 
     """The wall time (Unix s) at which the leader's simulation time was 0, from its
     telemetry's time_boot_ms; None if it sent none within ``wait_s``."""
     t_end = time.monotonic() + wait_s
+    newest = None
     while time.monotonic() < t_end:
-        boot = [m.time_boot_ms for m in link.poll(0.0) if hasattr(m, "time_boot_ms")]
+        msgs = link.poll(0.0)  # drain the backlog: only the newest sample dates the clock
+        boot = [m.time_boot_ms for m in msgs if hasattr(m, "time_boot_ms")]
         if boot:
-            return time.time() - max(boot) * 1e-3 / speedup
-        time.sleep(0.01)
-    return None
+            newest = time.time() - max(boot) * 1e-3 / speedup
+        if not msgs and newest is not None:
+            return newest
+        if not msgs:
+            time.sleep(0.01)
+    return newest
 
 
 def start_linkems(args, scenario, env: dict, out: Path,
