@@ -63,3 +63,21 @@ def test_sim_cli_writes_folder(tmp_path, capsys):
     assert main(["sim", QUICK, "--duration", "5", "--out", str(tmp_path / "r"), "--quiet"]) == 0
     assert "time_limit" in capsys.readouterr().out
     assert (tmp_path / "r" / "metrics.json").exists()
+
+
+def test_an_impairment_that_does_nothing_flies_exactly_as_clean_links(tmp_path):
+    """An impaired link delivers at the same points of the lockstep as a clean one: a profile
+    with no delay and no loss (an outage after the end) gives the same flight bit for bit."""
+    import numpy as np
+
+    from tools.impairment import DirectionProfile, LinkProfile, LinkProfiles
+
+    idle = DirectionProfile(outages_s=((1000.0, 1.0),))
+    profiles = LinkProfiles(default=LinkProfile(up=idle, down=idle))
+    clean = simulate("config/missions/quick_trio.yaml", "affc", seed=0, out_dir=tmp_path / "a",
+                     duration_s=20.0)
+    idle_run = simulate("config/missions/quick_trio.yaml", "affc", seed=0,
+                        out_dir=tmp_path / "b", duration_s=20.0, link_profile=profiles)
+    a, b = np.load(tmp_path / "a" / "series.npz"), np.load(tmp_path / "b" / "series.npz")
+    assert all(np.array_equal(a[k], b[k], equal_nan=True) for k in a.files)
+    assert clean["formation_change"] == idle_run["formation_change"]

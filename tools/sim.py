@@ -51,15 +51,23 @@ class World:
         return self.vehicles[self.scenario.leader().sysid].t_s
 
     def step(self) -> None:
+        # impaired links deliver what falls due at the same points of the step as a clean link
+        # does (and at once what is due when sent, see _carry): the GCS's frames before the
+        # vehicles step, the vehicles' frames before the GCS ticks; so a profile with no
+        # delay flies exactly as clean links
+        if self.impairments:
+            t = self.t_s
+            for sysid, imp in self.impairments.items():
+                v = self.vehicles[sysid]
+                for frame in imp.up.due(t):
+                    v.receive(frame, "gcs")
         for v in self.vehicles.values():
             v.step()
         self.steps += 1
         if self.impairments:
             t = self.t_s
             for sysid, imp in self.impairments.items():
-                v, link = self.vehicles[sysid], self.links[sysid]
-                for frame in imp.up.due(t):
-                    v.receive(frame, "gcs")
+                link = self.links[sysid]
                 for frame in imp.down.due(t):
                     link.feed(frame)
         if self.station is not None:
@@ -87,6 +95,14 @@ class World:
                              own_sysid=255)
 
 
+def _carry(direction, frame: bytes, t_s: float, deliver: Callable[[bytes], None]) -> None:
+    """Hand ``frame`` to an impaired direction at ``t_s`` and deliver at once what is due now
+    (with no delay, as a clean link does); later frames are delivered by :meth:`World.step`."""
+    direction.submit(frame, t_s)
+    for f in direction.due(t_s):
+        deliver(f)
+
+
 def build_world(scenario_path: str | Path, seed: int = 0, controller_factory: Callable | None = None,
                 gcs_config=None, recorder=None, avoidance=None,
                 link_profiles: LinkProfiles | None = None, settings=None) -> World:
@@ -106,9 +122,10 @@ def build_world(scenario_path: str | Path, seed: int = 0, controller_factory: Ca
             v = Vehicle(spec, settings, link.feed)
         else:
             imp = impairments[sysid] = LinkImpairment(prof, seed, stream=sysid)
-            link = BytesLink(sysid, lambda frame, i=imp, s=sysid: i.up.submit(frame, holder[s].t_s))
-            v = Vehicle(spec, settings, lambda frame, i=imp, s=sysid: i.down.submit(
-                frame, holder[s].t_s))
+            link = BytesLink(sysid, lambda frame, i=imp, s=sysid: _carry(
+                i.up, frame, holder[s].t_s, lambda f, s=s: holder[s].receive(f, "gcs")))
+            v = Vehicle(spec, settings, lambda frame, i=imp, lk=link, s=sysid: _carry(
+                i.down, frame, holder[s].t_s, lk.feed))
         holder[sysid] = v
         v.start()
         vehicles[sysid], links[sysid] = v, link
