@@ -19,7 +19,7 @@ from typing import Callable
 
 from mission.encoding import encode_scenario
 from mission.items import MISSION_TYPE_FENCE, MISSION_TYPE_MISSION
-from mission.protocol import MissionClient
+from mission.protocol import PATIENT_RETRIES, MissionClient
 
 from .link import UdpLink
 from .metrics import compute_metrics
@@ -96,7 +96,8 @@ def udp_mission_client(link: UdpLink) -> MissionClient:
                 return None
             select.select([link.fileno()], [], [], min(left, 0.05))
 
-    return MissionClient(link.send, recv, time.monotonic, target_system=link.sysid, own_sysid=255)
+    return MissionClient(link.send, recv, time.monotonic, target_system=link.sysid, own_sysid=255,
+                         retries=PATIENT_RETRIES)
 
 
 def upload_scenario(link: UdpLink, scenario) -> None:

@@ -12,13 +12,14 @@ Timing (the spec's and QGroundControl's defaults): 1.5 s for handshake steps, 0.
 
 from mission.protocol_client import MissionClient, MissionProtocolError, Progress
 from mission.protocol_server import (DEFAULT_ITEM_TIMEOUT_S, DEFAULT_RETRIES, DEFAULT_TIMEOUT_S,
+                                     PATIENT_RETRIES,
                                      GLOBAL_FRAMES, MISSION_TYPE_ALL, SUPPORTED_FRAMES,
                                      SUPPORTED_MISSION_TYPES, MissionServer, check_item_msg,
                                      legacy_item_msg, mission_type_name, result_name)
 
 __all__ = [
     "MissionClient", "MissionProtocolError", "MissionServer", "Progress",
-    "DEFAULT_TIMEOUT_S", "DEFAULT_ITEM_TIMEOUT_S", "DEFAULT_RETRIES",
+    "DEFAULT_TIMEOUT_S", "DEFAULT_ITEM_TIMEOUT_S", "DEFAULT_RETRIES", "PATIENT_RETRIES",
     "GLOBAL_FRAMES", "SUPPORTED_FRAMES", "SUPPORTED_MISSION_TYPES", "MISSION_TYPE_ALL",
     "check_item_msg", "legacy_item_msg", "mission_type_name", "result_name",
 ]

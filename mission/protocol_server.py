@@ -52,6 +52,9 @@ from mission.items import (CMD_FORMATION_CHANGE, CMD_FORMATION_SLOT, MISSION_TYP
 DEFAULT_TIMEOUT_S = 1.5  # handshake steps (COUNT, REQUEST_LIST, CLEAR_ALL, SET_CURRENT)
 DEFAULT_ITEM_TIMEOUT_S = 0.25  # per item, both directions
 DEFAULT_RETRIES = 5
+# a client that cannot go on without the transfer (the GCS's mission download at start-up) keeps
+# asking, as QGroundControl does: with 50 % loss each way a round trip succeeds 1 time in 4
+PATIENT_RETRIES = 20
 
 SUPPORTED_MISSION_TYPES = (MISSION_TYPE_MISSION, MISSION_TYPE_FENCE)
 MISSION_TYPE_ALL = mavlink2.MAV_MISSION_TYPE_ALL  # 255, only meaningful for MISSION_CLEAR_ALL

@@ -79,3 +79,17 @@ def test_all_links_cut_30s_in_the_wedge_hold_separate_and_rejoin():
     assert min_sep >= 100.0
     assert rejoined_s is not None and rejoined_s <= 60.0
     assert all(v.mode == Mode.GUIDED for v in w.vehicles.values())
+
+
+def test_a_case_that_cannot_be_flown_is_a_row(tmp_path, monkeypatch):
+    import tools.linktest as lt
+
+    def boom(*a, **k):
+        raise RuntimeError("mission never got through")
+
+    monkeypatch.setattr(lt, "fly_case_sim", boom)
+    rows = run_matrix("config/missions/quick_trio.yaml", Matrix(latency_s=(0.0,)), tmp_path,
+                      show_progress=False)
+    assert rows[0]["error"] == "RuntimeError: mission never got through"
+    assert rows[0]["safety_violations"] is None
+    assert "mission never got through" in (tmp_path / "linktest.md").read_text()

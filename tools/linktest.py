@@ -198,15 +198,32 @@ def fly_case_udp(scenario_path: str, case: Case, run_dir: Path, controller: str,
     return json.loads(metrics.read_text())
 
 
+METRIC_KEYS = ("f2_dx_settling_s", "f2_dy_settling_s", "f2_dx_ess_m", "f2_dy_ess_m",
+               "rms_offset_error_m", "max_offset_error_m", "min_separation_m",
+               "min_obstacle_distance_m", "safety_violations", "failsafe_events", "rejoin_s",
+               "end_reason")
+
+
 def _fly_and_measure(args: tuple) -> dict:
+    """One case's row; a case that cannot be flown (e.g. the mission never gets through a
+    50 % lossy link) is a row with its ``error``, never the end of the matrix."""
     scenario_path, case, run_dir, controller, seed, duration_s, udp, speedup = args
     run_dir.mkdir(parents=True, exist_ok=True)
-    if udp:
-        record = fly_case_udp(scenario_path, case, run_dir, controller, seed, duration_s, speedup)
-    else:
-        record = fly_case_sim(scenario_path, case, run_dir, controller, seed, duration_s)
-    series = dict(np.load(run_dir / "series.npz"))
-    return case_metrics(record, series, load_scenario(scenario_path), case)
+    try:
+        if udp:
+            record = fly_case_udp(scenario_path, case, run_dir, controller, seed, duration_s,
+                                  speedup)
+        else:
+            record = fly_case_sim(scenario_path, case, run_dir, controller, seed, duration_s)
+        series = dict(np.load(run_dir / "series.npz"))
+        row = case_metrics(record, series, load_scenario(scenario_path), case)
+        row["error"] = ""
+        return row
+    except Exception as exc:  # noqa: BLE001 - reported in the table, the matrix goes on
+        row = {"case": case.name, "kind": case.kind, "value": case.value}
+        row.update({k: None for k in METRIC_KEYS})
+        row["error"] = f"{type(exc).__name__}: {exc}"
+        return row
 
 
 def run_matrix(scenario_path: str, matrix: Matrix, out_dir: Path, controller: str = "affc",
@@ -226,9 +243,11 @@ def run_matrix(scenario_path: str, matrix: Matrix, out_dir: Path, controller: st
         rows[k] = row
         if show_progress:
             n = sum(r is not None for r in rows)
-            print(f"linktest [{n}/{len(cases)}] {cases[k].name}: "
-                  f"{row['safety_violations']} violations, F2 e_ss dx "
-                  f"{_fmt(row['f2_dx_ess_m'])} m ({time.monotonic() - t0:.0f} s)", flush=True)
+            what = (f"FAILED ({row['error']})" if row["error"] else
+                    f"{row['safety_violations']} violations, F2 e_ss dx "
+                    f"{_fmt(row['f2_dx_ess_m'])} m")
+            print(f"linktest [{n}/{len(cases)}] {cases[k].name}: {what} "
+                  f"({time.monotonic() - t0:.0f} s)", flush=True)
 
     if jobs > 1 and not udp:
         with ProcessPoolExecutor(max_workers=jobs) as pool:
@@ -269,6 +288,10 @@ def _write(out_dir: Path, scenario_path: str, controller: str, seed: int, rows: 
              "| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     for r in rows:
         lines.append("| " + " | ".join(_fmt(r[c]) for c in cols) + " |")
+    failed = [r for r in rows if r.get("error")]
+    if failed:
+        lines += ["", "Cases that could not be flown:", ""]
+        lines += [f"- {r['case']}: {r['error']}" for r in failed]
     write_text_atomic(out_dir / "linktest.md", "\n".join(lines) + "\n")
     write_text_atomic(out_dir / "linktest.json", json.dumps(rows, indent=2) + "\n")
     _plots(out_dir, rows)
@@ -306,7 +329,8 @@ def _timelines(out_dir: Path, cases: list[Case], rows: list[dict]) -> None:
 
     from .plots import save_figure
 
-    outages = [(k, c) for k, c in enumerate(cases, start=1) if c.outage is not None]
+    outages = [(k, c) for k, c in enumerate(cases, start=1)
+               if c.outage is not None and not rows[k - 1].get("error")]
     if not outages:
         return
     cols = 3
@@ -372,7 +396,11 @@ def run(args) -> int:
     rows = run_matrix(args.scenario, load_matrix(args.matrix), out, args.controller, args.seed,
                       args.duration, udp=args.udp, speedup=args.speedup, jobs=args.jobs)
     bad = [r["case"] for r in rows if r["safety_violations"]]
-    print(f"linktest: {len(rows)} cases, {len(bad)} with safety violations; {out / 'linktest.md'}")
+    failed = [r["case"] for r in rows if r.get("error")]
+    print(f"linktest: {len(rows)} cases, {len(bad)} with safety violations, {len(failed)} not "
+          f"flown; {out / 'linktest.md'}")
+    if failed:
+        print("  not flown: " + "; ".join(failed))
     if bad:
         print("  violations in: " + "; ".join(bad))
     return 0

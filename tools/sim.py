@@ -21,7 +21,7 @@ from gcs.mission_knowledge import knowledge_from_items
 from gcs.station import GroundStation
 from mission.encoding import encode_scenario
 from mission.items import MISSION_TYPE_FENCE, MISSION_TYPE_MISSION
-from mission.protocol import MissionClient
+from mission.protocol import PATIENT_RETRIES, MissionClient
 from mission.scenario import Scenario, load_scenario
 from tools.impairment import LinkImpairment, LinkProfile, LinkProfiles
 from vehicle_sim.cli import spec_from_scenario
@@ -92,7 +92,7 @@ class World:
                 self.step()
 
         return MissionClient(link.send, recv, lambda: self.t_s, target_system=sysid,
-                             own_sysid=255)
+                             own_sysid=255, retries=PATIENT_RETRIES)
 
 
 def _carry(direction, frame: bytes, t_s: float, deliver: Callable[[bytes], None]) -> None:
