@@ -206,3 +206,14 @@ def test_control_commands_without_sockets():
     assert not emu.handle_command("launch", 0.0)["ok"]
     stats = emu.handle_command("stats", 0.0)
     assert stats["up"]["submitted"] == 0 and "io" in stats
+
+
+def test_clock_on_simulation_time():
+    """With the vehicles' epoch and speed-up (what `formation run` passes), the proxy's clock
+    reads their simulation time, so a profile's outages fall where `formation sim` puts them."""
+    wall = [100.0]
+    emu = LinkEmulator(("127.0.0.1", 1), ("127.0.0.1", 2), LinkImpairment(LinkProfile()),
+                       clock=lambda: wall[0], clock_origin_s=42.0, speedup=4.0)
+    assert emu.now_s() == 42.0
+    wall[0] += 2.5
+    assert emu.now_s() == 52.0
