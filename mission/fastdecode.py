@@ -47,11 +47,13 @@ def _field_getter(cls) -> Callable[[tuple], list]:
     them (wire order -> declaration order, arrays as lists, char arrays NUL-trimmed)."""
     orders, lengths = cls.orders, cls.lengths
     if sum(lengths) == len(lengths):
+        # which declared fields are char arrays is fixed per class: found once, not per frame
+        chars = tuple(i for i, ftype in enumerate(cls.fieldtypes) if ftype == "char")
+
         def plain(t: tuple) -> list:
             out = [t[o] for o in orders]
-            for i, v in enumerate(out):
-                if isinstance(v, bytes):
-                    out[i] = v.rstrip(b"\x00")
+            for i in chars:
+                out[i] = out[i].rstrip(b"\x00")
             return out
         return plain
     spans = []
