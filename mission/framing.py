@@ -25,6 +25,7 @@ os.environ.setdefault("MAVLINK20", "1")
 from pymavlink.dialects.v20 import ardupilotmega as mavlink2  # noqa: E402
 
 from .fastdecode import decode_datagram  # noqa: E402
+from .fastencode import encode  # noqa: E402
 from .signing import SigningMAVLink  # noqa: E402
 
 if TYPE_CHECKING:
@@ -73,17 +74,20 @@ class Framing:
         return self.signing is not None
 
     def send(self, msg) -> None:
-        if self.signing is not None:
+        self.mav.file.write(self.pack(msg))
+
+    def pack(self, msg) -> bytes:
+        """Frame ``msg`` with the next sequence number (signed when signing is on)."""
+        mav = self.mav
+        if self.signing is None:
+            buf = encode(msg, mav.seq, mav.srcSystem, mav.srcComponent)  # pymavlink's bytes
+        else:
             self._sent += 1
             if self._sent % 256 == 1:
                 self.signing.refresh()
-        self.mav.send(msg)
-
-    def pack(self, msg) -> bytes:
-        """Frame ``msg`` without sending it (used by tests and tools)."""
-        buf = msg.pack(self.mav)
-        self.mav.seq = (self.mav.seq + 1) % 256
-        return bytes(buf)
+            buf = bytes(msg.pack(mav))
+        mav.seq = (mav.seq + 1) % 256
+        return buf
 
     def _parser(self, peer: Peer) -> mavlink2.MAVLink:
         p = self._parsers.get(peer)

@@ -10,30 +10,7 @@ from pymavlink.dialects.v20 import ardupilotmega as mavlink2  # noqa: E402
 
 from mission.fastdecode import decode_datagram  # noqa: E402
 from mission.framing import Framing  # noqa: E402
-
-_RANGES = {"int8_t": (-128, 127), "uint8_t": (0, 255), "int16_t": (-32768, 32767),
-           "uint16_t": (0, 65535), "int32_t": (-2**31, 2**31 - 1), "uint32_t": (0, 2**32 - 1),
-           "int64_t": (-2**63, 2**63 - 1), "uint64_t": (0, 2**64 - 1)}
-
-
-def random_message(cls, r: random.Random):
-    """An instance of ``cls`` with random field values of the right types."""
-    args = []
-    lengths = dict(zip(cls.ordered_fieldnames, cls.array_lengths))
-    for name, ftype in zip(cls.fieldnames, cls.fieldtypes):
-        n = lengths[name]
-        if ftype == "char":
-            size = n or 1
-            args.append(bytes(r.randrange(32, 127) for _ in range(r.randrange(0, size + 1))))
-            continue
-        if ftype in ("float", "double"):
-            gen = lambda: r.choice([0.0, r.uniform(-1e6, 1e6)])  # noqa: E731
-        else:
-            lo, hi = _RANGES[ftype]
-            gen = lambda lo=lo, hi=hi: r.choice([0, r.randint(lo, hi)])  # noqa: E731
-        args.append([gen() for _ in range(n)] if n else gen())
-    return cls(*args)
-
+from tests.mavlink_random import random_message  # noqa: E402
 
 def reference(data: bytes) -> list:
     p = mavlink2.MAVLink(None, 250, 1)
