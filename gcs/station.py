@@ -24,7 +24,6 @@ from dataclasses import dataclass
 import numpy as np
 
 from mission.flightmech import attitude_from_wind_angles, euler_to_quaternion
-from mission.formation import slot_error
 from mission.framing import mavlink2
 from mission.geodesy import GeoOrigin
 
@@ -241,7 +240,8 @@ class GroundStation:
             return
         for sid, link in self.links.items():  # each vehicle's clock, mapped onto ours
             self.trackers[sid].clock_offset_s = link.health.clock_offset_s
-        states = {sid: self.trackers[sid].predict(t) for sid in self.links}
+        states = {sid: (leader if sid == self.leader_sysid else self.trackers[sid].predict(t))
+                  for sid in self.links}
         fid = self.knowledge.formation_at(t)
         slots = self.knowledge.formations[fid]
         ids = self.follower_ids
@@ -249,49 +249,28 @@ class GroundStation:
         fs = [states[s] for s in ids]
         ok = np.array([f is not None and not self.status[s].lost for s, f in zip(ids, fs)],
                       dtype=bool)
-        dx = np.array([slots[s].dx_m for s in ids])
-        dy = np.array([slots[s].dy_m for s in ids])
-        dh = np.array([slots[s].dh_m for s in ids])
+        dx = [slots[s].dx_m for s in ids]
+        dy = [slots[s].dy_m for s in ids]
+        dh = [slots[s].dh_m for s in ids]
         course_bias = h_bias = 0.0
         if self.avoidance is not None:
             if t >= self._next_avoidance_s or self._bias is None:
                 # a lost aircraft stays an obstacle at its dead-reckoned position for a while
                 seen = {k: v for k, v in states.items()
                         if v is not None and v.age_s <= self.cfg.lost_obstacle_s}
-                self._bias = self.avoidance.update(leader, seen, ids, (dx, dy, dh),
-                                                   self.traffic, t)
+                self._bias = self.avoidance.update(leader, seen, ids, tuple(
+                    np.array(d) for d in (dx, dy, dh)), self.traffic, t)
                 self._next_avoidance_s = t + 1.0 / self.cfg.avoidance_rate_hz - 1e-9
             b = self._bias
             course_bias, h_bias = b.leader_course_rad, b.leader_h_m
-            dx, dy, dh = dx + b.ddx_m, dy + b.ddy_m, dh + b.ddh_m
+            dx = (np.array(dx) + b.ddx_m).tolist()
+            dy = (np.array(dy) + b.ddy_m).tolist()
+            dh = (np.array(dh) + b.ddh_m).tolist()
         lead_cmd = self.leader.update(leader, self.period_s, course_bias, h_bias)
         self._send(self.leader_sysid, leader, lead_cmd, t)
         if n == 0 or self.holding:
             return
-        E = np.zeros((n, N_ERRORS))
-        rates = np.full((n, N_ERRORS), np.nan)  # NaN: the controller differentiates itself
-        ff = np.full((n, 3), np.nan)  # NaN: the controller's configured trim
-        have = np.array([f is not None for f in fs], dtype=bool)
-        if have.any():
-            cols = np.array([(f.x_m, f.y_m, f.h_m, f.speed_m_s, f.gamma_rad, f.chi_rad, f.mu_rad,
-                              f.vn_m_s, f.ve_m_s, f.vd_m_s) for f in fs if f is not None]).T
-            ex, ey, ez = slot_error(leader.x_m, leader.y_m, leader.h_m, leader.chi_rad,
-                                    cols[0], cols[1], cols[2], dx[have], dy[have], dh[have])
-            e_chi = (leader.chi_rad - cols[5] + np.pi) % (2.0 * np.pi) - np.pi
-            E[have] = np.column_stack((ex, ey, ez, leader.speed_m_s - cols[3],
-                                       leader.gamma_rad - cols[4], e_chi,
-                                       leader.mu_rad - cols[6]))
-            # slot-error rates from the relative velocity in the (turning) track frame
-            c, sn = math.cos(leader.chi_rad), math.sin(leader.chi_rad)
-            dvn, dve = cols[7] - leader.vn_m_s, cols[8] - leader.ve_m_s
-            chi_dot = 9.80665 * math.tan(max(-1.3, min(1.3, leader.mu_rad))) / max(
-                leader.speed_m_s, 50.0)
-            rx, ry = dx[have] - ex, dy[have] - ey
-            rates[have, 0] = -(c * dvn + sn * dve + chi_dot * ry)
-            rates[have, 1] = -(-sn * dvn + c * dve - chi_dot * rx)
-            rates[have, 2] = -(leader.vd_m_s - cols[9])
-            # alpha trim raised with the load factor of the current bank
-            ff[have, 0] = self.alpha_trim_rad / np.maximum(np.cos(cols[6]), 0.5)
+        E, rates, ff = self._error_rows(leader, fs, dx, dy, dh)
         E[~ok] = np.nan  # lost followers: the controller leaves their rows alone
         for i, s in enumerate(ids):
             if ok[i] and s not in self._engaged:
@@ -305,6 +284,45 @@ class GroundStation:
             self._send(s, fs[i], cmd, t)
         if self.recorder is not None:
             self.recorder.record(t, states, E, ids, self.last_commands, fid)
+
+    def _error_rows(self, leader: AircraftState, fs: list, dx: list, dy: list, dh: list
+                    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(E, rates, ff): the error matrix (n, 7), the slot-error rates (n, 7; NaN: the
+        controller differentiates itself) and the feed-forward (n, 3; NaN: its configured
+        trim) for followers ``fs`` (None: no state yet) and their slots (dx, dy, dh) m.
+
+        Plain floats per follower (a few numbers each: one array built at the end is ~5x
+        cheaper than numpy on (n,) arrays at this size); the same arithmetic as
+        :func:`mission.formation.slot_error`, to the bit.
+        """
+        nan = math.nan
+        lx, ly, lh, lchi = leader.x_m, leader.y_m, leader.h_m, leader.chi_rad
+        c, sn = math.cos(lchi), math.sin(lchi)
+        # slot-error rates from the relative velocity in the (turning) track frame
+        chi_dot = 9.80665 * math.tan(max(-1.3, min(1.3, leader.mu_rad))) / max(
+            leader.speed_m_s, 50.0)
+        e_rows, r_rows, ff_rows = [], [], []
+        for f, sx, sy, sh in zip(fs, dx, dy, dh):
+            if f is None:
+                e_rows.append((0.0,) * N_ERRORS)
+                r_rows.append((nan,) * N_ERRORS)
+                ff_rows.append((nan, nan, nan))
+                continue
+            dn, de = f.x_m - lx, f.y_m - ly
+            ex = sx - (c * dn + sn * de)
+            ey = sy - (-sn * dn + c * de)
+            ez = sh - (f.h_m - lh)
+            e_chi = (lchi - f.chi_rad + math.pi) % (2.0 * math.pi) - math.pi
+            e_rows.append((ex, ey, ez, leader.speed_m_s - f.speed_m_s,
+                           leader.gamma_rad - f.gamma_rad, e_chi, leader.mu_rad - f.mu_rad))
+            dvn, dve = f.vn_m_s - leader.vn_m_s, f.ve_m_s - leader.ve_m_s
+            rx, ry = sx - ex, sy - ey
+            r_rows.append((-(c * dvn + sn * dve + chi_dot * ry),
+                           -(-sn * dvn + c * dve - chi_dot * rx),
+                           -(leader.vd_m_s - f.vd_m_s), nan, nan, nan, nan))
+            # alpha trim raised with the load factor of the current bank
+            ff_rows.append((self.alpha_trim_rad / max(math.cos(f.mu_rad), 0.5), nan, nan))
+        return np.array(e_rows), np.array(r_rows), np.array(ff_rows)
 
     def _engage(self, i: int, sysid: int, f: AircraftState, errors: np.ndarray,
                 rates: np.ndarray, ff: np.ndarray) -> None:
