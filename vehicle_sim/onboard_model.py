@@ -25,6 +25,7 @@ import xml.etree.ElementTree as ET
 from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
+from typing import NamedTuple
 
 import jsbsim
 
@@ -169,9 +170,9 @@ def load_f15_data() -> F15Data:
     )
 
 
-@dataclass(frozen=True)
-class Effectiveness:
-    """Angular acceleration (rad/s^2) per rad of deflection: rows p, q, r; cols a, e, r."""
+class Effectiveness(NamedTuple):
+    """Angular acceleration (rad/s^2) per rad of deflection: rows p, q, r; cols a, e, r.
+    (A named tuple: built every plant step, 3x cheaper than a frozen dataclass.)"""
 
     p_a: float
     p_r: float

@@ -40,13 +40,14 @@ def attitude_target(msg, last_thrust: float) -> AttitudeTarget | str:
     mask = msg.type_mask
     if mask & _ATTITUDE_IGNORE:
         return "attitude_ignored_unsupported"
-    q = msg.q
-    if not all(math.isfinite(c) for c in q):
+    w, x, y, z = msg.q
+    isfinite = math.isfinite
+    if not (isfinite(w) and isfinite(x) and isfinite(y) and isfinite(z)):
         return "quaternion_not_finite"
-    norm = math.sqrt(sum(c * c for c in q))
+    norm = math.sqrt(w * w + x * x + y * y + z * z)
     if abs(norm - 1.0) > 0.01:
         return "quaternion_not_unit"
-    roll, pitch, _yaw = quaternion_to_euler(*(c / norm for c in q))
+    roll, pitch, _yaw = quaternion_to_euler(w / norm, x / norm, y / norm, z / norm)
     if mask & _THROTTLE_IGNORE:
         thrust = last_thrust
     else:

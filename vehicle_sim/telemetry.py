@@ -58,6 +58,7 @@ class StreamScheduler:
             ID_EXTENDED_SYS_STATE: 0.0,  # off unless a client asks (MAVSDK does)
         }
         self.streams = {mid: _Stream(hz, hz) for mid, hz in defaults.items()}
+        self._next_any_s = 0.0  # earliest next_s of the running streams: nothing due before it
 
     def supports(self, msg_id: int) -> bool:
         return msg_id in self.streams
@@ -73,7 +74,7 @@ class StreamScheduler:
             st.hz = 0.0
         else:
             st.hz = min(1e6 / interval_us, MAX_RATE_HZ)
-        st.next_s = 0.0
+        st.next_s = self._next_any_s = 0.0
         return True
 
     def interval_us(self, msg_id: int) -> int:
@@ -89,14 +90,20 @@ class StreamScheduler:
             st = self.streams[mid]
             st.hz = min(float(rate_hz), MAX_RATE_HZ) if start and rate_hz > 0 else (
                 st.default_hz if start else 0.0)
-            st.next_s = 0.0
+            st.next_s = self._next_any_s = 0.0
 
     def due(self, t_s: float) -> list[int]:
+        if t_s + 1e-9 < self._next_any_s:
+            return []
         out = []
+        next_any = math.inf
         for mid, st in self.streams.items():
-            if st.hz > 0.0 and t_s + 1e-9 >= st.next_s:
-                out.append(mid)
-                period = 1.0 / st.hz
-                st.next_s = st.next_s + period if st.next_s + period > t_s else t_s + period
+            if st.hz > 0.0:
+                if t_s + 1e-9 >= st.next_s:
+                    out.append(mid)
+                    period = 1.0 / st.hz
+                    st.next_s = st.next_s + period if st.next_s + period > t_s else t_s + period
+                next_any = min(next_any, st.next_s)
+        self._next_any_s = next_any
         return out
 

@@ -48,11 +48,11 @@ SENSORS = (mavlink2.MAV_SYS_STATUS_SENSOR_3D_GYRO | mavlink2.MAV_SYS_STATUS_SENS
 
 
 def _i32(v: float) -> int:
-    return max(-2147483648, min(2147483647, int(round(v))))
+    return max(-2147483648, min(2147483647, round(v)))  # round(float) is an int
 
 
 def _i16(v: float) -> int:
-    return max(-32768, min(32767, int(round(v))))
+    return max(-32768, min(32767, round(v)))
 
 
 class TelemetryBuilder:
