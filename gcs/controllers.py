@@ -206,14 +206,14 @@ class FormationController(abc.ABC):
         snap = self.bank.snapshot() if bad.any() else None
         if snap is not None:
             e = np.where(bad[:, None], 0.0, e)
-        pend = self._pending & ~bad
-        if pend.any():
+        pend = self._pending & ~bad if self._pending.any() else None
+        if pend is not None:
             self.bank.prime(e, pend)
         ec = self.bank.update_rate(e, float(dt_s), error_rates)
         kp, ki, kd = self.gains(e, ec)
         self.last_gains = (kp, ki, kd)
         bias = self._bias(feedforward)
-        if pend.any():
+        if pend is not None:
             self.bank.handover(self._pending_target, e, ec, kp, kd, bias, pend)
             self._pending[pend] = False
         out = self.bank.compute(e, ec, kp, ki, kd, bias, float(dt_s))

@@ -164,7 +164,7 @@ class FuzzyTable:
     """
 
     __slots__ = ("name", "output_names", "output_ranges", "e_range", "ec_range", "values",
-                 "_flat", "_ge", "_gec", "_inv_he", "_inv_hec")
+                 "_cells", "_ge", "_gec", "_inv_he", "_inv_hec")
 
     def __init__(self, name: str, output_names: tuple[str, ...],
                  output_ranges: tuple[tuple[float, float], ...], e_range: tuple[float, float],
@@ -177,9 +177,18 @@ class FuzzyTable:
         self.values = np.ascontiguousarray(values, dtype=np.float64)
         self.values.setflags(write=False)
         self._ge, self._gec = values.shape[0], values.shape[1]
-        self._flat = self.values.reshape(self._ge * self._gec, values.shape[2])
         self._inv_he = (self._ge - 1) / (self.e_range[1] - self.e_range[0])
         self._inv_hec = (self._gec - 1) / (self.ec_range[1] - self.ec_range[0])
+        # per grid cell (i, j) with i < ge - 1, j < gec - 1, flattened as i * gec + j: the two
+        # lower corners and their differences along e, (v[i, j], v[i+1, j] - v[i, j],
+        # v[i, j+1], v[i+1, j+1] - v[i, j+1]), so one gather serves a lookup
+        v = self.values
+        cells = np.zeros((self._ge, self._gec, 4, v.shape[2]))
+        cells[:-1, :-1, 0] = v[:-1, :-1]
+        cells[:-1, :-1, 1] = v[1:, :-1] - v[:-1, :-1]
+        cells[:-1, :-1, 2] = v[:-1, 1:]
+        cells[:-1, :-1, 3] = v[1:, 1:] - v[:-1, 1:]
+        self._cells = cells.reshape(self._ge * self._gec, 4, v.shape[2])
 
     @property
     def n_outputs(self) -> int:
@@ -189,22 +198,25 @@ class FuzzyTable:
         """All outputs at (e, ec): shape ``broadcast(e, ec).shape + (n_outputs,)``."""
         e = np.asarray(e, dtype=np.float64)
         ec = np.asarray(ec, dtype=np.float64)
-        e, ec = np.broadcast_arrays(e, ec)
+        if e.shape != ec.shape:
+            e, ec = np.broadcast_arrays(e, ec)
         bad = np.isnan(e) | np.isnan(ec)
         has_bad = bool(bad.any())
         if has_bad:
             e = np.where(bad, 0.0, e)
             ec = np.where(bad, 0.0, ec)
-        fe = (np.clip(e, *self.e_range) - self.e_range[0]) * self._inv_he
-        fc = (np.clip(ec, *self.ec_range) - self.ec_range[0]) * self._inv_hec
+        # (minimum(maximum()) is np.clip without its Python-level wrapper: same values)
+        e0, e1 = self.e_range
+        c0, c1 = self.ec_range
+        fe = (np.minimum(np.maximum(e, e0), e1) - e0) * self._inv_he
+        fc = (np.minimum(np.maximum(ec, c0), c1) - c0) * self._inv_hec
         i = np.minimum(fe.astype(np.intp), self._ge - 2)
         j = np.minimum(fc.astype(np.intp), self._gec - 2)
         te = (fe - i)[..., None]
         tc = (fc - j)[..., None]
-        k = i * self._gec + j
-        v = self._flat
-        lo = v[k] + (v[k + self._gec] - v[k]) * te
-        hi = v[k + 1] + (v[k + self._gec + 1] - v[k + 1]) * te
+        cell = self._cells[i * self._gec + j]             # (..., 4, n_outputs)
+        lo = cell[..., 0, :] + cell[..., 1, :] * te
+        hi = cell[..., 2, :] + cell[..., 3, :] * te
         out = lo + (hi - lo) * tc
         if has_bad:
             out[bad] = np.nan

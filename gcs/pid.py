@@ -98,6 +98,11 @@ class PIDBank:
         self.decay_s = np.array([np.inf if c.handover_decay_s is None else c.handover_decay_s
                                  for c in channels])
         self.has_decay = np.isfinite(self.decay_s)
+        self._any_decay = bool(self.has_decay.any())
+        self._neg_i_bound = -self.i_bound
+        self._neg_rate_limit = -self.rate_limit
+        self._dt_s = None  # the step the per-step constants below were computed for
+        self._alpha = self._decay = None
         self.out_min = np.asarray(out_min, dtype=np.float64)
         self.out_max = np.asarray(out_max, dtype=np.float64)
         self.handover_order = tuple(tuple(int(j) for j in o) for o in handover_order)
@@ -139,17 +144,32 @@ class PIDBank:
         """
         if not dt_s > 0.0:
             raise ValueError("dt_s must be > 0")
-        raw = np.clip((e - self.e_prev) / dt_s, -self.rate_limit, self.rate_limit)
-        raw[~self.primed] = 0.0
-        a = dt_s / (self.tau_s + dt_s)
-        self.ec_filt = np.where(self.primed[:, None], self.ec_filt + a * (raw - self.ec_filt), 0.0)
+        self._constants(dt_s)
+        # (minimum(maximum()) is np.clip without its Python-level wrapper: the same values)
+        raw = np.minimum(np.maximum((e - self.e_prev) / dt_s, self._neg_rate_limit),
+                         self.rate_limit)
+        if self.primed.all():  # the usual case: no row restarts
+            self.ec_filt = self.ec_filt + self._alpha * (raw - self.ec_filt)
+        else:
+            raw[~self.primed] = 0.0
+            self.ec_filt = np.where(self.primed[:, None],
+                                    self.ec_filt + self._alpha * (raw - self.ec_filt), 0.0)
+            self.primed[:] = True
         self.e_prev = e.copy()
-        self.primed[:] = True
         ec = self.ec_filt
         if error_rates is not None:
             r = np.asarray(error_rates, dtype=np.float64)
-            ec = np.where(np.isfinite(r), np.clip(r, -self.rate_limit, self.rate_limit), ec)
+            ec = np.where(np.isfinite(r), np.minimum(np.maximum(r, self._neg_rate_limit),
+                                                     self.rate_limit), ec)
         return ec
+
+    def _constants(self, dt_s: float) -> None:
+        """The derivative filter's weight and the hand-over decay factor for steps of ``dt_s``
+        (computed once per step size, not every call)."""
+        if dt_s != self._dt_s:
+            self._dt_s = dt_s
+            self._alpha = dt_s / (self.tau_s + dt_s)
+            self._decay = np.exp(-dt_s / self.decay_s)
 
     def prime(self, e: np.ndarray, rows: np.ndarray) -> None:
         """Restart the derivative estimate of ``rows`` at errors ``e`` with zero rate."""
@@ -166,19 +186,20 @@ class PIDBank:
     def compute(self, e: np.ndarray, ec: np.ndarray, kp: np.ndarray, ki: np.ndarray,
                 kd: np.ndarray, bias: np.ndarray, dt_s: float) -> np.ndarray:
         """Outputs (n, k) for errors ``e`` and rates ``ec``; then integrate (anti-windup)."""
+        self._constants(dt_s)
         ch_raw = self.channel_raw(e, ec, kp, kd)
-        ch = np.clip(ch_raw, self.ch_min, self.ch_max)
+        ch = np.minimum(np.maximum(ch_raw, self.ch_min), self.ch_max)   # np.clip's values
         out_raw = bias + ch @ self._sum
-        out = np.clip(out_raw, self.out_min, self.out_max)
+        out = np.minimum(np.maximum(out_raw, self.out_min), self.out_max)
         d_i = ki * e * dt_s
         hi = (ch_raw >= self.ch_max) | (out_raw >= self.out_max)[:, self.out_index]
         lo = (ch_raw <= self.ch_min) | (out_raw <= self.out_min)[:, self.out_index]
         new = self.integ + d_i
         blocked = ((d_i > 0) & (hi | (new > self.i_bound))) | (
-            (d_i < 0) & (lo | (new < -self.i_bound))) | (np.abs(e) > self.i_zone)
+            (d_i < 0) & (lo | (new < self._neg_i_bound))) | (np.abs(e) > self.i_zone)
         self.integ = np.where(blocked, self.integ, new)
-        if self.has_decay.any():
-            self.xfer = self.xfer * np.exp(-dt_s / self.decay_s)
+        if self._any_decay:
+            self.xfer = self.xfer * self._decay
         return out
 
     def handover(self, target: np.ndarray, e: np.ndarray, ec: np.ndarray, kp: np.ndarray,
