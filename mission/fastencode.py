@@ -16,6 +16,7 @@ pymavlink's ``pack``.
 
 from __future__ import annotations
 
+import inspect
 import operator
 import os
 import struct
@@ -32,28 +33,31 @@ _CRC = struct.Struct("<H")
 _header = mavlink2.MAVLink_header
 
 
-def _wire_values(cls) -> Callable[[object], tuple]:
-    """The values ``cls.unpacker.pack`` takes, in wire order, from a message object."""
-    names, spans, flat = [], [], True
-    # array_lengths is in wire order, fieldtypes in declaration order
+def _layout(cls) -> tuple[list[str], list[int], list[int]]:
+    """Per wire-order field: the attribute pymavlink packs, its array length (0 for scalars
+    and char arrays, which pack as one bytes value) and its constructor argument index."""
+    names, spans, ctor = [], [], []
+    # array_lengths is in wire order, fieldtypes in declaration (constructor) order
     for name, n in zip(cls.ordered_fieldnames, cls.array_lengths):
-        if cls.fieldtypes[cls.fieldnames.index(name)] == "char":
+        k = cls.fieldnames.index(name)
+        if cls.fieldtypes[k] == "char":
             names.append(f"_{name}_raw" if n else name)  # char[n]: the bytes given (as pymavlink)
             spans.append(0)
         else:
             names.append(name)
             spans.append(n)
-            flat = flat and n == 0
-    get = operator.attrgetter(*names)
-    if len(names) == 1:
-        single = get
-        get = lambda m: (single(m),)  # noqa: E731 - attrgetter of one name gives no tuple
-    if flat:
+        ctor.append(k)
+    return names, spans, ctor
+
+
+def _flattener(get: Callable, spans: list[int]) -> Callable[[object], tuple]:
+    """``get`` (-> one value per field) with array fields expanded in place."""
+    if not any(spans):
         return get
 
-    def expand(m) -> tuple:
+    def expand(x) -> tuple:
         out: list = []
-        for v, n in zip(get(m), spans):
+        for v, n in zip(get(x), spans):
             if n:
                 out.extend(v[:n])
             else:
@@ -62,17 +66,51 @@ def _wire_values(cls) -> Callable[[object], tuple]:
     return expand
 
 
+def _getter(getter, keys: list) -> Callable:
+    get = getter(*keys)
+    if len(keys) == 1:  # attrgetter / itemgetter of one key gives the value, not a tuple
+        return lambda x: (get(x),)
+    return get
+
+
+def _defaults(cls) -> tuple:
+    """The constructor's default per argument (extension fields have them; None: required)."""
+    params = list(inspect.signature(cls.__init__).parameters.values())[1:]
+    return tuple(None if p.default is inspect.Parameter.empty else p.default for p in params)
+
+
 class _Spec:
-    __slots__ = ("pack", "values", "extra", "id_lo", "id_hi")
+    __slots__ = ("pack", "values", "args", "defaults", "n_args", "extra", "id_lo", "id_hi")
 
     def __init__(self, cls):
+        names, spans, ctor = _layout(cls)
+        self.defaults = _defaults(cls)
+        self.n_args = len(self.defaults)
         self.pack = cls.unpacker.pack
-        self.values = _wire_values(cls)
+        self.values = _flattener(_getter(operator.attrgetter, names), spans)  # from a message
+        self.args = _flattener(_getter(operator.itemgetter, ctor), spans)      # from its arguments
         self.extra = bytes((cls.crc_extra,))
         self.id_lo, self.id_hi = cls.id & 0xFFFF, cls.id >> 16
 
 
 _SPECS: dict[type, _Spec] = {}
+
+
+def _spec(cls) -> _Spec:
+    spec = _SPECS.get(cls)
+    if spec is None:
+        spec = _SPECS[cls] = _Spec(cls)
+    return spec
+
+
+def _frame(spec: _Spec, payload: bytes, seq: int, src_system: int, src_component: int
+           ) -> tuple[bytes, bytes, int]:
+    """(frame, trimmed payload, crc) for a packed payload."""
+    trimmed = payload.rstrip(b"\x00") or payload[:1]
+    body = _HDR.pack(0xFD, len(trimmed), 0, 0, seq, src_system, src_component, spec.id_lo,
+                     spec.id_hi) + trimmed
+    crc = _crc(body[1:] + spec.extra, 0xFFFF)
+    return body + _CRC.pack(crc), trimmed, crc
 
 
 def encode(msg, seq: int, src_system: int, src_component: int) -> bytes:
@@ -81,18 +119,20 @@ def encode(msg, seq: int, src_system: int, src_component: int) -> bytes:
     ``_header``, ``_payload``, ``_msgbuf`` and ``_crc`` as pymavlink does. Raises what
     ``struct.pack`` raises for a field its type cannot hold, as pymavlink does."""
     cls = type(msg)
-    spec = _SPECS.get(cls)
-    if spec is None:
-        spec = _SPECS[cls] = _Spec(cls)
-    payload = spec.pack(*spec.values(msg))
-    trimmed = payload.rstrip(b"\x00") or payload[:1]
-    mlen = len(trimmed)
-    body = _HDR.pack(0xFD, mlen, 0, 0, seq, src_system, src_component, spec.id_lo,
-                     spec.id_hi) + trimmed
-    crc = _crc(body[1:] + spec.extra, 0xFFFF)
-    frame = body + _CRC.pack(crc)
-    msg._header = _header(cls.id, 0, 0, mlen, seq, src_system, src_component)
+    spec = _spec(cls)
+    frame, trimmed, crc = _frame(spec, spec.pack(*spec.values(msg)), seq, src_system,
+                                 src_component)
+    msg._header = _header(cls.id, 0, 0, len(trimmed), seq, src_system, src_component)
     msg._payload = trimmed
     msg._msgbuf = bytearray(frame)
     msg._crc = crc
     return frame
+
+
+def encode_args(cls, args: tuple, seq: int, src_system: int, src_component: int) -> bytes:
+    """The frame of ``cls(*args)`` without building the message object (for periodic
+    telemetry, where nobody keeps the object): the same bytes as :func:`encode`."""
+    spec = _spec(cls)
+    if len(args) < spec.n_args:  # trailing (extension) arguments left to their defaults
+        args = tuple(args) + spec.defaults[len(args):]
+    return _frame(spec, spec.pack(*spec.args(args)), seq, src_system, src_component)[0]

@@ -25,7 +25,7 @@ os.environ.setdefault("MAVLINK20", "1")
 from pymavlink.dialects.v20 import ardupilotmega as mavlink2  # noqa: E402
 
 from .fastdecode import decode_datagram  # noqa: E402
-from .fastencode import encode  # noqa: E402
+from .fastencode import encode, encode_args  # noqa: E402
 from .signing import SigningMAVLink  # noqa: E402
 
 if TYPE_CHECKING:
@@ -75,6 +75,17 @@ class Framing:
 
     def send(self, msg) -> None:
         self.mav.file.write(self.pack(msg))
+
+    def send_args(self, cls, *args) -> None:
+        """Send ``cls(*args)``; on an unsigned link without building the message object
+        (the same bytes: :func:`mission.fastencode.encode_args`)."""
+        if self.signing is not None:
+            self.send(cls(*args))
+            return
+        mav = self.mav
+        frame = encode_args(cls, args, mav.seq, mav.srcSystem, mav.srcComponent)
+        mav.seq = (mav.seq + 1) % 256
+        mav.file.write(frame)
 
     def pack(self, msg) -> bytes:
         """Frame ``msg`` with the next sequence number (signed when signing is on)."""

@@ -10,6 +10,11 @@ _RANGES = {"int8_t": (-128, 127), "uint8_t": (0, 255), "int16_t": (-32768, 32767
 
 def random_message(cls, r: random.Random):
     """An instance of ``cls`` with random field values of the right types."""
+    return cls(*random_args(cls, r))
+
+
+def random_args(cls, r: random.Random) -> list:
+    """Constructor arguments of ``cls``: random field values of the right types."""
     args = []
     lengths = dict(zip(cls.ordered_fieldnames, cls.array_lengths))
     for name, ftype in zip(cls.fieldnames, cls.fieldtypes):
@@ -24,4 +29,4 @@ def random_message(cls, r: random.Random):
             lo, hi = _RANGES[ftype]
             gen = lambda lo=lo, hi=hi: r.choice([0, r.randint(lo, hi)])  # noqa: E731
         args.append([gen() for _ in range(n)] if n else gen())
-    return cls(*args)
+    return args

@@ -1,5 +1,6 @@
 """mission.fastencode frames every message exactly as pymavlink's packer does."""
 
+import inspect
 import os
 import random
 
@@ -8,9 +9,9 @@ import pytest
 os.environ.setdefault("MAVLINK20", "1")
 from pymavlink.dialects.v20 import ardupilotmega as mavlink2  # noqa: E402
 
-from mission.fastencode import encode  # noqa: E402
+from mission.fastencode import encode, encode_args  # noqa: E402
 from mission.framing import Framing  # noqa: E402
-from tests.mavlink_random import random_message  # noqa: E402
+from tests.mavlink_random import random_args, random_message  # noqa: E402
 
 
 @pytest.mark.parametrize("seed", range(3))
@@ -28,6 +29,22 @@ def test_every_message_type_encodes_like_pymavlink(seed):
         got = encode(msg, seq, mav.srcSystem, mav.srcComponent)
         assert got == ref, cls.__name__
         assert (vars(msg._header), msg._payload, bytes(msg._msgbuf), msg._crc) == ref_state
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_every_message_type_encodes_from_its_arguments_like_pymavlink(seed):
+    r = random.Random(100 + seed)
+    for _msgid, cls in sorted(mavlink2.mavlink_map.items()):
+        args = random_args(cls, r)
+        seq = r.randrange(256)
+        mav = mavlink2.MAVLink(None, 7, 9)
+        mav.seq = seq
+        assert encode_args(cls, tuple(args), seq, 7, 9) == bytes(cls(*args).pack(mav)), cls.__name__
+        n_required = sum(1 for d in inspect.signature(cls.__init__).parameters.values()
+                         if d.default is inspect.Parameter.empty) - 1  # self
+        short = tuple(args[:n_required])  # extension fields left to the constructor's defaults
+        mav.seq = seq
+        assert encode_args(cls, short, seq, 7, 9) == bytes(cls(*short).pack(mav)), cls.__name__
 
 
 def test_all_zero_payload_keeps_one_byte():
@@ -57,3 +74,15 @@ def test_framing_sends_the_same_bytes_with_and_without_the_fast_path():
         expected.append(bytes(msg.pack(ref)))
         ref.seq = (ref.seq + 1) % 256
     assert out == expected
+
+
+def test_send_args_sends_what_send_sends():
+    out_a, out_b = [], []
+    a, b = Framing(4, 1, out_a.append), Framing(4, 1, out_b.append)
+    r = random.Random(9)
+    for cls in (mavlink2.MAVLink_global_position_int_message, mavlink2.MAVLink_attitude_message,
+                mavlink2.MAVLink_set_attitude_target_message, mavlink2.MAVLink_statustext_message):
+        args = random_args(cls, r)
+        a.send_args(cls, *args)
+        b.send(cls(*args))
+    assert out_a == out_b

@@ -67,17 +67,23 @@ class TelemetryBuilder:
             ID_EXTENDED_SYS_STATE: self.extended_sys_state,
         }
 
+    # Each builder returns (message class, constructor arguments): the periodic streams are
+    # framed from the arguments (Framing.send_args: no message object, the same bytes).
     def build(self, msg_id: int):
         """One message of id ``msg_id``, or None if this vehicle cannot produce it."""
         b = self._builders.get(msg_id)
-        return b() if b else None
+        if b is None:
+            return None
+        cls, args = b()
+        return cls(*args)
 
-    def messages(self, msg_id: int) -> list:
-        """Every message a periodic stream of ``msg_id`` sends now (ADS-B: one per target)."""
+    def stream(self, msg_id: int) -> list[tuple]:
+        """Every (class, arguments) a periodic stream of ``msg_id`` sends now (ADS-B: one per
+        target)."""
         if msg_id == ID_ADSB_VEHICLE:
             return self.adsb_vehicles()
-        m = self.build(msg_id)
-        return [m] if m is not None else []
+        b = self._builders.get(msg_id)
+        return [b()] if b is not None else []
 
     def heartbeat(self):
         v = self.v
@@ -87,12 +93,12 @@ class TelemetryBuilder:
             base |= mavlink2.MAV_MODE_FLAG_SAFETY_ARMED
         status = (mavlink2.MAV_STATE_CRITICAL if v.failsafe.state.value != "ok"
                   else mavlink2.MAV_STATE_ACTIVE)
-        return mavlink2.MAVLink_heartbeat_message(
+        return mavlink2.MAVLink_heartbeat_message, (
             mavlink2.MAV_TYPE_FIXED_WING, mavlink2.MAV_AUTOPILOT_ARDUPILOTMEGA, base, int(mode),
             status, 3)
 
     def extended_sys_state(self):
-        return mavlink2.MAVLink_extended_sys_state_message(
+        return mavlink2.MAVLink_extended_sys_state_message, (
             mavlink2.MAV_VTOL_STATE_FW, mavlink2.MAV_LANDED_STATE_IN_AIR)
 
     def sys_status(self):
@@ -100,21 +106,21 @@ class TelemetryBuilder:
         errors = c["rx_bad_crc"] + c["rx_bad_data"] + c["rx_malformed"]
         ok = c["rx_ok"]
         drop = int(10000 * errors / max(ok + errors, 1))
-        return mavlink2.MAVLink_sys_status_message(
+        return mavlink2.MAVLink_sys_status_message, (
             SENSORS, SENSORS, SENSORS, 100, 0xFFFF, -1, -1, min(drop, 10000), min(errors, 65535),
             0, 0, 0, 0)
 
     def attitude(self):
         v = self.v
         s = v.plant.state
-        return mavlink2.MAVLink_attitude_message(v.time_boot_ms, s.roll_rad, s.pitch_rad,
+        return mavlink2.MAVLink_attitude_message, (v.time_boot_ms, s.roll_rad, s.pitch_rad,
                                                  s.yaw_rad, s.p_rad_s, s.q_rad_s, s.r_rad_s)
 
     def global_position_int(self):
         v = self.v
         s = v.plant.state
         hdg = math.degrees(s.yaw_rad) % 360.0
-        return mavlink2.MAVLink_global_position_int_message(
+        return mavlink2.MAVLink_global_position_int_message, (
             v.time_boot_ms, _i32(s.lat_deg * 1e7), _i32(s.lon_deg * 1e7), _i32(s.alt_m * 1000),
             _i32((s.alt_m - v.home[2]) * 1000), _i16(s.vn_m_s * 100), _i16(s.ve_m_s * 100),
             _i16(s.vd_m_s * 100), int(hdg * 100) % 36000)
@@ -123,32 +129,32 @@ class TelemetryBuilder:
         v = self.v
         s = v.plant.state
         x, y, h = v.xyh()
-        return mavlink2.MAVLink_local_position_ned_message(v.time_boot_ms, x, y, -h, s.vn_m_s,
+        return mavlink2.MAVLink_local_position_ned_message, (v.time_boot_ms, x, y, -h, s.vn_m_s,
                                                            s.ve_m_s, s.vd_m_s)
 
     def vfr_hud(self):
         v = self.v
         s = v.plant.state
-        return mavlink2.MAVLink_vfr_hud_message(
+        return mavlink2.MAVLink_vfr_hud_message, (
             s.cas_m_s, s.ground_speed_m_s, int(math.degrees(s.yaw_rad) % 360.0),
             int(round(100 * v.autopilot.last_thrust)), s.alt_m, -s.vd_m_s)
 
     def mission_current(self):
         v = self.v
         total = len(v.mission.items(MISSION_TYPE_MISSION))
-        return mavlink2.MAVLink_mission_current_message(v.mission.current_seq, total, 0, 0)
+        return mavlink2.MAVLink_mission_current_message, (v.mission.current_seq, total, 0, 0)
 
     def home_position(self):
         v = self.v
         lat, lon, alt = v.home
         hx, hy, hh = v.origin.to_local(lat, lon, alt)
-        return mavlink2.MAVLink_home_position_message(
+        return mavlink2.MAVLink_home_position_message, (
             _i32(lat * 1e7), _i32(lon * 1e7), _i32(alt * 1000), hx, hy, -hh, [1.0, 0.0, 0.0, 0.0],
             0.0, 0.0, 0.0, int(v.t_s * 1e6))
 
     def autopilot_version(self):
         v = self.v
-        return mavlink2.MAVLink_autopilot_version_message(
+        return mavlink2.MAVLink_autopilot_version_message, (
             CAPABILITIES, FLIGHT_SW_VERSION, 0, 0, 0, b"\x00" * 8, b"\x00" * 8,
             b"\x00" * 8, 0x1209, 0x5741, v.sysid, b"\x00" * 18)
 
@@ -167,11 +173,11 @@ class TelemetryBuilder:
             flags = (mavlink2.ADSB_FLAGS_VALID_COORDS | mavlink2.ADSB_FLAGS_VALID_ALTITUDE
                      | mavlink2.ADSB_FLAGS_VALID_HEADING | mavlink2.ADSB_FLAGS_VALID_VELOCITY
                      | mavlink2.ADSB_FLAGS_VALID_CALLSIGN)
-            out.append(mavlink2.MAVLink_adsb_vehicle_message(
+            out.append((mavlink2.MAVLink_adsb_vehicle_message, (
                 tr.icao, _i32(lat * 1e7), _i32(lon * 1e7), mavlink2.ADSB_ALTITUDE_TYPE_GEOMETRIC,
                 _i32(alt * 1000), int(heading * 100) % 36000,
                 min(int(math.hypot(tr.vx_m_s, tr.vy_m_s) * 100), 65535), 0,
-                tr.callsign.encode()[:8], mavlink2.ADSB_EMITTER_TYPE_POINT_OBSTACLE, 1, flags, 0))
+                tr.callsign.encode()[:8], mavlink2.ADSB_EMITTER_TYPE_POINT_OBSTACLE, 1, flags, 0)))
         return out
 
     def ftp_nak(self, msg):

@@ -171,8 +171,8 @@ class Vehicle:
             self.mission.tick()
             self.params.pump()
         for mid in self.streams.due(t):
-            for msg in self.telemetry.messages(mid):
-                self.framing.send(msg)
+            for cls, args in self.telemetry.stream(mid):
+                self.framing.send_args(cls, *args)
 
     def _apply_failsafe(self, ev) -> None:
         ap = self.autopilot
