@@ -14,6 +14,10 @@ from dataclasses import dataclass
 from functools import cached_property
 
 import pymap3d
+from pymap3d.ellipsoid import Ellipsoid
+
+# built once: pymap3d makes a new WGS-84 Ellipsoid per call without it (half of a conversion)
+_WGS84 = Ellipsoid.from_name("wgs84")
 
 
 @dataclass(frozen=True)
@@ -27,7 +31,7 @@ class GeoOrigin:
     @cached_property
     def _frame(self) -> tuple:
         """Origin ECEF (m) and the ECEF->ENU rotation terms, computed once per origin."""
-        x0, y0, z0 = pymap3d.geodetic2ecef(self.lat_deg, self.lon_deg, self.alt_m)
+        x0, y0, z0 = pymap3d.geodetic2ecef(self.lat_deg, self.lon_deg, self.alt_m, ell=_WGS84)
         lat, lon = math.radians(self.lat_deg), math.radians(self.lon_deg)
         return (float(x0), float(y0), float(z0), math.sin(lat), math.cos(lat), math.sin(lon),
                 math.cos(lon))
@@ -39,7 +43,7 @@ class GeoOrigin:
         for every telemetry sample).
         """
         x0, y0, z0, slat, clat, slon, clon = self._frame
-        x, y, z = pymap3d.geodetic2ecef(lat_deg, lon_deg, self.alt_m)
+        x, y, z = pymap3d.geodetic2ecef(lat_deg, lon_deg, self.alt_m, ell=_WGS84)
         dx, dy, dz = x - x0, y - y0, z - z0
         t = clon * dx + slon * dy
         e = -slon * dx + clon * dy
@@ -53,7 +57,7 @@ class GeoOrigin:
         up = 0.0
         for _ in range(6):
             lat, lon, alt = pymap3d.enu2geodetic(y_east_m, x_north_m, up, self.lat_deg,
-                                                 self.lon_deg, self.alt_m)
+                                                 self.lon_deg, self.alt_m, ell=_WGS84)
             err = float(alt) - self.alt_m
             if abs(err) < 1e-4:
                 break
