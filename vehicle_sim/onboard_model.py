@@ -83,7 +83,7 @@ class SurfaceTravel:
 
     def to_norm(self, rad: float) -> float:
         n = rad / (self.pos_rad if rad >= 0.0 else self.neg_rad)
-        return min(max(n, -1.0), 1.0)
+        return -1.0 if n < -1.0 else (1.0 if n > 1.0 else n)  # min(max()), cheaper
 
 
 @dataclass(frozen=True)

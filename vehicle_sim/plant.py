@@ -248,14 +248,19 @@ class F15Plant:
     # -- stepping --------------------------------------------------------------------------
     def set_controls(self, aileron_norm: float, elevator_norm: float, rudder_norm: float,
                      throttle_norm: float, speedbrake_norm: float = 0.0) -> None:
-        """Actuator commands; clipped to the surfaces' travel and the throttle's 0..2."""
-        self._out_ail(min(max(aileron_norm, -1.0), 1.0))
-        self._out_ele(min(max(elevator_norm, -1.0), 1.0))
-        self._out_rud(min(max(rudder_norm, -1.0), 1.0))
-        thr = min(max(throttle_norm, 0.0), MAX_THROTTLE_NORM)
+        """Actuator commands; clipped to the surfaces' travel and the throttle's 0..2.
+        (Conditional expressions, not min(max()): the same values, NaN passes either way, at a
+        third of the cost; this runs every plant step.)"""
+        self._out_ail(-1.0 if aileron_norm < -1.0 else (1.0 if aileron_norm > 1.0 else aileron_norm))
+        self._out_ele(-1.0 if elevator_norm < -1.0 else (
+            1.0 if elevator_norm > 1.0 else elevator_norm))
+        self._out_rud(-1.0 if rudder_norm < -1.0 else (1.0 if rudder_norm > 1.0 else rudder_norm))
+        thr = 0.0 if throttle_norm < 0.0 else (
+            MAX_THROTTLE_NORM if throttle_norm > MAX_THROTTLE_NORM else throttle_norm)
         self._out_thr[0](thr)
         self._out_thr[1](thr)
-        self._out_spdbrk(min(max(speedbrake_norm, 0.0), 1.0))
+        self._out_spdbrk(0.0 if speedbrake_norm < 0.0 else (
+            1.0 if speedbrake_norm > 1.0 else speedbrake_norm))
 
     def step(self) -> PlantState:
         """Advance one 1/120 s step and return the (reused, mutable) state sample."""

@@ -103,7 +103,8 @@ class StreamScheduler:
                     out.append(mid)
                     period = 1.0 / st.hz
                     st.next_s = st.next_s + period if st.next_s + period > t_s else t_s + period
-                next_any = min(next_any, st.next_s)
+                if st.next_s < next_any:
+                    next_any = st.next_s
         self._next_any_s = next_any
         return out
 
