@@ -15,7 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
-from mission.formation import relative_in_track_frame
+from mission.formation import relative_in_track_frame_1
 
 _AC_FIELDS = ("x", "y", "h", "V", "roll", "pitch", "yaw", "gamma", "chi", "alpha", "mu")
 _ATTRS = ("x_m", "y_m", "h_m", "speed_m_s", "roll_rad", "pitch_rad", "yaw_rad", "gamma_rad",
@@ -59,8 +59,8 @@ class Recorder:
             if lead is None or f is None:
                 rel.append((nan, nan, nan))
             else:
-                rel.append(relative_in_track_frame(lead.x_m, lead.y_m, lead.h_m, lead.chi_rad,
-                                                   f.x_m, f.y_m, f.h_m))
+                rel.append(relative_in_track_frame_1(lead.x_m, lead.y_m, lead.h_m, lead.chi_rad,
+                                                     f.x_m, f.y_m, f.h_m))
         rel = np.asarray(rel, dtype=float).reshape(len(self.follower_ids), 3)
         r["r_x"].append(rel[:, 0])
         r["r_y"].append(rel[:, 1])

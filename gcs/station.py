@@ -24,6 +24,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from mission.flightmech import attitude_from_wind_angles, euler_to_quaternion
+from mission.formation import relative_in_track_frame_1
 from mission.framing import mavlink2
 from mission.geodesy import GeoOrigin
 
@@ -297,7 +298,7 @@ class GroundStation:
         """
         nan = math.nan
         lx, ly, lh, lchi = leader.x_m, leader.y_m, leader.h_m, leader.chi_rad
-        c, sn = math.cos(lchi), math.sin(lchi)
+        c, sn = math.cos(lchi), math.sin(lchi)  # for the rates below
         # slot-error rates from the relative velocity in the (turning) track frame
         chi_dot = 9.80665 * math.tan(max(-1.3, min(1.3, leader.mu_rad))) / max(
             leader.speed_m_s, 50.0)
@@ -308,17 +309,15 @@ class GroundStation:
                 r_rows.append((nan,) * N_ERRORS)
                 ff_rows.append((nan, nan, nan))
                 continue
-            dn, de = f.x_m - lx, f.y_m - ly
-            ex = sx - (c * dn + sn * de)
-            ey = sy - (-sn * dn + c * de)
-            ez = sh - (f.h_m - lh)
+            rx, ry, rh = relative_in_track_frame_1(lx, ly, lh, lchi, f.x_m, f.y_m, f.h_m)
+            ex, ey, ez = sx - rx, sy - ry, sh - rh
             e_chi = (lchi - f.chi_rad + math.pi) % (2.0 * math.pi) - math.pi
             e_rows.append((ex, ey, ez, leader.speed_m_s - f.speed_m_s,
                            leader.gamma_rad - f.gamma_rad, e_chi, leader.mu_rad - f.mu_rad))
             dvn, dve = f.vn_m_s - leader.vn_m_s, f.ve_m_s - leader.ve_m_s
-            rx, ry = sx - ex, sy - ey
-            r_rows.append((-(c * dvn + sn * dve + chi_dot * ry),
-                           -(-sn * dvn + c * dve - chi_dot * rx),
+            qx, qy = sx - ex, sy - ey  # (rx, ry) again, as the slot minus the error
+            r_rows.append((-(c * dvn + sn * dve + chi_dot * qy),
+                           -(-sn * dvn + c * dve - chi_dot * qx),
                            -(leader.vd_m_s - f.vd_m_s), nan, nan, nan, nan))
             # alpha trim raised with the load factor of the current bank
             ff_rows.append((self.alpha_trim_rad / max(math.cos(f.mu_rad), 0.5), nan, nan))

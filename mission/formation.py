@@ -6,6 +6,8 @@ followers. Used by the GCS (errors fed to the controllers) and by the metrics (r
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 
@@ -14,6 +16,16 @@ def relative_in_track_frame(x_l, y_l, h_l, chi_l, x, y, h):
     c, s = np.cos(chi_l), np.sin(chi_l)
     dn, de = np.subtract(x, x_l), np.subtract(y, y_l)
     return c * dn + s * de, -s * dn + c * de, np.subtract(h, h_l)
+
+
+def relative_in_track_frame_1(x_l: float, y_l: float, h_l: float, chi_l: float, x: float,
+                              y: float, h: float) -> tuple[float, float, float]:
+    """:func:`relative_in_track_frame` of one aircraft in plain floats: the same arithmetic
+    to the bit (math.cos/sin equal numpy's here, tests/test_flightmech.py), ~10x cheaper for
+    the GCS's few followers per tick."""
+    c, s = math.cos(chi_l), math.sin(chi_l)
+    dn, de = x - x_l, y - y_l
+    return c * dn + s * de, -s * dn + c * de, h - h_l
 
 
 def slot_position(x_l, y_l, h_l, chi_l, dx, dy, dh):

@@ -9,7 +9,8 @@ from numpy.testing import assert_allclose
 
 from mission.flightmech import (attitude_from_wind_angles, euler_to_quaternion,
                                 quaternion_to_euler, wind_angles)
-from mission.formation import relative_in_track_frame, slot_error, slot_position
+from mission.formation import (relative_in_track_frame, relative_in_track_frame_1, slot_error,
+                               slot_position)
 from mission.geodesy import GeoOrigin
 
 angle = st.floats(-3.0, 3.0)
@@ -62,3 +63,15 @@ def test_formation_geometry_in_track_frame():
     ex, ey, ez = slot_error(0.0, 0.0, 0.0, 0.0, np.array([-500.0, -1000.0]), np.zeros(2),
                             np.zeros(2), np.array([-500.0, -500.0]), np.array([0.0, -500.0]), 0.0)
     assert_allclose(ex, [0.0, 500.0]) and assert_allclose(ey, [0.0, -500.0])
+
+
+def test_one_aircraft_track_frame_matches_the_vectorised_one_to_the_bit():
+    r = np.random.default_rng(3)
+    pts = r.uniform(-1e5, 1e5, (2000, 6))
+    chi = r.uniform(-4.0, 4.0, 2000)
+    ref = relative_in_track_frame(pts[:, 0], pts[:, 1], pts[:, 2], chi, pts[:, 3], pts[:, 4],
+                                  pts[:, 5])
+    for k in range(2000):
+        got = relative_in_track_frame_1(*(float(v) for v in pts[k, :3]), float(chi[k]),
+                                        *(float(v) for v in pts[k, 3:]))
+        assert got == (ref[0][k], ref[1][k], ref[2][k])
