@@ -5,8 +5,11 @@
 - fuzzy_speedup: the compiled fuzzy engine over scikit-fuzzy's ControlSystemSimulation;
 - gcs_tick_ms: one GCS guidance tick (states, AFFC, look-ahead APF, setpoints packed) for
   1, 10, 100, 1000 followers, and the fitted growth exponent (slope of log t vs log N);
-- sim_realtime_factor: `formation sim` of the paper scenario, simulated over wall seconds;
-- mavlink_msgs_per_s: SET_ATTITUDE_TARGET + ATTITUDE packed and parsed per second on one core;
+- sim_realtime_factor: `formation sim` of the paper scenario, simulated over wall seconds of
+  its flight loop, with where each simulated second went (vehicles, GCS) and the ceiling
+  (the five JSBSim f15s alone, in lockstep);
+- mavlink_msgs_per_s: SET_ATTITUDE_TARGET + ATTITUDE packed and parsed per second on one core
+  by the project's framing (pymavlink's own packer and parser alongside);
 - udp_realtime_max_aircraft: vehicle processes over UDP, ramped until one lags real time by
   more than 10 % (skipped with --quick).
 """
@@ -64,14 +67,39 @@ def bench_vehicle(steps: int = 2400) -> dict:
     frame = bytes(mavlink2.MAVLink_set_attitude_target_message(
         0, 1, 1, 7, q, 0.0, 0.0, 0.0, v.trim.thrust).pack(packer))
     frames = [frame] * steps
-    t0 = time.perf_counter()
-    for k in range(steps):
-        if k % 12 in (0, 2, 5, 7, 10):  # 50 setpoints per 120 steps: 50 Hz
-            v.receive(frames[k], "gcs")
-        v.step()
-    step_us = (time.perf_counter() - t0) / steps * 1e6
+
+    def fly() -> float:
+        t0 = time.perf_counter()
+        for k in range(steps):
+            if k % 12 in (0, 2, 5, 7, 10):  # 50 setpoints per 120 steps: 50 Hz
+                v.receive(frames[k], "gcs")
+            v.step()
+        return (time.perf_counter() - t0) / steps * 1e6
+
+    step_us = fly()
+    frames_out = len(sink)
+
+    class TimedFdm:
+        """The vehicle's own FGFDMExec with its run() timed (a second pass: the timer costs)."""
+
+        def __init__(self, fdm):
+            self.fdm, self.run_s = fdm, 0.0
+
+        def run(self) -> bool:
+            t = time.perf_counter()
+            ok = self.fdm.run()
+            self.run_s += time.perf_counter() - t
+            return ok
+
+    timed = v.plant._fdm = TimedFdm(v.plant._fdm)
+    fly()
+    in_loop_us = timed.run_s / steps * 1e6
     return {"bare_jsbsim_step_us": round(bare_us, 2), "vehicle_step_us": round(step_us, 2),
-            "vehicle_overhead": round(step_us / bare_us, 2), "frames_out": len(sink)}
+            "vehicle_overhead": round(step_us / bare_us, 2), "frames_out": frames_out,
+            # JSBSim's own step inside the vehicle loop: slower than bare (its data leaves the
+            # caches while the Python runs), which is part of what the overhead measures
+            "jsbsim_step_in_vehicle_us": round(in_loop_us, 2),
+            "vehicle_python_us": round(step_us - in_loop_us, 2)}
 
 
 def _synthetic_station(n_followers: int):
@@ -138,25 +166,79 @@ def bench_gcs(ns=(1, 10, 100, 1000)) -> dict:
 
 
 def bench_mavlink() -> dict:
-    packer = mavlink2.MAVLink(None, 255, 190)
-    parser = mavlink2.MAVLink(None, 0, 0)
+    """SET_ATTITUDE_TARGET + ATTITUDE packed and parsed per second on one core: with the
+    project's framing (mission.fastencode / fastdecode, what every link uses) and, for
+    reference, with pymavlink's own packer and parser."""
+    from mission.framing import Framing
+
     sat = mavlink2.MAVLink_set_attitude_target_message(0, 1, 1, 7, [1, 0, 0, 0], 0, 0, 0, 0.3)
     att = mavlink2.MAVLink_attitude_message(0, 0.1, 0.2, 0.3, 0.0, 0.0, 0.0)
+    ours_tx, ours_rx = Framing(255, 190, lambda b: None), Framing(1, 1, lambda b: None)
+    packer = mavlink2.MAVLink(None, 255, 190)
+    parser = mavlink2.MAVLink(None, 0, 0)
 
-    def one():
+    def ours():
+        for m in (sat, att):
+            ours_rx.parse(ours_tx.pack(m), "peer")
+
+    def reference():
         for m in (sat, att):
             parser.parse_buffer(m.pack(packer))
 
-    per = _timeit(one)
-    return {"mavlink_msgs_per_s": round(2.0 / per)}
+    return {"mavlink_msgs_per_s": round(2.0 / _timeit(ours)),
+            "mavlink_msgs_per_s_pymavlink": round(2.0 / _timeit(reference))}
 
 
-def bench_sim(duration_s: float) -> dict:
-    from tools.sim_cli import simulate
+def bench_sim(duration_s: float, runs: int = 2) -> dict:
+    """The paper scenario in lockstep (AFFC, look-ahead APF, as `formation sim` flies it): the
+    flight loop's simulated seconds per wall second (best of ``runs``; the start-up -- loading,
+    trim, mission upload and download -- is reported apart), where each simulated second went
+    (vehicles: plant, NDI, telemetry, setpoint parsing; GCS: telemetry parsing, guidance,
+    controllers, APF, setpoints), and the ceiling: the five JSBSim f15s alone, stepped in
+    lockstep at 120 Hz with nothing else running."""
+    from gcs.avoidance import make_avoidance
+    from gcs.config import load_gcs_config
+    from gcs.controllers import make_controller
+    from gcs.recorder import Recorder
+    from mission.scenario import load_scenario
+    from tools.sim import build_world, fly
+    from vehicle_sim.plant import F15Plant
 
-    rec = simulate("config/missions/paper_wedge.yaml", "affc", duration_s=duration_s)
-    return {"sim_realtime_factor": round(rec["sim_time_s"] / rec["wall_time_s"], 2),
-            "sim_seconds": rec["sim_time_s"]}
+    path = "config/missions/paper_wedge.yaml"
+    best = None
+    for _ in range(runs):
+        sc = load_scenario(path)
+        cfg = load_gcs_config()
+        rec = Recorder(tuple(sorted(a.sysid for a in sc.aircraft)), sc.leader().sysid)
+        t0 = time.perf_counter()
+        w = build_world(path, 0, lambda n: make_controller("affc", n), cfg, rec)
+        w.station.avoidance = make_avoidance(sc.guidance.apf_mode, w.station.knowledge, cfg)
+        startup_s = time.perf_counter() - t0
+        sim0, t1 = w.t_s, time.perf_counter()
+        fly(w, duration_s)
+        wall, sim = time.perf_counter() - t1, w.t_s - sim0
+        if best is None or sim / wall > best[0]:
+            best = (sim / wall, sim, wall, w.vehicles_wall_s, w.gcs_wall_s, startup_s)
+            plants = [(v.plant.init, v.plant.atmosphere, v.plant.seed) for v in w.vehicles.values()]
+    factor, sim, wall, veh_s, gcs_s, startup_s = best
+    fdms = []
+    for init, atmosphere, seed in plants:
+        p = F15Plant(init, atmosphere, seed)
+        p.start()
+        fdms.append(p._fdm)
+    steps = int(round(min(sim, 20.0) * F15Plant.RATE_HZ))
+    t0 = time.perf_counter()
+    for _ in range(steps):
+        for fdm in fdms:
+            fdm.run()
+    jsbsim_ms = (time.perf_counter() - t0) / (steps / F15Plant.RATE_HZ) * 1e3
+    per = 1e3 / sim  # ms of wall time per simulated second, per second of wall measured
+    return {"sim_realtime_factor": round(factor, 2), "sim_seconds": round(sim, 2),
+            "sim_startup_s": round(startup_s, 2),
+            "sim_ms_per_sim_s": {"total": round(wall * per, 2), "vehicles": round(veh_s * per, 2),
+                                 "gcs": round(gcs_s * per, 2),
+                                 "jsbsim_alone": round(jsbsim_ms, 2)},
+            "sim_jsbsim_alone_factor": round(1e3 / jsbsim_ms, 1)}
 
 
 def bench_fuzzy() -> dict:
@@ -192,12 +274,18 @@ def run(args) -> int:
         print(json.dumps(res))
         return 0
     print(f"vehicle step {res['vehicle_step_us']} us vs bare JSBSim {res['bare_jsbsim_step_us']} us"
-          f": overhead x{res['vehicle_overhead']} (target <= 4)")
+          f": overhead x{res['vehicle_overhead']} (target <= 4); in the step: JSBSim"
+          f" {res['jsbsim_step_in_vehicle_us']} us, Python {res['vehicle_python_us']} us")
     print(f"fuzzy engine vs ControlSystemSimulation: x{res['fuzzy_speedup']} (target >= 1000)")
     print("GCS tick (ms) by followers: " + ", ".join(f"{k}: {v}" for k, v in res["gcs_tick_ms"].items())
           + f"; growth exponent {res['gcs_growth_exponent']} (target <= 1.2)")
-    print(f"MAVLink pack+parse: {res['mavlink_msgs_per_s']} msgs/s per core")
-    print(f"formation sim, paper scenario: x{res['sim_realtime_factor']} real time (target >= 50)")
+    print(f"MAVLink pack+parse: {res['mavlink_msgs_per_s']} msgs/s per core"
+          f" (pymavlink's own: {res['mavlink_msgs_per_s_pymavlink']})")
+    ms = res["sim_ms_per_sim_s"]
+    print(f"formation sim, paper scenario: x{res['sim_realtime_factor']} real time (target >= 50);"
+          f" per simulated second {ms['total']} ms = vehicles {ms['vehicles']} + GCS {ms['gcs']};"
+          f" the five JSBSim f15s alone: {ms['jsbsim_alone']} ms"
+          f" (x{res['sim_jsbsim_alone_factor']}); start-up {res['sim_startup_s']} s")
     vr, vs = res["vehicle_realtime"], res["vehicle_speedup_20"]
     print(f"one vehicle process at real time: {vr['cpu_pct_of_core']} % of a core (target <= 15);"
           f" at --speedup 20: x{vs['sim_per_wall']} sim/wall, {vs['cpu_pct_of_core']} % of a core")

@@ -5,7 +5,8 @@ Every vehicle is a :class:`vehicle_sim.vehicle.Vehicle`; the GCS is a
 MAVLink 2 bytes through the same parsers as UDP. The mission is uploaded to the leader and
 downloaded back by the GCS with the real mission protocol. Time advances one plant step
 (1/120 s) at a time for all aircraft, then the GCS ticks; nothing reads the wall clock except
-the progress display, so a seed gives the same flight bit for bit.
+the progress display and the wall-time accounting (``World.vehicles_wall_s``, ``gcs_wall_s``:
+where the run's time went, never fed back), so a seed gives the same flight bit for bit.
 """
 
 from __future__ import annotations
@@ -45,6 +46,8 @@ class World:
     impairments: dict[int, LinkImpairment] = field(default_factory=dict)
     steps: int = 0
     wall_start_s: float = field(default_factory=time.perf_counter)
+    vehicles_wall_s: float = 0.0  # wall time spent stepping the vehicles (s)
+    gcs_wall_s: float = 0.0       # ... and in the GCS's ticks (s)
 
     @property
     def t_s(self) -> float:
@@ -61,6 +64,7 @@ class World:
                 v = self.vehicles[sysid]
                 for frame in imp.up.due(t):
                     v.receive(frame, "gcs")
+        w0 = time.perf_counter()
         for v in self.vehicles.values():
             v.step()
         self.steps += 1
@@ -70,8 +74,11 @@ class World:
                 link = self.links[sysid]
                 for frame in imp.down.due(t):
                     link.feed(frame)
+        w1 = time.perf_counter()
+        self.vehicles_wall_s += w1 - w0
         if self.station is not None:
             self.station.tick(self.t_s)
+            self.gcs_wall_s += time.perf_counter() - w1
 
     def client(self, sysid: int) -> MissionClient:
         """A mission client on the GCS side of ``sysid``'s link, advancing the world to wait."""
