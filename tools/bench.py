@@ -47,7 +47,9 @@ def _timeit(fn, min_time_s: float = 0.3) -> float:
     return best
 
 
-def bench_vehicle(steps: int = 2400) -> dict:
+def bench_vehicle(steps: int = 2400, batches: int = 3) -> dict:
+    """Each figure is the best of ``batches`` batches of ``steps`` steps (the first steps
+    after a start run slower: caches, the interpreter's specialisation)."""
     from vehicle_sim.config import load_settings
     from vehicle_sim.plant import F15Plant, PlantInit
     from vehicle_sim.vehicle import Vehicle, VehicleSpec
@@ -55,10 +57,14 @@ def bench_vehicle(steps: int = 2400) -> dict:
     bare = F15Plant(PlantInit(31.2, 121.5, 3000.0))
     bare.start()
     fdm = bare._fdm
-    t0 = time.perf_counter()
-    for _ in range(steps):
-        fdm.run()
-    bare_us = (time.perf_counter() - t0) / steps * 1e6
+
+    def bare_batch() -> float:
+        t0 = time.perf_counter()
+        for _ in range(steps):
+            fdm.run()
+        return (time.perf_counter() - t0) / steps * 1e6
+
+    bare_us = min(bare_batch() for _ in range(batches))
     sink = []
     v = Vehicle(VehicleSpec(sysid=1), load_settings(), sink.append)
     v.start()
@@ -77,10 +83,11 @@ def bench_vehicle(steps: int = 2400) -> dict:
         return (time.perf_counter() - t0) / steps * 1e6
 
     step_us = fly()
-    frames_out = len(sink)
+    frames_out = len(sink)  # of one batch
+    step_us = min([step_us] + [fly() for _ in range(batches - 1)])
 
     class TimedFdm:
-        """The vehicle's own FGFDMExec with its run() timed (a second pass: the timer costs)."""
+        """The vehicle's own FGFDMExec with its run() timed (separate batches: the timer costs)."""
 
         def __init__(self, fdm):
             self.fdm, self.run_s = fdm, 0.0
@@ -91,9 +98,12 @@ def bench_vehicle(steps: int = 2400) -> dict:
             self.run_s += time.perf_counter() - t
             return ok
 
-    timed = v.plant._fdm = TimedFdm(v.plant._fdm)
-    fly()
-    in_loop_us = timed.run_s / steps * 1e6
+    in_loop_us = math.inf
+    for _ in range(batches):
+        timed = v.plant._fdm = TimedFdm(v.plant._fdm)
+        fly()
+        in_loop_us = min(in_loop_us, timed.run_s / steps * 1e6)
+        v.plant._fdm = timed.fdm
     return {"bare_jsbsim_step_us": round(bare_us, 2), "vehicle_step_us": round(step_us, 2),
             "vehicle_overhead": round(step_us / bare_us, 2), "frames_out": frames_out,
             # JSBSim's own step inside the vehicle loop: slower than bare (its data leaves the
