@@ -47,37 +47,45 @@ class FastLoop:
     def __init__(self, cfg: FastLoopConfig, model: OnboardModel):
         self.cfg = cfg
         self.model = model
+        self._dt_s = self._w = None  # the step the filter weight was computed for, and it
         self.reset()
 
     def reset(self) -> None:
-        self._prev = None  # (p, q, r) of the previous step
+        self._primed = False
+        self._pp = self._pq = self._pr = 0.0  # (p, q, r) of the previous step
         self._pd = self._qd = self._rd = 0.0  # filtered angular accelerations
-        self._ua = self._ue = self._ur = None  # filtered surface positions (norm)
+        self._ua = self._ue = self._ur = 0.0  # filtered surface positions (norm)
 
     def update(self, s: PlantState, p_c: float, q_c: float, r_c: float,
                dt_s: float) -> tuple[float, float, float]:
         cfg = self.cfg
-        w = dt_s / (dt_s + 1.0 / (2.0 * math.pi * cfg.sync_filter_hz))
-        if self._prev is None:
-            self._prev = (s.p_rad_s, s.q_rad_s, s.r_rad_s)
+        if dt_s != self._dt_s:
+            self._dt_s = dt_s
+            self._w = dt_s / (dt_s + 1.0 / (2.0 * math.pi * cfg.sync_filter_hz))
+        w = self._w
+        p, q, r = s.p_rad_s, s.q_rad_s, s.r_rad_s
+        if not self._primed:
+            self._primed = True
+            self._pp, self._pq, self._pr = p, q, r
             self._ua, self._ue, self._ur = s.aileron_norm, s.elevator_norm, s.rudder_norm
-        pp, pq, pr = self._prev
-        self._pd += w * ((s.p_rad_s - pp) / dt_s - self._pd)
-        self._qd += w * ((s.q_rad_s - pq) / dt_s - self._qd)
-        self._rd += w * ((s.r_rad_s - pr) / dt_s - self._rd)
-        self._prev = (s.p_rad_s, s.q_rad_s, s.r_rad_s)
+        self._pd += w * ((p - self._pp) / dt_s - self._pd)
+        self._qd += w * ((q - self._pq) / dt_s - self._qd)
+        self._rd += w * ((r - self._pr) / dt_s - self._rd)
+        self._pp, self._pq, self._pr = p, q, r
         self._ua += w * (s.aileron_norm - self._ua)
         self._ue += w * (s.elevator_norm - self._ue)
         self._ur += w * (s.rudder_norm - self._ur)
 
-        b = self.model.effectiveness(s.alpha_rad, max(s.qbar_pa, 1000.0))
-        dv_p = cfg.k_p_1_s * (p_c - s.p_rad_s) - self._pd
-        dv_q = cfg.k_q_1_s * (q_c - s.q_rad_s) - self._qd
-        dv_r = cfg.k_r_1_s * (r_c - s.r_rad_s) - self._rd
-        det = b.p_a * b.r_r - b.p_r * b.r_a
-        d_ail = (b.r_r * dv_p - b.p_r * dv_r) / det
-        d_rud = (b.p_a * dv_r - b.r_a * dv_p) / det
-        d_ele = dv_q / b.q_e
+        qbar = s.qbar_pa
+        p_a, p_r, q_e, r_a, r_r = self.model.effectiveness(  # max(qbar, 1000), NaN as max
+            s.alpha_rad, 1000.0 if 1000.0 > qbar else qbar)
+        dv_p = cfg.k_p_1_s * (p_c - p) - self._pd
+        dv_q = cfg.k_q_1_s * (q_c - q) - self._qd
+        dv_r = cfg.k_r_1_s * (r_c - r) - self._rd
+        det = p_a * r_r - p_r * r_a
+        d_ail = (r_r * dv_p - p_r * dv_r) / det
+        d_rud = (p_a * dv_r - r_a * dv_p) / det
+        d_ele = dv_q / q_e
         d = self.model.data
         ail = d.aileron.to_norm(d.aileron.to_rad(self._ua) + d_ail)
         ele = d.elevator.to_norm(d.elevator.to_rad(self._ue) + d_ele)
