@@ -11,7 +11,7 @@ turn rate), which is how stale or delayed samples are used.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from typing import NamedTuple
 
 from mission.flightmech import wind_angles
 from mission.geodesy import GeoOrigin
@@ -19,9 +19,12 @@ from mission.geodesy import GeoOrigin
 G0 = 9.80665
 
 
-@dataclass(frozen=True)
-class AircraftState:
-    """One aircraft at simulation time ``t_s`` (local frame: x north, y east, h up; SI units)."""
+class AircraftState(NamedTuple):
+    """One aircraft at simulation time ``t_s`` (local frame: x north, y east, h up; SI units).
+
+    Immutable; a named tuple rather than a frozen dataclass because the GCS builds about ten
+    of them per guidance tick (3 us each as a frozen dataclass of 18 fields, 0.6 us as this).
+    """
 
     sysid: int
     t_s: float
@@ -115,8 +118,7 @@ class StateTracker:
             dy = -vg * (math.cos(chi) - math.cos(s.chi_rad)) / chi_dot
         else:
             dx, dy = s.vn_m_s * dt, s.ve_m_s * dt
-        # (built directly: dataclasses.replace costs twice as much, 6 us, and this runs for
-        # every aircraft at every guidance tick)
+        # (built directly, not with _replace: this runs for every aircraft at every tick)
         return AircraftState(s.sysid, t_s, s.x_m + dx, s.y_m + dy, s.h_m - s.vd_m_s * dt,
                              vg * math.cos(chi), vg * math.sin(chi), s.vd_m_s, s.roll_rad,
                              s.pitch_rad, s.yaw_rad + chi_dot * dt, s.speed_m_s, s.gamma_rad, chi,
