@@ -289,6 +289,17 @@ class _Best:
     ident: np.ndarray
 
 
+def _clip(x: np.ndarray, limit: float) -> np.ndarray:
+    """``np.clip(x, -limit, limit)``'s values without its Python-level wrapper."""
+    return np.minimum(np.maximum(x, -limit), limit)
+
+
+def _nan_as(x: np.ndarray, value: float) -> np.ndarray:
+    """``x`` with NaN replaced by ``value`` (np.nan_to_num for finite-or-NaN input, without its
+    Python-level overhead)."""
+    return np.where(np.isnan(x), value, x)
+
+
 def _side_sign(side: str) -> float:
     return 1.0 if side == "right" else -1.0
 
@@ -422,17 +433,16 @@ def lookahead_commands(cfg: ApfConfig, pos_m, vel_m_s, obstacles: ObstacleSet, *
     obs_best = _threats(cfg, path_pos, path_vel, t_hat, n_hat, side_n, obstacles, same=False)
     lateral, along = obs_best.lateral_m.copy(), obs_best.along_m.copy()
     tgo_min = la.min_time_to_go_s
-    speed = obs_best.along_m / np.maximum(np.nan_to_num(obs_best.t_star_s, nan=tgo_min), tgo_min)
+    speed = obs_best.along_m / np.maximum(_nan_as(obs_best.t_star_s, tgo_min), tgo_min)
     if include_aircraft and n_ac > 1:
         ac_obs = aircraft_obstacles(pos, vel, cfg.aircraft.min_separation_m, ident=np.arange(n_ac))
         ac_best = _threats(cfg, path_pos, path_vel, t_hat, n_hat, side_n, ac_obs,
                            same=path_pos_m is None and path_vel_m_s is None)
         lateral += ac_best.lateral_m
         along += ac_best.along_m
-        speed += ac_best.along_m / np.maximum(np.nan_to_num(ac_best.t_star_s, nan=tgo_min), tgo_min)
-    return AvoidanceCommand(np.clip(lateral, -lim.max_lateral_m, lim.max_lateral_m),
-                            np.clip(along, -lim.max_along_m, lim.max_along_m),
-                            np.clip(speed, -lim.max_speed_bias_m_s, lim.max_speed_bias_m_s),
+        speed += ac_best.along_m / np.maximum(_nan_as(ac_best.t_star_s, tgo_min), tgo_min)
+    return AvoidanceCommand(_clip(lateral, lim.max_lateral_m), _clip(along, lim.max_along_m),
+                            _clip(speed, lim.max_speed_bias_m_s),
                             obs_best.kind, obs_best.ident, obs_best.t_star_s, obs_best.rho_m)
 
 

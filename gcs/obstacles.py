@@ -112,7 +112,10 @@ def _make(x_m, y_m, *, kind: int, vx_m_s=0.0, vy_m_s=0.0, vh_m_s=0.0, bottom_m=-
     m = x.shape[0]
 
     def arr(v):
-        return np.broadcast_to(np.asarray(v, dtype=float), (m,)).copy()
+        a = np.asarray(v, dtype=float)
+        if a.ndim == 0:  # the usual scalar: np.full, not broadcast_to (5x its cost at this size)
+            return np.full(m, a)
+        return np.broadcast_to(a, (m,)).copy()
 
     idents = np.arange(m) if ident is None else np.asarray(ident, dtype=np.int64).reshape(m)
     return ObstacleSet(x, arr(y_m), arr(vx_m_s), arr(vy_m_s), arr(vh_m_s), arr(bottom_m),
