@@ -248,8 +248,7 @@ class GroundStation:
         ids = self.follower_ids
         n = len(ids)
         fs = [states[s] for s in ids]
-        ok = np.array([f is not None and not self.status[s].lost for s, f in zip(ids, fs)],
-                      dtype=bool)
+        ok = [f is not None and not self.status[s].lost for s, f in zip(ids, fs)]
         dx = [slots[s].dx_m for s in ids]
         dy = [slots[s].dy_m for s in ids]
         dh = [slots[s].dh_m for s in ids]
@@ -264,25 +263,28 @@ class GroundStation:
                 self._next_avoidance_s = t + 1.0 / self.cfg.avoidance_rate_hz - 1e-9
             b = self._bias
             course_bias, h_bias = b.leader_course_rad, b.leader_h_m
-            dx = (np.array(dx) + b.ddx_m).tolist()
-            dy = (np.array(dy) + b.ddy_m).tolist()
-            dh = (np.array(dh) + b.ddh_m).tolist()
+            dx = [a + d for a, d in zip(dx, b.ddx_m.tolist())]
+            dy = [a + d for a, d in zip(dy, b.ddy_m.tolist())]
+            dh = [a + d for a, d in zip(dh, b.ddh_m.tolist())]
         lead_cmd = self.leader.update(leader, self.period_s, course_bias, h_bias)
         self._send(self.leader_sysid, leader, lead_cmd, t)
         if n == 0 or self.holding:
             return
         E, rates, ff = self._error_rows(leader, fs, dx, dy, dh)
-        E[~ok] = np.nan  # lost followers: the controller leaves their rows alone
+        lost = [i for i, good in enumerate(ok) if not good]
+        if lost:
+            E[lost] = np.nan  # lost followers: the controller leaves their rows alone
         for i, s in enumerate(ids):
             if ok[i] and s not in self._engaged:
                 self._engage(i, s, fs[i], E, rates, ff)
-        out = self.controller.update(E, self.period_s, error_rates=rates, feedforward=ff)
+        out = self.controller.update(E, self.period_s, error_rates=rates,
+                                     feedforward=ff).tolist()
         self.last_errors = E
         for i, s in enumerate(ids):
             if not ok[i]:
                 continue
-            cmd = WindCommand(float(out[i, 0]), float(out[i, 2]), float(out[i, 1]))
-            self._send(s, fs[i], cmd, t)
+            alpha, thrust, bank = out[i]
+            self._send(s, fs[i], WindCommand(alpha, bank, thrust), t)
         if self.recorder is not None:
             self.recorder.record(t, states, E, ids, self.last_commands, fid)
 
