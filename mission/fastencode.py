@@ -73,18 +73,22 @@ def _getter(getter, keys: list) -> Callable:
     return get
 
 
-def _defaults(cls) -> tuple:
-    """The constructor's default per argument (extension fields have them; None: required)."""
+def _defaults(cls) -> tuple[tuple, int]:
+    """The constructor's default per argument (extension fields have them; None: required)
+    and how many arguments are required."""
     params = list(inspect.signature(cls.__init__).parameters.values())[1:]
-    return tuple(None if p.default is inspect.Parameter.empty else p.default for p in params)
+    required = sum(1 for p in params if p.default is inspect.Parameter.empty)
+    return tuple(None if p.default is inspect.Parameter.empty else p.default
+                 for p in params), required
 
 
 class _Spec:
-    __slots__ = ("pack", "values", "args", "defaults", "n_args", "extra", "id_lo", "id_hi")
+    __slots__ = ("pack", "values", "args", "defaults", "n_args", "n_required", "extra", "id_lo",
+                 "id_hi")
 
     def __init__(self, cls):
         names, spans, ctor = _layout(cls)
-        self.defaults = _defaults(cls)
+        self.defaults, self.n_required = _defaults(cls)
         self.n_args = len(self.defaults)
         self.pack = cls.unpacker.pack
         self.values = _flattener(_getter(operator.attrgetter, names), spans)  # from a message
@@ -133,6 +137,9 @@ def encode_args(cls, args: tuple, seq: int, src_system: int, src_component: int)
     """The frame of ``cls(*args)`` without building the message object (for periodic
     telemetry, where nobody keeps the object): the same bytes as :func:`encode`."""
     spec = _spec(cls)
-    if len(args) < spec.n_args:  # trailing (extension) arguments left to their defaults
-        args = tuple(args) + spec.defaults[len(args):]
+    if len(args) != spec.n_args:
+        if not spec.n_required <= len(args) <= spec.n_args:  # as the constructor would
+            raise TypeError(f"{cls.__name__} takes {spec.n_required} to {spec.n_args} "
+                            f"arguments, got {len(args)}")
+        args = tuple(args) + spec.defaults[len(args):]  # extension fields: their defaults
     return _frame(spec, spec.pack(*spec.args(args)), seq, src_system, src_component)[0]

@@ -86,3 +86,13 @@ def test_send_args_sends_what_send_sends():
         a.send_args(cls, *args)
         b.send(cls(*args))
     assert out_a == out_b
+
+
+def test_encode_args_refuses_what_the_constructor_refuses():
+    args = (1, 0.1, 0.2, 0.3, 0.0, 0.0, 0.0)
+    with pytest.raises(TypeError):
+        mavlink2.MAVLink_attitude_message(*args, 5)
+    with pytest.raises(TypeError):
+        encode_args(mavlink2.MAVLink_attitude_message, args + (5,), 0, 1, 1)
+    with pytest.raises(TypeError):  # a required argument missing: struct cannot pack None
+        encode_args(mavlink2.MAVLink_attitude_message, args[:3], 0, 1, 1)
