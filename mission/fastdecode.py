@@ -56,20 +56,24 @@ def _field_getter(cls) -> Callable[[tuple], list]:
                 out[i] = out[i].rstrip(b"\x00")
             return out
         return plain
-    spans = []
-    for order in orders:
+    # per declared field: where it starts in the wire tuple and how it is made; char arrays
+    # unpack as one bytes value (length 1 in ``lengths``)
+    plan = []
+    for i, order in enumerate(orders):
         n = lengths[order]
         tip = sum(lengths[:order])
-        spans.append((tip, n))
+        kind = "char" if cls.fieldtypes[i] == "char" else ("array" if n > 1 else "scalar")
+        plan.append((tip, n, kind))
 
     def arrays(t: tuple) -> list:
         out = []
-        for tip, n in spans:
-            v = t[tip]
-            if n == 1 or isinstance(v, bytes):
-                out.append(v.rstrip(b"\x00") if isinstance(v, bytes) else v)
-            else:
+        for tip, n, kind in plan:
+            if kind == "scalar":
+                out.append(t[tip])
+            elif kind == "array":
                 out.append(list(t[tip:tip + n]))
+            else:
+                out.append(t[tip].rstrip(b"\x00"))
         return out
     return arrays
 

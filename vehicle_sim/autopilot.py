@@ -10,6 +10,7 @@ from __future__ import annotations
 import enum
 import math
 from dataclasses import dataclass
+from typing import NamedTuple
 
 from mission.encoding import RouteWaypoint
 
@@ -33,9 +34,9 @@ class Mode(enum.IntEnum):
     GUIDED = 15
 
 
-@dataclass(frozen=True)
-class AttitudeTarget:
-    """A validated GUIDED setpoint: roll/pitch (rad), thrust 0..1, optional rate feed-forward."""
+class AttitudeTarget(NamedTuple):
+    """A validated GUIDED setpoint: roll/pitch (rad), thrust 0..1, optional rate feed-forward.
+    (Immutable; a named tuple because one is built per setpoint, 50 a second.)"""
 
     roll_rad: float
     pitch_rad: float
