@@ -299,5 +299,7 @@ def run(args) -> int:
     vr, vs = res["vehicle_realtime"], res["vehicle_speedup_20"]
     print(f"one vehicle process at real time: {vr['cpu_pct_of_core']} % of a core (target <= 15);"
           f" at --speedup 20: x{vs['sim_per_wall']} sim/wall, {vs['cpu_pct_of_core']} % of a core")
-    print(f"UDP: most aircraft in real time: {res['udp_realtime_max_aircraft']} (target >= 20)")
+    udp = res["udp_realtime_max_aircraft"]
+    print(f"UDP: most aircraft in real time: {'skipped (--quick)' if udp is None else udp}"
+          " (target >= 20)")
     return 0
