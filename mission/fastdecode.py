@@ -15,6 +15,7 @@ semantics. The CRC is fastcrc's (pymavlink uses the same library when installed)
 
 from __future__ import annotations
 
+import operator
 import os
 import struct
 from typing import Callable
@@ -49,9 +50,12 @@ def _field_getter(cls) -> Callable[[tuple], list]:
     if sum(lengths) == len(lengths):
         # which declared fields are char arrays is fixed per class: found once, not per frame
         chars = tuple(i for i, ftype in enumerate(cls.fieldtypes) if ftype == "char")
+        pick = operator.itemgetter(*orders) if len(orders) > 1 else (lambda t: (t[orders[0]],))
+        if not chars:
+            return pick
 
         def plain(t: tuple) -> list:
-            out = [t[o] for o in orders]
+            out = list(pick(t))
             for i in chars:
                 out[i] = out[i].rstrip(b"\x00")
             return out
@@ -103,7 +107,7 @@ def decode_datagram(data: bytes) -> list | None:
             return None
         _, mlen, incompat, compat, seq, src_sys, src_comp, id_lo, id_hi = _HDR.unpack_from(data, i)
         msgid = id_lo | (id_hi << 16)
-        spec = _spec(msgid)
+        spec = _SPECS.get(msgid) or _spec(msgid)
         if spec is None:
             return None
         crc = data[end - 2] | (data[end - 1] << 8)
