@@ -1,6 +1,10 @@
 """Random, well-typed instances of any message class of the dialect (codec tests)."""
 
+import os
 import random
+
+os.environ.setdefault("MAVLINK20", "1")
+from pymavlink.dialects.v20 import ardupilotmega as mavlink2  # noqa: E402
 
 
 _RANGES = {"int8_t": (-128, 127), "uint8_t": (0, 255), "int16_t": (-32768, 32767),
@@ -30,3 +34,11 @@ def random_args(cls, r: random.Random) -> list:
             gen = lambda lo=lo, hi=hi: r.choice([0, r.randint(lo, hi)])  # noqa: E731
         args.append([gen() for _ in range(n)] if n else gen())
     return args
+
+
+def every_message_type(seed: int):
+    """(the generator, a packer with a random sysid/compid, [(class, random instance) for every
+    message type of the dialect, in id order]), all drawn from ``random.Random(seed)``."""
+    r = random.Random(seed)
+    mav = mavlink2.MAVLink(None, r.randrange(1, 255), r.randrange(0, 255))
+    return r, mav, [(cls, random_message(cls, r)) for _, cls in sorted(mavlink2.mavlink_map.items())]

@@ -10,7 +10,7 @@ from pymavlink.dialects.v20 import ardupilotmega as mavlink2  # noqa: E402
 
 from mission.fastdecode import decode_datagram  # noqa: E402
 from mission.framing import Framing  # noqa: E402
-from tests.mavlink_random import random_message  # noqa: E402
+from tests.mavlink_random import every_message_type, random_message  # noqa: E402
 
 def reference(data: bytes) -> list:
     p = mavlink2.MAVLink(None, 250, 1)
@@ -25,10 +25,8 @@ def same(a, b) -> bool:
 
 @pytest.mark.parametrize("seed", range(3))
 def test_every_message_type_decodes_like_pymavlink(seed):
-    r = random.Random(seed)
-    mav = mavlink2.MAVLink(None, r.randrange(1, 255), r.randrange(0, 255))
-    for msgid, cls in sorted(mavlink2.mavlink_map.items()):
-        msg = random_message(cls, r)
+    _r, mav, messages = every_message_type(seed)
+    for cls, msg in messages:
         data = bytes(msg.pack(mav))
         mav.seq = (mav.seq + 1) % 256
         got, ref = decode_datagram(data), reference(data)

@@ -11,15 +11,13 @@ from pymavlink.dialects.v20 import ardupilotmega as mavlink2  # noqa: E402
 
 from mission.fastencode import encode, encode_args  # noqa: E402
 from mission.framing import Framing  # noqa: E402
-from tests.mavlink_random import random_args, random_message  # noqa: E402
+from tests.mavlink_random import every_message_type, random_args, random_message  # noqa: E402
 
 
 @pytest.mark.parametrize("seed", range(3))
 def test_every_message_type_encodes_like_pymavlink(seed):
-    r = random.Random(seed)
-    mav = mavlink2.MAVLink(None, r.randrange(1, 255), r.randrange(0, 255))
-    for _msgid, cls in sorted(mavlink2.mavlink_map.items()):
-        msg = random_message(cls, r)
+    r, mav, messages = every_message_type(seed)
+    for cls, msg in messages:
         twin = random_message(cls, random.Random(0))  # same type, other values: state is per call
         encode(twin, 0, 1, 1)
         seq = r.randrange(256)

@@ -206,23 +206,14 @@ def bench_sim(duration_s: float, runs: int = 2) -> dict:
     (vehicles: plant, NDI, telemetry, setpoint parsing; GCS: telemetry parsing, guidance,
     controllers, APF, setpoints), and the ceiling: the five JSBSim f15s alone, stepped in
     lockstep at 120 Hz with nothing else running."""
-    from gcs.avoidance import make_avoidance
-    from gcs.config import load_gcs_config
-    from gcs.controllers import make_controller
-    from gcs.recorder import Recorder
-    from mission.scenario import load_scenario
-    from tools.sim import build_world, fly
+    from tools.sim import fly
+    from tools.sim_cli import make_world
     from vehicle_sim.plant import F15Plant
 
-    path = "config/missions/paper_wedge.yaml"
     best = None
     for _ in range(runs):
-        sc = load_scenario(path)
-        cfg = load_gcs_config()
-        rec = Recorder(tuple(sorted(a.sysid for a in sc.aircraft)), sc.leader().sysid)
         t0 = time.perf_counter()
-        w = build_world(path, 0, lambda n: make_controller("affc", n), cfg, rec)
-        w.station.avoidance = make_avoidance(sc.guidance.apf_mode, w.station.knowledge, cfg)
+        w, _recorder = make_world("config/missions/paper_wedge.yaml", "affc")
         startup_s = time.perf_counter() - t0
         sim0, t1 = w.t_s, time.perf_counter()
         fly(w, duration_s)
@@ -242,7 +233,7 @@ def bench_sim(duration_s: float, runs: int = 2) -> dict:
         for fdm in fdms:
             fdm.run()
     jsbsim_ms = (time.perf_counter() - t0) / (steps / F15Plant.RATE_HZ) * 1e3
-    per = 1e3 / sim  # ms of wall time per simulated second, per second of wall measured
+    per = 1e3 / sim  # wall seconds -> wall ms per simulated second
     return {"sim_realtime_factor": round(factor, 2), "sim_seconds": round(sim, 2),
             "sim_startup_s": round(startup_s, 2),
             "sim_ms_per_sim_s": {"total": round(wall * per, 2), "vehicles": round(veh_s * per, 2),

@@ -48,6 +48,24 @@ def add_parser(sub) -> argparse.ArgumentParser:
     return p
 
 
+def make_world(scenario_path: str, controller: str | None = None, apf: str | None = None,
+               seed: int = 0, link_profile=None, settings=None):
+    """The lockstep world of a scenario, its GCS flying ``controller`` with the ``apf`` mode
+    (defaults: the scenario's), and the recorder its GCS feeds; arguments as :func:`simulate`."""
+    scenario = load_scenario(scenario_path)
+    kind = controller or scenario.guidance.controller
+    mode = apf or scenario.guidance.apf_mode
+    cfg = load_gcs_config()
+    recorder = Recorder(tuple(sorted(a.sysid for a in scenario.aircraft)), scenario.leader().sysid)
+    profiles = link_profile or scenario.links  # a LinkProfiles, a profile file/name, or None
+    if isinstance(profiles, (str, Path)):
+        profiles = load_link_profiles(profiles)
+    world = build_world(scenario_path, seed, lambda n: make_controller(kind, n), cfg, recorder,
+                        None, profiles, settings)
+    world.station.avoidance = make_avoidance(mode, world.station.knowledge, cfg)
+    return world, recorder
+
+
 def simulate(scenario_path: str, controller: str | None = None, apf: str | None = None,
              seed: int = 0, out_dir: Path | None = None, duration_s: float | None = None,
              progress=None, report: bool = False, link_profile=None, settings=None) -> dict:
@@ -60,16 +78,8 @@ def simulate(scenario_path: str, controller: str | None = None, apf: str | None 
     """
     scenario = load_scenario(scenario_path)
     kind = controller or scenario.guidance.controller
-    mode = apf or scenario.guidance.apf_mode
-    cfg = load_gcs_config()
-    recorder = Recorder(tuple(sorted(a.sysid for a in scenario.aircraft)), scenario.leader().sysid)
     wall0 = time.perf_counter()
-    profiles = link_profile or scenario.links  # a LinkProfiles, a profile file/name, or None
-    if isinstance(profiles, (str, Path)):
-        profiles = load_link_profiles(profiles)
-    world = build_world(scenario_path, seed, lambda n: make_controller(kind, n), cfg, recorder,
-                        None, profiles, settings)
-    world.station.avoidance = make_avoidance(mode, world.station.knowledge, cfg)
+    world, recorder = make_world(scenario_path, kind, apf, seed, link_profile, settings)
     tlog = None
     if out_dir is not None:
         out_dir.mkdir(parents=True, exist_ok=True)
