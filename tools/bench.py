@@ -215,11 +215,14 @@ def bench_sim(duration_s: float, runs: int = 2) -> dict:
         t0 = time.perf_counter()
         w, _recorder = make_world("config/missions/paper_wedge.yaml", "affc")
         startup_s = time.perf_counter() - t0
+        # the start-up steps the world too (mission upload): count only the flight loop's share
+        veh0, gcs0 = w.vehicles_wall_s, w.gcs_wall_s
         sim0, t1 = w.t_s, time.perf_counter()
         fly(w, duration_s)
         wall, sim = time.perf_counter() - t1, w.t_s - sim0
         if best is None or sim / wall > best[0]:
-            best = (sim / wall, sim, wall, w.vehicles_wall_s, w.gcs_wall_s, startup_s)
+            best = (sim / wall, sim, wall, w.vehicles_wall_s - veh0, w.gcs_wall_s - gcs0,
+                    startup_s)
             plants = [(v.plant.init, v.plant.atmosphere, v.plant.seed) for v in w.vehicles.values()]
     factor, sim, wall, veh_s, gcs_s, startup_s = best
     fdms = []
