@@ -64,6 +64,7 @@ from typing import Literal
 
 import numpy as np
 
+from gcs.arrayops import clip
 from gcs.obstacles import (KIND_AIRCRAFT, KIND_MOVING, ObstacleSet, aircraft_obstacles,
                            angle_from, closest_approach, moving_obstacles, pairs_within,
                            static_obstacles, surface_distance, track_axes)
@@ -289,11 +290,6 @@ class _Best:
     ident: np.ndarray
 
 
-def _clip(x: np.ndarray, limit: float) -> np.ndarray:
-    """``np.clip(x, -limit, limit)``'s values without its Python-level wrapper."""
-    return np.minimum(np.maximum(x, -limit), limit)
-
-
 def _nan_as(x: np.ndarray, value: float) -> np.ndarray:
     """``x`` with NaN replaced by ``value`` (np.nan_to_num for finite-or-NaN input, without its
     Python-level overhead)."""
@@ -441,8 +437,9 @@ def lookahead_commands(cfg: ApfConfig, pos_m, vel_m_s, obstacles: ObstacleSet, *
         lateral += ac_best.lateral_m
         along += ac_best.along_m
         speed += ac_best.along_m / np.maximum(_nan_as(ac_best.t_star_s, tgo_min), tgo_min)
-    return AvoidanceCommand(_clip(lateral, lim.max_lateral_m), _clip(along, lim.max_along_m),
-                            _clip(speed, lim.max_speed_bias_m_s),
+    return AvoidanceCommand(clip(lateral, -lim.max_lateral_m, lim.max_lateral_m),
+                            clip(along, -lim.max_along_m, lim.max_along_m),
+                            clip(speed, -lim.max_speed_bias_m_s, lim.max_speed_bias_m_s),
                             obs_best.kind, obs_best.ident, obs_best.t_star_s, obs_best.rho_m)
 
 

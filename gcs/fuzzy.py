@@ -35,6 +35,7 @@ import skfuzzy
 
 from mission.configio import config_path, load_yaml, rng
 
+from .arrayops import clip
 from .table_cache import cached_values
 
 TABLE1_PATH = config_path("fuzzy", "table1_pid_gains.yaml")
@@ -205,11 +206,10 @@ class FuzzyTable:
         if has_bad:
             e = np.where(bad, 0.0, e)
             ec = np.where(bad, 0.0, ec)
-        # (minimum(maximum()) is np.clip without its Python-level wrapper: same values)
         e0, e1 = self.e_range
         c0, c1 = self.ec_range
-        fe = (np.minimum(np.maximum(e, e0), e1) - e0) * self._inv_he
-        fc = (np.minimum(np.maximum(ec, c0), c1) - c0) * self._inv_hec
+        fe = (clip(e, e0, e1) - e0) * self._inv_he
+        fc = (clip(ec, c0, c1) - c0) * self._inv_hec
         i = np.minimum(fe.astype(np.intp), self._ge - 2)
         j = np.minimum(fc.astype(np.intp), self._gec - 2)
         te = (fe - i)[..., None]

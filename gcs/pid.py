@@ -35,6 +35,8 @@ import numpy as np
 
 from mission.configio import rng
 
+from .arrayops import clip
+
 
 @dataclass(frozen=True, kw_only=True)
 class PIDChannelConfig:
@@ -145,9 +147,7 @@ class PIDBank:
         if not dt_s > 0.0:
             raise ValueError("dt_s must be > 0")
         self._constants(dt_s)
-        # (minimum(maximum()) is np.clip without its Python-level wrapper: the same values)
-        raw = np.minimum(np.maximum((e - self.e_prev) / dt_s, self._neg_rate_limit),
-                         self.rate_limit)
+        raw = clip((e - self.e_prev) / dt_s, self._neg_rate_limit, self.rate_limit)
         if self.primed.all():  # the usual case: no row restarts
             self.ec_filt = self.ec_filt + self._alpha * (raw - self.ec_filt)
         else:
@@ -159,8 +159,7 @@ class PIDBank:
         ec = self.ec_filt
         if error_rates is not None:
             r = np.asarray(error_rates, dtype=np.float64)
-            ec = np.where(np.isfinite(r), np.minimum(np.maximum(r, self._neg_rate_limit),
-                                                     self.rate_limit), ec)
+            ec = np.where(np.isfinite(r), clip(r, self._neg_rate_limit, self.rate_limit), ec)
         return ec
 
     def _constants(self, dt_s: float) -> None:
@@ -188,9 +187,9 @@ class PIDBank:
         """Outputs (n, k) for errors ``e`` and rates ``ec``; then integrate (anti-windup)."""
         self._constants(dt_s)
         ch_raw = self.channel_raw(e, ec, kp, kd)
-        ch = np.minimum(np.maximum(ch_raw, self.ch_min), self.ch_max)   # np.clip's values
+        ch = clip(ch_raw, self.ch_min, self.ch_max)
         out_raw = bias + ch @ self._sum
-        out = np.minimum(np.maximum(out_raw, self.out_min), self.out_max)
+        out = clip(out_raw, self.out_min, self.out_max)
         d_i = ki * e * dt_s
         hi = (ch_raw >= self.ch_max) | (out_raw >= self.out_max)[:, self.out_index]
         lo = (ch_raw <= self.ch_min) | (out_raw <= self.out_min)[:, self.out_index]

@@ -43,6 +43,15 @@ class _Spec:
         self.fields = _field_getter(cls)
 
 
+def tuple_getter(getter: Callable, keys) -> Callable:
+    """``getter(*keys)`` (operator.itemgetter / attrgetter) that always returns a tuple, also
+    for a single key (where the operator module returns the bare value)."""
+    get = getter(*keys)
+    if len(keys) == 1:
+        return lambda x: (get(x),)
+    return get
+
+
 def _field_getter(cls) -> Callable[[tuple], list]:
     """The constructor arguments from the unpacked wire tuple, as ``MAVLink.decode`` makes
     them (wire order -> declaration order, arrays as lists, char arrays NUL-trimmed)."""
@@ -50,7 +59,7 @@ def _field_getter(cls) -> Callable[[tuple], list]:
     if sum(lengths) == len(lengths):
         # which declared fields are char arrays is fixed per class: found once, not per frame
         chars = tuple(i for i, ftype in enumerate(cls.fieldtypes) if ftype == "char")
-        pick = operator.itemgetter(*orders) if len(orders) > 1 else (lambda t: (t[orders[0]],))
+        pick = tuple_getter(operator.itemgetter, orders)
         if not chars:
             return pick
 

@@ -24,6 +24,8 @@ from typing import Callable
 
 from fastcrc import crc16
 
+from .fastdecode import tuple_getter
+
 os.environ.setdefault("MAVLINK20", "1")
 from pymavlink.dialects.v20 import ardupilotmega as mavlink2  # noqa: E402
 
@@ -66,13 +68,6 @@ def _flattener(get: Callable, spans: list[int]) -> Callable[[object], tuple]:
     return expand
 
 
-def _getter(getter, keys: list) -> Callable:
-    get = getter(*keys)
-    if len(keys) == 1:  # attrgetter / itemgetter of one key gives the value, not a tuple
-        return lambda x: (get(x),)
-    return get
-
-
 def _defaults(cls) -> tuple[tuple, int]:
     """The constructor's default per argument (extension fields have them; None: required)
     and how many arguments are required."""
@@ -91,8 +86,9 @@ class _Spec:
         self.defaults, self.n_required = _defaults(cls)
         self.n_args = len(self.defaults)
         self.pack = cls.unpacker.pack
-        self.values = _flattener(_getter(operator.attrgetter, names), spans)  # from a message
-        self.args = _flattener(_getter(operator.itemgetter, ctor), spans)      # from its arguments
+        # the packed values from a message object / from its constructor arguments
+        self.values = _flattener(tuple_getter(operator.attrgetter, names), spans)
+        self.args = _flattener(tuple_getter(operator.itemgetter, ctor), spans)
         self.extra = bytes((cls.crc_extra,))
         self.id_lo, self.id_hi = cls.id & 0xFFFF, cls.id >> 16
 

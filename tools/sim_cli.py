@@ -76,10 +76,10 @@ def simulate(scenario_path: str, controller: str | None = None, apf: str | None 
     vehicles' :class:`vehicle_sim.config.VehicleSettings` (e.g. NDI model mismatch); default
     the project's config/.
     """
-    scenario = load_scenario(scenario_path)
-    kind = controller or scenario.guidance.controller
     wall0 = time.perf_counter()
-    world, recorder = make_world(scenario_path, kind, apf, seed, link_profile, settings)
+    world, recorder = make_world(scenario_path, controller, apf, seed, link_profile, settings)
+    scenario = world.scenario
+    kind = controller or scenario.guidance.controller
     tlog = None
     if out_dir is not None:
         out_dir.mkdir(parents=True, exist_ok=True)
