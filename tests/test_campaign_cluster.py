@@ -85,12 +85,15 @@ def test_worker_killed_midway_all_runs_complete_and_resume(cluster, tmp_path):
         if not killed and {r["worker"] for r in read_rows(out)} >= {"wA", "wB"}:
             from distributed import Client
 
-            time.sleep(0.5)
             with Client(addr, timeout="30s") as spy:
                 info = spy.scheduler_info()["workers"]
                 a_addr = next(a for a, w in info.items() if w["name"] == "wA")
-                killed["in_flight"] = [k.removeprefix("formation-run-")
-                                       for k in spy.processing()[a_addr]]
+                # the scheduler hands wA its next run as wA reports its last: ask until it
+                # shows (each ask is a round trip to the scheduler; bounded)
+                end = time.monotonic() + 10.0
+                while not (keys := spy.processing()[a_addr]) and time.monotonic() < end:
+                    pass
+                killed["in_flight"] = [k.removeprefix("formation-run-") for k in keys]
             os.kill(procs["wA"].pid, signal.SIGKILL)
             killed["t"] = time.monotonic()
             killed["rows_before"] = len(read_rows(out))

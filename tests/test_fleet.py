@@ -2,8 +2,8 @@
 
 import os
 import signal
+import select
 import subprocess
-import time
 
 import pytest
 
@@ -21,6 +21,19 @@ def _alive(pid: int) -> bool:
             return f.read().split()[2] != "Z"
     except FileNotFoundError:
         return False
+
+
+def _wait_exit(pid: int, timeout_s: float) -> None:
+    """Block until process ``pid`` (not our child) has exited, or ``timeout_s``: a pidfd
+    becomes readable at the exit, so nothing polls."""
+    try:
+        fd = os.pidfd_open(pid)
+    except ProcessLookupError:
+        return  # already gone
+    try:
+        select.select([fd], [], [], timeout_s)
+    finally:
+        os.close(fd)
 
 
 @pytest.mark.udp
@@ -41,7 +54,8 @@ def test_fleet_starts_every_aircraft_and_stops_them_all():
         proc.send_signal(signal.SIGTERM)
         assert proc.wait(timeout=15) == 0
         assert "fleet stopped" in proc.stdout.read()
-        time.sleep(0.2)
+        for pid in pids:
+            _wait_exit(pid, 5.0)
         assert not any(_alive(pid) for pid in pids)
     finally:
         if proc.poll() is None:

@@ -1,11 +1,12 @@
 """A flood at the GCS (issue 7): 100,000 datagrams per second into its links while it flies.
 
-The lockstep world (three in-process vehicles, BytesLinks, the real GroundStation) is paced to
-wall clock; every 20 ms each link gets its share of a 100,000/s flood of fuzzed frames (bad
-CRC, truncated, unknown ids, other systems' messages...) before the station polls. Links
-parse at most MAX_POLL datagrams per poll and the inbox keeps at most MAX_QUEUE (dropping the
-oldest); memory stays within 30 MB and guidance keeps 50 Hz of simulation time. The wall-clock
-rate is printed (a performance figure, not asserted on a loaded machine).
+The lockstep world (three in-process vehicles, BytesLinks, the real GroundStation): every
+20 ms of simulation time each link gets its share of a 100,000 per (simulated) second flood of
+fuzzed frames (bad CRC, truncated, unknown ids, other systems' messages...) before the station
+polls. Links parse at most MAX_POLL datagrams per poll and the inbox keeps at most MAX_QUEUE
+(dropping the oldest); memory stays within 30 MB and guidance keeps 50 Hz of simulation time.
+No wall clock paces it (the same frames and ticks on any machine); the wall-clock rate the
+loop reached is printed (a performance figure, not asserted).
 """
 
 from __future__ import annotations
@@ -39,15 +40,14 @@ def test_gcs_keeps_50_hz_and_bounded_memory_under_flood():
     ticks0, t_sim0 = w.station.ticks, w.t_s
     wall0 = time.monotonic()
     fed = k = 0
-    while (elapsed := time.monotonic() - wall0) < DURATION_S:
+    for slot in range(round(DURATION_S / 0.02)):
         for i in range(per_slot):  # this 20 ms slot's share of the flood
             links[i % len(links)].feed(junk[k % len(junk)])
             k += 1
         fed += per_slot
-        while w.t_s - t_sim0 < elapsed:  # vehicles and the station catch up with wall time
+        slot_end_s = t_sim0 + 0.02 * (slot + 1)
+        while w.t_s < slot_end_s - 1e-9:  # vehicles and the station fly the slot
             w.step()
-        slot_end = wall0 + 0.02 * (int(elapsed / 0.02) + 1)
-        time.sleep(max(0.0, slot_end - time.monotonic()))
     wall = time.monotonic() - wall0
     rss1 = rss_kb(os.getpid())
     ticks = w.station.ticks - ticks0
@@ -56,10 +56,10 @@ def test_gcs_keeps_50_hz_and_bounded_memory_under_flood():
     print(f"GCS flood: {fed} frames in {wall:.2f} s ({fed / wall:.0f}/s), {ticks} guidance ticks "
           f"= {rate:.1f} Hz of wall time, sim {w.t_s - t_sim0:.2f} s; inbox drops {dropped}; "
           f"RSS {rss0} -> {rss1} kB")
-    # Bounds, whatever the machine's load: queues capped, memory flat, guidance still ticking
-    # at 50 Hz of simulation time with finite errors. The wall-clock rate (49.7 Hz at the full
-    # 100,000/s on an idle machine) is a performance figure, printed above, not asserted: on a
-    # loaded 2-core CI machine the generator itself may not reach 100,000/s.
+    # Bounds: queues capped, memory flat, guidance still ticking at 50 Hz of simulation time
+    # with finite errors. The wall-clock rates printed above (frames and ticks per wall second:
+    # is the loop faster than real time under this flood?) are performance figures, not
+    # asserted.
     sim_s = w.t_s - t_sim0
     assert abs(ticks / sim_s - 50.0) <= 2.5
     assert all(len(link._inbox) <= MAX_QUEUE for link in links)

@@ -59,7 +59,7 @@ def test_flood_100k_per_second_memory_bounded(tmp_path):
     datagrams = _flood_datagrams()
     with vehicle_process(1) as (proc, port):
         conn = connect(port)
-        time.sleep(1.0)
+        wait_for(conn, "HEARTBEAT", lambda m: m.get_srcSystem() == 1, 5.0)  # settled: a second on
         rss0 = rss_kb(proc.pid)
         sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
         sent, t0 = 0, time.monotonic()

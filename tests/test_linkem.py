@@ -102,6 +102,21 @@ class Client:
                 t_next += batch_s
             self.sock.sendto(PING.pack(b"L", i, 0.0), self.to)
 
+    def barrier(self, attempts: int = 10, timeout_s: float = 1.0) -> None:
+        """Return once a ping sent now has come back. The proxy keeps order (no jitter, no
+        reordering set) and the echo vehicle reads its socket in order, so everything sent
+        before the ping has then arrived. A ping lost either way is sent again."""
+        for _ in range(attempts):
+            self.seq += 1
+            self.sock.sendto(PING.pack(b"P", self.seq, 0.0), self.to)
+            end = time.perf_counter() + timeout_s
+            while (wait := end - time.perf_counter()) > 0 and select.select(
+                    [self.sock], [], [], wait)[0]:
+                kind, seq, _ = PING.unpack(self.sock.recv(2048))
+                if kind == b"P" and seq == self.seq:
+                    return
+        raise AssertionError(f"no ping came back through linkem in {attempts} tries")
+
     def close(self):
         self.sock.close()
         self.ctl.close()
@@ -144,7 +159,7 @@ def test_linkem_delay_loss_and_control_measured_from_outside():
 
         before = client.control("stats")["up"]
         client.blast(10_000)
-        time.sleep(0.3)
+        client.barrier()  # every datagram of the blast has arrived or been dropped
         after = client.control("stats")["up"]
         arrived = len(vehicle.loss_seqs)
         loss = 1.0 - arrived / 10_000

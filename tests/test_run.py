@@ -14,6 +14,16 @@ pytestmark = pytest.mark.udp
 ENV = {**os.environ, "PYTHONPATH": str(ROOT)}
 
 
+# vehicle 3 is killed at the first GCS progress line (one per 5 s of wall time: ~15 s of
+# flight at --speedup 3) at or after this simulated time
+KILL_AT_S = 9.0
+
+
+def _flight_s(progress_line: str) -> float:
+    """The simulated time of a GCS progress line ("gcs: t=   12.3 s  max offset ...")."""
+    return float(progress_line.split("=", 1)[1].split()[0])
+
+
 def test_run_survives_a_killed_vehicle_and_writes_its_folder(tmp_path):
     out = tmp_path / "run"
     proc = subprocess.Popen(formation_cmd("run", "config/missions/quick_trio.yaml", "--speedup", "3",
@@ -28,8 +38,7 @@ def test_run_survives_a_killed_vehicle_and_writes_its_folder(tmp_path):
             if not line:
                 break
             lines.append(line)
-            if line.startswith("gcs: flying") and not killed:
-                time.sleep(3.0)
+            if line.startswith("gcs: t=") and not killed and _flight_s(line) >= KILL_AT_S:
                 subprocess.run(["pkill", "-f", "vehicle --sysid 3 "], check=False)
                 killed = True
         proc.wait(timeout=30)

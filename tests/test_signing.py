@@ -337,14 +337,16 @@ def _wpl(path) -> None:
                     "2\t0\t3\t16\t0\t500\t0\t0\t31.25\t121.55\t3000\t1\n")
 
 
-def _stats(path) -> dict:
+def _stats(path, obs) -> dict:
+    """The vehicle's stats file (written atomically each second; absent before the first
+    write): between tries, wait for the vehicle's next heartbeat, not a fixed time."""
     import json
 
-    for _ in range(50):
+    for _ in range(10):
         try:
             return json.loads(path.read_text())
         except (OSError, ValueError):
-            time.sleep(0.1)
+            obs.wait("HEARTBEAT", timeout_s=1.5)
     raise AssertionError(f"no stats in {path}")
 
 
@@ -376,7 +378,7 @@ def _mavproxy_session(signing_vehicle, passphrase: str | None, tag: str):
     _wpl(wpl)
     workdir = work / tag
     workdir.mkdir()
-    before = _stats(stats)
+    before = _stats(stats, obs)
     mp = MavproxySession(f"udpout:127.0.0.1:{port}", workdir).start()
     seen = {}
     try:
@@ -398,7 +400,7 @@ def _mavproxy_session(signing_vehicle, passphrase: str | None, tag: str):
         obs.idle(1.2)  # one stats period
     finally:
         mp.stop()
-    return seen, before, _stats(stats), mp.transcript
+    return seen, before, _stats(stats, obs), mp.transcript
 
 
 @pytest.mark.udp
