@@ -241,3 +241,16 @@ def test_timesync_is_answered_with_sim_time():
     ls.send(M.MAVLink_timesync_message(0, 123456789))
     reply = ls.client.of_type("TIMESYNC")[-1]
     assert reply.ts1 == 123456789 and abs(reply.tc1 * 1e-9 - ls.t) < 0.01
+
+
+def test_timesync_answers_with_the_runners_clock_between_steps():
+    """Over UDP the real-time runner sets ``clock_s`` (the simulation clock between plant
+    steps): TIMESYNC answers with it, not with the last step's time, and never before that."""
+    ls = Lockstep()
+    ls.run(2.0)
+    v = ls.vehicle
+    for ahead_s, expect_s in ((0.005, v.t_s + 0.005), (-0.005, v.t_s)):
+        v.clock_s = lambda a=ahead_s: v.t_s + a
+        ls.send(M.MAVLink_timesync_message(0, 1000 + len(ls.client.of_type("TIMESYNC"))))
+        reply = ls.client.of_type("TIMESYNC")[-1]
+        assert reply.tc1 == max(1, int(expect_s * 1e9))

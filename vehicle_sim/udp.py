@@ -127,11 +127,21 @@ class UdpTransport:
 def run_realtime(vehicle, transport: UdpTransport, speedup: float,
                  should_stop: Callable[[], bool], duration_s: float | None = None,
                  on_tick: Callable[[RunStats], None] | None = None) -> RunStats:
-    """Step ``vehicle`` at ``speedup`` x real time, feeding it datagrams, until told to stop."""
+    """Step ``vehicle`` at ``speedup`` x real time, feeding it datagrams, until told to stop.
+
+    The simulation clock runs continuously with wall time (``target``); a plant step for time
+    T is taken once the clock has reached T, never before, so every sample leaves at or after
+    its own time stamp (a GCS that maps time stamps onto its clock never receives a state from
+    its future). ``vehicle.clock_s`` is set to that continuous clock: TIMESYNC answers with it,
+    as ArduPilot answers with its microsecond clock, not with the last step's time (which lags
+    it by up to one 1/120 s step and would put a step's worth of noise in the GCS's clock
+    offset).
+    """
     stats = RunStats()
     dt = vehicle.plant.dt_s
     wall0 = time.monotonic()
     sim0 = vehicle.t_s
+    vehicle.clock_s = lambda: sim0 + (time.monotonic() - wall0) * speedup
     next_tick = wall0 + 1.0
     while not should_stop():
         now = time.monotonic()
@@ -139,7 +149,7 @@ def run_realtime(vehicle, transport: UdpTransport, speedup: float,
         if duration_s is not None and vehicle.t_s - sim0 >= duration_s:
             break
         n = 0
-        while vehicle.t_s + 0.5 * dt < target and n < MAX_CATCHUP_STEPS:
+        while vehicle.t_s + dt <= target and n < MAX_CATCHUP_STEPS:
             vehicle.step()
             n += 1
         stats.steps += n

@@ -74,6 +74,9 @@ class Vehicle:
         self.spec = spec
         self.settings = settings
         self.sysid = spec.sysid
+        # the simulation clock between plant steps (s): set by a real-time runner
+        # (vehicle_sim.udp.run_realtime); None in lockstep, where time is the last step's
+        self.clock_s: Callable[[], float] | None = None
         # signing (docs/security.md): with a key, everything sent is signed and everything but
         # HEARTBEAT / ADSB_VEHICLE / RADIO_STATUS must be signed with it (Framing drops the rest)
         self._signing_clock = signing_clock
@@ -253,7 +256,8 @@ class Vehicle:
             return
         if kind == "TIMESYNC":
             if msg.tc1 == 0:
-                self.framing.send(mavlink2.MAVLink_timesync_message(max(1, int(self.t_s * 1e9)),
+                now_s = self.t_s if self.clock_s is None else max(self.t_s, self.clock_s())
+                self.framing.send(mavlink2.MAVLink_timesync_message(max(1, int(now_s * 1e9)),
                                                                     msg.ts1))
             return
         self.counters[f"rx_ignored:{kind}"] += 1
