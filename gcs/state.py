@@ -43,7 +43,7 @@ class AircraftState(NamedTuple):
     alpha_rad: float
     beta_rad: float
     mu_rad: float
-    age_s: float = 0.0  # how far it was predicted forward from the last sample
+    age_s: float = 0.0  # how far it was predicted forward from the last sample (s)
 
     @property
     def ground_speed_m_s(self) -> float:
@@ -103,12 +103,15 @@ class StateTracker:
         return self._state
 
     def predict(self, t_s: float) -> AircraftState | None:
-        """The state carried forward to ``t_s`` (coordinated turn at the current bank)."""
+        """The state carried to ``t_s`` (coordinated turn at the current bank), forward or
+        back: a sample stamped after ``t_s`` (the GCS's clock and the vehicle's, mapped by
+        TIMESYNC, agree only to a few ms; a guidance tick runs a little late) is carried back,
+        not used as it is (at 200 m/s, 9 ms is 1.8 m of slot error)."""
         s = self.state
         if s is None:
             return None
         dt = t_s - (s.t_s - self.clock_offset_s)
-        if dt <= 0.0:
+        if dt == 0.0:
             return s
         vg = s.ground_speed_m_s
         chi_dot = G0 * math.tan(max(-1.3, min(1.3, s.mu_rad))) / max(s.speed_m_s, 50.0)
@@ -122,4 +125,5 @@ class StateTracker:
         return AircraftState(s.sysid, t_s, s.x_m + dx, s.y_m + dy, s.h_m - s.vd_m_s * dt,
                              vg * math.cos(chi), vg * math.sin(chi), s.vd_m_s, s.roll_rad,
                              s.pitch_rad, s.yaw_rad + chi_dot * dt, s.speed_m_s, s.gamma_rad, chi,
-                             s.alpha_rad, s.beta_rad, s.mu_rad, s.age_s + dt)
+                             s.alpha_rad, s.beta_rad, s.mu_rad,
+                             s.age_s + dt if dt > 0.0 else s.age_s)  # a future sample is fresh
