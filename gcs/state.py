@@ -4,8 +4,9 @@ GLOBAL_POSITION_INT (position, NED velocity) and ATTITUDE (Euler angles, body ra
 combined into one :class:`AircraftState`, stamped with the aircraft's ``time_boot_ms``
 (simulation time) and converted to local metres with pymap3d (:mod:`mission.geodesy`).
 Derived: V, gamma, chi, alpha, beta, mu (:func:`mission.flightmech.wind_angles`).
-:meth:`StateTracker.predict` carries a state forward to the guidance time (constant velocity and
-turn rate), which is how stale or delayed samples are used.
+:meth:`StateTracker.predict` carries a state to the guidance time (constant speed and turn
+rate), which is how stale or delayed samples are used; a sample stamped a little after the
+guidance time (clocks agree to a few ms) is carried back the same way.
 """
 
 from __future__ import annotations

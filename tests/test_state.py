@@ -1,0 +1,42 @@
+"""The GCS's state tracker: telemetry to local states, carried to the guidance time."""
+
+import math
+
+import pytest
+
+from gcs.state import StateTracker
+from mission.framing import mavlink2
+from mission.geodesy import GeoOrigin
+
+ORIGIN = GeoOrigin(31.2, 121.5, 0.0)
+
+
+def _tracker(t_ms: int, bank_rad: float = 0.0) -> StateTracker:
+    """One sample at ``t_ms``: 3000 m up, 200 m/s north, wings at ``bank_rad``."""
+    tr = StateTracker(2, ORIGIN)
+    tr.on_message(mavlink2.MAVLink_global_position_int_message(
+        t_ms, 312_000_000, 1_215_000_000, 3_000_000, 3_000_000, 20_000, 0, 0, 0))
+    tr.on_message(mavlink2.MAVLink_attitude_message(t_ms, bank_rad, 0.05, 0.0, 0.0, 0.0, 0.0))
+    return tr
+
+
+def test_a_sample_is_carried_forward_to_the_guidance_time():
+    tr = _tracker(10_000)
+    s = tr.state
+    p = tr.predict(10.009)
+    assert p.t_s == 10.009 and p.age_s == pytest.approx(0.009)
+    assert p.x_m - s.x_m == pytest.approx(200.0 * 0.009, abs=1e-3)  # 1.8 m north
+    assert tr.predict(10.0) is s  # at its own time: the sample itself
+
+
+@pytest.mark.parametrize("bank_rad", [0.0, 0.5])
+def test_a_sample_stamped_after_the_guidance_time_is_carried_back(bank_rad):
+    """Clocks mapped by TIMESYNC agree only to a few ms: a sample 9 ms in the GCS's future
+    is carried back along the same (turning) path, not used as it is (1.8 m off)."""
+    tr = _tracker(10_000, bank_rad)
+    s = tr.state
+    back, fwd = tr.predict(9.991), tr.predict(10.009)
+    assert back.x_m - s.x_m == pytest.approx(-(fwd.x_m - s.x_m), abs=1e-3)
+    assert back.chi_rad - s.chi_rad == pytest.approx(-(fwd.chi_rad - s.chi_rad), abs=1e-12)
+    assert math.hypot(back.x_m - s.x_m, back.y_m - s.y_m) == pytest.approx(1.8, abs=0.01)
+    assert back.age_s == 0.0  # a sample from the future is fresh, not stale
