@@ -55,6 +55,10 @@ def connect(port: int, timeout_s: float = 10.0):
     """A pymavlink peer (sysid 255) talking to the vehicle at PORT; waits for its heartbeat."""
     m = mavutil.mavlink_connection(f"udpout:127.0.0.1:{port}", source_system=255,
                                    source_component=190, dialect="ardupilotmega")
+    # room for ~1 s of a vehicle's telemetry at --speedup 20: a test process descheduled for
+    # 100 ms on a loaded 2-core machine must not lose datagrams to a full default buffer
+    # (212 kB, ~60 ms of it; the kernel caps the request at net.core.rmem_max)
+    m.port.setsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF, 4 << 20)
     end = time.monotonic() + timeout_s
     while time.monotonic() < end:
         m.mav.heartbeat_send(mavutil.mavlink.MAV_TYPE_GCS, mavutil.mavlink.MAV_AUTOPILOT_INVALID,
