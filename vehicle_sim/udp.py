@@ -131,11 +131,10 @@ def run_realtime(vehicle, transport: UdpTransport, speedup: float,
 
     The simulation clock runs continuously with wall time (``target``); a plant step for time
     T is taken once the clock has reached T, never before, so every sample leaves at or after
-    its own time stamp (a GCS that maps time stamps onto its clock never receives a state from
-    its future). ``vehicle.clock_s`` is set to that continuous clock: TIMESYNC answers with it,
-    as ArduPilot answers with its microsecond clock, not with the last step's time (which lags
-    it by up to one 1/120 s step and would put a step's worth of noise in the GCS's clock
-    offset).
+    its own time stamp. ``vehicle.clock_s`` is set to that continuous clock, and TIMESYNC
+    answers with it (as ArduPilot answers with its microsecond clock), not with the last
+    step's time, which lags it by up to one 1/120 s step and would put a step's worth of noise
+    in the GCS's clock offset.
     """
     stats = RunStats()
     dt = vehicle.plant.dt_s
