@@ -48,3 +48,31 @@ def test_ten_thousand_junk_datagrams_at_the_port():
         assert pv is not None and pv.param_value == pytest.approx(1.5)
         status = wait_for(peer, "SYS_STATUS", timeout_s=3)
         assert status.errors_comm > 1000  # the vehicle counted what it dropped
+
+
+def test_a_first_datagram_that_is_a_request_is_answered():
+    """A brand-new address (or one silent past peer_timeout_s: the same state) whose first
+    datagram is MISSION_REQUEST_LIST gets MISSION_COUNT: the sender is registered as a peer
+    before its message is handled."""
+    with vehicle_process(3) as (proc, port):
+        client = Client()
+        sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+        sock.settimeout(0.5)
+        parser = M.MAVLink(None)
+        try:
+            sock.sendto(client.pack(M.MAVLink_mission_request_list_message(3, 1, 0)),
+                        ("127.0.0.1", port))
+            count = None
+            for _ in range(20):  # bounded: 20 x 0.5 s
+                try:
+                    data = sock.recv(65535)
+                except socket.timeout:
+                    continue
+                for m in parser.parse_buffer(data) or []:
+                    if m.get_type() == "MISSION_COUNT":
+                        count = m
+                if count is not None:
+                    break
+        finally:
+            sock.close()
+        assert count is not None, "no MISSION_COUNT for a first-datagram request"

@@ -3,7 +3,8 @@
 Connection strings as pymavlink/MAVProxy take them: ``udpin:HOST:PORT`` (bind and answer every
 peer that talks to us: a peer set, not pymavlink's last-sender-only), ``udpout:HOST:PORT``
 (send to that address, answer it from an ephemeral port), ``udp:`` = ``udpin:``. A sender becomes a peer (gets telemetry) once
-it has sent a message the vehicle accepted (a signed one when signing is required); peers
+it has sent a message the vehicle accepted (a signed one when signing is required), before
+that message is handled, so the answer to it reaches the sender; peers
 silent for ``peer_timeout_s`` stop receiving telemetry; at most ``max_peers`` are kept.
 
 Pacing: simulation time advances at ``speedup`` times wall time; the loop sleeps in select()
@@ -165,8 +166,9 @@ def run_realtime(vehicle, transport: UdpTransport, speedup: float,
         if ready:
             for data, addr in transport.receive():
                 stats.datagrams_in += 1
-                if vehicle.receive(data, addr):
-                    transport.add_peer(addr)
+                # the sender is (re)registered before its messages are handled: a first
+                # request, or one after a silence > peer_timeout_s, gets its answer
+                vehicle.receive(data, addr, transport.add_peer)
         if on_tick is not None and now >= next_tick:
             next_tick = now + 1.0
             stats.wall_s, stats.sim_s = now - wall0, vehicle.t_s - sim0

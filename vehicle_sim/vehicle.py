@@ -198,12 +198,18 @@ class Vehicle:
         self.counters[f"failsafe_{ev.state.value}"] += 1
 
     # -- incoming -----------------------------------------------------------------------------
-    def receive(self, data: bytes, peer) -> bool:
+    def receive(self, data: bytes, peer, on_peer: Callable[[object], None] | None = None) -> bool:
         """Parse and handle one datagram. True if it makes its sender a peer (telemetry is sent
         to it): it carried a message the framing accepted (with signing required: signed, or
         one of the unsigned-allowed kinds such as HEARTBEAT). Junk, bad CRCs and refused
-        unsigned commands do not, so random datagrams cannot grow the peer set."""
+        unsigned commands do not, so random datagrams cannot grow the peer set.
+
+        ``on_peer(peer)`` (the transport's peer registration) is called *before* the messages
+        are handled, so that the answers they cause (MISSION_COUNT, COMMAND_ACK, ...) already
+        reach a sender that is new or was silent past the peer timeout."""
         msgs = self.framing.parse(data, peer)
+        if msgs and on_peer is not None:
+            on_peer(peer)
         for msg in msgs:
             try:
                 self.handle(msg)
