@@ -191,8 +191,10 @@ def run(args) -> int:
         record = metrics_record(scenario, controller_kind, "run", args.seed, result,
                                 recorder.arrays(), station)
         write_json_atomic(out_dir / "metrics.json", record)
-        print(f"gcs: {result.end_reason} at t={result.sim_time_s:.1f} s; run folder {out_dir}",
-              flush=True)
+        stalls = result.extra["host_stalls"]
+        print(f"gcs: {result.end_reason} at t={result.sim_time_s:.1f} s; "
+              f"{len(station.failsafes)} vehicle failsafes seen; {stalls['count']} host stalls "
+              f"slipped over ({stalls['wall_s']:.1f} s); run folder {out_dir}", flush=True)
         return 0
     except (GcsError, MissionProtocolError) as exc:
         print(f"formation gcs: {exc}", file=sys.stderr)

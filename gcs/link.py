@@ -36,6 +36,10 @@ MAX_POLL = 256  # datagrams parsed per link per poll: a flood cannot stall the 5
 LINK_ID_GCS = 1  # signing link ids: formation gcs
 LINK_ID_MISSION_CLI = 2  # formation mission
 LINK_ID_UPLOADER = 3  # formation run's mission upload before the GCS starts
+# a TIMESYNC offset this far (simulation s) from the others, measured over a round trip
+# shorter than this, is a clock that slipped over a host stall (docs/architecture.md, "Time");
+# the vehicles slip by at least a tenth of a second, and loopback round trips are ~1 ms
+CLOCK_STEP_S = 0.05
 
 
 @dataclass
@@ -54,6 +58,8 @@ class LinkHealth:
         self.rtt_s = deque(maxlen=64)
         self.clock_offsets_s = deque(maxlen=32)
         self.timesync_sent: dict[int, float] = {}  # ts1 (ns) of our open requests -> sent at (s)
+        self.clock_steps = 0  # times the offsets were restarted after a clock slip
+        self._stalled = False
 
     def timesync_request(self, now_s: float) -> int:
         """Register a TIMESYNC request sent at ``now_s``; returns its ts1 (ns). The last
@@ -75,8 +81,23 @@ class LinkHealth:
         if not 0.0 <= rtt < 30.0:
             return False
         self.rtt_s.append(rtt)
-        self.clock_offsets_s.append(tc1 * 1e-9 - (sent + 0.5 * rtt))
+        offset = tc1 * 1e-9 - (sent + 0.5 * rtt)
+        if self.clock_offsets_s and (self._stalled or (
+                rtt < CLOCK_STEP_S and abs(offset - self.clock_offset_s) > CLOCK_STEP_S)):
+            # a clock slipped over a host stall (ours, or the vehicle's alone: a step far
+            # larger than this round trip's uncertainty): the old offsets no longer hold
+            self.clock_offsets_s.clear()
+            self.clock_steps += 1
+        self._stalled = False
+        self.clock_offsets_s.append(offset)
         return True
+
+    def host_stalled(self) -> None:
+        """Our process was stalled: round trips open across the stall are not measurements,
+        and the next reply starts the offsets afresh (the vehicle's clock slipped by its own
+        measure of the stall, which differs from ours by a few ms)."""
+        self.timesync_sent.clear()
+        self._stalled = True
 
     def restart_clock(self) -> None:
         """Our clock was (re)started: what was measured on the old one no longer holds."""

@@ -2,7 +2,8 @@
 
 Simulation time is estimated from the vehicles' ``time_boot_ms`` (the latest sample plus the
 wall time since, times the speed-up; never going backwards), so guidance runs at 50 Hz of
-*simulation* time whatever ``--speedup`` the vehicles run at.
+*simulation* time whatever ``--speedup`` the vehicles run at. A stall of the GCS process
+itself slips that estimate as the vehicles slip theirs (docs/architecture.md, "Time").
 """
 
 from __future__ import annotations
@@ -21,10 +22,14 @@ from mission.encoding import encode_scenario
 from mission.items import MISSION_TYPE_FENCE, MISSION_TYPE_MISSION
 from mission.protocol import PATIENT_RETRIES, MissionClient
 
+from mission.hoststall import StallDetector, stall_bound_s
+
 from .link import UdpLink
 from .metrics import compute_metrics
 
 log = logging.getLogger("gcs")
+STALL_TICKS = 5  # back this many guidance periods later than expected: a host stall
+MAX_DRAIN_POLLS = 32  # polls of every link to read the backlog after a stall
 
 
 class GcsError(RuntimeError):
@@ -40,6 +45,12 @@ class SimClock:
     _t_boot_s: float | None = None
     _wall_s: float = 0.0
     _last_s: float = 0.0
+
+    def slip(self, wall_s: float) -> None:
+        """Our process was stalled for ``wall_s``: the simulation did not run on meanwhile
+        (docs/architecture.md, "Time"), so the estimate does not extrapolate across the gap;
+        the next sample re-anchors it wherever the vehicles really are."""
+        self._wall_s += wall_s
 
     def observe(self, t_boot_s: float, wall_s: float) -> None:
         if self._t_boot_s is None or t_boot_s >= self._t_boot_s:
@@ -111,7 +122,7 @@ def download_mission(link: UdpLink):
     client = udp_mission_client(link)
     mission = client.download(MISSION_TYPE_MISSION)
     fence = client.download(MISSION_TYPE_FENCE)
-    if not mission:
+    if len(mission) <= 1:  # nothing, or the vehicle's home alone at seq 0 (docs/vehicle.md)
         raise GcsError(f"vehicle {link.sysid} stores no mission: upload one "
                        "(`formation mission upload` or `formation gcs --upload`)")
     return mission, fence
@@ -129,15 +140,25 @@ def fly_realtime(station, links: dict[int, UdpLink], clock: SimClock, leader_sys
                  end_condition: Callable[[], str | None], time_limit_s: float,
                  should_stop: Callable[[], bool],
                  progress: Callable[[float], None] | None = None) -> RunResult:
-    """Tick the station at its guidance rate (simulation time) until an end condition."""
+    """Tick the station at its guidance rate (simulation time) until an end condition.
+
+    A host stall of this process (back later than :data:`STALL_TICKS` guidance periods, at
+    least :data:`~mission.hoststall.MIN_STALL_WALL_S`, after it expected to) is handled by
+    :func:`resume_after_stall`; the count is in ``RunResult.extra["host_stalls"]``.
+    """
     wall0 = time.monotonic()
     fds = {link.fileno(): link for link in links.values()}
     leader_tracker = station.trackers[leader_sysid]
+    stalls = StallDetector(stall_bound_s(STALL_TICKS * station.period_s, clock.speedup))
+    busy_s = 0.0  # wall time one pass of the loop takes besides its wait (running mean)
     next_progress = wall0
     reason = "stopped"
     started = False
     while not should_stop():
         wall = time.monotonic()
+        gap_s = stalls.check(wall)
+        if gap_s > 0.0 and started:
+            resume_after_stall(station, clock, leader_sysid, gap_s, wall)
         station.ingest(clock.now(wall))
         st = leader_tracker.state
         if st is not None:
@@ -162,10 +183,48 @@ def fly_realtime(station, links: dict[int, UdpLink], clock: SimClock, leader_sys
             next_progress = wall + 1.0
             progress(now)
         wait = station.period_s / max(clock.speedup, 1e-3)
+        before_wait = time.monotonic()
         if station.next_tick_s is not None and clock.started:
-            wait = max(0.0, (station.next_tick_s - clock.now(time.monotonic())) / clock.speedup)
-        select.select(list(fds), [], [], min(wait, 0.05))
-    return RunResult(reason, clock.now(time.monotonic()), time.monotonic() - wall0)
+            wait = max(0.0, (station.next_tick_s - clock.now(before_wait)) / clock.speedup)
+        wait = min(wait, 0.05)
+        if before_wait - wall <= stalls.bound_s:  # a stall while working is not the work's cost
+            busy_s += 0.05 * (before_wait - wall - busy_s)
+        stalls.expect(wall + busy_s + wait)
+        select.select(list(fds), [], [], wait)
+    extra = {"host_stalls": {"count": stalls.count, "wall_s": stalls.stalled_s,
+                             "max_s": stalls.max_s}}
+    return RunResult(reason, clock.now(time.monotonic()), time.monotonic() - wall0, extra)
+
+
+def resume_after_stall(station, clock: SimClock, leader_sysid: int, gap_s: float,
+                       wall_s: float) -> None:
+    """Pick up after this process was stalled for ``gap_s`` wall seconds.
+
+    Every process of a run may have been paused with us (the vehicles' clocks slipped too), or
+    only we were (the vehicles flew on, and may have failed safe): either way the clock must not
+    extrapolate across the gap (:meth:`SimClock.slip`), the backlog of telemetry is read
+    before the next guidance step so that it starts from where the aircraft are (no stale
+    setpoints), a link heard in that backlog is not counted lost for our own silence, and the
+    TIMESYNC round trips that spanned the stall are dropped and measured again at once.
+    """
+    clock.slip(gap_s)
+    heard_before = {sid: link.health.received for sid, link in station.links.items()}
+    for link in station.links.values():
+        link.health.host_stalled()
+    for _ in range(MAX_DRAIN_POLLS):
+        counts = {sid: link.health.received for sid, link in station.links.items()}
+        station.ingest(clock.now(wall_s))
+        if all(link.health.received == counts[sid] for sid, link in station.links.items()):
+            break
+    st = station.trackers[leader_sysid].state
+    if st is not None:
+        clock.observe(st.t_s, wall_s)
+    now = clock.now(wall_s)
+    for sid, link in station.links.items():
+        if link.health.received != heard_before[sid]:
+            link.health.last_message_s = now
+    station.heartbeat(now)  # with a TIMESYNC request on every link
+    log.info("host stall of %.2f s: clock slipped, guidance resumes at t=%.2f s", gap_s, now)
 
 
 def write_json_atomic(path: Path, data: dict) -> None:
@@ -190,7 +249,8 @@ def _rounded(obj, digits: int = 4):
 def metrics_record(scenario, controller: str, mode: str, seed: int, result: RunResult,
                    series: dict, station, failsafes: list[dict] | None = None) -> dict:
     """metrics.json's content. ``failsafes``: the vehicles' own record where known (sim);
-    by default the failsafes the GCS saw (mode changes to CRUISE/RTL it did not command)."""
+    by default the failsafes the GCS saw (mode changes to CRUISE/RTL it did not command).
+    ``host_stalls``: the GCS's own (real time only; `formation run` adds the vehicles')."""
     m = compute_metrics(series, scenario)
     links = {}
     for sysid, link in station.links.items():
@@ -201,4 +261,6 @@ def metrics_record(scenario, controller: str, mode: str, seed: int, result: RunR
     return _rounded({"scenario": scenario.name, "controller": controller, "mode": mode,
                      "seed": seed, "sim_time_s": result.sim_time_s,
                      "wall_time_s": result.wall_time_s, "end_reason": result.end_reason, **m,
-                     "failsafe_events": failsafes, "links": links})
+                     "failsafe_events": failsafes, "links": links,
+                     **({"host_stalls": {"gcs": result.extra["host_stalls"]}}
+                        if "host_stalls" in result.extra else {})})

@@ -69,8 +69,9 @@ def add_parser(sub) -> argparse.ArgumentParser:
                                         "(default: the project's config/)")
     p.add_argument("--duration", type=float, help="stop after this much simulation time (s)")
     p.add_argument("--stats-file", metavar="FILE",
-                   help="write the receive counters (dropped / rejected input by reason) to FILE "
-                        "as JSON every second and at exit (used by tools/fuzz.py)")
+                   help="write the receive counters (dropped / rejected input by reason) and "
+                        "the host stalls the clock slipped over to FILE as JSON every second and "
+                        "at exit (used by tools/fuzz.py and `formation run`)")
     add_signing_args(p, "the vehicle")
     p.add_argument("--allow-setup-signing", action="store_true",
                    help="with signing off, accept an unsigned SETUP_SIGNING (e.g. MAVProxy's "
@@ -135,8 +136,9 @@ def run(args) -> int:
             write_stats(args.stats_file, vehicle, stats)
     finally:
         transport.close()
-    log.info("stopped at t=%.1f s sim (%.1f s wall, max lag %.3f s)", stats.sim_s, stats.wall_s,
-             stats.max_lag_s)
+    log.info("stopped at t=%.1f s sim (%.1f s wall, max lag %.3f s, %d host stalls slipped over: "
+             "%.2f s wall)", stats.sim_s, stats.wall_s, stats.max_lag_s, stats.slips,
+             stats.slipped_wall_s)
     return 0
 
 
@@ -144,6 +146,8 @@ def write_stats(path: str, vehicle: Vehicle, stats) -> None:
     """Receive counters as JSON, replaced atomically (readers never see half a file)."""
     data = {"t_s": vehicle.t_s, "mode": vehicle.mode.name, "datagrams_in": stats.datagrams_in,
             "wall_s": stats.wall_s, "sim_s": stats.sim_s, "max_lag_s": stats.max_lag_s,
+            "slips": stats.slips, "slipped_wall_s": stats.slipped_wall_s,
+            "slipped_sim_s": stats.slipped_sim_s,
             "signing": vehicle.framing.signing_required, **vehicle.rx_counters()}
     tmp = f"{path}.tmp"
     with open(tmp, "w") as f:

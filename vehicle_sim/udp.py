@@ -9,7 +9,8 @@ silent for ``peer_timeout_s`` stop receiving telemetry; at most ``max_peers`` ar
 
 Pacing: simulation time advances at ``speedup`` times wall time; the loop sleeps in select()
 until the next step is due or a datagram arrives. If the CPU cannot keep up the runner steps
-as fast as it can and counts the lag (``stats``).
+as fast as it can and counts the lag (``stats``); if the host stalled the process, the
+simulation clock slips instead (:func:`run_realtime`).
 """
 
 from __future__ import annotations
@@ -22,9 +23,15 @@ from collections import OrderedDict
 from dataclasses import dataclass
 from typing import Callable
 
+from mission.framing import mavlink2
+from mission.hoststall import StallDetector, stall_bound_s
+
+MAV_SEVERITY_DEBUG = mavlink2.MAV_SEVERITY_DEBUG
 log = logging.getLogger("vehicle.udp")
 MAX_DATAGRAMS_PER_WAKE = 256
 MAX_CATCHUP_STEPS = 240
+# back this many plant steps later than expected (and at least MIN_STALL_WALL_S): a host stall
+STALL_STEPS = 12
 
 
 class LinkError(ValueError):
@@ -62,6 +69,9 @@ class RunStats:
     lagging_steps: int = 0
     datagrams_in: int = 0
     datagrams_out: int = 0
+    slips: int = 0  # host stalls the simulation clock slipped over (docs/architecture.md, "Time")
+    slipped_wall_s: float = 0.0  # wall time of those stalls, summed
+    slipped_sim_s: float = 0.0  # simulation time not flown because of them (wall x speedup)
 
 
 class UdpTransport:
@@ -125,9 +135,20 @@ class UdpTransport:
             self.peers.popitem(last=False)
 
 
+def _select_wait(sock, timeout_s: float) -> bool:
+    """Sleep until ``sock`` is readable or ``timeout_s`` (wall) passed; True if readable."""
+    try:
+        ready, _, _ = select.select([sock], [], [], timeout_s)
+    except InterruptedError:
+        return False
+    return bool(ready)
+
+
 def run_realtime(vehicle, transport: UdpTransport, speedup: float,
                  should_stop: Callable[[], bool], duration_s: float | None = None,
-                 on_tick: Callable[[RunStats], None] | None = None) -> RunStats:
+                 on_tick: Callable[[RunStats], None] | None = None,
+                 clock: Callable[[], float] = time.monotonic,
+                 wait: Callable[[object, float], bool] = _select_wait) -> RunStats:
     """Step ``vehicle`` at ``speedup`` x real time, feeding it datagrams, until told to stop.
 
     The simulation clock runs continuously with wall time (``target``); a plant step for time
@@ -136,16 +157,36 @@ def run_realtime(vehicle, transport: UdpTransport, speedup: float,
     answers with it (as ArduPilot answers with its microsecond clock), not with the last
     step's time, which lags it by up to one 1/120 s step and would put a step's worth of noise
     in the GCS's clock offset.
+
+    Host stalls (docs/architecture.md, "Time"): when the loop comes back more than
+    :data:`STALL_STEPS` plant steps (at least :data:`~mission.hoststall.MIN_STALL_WALL_S` of
+    wall time) after it expected to, the process was not running: the simulation clock slips
+    by the gap (the simulation paused with the host) instead of fast-forwarding through it,
+    which would fly that long without a setpoint and trip the GCS-link failsafe. Each slip is
+    counted in the stats and announced by a STATUSTEXT at debug severity. Smaller lateness is
+    caught up as before, at most :data:`MAX_CATCHUP_STEPS` steps per wake-up. ``clock`` (wall
+    seconds) and ``wait(sock, timeout_s) -> readable`` are injectable for tests.
     """
     stats = RunStats()
     dt = vehicle.plant.dt_s
-    wall0 = time.monotonic()
+    wall0 = clock()
     sim0 = vehicle.t_s
-    vehicle.clock_s = lambda: sim0 + (time.monotonic() - wall0) * speedup
+    origin = {"wall_s": wall0}  # wall time at which the (slipping) simulation clock read sim0
+    vehicle.clock_s = lambda: sim0 + (clock() - origin["wall_s"]) * speedup
+    stalls = StallDetector(stall_bound_s(STALL_STEPS * dt, speedup))
+    step_cost_s = 0.0  # wall time one plant step takes (running mean), part of the expected wake
     next_tick = wall0 + 1.0
     while not should_stop():
-        now = time.monotonic()
-        target = sim0 + (now - wall0) * speedup
+        now = clock()
+        gap_s = stalls.check(now)
+        if gap_s > 0.0:
+            origin["wall_s"] += gap_s
+            stats.slips += 1
+            stats.slipped_wall_s += gap_s
+            stats.slipped_sim_s += gap_s * speedup
+            vehicle.statustext(MAV_SEVERITY_DEBUG, f"Host stall {gap_s:.2f}s: clock slipped "
+                                                   f"{gap_s * speedup:.2f}s")
+        target = sim0 + (now - origin["wall_s"]) * speedup
         if duration_s is not None and vehicle.t_s - sim0 >= duration_s:
             break
         n = 0
@@ -153,17 +194,17 @@ def run_realtime(vehicle, transport: UdpTransport, speedup: float,
             vehicle.step()
             n += 1
         stats.steps += n
+        busy_s = clock() - now
+        if n and busy_s <= stalls.bound_s:  # a stall while stepping is not the steps' cost
+            step_cost_s += 0.05 * (busy_s / n - step_cost_s)
         lag = target - vehicle.t_s
         if lag > stats.max_lag_s:
             stats.max_lag_s = lag
         if n >= 2:
             stats.lagging_steps += n - 1
         timeout = max(0.0, (vehicle.t_s + dt - target) / speedup)
-        try:
-            ready, _, _ = select.select([transport.sock], [], [], timeout)
-        except InterruptedError:
-            ready = []
-        if ready:
+        stalls.expect(now + n * step_cost_s + timeout)
+        if wait(transport.sock, timeout):
             for data, addr in transport.receive():
                 stats.datagrams_in += 1
                 # the sender is (re)registered before its messages are handled: a first
@@ -173,7 +214,7 @@ def run_realtime(vehicle, transport: UdpTransport, speedup: float,
             next_tick = now + 1.0
             stats.wall_s, stats.sim_s = now - wall0, vehicle.t_s - sim0
             on_tick(stats)
-    stats.wall_s = time.monotonic() - wall0
+    stats.wall_s = clock() - wall0
     stats.sim_s = vehicle.t_s - sim0
     stats.datagrams_out = transport.sent
     return stats

@@ -1,0 +1,179 @@
+"""Host stalls (docs/architecture.md, "Time"): the vehicle's pacing slips its clock over a stall
+of its own process instead of fast-forwarding, while a GCS that stops while the vehicle runs
+still trips the failsafe; the GCS's clock and TIMESYNC offsets follow. No wall clock: the pacing
+loop runs on an injected clock whose sleeps jump it forward."""
+
+from __future__ import annotations
+
+import pytest
+
+from gcs.link import CLOCK_STEP_S, LinkHealth
+from gcs.runner import SimClock
+from mission.hoststall import MIN_STALL_WALL_S, StallDetector, stall_bound_s
+from tests.lockstep import Client
+from vehicle_sim.autopilot import Mode
+from vehicle_sim.config import load_settings
+from vehicle_sim.udp import STALL_STEPS, run_realtime
+from vehicle_sim.vehicle import Vehicle, VehicleSpec
+
+SETPOINT_PERIOD_S = 0.1  # the test GCS's setpoint interval (wall = simulation at speedup 1)
+
+
+class FakeHost:
+    """The wall clock, one vehicle's socket and a GCS sending a setpoint every 0.1 s of its own
+    running time. ``stalls``: (wall start, seconds, who) with who = "all" (every process paused:
+    the wall clock jumps under the vehicle's loop and the GCS sends nothing meanwhile) or "gcs"
+    (only the GCS stopped: the vehicle's clock runs on)."""
+
+    def __init__(self, stalls=(), lag=()):
+        self.now_s = 100.0
+        self.stalls = list(stalls)
+        self.lag = list(lag)  # (wall start, seconds): the vehicle wakes up late by that much
+        self.client = Client()
+        self.vehicle = Vehicle(VehicleSpec(sysid=1), load_settings(), self.client.feed)
+        self.vehicle.start()
+        self.sock = object()
+        self.sent = 0
+        self.next_setpoint_s = self.now_s
+        self.inbox: list[bytes] = []
+        self.setpoints_sent_at: list[float] = []  # vehicle simulation time of each
+
+    def clock(self) -> float:
+        return self.now_s
+
+    def wait(self, sock, timeout_s: float) -> bool:
+        end = self.now_s + timeout_s + 1e-7
+        for start, seconds, who in list(self.stalls):
+            if start <= end and who == "all":
+                self.stalls.remove((start, seconds, who))
+                end += seconds
+                self.next_setpoint_s = max(self.next_setpoint_s, end)
+        for start, seconds in list(self.lag):
+            if start <= end:
+                self.lag.remove((start, seconds))
+                end += seconds
+        self.now_s = end
+        if self.now_s >= self.next_setpoint_s:
+            if not any(s <= self.now_s < s + d for s, d, who in self.stalls if who == "gcs"):
+                self.inbox.append(self._setpoint())
+                self.setpoints_sent_at.append(self.vehicle.t_s)
+            self.next_setpoint_s = self.now_s + SETPOINT_PERIOD_S
+        return bool(self.inbox)
+
+    def _setpoint(self) -> bytes:
+        from tests.lockstep import mavlink2
+        from mission.flightmech import euler_to_quaternion
+
+        trim = self.vehicle.trim
+        q = euler_to_quaternion(0.0, trim.alpha_rad, 0.0)
+        return self.client.pack(mavlink2.MAVLink_set_attitude_target_message(
+            0, 1, 1, 0b111, list(q), 0.0, 0.0, 0.0, trim.thrust))
+
+    # the transport's side of the interface run_realtime uses
+    def receive(self):
+        out = [(frame, ("127.0.0.1", 14550)) for frame in self.inbox]
+        self.inbox.clear()
+        return out
+
+    def add_peer(self, addr) -> None:
+        pass
+
+    def run(self, wall_s: float, speedup: float = 1.0):
+        end = self.now_s + wall_s
+        return run_realtime(self.vehicle, self, speedup, lambda: self.now_s >= end,
+                            clock=self.clock, wait=self.wait)
+
+
+def _failsafes(vehicle) -> list[tuple[float, str]]:
+    return [(t, text) for t, text in vehicle.events if "ailsafe" in text]
+
+
+def test_stall_detector_counts_only_lateness_beyond_its_bound():
+    d = StallDetector(bound_s=0.1)
+    assert d.check(5.0) == 0.0  # nothing expected yet
+    d.expect(1.0)
+    assert d.check(1.09) == 0.0
+    d.expect(2.0)
+    assert d.check(3.5) == pytest.approx(1.5)
+    d.expect(4.0)
+    assert d.check(4.2) == pytest.approx(0.2)
+    assert (d.count, d.stalled_s, d.max_s) == (2, pytest.approx(1.7), pytest.approx(1.5))
+    assert stall_bound_s(0.1, 1.0) == pytest.approx(0.1)
+    assert stall_bound_s(0.1, 20.0) == MIN_STALL_WALL_S  # never scheduler jitter
+
+
+@pytest.mark.parametrize("speedup", [1.0, 5.0])
+def test_whole_host_stall_slips_the_clock_without_failsafe(speedup):
+    host = FakeHost(stalls=[(102.0, 3.0, "all")])
+    stats = host.run(6.0, speedup)
+    assert _failsafes(host.vehicle) == []
+    assert host.vehicle.mode == Mode.GUIDED
+    assert stats.slips == 1
+    assert stats.slipped_wall_s == pytest.approx(3.0, abs=0.02)
+    assert stats.slipped_sim_s == pytest.approx(3.0 * speedup, abs=0.02 * speedup)
+    assert stats.sim_s == pytest.approx((stats.wall_s - stats.slipped_wall_s) * speedup,
+                                        abs=2 * host.vehicle.plant.dt_s)
+    assert any("Host stall 3.00s" in text for _, text in host.vehicle.events)
+    debug = [m for m in host.client.of_type("STATUSTEXT") if "Host stall" in m.text]
+    assert len(debug) == 1 and debug[0].severity == 7  # MAV_SEVERITY_DEBUG
+
+
+def test_small_lateness_is_caught_up_not_slipped():
+    dt = 1.0 / 120.0
+    host = FakeHost(lag=[(101.0, 0.5 * STALL_STEPS * dt), (102.0, 0.03)])
+    stats = host.run(3.0)
+    assert stats.slips == 0 and stats.slipped_wall_s == 0.0
+    assert stats.sim_s == pytest.approx(stats.wall_s, abs=2 * dt)
+    assert stats.lagging_steps > 0
+
+
+def test_a_gcs_stopped_alone_still_trips_the_failsafe_on_time():
+    host = FakeHost(stalls=[(102.0, 3.0, "gcs")])
+    stats = host.run(6.0)
+    assert stats.slips == 0
+    events = _failsafes(host.vehicle)
+    assert len(events) == 1 and "hold_course" in events[0][1]
+    last = max(t for t in host.setpoints_sent_at if t < events[0][0])
+    short = host.vehicle.settings.failsafe.short_timeout_s
+    assert short <= events[0][0] - last <= short + 2 * host.vehicle.plant.dt_s
+
+
+def test_sim_clock_does_not_extrapolate_across_its_own_stall():
+    clock = SimClock(speedup=2.0)
+    clock.observe(10.0, wall_s=1000.0)
+    assert clock.now(1000.5) == pytest.approx(11.0)
+    # every process paused for 3 s: the leader's next sample is just after its last one
+    clock.slip(3.0)
+    assert clock.now(1003.6) == pytest.approx(11.2)
+    clock.observe(11.25, wall_s=1003.6)
+    assert clock.now(1003.6) == pytest.approx(11.25)
+    # only we stalled: the leader flew on; its sample takes the estimate forward
+    clock.slip(3.0)
+    clock.observe(17.5, wall_s=1006.7)
+    assert clock.now(1006.7) == pytest.approx(17.5)
+
+
+def _reply(h: LinkHealth, sent_s: float, rtt_s: float, offset_s: float) -> bool:
+    ts1 = h.timesync_request(sent_s)
+    tc1 = int((sent_s + 0.5 * rtt_s + offset_s) * 1e9)
+    return h.timesync_reply(ts1, tc1, sent_s + rtt_s)
+
+
+def test_timesync_offsets_restart_after_a_stall_or_a_clock_step():
+    h = LinkHealth()
+    for k in range(10):
+        assert _reply(h, 10.0 + k, 0.001, 0.2)
+    assert h.clock_offset_s == pytest.approx(0.2, abs=1e-6)
+    # a request open across our stall is not a measurement
+    ts1 = h.timesync_request(20.0)
+    h.host_stalled()
+    assert not h.timesync_reply(ts1, int(23e9), 23.0)
+    # the first reply after it starts the offsets afresh (a few ms are enough to restart)
+    assert _reply(h, 24.0, 0.001, 0.204)
+    assert h.clock_offset_s == pytest.approx(0.204, abs=1e-6)
+    # the vehicle alone slipped by more than CLOCK_STEP_S: restarted at once ...
+    assert _reply(h, 25.0, 0.001, 0.204 - 3 * CLOCK_STEP_S)
+    assert h.clock_offset_s == pytest.approx(0.204 - 3 * CLOCK_STEP_S, abs=1e-6)
+    # ... but not by a slow round trip, whose offset is uncertain by half of it
+    assert _reply(h, 26.0, 0.4, 0.5)
+    assert h.clock_steps == 2 and len(h.clock_offsets_s) == 2
