@@ -82,11 +82,14 @@ class Fleet:
             for ac in self.scenario.aircraft:
                 link = self.links.get(ac.sysid, default_link(ac.sysid))
                 out = subprocess.DEVNULL
+                extra: tuple[str, ...] = ()
                 if self.log_dir is not None:
                     self.log_dir.mkdir(parents=True, exist_ok=True)
                     out = open(self.log_dir / f"vehicle{ac.sysid}.log", "w")  # noqa: SIM115
+                    extra = ("--stats-file", str(self.stats_path(ac.sysid)))
                 proc = subprocess.Popen(
-                    vehicle_command(self.scenario_path, ac.sysid, link, self.speedup, self.seed),
+                    vehicle_command(self.scenario_path, ac.sysid, link, self.speedup, self.seed,
+                                    extra),
                     cwd=ROOT, env=env, stdout=subprocess.PIPE, stderr=out, text=True,
                     start_new_session=True, preexec_fn=_die_with_parent)
                 self.members.append(Member(ac.sysid, link, proc))
@@ -98,6 +101,10 @@ class Fleet:
             self.stop()
             raise
         return self.members
+
+    def stats_path(self, sysid: int) -> Path | None:
+        """The vehicle's stats file (counters, host stalls) when the fleet keeps logs."""
+        return None if self.log_dir is None else self.log_dir / f"vehicle{sysid}_stats.json"
 
     def dead(self) -> list[Member]:
         return [m for m in self.members if m.proc.poll() is not None]

@@ -252,10 +252,31 @@ def safety(run: RunData) -> str:
 def failsafes(run: RunData) -> str:
     v = run.metrics.get("failsafe_events") or []
     if not v:
-        return "## Failsafe events\n\nNone."
-    rows = [[run.label(x["sysid"]) if "sysid" in x else "?", fmt(x.get("t_s"), 1),
-             str(x.get("action", ""))] for x in v]
-    return "## Failsafe events\n\n" + md_table(["aircraft", "t (s)", "action"], rows, "lrl")
+        text = "## Failsafe events\n\nNone."
+    else:
+        rows = [[run.label(x["sysid"]) if "sysid" in x else "?", fmt(x.get("t_s"), 1),
+                 str(x.get("action", ""))] for x in v]
+        text = "## Failsafe events\n\n" + md_table(["aircraft", "t (s)", "action"], rows, "lrl")
+    return text + host_stalls(run)
+
+
+def host_stalls(run: RunData) -> str:
+    """Real-time runs: the host stalls each process's clock slipped over (the simulation paused
+    with the host; not link losses: docs/architecture.md, "Time")."""
+    hs = run.metrics.get("host_stalls")
+    if not hs:
+        return ""
+    rows = []
+    if "gcs" in hs:
+        g = hs["gcs"]
+        rows.append(["GCS", str(g.get("count", 0)), fmt(g.get("wall_s"), 2), "—"])
+    for s, v in sorted((hs.get("vehicles") or {}).items(), key=lambda kv: int(kv[0])):
+        rows.append([run.label(s), str(v.get("count", 0)), fmt(v.get("wall_s"), 2),
+                     fmt(v.get("sim_s"), 2)])
+    return ("\n\n### Host stalls\n\nStalls of the host that paused a process (the simulation "
+            "clock slipped: the flight paused with the host; not failsafes).\n\n"
+            + md_table(["process", "stalls", "wall time (s)", "simulation time slipped (s)"],
+                       rows, "lrrr"))
 
 
 def links(run: RunData) -> str:

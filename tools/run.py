@@ -8,12 +8,16 @@
 4. when the GCS ends (target reached / time limit) every process is stopped; on Ctrl-C, or
    when the GCS dies, too. A vehicle that dies is reported and the run goes on without it (the
    GCS treats its link as lost);
-5. the run folder holds metrics.json, series.npz, gcs.tlog, vehicle<N>.log and the report.
+5. the run folder holds metrics.json, series.npz, gcs.tlog, vehicle<N>.log, each vehicle's
+   stats file vehicle<N>_stats.json and the report; metrics.json's ``host_stalls`` gets the
+   vehicles' clock slips beside the GCS's, and the last lines say how many failsafes and how
+   many host stalls the run had (docs/architecture.md, "Time").
 """
 
 from __future__ import annotations
 
 import argparse
+import json
 import os
 import signal
 import subprocess
@@ -22,7 +26,7 @@ import time
 from pathlib import Path
 
 from gcs.link import LINK_ID_UPLOADER, UdpLink
-from gcs.runner import GcsError, upload_scenario, wait_for_heartbeats
+from gcs.runner import GcsError, upload_scenario, wait_for_heartbeats, write_json_atomic
 from mission.configio import positive_seconds
 from mission.protocol import MissionProtocolError
 from mission.scenario import load_scenario
@@ -146,9 +150,44 @@ def run(args) -> int:
             stop_process(p)
         fleet.stop()
     if (out / "metrics.json").exists():
+        print("run: " + stalls_and_failsafes(add_vehicle_stalls(out / "metrics.json", fleet)),
+              flush=True)
         report = write_report(out, args.scenario)
         print(f"run: run folder {out}; report {report}", flush=True)
     return code
+
+
+def add_vehicle_stalls(metrics_path: Path, fleet: Fleet) -> dict:
+    """Add each vehicle's host stalls (from its stats file) to metrics.json's ``host_stalls``;
+    returns the record. A vehicle without a stats file (it died early) is left out."""
+    record = json.loads(metrics_path.read_text())
+    vehicles = {}
+    for m in fleet.members:
+        path = fleet.stats_path(m.sysid)
+        try:
+            stats = json.loads(path.read_text())
+        except (OSError, ValueError):
+            continue
+        vehicles[str(m.sysid)] = {"count": stats.get("slips", 0),
+                                  "wall_s": round(stats.get("slipped_wall_s", 0.0), 4),
+                                  "sim_s": round(stats.get("slipped_sim_s", 0.0), 4)}
+    record.setdefault("host_stalls", {})["vehicles"] = vehicles
+    write_json_atomic(metrics_path, record)
+    return record
+
+
+def stalls_and_failsafes(record: dict) -> str:
+    """One line for the user: failsafes beside host stalls, so the two are told apart."""
+    fs = record.get("failsafe_events") or []
+    stalls = record.get("host_stalls") or {}
+    parts = []
+    if "gcs" in stalls:
+        g = stalls["gcs"]
+        parts.append(f"GCS {g['count']} ({g['wall_s']:.1f} s)")
+    parts += [f"vehicle {s} {v['count']} ({v['wall_s']:.1f} s)"
+              for s, v in sorted((stalls.get("vehicles") or {}).items(), key=lambda kv: int(kv[0]))]
+    return (f"{len(fs)} failsafe events; host stalls slipped over (simulation paused with the "
+            f"host): " + (", ".join(parts) if parts else "none recorded"))
 
 
 def leader_epoch(link: UdpLink, speedup: float, wait_s: float = 2.0) -> float | None:
