@@ -23,8 +23,10 @@ is how often the last message is resent while waiting:
 The budget restarts at every step that makes progress. On exhaustion
 :class:`MissionProtocolError` is raised naming the operation, the item, the retries and the
 timeout; an error MISSION_ACK raises it at once, with the MAV_MISSION_RESULT name. Requests
-are MISSION_REQUEST_INT; a legacy MISSION_REQUEST from an old vehicle is answered in kind
-(legacy MISSION_ITEM, float32 degrees), and legacy MISSION_ITEM replies are accepted in downloads.
+are MISSION_REQUEST_INT; in an upload, the vehicle's MISSION_REQUEST (ArduPilot asks with it)
+and MISSION_REQUEST_INT are both answered with MISSION_ITEM_INT, as QGroundControl and MAVSDK
+answer a MISSION_INT-capable vehicle (degE7 exact: a legacy float32 MISSION_ITEM would move a
+point by up to ~0.8 m); legacy MISSION_ITEM replies are accepted in downloads.
 No sockets, threads or wall clock here.
 """
 
@@ -37,8 +39,7 @@ from pymavlink.dialects.v20 import ardupilotmega as mavlink2
 
 from mission.items import MISSION_TYPE_MISSION, MissionItem
 from mission.protocol_server import (ACCEPTED, DEFAULT_ITEM_TIMEOUT_S, DEFAULT_RETRIES,
-                                     DEFAULT_TIMEOUT_S, legacy_item_msg, mission_type_name,
-                                     result_name)
+                                     DEFAULT_TIMEOUT_S, mission_type_name, result_name)
 
 Progress = Callable[[int, int], None]  # (items done, items total)
 
@@ -111,8 +112,7 @@ class MissionClient:
                 if seq >= n:
                     raise MissionProtocolError(
                         f"{op}: vehicle requested item {seq} of a {n}-item list", seq=seq)
-                out = items[seq].to_msg(ts, tc) if kind == "MISSION_REQUEST_INT" \
-                    else legacy_item_msg(items[seq], ts, tc)
+                out = items[seq].to_msg(ts, tc)
                 if seq > highest:  # progress: a new step
                     highest = seq
                     step = _Step(self, op, out, self.item_timeout_s)

@@ -12,7 +12,10 @@ Upload (client -> vehicle) is atomic: items are staged and replace the stored li
 the last one is accepted (then MISSION_ACK ACCEPTED and ``on_change(mission_type)``). A
 rejected item, a timed-out or a cancelled upload leaves the stored list untouched (ArduPilot's
 does not; ours does). The server drives the upload: it requests each item with
-MISSION_REQUEST_INT and re-requests it every ``item_timeout_s`` (0.25 s, the spec's item
+MISSION_REQUEST, as ArduPilot does (every client answers it: DroneKit answers nothing else),
+accepts MISSION_ITEM_INT or legacy MISSION_ITEM in reply whatever it asked with (QGroundControl,
+MAVSDK, MAVProxy and :mod:`mission.protocol_client` answer with MISSION_ITEM_INT, degE7 exact),
+and re-requests it every ``item_timeout_s`` (0.25 s, the spec's item
 timeout); after ``retries`` (5) retries of ``timeout_s`` (1.5 s), i.e. 9 s without the item, it
 gives up with MISSION_ACK MAV_MISSION_OPERATION_CANCELLED (the same budget as the client, see
 :mod:`mission.protocol_client` for why the retries count in 1.5 s units). A resent (duplicate)
@@ -25,6 +28,13 @@ project wants the error visible, as ArduPilot reports it).
 
 Download is stateless on this side: MISSION_REQUEST_LIST -> MISSION_COUNT, MISSION_REQUEST_INT ->
 MISSION_ITEM_INT, legacy MISSION_REQUEST -> legacy MISSION_ITEM (lat/lon in degrees, float32).
+
+Home at seq 0 (ArduPilot's convention): with a ``home_item`` provider, the MISSION list is
+never empty. A list stored empty (at boot, after a 0-item upload or a clear) is listed as the
+one item ``home_item()`` (so MISSION_COUNT >= 1, and DroneKit's download, which always asks
+for seq 0, completes); an uploaded list is kept as sent, its item 0 being the uploader's home
+item (ArduPlane reports its own home there instead; keeping it makes every upload download
+back equal). Without a provider (a bare server) an empty list has count 0.
 
 Item validation, in order (the first failure is the MISSION_ACK code):
 sequence (MAV_MISSION_INVALID_SEQUENCE), frame (MAV_MISSION_UNSUPPORTED_FRAME), command
@@ -198,13 +208,15 @@ class MissionServer:
     on the vehicle). ``validate_item(item) -> MAV_MISSION_RESULT | None`` adds vehicle rules to
     the built-in ones; ``on_change(mission_type)`` is called after an accepted upload or a clear.
     ``rejected`` counts dropped or refused input by reason and ``stats`` the recoveries from
-    loss (both :class:`collections.Counter`). Times in seconds of ``clock``.
+    loss (both :class:`collections.Counter`). ``home_item()`` returns the home item listed at
+    seq 0 of an empty MISSION list (see the module docstring). Times in seconds of ``clock``.
     """
 
     def __init__(self, send: Callable[[object], None], clock: Callable[[], float], *,
                  own_sysid: int, own_compid: int = 1, max_items: int = 500,
                  validate_item: Callable[[MissionItem], int | None] | None = None,
                  on_change: Callable[[int], None] | None = None,
+                 home_item: Callable[[], MissionItem] | None = None,
                  timeout_s: float = DEFAULT_TIMEOUT_S, item_timeout_s: float = DEFAULT_ITEM_TIMEOUT_S,
                  retries: int = DEFAULT_RETRIES):
         self._send = send
@@ -217,6 +229,7 @@ class MissionServer:
         self.retries = retries
         self._validate_item = validate_item
         self._on_change = on_change
+        self._home_item = home_item
         self._stored: dict[int, tuple[MissionItem, ...]] = {t: () for t in SUPPORTED_MISSION_TYPES}
         self._upload: _Upload | None = None
         self._last_commit: tuple[tuple[int, int], int, int] | None = None  # peer, type, count
@@ -238,8 +251,13 @@ class MissionServer:
     # --- public API ------------------------------------------------------------------------
 
     def items(self, mission_type: int = MISSION_TYPE_MISSION) -> tuple[MissionItem, ...]:
-        """The stored list of ``mission_type`` (empty for unsupported types)."""
-        return self._stored.get(mission_type, ())
+        """The list of ``mission_type`` as a client downloads it (empty for unsupported
+        types; home alone at seq 0 for an empty MISSION list when a home provider is set)."""
+        stored = self._stored.get(mission_type, ())
+        if not stored and mission_type == MISSION_TYPE_MISSION and self._home_item is not None:
+            return (replace(self._home_item(), seq=0, current=0,
+                            mission_type=MISSION_TYPE_MISSION),)
+        return stored
 
     @property
     def current_seq(self) -> int:
@@ -252,7 +270,7 @@ class MissionServer:
 
     def set_current(self, seq: int) -> bool:
         """Make ``seq`` the current mission item and announce it; False if out of range."""
-        if not 0 <= seq < len(self._stored[MISSION_TYPE_MISSION]):
+        if not 0 <= seq < len(self.items(MISSION_TYPE_MISSION)):
             self.rejected["set_current_out_of_range"] += 1
             return False
         self._current_seq = seq
@@ -267,7 +285,7 @@ class MissionServer:
                             mission_mode: int = 0) -> mavlink2.MAVLink_mission_current_message:
         """MISSION_CURRENT for the vehicle's periodic stream (state/mode are the vehicle's)."""
         return mavlink2.MAVLink_mission_current_message(
-            self._current_seq, len(self._stored[MISSION_TYPE_MISSION]), mission_state, mission_mode)
+            self._current_seq, len(self.items(MISSION_TYPE_MISSION)), mission_state, mission_mode)
 
     def handle(self, msg) -> bool:
         """Process one incoming message; True if it was a mission-protocol message for us."""
@@ -354,7 +372,7 @@ class MissionServer:
         return self._clock() + (self.retries + 1) * self.timeout_s
 
     def _request(self, up: _Upload) -> None:
-        self._send(mavlink2.MAVLink_mission_request_int_message(
+        self._send(mavlink2.MAVLink_mission_request_message(
             up.peer[0], up.peer[1], up.next_seq, up.mission_type))
         up.resend_s = self._clock() + self.item_timeout_s
 
@@ -397,13 +415,13 @@ class MissionServer:
             self._nack(peer, UNSUPPORTED, msg.mission_type, "unsupported_mission_type")
             return
         self._send(mavlink2.MAVLink_mission_count_message(
-            peer[0], peer[1], len(self._stored[msg.mission_type]), msg.mission_type))
+            peer[0], peer[1], len(self.items(msg.mission_type)), msg.mission_type))
 
     def _on_request(self, msg, peer) -> None:
         if msg.mission_type not in SUPPORTED_MISSION_TYPES:
             self._nack(peer, UNSUPPORTED, msg.mission_type, "unsupported_mission_type")
             return
-        stored = self._stored[msg.mission_type]
+        stored = self.items(msg.mission_type)
         if msg.seq >= len(stored):
             self._nack(peer, INVALID_SEQUENCE, msg.mission_type, "request_out_of_range")
             return

@@ -375,7 +375,7 @@ def test_duplicate_items_lost_ack_and_legacy_messages_are_tolerated():
     link.inject(R.MAVLink_mission_count_message(VEHICLE, 1, 3, 0))
     link.inject(items[0].to_msg(VEHICLE, 1))
     link.inject(items[0].to_msg(VEHICLE, 1))  # resend
-    assert link.sent_by_server[-1].get_type() == "MISSION_REQUEST_INT"
+    assert link.sent_by_server[-1].get_type() == "MISSION_REQUEST"  # as ArduPilot asks
     assert link.sent_by_server[-1].seq == 1
     link.inject(legacy_item_msg(items[1], VEHICLE, 1))  # legacy MISSION_ITEM is fine too
     link.inject(items[2].to_msg(VEHICLE, 1))
@@ -411,7 +411,7 @@ def test_server_gives_up_after_its_retries():
     for _ in range(64 * 10):  # 10 s in exact binary steps
         link.clock.t += 1 / 64
         link.server.tick()
-    requests = [m for m in link.sent_by_server if m.get_type() == "MISSION_REQUEST_INT"]
+    requests = [m for m in link.sent_by_server if m.get_type() == "MISSION_REQUEST"]
     # re-requested every 0.25 s until 5 retries of 1.5 s (9 s) have passed
     assert len(requests) == 36
     assert {m.seq for m in requests} == {0}
@@ -544,3 +544,37 @@ def test_stored_lists_change_only_on_complete_valid_uploads(sequence):
             if corrupt == "none":  # only refused because the other GCS was mid-upload
                 assert acks and acks[0].type == R.MAV_MISSION_DENIED
         assert server.items(1 - mission_type) == before[1 - mission_type]
+
+
+# --- home at seq 0, MISSION_REQUEST (docs/vehicle.md, "Missions") ---------------------------
+
+HOME = MissionItem(seq=0, frame=R.MAV_FRAME_GLOBAL_INT, command=R.MAV_CMD_NAV_WAYPOINT,
+                   x=312000000, y=1215000000, z=12.0)
+
+
+def test_with_a_home_provider_an_empty_mission_lists_home_at_seq_0():
+    link = MemoryLink(server_kwargs={"home_item": lambda: HOME})
+    client = link.client()
+    assert_same(client.download(), [HOME])  # at boot
+    client.upload(waypoints(3))
+    assert_same(client.download(), waypoints(3))  # an upload is kept as sent
+    client.upload([])
+    assert_same(client.download(), [HOME])  # a 0-item upload
+    client.upload(waypoints(2))
+    client.clear()
+    assert_same(client.download(), [HOME])  # a clear
+    assert client.download(MISSION_TYPE_FENCE) == ()  # fences have no home
+    link.inject(R.MAVLink_mission_set_current_message(VEHICLE, 1, 0))
+    assert link.server.current_seq == 0
+
+
+def test_uploads_are_requested_with_mission_request_and_answered_exactly():
+    """The server asks with MISSION_REQUEST (ArduPilot's); our client answers MISSION_ITEM_INT,
+    so degE7 positions are stored exactly, not through float32 degrees."""
+    link = MemoryLink()
+    items = waypoints(4)
+    link.client().upload(items)
+    kinds = {m.get_type() for m in link.sent_by_server} - {"MISSION_ACK"}
+    assert kinds == {"MISSION_REQUEST"}
+    stored = link.server.items()
+    assert [(it.x, it.y) for it in stored] == [(it.x, it.y) for it in items]

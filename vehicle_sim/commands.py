@@ -128,7 +128,7 @@ class CommandHandler:
 
     def mission_start(self, p, pos, pos_ok) -> int:
         v = self.v
-        if not v.mission.items(0):
+        if len(v.mission.items(0)) <= 1:  # home alone (seq 0): nothing to fly
             return DENIED
         if _finite(p[0]) and p[0] > 0:
             v.mission.set_current(int(p[0]))

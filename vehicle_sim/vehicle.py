@@ -17,7 +17,7 @@ from typing import Callable
 
 from mission.geodesy import GeoOrigin
 from mission.encoding import MissionDecodeError, route_from_items
-from mission.items import MISSION_TYPE_MISSION
+from mission.items import MISSION_TYPE_MISSION, MissionItem
 from mission.protocol import MissionServer
 
 from .autopilot import Autopilot, Mode
@@ -118,7 +118,8 @@ class Vehicle:
         self.mission = MissionServer(self.framing.send, lambda: self.t_s, own_sysid=self.sysid,
                                      own_compid=self.spec.compid,
                                      max_items=self.settings.vehicle.max_mission_items,
-                                     on_change=self._on_mission_change)
+                                     on_change=self._on_mission_change,
+                                     home_item=self.home_item)
         self.params = build_params(self)
         ap.set_mode(self.spec.mode, self.plant.state, self.xyh())
         self.statustext(mavlink2.MAV_SEVERITY_INFO,
@@ -352,6 +353,13 @@ class Vehicle:
         if mode == Mode.AUTO:
             self._load_waypoints()
         self.statustext(mavlink2.MAV_SEVERITY_INFO, f"Mode {mode.name}")
+
+    def home_item(self) -> MissionItem:
+        """Home as mission item 0 (NAV_WAYPOINT, GLOBAL_INT, alt m AMSL), as ArduPilot lists it."""
+        lat, lon, alt = self.home
+        return MissionItem(seq=0, frame=mavlink2.MAV_FRAME_GLOBAL_INT,
+                           command=mavlink2.MAV_CMD_NAV_WAYPOINT, autocontinue=1,
+                           x=round(lat * 1e7), y=round(lon * 1e7), z=float(alt))
 
     def _on_mission_change(self, mission_type: int) -> None:
         if mission_type == MISSION_TYPE_MISSION:
