@@ -12,6 +12,12 @@ streams:                    # default rates, Hz; SET_MESSAGE_INTERVAL / REQUEST_
   heartbeat_hz: 1.0
   mission_current_hz: 1.0
   adsb_vehicle_hz: 2.0
+  # ArduPlane's default set at its SRx_ defaults (EXT_STAT, RC_CHAN, EXTRA3: 1 Hz); docs/vehicle.md
+  gps_raw_int_hz: 1.0
+  nav_controller_output_hz: 1.0
+  servo_output_raw_hz: 1.0
+  ekf_status_report_hz: 1.0
+  home_position_hz: 0.2       # ArduPilot sends it on request and on change; streamed slowly too
 max_peers: 8                # distinct UDP peers answered at once (GCS, MAVProxy, QGC, ...)
 peer_timeout_s: 10.0        # a peer silent this long stops receiving telemetry
 max_mission_items: 700      # larger uploads get MAV_MISSION_NO_SPACE

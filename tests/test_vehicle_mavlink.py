@@ -254,3 +254,39 @@ def test_timesync_answers_with_the_runners_clock_between_steps():
         ls.send(M.MAVLink_timesync_message(0, 1000 + len(ls.client.of_type("TIMESYNC"))))
         reply = ls.client.of_type("TIMESYNC")[-1]
         assert reply.tc1 == max(1, int(expect_s * 1e9))
+
+
+def test_arduplane_default_telemetry_set():
+    """GPS_RAW_INT, NAV_CONTROLLER_OUTPUT, SERVO_OUTPUT_RAW, EKF_STATUS_REPORT and HOME_POSITION
+    stream at their defaults (docs/vehicle.md, "Telemetry"), from the plant's state, and the
+    stream-group and per-message rate requests reach them."""
+    ls = Lockstep()
+    ls.run(10.0)
+    c = ls.client
+    gps = c.of_type("GPS_RAW_INT")
+    assert 9 <= len(gps) <= 11
+    g, pos = gps[-1], c.of_type("GLOBAL_POSITION_INT")[-1]
+    assert g.fix_type == M.GPS_FIX_TYPE_3D_FIX and g.satellites_visible >= 6
+    assert abs(g.lat - pos.lat) < 2000 and abs(g.lon - pos.lon) < 2000  # 1 step apart at most
+    assert abs(g.vel / 100.0 - 200.0) < 5.0
+    assert 9 <= len(c.of_type("NAV_CONTROLLER_OUTPUT")) <= 11
+    servo = c.of_type("SERVO_OUTPUT_RAW")[-1]
+    assert all(1000 <= getattr(servo, f"servo{i}_raw") <= 2000 for i in (1, 2, 3, 4))
+    ekf = c.of_type("EKF_STATUS_REPORT")[-1]
+    assert ekf.flags & M.EKF_POS_HORIZ_ABS and not ekf.flags & M.EKF_CONST_POS_MODE
+    assert 1 <= len(c.of_type("HOME_POSITION")) <= 3
+    st = c.of_type("SYS_STATUS")[-1]
+    for bit in (M.MAV_SYS_STATUS_SENSOR_GPS, M.MAV_SYS_STATUS_AHRS,
+                M.MAV_SYS_STATUS_SENSOR_3D_GYRO):
+        assert st.onboard_control_sensors_present & bit
+        assert st.onboard_control_sensors_enabled & bit
+        assert st.onboard_control_sensors_health & bit
+    # EXTENDED_STATUS at 5 Hz carries GPS_RAW_INT; SET_MESSAGE_INTERVAL turns SERVO_OUTPUT_RAW off
+    ls.send(M.MAVLink_request_data_stream_message(1, 1, M.MAV_DATA_STREAM_EXTENDED_STATUS, 5, 1))
+    ls.send(ls.command_long(M.MAV_CMD_SET_MESSAGE_INTERVAL, M.MAVLINK_MSG_ID_SERVO_OUTPUT_RAW, -1))
+    assert acks(ls, M.MAV_CMD_SET_MESSAGE_INTERVAL)[-1].result == M.MAV_RESULT_ACCEPTED
+    n_gps, n_servo = len(c.of_type("GPS_RAW_INT")), len(c.of_type("SERVO_OUTPUT_RAW"))
+    ls.run(2.0)
+    assert abs(len(c.of_type("GPS_RAW_INT")) - n_gps - 10) <= 1
+    assert len(c.of_type("SERVO_OUTPUT_RAW")) == n_servo
+

@@ -76,3 +76,4 @@ def test_a_first_datagram_that_is_a_request_is_answered():
         finally:
             sock.close()
         assert count is not None, "no MISSION_COUNT for a first-datagram request"
+        assert count.count == 1  # nothing uploaded: home alone at seq 0

@@ -88,6 +88,11 @@ class Autopilot:
         self._leg_start = (0.0, 0.0)
         self.reached: list[int] = []  # mission seqs reached since last poll
         self.wp_min_distance_m: dict[int, float] = {}
+        # what the outer loops asked for on the last step (NAV_CONTROLLER_OUTPUT): roll and
+        # pitch commands (rad) and the flight-path command (None while attitude setpoints fly)
+        self.nav_roll_rad = 0.0
+        self.nav_pitch_rad = 0.0
+        self.last_command: FlightPathCommand | None = None
 
     # -- mode changes -------------------------------------------------------------------------
     def set_mode(self, mode: Mode, s: PlantState, xyh: tuple[float, float, float]) -> None:
@@ -129,14 +134,35 @@ class Autopilot:
             roll_c, pitch_c, thrust = t.roll_rad, t.pitch_rad, t.thrust
             ff_p, ff_q = t.roll_rate_rad_s, t.pitch_rate_rad_s
             self.path.reset(thrust)
+            self.last_command = None
         else:
             cmd = self._flight_path_command(s, xyh)
             roll_c, pitch_c, thrust = self.path.update(s, cmd, dt_s)
             ff_p = ff_q = 0.0
+            self.last_command = cmd
+        self.nav_roll_rad, self.nav_pitch_rad = roll_c, pitch_c
         self.last_thrust = thrust
         p_c, q_c, r_c = self.slow.update(s, roll_c, pitch_c, ff_p, ff_q)
         ail, ele, rud = self.fast.update(s, p_c, q_c, r_c, dt_s)
         return ail, ele, rud, thrust_to_throttle(thrust)
+
+    def target_xyh(self) -> tuple[float, float, float] | None:
+        """The point the current mode flies to or around (local m), or None (hold course,
+        wings level, attitude setpoints)."""
+        mode, hold = self.mode, self.hold
+        if mode == Mode.AUTO and self.wp_index < len(self.waypoints):
+            wp = self.waypoints[self.wp_index]
+            return wp.x_m, wp.y_m, wp.h_m
+        if mode == Mode.GUIDED:
+            return None if self.attitude_target is not None else self.guided_point
+        if mode in (Mode.AUTO, Mode.LOITER, Mode.CIRCLE, Mode.RTL):
+            return hold.xc_m, hold.yc_m, hold.h_m
+        return None
+
+    @property
+    def leg_start_xy(self) -> tuple[float, float]:
+        """Where the AUTO leg being flown starts (local m)."""
+        return self._leg_start
 
     def _flight_path_command(self, s: PlantState, xyh: tuple[float, float, float]
                              ) -> FlightPathCommand:

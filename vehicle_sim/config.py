@@ -101,6 +101,11 @@ class StreamRates:
     heartbeat_hz: float = field(metadata=rng(0.1, 10.0))
     mission_current_hz: float = field(metadata=rng(0.0, 50.0))
     adsb_vehicle_hz: float = field(metadata=rng(0.0, 50.0))
+    gps_raw_int_hz: float = field(metadata=rng(0.0, 50.0))
+    nav_controller_output_hz: float = field(metadata=rng(0.0, 50.0))
+    servo_output_raw_hz: float = field(metadata=rng(0.0, 50.0))
+    ekf_status_report_hz: float = field(metadata=rng(0.0, 50.0))
+    home_position_hz: float = field(metadata=rng(0.0, 10.0))
 
 
 @dataclass(frozen=True)

@@ -23,14 +23,21 @@ ID_HOME_POSITION = mavlink2.MAVLINK_MSG_ID_HOME_POSITION
 ID_AUTOPILOT_VERSION = mavlink2.MAVLINK_MSG_ID_AUTOPILOT_VERSION
 ID_ADSB_VEHICLE = mavlink2.MAVLINK_MSG_ID_ADSB_VEHICLE
 ID_EXTENDED_SYS_STATE = mavlink2.MAVLINK_MSG_ID_EXTENDED_SYS_STATE
+ID_GPS_RAW_INT = mavlink2.MAVLINK_MSG_ID_GPS_RAW_INT
+ID_NAV_CONTROLLER_OUTPUT = mavlink2.MAVLINK_MSG_ID_NAV_CONTROLLER_OUTPUT
+ID_SERVO_OUTPUT_RAW = mavlink2.MAVLINK_MSG_ID_SERVO_OUTPUT_RAW
+ID_EKF_STATUS_REPORT = mavlink2.MAVLINK_MSG_ID_EKF_STATUS_REPORT
 
-# REQUEST_DATA_STREAM groups (ArduPilot's mapping of MAV_DATA_STREAM to messages)
+# REQUEST_DATA_STREAM groups (ArduPlane's mapping of MAV_DATA_STREAM to messages, the ones
+# this vehicle produces; docs/vehicle.md, "Telemetry")
 STREAM_GROUPS = {
-    mavlink2.MAV_DATA_STREAM_EXTENDED_STATUS: (ID_SYS_STATUS, ID_MISSION_CURRENT),
+    mavlink2.MAV_DATA_STREAM_EXTENDED_STATUS: (ID_SYS_STATUS, ID_MISSION_CURRENT, ID_GPS_RAW_INT,
+                                               ID_NAV_CONTROLLER_OUTPUT),
     mavlink2.MAV_DATA_STREAM_POSITION: (ID_GLOBAL_POSITION_INT, ID_LOCAL_POSITION_NED),
+    mavlink2.MAV_DATA_STREAM_RC_CHANNELS: (ID_SERVO_OUTPUT_RAW,),
     mavlink2.MAV_DATA_STREAM_EXTRA1: (ID_ATTITUDE,),
     mavlink2.MAV_DATA_STREAM_EXTRA2: (ID_VFR_HUD,),
-    mavlink2.MAV_DATA_STREAM_EXTRA3: (ID_ADSB_VEHICLE,),
+    mavlink2.MAV_DATA_STREAM_EXTRA3: (ID_ADSB_VEHICLE, ID_EKF_STATUS_REPORT),
 }
 MAX_RATE_HZ = 120.0
 
@@ -55,6 +62,11 @@ class StreamScheduler:
             ID_VFR_HUD: rates.vfr_hud_hz,
             ID_MISSION_CURRENT: rates.mission_current_hz,
             ID_ADSB_VEHICLE: rates.adsb_vehicle_hz,
+            ID_GPS_RAW_INT: rates.gps_raw_int_hz,
+            ID_NAV_CONTROLLER_OUTPUT: rates.nav_controller_output_hz,
+            ID_SERVO_OUTPUT_RAW: rates.servo_output_raw_hz,
+            ID_EKF_STATUS_REPORT: rates.ekf_status_report_hz,
+            ID_HOME_POSITION: rates.home_position_hz,
             ID_EXTENDED_SYS_STATE: 0.0,  # off unless a client asks (MAVSDK does)
         }
         self.streams = {mid: _Stream(hz, hz) for mid, hz in defaults.items()}

@@ -10,9 +10,10 @@ from mission.items import MISSION_TYPE_MISSION
 
 from .autopilot import Mode
 from mission.framing import mavlink2
-from .telemetry import (ID_ADSB_VEHICLE, ID_ATTITUDE, ID_AUTOPILOT_VERSION, ID_EXTENDED_SYS_STATE, ID_GLOBAL_POSITION_INT,
+from .telemetry import (ID_ADSB_VEHICLE, ID_ATTITUDE, ID_AUTOPILOT_VERSION, ID_EKF_STATUS_REPORT,
+                        ID_EXTENDED_SYS_STATE, ID_GLOBAL_POSITION_INT, ID_GPS_RAW_INT,
                         ID_HEARTBEAT, ID_HOME_POSITION, ID_LOCAL_POSITION_NED, ID_MISSION_CURRENT,
-                        ID_SYS_STATUS, ID_VFR_HUD)
+                        ID_NAV_CONTROLLER_OUTPUT, ID_SERVO_OUTPUT_RAW, ID_SYS_STATUS, ID_VFR_HUD)
 
 if TYPE_CHECKING:
     from .vehicle import Vehicle
@@ -43,8 +44,21 @@ SENSORS = (mavlink2.MAV_SYS_STATUS_SENSOR_3D_GYRO | mavlink2.MAV_SYS_STATUS_SENS
            | mavlink2.MAV_SYS_STATUS_SENSOR_ANGULAR_RATE_CONTROL
            | mavlink2.MAV_SYS_STATUS_SENSOR_ATTITUDE_STABILIZATION
            | mavlink2.MAV_SYS_STATUS_SENSOR_XY_POSITION_CONTROL
+           | mavlink2.MAV_SYS_STATUS_SENSOR_Z_ALTITUDE_CONTROL
            | mavlink2.MAV_SYS_STATUS_SENSOR_MOTOR_OUTPUTS
+           | mavlink2.MAV_SYS_STATUS_AHRS
+           | mavlink2.MAV_SYS_STATUS_PREARM_CHECK
            | mavlink2.MAV_SYS_STATUS_GEOFENCE)  # healthy fence: MAVProxy warns "breach" otherwise
+# GPS_RAW_INT from the plant's (exact) position: a 3-D fix, what a good receiver reports
+GPS_SATELLITES = 12
+GPS_DOP_CM = 100  # HDOP/VDOP 1.0, in the message's units (x100)
+# EKF_STATUS_REPORT: the estimate is the plant's state, every solution is good
+EKF_FLAGS = (mavlink2.EKF_ATTITUDE | mavlink2.EKF_VELOCITY_HORIZ | mavlink2.EKF_VELOCITY_VERT
+             | mavlink2.EKF_POS_HORIZ_REL | mavlink2.EKF_POS_HORIZ_ABS | mavlink2.EKF_POS_VERT_ABS
+             | mavlink2.EKF_PRED_POS_HORIZ_REL | mavlink2.EKF_PRED_POS_HORIZ_ABS)
+# SERVO_OUTPUT_RAW: ArduPlane's channel order (1 aileron, 2 elevator, 3 throttle, 4 rudder) and
+# PWM range; throttle 0..2 (afterburner above 1) maps onto the full travel
+PWM_MID_US, PWM_HALF_US, PWM_MIN_US = 1500, 500, 1000
 
 
 def _i32(v: float) -> int:
@@ -65,6 +79,8 @@ class TelemetryBuilder:
             ID_MISSION_CURRENT: self.mission_current, ID_HOME_POSITION: self.home_position,
             ID_AUTOPILOT_VERSION: self.autopilot_version,
             ID_EXTENDED_SYS_STATE: self.extended_sys_state,
+            ID_GPS_RAW_INT: self.gps_raw_int, ID_NAV_CONTROLLER_OUTPUT: self.nav_controller_output,
+            ID_SERVO_OUTPUT_RAW: self.servo_output_raw, ID_EKF_STATUS_REPORT: self.ekf_status_report,
         }
 
     # Each builder returns (message class, constructor arguments): the periodic streams are
@@ -138,6 +154,56 @@ class TelemetryBuilder:
         return mavlink2.MAVLink_vfr_hud_message, (
             s.cas_m_s, s.ground_speed_m_s, int(math.degrees(s.yaw_rad) % 360.0),
             int(round(100 * v.autopilot.last_thrust)), s.alt_m, -s.vd_m_s)
+
+    def gps_raw_int(self):
+        v = self.v
+        s = v.plant.state
+        cog = int(round(math.degrees(s.course_rad) * 100)) % 36000
+        alt_mm = _i32(s.alt_m * 1000)
+        return mavlink2.MAVLink_gps_raw_int_message, (
+            int(v.t_s * 1e6), mavlink2.GPS_FIX_TYPE_3D_FIX, _i32(s.lat_deg * 1e7),
+            _i32(s.lon_deg * 1e7), alt_mm, GPS_DOP_CM, GPS_DOP_CM,
+            min(int(round(s.ground_speed_m_s * 100)), 65534), cog, GPS_SATELLITES,
+            alt_mm, 0, 0, 0, 0, 0)  # no geoid model: ellipsoid alt = AMSL; accuracies unknown
+
+    def nav_controller_output(self):
+        """What the outer loops command (deg), the bearing and distance to the point flown to
+        or around, altitude / airspeed errors (m, m/s) and the AUTO leg's cross-track (m)."""
+        v = self.v
+        ap, s = v.autopilot, v.plant.state
+        x, y, h = v.xyh()
+        cmd = ap.last_command
+        nav_bearing = math.degrees(cmd.course_rad if cmd is not None else s.course_rad)
+        target = ap.target_xyh()
+        dist = bearing = alt_err = xtrack = 0.0
+        if target is not None:
+            tx, ty, th = target
+            dist = math.hypot(tx - x, ty - y)
+            bearing = math.degrees(math.atan2(ty - y, tx - x))
+            alt_err = th - h
+            if ap.mode == Mode.AUTO and ap.wp_index < len(ap.waypoints):
+                x0, y0 = ap.leg_start_xy
+                track = math.atan2(ty - y0, tx - x0)
+                xtrack = -(x - x0) * math.sin(track) + (y - y0) * math.cos(track)
+        aspd_err = (cmd.speed_m_s - s.tas_m_s) if cmd is not None else 0.0
+        return mavlink2.MAVLink_nav_controller_output_message, (
+            math.degrees(ap.nav_roll_rad), math.degrees(ap.nav_pitch_rad),
+            _i16(nav_bearing % 360.0), _i16(bearing % 360.0), min(int(round(dist)), 65535),
+            alt_err, aspd_err, xtrack)
+
+    def servo_output_raw(self):
+        v = self.v
+        ail, ele, rud, thr = v.controls
+
+        def surface(u: float) -> int:
+            return PWM_MID_US + int(round(PWM_HALF_US * max(-1.0, min(1.0, u))))
+        throttle = PWM_MIN_US + int(round(PWM_HALF_US * max(0.0, min(2.0, thr))))
+        return mavlink2.MAVLink_servo_output_raw_message, (
+            int(v.t_s * 1e6) & 0xFFFFFFFF, 0, surface(ail), surface(ele), throttle, surface(rud),
+            0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0)
+
+    def ekf_status_report(self):
+        return mavlink2.MAVLink_ekf_status_report_message, (EKF_FLAGS, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
 
     def mission_current(self):
         v = self.v

@@ -101,6 +101,7 @@ class Vehicle:
         self.params: ParamTable | None = None
         self.commands = CommandHandler(self)
         self.telemetry = TelemetryBuilder(self)
+        self.controls = (0.0, 0.0, 0.0, 0.0)  # last aileron, elevator, rudder (-1..1), throttle (0..2)
         self._xyh_cache_t = -1.0
         self._xyh = (spec.x_m, spec.y_m, spec.h_m)
         self._steps = 0
@@ -158,6 +159,7 @@ class Vehicle:
         ail, ele, rud, thr = ap.step(s, xyh, self.plant.dt_s)
         if not self.armed:
             thr = 0.0
+        self.controls = (ail, ele, rud, thr)  # SERVO_OUTPUT_RAW
         self.plant.set_controls(ail, ele, rud, thr)
         self.plant.step()
         self._steps += 1
