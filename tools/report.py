@@ -35,6 +35,11 @@ def add_parser(sub) -> argparse.ArgumentParser:
                    help="report the formation-change, separation and obstacle metrics "
                         "recomputed from series.npz by the current gcs.metrics instead of "
                         "metrics.json's (metrics.json is left as it is)")
+    p.add_argument("--against", metavar="SIM_DIR",
+                   help="also write RUN_DIR/against.md: the run's agreement with `formation sim` "
+                        "of the same scenario in SIM_DIR over the whole flight (per follower: "
+                        "RMS difference of the slot-error series, bank-command sign changes per "
+                        "minute, formation-change t_r / t_s)")
     p.set_defaults(func=run)
     # `formation compare` lives in tools.compare; registered here too so that adding
     # "tools.report" to the CLI is enough.
@@ -52,6 +57,21 @@ def run(args) -> int:
         print(f"formation report: {exc}", file=sys.stderr)
         return 2
     print(f"report: {path}")
+    if args.against:
+        from .against import agreement, write_against
+
+        try:
+            figures = agreement(args.run_dir, args.against, args.scenario)
+            path = write_against(args.run_dir, args.against, args.scenario)
+        except (FileNotFoundError, ValueError) as exc:
+            print(f"formation report: {exc}", file=sys.stderr)
+            return 2
+        for sysid, f in figures.items():
+            print(f"against sim: sysid {sysid}: slot-error RMS difference {fmt(f['rms_3d_m'])} m "
+                  f"(x {fmt(f['rms_e_x_m'])}, y {fmt(f['rms_e_y_m'])}, z {fmt(f['rms_e_z_m'])}); "
+                  f"bank sign changes/min run {fmt(f['bank_sign_changes_per_min_run'], 1)}, "
+                  f"sim {fmt(f['bank_sign_changes_per_min_sim'], 1)}")
+        print(f"against: {path}")
     return 0
 
 
