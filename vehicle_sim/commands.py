@@ -11,6 +11,7 @@ import math
 from typing import TYPE_CHECKING
 
 from .autopilot import Mode
+from .guided import fly_to_point
 from mission.framing import mavlink2
 from .telemetry import ID_AUTOPILOT_VERSION, ID_HOME_POSITION
 
@@ -21,8 +22,11 @@ ACCEPTED = mavlink2.MAV_RESULT_ACCEPTED
 DENIED = mavlink2.MAV_RESULT_DENIED
 UNSUPPORTED = mavlink2.MAV_RESULT_UNSUPPORTED
 FAILED = mavlink2.MAV_RESULT_FAILED
+TEMPORARILY_REJECTED = mavlink2.MAV_RESULT_TEMPORARILY_REJECTED
 FORCE_DISARM_MAGIC = 21196
 MODES = {m.value for m in Mode}
+# a position in COMMAND_LONG has no frame field: taken as above home, as ArduPilot converts it
+COMMAND_LONG_FRAME = mavlink2.MAV_FRAME_GLOBAL_RELATIVE_ALT
 
 
 def _finite(*vals: float) -> bool:
@@ -39,6 +43,7 @@ def _msg_id(value: float) -> int | None:
 class CommandHandler:
     def __init__(self, vehicle: "Vehicle"):
         self.v = vehicle
+        self.frame = COMMAND_LONG_FRAME  # MAV_FRAME of the position of the command being handled
 
     def handle(self, msg) -> None:
         v = self.v
@@ -52,9 +57,11 @@ class CommandHandler:
         if kind == "COMMAND_INT":
             pos = (msg.x * 1e-7, msg.y * 1e-7, msg.z)
             pos_ok = _finite(msg.z)
+            self.frame = msg.frame
         else:
             pos = (msg.param5, msg.param6, msg.param7)
             pos_ok = _finite(*pos)
+            self.frame = COMMAND_LONG_FRAME
         handler = _HANDLERS.get(cmd)
         if handler is None:
             v.counters["command_unsupported"] += 1
@@ -157,6 +164,27 @@ class CommandHandler:
         self.v.set_mode(Mode.LOITER)
         return ACCEPTED
 
+    def reposition(self, p, pos, pos_ok) -> int:
+        """DO_REPOSITION: fly to the point and loiter (ArduPlane). In GUIDED, or with the
+        CHANGE_MODE flag (param2 bit 0), which switches to GUIDED first; FAILED otherwise. The
+        ground speed (param1), loiter radius and direction (params 3, 4) are not used: the
+        cruise speed and the configured loiter radius fly it."""
+        v = self.v
+        point = fly_to_point(self.frame, pos[0], pos[1], pos[2], v.home[2])
+        if isinstance(point, str):
+            v.counters[f"fly_to_rejected:{point}"] += 1
+            return DENIED
+        change_mode = _finite(p[1]) and int(p[1]) & mavlink2.MAV_DO_REPOSITION_FLAGS_CHANGE_MODE
+        if v.mode != Mode.GUIDED and not change_mode:
+            return FAILED
+        if v.setpoints_have_priority():
+            v.counters["fly_to_behind_setpoints"] += 1
+            return TEMPORARILY_REJECTED
+        if v.mode != Mode.GUIDED:
+            v.set_mode(Mode.GUIDED)
+        v.fly_to(*point)
+        return ACCEPTED
+
     def change_speed(self, p, pos, pos_ok) -> int:
         speed = p[1]
         if not _finite(speed) or not 80.0 <= speed <= 450.0:  # speed is required; throttle may be NaN
@@ -180,4 +208,5 @@ _HANDLERS = {
     mavlink2.MAV_CMD_NAV_RETURN_TO_LAUNCH: CommandHandler.return_to_launch,
     mavlink2.MAV_CMD_NAV_LOITER_UNLIM: CommandHandler.loiter_unlimited,
     mavlink2.MAV_CMD_DO_CHANGE_SPEED: CommandHandler.change_speed,
+    mavlink2.MAV_CMD_DO_REPOSITION: CommandHandler.reposition,
 }

@@ -24,6 +24,7 @@ from .autopilot import Autopilot, Mode
 from .commands import CommandHandler
 from .config import VehicleSettings
 from .failsafe import FailsafeState, LinkFailsafe
+from .guided import GUIDED_WAYPOINT, guided_waypoint
 from mission.framing import Framing, mavlink2
 from mission.signing import VEHICLE_UNSIGNED_OK, SigningKey, SigningKeyError, SigningPolicy
 from .params import ParamTable
@@ -246,6 +247,10 @@ class Vehicle:
             if self._for_us(msg):
                 self.params.handle(msg)
             return
+        if kind in ("MISSION_ITEM", "MISSION_ITEM_INT") and msg.current == GUIDED_WAYPOINT:
+            if self._for_us(msg):  # a fly-to, not part of an upload (docs/vehicle.md)
+                self._guided_waypoint(msg)
+            return
         if kind.startswith("MISSION_"):
             if self.mission.handle(msg) and kind == "MISSION_SET_CURRENT":
                 self._sync_autopilot_to_current()
@@ -343,6 +348,43 @@ class Vehicle:
             self.failsafe.on_standing_order(self.t_s)
             ap.attitude_target = None
             ap.guided_point = self.origin.to_local(*result)
+
+    def _guided_waypoint(self, msg) -> None:
+        """ArduPlane's guided waypoint: accepted in GUIDED only, answered with MISSION_ACK
+        (DENIED while attitude setpoints have priority, ERROR for a bad one)."""
+        result = guided_waypoint(msg, self.home[2])
+        if not isinstance(result, str) and self.mode != Mode.GUIDED:
+            result = "not_guided"
+        if isinstance(result, str):
+            self.counters[f"fly_to_rejected:{result}"] += 1
+            self.counters["fly_to_rejected"] += 1
+            code = mavlink2.MAV_MISSION_ERROR
+        else:
+            code = (mavlink2.MAV_MISSION_ACCEPTED if self.fly_to(*result)
+                    else mavlink2.MAV_MISSION_DENIED)
+        self.framing.send(mavlink2.MAVLink_mission_ack_message(
+            msg.get_srcSystem(), msg.get_srcComponent(), code, MISSION_TYPE_MISSION))
+
+    def setpoints_have_priority(self) -> bool:
+        """GUIDED attitude setpoints (formation guidance) are being flown and are fresh (the
+        last one within the short failsafe timeout)."""
+        ap = self.autopilot
+        return (ap.mode == Mode.GUIDED and ap.attitude_target is not None
+                and self.t_s - self.failsafe.last_setpoint_s < self.settings.failsafe.short_timeout_s)
+
+    def fly_to(self, lat_deg: float, lon_deg: float, alt_m: float) -> bool:
+        """GUIDED: fly to the point (alt m AMSL) and loiter there at the cruise speed. False
+        (refused, counted) while attitude setpoints have priority."""
+        if self.setpoints_have_priority():
+            self.counters["fly_to_behind_setpoints"] += 1
+            return False
+        ap = self.autopilot
+        ap.attitude_target = None
+        ap.guided_point = self.origin.to_local(lat_deg, lon_deg, alt_m)
+        ap.hold.speed_m_s = ap.cruise_speed_m_s
+        self.failsafe.on_standing_order(self.t_s)
+        self.counters["fly_to"] += 1
+        return True
 
     # -- mode and mission ---------------------------------------------------------------------
     def set_mode(self, mode: Mode) -> None:
