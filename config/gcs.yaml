@@ -6,6 +6,7 @@ unused_streams: [LOCAL_POSITION_NED]  # turned off on every vehicle (the GCS doe
 heartbeat_timeout_s: 3.0      # no heartbeat this long (simulation time) -> link lost
 leader_dead_reckon_s: 10.0    # leader lost: dead-reckon it this long, then command a safe hold
 lost_obstacle_s: 60.0         # a lost aircraft stays an obstacle (dead-reckoned) this long
+trim_filter_s: 5.0            # followers' alpha trim: the leader's 1-g alpha, low-passed this long
 bumpless_max_error_m: 30.0    # take-over within this of the slot is bumpless; farther: fresh start
 adsb_obstacle_radius_m: 150.0 # ADS-B carries no size: threat radius assumed for traffic
 adsb_obstacle_safe_distance_m: 30.0
@@ -21,5 +22,9 @@ leader:
   ki_gamma_1_s: 0.3
   k_speed_1_m_s: 0.03
   ki_speed: 0.005
-  trim_thrust: 0.30
+  turn_bank_reserve: 0.2      # route turns fly at 80 % of tan(allowed bank): room to correct
   max_alpha_deg: 12.0
+formation_turns:              # leader bank and roll rate the formation allows (docs/turns.md)
+  speed_margin: 0.1           # each slot's speed stays 10 % inside the measured envelope
+  accel_share: 0.5            # a roll-in may use half a follower's acceleration / deceleration
+  max_roll_rate_deg_s: 20.0   # the leader alone (no followers)

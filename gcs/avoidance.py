@@ -13,6 +13,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from mission.angles import G0_M_S2
+
 from .apf import Apf
 from .obstacles import ObstacleSet, moving_obstacles, static_obstacles, track_axes
 
@@ -35,7 +37,12 @@ class StationAvoidance:
     ADS-B traffic ``{icao: (t_s, x, y, h, vn, ve)}`` (a ground-to-reported-altitude cylinder of
     ``traffic_radius_m``, advanced to the tick time), the other aircraft from their states.
     Followers' paths are their slot references moving with the leader; the leader's path is its
-    position moving along the course to the next route point.
+    position moving along its reference course (the route leg or planned turn it flies, from
+    the leader guidance; else the course to the next route point). The other aircraft, as
+    obstacles, move with their velocities relative to the leader's turning track frame
+    (``v - omega x r``, omega the leader's turn rate from its bank, r from the leader): a
+    formation turning as a rigid body keeps its geometry in the straight-line prediction, so
+    a turn is no threat, while any real closing motion is (docs/turns.md, "Avoidance in turns").
     """
 
     def __init__(self, apf: Apf, knowledge, mode: str, leader_cfg=None,
@@ -46,13 +53,18 @@ class StationAvoidance:
                              ident=[k + 1]) for k, o in enumerate(knowledge.static_obstacles)))
         self.traffic_radius_m, self.traffic_safe_m = traffic_radius_m, traffic_safe_m
 
-    def _evaluate(self, leader, states: dict, ids, slots, traffic: dict, t: float):
+    def _evaluate(self, leader, states: dict, ids, slots, traffic: dict, t: float,
+                  leader_course_rad: float | None):
         sys_ids = [leader.sysid] + [s for s in ids if states.get(s) is not None]
         st = [leader] + [states[s] for s in sys_ids[1:]]
         pos = np.array([(s.x_m, s.y_m, s.h_m) for s in st])
         vel = np.array([(s.vn_m_s, s.ve_m_s, -s.vd_m_s) for s in st])
-        chi_l = leader.chi_rad
-        for wp in self.knowledge.route:
+        omega = G0_M_S2 * math.tan(max(-1.3, min(1.3, leader.mu_rad))) / max(leader.speed_m_s, 50.0)
+        rel = pos[:, :2] - pos[0, :2]
+        vel[:, 0] += omega * rel[:, 1]  # v - omega x r, omega about the down axis
+        vel[:, 1] -= omega * rel[:, 0]
+        chi_l = leader.chi_rad if leader_course_rad is None else leader_course_rad
+        for wp in self.knowledge.route if leader_course_rad is None else ():
             dxy = np.array([wp.x_m - leader.x_m, wp.y_m - leader.y_m])
             if np.hypot(*dxy) > wp.acceptance_radius_m and dxy @ vel[0, :2] > 0:
                 chi_l = math.atan2(dxy[1], dxy[0])
@@ -81,9 +93,12 @@ class StationAvoidance:
                                 side_hint=hint, mode=self.mode)
         return cmd, {s: n for n, s in enumerate(sys_ids)}
 
-    def update(self, leader, states: dict, ids, slots, traffic: dict, t: float) -> AvoidanceBias:
-        """One evaluation per guidance tick, for the leader and every follower."""
-        cmd, index = self._evaluate(leader, states, ids, slots, traffic, t)
+    def update(self, leader, states: dict, ids, slots, traffic: dict, t: float,
+               leader_course_rad: float | None = None) -> AvoidanceBias:
+        """One evaluation per guidance tick, for the leader and every follower;
+        ``leader_course_rad``: the leader's reference course (None: towards the next route
+        point)."""
+        cmd, index = self._evaluate(leader, states, ids, slots, traffic, t, leader_course_rad)
         lat = float(cmd.lateral_m[0])
         lc = self.leader_cfg
         if lc is not None:

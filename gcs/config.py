@@ -7,6 +7,8 @@ from pathlib import Path
 
 from mission.configio import config_path, load_yaml, rng
 
+from .formation_turns import FormationTurnConfig
+
 
 @dataclass(frozen=True)
 class LeaderGuidanceConfig:
@@ -22,7 +24,7 @@ class LeaderGuidanceConfig:
     ki_gamma_1_s: float = field(metadata=rng(0.0, 10.0))
     k_speed_1_m_s: float = field(metadata=rng(0.0, 1.0))  # thrust per m/s
     ki_speed: float = field(metadata=rng(0.0, 1.0))
-    trim_thrust: float = field(metadata=rng(0.0, 1.0))
+    turn_bank_reserve: float = field(metadata=rng(0.0, 0.9))  # share of tan(bank) kept in turns
     max_alpha_deg: float = field(metadata=rng(1.0, 25.0))
 
 
@@ -35,10 +37,12 @@ class GcsConfig:
     leader_dead_reckon_s: float = field(metadata=rng(0.0, 120.0))
     lost_obstacle_s: float = field(metadata=rng(0.0, 3600.0))
     bumpless_max_error_m: float = field(metadata=rng(0.0, 100000.0))
+    trim_filter_s: float = field(metadata=rng(0.1, 600.0))  # low-pass of the leader's 1-g alpha
     adsb_obstacle_radius_m: float = field(metadata=rng(1.0, 10000.0))
     adsb_obstacle_safe_distance_m: float = field(metadata=rng(0.0, 10000.0))
     adsb_obstacle_height_m: float = field(metadata=rng(1.0, 30000.0))
     leader: LeaderGuidanceConfig
+    formation_turns: FormationTurnConfig
     unused_streams: tuple[str, ...] = ()  # MAVLink message names turned off on every vehicle
 
     def __post_init__(self):

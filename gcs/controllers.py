@@ -5,14 +5,16 @@ SPEC's E = (e_x, e_y, e_z, e_V, e_gamma, e_chi, e_mu) (m, m, m, m/s, rad, rad, r
 errors in the leader's track frame, x forward, y right, z up), to commands (n_followers, 3):
 ``(alpha_c rad, T_c thrust 0..1, mu_c bank rad)``, vectorised over followers, per Eq. 12:
 
-    alpha_c = trim_alpha + PID_z(e_z) + PID_gamma(e_gamma)
-    T_c     = trim_T     + PID_x(e_x) + PID_V(e_V)
-    mu_c    = trim_mu    + PID_y(e_y) + PID_chi(e_chi) + PID_mu(e_mu)
+    alpha_c = alpha_ff + PID_z(e_z) + PID_gamma(e_gamma)
+    T_c     = T_ff     + PID_x(e_x) + PID_V(e_V)
+    mu_c    = mu_ff    + PID_y(e_y) + PID_chi(e_chi) + PID_mu(e_mu)
 
 e_chi is its own channel summed into the bank command: for a leader flying straight,
 d(e_y)/dt ~ V e_chi, so PID_chi is the lateral damping (as PID_V is for x and PID_gamma for z).
-The trims (config ``commands``) can be replaced per call by ``feedforward`` (n, 3), e.g. an
-alpha trim raised by 1/cos(bank) in turns. Each channel is a :class:`gcs.pid.PIDBank` channel
+The feed-forward ``(alpha_ff, T_ff, mu_ff)`` is given per call (``feedforward`` (n, 3)): the
+ground station derives it from the aircraft's flight condition each tick (the leader's 1-g
+alpha and thrust trim, the slot's coordinated bank in a turn; docs/turns.md); where it is not
+given (NaN, or no ``feedforward``) it is 0. Each channel is a :class:`gcs.pid.PIDBank` channel
 (own limits, conditional-integration anti-windup, filtered or supplied derivative, reset,
 bumpless hand-over); the three commands are clipped to the ``commands`` limits.
 
@@ -46,15 +48,14 @@ CONTROLLER_DIR = config_path("controllers")
 
 @dataclass(frozen=True, kw_only=True)
 class CommandLimit:
-    """Trim (default bias) and limits of one command, in its unit."""
+    """Limits of one command, in its unit."""
 
-    trim: float
     min: float
     max: float
 
     def __post_init__(self) -> None:
-        if not (self.min < self.max and self.min <= self.trim <= self.max):
-            raise ValueError("need min < max and min <= trim <= max")
+        if not self.min < self.max:
+            raise ValueError("need min < max")
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -172,13 +173,13 @@ class FormationController(abc.ABC):
         self.n_followers = int(n_followers)
         self.config = pid
         lim = pid.commands.as_tuple()
-        self.trim = np.array([c.trim for c in lim])
+        self.zero_ff = np.zeros(len(lim))
         self.bank = PIDBank(self.n_followers, pid.channels.as_tuple(), CHANNEL_COMMAND,
                             [c.min for c in lim], [c.max for c in lim], HANDOVER_ORDER)
         shape = (self.n_followers, len(CHANNELS))
         self.last_gains = tuple(np.broadcast_to(k, shape)
                                 for k in (self.bank.kp0, self.bank.ki0, self.bank.kd0))
-        self.last_outputs = np.tile(self.trim, (self.n_followers, 1))
+        self.last_outputs = np.zeros((self.n_followers, len(lim)))
         self._pending = np.zeros(self.n_followers, dtype=bool)        # deferred hand-overs
         self._pending_target = np.zeros((self.n_followers, 3))
 
@@ -188,17 +189,17 @@ class FormationController(abc.ABC):
 
     def _bias(self, feedforward: np.ndarray | None) -> np.ndarray:
         if feedforward is None:
-            return self.trim
+            return self.zero_ff
         ff = np.asarray(feedforward, dtype=np.float64)
-        return np.where(np.isfinite(ff), ff, self.trim)
+        return np.where(np.isfinite(ff), ff, 0.0)
 
     def update(self, errors: np.ndarray, dt_s: float, *, error_rates: np.ndarray | None = None,
                feedforward: np.ndarray | None = None) -> np.ndarray:
         """Commands (n, 3) = (alpha_c rad, T_c 0..1, mu_c rad) for ``errors`` (n, 7).
 
         ``dt_s`` (s) is the time since the previous call. ``error_rates`` (n, 7, error units/s;
-        NaN = not known) replaces the filtered difference where finite. ``feedforward`` (n, 3)
-        replaces the configured trims where finite. Rows with a non-finite error give NaN
+        NaN = not known) replaces the filtered difference where finite. ``feedforward`` (n, 3) is
+        the bias each command's channels add to (0 where not finite). Rows with a non-finite error give NaN
         commands and leave their state untouched.
         """
         e = _as_errors(errors, self.n_followers)

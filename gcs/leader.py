@@ -1,13 +1,22 @@
 """Leader guidance: follow the downloaded route (plus an APF course/altitude bias) by
 (alpha_c, mu_c, thrust) commands, the same quantities the follower controllers produce.
 
-    chi_c   = route course (line following with cross-track intercept) + APF course bias
-    mu_c    = atan(V k_chi (chi_c - chi) / g)                    limited to max bank
-    gamma_c = atan((h_c - h) / (V tau))                          limited
+Route geometry (docs/turns.md, "Leader turns"): straight legs between waypoints, joined by
+planned turns. A corner's turn is planned as a turn-rate profile (ramped at the turn-rate
+acceleration the formation allows, held at the turn rate of the bank it allows, ramped down:
+:func:`plan_turn`), placed so that it starts on the old leg and ends on the new one; the
+leader follows the planned track with its turn rate as bank feed-forward.
+
+    straight: chi_c = leg course - chi_int(cross-track e),          mu_ff = 0
+    turn:     chi_c = planned track - chi_int(cross-track e to it),  mu_ff = atan(V omega / g)
+    chi_int(e) = max_intercept (2/pi) atan(k_xt e)
+    mu_c    = mu_ff + atan(V k_chi (chi_c - chi) / g)    limited to the formation's bank
+    gamma_c = atan((h_c - h) / (V tau))                  limited
     alpha_c = alpha_1g / cos(mu) + k_gamma (gamma_c - gamma) + integral
-    thrust  = trim + k_V (V_c - V) + integral
-``alpha_1g`` is learned from the first sample (the trimmed alpha). Integrators freeze while
-their output saturates. Plain floats: one aircraft, a handful of numbers.
+    thrust  = thrust_0 + k_V (V_c - V) + integral
+``alpha_1g`` and ``thrust_0`` are taken from the aircraft at the take-over (its measured alpha
+and its reported throttle); the integrators trim the rest. Integrators freeze while their
+output saturates. Plain floats: one aircraft, a handful of numbers.
 """
 
 from __future__ import annotations
@@ -15,14 +24,16 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+import numpy as np
+
+from mission.angles import G0_M_S2 as G0, wrap_pi
+
 from .config import LeaderGuidanceConfig
+from .formation_turns import TurnLimits
 from .state import AircraftState
 
-G0 = 9.80665
-
-
-def wrap_pi(a: float) -> float:
-    return (a + math.pi) % (2.0 * math.pi) - math.pi
+MIN_TURN_DEG = 1.0  # smaller course changes are flown as a plain leg switch
+PLAN_DT_S = 0.1     # spacing of a planned turn's points (s of flight)
 
 
 def clip(x: float, lim: float) -> float:
@@ -48,6 +59,53 @@ class WindCommand:
     thrust: float
 
 
+@dataclass(frozen=True)
+class TurnPath:
+    """A planned turn: points (m) every ``PLAN_DT_S`` of flight, the track (rad) and turn rate
+    (rad/s) at each, and the new leg's course (rad)."""
+
+    x_m: np.ndarray
+    y_m: np.ndarray
+    chi_rad: np.ndarray
+    omega_rad_s: np.ndarray
+    course_rad: float
+
+
+def turn_profile(dchi_rad: float, omega_max_rad_s: float, omega_dot_rad_s2: float
+                 ) -> np.ndarray:
+    """Turn rate (rad/s) every ``PLAN_DT_S`` of a turn through ``dchi_rad`` (signed): ramped at
+    ``omega_dot`` up to ``omega_max`` (or less, if the turn is too short), held, ramped down."""
+    total = abs(dchi_rad)
+    w_pk = min(omega_max_rad_s, math.sqrt(total * omega_dot_rad_s2))
+    t_ramp = w_pk / omega_dot_rad_s2
+    t_hold = max(0.0, (total - w_pk * t_ramp) / w_pk)
+    n = max(2, int(math.ceil((2.0 * t_ramp + t_hold) / PLAN_DT_S)) + 1)
+    t = np.arange(n) * PLAN_DT_S
+    t_end = 2.0 * t_ramp + t_hold
+    w = np.minimum.reduce([omega_dot_rad_s2 * t, np.full(n, w_pk),
+                           omega_dot_rad_s2 * np.maximum(t_end - t, 0.0)])
+    w *= total / max(np.trapezoid(w, dx=PLAN_DT_S), 1e-12)  # exact total heading change
+    return math.copysign(1.0, dchi_rad) * w
+
+
+def plan_turn(corner_x_m: float, corner_y_m: float, c0_rad: float, c1_rad: float,
+              speed_m_s: float, omega_max_rad_s: float, omega_dot_rad_s2: float) -> TurnPath:
+    """The turn from the leg of course ``c0`` onto the leg of course ``c1`` through the corner,
+    flown at ``speed_m_s`` with :func:`turn_profile`, placed so that it starts on the first leg
+    and ends on the second (it starts ``L`` before the corner, L solved from its end point)."""
+    w = turn_profile(wrap_pi(c1_rad - c0_rad), omega_max_rad_s, omega_dot_rad_s2)
+    chi = c0_rad + np.concatenate(([0.0], np.cumsum(0.5 * (w[1:] + w[:-1]) * PLAN_DT_S)))
+    vx, vy = speed_m_s * np.cos(chi), speed_m_s * np.sin(chi)
+    px = np.concatenate(([0.0], np.cumsum(0.5 * (vx[1:] + vx[:-1]) * PLAN_DT_S)))
+    py = np.concatenate(([0.0], np.cumsum(0.5 * (vy[1:] + vy[:-1]) * PLAN_DT_S)))
+    # end point = L0 u0 + L1 u1 (u = unit vectors of the legs): solve for L0
+    u0, u1 = (math.cos(c0_rad), math.sin(c0_rad)), (math.cos(c1_rad), math.sin(c1_rad))
+    det = u0[0] * u1[1] - u0[1] * u1[0]
+    lead = (px[-1] * u1[1] - py[-1] * u1[0]) / det
+    x0, y0 = corner_x_m - lead * u0[0], corner_y_m - lead * u0[1]
+    return TurnPath(x0 + px, y0 + py, chi, w, c1_rad)
+
+
 class LeaderGuidance:
     def __init__(self, cfg: LeaderGuidanceConfig, route: tuple[RoutePoint, ...], speed_m_s: float):
         self.cfg = cfg
@@ -55,56 +113,133 @@ class LeaderGuidance:
         self.speed_m_s = speed_m_s
         self.index = 0
         self._leg_start: tuple[float, float] | None = None
+        self.turn: TurnPath | None = None       # the turn being flown
+        self._turn_k = 0                         # its point nearest the aircraft
+        self._plan: tuple[tuple, TurnPath] | None = None  # the next corner's plan and its key
         self._i_gamma = 0.0
         self._i_speed = 0.0
         self._alpha_1g: float | None = None
+        self._thrust_0 = 0.0
         self.course_cmd_rad = 0.0
+        self.reference_course_rad: float | None = None  # route leg / planned turn track, rad
         self.reached: list[int] = []
+
+    @property
+    def engaged(self) -> bool:
+        return self._alpha_1g is not None
 
     @property
     def finished(self) -> bool:
         return self.index >= len(self.route)
 
+    @property
+    def thrust_trim(self) -> float:
+        """The leader's thrust trim estimate (0..1): take-over thrust plus the speed integral."""
+        return self._thrust_0 + self._i_speed
+
     def handover(self, s: AircraftState, thrust: float) -> None:
-        """Bumpless start from the aircraft's current alpha and thrust."""
+        """Bumpless start from the aircraft's current alpha, bank and ``thrust`` (0..1)."""
         self._alpha_1g = s.alpha_rad * math.cos(s.mu_rad)
         self._i_gamma = 0.0
-        self._i_speed = thrust - self.cfg.trim_thrust
+        self._thrust_0 = thrust
+        self._i_speed = 0.0
 
-    def route_course(self, s: AircraftState) -> tuple[float, float]:
-        """(course rad, target altitude m) along the route from the current position."""
+    def _omega_max(self, speed_m_s: float, limits: TurnLimits) -> float:
+        """Turn rate (rad/s) of planned turns: the bank allowed, less the share
+        ``turn_bank_reserve`` of its tan kept for path corrections."""
+        tan_mu = math.tan(limits.max_bank_rad) * (1.0 - self.cfg.turn_bank_reserve)
+        return G0 * max(tan_mu, 1e-3) / speed_m_s
+
+    def _corner_plan(self, wp: RoutePoint, nxt: RoutePoint, c0: float, speed_m_s: float,
+                     limits: TurnLimits) -> TurnPath:
+        key = (self.index, limits, round(speed_m_s))
+        if self._plan is None or self._plan[0] != key:
+            c1 = math.atan2(nxt.y_m - wp.y_m, nxt.x_m - wp.x_m)
+            self._plan = key, plan_turn(wp.x_m, wp.y_m, c0, c1, speed_m_s,
+                                        self._omega_max(speed_m_s, limits),
+                                        limits.max_turn_accel_rad_s2)
+        return self._plan[1]
+
+    def _follow_turn(self, s: AircraftState, chi_int: float) -> tuple[float, float] | None:
+        """(course, bank feed-forward) rad on the turn being flown; None once it is done."""
+        path = self.turn
+        k0 = self._turn_k
+        k1 = min(k0 + 60, path.x_m.size)
+        d2 = (path.x_m[k0:k1] - s.x_m) ** 2 + (path.y_m[k0:k1] - s.y_m) ** 2
+        k = k0 + int(np.argmin(d2))
+        self._turn_k = k
+        if k >= path.x_m.size - 1:
+            return None
+        chi = float(path.chi_rad[k])
+        e = -(s.x_m - path.x_m[k]) * math.sin(chi) + (s.y_m - path.y_m[k]) * math.cos(chi)
+        course = chi - chi_int * math.atan(self.cfg.cross_track_gain_1_m * e)
+        v = max(s.speed_m_s, 50.0)
+        return course, math.atan(v * float(path.omega_rad_s[k]) / G0)
+
+    def _reference_course(self, s: AircraftState) -> float:
+        """The track of the path being flown (rad): the planned turn's at its nearest point,
+        else the leg's."""
+        if self.turn is not None:
+            return float(self.turn.chi_rad[self._turn_k])
+        if self.finished or self._leg_start is None:
+            return s.chi_rad
+        wp = self.route[self.index]
+        return math.atan2(wp.y_m - self._leg_start[1], wp.x_m - self._leg_start[0])
+
+    def route_course(self, s: AircraftState, limits: TurnLimits) -> tuple[float, float, float]:
+        """(course rad, target altitude m, bank feed-forward rad) from the current position."""
+        cfg = self.cfg
         if self._leg_start is None:
             self._leg_start = (s.x_m, s.y_m)
+        chi_int = math.radians(cfg.max_intercept_deg) * (2.0 / math.pi)
+        v = max(s.speed_m_s, 50.0)
         while self.index < len(self.route):
             wp = self.route[self.index]
+            if self.turn is not None:
+                out = self._follow_turn(s, chi_int)
+                if out is not None:
+                    return wrap_pi(out[0]), wp.h_m, out[1]
+                self.turn = None  # at the turn's end: on the next leg
             x0, y0 = self._leg_start
             d = math.hypot(wp.x_m - s.x_m, wp.y_m - s.y_m)
             along = (s.x_m - x0) * (wp.x_m - x0) + (s.y_m - y0) * (wp.y_m - y0)
             leg2 = (wp.x_m - x0) ** 2 + (wp.y_m - y0) ** 2
-            if d <= wp.acceptance_radius_m or (leg2 > 0 and along >= leg2):
+            track = math.atan2(wp.y_m - y0, wp.x_m - x0)
+            nxt = self.route[self.index + 1] if self.index + 1 < len(self.route) else None
+            if nxt is not None and leg2 > 0 and abs(wrap_pi(
+                    math.atan2(nxt.y_m - wp.y_m, nxt.x_m - wp.x_m) - track)) >= math.radians(MIN_TURN_DEG):
+                plan = self._corner_plan(wp, nxt, track, v, limits)
+                start_along = (plan.x_m[0] - x0) * (wp.x_m - x0) + (plan.y_m[0] - y0) * (wp.y_m - y0)
+                if along >= start_along:
+                    self.turn, self._turn_k, self._plan = plan, 0, None
+                    self.reached.append(self.index)
+                    self._leg_start = (wp.x_m, wp.y_m)
+                    self.index += 1
+                    continue
+            elif d <= wp.acceptance_radius_m or (leg2 > 0 and along >= leg2):
                 self.reached.append(self.index)
                 self._leg_start = (wp.x_m, wp.y_m)
                 self.index += 1
                 continue
-            track = math.atan2(wp.y_m - y0, wp.x_m - x0)
             e = -(s.x_m - x0) * math.sin(track) + (s.y_m - y0) * math.cos(track)
-            course = track - math.radians(self.cfg.max_intercept_deg) * (2 / math.pi) * math.atan(
-                self.cfg.cross_track_gain_1_m * e)
-            return wrap_pi(course), wp.h_m
+            return wrap_pi(track - chi_int * math.atan(cfg.cross_track_gain_1_m * e)), wp.h_m, 0.0
         last = self.route[-1] if self.route else None
-        return s.chi_rad, (last.h_m if last else s.h_m)
+        return s.chi_rad, (last.h_m if last else s.h_m), 0.0
 
-    def update(self, s: AircraftState, dt_s: float, course_bias_rad: float = 0.0,
-               h_bias_m: float = 0.0) -> WindCommand:
+    def update(self, s: AircraftState, dt_s: float, limits: TurnLimits,
+               course_bias_rad: float = 0.0, h_bias_m: float = 0.0) -> WindCommand:
+        """Commands for the leader at state ``s``; call :meth:`handover` first. The planned
+        turns respect the formation's turn-rate acceleration; the path corrections on top of
+        them are not rate-limited (they are small while the plan is flown)."""
         cfg = self.cfg
-        if self._alpha_1g is None:
-            self.handover(s, cfg.trim_thrust)
-        course, h_c = self.route_course(s)
+        course, h_c, bank_ff = self.route_course(s, limits)
+        self.reference_course_rad = self._reference_course(s)
         course = wrap_pi(course + course_bias_rad)
         self.course_cmd_rad = course
         v = max(s.speed_m_s, 50.0)
-        mu_max = math.radians(cfg.max_bank_deg)
-        mu_c = clip(math.atan(v * cfg.k_chi_1_s * wrap_pi(course - s.chi_rad) / G0), mu_max)
+        mu_max = min(math.radians(cfg.max_bank_deg), limits.max_bank_rad)
+        mu_c = clip(bank_ff + math.atan(v * cfg.k_chi_1_s * wrap_pi(course - s.chi_rad) / G0),
+                    mu_max)
         gamma_c = clip(math.atan2(h_c + h_bias_m - s.h_m, v * cfg.altitude_time_constant_s),
                        math.radians(cfg.max_gamma_deg))
         e_g = gamma_c - s.gamma_rad
@@ -115,7 +250,7 @@ class LeaderGuidance:
         if alpha_c == alpha_raw:
             self._i_gamma = clip(self._i_gamma + cfg.ki_gamma_1_s * e_g * dt_s, 0.1)
         e_v = self.speed_m_s - s.speed_m_s
-        raw = cfg.trim_thrust + cfg.k_speed_1_m_s * e_v + self._i_speed
+        raw = self._thrust_0 + cfg.k_speed_1_m_s * e_v + self._i_speed
         thrust = min(max(raw, 0.0), 1.0)
         if thrust == raw:
             self._i_speed = clip(self._i_speed + cfg.ki_speed * e_v * dt_s, 0.5)

@@ -19,8 +19,9 @@ moving, from 1, as in the scenario file.
 
 from __future__ import annotations
 
-
 import numpy as np
+
+from .tracking_metrics import leader_turns, slot_keeping
 
 SETTLE_BAND = 0.02
 RISE_LEVEL = 0.9
@@ -115,4 +116,6 @@ def compute_metrics(series: dict, scenario) -> dict:
                 out["safety_violations"].append({"kind": "obstacle", "t_s": float(t[i]),
                                                  "who": f"{s}-obstacle{k}", "distance_m": float(d[i])})
         out["min_obstacle_distance_m"][str(k)] = per
+    out["slot_error"] = slot_keeping(series, scenario)
+    out["turns"] = leader_turns(series, scenario)
     return out

@@ -9,8 +9,12 @@
   output jump, and a hand-over is exact on the next step).
 - Anti-windup: conditional integration. An increment is refused when it would push further
   into a saturated channel, a saturated output, or past ``|I| <= i_limit``, and while the
-  error is outside ``i_zone`` (integral action only near the set point: a large step does not
-  charge the integrator on the way).
+  error is closing faster than the integral's own time scale would close it:
+  ``e * ec < 0`` and ``|ec| * T_i > |e|`` with ``T_i = kp / ki`` of the gains in force. A
+  steady error (``ec`` ~ 0) of any size is always integrated away; a step does not charge the
+  integrator while the proportional action is already bringing the error down, so it does
+  not overshoot on the way in (docs/turns.md, "Integral action"). No zone in error units: a
+  bound in metres would belong to one flight condition.
 - Derivative: of the error rate ``ec``, either supplied by the caller (derivative on
   measurement, e.g. relative velocities: no set-point kick) or estimated by a first-order
   filtered difference (time constant ``d_filter_tau_s``); the raw difference is clipped to
@@ -21,7 +25,7 @@
   hand-over residual into a separate *transfer* term that decays exponentially with that time
   constant (after each output is formed, so the first output is still exact), instead of into
   the integrator. A hand-over residual is not a trim estimate: put into an integrator that is
-  frozen outside ``i_zone`` (or has ki = 0) it would cancel the proportional action for good
+  frozen (or has ki = 0) it would cancel the proportional action for good
   and hold the aircraft off its slot by the take-over error (a follower taken over 30 m low
   stayed ~28 m low). Decaying, it fades the old command out smoothly.
 """
@@ -42,7 +46,7 @@ from .arrayops import clip
 class PIDChannelConfig:
     """One channel. Units: output unit per error unit (kp), per error unit-second (ki), per
     error unit/s (kd); limits and ``i_limit`` in output units; ``rate_limit`` in error
-    units/s; ``i_zone`` (error units): integrate only while |e| <= i_zone (None: always)."""
+    units/s."""
 
     kp: float = field(metadata=rng(0.0, None))
     ki: float = field(default=0.0, metadata=rng(0.0, None))
@@ -50,7 +54,6 @@ class PIDChannelConfig:
     out_min: float
     out_max: float
     i_limit: float | None = field(default=None, metadata=rng(0.0, None))
-    i_zone: float | None = field(default=None, metadata=rng(0.0, None, lo_open=True))
     d_filter_tau_s: float = field(default=0.2, metadata=rng(0.0, None))
     rate_limit: float = field(metadata=rng(0.0, None, lo_open=True))
     handover_decay_s: float | None = field(default=None, metadata=rng(0.0, None, lo_open=True))
@@ -96,7 +99,6 @@ class PIDBank:
         self.i_bound = np.array([c.i_bound for c in channels])
         self.tau_s = np.array([c.d_filter_tau_s for c in channels])
         self.rate_limit = np.array([c.rate_limit for c in channels])
-        self.i_zone = np.array([np.inf if c.i_zone is None else c.i_zone for c in channels])
         self.decay_s = np.array([np.inf if c.handover_decay_s is None else c.handover_decay_s
                                  for c in channels])
         self.has_decay = np.isfinite(self.decay_s)
@@ -194,8 +196,11 @@ class PIDBank:
         hi = (ch_raw >= self.ch_max) | (out_raw >= self.out_max)[:, self.out_index]
         lo = (ch_raw <= self.ch_min) | (out_raw <= self.out_min)[:, self.out_index]
         new = self.integ + d_i
+        # closing faster than the integral time T_i = kp/ki would: |ec| T_i > |e|, i.e.
+        # ki |e| < kp |ec| (ki = 0 never integrates anyway)
+        closing = (e * ec < 0.0) & (kp * np.abs(ec) > ki * np.abs(e))
         blocked = ((d_i > 0) & (hi | (new > self.i_bound))) | (
-            (d_i < 0) & (lo | (new < self._neg_i_bound))) | (np.abs(e) > self.i_zone)
+            (d_i < 0) & (lo | (new < self._neg_i_bound))) | closing
         self.integ = np.where(blocked, self.integ, new)
         if self._any_decay:
             self.xfer = self.xfer * self._decay

@@ -14,10 +14,9 @@ from __future__ import annotations
 import math
 from typing import NamedTuple
 
+from mission.angles import G0_M_S2 as G0
 from mission.flightmech import wind_angles
 from mission.geodesy import GeoOrigin
-
-G0 = 9.80665
 
 
 class AircraftState(NamedTuple):

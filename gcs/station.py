@@ -23,12 +23,14 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from mission.angles import G0_M_S2, wrap_pi
 from mission.flightmech import attitude_from_wind_angles, euler_to_quaternion
 from mission.formation import relative_in_track_frame_1
 from mission.framing import mavlink2
 from mission.geodesy import GeoOrigin
 
 from .config import GcsConfig
+from .formation_turns import load_envelope, turn_limits
 from .leader import LeaderGuidance, WindCommand
 from .mission_knowledge import MissionKnowledge
 from .state import AircraftState, StateTracker
@@ -84,7 +86,10 @@ class GroundStation:
         self.failsafes: list[dict] = []  # vehicle failsafes seen (mode changes we did not ask)
         self._bias = None  # the avoidance's last output, held between its evaluations
         self._next_avoidance_s = 0.0
-        self.alpha_trim_rad = getattr(controller, "trim", (0.032,))[0] if controller else 0.032
+        self.envelope = load_envelope()
+        self._limits = None  # (key, TurnLimits) of the formation in force
+        self.reported_thrust: dict[int, float] = {}  # VFR_HUD throttle of each vehicle, 0..1
+        self.alpha_1g_rad: float | None = None  # the leader's 1-g alpha, low-passed
 
     # -- input ------------------------------------------------------------------------------
     def ingest(self, now_s: float) -> None:
@@ -107,6 +112,11 @@ class GroundStation:
                     action = "hold_course" if msg.custom_mode == CRUISE else "rtl"
                     self.failsafes.append({"sysid": sysid, "t_s": round(now_s, 3), "action": action})
             st.mode = msg.custom_mode
+        elif kind == "VFR_HUD":
+            if 0 <= msg.throttle <= 100:
+                self.reported_thrust[sysid] = msg.throttle / 100.0
+            else:
+                self.counters["vfr_hud_bad_throttle"] += 1
         elif kind == "ADSB_VEHICLE":
             self._on_adsb(msg)
         elif kind == "STATUSTEXT":
@@ -259,14 +269,21 @@ class GroundStation:
                 seen = {k: v for k, v in states.items()
                         if v is not None and v.age_s <= self.cfg.lost_obstacle_s}
                 self._bias = self.avoidance.update(leader, seen, ids, tuple(
-                    np.array(d) for d in (dx, dy, dh)), self.traffic, t)
+                    np.array(d) for d in (dx, dy, dh)), self.traffic, t,
+                    self.leader.reference_course_rad)
                 self._next_avoidance_s = t + 1.0 / self.cfg.avoidance_rate_hz - 1e-9
             b = self._bias
             course_bias, h_bias = b.leader_course_rad, b.leader_h_m
             dx = [a + d for a, d in zip(dx, b.ddx_m.tolist())]
             dy = [a + d for a, d in zip(dy, b.ddy_m.tolist())]
             dh = [a + d for a, d in zip(dh, b.ddh_m.tolist())]
-        lead_cmd = self.leader.update(leader, self.period_s, course_bias, h_bias)
+        if not self.leader.engaged:
+            if self.leader_sysid not in self.reported_thrust:
+                return  # its throttle not heard yet: it holds its course until then
+            self.leader.handover(leader, self.reported_thrust[self.leader_sysid])
+        self._trim_update(leader)
+        lead_cmd = self.leader.update(leader, self.period_s, self._turn_limits(fid, leader),
+                                      course_bias, h_bias)
         self._send(self.leader_sysid, leader, lead_cmd, t)
         if n == 0 or self.holding:
             return
@@ -288,22 +305,50 @@ class GroundStation:
         if self.recorder is not None:
             self.recorder.record(t, states, E, ids, self.last_commands, fid)
 
+    def _trim_update(self, leader: AircraftState) -> None:
+        """Low-pass the leader's 1-g alpha (its measured alpha times cos(bank)): the formation's
+        alpha trim at its flight condition (docs/turns.md, "Trims")."""
+        a1g = leader.alpha_rad * math.cos(leader.mu_rad)
+        if self.alpha_1g_rad is None:
+            self.alpha_1g_rad = a1g
+        else:
+            self.alpha_1g_rad += (a1g - self.alpha_1g_rad) * min(
+                1.0, self.period_s / self.cfg.trim_filter_s)
+
+    def _turn_limits(self, fid: int, leader: AircraftState):
+        """Bank and turn-rate acceleration the formation ``fid`` allows the leader, at its
+        altitude (re-derived per formation and 100 m of altitude)."""
+        key = (fid, round(leader.h_m / 100.0), round(self.leader.speed_m_s))
+        if self._limits is None or self._limits[0] != key:
+            slots = self.knowledge.formations[fid]
+            self._limits = key, turn_limits(
+                self.cfg.formation_turns, self.envelope, math.radians(self.cfg.leader.max_bank_deg),
+                [(slots[s].dx_m, slots[s].dy_m) for s in self.follower_ids], self.leader.speed_m_s,
+                leader.h_m)
+        return self._limits[1]
+
     def _error_rows(self, leader: AircraftState, fs: list, dx: list, dy: list, dh: list
                     ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(E, rates, ff): the error matrix (n, 7), the slot-error rates (n, 7; NaN: the
-        controller differentiates itself) and the feed-forward (n, 3; NaN: its configured
-        trim) for followers ``fs`` (None: no state yet) and their slots (dx, dy, dh) m.
+        controller differentiates itself) and the feed-forward (n, 3) for followers ``fs``
+        (None: no state yet) and their slots (dx, dy, dh) m.
 
+        The reference of the speed, track and bank errors is the slot's own motion: the track
+        frame turns at the leader's rate omega (coordinated, from its bank), so the slot
+        (dx, dy) moves at (V_L - omega dy, omega dx) in it (docs/turns.md, "Slot motion").
+        The feed-forward is the alpha trim (the leader's 1-g alpha scaled to the follower's
+        speed and bank), the thrust trim (the leader's) and the slot's coordinated bank.
         Plain floats per follower (a few numbers each: one array built at the end is ~5x
-        cheaper than numpy on (n,) arrays at this size); the same arithmetic as
-        :func:`mission.formation.slot_error`, to the bit.
+        cheaper than numpy on (n,) arrays at this size); the position error is the
+        arithmetic of :func:`mission.formation.slot_error`, to the bit.
         """
         nan = math.nan
         lx, ly, lh, lchi = leader.x_m, leader.y_m, leader.h_m, leader.chi_rad
         c, sn = math.cos(lchi), math.sin(lchi)  # for the rates below
-        # slot-error rates from the relative velocity in the (turning) track frame
-        chi_dot = 9.80665 * math.tan(max(-1.3, min(1.3, leader.mu_rad))) / max(
-            leader.speed_m_s, 50.0)
+        v_l = max(leader.speed_m_s, 50.0)
+        chi_dot = G0_M_S2 * math.tan(max(-1.3, min(1.3, leader.mu_rad))) / v_l
+        alpha_1g = self.alpha_1g_rad if self.alpha_1g_rad is not None else nan
+        thrust_trim = self.leader.thrust_trim
         e_rows, r_rows, ff_rows = [], [], []
         for f, sx, sy, sh in zip(fs, dx, dy, dh):
             if f is None:
@@ -313,16 +358,23 @@ class GroundStation:
                 continue
             rx, ry, rh = relative_in_track_frame_1(lx, ly, lh, lchi, f.x_m, f.y_m, f.h_m)
             ex, ey, ez = sx - rx, sy - ry, sh - rh
-            e_chi = (lchi - f.chi_rad + math.pi) % (2.0 * math.pi) - math.pi
-            e_rows.append((ex, ey, ez, leader.speed_m_s - f.speed_m_s,
-                           leader.gamma_rad - f.gamma_rad, e_chi, leader.mu_rad - f.mu_rad))
+            # the slot's velocity in the turning track frame: its speed, track and bank
+            u, w = v_l - chi_dot * sy, chi_dot * sx
+            k_speed = math.hypot(u, w) / v_l
+            v_slot = k_speed * leader.speed_m_s
+            mu_slot = math.atan(v_slot * chi_dot / G0_M_S2)
+            e_chi = wrap_pi(lchi + math.atan2(w, u) - f.chi_rad)
+            e_rows.append((ex, ey, ez, v_slot - f.speed_m_s,
+                           leader.gamma_rad - f.gamma_rad, e_chi, mu_slot - f.mu_rad))
             dvn, dve = f.vn_m_s - leader.vn_m_s, f.ve_m_s - leader.ve_m_s
             qx, qy = sx - ex, sy - ey  # (rx, ry) again, as the slot minus the error
             r_rows.append((-(c * dvn + sn * dve + chi_dot * qy),
                            -(-sn * dvn + c * dve - chi_dot * qx),
                            -(leader.vd_m_s - f.vd_m_s), nan, nan, nan, nan))
-            # alpha trim raised with the load factor of the current bank
-            ff_rows.append((self.alpha_trim_rad / max(math.cos(f.mu_rad), 0.5), nan, nan))
+            # 1-g alpha scales with 1 / dynamic pressure (same air) and with the load factor
+            v_f = max(f.speed_m_s, 50.0)
+            ff_rows.append((alpha_1g * (v_l / v_f) ** 2 / max(math.cos(f.mu_rad), 0.5),
+                            thrust_trim, mu_slot))
         return np.array(e_rows), np.array(r_rows), np.array(ff_rows)
 
     def _engage(self, i: int, sysid: int, f: AircraftState, errors: np.ndarray,
@@ -342,7 +394,7 @@ class GroundStation:
             self._engaged.add(sysid)
             return
         last = self.last_commands.get(sysid)
-        thrust = last.thrust if last else self.cfg.leader.trim_thrust
+        thrust = last.thrust if last else self.reported_thrust.get(sysid, self.leader.thrust_trim)
         current = np.array([f.alpha_rad, thrust, f.mu_rad])
         mask = np.zeros(len(self.follower_ids), dtype=bool)
         mask[i] = True

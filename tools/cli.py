@@ -22,6 +22,7 @@ SUBCOMMAND_MODULES = (
     "tools.sim_cli",
     "tools.run",
     "tools.bench",
+    "tools.envelope",
     "tools.linktest",
     "tools.linkem",
     "tools.report",  # registers `report` and `compare` (tools.compare)

@@ -25,20 +25,14 @@ from __future__ import annotations
 
 import math
 
+from mission.angles import G0_M_S2 as G0, wrap_pi
+
 from .config import FastLoopConfig, SlowLoopConfig
 from .onboard_model import OnboardModel
 from .plant import PlantState
 
-G0 = 9.80665
-
-
 def _clip(x: float, lim: float) -> float:
     return lim if x > lim else (-lim if x < -lim else x)
-
-
-def wrap_pi(a: float) -> float:
-    """Angle wrapped into [-pi, pi)."""
-    return (a + math.pi) % (2.0 * math.pi) - math.pi
 
 
 class FastLoop:

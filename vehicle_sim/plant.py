@@ -21,9 +21,10 @@ from typing import Literal
 
 import jsbsim
 
+from mission.angles import G0_M_S2
+
 FT = 0.3048  # m per ft
 KTS = 0.514444  # m/s per knot
-G0_M_S2 = 9.80665
 
 # --- JSBSim properties used (name, unit) --------------------------------------------------
 P_LAT = "position/lat-geod-deg"  # deg

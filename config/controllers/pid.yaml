@@ -9,15 +9,17 @@
 #  5: dx tr 31.6 ts 45.0 os  1.3 ess 3.58 | dy tr 12.3 ts 26.7 os 19.7 ess 1.83 | dh ess 0.09
 # Units of the channel keys: see gcs/pid.py (PIDChannelConfig) and gcs/controllers.py.
 description: "first-principles base gains, SPEC section 2 physical budget"
+# Command limits; the trims the channels add to come from the aircraft each tick
+# (docs/turns.md, "Trims"), not from this file.
 commands:
-  alpha_rad: {trim: 0.032, min: -0.0349, max: 0.1745}
-  thrust:    {trim: 0.3, min: 0.0, max: 1.0}
-  bank_rad:  {trim: 0.0, min: -1.0472, max: 1.0472}
+  alpha_rad: {min: -0.0349, max: 0.1745}
+  thrust:    {min: 0.0, max: 1.0}
+  bank_rad:  {min: -1.0472, max: 1.0472}
 channels:
-  x:     {kp: 0.00333333, ki: 0.0002, kd: 0.0, out_min: -5.0, out_max: 5.0, i_limit: 0.3, i_zone: 30.0, d_filter_tau_s: 0.2, rate_limit: 100.0, handover_decay_s: 5.0}
+  x:     {kp: 0.00333333, ki: 0.0002, kd: 0.0, out_min: -5.0, out_max: 5.0, i_limit: 0.3, d_filter_tau_s: 0.2, rate_limit: 100.0, handover_decay_s: 5.0}
   v:     {kp: 0.0333333, ki: 0.0, kd: 0.0, out_min: -2.0, out_max: 2.0, d_filter_tau_s: 0.2, rate_limit: 20.0, handover_decay_s: 5.0}
-  y:     {kp: 0.0092, ki: 6.66667e-05, kd: 0.0, out_min: -6.0, out_max: 6.0, i_limit: 0.2, i_zone: 30.0, d_filter_tau_s: 0.2, rate_limit: 200.0, handover_decay_s: 5.0}
+  y:     {kp: 0.0092, ki: 6.66667e-05, kd: 0.0, out_min: -6.0, out_max: 6.0, i_limit: 0.2, d_filter_tau_s: 0.2, rate_limit: 200.0, handover_decay_s: 5.0}
   chi:   {kp: 11.0, ki: 0.0, kd: 0.0, out_min: -6.0, out_max: 6.0, d_filter_tau_s: 0.2, rate_limit: 0.5, handover_decay_s: 5.0}
   mu:    {kp: 0.1, ki: 0.0, kd: 0.0, out_min: -0.3, out_max: 0.3, d_filter_tau_s: 0.2, rate_limit: 2.0, handover_decay_s: 5.0}
-  z:     {kp: 0.000405, ki: 2.0e-05, kd: 0.0, out_min: -0.5, out_max: 0.5, i_limit: 0.05, i_zone: 10.0, d_filter_tau_s: 0.2, rate_limit: 50.0, handover_decay_s: 5.0}
+  z:     {kp: 0.000405, ki: 2.0e-05, kd: 0.0, out_min: -0.5, out_max: 0.5, i_limit: 0.05, d_filter_tau_s: 0.2, rate_limit: 50.0, handover_decay_s: 5.0}
   gamma: {kp: 0.4, ki: 0.0, kd: 0.0, out_min: -0.5, out_max: 0.5, d_filter_tau_s: 0.2, rate_limit: 0.5, handover_decay_s: 5.0}

@@ -1,0 +1,112 @@
+"""Measure the JSBSim f15's speed envelope and acceleration capability on a grid of altitudes
+and airspeeds, for the ground station's formation-turn limits (docs/turns.md, "Envelope").
+
+At each (altitude, airspeed) the plant is trimmed level (1 g, wings level, as the vehicle
+starts); a point that does not trim, or trims above ``--alpha-max-deg``, is outside the
+envelope. From a trimmed point the plant then flies ``--hold-s`` seconds with the surfaces held
+and the throttle at full afterburner, and again at idle; the acceleration it can pull is its
+specific excess power over the last ``--window-s`` seconds (after the engines have spooled),
+divided by the speed: ``a = (V dV/dt + g dh/dt) / V`` (m/s^2; positive at full power, negative
+at idle).
+
+    formation envelope [--out config/aircraft/f15_envelope.yaml]
+
+writes one row per altitude: the speeds measured and, per speed, the trim throttle and the two
+accelerations (null where the aircraft does not trim).
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+from mission.angles import G0_M_S2
+from tools.report_data import write_text_atomic
+from vehicle_sim.plant import MAX_THROTTLE_NORM, F15Plant, PlantError, PlantInit
+
+ALTITUDES_M = (500.0, 1500.0, 3000.0, 4500.0, 6000.0, 7500.0, 9000.0, 10500.0, 12000.0)
+SPEEDS_M_S = tuple(float(v) for v in range(80, 421, 20))
+
+
+def _trimmed(alt_m: float, speed_m_s: float) -> F15Plant | None:
+    plant = F15Plant(PlantInit(31.2, 121.5, alt_m, speed_m_s))
+    try:
+        plant.start()
+    except PlantError:
+        return None
+    return plant
+
+
+def _accel(alt_m: float, speed_m_s: float, throttle_norm: float, hold_s: float,
+           window_s: float) -> float | None:
+    plant = _trimmed(alt_m, speed_m_s)
+    if plant is None:
+        return None
+    s = plant.state
+    ail, ele, rud = s.aileron_norm, plant.trim.elevator_norm, s.rudder_norm
+    n = int(round(hold_s * plant.RATE_HZ))
+    k0 = n - int(round(window_s * plant.RATE_HZ))
+    e0 = t0 = None
+    for k in range(n):
+        plant.set_controls(ail, ele, rud, throttle_norm)
+        st = plant.step()
+        if k == k0:
+            e0, t0 = 0.5 * st.tas_m_s ** 2 + G0_M_S2 * st.alt_m, st.t_s
+    st = plant.state
+    e1 = 0.5 * st.tas_m_s ** 2 + G0_M_S2 * st.alt_m
+    v_mean = 0.5 * (speed_m_s + st.tas_m_s)
+    return (e1 - e0) / (st.t_s - t0) / v_mean
+
+
+def measure(alt_m: float, alpha_max_rad: float, hold_s: float, window_s: float) -> dict:
+    rows = []
+    for v in SPEEDS_M_S:
+        plant = _trimmed(alt_m, v)
+        ok = plant is not None and plant.trim.alpha_rad <= alpha_max_rad
+        rows.append({
+            "speed_m_s": v,
+            "trim_throttle": round(plant.trim.throttle_norm / MAX_THROTTLE_NORM, 4) if ok else None,
+            "accel_max_m_s2": round(_accel(alt_m, v, MAX_THROTTLE_NORM, hold_s, window_s), 3)
+            if ok else None,
+            "accel_min_m_s2": round(_accel(alt_m, v, 0.0, hold_s, window_s), 3) if ok else None,
+        })
+    return {"alt_m": alt_m, "points": rows}
+
+
+def add_parser(sub) -> argparse.ArgumentParser:
+    p = sub.add_parser("envelope", help="measure the f15's speed envelope and acceleration "
+                       "(the table the GCS's formation-turn limits read)",
+                       description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--out", default="config/aircraft/f15_envelope.yaml",
+                   help="where to write the table (default %(default)s)")
+    p.add_argument("--alpha-max-deg", type=float, default=10.0,
+                   help="highest trim alpha counted inside the envelope (default %(default)s, the "
+                        "follower controllers' alpha command limit)")
+    p.add_argument("--hold-s", type=float, default=8.0, help="seconds flown per point (default 8)")
+    p.add_argument("--window-s", type=float, default=3.0,
+                   help="seconds averaged at the end of each hold (default 3)")
+    p.set_defaults(func=run)
+    return p
+
+
+def run(a) -> int:
+    table = [measure(h, math.radians(a.alpha_max_deg), a.hold_s, a.window_s) for h in ALTITUDES_M]
+    for row in table:
+        inside = [p["speed_m_s"] for p in row["points"] if p["trim_throttle"] is not None]
+        print(f"{row['alt_m']:7.0f} m: trims {min(inside, default=np.nan):.0f}.."
+              f"{max(inside, default=np.nan):.0f} m/s")
+    head = (f"# The JSBSim f15's envelope, measured by `formation envelope` (tools/envelope.py):\n"
+            f"# level 1-g trims with alpha <= {a.alpha_max_deg} deg; accelerations from "
+            f"{a.hold_s} s at full\n# afterburner / idle with the surfaces held, the last "
+            f"{a.window_s} s averaged. docs/turns.md, \"Envelope\".\n")
+    body = yaml.safe_dump({"aircraft": "f15", "alpha_max_deg": a.alpha_max_deg,
+                           "altitudes": table}, sort_keys=False, default_flow_style=None)
+    out = Path(a.out)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    write_text_atomic(out, head + body)
+    print(f"wrote {out}")
+    return 0
