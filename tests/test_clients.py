@@ -14,6 +14,7 @@ bounded (about 9 s for MAVProxy, 2 s for MAVSDK here; every wait has a timeout).
 from __future__ import annotations
 
 import math
+import time
 import re
 from types import SimpleNamespace
 
@@ -41,6 +42,7 @@ HOME = (31.2, 121.5, 0.0)
 WAYPOINTS = [(31.25, 121.5, 3000.0, 500.0), (31.25, 121.55, 3100.0, 500.0),
              (31.2, 121.55, 3000.0, 400.0), (31.2123456, 121.5234567, 2900.0, 600.0)]
 MODES = ("LOITER", "CIRCLE", "RTL", "GUIDED")
+GUIDED_POINT = (31.2, 121.5 + 30000.0 / (111320.0 * math.cos(math.radians(31.2))), 3000.0)  # 30 km east
 
 NUM = r"(-?\d+(?:\.\d*)?(?:[eE][-+]?\d+)?)"
 WP_LIST_LINE = re.compile(rf"\b(\d+) (\d+) {NUM} {NUM} {NUM} p1={NUM} p2={NUM} p3={NUM} "
@@ -93,6 +95,26 @@ def mavproxy(tmp_path_factory):
                 run.modes[name] = hb.custom_mode if hb is not None else None
                 # MAVProxy names the new mode from the heartbeat ("Mode LOITER")
                 run.modes[name, "named"] = mp.expect(rf"\bMode {name}\b", since, 5, pump)
+
+            # `guided LAT LON ALT` (in GUIDED, the last mode above), both ways MAVProxy sends it:
+            # DO_REPOSITION (its default) and ArduPlane's guided waypoint (MISSION_ITEM_INT
+            # current = 2)
+            guided = f"guided {GUIDED_POINT[0]:.7f} {GUIDED_POINT[1]:.7f} {GUIDED_POINT[2]:g}"
+            mp.send("set guided_use_reposition 1")
+            since = mp.send(guided)
+            run.reposition_ack = mp.expect(r"Got COMMAND_ACK: DO_REPOSITION: (\w+)", since, 5, pump)
+            mp.send("set guided_use_reposition 0")
+            since = mp.send(guided)
+            run.guided_shown = mp.expect(r"Guided \(", since, 5, pump)
+            end = time.monotonic() + 5.0  # the answer, as the proxy saw it reach MAVProxy
+            while not sniff.messages("down", "MISSION_ACK") and time.monotonic() < end:
+                obs.idle(0.1)
+            run.guided_acks = [m.type for m in sniff.messages("down", "MISSION_ACK")]
+            run.guided_nav = obs.wait("NAV_CONTROLLER_OUTPUT",
+                                      lambda m: 20000 < m.wp_dist < 40000, timeout_s=5)
+            run.guided_course = obs.wait(
+                "GLOBAL_POSITION_INT", lambda m: 20.0 < math.degrees(math.atan2(m.vy, m.vx)) < 160.0,
+                timeout_s=15)  # the start course is north: turned east, towards the point
 
             run.fs_short_peer = obs.read_param("FS_SHORT_TIMEOUT")
             since = mp.send("param show FS_SHORT_TIMEOUT")
@@ -154,6 +176,20 @@ def test_mavproxy_sets_modes_by_name(mavproxy):
         assert mavproxy.modes[name, "named"], (name, _explain(mavproxy))
     sent = [m for m in mavproxy.up if m.get_type() == "COMMAND_LONG" and m.command == 176]
     assert {int(m.param2) for m in sent} >= {plane_mode_number(n) for n in MODES}
+
+
+def test_mavproxy_guided_flies_to_a_point(mavproxy):
+    assert mavproxy.reposition_ack and mavproxy.reposition_ack.group(1) == "ACCEPTED", \
+        _explain(mavproxy)
+    assert [m for m in mavproxy.up if m.get_type() == "COMMAND_INT" and m.command == 192]
+    assert mavproxy.guided_shown, _explain(mavproxy)
+    sent = [m for m in mavproxy.up if m.get_type() in ("MISSION_ITEM_INT", "MISSION_ITEM")
+            and m.current == 2]
+    assert sent, "MAVProxy sent no guided waypoint"
+    assert mavproxy.guided_acks == [0]  # MAV_MISSION_ACCEPTED
+    assert mavproxy.guided_nav is not None, "NAV_CONTROLLER_OUTPUT does not name the point"
+    assert abs(mavproxy.guided_nav.target_bearing - 90) <= 10
+    assert mavproxy.guided_course is not None, "the track did not turn towards the point"
 
 
 def test_mavproxy_reads_a_parameter(mavproxy):
