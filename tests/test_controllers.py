@@ -11,20 +11,21 @@ from mission.configio import ConfigError, from_mapping, read_yaml
 G = 9.81
 DT = 0.02
 KINDS = ("pid", "fc", "affc")
+TOY_TRIM = (0.032, 0.30, 0.0)  # the point-mass plant's alpha (rad), thrust and bank (rad) trims
 
 
 class PointMassPlant:
     """Followers relative to a straight, level leader at 200 m/s, vectorised over followers.
 
-    x'' = k_T (T - 0.30) (k_T 8 m/s^2 up, 15 down: afterburner vs idle + speed brake);
+    x'' = k_T (T - T_trim) (k_T 8 m/s^2 up, 15 down: afterburner vs idle + speed brake);
     bank: first-order lag 0.5 s, rate limit 0.8 rad/s; psi' = g tan(mu) / V; y' = V sin(psi);
-    alpha: lag 0.3 s; gamma' = 230 (alpha - 0.032) / V; z' = V sin(gamma).
+    alpha: lag 0.3 s; gamma' = 230 (alpha - alpha_trim) / V; z' = V sin(gamma).
     """
 
     def __init__(self, n, v_m_s=200.0):
         self.v = v_m_s
         self.x, self.u, self.y, self.psi, self.mu, self.z, self.gamma = np.zeros((7, n))
-        self.alpha = np.full(n, 0.032)
+        self.alpha = np.full(n, TOY_TRIM[0])
 
     def errors(self, xd, yd, zd):
         return np.stack([xd - self.x, yd - self.y, zd - self.z, -self.u, -self.gamma,
@@ -32,13 +33,13 @@ class PointMassPlant:
 
     def step(self, cmd, dt):
         a_c, t_c, mu_c = cmd[:, 0], cmd[:, 1], cmd[:, 2]
-        self.u += np.where(t_c > 0.30, 8.0, 15.0) * (t_c - 0.30) * dt
+        self.u += np.where(t_c > TOY_TRIM[1], 8.0, 15.0) * (t_c - TOY_TRIM[1]) * dt
         self.x += self.u * dt
         self.mu += np.clip((mu_c - self.mu) / 0.5, -0.8, 0.8) * dt
         self.psi += G * np.tan(self.mu) / self.v * dt
         self.y += self.v * np.sin(self.psi) * dt
         self.alpha += (a_c - self.alpha) / 0.3 * dt
-        self.gamma += 230.0 * (self.alpha - 0.032) / self.v * dt
+        self.gamma += 230.0 * (self.alpha - TOY_TRIM[0]) / self.v * dt
         self.z += self.v * np.sin(self.gamma) * dt
 
 
@@ -46,11 +47,12 @@ def fly(ctrl, steps, t_s=150.0):
     n = ctrl.n_followers
     plant = PointMassPlant(n)
     steps = np.broadcast_to(np.asarray(steps, dtype=float), (n, 3))
+    trim = np.tile(TOY_TRIM, (n, 1))  # the station supplies the aircraft's trims as feed-forward
     hist = []
     for _ in range(int(t_s / DT)):
         e = plant.errors(steps[:, 0], steps[:, 1], steps[:, 2])
         hist.append(e[:, :3].copy())
-        plant.step(ctrl.update(e, DT), DT)
+        plant.step(ctrl.update(e, DT, feedforward=trim), DT)
     return np.array(hist)          # (T, n, 3) position errors
 
 
@@ -59,14 +61,14 @@ def fly(ctrl, steps, t_s=150.0):
 # config/controllers/ are tuned on the JSBSim f15 (tools/tune.py) and are judged there, not
 # on this toy plant; the step test checks the MECHANICS (convergence, limits, anti-windup).
 _TOY_CH = {
-    "x": dict(kp=0.005, ki=0.0002, out_min=-5.0, out_max=5.0, i_limit=0.3, i_zone=30.0,
+    "x": dict(kp=0.005, ki=0.0002, out_min=-5.0, out_max=5.0, i_limit=0.3,
               rate_limit=100.0),
     "v": dict(kp=0.05, out_min=-2.0, out_max=2.0, rate_limit=20.0),
-    "y": dict(kp=0.0092, ki=0.0001, out_min=-6.0, out_max=6.0, i_limit=0.2, i_zone=30.0,
+    "y": dict(kp=0.0092, ki=0.0001, out_min=-6.0, out_max=6.0, i_limit=0.2,
               rate_limit=200.0),
     "chi": dict(kp=11.0, out_min=-6.0, out_max=6.0, rate_limit=0.5),
     "mu": dict(kp=0.1, out_min=-0.3, out_max=0.3, rate_limit=2.0),
-    "z": dict(kp=0.00027, ki=0.00002, out_min=-0.5, out_max=0.5, i_limit=0.05, i_zone=10.0,
+    "z": dict(kp=0.00027, ki=0.00002, out_min=-0.5, out_max=0.5, i_limit=0.05,
               rate_limit=50.0),
     "gamma": dict(kp=0.6, out_min=-0.5, out_max=0.5, rate_limit=0.5),
 }
@@ -123,7 +125,7 @@ def test_vectorised_equals_single_calls():
 def test_anti_windup(kind):
     """Saturated for 10 minutes with the integrators active: they stay put and recover at once."""
     ctrl = C.make_controller(kind, 1)
-    e = np.array([[25.0, 25.0, 8.0, 0, 0, 0, 0]])       # inside every i_zone
+    e = np.array([[25.0, 25.0, 8.0, 0, 0, 0, 0]])       # a steady error: integrated
     ff = np.array([[0.17, 0.99, 1.04]])                  # biases that drive all commands to max
     ctrl.update(e, DT, feedforward=ff)
     i0 = ctrl.bank.integ.copy()
@@ -139,7 +141,7 @@ def test_anti_windup(kind):
 
 def test_conditional_integration_blocks_growth_in_saturation():
     ctrl = C.make_controller("pid", 1)
-    e = np.array([[20.0, 0, 0, 0, 0, 0, 0]])       # in i_zone, integrator grows
+    e = np.array([[20.0, 0, 0, 0, 0, 0, 0]])       # steady: the integrator grows
     ctrl.update(e, DT)
     ctrl.update(e, DT)
     i1 = ctrl.bank.integ[0, 0]
@@ -197,15 +199,19 @@ def test_handover_offset_decays():
     ctrl = C.make_controller("pid", 1)
     tau = ctrl.bank.decay_s
     assert np.isfinite(tau).any()
-    e = np.array([[100.0, -80.0, 40.0, 0.0, 0.0, 0.0, 0.0]])   # outside every i_zone
-    fresh = C.make_controller("pid", 1).update(e, DT)
+    e = np.array([[100.0, -80.0, 40.0, 0.0, 0.0, 0.0, 0.0]])
+    fresh = C.make_controller("pid", 1)
+    fresh.update(e, DT)
     target = np.array([0.09, 0.7, 0.4])
     ctrl.handover(target, errors=e)
     np.testing.assert_allclose(ctrl.update(e, DT)[0], target, atol=1e-9)
     for _ in range(int(8 * np.max(tau[np.isfinite(tau)]) / DT)):
         out = ctrl.update(e, DT)
-    np.testing.assert_allclose(out, fresh, atol=1e-3)
-    assert np.abs(ctrl.bank.integ).max() == 0.0      # nothing went into the integrators
+        ref = fresh.update(e, DT)
+    # the residual has faded: the output is what a controller without it gives, and the
+    # integrators hold only what the steady error put there, nothing of the residual
+    np.testing.assert_allclose(out, ref, atol=1e-3)
+    np.testing.assert_allclose(ctrl.bank.integ, fresh.bank.integ, atol=1e-12)
 
 
 def test_deferred_handover_completes_on_next_update():

@@ -37,7 +37,7 @@ route:
     - {x_m: -35355.339, y_m: 35355.339, h_m: 6000, acceptance_radius_m: 1000}
   speed_m_s: 230
   target_radius_m: 1000
-  time_limit_s: 180
+  time_limit_s: 240
 
 world: {turbulence: light}
 

@@ -1,5 +1,5 @@
 # Another flight condition: four aircraft at 1500 m and 170 m/s heading west (270 deg),
-# a wind from the south-west, a column-to-echelon step at t = 40 s, no obstacles.
+# a steady wind from the south-west, a column-to-echelon step at t = 40 s, no obstacles.
 # Local frame: x north, y east, h up (m); slot offsets: dx forward, dy right, dh up (m).
 name: low_slow
 
@@ -35,6 +35,6 @@ route:
   target_radius_m: 1000
   time_limit_s: 170
 
-world: {wind_north_m_s: 6, wind_east_m_s: 8, turbulence: light}
+world: {wind_north_m_s: 6, wind_east_m_s: 8}
 
 guidance: {controller: affc, apf_mode: lookahead}

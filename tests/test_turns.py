@@ -1,0 +1,90 @@
+"""Fly-anywhere mechanisms: integral action, formation-turn limits, planned leader turns, the
+envelope table and the turn metrics (docs/turns.md), against analytic references."""
+
+import math
+
+import numpy as np
+import pytest
+
+from gcs.formation_turns import (FormationTurnConfig, load_envelope, min_turn_radius_m,
+                                 turn_limits)
+from gcs.leader import PLAN_DT_S, plan_turn, turn_profile
+from gcs.pid import PIDBank, PIDChannelConfig
+from mission.angles import wrap_pi
+
+DT = 0.02
+
+
+def _bank(kp=0.01, ki=0.001):
+    ch = PIDChannelConfig(kp=kp, ki=ki, out_min=-10.0, out_max=10.0, rate_limit=1e3)
+    return PIDBank(1, [ch], [0], [-10.0], [10.0], [[0]])
+
+
+def _step(bank, e, ec):
+    e, ec = np.array([[e]]), np.array([[ec]])
+    return bank.compute(e, ec, bank.kp0, bank.ki0, bank.kd0, np.zeros(1), DT)
+
+
+@pytest.mark.parametrize("error", [0.5, 15.0, 400.0])
+def test_a_steady_error_of_any_size_is_integrated(error):
+    bank = _bank()
+    for _ in range(100):
+        _step(bank, error, 0.0)
+    np.testing.assert_allclose(bank.integ[0, 0], 100 * 0.001 * error * DT, rtol=1e-12)
+
+
+def test_an_error_closing_faster_than_the_integral_time_is_not_integrated():
+    bank = _bank(kp=0.01, ki=0.001)  # T_i = kp / ki = 10 s
+    _step(bank, 100.0, -20.0)        # closes in 5 s < T_i: frozen
+    assert bank.integ[0, 0] == 0.0
+    _step(bank, 100.0, -5.0)         # 20 s > T_i: integrated
+    _step(bank, 100.0, +5.0)         # opening: integrated
+    np.testing.assert_allclose(bank.integ[0, 0], 2 * 0.001 * 100.0 * DT)
+
+
+def test_min_turn_radius_abeam_slots_analytic():
+    # a slot abeam at dy: V (R + dy) / R = k_max V outside, V (R - dy) / R = k_min V inside
+    dy = 1200.0
+    assert min_turn_radius_m([(0.0, dy)], 0.0, 1.25) == pytest.approx(dy / 0.25)
+    assert min_turn_radius_m([(0.0, dy)], 0.8, 10.0) == pytest.approx(dy / 0.2)
+    assert min_turn_radius_m([(0.0, dy)], 0.8, 1.25) == pytest.approx(max(dy / 0.25, dy / 0.2))
+    # a slot behind: rho = hypot(dx, R) <= k_max R
+    dx = -900.0
+    r = min_turn_radius_m([(dx, 0.0)], 0.0, 1.25)
+    assert math.hypot(dx, r) == pytest.approx(1.25 * r)
+
+
+def test_turn_limits_from_the_envelope():
+    env = load_envelope()
+    lo, hi = env.speed_range(3000.0)
+    assert 0.0 < lo < 200.0 < hi
+    acc, dec = env.accelerations(3000.0, 200.0)
+    assert acc > 0.0 > dec
+    cfg = FormationTurnConfig(speed_margin=0.1, accel_share=0.5, max_roll_rate_deg_s=20.0)
+    alone = turn_limits(cfg, env, math.radians(45), [], 200.0, 3000.0)
+    assert alone.max_bank_rad == pytest.approx(math.radians(45))
+    wide = turn_limits(cfg, env, math.radians(45), [(-1800.0, 1800.0)], 200.0, 3000.0)
+    narrow = turn_limits(cfg, env, math.radians(45), [(-300.0, 300.0)], 200.0, 3000.0)
+    # the turn-rate acceleration scales with 1 / (the farthest slot's distance)
+    np.testing.assert_allclose(narrow.max_turn_accel_rad_s2 / wide.max_turn_accel_rad_s2, 6.0)
+    np.testing.assert_allclose(wide.max_turn_accel_rad_s2,
+                               0.5 * min(acc, -dec) / math.hypot(1800.0, 1800.0))
+
+
+@pytest.mark.parametrize("dchi_deg, omega_max, omega_dot", [(60.0, 0.04, 5e-4), (-90.0, 0.03, 5e-3),
+                                                            (10.0, 0.05, 1e-3)])
+def test_planned_turn_starts_on_the_old_leg_and_ends_on_the_new(dchi_deg, omega_max, omega_dot):
+    c0, c1 = math.radians(20.0), math.radians(20.0 + dchi_deg)
+    w = turn_profile(c1 - c0, omega_max, omega_dot)
+    assert np.abs(w).max() <= omega_max * 1.01
+    assert np.abs(np.diff(w)).max() / PLAN_DT_S <= omega_dot * 1.05
+    np.testing.assert_allclose(np.trapezoid(w, dx=PLAN_DT_S), c1 - c0, rtol=1e-9)
+    cx, cy = 5000.0, -3000.0
+    p = plan_turn(cx, cy, c0, c1, 200.0, omega_max, omega_dot)
+    # first point on the old leg (behind the corner), last on the new one (past it)
+    e0 = -(p.x_m[0] - cx) * math.sin(c0) + (p.y_m[0] - cy) * math.cos(c0)
+    e1 = -(p.x_m[-1] - cx) * math.sin(c1) + (p.y_m[-1] - cy) * math.cos(c1)
+    assert abs(e0) < 1e-6 and abs(e1) < 1e-6
+    assert (p.x_m[0] - cx) * math.cos(c0) + (p.y_m[0] - cy) * math.sin(c0) < 0
+    assert (p.x_m[-1] - cx) * math.cos(c1) + (p.y_m[-1] - cy) * math.sin(c1) > 0
+    assert abs(wrap_pi(p.chi_rad[-1] - c1)) < 1e-9
