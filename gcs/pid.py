@@ -9,12 +9,12 @@
   output jump, and a hand-over is exact on the next step).
 - Anti-windup: conditional integration. An increment is refused when it would push further
   into a saturated channel, a saturated output, or past ``|I| <= i_limit``, and while the
-  error is closing faster than the integral's own time scale would close it:
-  ``e * ec < 0`` and ``|ec| * T_i > |e|`` with ``T_i = kp / ki`` of the gains in force. A
-  steady error (``ec`` ~ 0) of any size is always integrated away; a step does not charge the
-  integrator while the proportional action is already bringing the error down, so it does
-  not overshoot on the way in (docs/turns.md, "Integral action"). No zone in error units: a
-  bound in metres would belong to one flight condition.
+  error moves faster than the integral's own time scale: ``|ec| * T_i > |e|`` with
+  ``T_i = kp / ki`` of the gains in force. A steady error (``ec`` ~ 0) of any size is always
+  integrated away; a transient -- an error opening in a manoeuvre, or closing under the
+  proportional action -- does not charge the integrator, so it does not overshoot afterwards
+  (docs/turns.md, "Integral action"). No zone in error units: a bound in metres would belong
+  to one flight condition.
 - Derivative: of the error rate ``ec``, either supplied by the caller (derivative on
   measurement, e.g. relative velocities: no set-point kick) or estimated by a first-order
   filtered difference (time constant ``d_filter_tau_s``); the raw difference is clipped to
@@ -196,11 +196,11 @@ class PIDBank:
         hi = (ch_raw >= self.ch_max) | (out_raw >= self.out_max)[:, self.out_index]
         lo = (ch_raw <= self.ch_min) | (out_raw <= self.out_min)[:, self.out_index]
         new = self.integ + d_i
-        # closing faster than the integral time T_i = kp/ki would: |ec| T_i > |e|, i.e.
+        # moving faster than the integral time T_i = kp/ki: |ec| T_i > |e|, i.e.
         # ki |e| < kp |ec| (ki = 0 never integrates anyway)
-        closing = (e * ec < 0.0) & (kp * np.abs(ec) > ki * np.abs(e))
+        moving = kp * np.abs(ec) > ki * np.abs(e)
         blocked = ((d_i > 0) & (hi | (new > self.i_bound))) | (
-            (d_i < 0) & (lo | (new < self._neg_i_bound))) | closing
+            (d_i < 0) & (lo | (new < self._neg_i_bound))) | moving
         self.integ = np.where(blocked, self.integ, new)
         if self._any_decay:
             self.xfer = self.xfer * self._decay
