@@ -103,7 +103,8 @@ def test_oversize_mission_gets_no_space():
     ls.send(mavlink2.MAVLink_mission_count_message(1, 1, limit + 1, 0))
     acks = ls.client.of_type("MISSION_ACK")
     assert acks and acks[-1].type == mavlink2.MAV_MISSION_NO_SPACE
-    assert not ls.client.of_type("MISSION_REQUEST_INT")
+    assert not ls.client.of_type("MISSION_REQUEST") and not ls.client.of_type("MISSION_REQUEST_INT")
     ls.send(mavlink2.MAVLink_mission_count_message(1, 1, 65535, 1))  # fence, largest count
     assert ls.client.of_type("MISSION_ACK")[-1].type == mavlink2.MAV_MISSION_NO_SPACE
-    assert ls.vehicle.mission.items(0) == () and not ls.vehicle.mission.upload_in_progress
+    v = ls.vehicle  # nothing stored: home alone at seq 0 (docs/vehicle.md, "Missions")
+    assert v.mission.items(0) == (v.home_item(),) and not v.mission.upload_in_progress
