@@ -173,6 +173,7 @@ class CommandHandler:
         point = fly_to_point(self.frame, pos[0], pos[1], pos[2], v.home[2])
         if isinstance(point, str):
             v.counters[f"fly_to_rejected:{point}"] += 1
+            v.counters["fly_to_rejected"] += 1
             return DENIED
         change_mode = _finite(p[1]) and int(p[1]) & mavlink2.MAV_DO_REPOSITION_FLAGS_CHANGE_MODE
         if v.mode != Mode.GUIDED and not change_mode:
