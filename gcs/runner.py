@@ -46,11 +46,14 @@ class SimClock:
     _wall_s: float = 0.0
     _last_s: float = 0.0
 
-    def slip(self, wall_s: float) -> None:
+    def slip(self, wall_s: float, floor_s: float) -> None:
         """Our process was stalled for ``wall_s``: the simulation did not run on meanwhile
-        (docs/architecture.md, "Time"), so the estimate does not extrapolate across the gap;
-        the next sample re-anchors it wherever the vehicles really are."""
+        (docs/architecture.md, "Time"), so the estimate does not extrapolate across the gap,
+        and what it did extrapolate before the stall was noticed is taken back down to
+        ``floor_s`` (the last guidance time: the estimate never goes below it); the next
+        sample re-anchors it wherever the vehicles really are."""
         self._wall_s += wall_s
+        self._last_s = min(self._last_s, floor_s)
 
     def observe(self, t_boot_s: float, wall_s: float) -> None:
         if self._t_boot_s is None or t_boot_s >= self._t_boot_s:
@@ -143,19 +146,19 @@ def fly_realtime(station, links: dict[int, UdpLink], clock: SimClock, leader_sys
     """Tick the station at its guidance rate (simulation time) until an end condition.
 
     A host stall of this process (back later than :data:`STALL_TICKS` guidance periods, at
-    least :data:`~mission.hoststall.MIN_STALL_WALL_S`, after it expected to) is handled by
+    least :data:`~mission.hoststall.MIN_STALL_WALL_S`, after the end of its wait plus the CPU
+    time its pass took) is handled by
     :func:`resume_after_stall`; the count is in ``RunResult.extra["host_stalls"]``.
     """
     wall0 = time.monotonic()
     fds = {link.fileno(): link for link in links.values()}
     leader_tracker = station.trackers[leader_sysid]
     stalls = StallDetector(stall_bound_s(STALL_TICKS * station.period_s, clock.speedup))
-    busy_s = 0.0  # wall time one pass of the loop takes besides its wait (running mean)
     next_progress = wall0
     reason = "stopped"
     started = False
     while not should_stop():
-        wall = time.monotonic()
+        wall, cpu = time.monotonic(), time.process_time()
         gap_s = stalls.check(wall)
         if gap_s > 0.0 and started:
             resume_after_stall(station, clock, leader_sysid, gap_s, wall)
@@ -187,9 +190,9 @@ def fly_realtime(station, links: dict[int, UdpLink], clock: SimClock, leader_sys
         if station.next_tick_s is not None and clock.started:
             wait = max(0.0, (station.next_tick_s - clock.now(before_wait)) / clock.speedup)
         wait = min(wait, 0.05)
-        if before_wait - wall <= stalls.bound_s:  # a stall while working is not the work's cost
-            busy_s += 0.05 * (before_wait - wall - busy_s)
-        stalls.expect(wall + busy_s + wait)
+        # back by the end of the wait plus the CPU time this pass worked (up to the bound: a
+        # stall charged to us as CPU time still shows), so a slow guidance step is no stall
+        stalls.expect(wall + min(time.process_time() - cpu, stalls.bound_s) + wait)
         select.select(list(fds), [], [], wait)
     extra = {"host_stalls": {"count": stalls.count, "wall_s": stalls.stalled_s,
                              "max_s": stalls.max_s}}
@@ -207,7 +210,9 @@ def resume_after_stall(station, clock: SimClock, leader_sysid: int, gap_s: float
     setpoints), a link heard in that backlog is not counted lost for our own silence, and the
     TIMESYNC round trips that spanned the stall are dropped and measured again at once.
     """
-    clock.slip(gap_s)
+    last_tick_s = (station.next_tick_s - station.period_s if station.next_tick_s is not None
+                   else 0.0)
+    clock.slip(gap_s, last_tick_s)
     heard_before = {sid: link.health.received for sid, link in station.links.items()}
     for link in station.links.values():
         link.health.host_stalled()

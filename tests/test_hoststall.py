@@ -143,14 +143,22 @@ def test_sim_clock_does_not_extrapolate_across_its_own_stall():
     clock.observe(10.0, wall_s=1000.0)
     assert clock.now(1000.5) == pytest.approx(11.0)
     # every process paused for 3 s: the leader's next sample is just after its last one
-    clock.slip(3.0)
+    clock.slip(3.0, floor_s=10.98)
     assert clock.now(1003.6) == pytest.approx(11.2)
     clock.observe(11.25, wall_s=1003.6)
     assert clock.now(1003.6) == pytest.approx(11.25)
     # only we stalled: the leader flew on; its sample takes the estimate forward
-    clock.slip(3.0)
+    clock.slip(3.0, floor_s=11.24)
     clock.observe(17.5, wall_s=1006.7)
     assert clock.now(1006.7) == pytest.approx(17.5)
+    # the stall was noticed late (we extrapolated 1 s across it before): taken back to the
+    # last guidance time, never below it
+    clock.observe(20.0, wall_s=1010.0)
+    assert clock.now(1011.0) == pytest.approx(22.0)
+    clock.slip(0.4, floor_s=21.5)
+    assert clock.now(1011.0) == pytest.approx(21.5)
+    clock.observe(21.0, wall_s=1011.0)  # an older sample moves nothing
+    assert clock.now(1011.0) == pytest.approx(21.5)
 
 
 def _reply(h: LinkHealth, sent_s: float, rtt_s: float, offset_s: float) -> bool:

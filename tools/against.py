@@ -43,11 +43,13 @@ def _max_jump(e: np.ndarray) -> float | None:
     return float(np.max(np.linalg.norm(np.diff(e[ok], axis=0), axis=1)))
 
 
-def follower_agreement(run: RunData, sim: RunData, sysid: int) -> dict:
-    """The agreement figures of follower ``sysid`` (see the module docstring)."""
+def follower_agreement(run: RunData, sim: RunData, sysid: int,
+                       start_s: float | None = None) -> dict:
+    """The agreement figures of follower ``sysid`` (see the module docstring), on the time
+    both cover, from ``start_s`` if given."""
     tr, ts = run.t, sim.t
     jr, js = run.fcolumn(sysid), sim.fcolumn(sysid)
-    lo, hi = max(tr[0], ts[0]), min(tr[-1], ts[-1])
+    lo, hi = max(tr[0], ts[0], start_s if start_s is not None else -np.inf), min(tr[-1], ts[-1])
     keep = (tr >= lo) & (tr <= hi)
     er = np.stack([run.series[a][keep, jr] for a in AXES], axis=1)
     es = np.stack([np.interp(tr[keep], ts, sim.series[a][:, js]) for a in AXES], axis=1)
@@ -83,7 +85,19 @@ def follower_agreement(run: RunData, sim: RunData, sysid: int) -> dict:
     return out
 
 
-def agreement(run_dir: str | Path, sim_dir: str | Path, scenario=None) -> dict[int, dict]:
+def after_join_s(run: RunData) -> float | None:
+    """Where the "after the join" window starts: the scenario's first formation change.
+
+    Before it the followers join their first slots from their initial positions, and a real
+    run's GCS takes them over later than the lockstep sim's (after the mission upload and the
+    download, ~3 s of flight at --speedup 1), so that join is the same transient shifted in time
+    (docs/realtime.md)."""
+    sc = run.scenario
+    return sc.formation_changes[0].t_s if sc is not None and sc.formation_changes else None
+
+
+def agreement(run_dir: str | Path, sim_dir: str | Path, scenario=None,
+              start_s: float | None = None) -> dict[int, dict]:
     """Per follower sysid: :func:`follower_agreement` of ``run_dir`` against ``sim_dir``."""
     run, sim = load_run(run_dir, scenario), load_run(sim_dir, scenario)
     for r in (run, sim):
@@ -93,26 +107,36 @@ def agreement(run_dir: str | Path, sim_dir: str | Path, scenario=None) -> dict[i
         raise ValueError(f"{run.run_dir} flew {run.metrics.get('scenario')!r}, {sim.run_dir} "
                          f"flew {sim.metrics.get('scenario')!r}: not the same scenario")
     common = [s for s in sorted(run.followers) if s in sim.followers]
-    return {s: follower_agreement(run, sim, s) for s in common}
+    return {s: follower_agreement(run, sim, s, start_s) for s in common}
+
+
+def _rows(run: RunData, figures: dict[int, dict]) -> list[list[str]]:
+    return [[run.label(s), fmt(f["overlap_s"], 0), fmt(f["rms_e_x_m"]), fmt(f["rms_e_y_m"]),
+             fmt(f["rms_e_z_m"]), f"**{fmt(f['rms_3d_m'])}**", fmt(f["max_jump_run_m"]),
+             fmt(f["max_jump_sim_m"]), fmt(f["bank_sign_changes_per_min_run"], 1),
+             fmt(f["bank_sign_changes_per_min_sim"], 1), fmt(f["bank_sign_changes_ratio"], 2)]
+            for s, f in figures.items()]
 
 
 def write_against(run_dir: str | Path, sim_dir: str | Path, scenario=None) -> Path:
-    """Write ``run_dir/against.md``; return its path."""
+    """Write ``run_dir/against.md`` (the whole flight, and after the join); return its path."""
     figures = agreement(run_dir, sim_dir, scenario)
     run = load_run(run_dir, scenario)
-    rows, resp = [], []
+    start = after_join_s(run)
+    resp = []
     for s, f in figures.items():
-        rows.append([run.label(s), fmt(f["overlap_s"], 0), fmt(f["rms_e_x_m"]),
-                     fmt(f["rms_e_y_m"]), fmt(f["rms_e_z_m"]), f"**{fmt(f['rms_3d_m'])}**",
-                     fmt(f["max_jump_run_m"]), fmt(f["max_jump_sim_m"]),
-                     fmt(f["bank_sign_changes_per_min_run"], 1),
-                     fmt(f["bank_sign_changes_per_min_sim"], 1),
-                     fmt(f["bank_sign_changes_ratio"], 2)])
         for axis in ("dx", "dy"):
             for key, name in (("rise_time_s", "t_r"), ("settling_time_s", "t_s")):
                 a, b, pct = f[f"{axis}_{key}"]
                 resp.append([run.label(s), axis, name, fmt(a), fmt(b), fmt(pct, 1, " %")])
     m = run.metrics
+    heads = ["follower", "overlap (s)", "RMS Δe_x (m)", "RMS Δe_y (m)", "RMS Δe_z (m)",
+             "RMS |Δe| (m)", "max jump run (m)", "max jump sim (m)", "bank sign changes/min run",
+             "sim", "run/sim"]
+    later = ("" if start is None else
+             f"\n\n## After the join (from the first formation change, t = {start:g} s)\n\n"
+             + md_table(heads, _rows(run, agreement(run_dir, sim_dir, scenario, start)),
+                        "l" + "r" * 10))
     text = "\n\n".join([
         f"# Run against sim: {m.get('scenario')}",
         md_table(["", ""], [["run", f"`{run.run_dir}`"], ["sim", f"`{Path(sim_dir)}`"],
@@ -121,10 +145,8 @@ def write_against(run_dir: str | Path, sim_dir: str | Path, scenario=None) -> Pa
                  "ll"),
         "## Over the whole flight\n\nSlot-error RMS difference (run minus sim, the sim "
         "interpolated onto the run's ticks), the largest jump of the slot error between two "
-        "ticks, and bank-command sign changes per minute.\n\n" + md_table(
-            ["follower", "overlap (s)", "RMS Δe_x (m)", "RMS Δe_y (m)", "RMS Δe_z (m)",
-             "RMS |Δe| (m)", "max jump run (m)", "max jump sim (m)", "bank sign changes/min run",
-             "sim", "run/sim"], rows, "l" + "r" * 10),
+        "ticks, and bank-command sign changes per minute.\n\n"
+        + md_table(heads, _rows(run, figures), "l" + "r" * 10) + later,
         "## Formation change\n\n" + md_table(["follower", "axis", "metric", "run (s)", "sim (s)",
                                              "run vs sim"], resp, "lllrrr"),
     ]) + "\n"

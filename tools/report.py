@@ -58,19 +58,24 @@ def run(args) -> int:
         return 2
     print(f"report: {path}")
     if args.against:
-        from .against import agreement, write_against
+        from .against import after_join_s, agreement, write_against
 
         try:
-            figures = agreement(args.run_dir, args.against, args.scenario)
             path = write_against(args.run_dir, args.against, args.scenario)
+            windows = [("whole flight", None)]
+            start = after_join_s(load_run(args.run_dir, args.scenario))
+            if start is not None:
+                windows.append((f"from t={start:g} s", start))
+            for name, t0 in windows:
+                for sysid, f in agreement(args.run_dir, args.against, args.scenario, t0).items():
+                    print(f"against sim, {name}: sysid {sysid}: slot-error RMS difference "
+                          f"{fmt(f['rms_3d_m'])} m (x {fmt(f['rms_e_x_m'])}, y "
+                          f"{fmt(f['rms_e_y_m'])}, z {fmt(f['rms_e_z_m'])}); bank sign "
+                          f"changes/min run {fmt(f['bank_sign_changes_per_min_run'], 1)}, "
+                          f"sim {fmt(f['bank_sign_changes_per_min_sim'], 1)}")
         except (FileNotFoundError, ValueError) as exc:
             print(f"formation report: {exc}", file=sys.stderr)
             return 2
-        for sysid, f in figures.items():
-            print(f"against sim: sysid {sysid}: slot-error RMS difference {fmt(f['rms_3d_m'])} m "
-                  f"(x {fmt(f['rms_e_x_m'])}, y {fmt(f['rms_e_y_m'])}, z {fmt(f['rms_e_z_m'])}); "
-                  f"bank sign changes/min run {fmt(f['bank_sign_changes_per_min_run'], 1)}, "
-                  f"sim {fmt(f['bank_sign_changes_per_min_sim'], 1)}")
         print(f"against: {path}")
     return 0
 

@@ -63,6 +63,9 @@ def add_parser(sub) -> argparse.ArgumentParser:
                    help="link impairment profile (config/links/*.yaml or a name): one "
                         "`formation linkem` proxy per impaired aircraft between it and the GCS; "
                         "its delays and outages are in simulation time, as in `formation sim`")
+    p.add_argument("--base-port", type=int, default=BASE_PORT, metavar="PORT",
+                   help=f"vehicle N listens on udpin:127.0.0.1:PORT+N (default {BASE_PORT}); "
+                        "another base lets two runs share a machine, as SITL's --instance does")
     add_signing_args(p, "every vehicle and the GCS")
     p.set_defaults(func=run)
     return p
@@ -84,6 +87,10 @@ def gcs_command(args, scenario_path: str, out: Path, kind: str,
 
 
 def run(args) -> int:
+    if not 1024 <= args.base_port <= 65535 - 250:
+        print(f"formation run: --base-port {args.base_port}: expected 1024..{65535 - 250}",
+              file=sys.stderr)
+        return 2
     try:
         key = key_from_args(args.signing_key, args.signing_passphrase)
     except SigningKeyError as exc:
@@ -96,7 +103,9 @@ def run(args) -> int:
     stop = {"flag": False}
     signal.signal(signal.SIGTERM, lambda *a: stop.update(flag=True))
     signal.signal(signal.SIGINT, lambda *a: stop.update(flag=True))
-    fleet = Fleet(args.scenario, args.speedup, args.seed, log_dir=out, signing_key=key)
+    base = args.base_port
+    fleet = Fleet(args.scenario, args.speedup, args.seed, log_dir=out, signing_key=key,
+                  links={ac.sysid: f"udpin:127.0.0.1:{base + ac.sysid}" for ac in scenario.aircraft})
     gcs = None
     proxies: list[subprocess.Popen] = []
     code = 0
@@ -105,7 +114,7 @@ def run(args) -> int:
         print(f"run: {len(fleet.members)} vehicles up: "
               + ", ".join(f"{m.sysid}@{m.link.split(':', 1)[1]}" for m in fleet.members), flush=True)
         leader = scenario.leader().sysid
-        link = UdpLink(leader, f"udpout:127.0.0.1:{BASE_PORT + leader}", signing_key=key,
+        link = UdpLink(leader, f"udpout:127.0.0.1:{base + leader}", signing_key=key,
                        link_id=LINK_ID_UPLOADER)
         link.start()
         try:
@@ -118,6 +127,8 @@ def run(args) -> int:
         env = {**child_env(key),  # the key rides in the environment, never in argv (ps)
                "PYTHONPATH": str(ROOT) + os.pathsep + os.environ.get("PYTHONPATH", "")}
         proxies, gcs_links = start_linkems(args, scenario, env, out, epoch)
+        gcs_links = {ac.sysid: f"udpout:127.0.0.1:{base + ac.sysid}" for ac in scenario.aircraft
+                     } | gcs_links
         gcs = subprocess.Popen(gcs_command(args, args.scenario, out, kind, gcs_links), cwd=ROOT, env=env,
                                stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
                                bufsize=1, start_new_session=True)
@@ -221,7 +232,7 @@ def start_linkems(args, scenario, env: dict, out: Path,
             continue
         port = LINKEM_BASE_PORT + ac.sysid
         cmd = [sys.executable, "-m", "tools.cli", "linkem", "--listen", f"udpin:127.0.0.1:{port}",
-               "--to", f"udpout:127.0.0.1:{BASE_PORT + ac.sysid}", "--profile",
+               "--to", f"udpout:127.0.0.1:{getattr(args, 'base_port', BASE_PORT) + ac.sysid}", "--profile",
                str(args.link_profile), "--sysid", str(ac.sysid), "--seed", str(args.seed),
                "--speedup", str(args.speedup)]
         if sim_epoch is not None:

@@ -148,6 +148,8 @@ def write_stats(path: str, vehicle: Vehicle, stats) -> None:
             "wall_s": stats.wall_s, "sim_s": stats.sim_s, "max_lag_s": stats.max_lag_s,
             "slips": stats.slips, "slipped_wall_s": stats.slipped_wall_s,
             "slipped_sim_s": stats.slipped_sim_s,
+            "failsafe_events": [{"t_s": e.t_s, "state": e.state.value, "action": e.action,
+                                 "silent_s": e.silent_s} for e in vehicle.failsafe.history],
             "signing": vehicle.framing.signing_required, **vehicle.rx_counters()}
     tmp = f"{path}.tmp"
     with open(tmp, "w") as f:

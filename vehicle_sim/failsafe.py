@@ -14,6 +14,8 @@ from dataclasses import dataclass
 
 from .config import FailsafeConfig
 
+MAX_HISTORY = 64
+
 
 class FailsafeState(enum.Enum):
     OK = "ok"
@@ -26,6 +28,7 @@ class FailsafeEvent:
     t_s: float
     state: FailsafeState
     action: str  # "hold_course" | "rtl" | "loiter" | "none"
+    silent_s: float = 0.0  # simulation time since the last valid setpoint
 
 
 class LinkFailsafe:
@@ -34,6 +37,7 @@ class LinkFailsafe:
         self.armed = False
         self.state = FailsafeState.OK
         self.last_setpoint_s = 0.0
+        self.history: list[FailsafeEvent] = []  # the latest MAX_HISTORY escalations
 
     def on_setpoint(self, t_s: float, in_guided: bool) -> None:
         self.last_setpoint_s = t_s
@@ -62,8 +66,13 @@ class LinkFailsafe:
         cfg = self.cfg
         if self.state == FailsafeState.OK and in_guided and silent >= cfg.short_timeout_s:
             self.state = FailsafeState.SHORT
-            return FailsafeEvent(t_s, self.state, cfg.short_action)
+            return self._record(FailsafeEvent(t_s, self.state, cfg.short_action, silent))
         if self.state == FailsafeState.SHORT and silent >= cfg.long_timeout_s:
             self.state = FailsafeState.LONG
-            return FailsafeEvent(t_s, self.state, cfg.long_action)
+            return self._record(FailsafeEvent(t_s, self.state, cfg.long_action, silent))
         return None
+
+    def _record(self, ev: FailsafeEvent) -> FailsafeEvent:
+        self.history.append(ev)
+        del self.history[:-MAX_HISTORY]
+        return ev
