@@ -19,10 +19,9 @@ from pathlib import Path
 from typing import Callable
 
 from mission.encoding import encode_scenario
+from mission.hoststall import StallDetector, stall_bound_s
 from mission.items import MISSION_TYPE_FENCE, MISSION_TYPE_MISSION
 from mission.protocol import PATIENT_RETRIES, MissionClient
-
-from mission.hoststall import StallDetector, stall_bound_s
 
 from .link import UdpLink
 from .metrics import compute_metrics
@@ -147,8 +146,8 @@ def fly_realtime(station, links: dict[int, UdpLink], clock: SimClock, leader_sys
 
     A host stall of this process (back later than :data:`STALL_TICKS` guidance periods, at
     least :data:`~mission.hoststall.MIN_STALL_WALL_S`, after the end of its wait plus the CPU
-    time its pass took) is handled by
-    :func:`resume_after_stall`; the count is in ``RunResult.extra["host_stalls"]``.
+    time its pass took) is handled by :func:`resume_after_stall`; the count is in
+    ``RunResult.extra["host_stalls"]``.
     """
     wall0 = time.monotonic()
     fds = {link.fileno(): link for link in links.values()}

@@ -9,8 +9,9 @@ import pytest
 
 from gcs.link import CLOCK_STEP_S, LinkHealth
 from gcs.runner import SimClock
+from mission.flightmech import euler_to_quaternion
 from mission.hoststall import MIN_STALL_WALL_S, StallDetector, stall_bound_s
-from tests.lockstep import Client
+from tests.lockstep import Client, mavlink2
 from vehicle_sim.autopilot import Mode
 from vehicle_sim.config import load_settings
 from vehicle_sim.udp import STALL_STEPS, run_realtime
@@ -61,9 +62,6 @@ class FakeHost:
         return bool(self.inbox)
 
     def _setpoint(self) -> bytes:
-        from tests.lockstep import mavlink2
-        from mission.flightmech import euler_to_quaternion
-
         trim = self.vehicle.trim
         q = euler_to_quaternion(0.0, trim.alpha_rad, 0.0)
         return self.client.pack(mavlink2.MAVLink_set_attitude_target_message(
