@@ -21,6 +21,7 @@ from mission.items import (CMD_FORMATION_CHANGE, CMD_FORMATION_SLOT, MISSION_TYP
                            MISSION_TYPE_MISSION, MISSION_TYPE_RALLY, MissionItem)
 from mission.protocol import (DEFAULT_RETRIES, GLOBAL_FRAMES, SUPPORTED_FRAMES, MissionClient,
                               MissionProtocolError, MissionServer, legacy_item_msg)
+from mission.protocol_server import Z_REQUIRED_COMMANDS
 
 VEHICLE = 1
 GCS = 255
@@ -529,6 +530,8 @@ def test_stored_lists_change_only_on_complete_valid_uploads(sequence):
                                                      mission_type)
             elif i == at and corrupt == "nan_alt":
                 msg.z = math.nan
+                if it.command not in Z_REQUIRED_COMMANDS:
+                    corrupt = "none"  # NaN z means "unset" there (e.g. a formation change)
             elif i == at and corrupt == "seq_skip":
                 msg.seq = i + 1
             link.inject(msg)
