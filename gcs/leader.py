@@ -107,7 +107,9 @@ def plan_turn(corner_x_m: float, corner_y_m: float, c0_rad: float, c1_rad: float
 
 
 class LeaderGuidance:
-    def __init__(self, cfg: LeaderGuidanceConfig, route: tuple[RoutePoint, ...], speed_m_s: float):
+    def __init__(self, cfg: LeaderGuidanceConfig, route: tuple[RoutePoint, ...],
+                 speed_m_s: float | None):
+        """``speed_m_s``: the route's speed (m/s); None keeps the aircraft's at the take-over."""
         self.cfg = cfg
         self.route = route
         self.speed_m_s = speed_m_s
@@ -139,6 +141,8 @@ class LeaderGuidance:
 
     def handover(self, s: AircraftState, thrust: float) -> None:
         """Bumpless start from the aircraft's current alpha, bank and ``thrust`` (0..1)."""
+        if self.speed_m_s is None:
+            self.speed_m_s = s.speed_m_s
         self._alpha_1g = s.alpha_rad * math.cos(s.mu_rad)
         self._i_gamma = 0.0
         self._thrust_0 = thrust

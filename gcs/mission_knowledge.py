@@ -31,7 +31,7 @@ class StaticObstacleInfo:
 @dataclass(frozen=True)
 class MissionKnowledge:
     route: tuple[RoutePoint, ...]
-    speed_m_s: float
+    speed_m_s: float | None  # route speed (m/s); None: the leader keeps its speed at take-over
     formations: dict[int, dict[int, SlotOffset]]  # formation id -> follower sysid -> slot
     schedule: tuple[tuple[float, int], ...]  # (t_s from mission start, formation id), sorted
     static_obstacles: tuple[StaticObstacleInfo, ...]
@@ -55,7 +55,7 @@ class MissionKnowledge:
 
 
 def knowledge_from_items(mission: tuple[MissionItem, ...], fence: tuple[MissionItem, ...],
-                         origin: GeoOrigin, default_speed_m_s: float = 200.0) -> MissionKnowledge:
+                         origin: GeoOrigin, default_speed_m_s: float | None = None) -> MissionKnowledge:
     d = decode_mission(mission, fence, origin)
     route = tuple(RoutePoint(w.x_m, w.y_m, w.h_m, w.acceptance_radius_m) for w in d.route)
     formations = {}

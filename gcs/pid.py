@@ -9,9 +9,8 @@
   output jump, and a hand-over is exact on the next step).
 - Anti-windup: conditional integration. An increment is refused when it would push further
   into a saturated channel, a saturated output, or past ``|I| <= i_limit``, and while the
-  error moves faster than the integral's own time scale: ``|ec| * QUIET_TI * T_i > |e|`` with
-  ``T_i = kp / ki`` of the gains in force (``QUIET_TI`` = 2, chosen on the point-mass plant of
-  tests/test_controllers.py, not on any flown scenario). A steady error (``ec`` ~ 0) of any size is always
+  error moves faster than the integral's own time scale: ``|ec| * T_i > |e|`` with
+  ``T_i = kp / ki`` of the gains in force. A steady error (``ec`` ~ 0) of any size is always
   integrated away; a transient -- an error opening in a manoeuvre, or closing under the
   proportional action -- does not charge the integrator, so it does not overshoot afterwards
   (docs/turns.md, "Integral action"). No zone in error units: a bound in metres would belong
@@ -41,8 +40,6 @@ import numpy as np
 from mission.configio import rng
 
 from .arrayops import clip
-
-QUIET_TI = 2.0  # integrate only errors that would take longer than QUIET_TI * T_i to close
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -199,9 +196,9 @@ class PIDBank:
         hi = (ch_raw >= self.ch_max) | (out_raw >= self.out_max)[:, self.out_index]
         lo = (ch_raw <= self.ch_min) | (out_raw <= self.out_min)[:, self.out_index]
         new = self.integ + d_i
-        # moving faster than the integral's time scale: |ec| QUIET_TI T_i > |e| with
-        # T_i = kp/ki, i.e. ki |e| < QUIET_TI kp |ec| (ki = 0 never integrates anyway)
-        moving = QUIET_TI * kp * np.abs(ec) > ki * np.abs(e)
+        # moving faster than the integral's time scale: |ec| T_i > |e| with T_i = kp/ki,
+        # i.e. ki |e| < kp |ec| (ki = 0 never integrates anyway)
+        moving = kp * np.abs(ec) > ki * np.abs(e)
         blocked = ((d_i > 0) & (hi | (new > self.i_bound))) | (
             (d_i < 0) & (lo | (new < self._neg_i_bound))) | moving
         self.integ = np.where(blocked, self.integ, new)

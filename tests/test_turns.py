@@ -34,12 +34,12 @@ def test_a_steady_error_of_any_size_is_integrated(error):
 
 
 def test_an_error_moving_faster_than_the_integral_time_is_not_integrated():
-    bank = _bank(kp=0.01, ki=0.001)  # T_i = kp / ki = 10 s: integrates what takes > 20 s
-    _step(bank, 100.0, -10.0)        # closing in 10 s: frozen
-    _step(bank, 100.0, +10.0)        # opening as fast: frozen too
+    bank = _bank(kp=0.01, ki=0.001)  # T_i = kp / ki = 10 s
+    _step(bank, 100.0, -20.0)        # closing in 5 s < T_i: frozen
+    _step(bank, 100.0, +20.0)        # opening as fast: frozen too
     assert bank.integ[0, 0] == 0.0
-    _step(bank, 100.0, -4.0)         # 25 s: integrated
-    _step(bank, 100.0, +4.0)
+    _step(bank, 100.0, -5.0)         # 20 s > T_i: integrated
+    _step(bank, 100.0, +5.0)
     np.testing.assert_allclose(bank.integ[0, 0], 2 * 0.001 * 100.0 * DT)
 
 
