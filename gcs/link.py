@@ -38,7 +38,7 @@ LINK_ID_MISSION_CLI = 2  # formation mission
 LINK_ID_UPLOADER = 3  # formation run's mission upload before the GCS starts
 # a TIMESYNC offset this far (simulation s) from the others, measured over a round trip
 # shorter than this, is a clock that slipped over a host stall (docs/architecture.md, "Time");
-# the vehicles slip by at least a tenth of a second, and loopback round trips are ~1 ms
+# the vehicles slip by half a second or more, and loopback round trips are ~1 ms
 CLOCK_STEP_S = 0.05
 
 
@@ -59,7 +59,6 @@ class LinkHealth:
         self.clock_offsets_s = deque(maxlen=32)
         self.timesync_sent: dict[int, float] = {}  # ts1 (ns) of our open requests -> sent at (s)
         self.clock_steps = 0  # times the offsets were restarted after a clock slip
-        self._stalled = False
 
     def timesync_request(self, now_s: float) -> int:
         """Register a TIMESYNC request sent at ``now_s``; returns its ts1 (ns). The last
@@ -82,22 +81,18 @@ class LinkHealth:
             return False
         self.rtt_s.append(rtt)
         offset = tc1 * 1e-9 - (sent + 0.5 * rtt)
-        if self.clock_offsets_s and (self._stalled or (
-                rtt < CLOCK_STEP_S and abs(offset - self.clock_offset_s) > CLOCK_STEP_S)):
-            # a clock slipped over a host stall (ours, or the vehicle's alone: a step far
-            # larger than this round trip's uncertainty): the old offsets no longer hold
+        if self.clock_offsets_s and rtt < CLOCK_STEP_S \
+                and abs(offset - self.clock_offset_s) > CLOCK_STEP_S:
+            # a clock slipped over a host stall (a step far larger than this round trip's
+            # uncertainty): the old offsets no longer hold
             self.clock_offsets_s.clear()
             self.clock_steps += 1
-        self._stalled = False
         self.clock_offsets_s.append(offset)
         return True
 
     def host_stalled(self) -> None:
-        """Our process was stalled: round trips open across the stall are not measurements,
-        and the next reply starts the offsets afresh (the vehicle's clock slipped by its own
-        measure of the stall, which differs from ours by a few ms)."""
+        """Our process was stalled: round trips open across the stall are not measurements."""
         self.timesync_sent.clear()
-        self._stalled = True
 
     def restart_clock(self) -> None:
         """Our clock was (re)started: what was measured on the old one no longer holds."""

@@ -27,7 +27,10 @@ from .link import UdpLink
 from .metrics import compute_metrics
 
 log = logging.getLogger("gcs")
-STALL_TICKS = 5  # back this many guidance periods later than expected: a host stall
+# back this many guidance periods later than expected: a host stall (0.5 s of simulation time
+# at 50 Hz, as the vehicles' bound for the default FS_SHORT_TIMEOUT: below it, every process
+# catches up on wall time and all clocks stay in step; docs/architecture.md, "Time")
+STALL_TICKS = 25
 MAX_DRAIN_POLLS = 32  # polls of every link to read the backlog after a stall
 
 

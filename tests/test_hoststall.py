@@ -14,7 +14,7 @@ from mission.hoststall import MIN_STALL_WALL_S, StallDetector, stall_bound_s
 from tests.lockstep import Client, mavlink2
 from vehicle_sim.autopilot import Mode
 from vehicle_sim.config import load_settings
-from vehicle_sim.udp import STALL_STEPS, run_realtime
+from vehicle_sim.udp import STALL_FRACTION_OF_FS, run_realtime
 from vehicle_sim.vehicle import Vehicle, VehicleSpec
 
 SETPOINT_PERIOD_S = 0.1  # the test GCS's setpoint interval (wall = simulation at speedup 1)
@@ -118,9 +118,11 @@ def test_whole_host_stall_slips_the_clock_without_failsafe(speedup):
 
 def test_small_lateness_is_caught_up_not_slipped():
     dt = 1.0 / 120.0
-    host = FakeHost(lag=[(101.0, 0.5 * STALL_STEPS * dt), (102.0, 0.03)])
+    bound_s = STALL_FRACTION_OF_FS * load_settings().failsafe.short_timeout_s
+    host = FakeHost(lag=[(101.0, 0.9 * bound_s), (102.0, 0.03)])  # e.g. descheduled: 0.45 s
     stats = host.run(3.0)
     assert stats.slips == 0 and stats.slipped_wall_s == 0.0
+    assert _failsafes(host.vehicle) == []
     assert stats.sim_s == pytest.approx(stats.wall_s, abs=2 * dt)
     assert stats.lagging_steps > 0
 
@@ -165,7 +167,7 @@ def _reply(h: LinkHealth, sent_s: float, rtt_s: float, offset_s: float) -> bool:
     return h.timesync_reply(ts1, tc1, sent_s + rtt_s)
 
 
-def test_timesync_offsets_restart_after_a_stall_or_a_clock_step():
+def test_timesync_offsets_drop_round_trips_across_a_stall_and_restart_on_a_clock_step():
     h = LinkHealth()
     for k in range(10):
         assert _reply(h, 10.0 + k, 0.001, 0.2)
@@ -174,12 +176,12 @@ def test_timesync_offsets_restart_after_a_stall_or_a_clock_step():
     ts1 = h.timesync_request(20.0)
     h.host_stalled()
     assert not h.timesync_reply(ts1, int(23e9), 23.0)
-    # the first reply after it starts the offsets afresh (a few ms are enough to restart)
+    # a few ms of difference is measurement noise: kept in the median
     assert _reply(h, 24.0, 0.001, 0.204)
-    assert h.clock_offset_s == pytest.approx(0.204, abs=1e-6)
-    # the vehicle alone slipped by more than CLOCK_STEP_S: restarted at once ...
-    assert _reply(h, 25.0, 0.001, 0.204 - 3 * CLOCK_STEP_S)
-    assert h.clock_offset_s == pytest.approx(0.204 - 3 * CLOCK_STEP_S, abs=1e-6)
+    assert h.clock_offset_s == pytest.approx(0.2, abs=1e-6) and h.clock_steps == 0
+    # a clock that slipped by more than CLOCK_STEP_S: restarted at once ...
+    assert _reply(h, 25.0, 0.001, 0.2 - 3 * CLOCK_STEP_S)
+    assert h.clock_offset_s == pytest.approx(0.2 - 3 * CLOCK_STEP_S, abs=1e-6)
     # ... but not by a slow round trip, whose offset is uncertain by half of it
     assert _reply(h, 26.0, 0.4, 0.5)
-    assert h.clock_steps == 2 and len(h.clock_offsets_s) == 2
+    assert h.clock_steps == 1 and len(h.clock_offsets_s) == 2

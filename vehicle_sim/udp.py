@@ -30,8 +30,12 @@ MAV_SEVERITY_DEBUG = mavlink2.MAV_SEVERITY_DEBUG
 log = logging.getLogger("vehicle.udp")
 MAX_DATAGRAMS_PER_WAKE = 256
 MAX_CATCHUP_STEPS = 240
-# back this many plant steps later than expected (and at least MIN_STALL_WALL_S): a host stall
-STALL_STEPS = 12
+# back later than expected by this fraction of FS_SHORT_TIMEOUT of simulation time (and at
+# least MIN_STALL_WALL_S of wall time): a host stall. A catch-up burst that long flies without
+# setpoints for a third of the failsafe's timeout at most; shorter lateness (a descheduled
+# process on a loaded host: 0.1-0.3 s measured) is caught up, which keeps every vehicle's clock
+# on wall time and so in step with the others' (docs/architecture.md, "Time")
+STALL_FRACTION_OF_FS = 1.0 / 3.0
 
 
 class LinkError(ValueError):
@@ -158,9 +162,10 @@ def run_realtime(vehicle, transport: UdpTransport, speedup: float,
     step's time, which lags it by up to one 1/120 s step and would put a step's worth of noise
     in the GCS's clock offset.
 
-    Host stalls (docs/architecture.md, "Time"): when the loop comes back more than
-    :data:`STALL_STEPS` plant steps (at least :data:`~mission.hoststall.MIN_STALL_WALL_S` of
-    wall time) after it expected to, the process was not running: the simulation clock slips
+    Host stalls (docs/architecture.md, "Time"): when the loop comes back later than it expected
+    to by more than :data:`STALL_FRACTION_OF_FS` of FS_SHORT_TIMEOUT of simulation time (at least
+    :data:`~mission.hoststall.MIN_STALL_WALL_S` of wall time), the process was not running for
+    longer than a catch-up can safely cover: the simulation clock slips
     by the gap (the simulation paused with the host) instead of fast-forwarding through it,
     which would fly that long without a setpoint and trip the GCS-link failsafe. Each slip is
     counted in the stats and announced by a STATUSTEXT at debug severity. Smaller lateness is
@@ -173,7 +178,8 @@ def run_realtime(vehicle, transport: UdpTransport, speedup: float,
     sim0 = vehicle.t_s
     origin = {"wall_s": wall0}  # wall time at which the (slipping) simulation clock read sim0
     vehicle.clock_s = lambda: sim0 + (clock() - origin["wall_s"]) * speedup
-    stalls = StallDetector(stall_bound_s(STALL_STEPS * dt, speedup))
+    stalls = StallDetector(stall_bound_s(
+        STALL_FRACTION_OF_FS * vehicle.settings.failsafe.short_timeout_s, speedup))
     step_cost_s = 0.0  # wall time one plant step takes (running mean), part of the expected wake
     next_tick = wall0 + 1.0
     while not should_stop():
