@@ -59,6 +59,7 @@ class LinkHealth:
         self.clock_offsets_s = deque(maxlen=32)
         self.timesync_sent: dict[int, float] = {}  # ts1 (ns) of our open requests -> sent at (s)
         self.clock_steps = 0  # times the offsets were restarted after a clock slip
+        self._stalled = False
 
     def timesync_request(self, now_s: float) -> int:
         """Register a TIMESYNC request sent at ``now_s``; returns its ts1 (ns). The last
@@ -81,18 +82,23 @@ class LinkHealth:
             return False
         self.rtt_s.append(rtt)
         offset = tc1 * 1e-9 - (sent + 0.5 * rtt)
-        if self.clock_offsets_s and rtt < CLOCK_STEP_S \
-                and abs(offset - self.clock_offset_s) > CLOCK_STEP_S:
-            # a clock slipped over a host stall (a step far larger than this round trip's
+        if self.clock_offsets_s and rtt < CLOCK_STEP_S and (
+                self._stalled or abs(offset - self.clock_offset_s) > CLOCK_STEP_S):
+            # a clock slipped over a host stall (every process by its own measure of it, a
+            # few ms apart; or one alone, a step far larger than this round trip's
             # uncertainty): the old offsets no longer hold
             self.clock_offsets_s.clear()
             self.clock_steps += 1
+            self._stalled = False
         self.clock_offsets_s.append(offset)
         return True
 
     def host_stalled(self) -> None:
-        """Our process was stalled: round trips open across the stall are not measurements."""
+        """Our process was stalled: round trips open across the stall are not measurements,
+        and the next reply over a short round trip starts the offsets afresh (each process
+        slipped its clock by its own measure of the stall; at 200 m/s 5 ms is 1 m)."""
         self.timesync_sent.clear()
+        self._stalled = True
 
     def restart_clock(self) -> None:
         """Our clock was (re)started: what was measured on the old one no longer holds."""

@@ -167,7 +167,7 @@ def _reply(h: LinkHealth, sent_s: float, rtt_s: float, offset_s: float) -> bool:
     return h.timesync_reply(ts1, tc1, sent_s + rtt_s)
 
 
-def test_timesync_offsets_drop_round_trips_across_a_stall_and_restart_on_a_clock_step():
+def test_timesync_offsets_restart_after_a_stall_or_a_clock_step():
     h = LinkHealth()
     for k in range(10):
         assert _reply(h, 10.0 + k, 0.001, 0.2)
@@ -176,12 +176,19 @@ def test_timesync_offsets_drop_round_trips_across_a_stall_and_restart_on_a_clock
     ts1 = h.timesync_request(20.0)
     h.host_stalled()
     assert not h.timesync_reply(ts1, int(23e9), 23.0)
-    # a few ms of difference is measurement noise: kept in the median
-    assert _reply(h, 24.0, 0.001, 0.204)
-    assert h.clock_offset_s == pytest.approx(0.2, abs=1e-6) and h.clock_steps == 0
-    # a clock that slipped by more than CLOCK_STEP_S: restarted at once ...
-    assert _reply(h, 25.0, 0.001, 0.2 - 3 * CLOCK_STEP_S)
+    # after it, the first reply over a short round trip starts the offsets afresh: the
+    # vehicle slipped by its own measure of the stall, a few ms from ours
+    assert _reply(h, 24.0, 0.2, 0.3)  # too slow to trust
+    assert h.clock_steps == 0
+    assert _reply(h, 24.5, 0.001, 0.204)
+    assert h.clock_offset_s == pytest.approx(0.204, abs=1e-6) and h.clock_steps == 1
+    # without a stall a few ms is measurement noise, kept in the median
+    for k in range(4):
+        assert _reply(h, 25.0 + k, 0.001, 0.2 + 0.001 * k)
+    assert h.clock_steps == 1 and len(h.clock_offsets_s) == 5
+    # a clock that slipped by more than CLOCK_STEP_S (a vehicle alone): restarted at once ...
+    assert _reply(h, 30.0, 0.001, 0.2 - 3 * CLOCK_STEP_S)
     assert h.clock_offset_s == pytest.approx(0.2 - 3 * CLOCK_STEP_S, abs=1e-6)
     # ... but not by a slow round trip, whose offset is uncertain by half of it
-    assert _reply(h, 26.0, 0.4, 0.5)
-    assert h.clock_steps == 1 and len(h.clock_offsets_s) == 2
+    assert _reply(h, 31.0, 0.4, 0.5)
+    assert h.clock_steps == 2 and len(h.clock_offsets_s) == 2
