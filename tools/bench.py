@@ -218,7 +218,7 @@ def bench_sim(duration_s: float, runs: int = 2) -> dict:
         # the start-up steps the world too (mission upload): count only the flight loop's share
         veh0, gcs0 = w.vehicles_wall_s, w.gcs_wall_s
         sim0, t1 = w.t_s, time.perf_counter()
-        fly(w, duration_s)
+        fly(w, sim0 + duration_s)  # duration_s of flight after the start-up's own steps
         wall, sim = time.perf_counter() - t1, w.t_s - sim0
         if best is None or sim / wall > best[0]:
             best = (sim / wall, sim, wall, w.vehicles_wall_s - veh0, w.gcs_wall_s - gcs0,
