@@ -118,7 +118,7 @@ class GroundStation:
             else:
                 self.counters["vfr_hud_bad_throttle"] += 1
         elif kind == "ADSB_VEHICLE":
-            self._on_adsb(msg)
+            self._on_adsb(msg, sysid)
         elif kind == "STATUSTEXT":
             self._event(now_s, f"{sysid}: {msg.text}")
         elif kind == "TIMESYNC" and msg.tc1 != 0:
@@ -127,14 +127,17 @@ class GroundStation:
             if not self.links[sysid].health.timesync_reply(msg.ts1, msg.tc1, now_s):
                 self.counters["timesync_unmatched"] += 1
 
-    def _on_adsb(self, msg) -> None:
+    def _on_adsb(self, msg, sysid: int) -> None:
         if not (msg.flags & mavlink2.ADSB_FLAGS_VALID_COORDS):
             return
         x, y, h = self.origin.to_local(msg.lat * 1e-7, msg.lon * 1e-7, msg.altitude * 1e-3)
         hdg = math.radians(msg.heading * 0.01)
         v = msg.hor_velocity * 0.01
-        t = self.trackers[self.leader_sysid].state.t_s if self.trackers[self.leader_sysid].state \
-            else 0.0
+        # stamped on the sender's own clock (its latest sample), not the leader's: each vehicle
+        # process places the traffic at its own time, and their clocks differ by their start
+        # (docs/architecture.md, "Time")
+        sender = self.trackers[sysid].state
+        t = sender.t_s if sender is not None else 0.0
         self.traffic[msg.ICAO_address] = (t, x, y, h, v * math.cos(hdg), v * math.sin(hdg))
         if len(self.traffic) > MAX_TRAFFIC:  # a flood of ICAO addresses: keep the freshest
             for icao, _ in sorted(self.traffic.items(), key=lambda kv: kv[1][0])[:-MAX_TRAFFIC]:
