@@ -34,6 +34,7 @@ from .state import AircraftState
 
 MIN_TURN_DEG = 1.0  # smaller course changes are flown as a plain leg switch
 PLAN_DT_S = 0.1     # spacing of a planned turn's points (s of flight)
+MAX_PLAN_POINTS = 36_000  # an hour of turn: a formation that may barely bank plans no longer
 
 
 def clip(x: float, lim: float) -> float:
@@ -79,7 +80,7 @@ def turn_profile(dchi_rad: float, omega_max_rad_s: float, omega_dot_rad_s2: floa
     w_pk = min(omega_max_rad_s, math.sqrt(total * omega_dot_rad_s2))
     t_ramp = w_pk / omega_dot_rad_s2
     t_hold = max(0.0, (total - w_pk * t_ramp) / w_pk)
-    n = max(2, int(math.ceil((2.0 * t_ramp + t_hold) / PLAN_DT_S)) + 1)
+    n = min(MAX_PLAN_POINTS, max(2, int(math.ceil((2.0 * t_ramp + t_hold) / PLAN_DT_S)) + 1))
     t = np.arange(n) * PLAN_DT_S
     t_end = 2.0 * t_ramp + t_hold
     w = np.minimum.reduce([omega_dot_rad_s2 * t, np.full(n, w_pk),
@@ -101,7 +102,10 @@ def plan_turn(corner_x_m: float, corner_y_m: float, c0_rad: float, c1_rad: float
     # end point = L0 u0 + L1 u1 (u = unit vectors of the legs): solve for L0
     u0, u1 = (math.cos(c0_rad), math.sin(c0_rad)), (math.cos(c1_rad), math.sin(c1_rad))
     det = u0[0] * u1[1] - u0[1] * u1[0]
-    lead = (px[-1] * u1[1] - py[-1] * u1[0]) / det
+    if abs(det) > 1e-9:
+        lead = (px[-1] * u1[1] - py[-1] * u1[0]) / det
+    else:  # a reversal: no corner to solve for; turn about it symmetrically
+        lead = 0.5 * (px[-1] * u0[0] + py[-1] * u0[1])
     x0, y0 = corner_x_m - lead * u0[0], corner_y_m - lead * u0[1]
     return TurnPath(x0 + px, y0 + py, chi, w, c1_rad)
 

@@ -3,7 +3,9 @@
 GLOBAL_POSITION_INT (position, NED velocity) and ATTITUDE (Euler angles, body rates) are
 combined into one :class:`AircraftState`, stamped with the aircraft's ``time_boot_ms``
 (simulation time) and converted to local metres with pymap3d (:mod:`mission.geodesy`).
-Derived: V, gamma, chi, alpha, beta, mu (:func:`mission.flightmech.wind_angles`).
+Velocities and yaw are turned from the aircraft's own north into the local frame's
+(:meth:`mission.geodesy.GeoOrigin.north_offset_rad`). Derived: V, gamma, chi, alpha, beta, mu
+(:func:`mission.flightmech.wind_angles`).
 :meth:`StateTracker.predict` carries a state to the guidance time (constant speed and turn
 rate), which is how stale or delayed samples are used; a sample stamped a little after the
 guidance time (clocks agree to a few ms) is carried back the same way.
@@ -14,7 +16,7 @@ from __future__ import annotations
 import math
 from typing import NamedTuple
 
-from mission.angles import G0_M_S2 as G0
+from mission.angles import G0_M_S2 as G0, wrap_pi
 from mission.flightmech import wind_angles
 from mission.geodesy import GeoOrigin
 
@@ -93,6 +95,14 @@ class StateTracker:
             t, lat, lon, alt, vn, ve, vd = self._pos
             x, y, h = self.origin.to_local(lat, lon, alt)
             _, roll, pitch, yaw = self._att
+            # velocity and yaw come in the aircraft's own north-east axes: turn them into the
+            # local frame's (the meridian convergence; off the origin's meridian a track frame
+            # built on the raw track would be rotated against the positions)
+            off = self.origin.north_offset_rad(lat, lon)
+            if off != 0.0:
+                c, sn = math.cos(off), math.sin(off)
+                vn, ve = c * vn - sn * ve, sn * vn + c * ve
+                yaw = wrap_pi(yaw + off)
             v, gamma, chi, alpha, beta, mu = wind_angles(roll, pitch, yaw, vn, ve, vd)
             # stamped with the POSITION's time: at 200 m/s one 8 ms plant step is 1.7 m, so
             # the position must be carried forward from its own sample time, not from a newer

@@ -52,6 +52,21 @@ class GeoOrigin:
             return float(n), float(e), float(alt_m - self.alt_m)
         return n, e, alt_m - self.alt_m
 
+    def north_offset_rad(self, lat_deg: float, lon_deg: float) -> float:
+        """Angle (rad, clockwise) from the origin frame's x axis to true north at (lat, lon):
+        a bearing ``b`` measured there (a track, a heading) is ``b + offset`` in the local
+        frame. It is the meridian convergence, about ``dlon sin(lat)``: 0 on the origin's
+        meridian, 0.12 deg 25 km east of it at 31 N (where 1.8 km behind the leader is 4 m
+        sideways)."""
+        _, _, _, slat0, clat0, slon0, clon0 = self._frame
+        lat, lon = math.radians(lat_deg), math.radians(lon_deg)
+        slat, clat, slon, clon = math.sin(lat), math.cos(lat), math.sin(lon), math.cos(lon)
+        # true north there, in ECEF, projected on the origin's east and north axes
+        nx, ny, nz = -slat * clon, -slat * slon, clat
+        east0 = -slon0 * nx + clon0 * ny
+        north0 = -slat0 * (clon0 * nx + slon0 * ny) + clat0 * nz
+        return math.atan2(east0, north0)
+
     def to_geodetic(self, x_north_m: float, y_east_m: float, h_up_m: float) -> tuple[float, float, float]:
         """(x_north, y_east, h_up) -> (lat_deg, lon_deg, alt_m); exact inverse of to_local (< 1 mm)."""
         up = 0.0

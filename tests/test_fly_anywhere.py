@@ -75,3 +75,15 @@ def test_a_vertical_offset_is_removed_at_another_flight_condition(turn_run):
     series = turn_run[1]
     last = series["t"] >= series["t"][-1] - 20.0
     assert np.abs(series["e_z"][last]).mean(axis=0).max() < 3.0
+
+
+def test_the_shipped_seven_aircraft_echelon_turn(tmp_path):
+    """config/missions/echelon_turn.yaml through its 60-degree turn and 30 s beyond (AFFC)."""
+    m = simulate("config/missions/echelon_turn.yaml", "affc", seed=0, out_dir=tmp_path,
+                 duration_s=185.0)
+    (turn,) = m["turns"]
+    assert turn["t_complete_s"] is not None and turn["t_complete_s"] + 30.0 <= 185.0
+    assert turn["heading_overshoot_deg"] <= 3.0
+    assert turn["cross_track_after_30s_m"] < 50.0
+    assert len(turn["max_slot_error_m"]) == 6 and max(turn["max_slot_error_m"].values()) <= 50.0
+    assert min(m["min_separation_m"].values()) >= 100.0 and not m["safety_violations"]

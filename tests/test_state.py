@@ -40,3 +40,21 @@ def test_a_sample_stamped_after_the_guidance_time_is_carried_back(bank_rad):
     assert back.chi_rad - s.chi_rad == pytest.approx(-(fwd.chi_rad - s.chi_rad), abs=1e-12)
     assert math.hypot(back.x_m - s.x_m, back.y_m - s.y_m) == pytest.approx(1.8, abs=0.01)
     assert back.age_s == 0.0  # a sample from the future is fresh, not stale
+
+
+@pytest.mark.parametrize("lat_deg, lon_deg", [(31.2, 121.5), (31.0, 121.8), (31.6, 121.1)])
+def test_velocity_and_yaw_are_turned_into_the_local_frame(lat_deg, lon_deg):
+    """Off the origin's meridian true north is not the local x axis (meridian convergence):
+    an aircraft flying true north there moves along the local direction a northward step of
+    its position takes, and its track and yaw say so."""
+    tr = StateTracker(2, ORIGIN)
+    tr.on_message(mavlink2.MAVLink_global_position_int_message(
+        1000, int(lat_deg * 1e7), int(lon_deg * 1e7), 3_000_000, 3_000_000, 20_000, 0, 0, 0))
+    tr.on_message(mavlink2.MAVLink_attitude_message(1000, 0.0, 0.05, 0.0, 0.0, 0.0, 0.0))
+    s = tr.state
+    a = ORIGIN.to_local(lat_deg, lon_deg, 3000.0)
+    b = ORIGIN.to_local(lat_deg + 1e-5, lon_deg, 3000.0)
+    step_dir = math.atan2(b[1] - a[1], b[0] - a[0])
+    assert s.chi_rad == pytest.approx(step_dir, abs=1e-6)
+    assert s.yaw_rad == pytest.approx(step_dir, abs=1e-6)
+    assert s.ground_speed_m_s == pytest.approx(200.0)

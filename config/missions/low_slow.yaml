@@ -33,7 +33,7 @@ route:
     - {x_m: 0, y_m: -34000, h_m: 1500, acceptance_radius_m: 1000}
   speed_m_s: 170
   target_radius_m: 1000
-  time_limit_s: 170
+  time_limit_s: 240
 
 world: {wind_north_m_s: 6, wind_east_m_s: 8}
 
