@@ -39,7 +39,7 @@ def test_rms_difference_leaves_out_the_slot_jump_of_a_formation_change():
     f = follower_agreement(run, sim, 2)
     assert f["rms_e_x_m"] == pytest.approx(1.0, abs=1e-9)
     assert f["rms_3d_m"] == pytest.approx(1.0, abs=1e-9)
-    assert f["max_jump_run_m"] == pytest.approx(500.0)
+    assert f["max_jump_run_m"] == pytest.approx(0.0)  # the slot's own jump is left out
     assert f["bank_sign_changes_ratio"] == pytest.approx(1.0, abs=0.05)
     assert f["dx_rise_time_s"] == (11.0, 10.0, pytest.approx(10.0))
     late = follower_agreement(run, sim, 2, start_s=60.0)

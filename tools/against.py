@@ -6,7 +6,8 @@ the formation-change step response. Per follower, on the time both series cover:
 - the RMS difference of the slot-error series (e_x, e_y, e_z, m; the sim's series linearly
   interpolated onto the run's guidance ticks), per axis and as the 3-D norm; the ticks at a
   formation change, where the slot itself jumps, are left out;
-- the largest jump of the 3-D slot error between two consecutive ticks (m), run and sim;
+- the largest jump of the 3-D slot error between two consecutive ticks of one formation (m),
+  run and sim;
 - bank-command sign changes per minute (``cmd_mu`` crossing zero), run and sim, and their
   ratio: a chattering command shows here long before it shows in a step response;
 - rise and settling time of the formation change per axis, run and sim (from metrics.json).
@@ -35,12 +36,15 @@ def sign_changes_per_min(t: np.ndarray, u: np.ndarray) -> float | None:
     return float(np.count_nonzero(s[1:] != s[:-1]) / span_min) if span_min > 0 else None
 
 
-def _max_jump(e: np.ndarray) -> float | None:
-    """Largest change of the 3-D slot error between consecutive finite samples (m)."""
+def _max_jump(e: np.ndarray, formation: np.ndarray) -> float | None:
+    """Largest change of the 3-D slot error between consecutive finite samples of the same
+    formation (m): a formation change moves the slot itself."""
     ok = np.all(np.isfinite(e), axis=1)
     if ok.sum() < 2:
         return None
-    return float(np.max(np.linalg.norm(np.diff(e[ok], axis=0), axis=1)))
+    jumps = np.linalg.norm(np.diff(e[ok], axis=0), axis=1)
+    same = formation[ok][1:] == formation[ok][:-1]
+    return float(np.max(jumps[same])) if same.any() else None
 
 
 def follower_agreement(run: RunData, sim: RunData, sysid: int,
@@ -65,22 +69,23 @@ def follower_agreement(run: RunData, sim: RunData, sysid: int,
     for k, a in enumerate(AXES):
         out[f"rms_{a}_m"] = float(np.sqrt(np.mean(d[ok, k] ** 2))) if ok.any() else None
     out["rms_3d_m"] = float(np.sqrt(np.mean(np.sum(d[ok] ** 2, axis=1)))) if ok.any() else None
-    out["max_jump_run_m"] = _max_jump(er)
-    out["max_jump_sim_m"] = _max_jump(np.stack([sim.series[a][:, js] for a in AXES], axis=1))
+    keep_s = (ts >= lo) & (ts <= hi)
+    out["max_jump_run_m"] = _max_jump(er, fr)
+    out["max_jump_sim_m"] = _max_jump(
+        np.stack([sim.series[a][keep_s, js] for a in AXES], axis=1), fs[keep_s])
     cr = run.column(sysid)
     cs = sim.column(sysid)
     out["bank_sign_changes_per_min_run"] = sign_changes_per_min(tr[keep],
                                                                 run.series["cmd_mu"][keep, cr])
-    keep_s = (ts >= lo) & (ts <= hi)
     out["bank_sign_changes_per_min_sim"] = sign_changes_per_min(ts[keep_s],
                                                                 sim.series["cmd_mu"][keep_s, cs])
     r, s = out["bank_sign_changes_per_min_run"], out["bank_sign_changes_per_min_sim"]
     out["bank_sign_changes_ratio"] = r / s if r is not None and s else None
-    fr = (run.metrics.get("formation_change") or {}).get(str(sysid), {})
-    fs = (sim.metrics.get("formation_change") or {}).get(str(sysid), {})
+    mr = (run.metrics.get("formation_change") or {}).get(str(sysid), {})
+    ms = (sim.metrics.get("formation_change") or {}).get(str(sysid), {})
     for axis in ("dx", "dy", "dh"):
         for key in ("rise_time_s", "settling_time_s"):
-            a, b = fr.get(axis, {}).get(key), fs.get(axis, {}).get(key)
+            a, b = mr.get(axis, {}).get(key), ms.get(axis, {}).get(key)
             out[f"{axis}_{key}"] = (a, b, 100.0 * (a - b) / b if a is not None and b else None)
     return out
 
