@@ -44,3 +44,11 @@ limits:
   max_speed_bias_m_s: 20.0
   max_course_bias_rad: 1.0     # paper mode: course deflection clipped to +-1 rad
   course_lookahead_m: 1500.0   # L: lateral displacement <-> course bias, d = L tan(dchi)
+
+predictive:                # the predictive improved field (gcs/apf_field.py, docs/avoidance.md)
+  manoeuvre_margin: 2.0    # full weight from 2x the S-turn time that clears the widest threat
+  samples: 41              # field samples along [-hold, horizon] of the predicted encounter
+  floor: 0.05              # below 0.05 d0 from the surface the repulsion continues linearly (C1)
+  iterations: 25           # descent steps from each start
+  tie_fraction: 0.05       # minima within 5 % of the lowest energy are a tie (kept / preferred side)
+  min_time_to_go_s: 5.0    # leader speed bias = along-track shift / max(time to go, this)

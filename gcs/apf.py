@@ -66,8 +66,9 @@ import numpy as np
 
 from gcs.arrayops import clip
 from gcs.obstacles import (KIND_AIRCRAFT, KIND_MOVING, ObstacleSet, aircraft_obstacles,
-                           angle_from, closest_approach, moving_obstacles, pairs_within,
-                           static_obstacles, surface_distance, track_axes)
+                           angle_from, candidate_pairs, closest_approach, moving_obstacles,
+                           pairs_within, static_obstacles, surface_distance, track_axes)
+from gcs.apf_field import FieldConfig, Reach, solve_field
 from mission.configio import config_path, load_yaml, rng
 
 _POS = rng(0.0, None, lo_open=True)
@@ -131,13 +132,14 @@ class OutputLimits:
 class ApfConfig:
     """``config/apf.yaml``: mode, Eq. 23 exponent normalisation, gains and the look-ahead knobs."""
 
-    mode: Literal["lookahead", "paper"] = "lookahead"
+    mode: Literal["predictive", "lookahead", "paper"] = "lookahead"
     exponent_distance: Literal["d0", "metres"] = "d0"
     min_rho_m: float = field(default=1.0, metadata=_POS)
     gains: ApfGains = ApfGains()
     lookahead: LookaheadConfig = LookaheadConfig()
     aircraft: AircraftRepulsion = AircraftRepulsion()
     limits: OutputLimits = OutputLimits()
+    predictive: FieldConfig = FieldConfig()
 
     def d0_by_kind(self) -> np.ndarray:
         """Influence radius d0 (m) indexed by obstacle kind (static, moving, aircraft)."""
@@ -162,7 +164,8 @@ class AvoidanceCommand:
     ``lateral_m`` (right of track positive), ``along_m`` (forward), ``speed_bias_m_s``;
     diagnostics: ``threat_kind`` (-1 none, else obstacle kind), ``threat_ident``,
     ``time_to_go_s`` and ``predicted_rho_m`` of the acting obstacle threat (NaN if none), and in
-    paper mode the total APF ``force`` (N, 3).
+    paper mode the total APF ``force`` (N, 3); in predictive mode ``up_m`` (N,), the vertical
+    displacement (m, up).
     """
 
     lateral_m: np.ndarray
@@ -173,6 +176,7 @@ class AvoidanceCommand:
     time_to_go_s: np.ndarray
     predicted_rho_m: np.ndarray
     force: np.ndarray | None = None
+    up_m: np.ndarray | None = None
 
 
 @dataclass(frozen=True, eq=False)
@@ -310,29 +314,13 @@ def _threats(cfg: ApfConfig, path_pos: np.ndarray, path_vel: np.ndarray, t_hat: 
     if n_ac == 0 or len(obs) == 0:
         return best
     t_lo, t_hi = -la.hold_after_s, la.horizon_s
-    t_mid, half = 0.5 * (t_hi + t_lo), 0.5 * (t_hi - t_lo)
     d0_all = cfg.d0_by_kind()[obs.kind]
     ext = obs.radius_m + d0_all
-    mid_a = path_pos[:, :2] + path_vel[:, :2] * t_mid
     ovel = obs.vxy_m_s
-    mid_o = obs.xy_m + ovel * t_mid
-    # Only relative motion matters. Bound it through a common reference velocity v (the mean
-    # path velocity): |v_a - v_o| <= |v_a - v| + |v_o - v|. A pair can come within ext of each
-    # other over the window only if their mid-window positions are within that bound plus
-    # ext, so a formation flying together queries a small radius whatever its size (O(N)),
-    # while static obstacles still get the full path length.
-    v_ref = path_vel[:, :2].mean(axis=0)
-    dev_a = np.hypot(*(path_vel[:, :2] - v_ref).T)
-    dev_o = np.hypot(*(ovel - v_ref).T)
-    cutoff = float((dev_a.max() + dev_o.max()) * half + np.max(ext))
-    i, j = pairs_within(mid_a, mid_o, cutoff, same=same)
-    if same:
-        keep = np.ones(i.shape[0], dtype=bool)
-    else:
+    i, j = candidate_pairs(path_pos[:, :2], path_vel[:, :2], obs, ext, t_lo, t_hi, same=same)
+    if not same:
         keep = _drop_self(obs.kind[j], obs.ident[j], i)
-    rel_len = np.hypot(*(path_vel[i, :2] - ovel[j]).T) * half
-    keep &= np.hypot(*(mid_a[i] - mid_o[j]).T) <= rel_len + ext[j]
-    i, j = i[keep], j[keep]
+        i, j = i[keep], j[keep]
     if i.size == 0:
         return best
     t_star, b, p_hat = closest_approach(path_pos[i, :2] - obs.xy_m[j], path_vel[i, :2] - ovel[j],
@@ -443,6 +431,39 @@ def lookahead_commands(cfg: ApfConfig, pos_m, vel_m_s, obstacles: ObstacleSet, *
                             obs_best.kind, obs_best.ident, obs_best.t_star_s, obs_best.rho_m)
 
 
+# --------------------------------------------------------------------------- predictive mode
+
+def predictive_commands(cfg: ApfConfig, reach: Reach, pos_m, vel_m_s, obstacles: ObstacleSet, *,
+                        goal_m=None, path_pos_m=None, path_vel_m_s=None, ref_course_rad=None,
+                        side_hint=None, warm_m=None, neighbour_shift_m=None) -> AvoidanceCommand:
+    """Predictive mode (:mod:`gcs.apf_field`) for N aircraft, arguments as
+    :func:`lookahead_commands`; ``warm_m`` (N, 3) the previous shifts (along, lateral, up; m),
+    ``neighbour_shift_m`` (N, 3) each aircraft's planned world-frame displacement (m). The
+    speed bias is the along-track shift over the time to go (at least ``min_time_to_go_s``).
+    """
+    pos = _as3(pos_m)
+    n_ac = pos.shape[0]
+    vel = _as3(vel_m_s, n_ac)
+    path_pos = pos if path_pos_m is None else _as3(path_pos_m, n_ac)
+    path_vel = vel if path_vel_m_s is None else _as3(path_vel_m_s, n_ac)
+    chi = (np.arctan2(path_vel[:, 1], path_vel[:, 0]) if ref_course_rad is None
+           else np.broadcast_to(np.asarray(ref_course_rad, dtype=float), (n_ac,)))
+    hint = (np.zeros(n_ac) if side_hint is None
+            else np.broadcast_to(np.sign(np.asarray(side_hint, dtype=float)), (n_ac,)))
+    side_n = np.where(hint == 0, _side_sign(cfg.lookahead.default_side), hint)
+    lim = cfg.limits
+    res = solve_field(cfg, cfg.predictive, reach, pos, vel, obstacles, path_pos_m=path_pos,
+                      path_vel_m_s=path_vel, ref_course_rad=chi, goal_m=goal_m, side_n=side_n,
+                      warm_m=warm_m, neighbour_shift_m=neighbour_shift_m,
+                      max_m=np.array([lim.max_along_m, lim.max_lateral_m, np.inf]))
+    tgo = np.maximum(_nan_as(res.t_star_s, cfg.predictive.min_time_to_go_s),
+                     cfg.predictive.min_time_to_go_s)
+    speed = clip(res.shift_m[:, 0] / tgo, -lim.max_speed_bias_m_s, lim.max_speed_bias_m_s)
+    return AvoidanceCommand(res.shift_m[:, 1].copy(), res.shift_m[:, 0].copy(), speed,
+                            res.kind, res.ident, res.t_star_s, res.rho_m,
+                            up_m=res.shift_m[:, 2].copy())
+
+
 # --------------------------------------------------------------------------- front end and outputs
 
 class Apf:
@@ -453,14 +474,24 @@ class Apf:
 
     def commands(self, pos_m, vel_m_s, obstacles: ObstacleSet, *, goal_m=None, path_pos_m=None,
                  path_vel_m_s=None, ref_course_rad=None, side_hint=None,
-                 mode: str | None = None) -> AvoidanceCommand:
-        """Avoidance commands for N aircraft (see :func:`lookahead_commands`, :func:`paper_commands`).
+                 mode: str | None = None, reach: Reach | None = None, warm_m=None,
+                 neighbour_shift_m=None) -> AvoidanceCommand:
+        """Avoidance commands for N aircraft (see :func:`lookahead_commands`, :func:`paper_commands`,
+        :func:`predictive_commands`; ``reach``, ``warm_m`` and ``neighbour_shift_m`` are the
+        predictive mode's).
 
         Paper mode needs ``goal_m`` ((3,) or (N, 3), m), adds the other aircraft (at their
         current positions) to ``obstacles`` and ignores the path and side arguments (Eq. 23 acts
         at the current position and has no side rule).
         """
         mode = self.cfg.mode if mode is None else mode
+        if mode == "predictive":
+            if reach is None:
+                raise ValueError("predictive mode needs the aircraft's reach")
+            return predictive_commands(self.cfg, reach, pos_m, vel_m_s, obstacles, goal_m=goal_m,
+                                       path_pos_m=path_pos_m, path_vel_m_s=path_vel_m_s,
+                                       ref_course_rad=ref_course_rad, side_hint=side_hint,
+                                       warm_m=warm_m, neighbour_shift_m=neighbour_shift_m)
         if mode == "lookahead":
             return lookahead_commands(self.cfg, pos_m, vel_m_s, obstacles, path_pos_m=path_pos_m,
                                       path_vel_m_s=path_vel_m_s, ref_course_rad=ref_course_rad,

@@ -16,7 +16,10 @@ import numpy as np
 from mission.angles import G0_M_S2
 
 from .apf import Apf
-from .obstacles import ObstacleSet, moving_obstacles, static_obstacles, track_axes
+from .apf_field import Reach, reach
+from .config import load_gcs_config
+from .formation_turns import Envelope, load_envelope
+from .obstacles import KIND_AIRCRAFT, ObstacleSet, moving_obstacles, static_obstacles, track_axes
 
 
 @dataclass(frozen=True)
@@ -43,11 +46,20 @@ class StationAvoidance:
     (``v - omega x r``, omega the leader's turn rate from its bank, r from the leader): a
     formation turning as a rigid body keeps its geometry in the straight-line prediction, so
     a turn is no threat, while any real closing motion is (docs/turns.md, "Avoidance in turns").
+
+    In the predictive mode the field's timing and attraction lengths follow from the aircraft
+    (:meth:`reach`: the leader's speed, its bank and climb-angle limits, the envelope's
+    acceleration; docs/avoidance.md), each aircraft's shift of the previous evaluation is the
+    warm start of the next, and its world-frame displacement moves it as a threat to the others.
     """
 
     def __init__(self, apf: Apf, knowledge, mode: str, leader_cfg=None,
-                 traffic_radius_m: float = 150.0, traffic_safe_m: float = 30.0):
-        self.apf, self.knowledge, self.mode, self.leader_cfg = apf, knowledge, mode, leader_cfg
+                 traffic_radius_m: float = 150.0, traffic_safe_m: float = 30.0,
+                 envelope: Envelope | None = None):
+        self.apf, self.knowledge, self.mode = apf, knowledge, mode
+        self.leader_cfg = load_gcs_config().leader if leader_cfg is None else leader_cfg
+        self.envelope = load_envelope() if envelope is None else envelope
+        self._shift: dict[int, np.ndarray] = {}  # sysid -> last (along, lateral, up) shift, m
         self.static = ObstacleSet.concat(*(
             static_obstacles(o.x_m, o.y_m, o.threat_radius_m, o.height_m, o.safe_distance_m,
                              ident=[k + 1]) for k, o in enumerate(knowledge.static_obstacles)))
@@ -88,10 +100,40 @@ class StationAvoidance:
             [m[3] for m in movers], self.traffic_safe_m, ident=np.arange(100, 100 + len(movers)))
         goal = self.knowledge.route[-1] if self.knowledge.route else None
         goal_m = None if goal is None else np.array([goal.x_m, goal.y_m, goal.h_m])
-        cmd = self.apf.commands(pos, vel, ObstacleSet.concat(self.static, mov), goal_m=goal_m,
-                                path_pos_m=path, path_vel_m_s=pvel, ref_course_rad=course,
-                                side_hint=hint, mode=self.mode)
+        obstacles = ObstacleSet.concat(self.static, mov)
+        extra = {}
+        if self.mode == "predictive":
+            warm = np.array([self._shift.get(s, np.zeros(3)) for s in sys_ids])
+            th, nh = track_axes(course)
+            planned = np.column_stack([th * warm[:, :1] + nh * warm[:, 1:2], warm[:, 2]])
+            extra = dict(reach=self.reach(leader, obstacles), warm_m=warm,
+                         neighbour_shift_m=planned)
+        cmd = self.apf.commands(pos, vel, obstacles, goal_m=goal_m, path_pos_m=path,
+                                path_vel_m_s=pvel, ref_course_rad=course, side_hint=hint,
+                                mode=self.mode, **extra)
+        if cmd.up_m is not None:
+            self._shift = {s: np.array([cmd.along_m[n], cmd.lateral_m[n], cmd.up_m[n]])
+                           for n, s in enumerate(sys_ids)}
         return cmd, {s: n for n, s in enumerate(sys_ids)}
+
+    def reach(self, leader, obstacles: ObstacleSet) -> Reach:
+        """The formation's :class:`gcs.apf_field.Reach` at the leader's speed and altitude: bank
+        limit ``max_bank_deg``, climb angle the smaller of ``max_gamma_deg`` and the one the
+        envelope's full-power acceleration sustains (sin gamma = a / g), along-track acceleration
+        the smaller of full power and idle; the sideways shift that clears the widest threat in
+        the set, ``radius + d0`` (docs/avoidance.md)."""
+        lc, cfg = self.leader_cfg, self.apf.cfg
+        v = max(leader.speed_m_s, 1.0)
+        a_up, a_down = self.envelope.accelerations(leader.h_m, v)
+        a_up = a_up if math.isfinite(a_up) else 0.0
+        a_down = a_down if math.isfinite(a_down) else 0.0
+        gamma = min(math.radians(lc.max_gamma_deg), math.asin(min(1.0, max(a_up, 0.0) / G0_M_S2)))
+        keep = obstacles.kind != KIND_AIRCRAFT
+        d0 = cfg.d0_by_kind()
+        shift = (float(np.max(obstacles.radius_m[keep] + d0[obstacles.kind[keep]]))
+                 if keep.any() else float(d0[KIND_AIRCRAFT]))
+        return reach(v, math.radians(lc.max_bank_deg), gamma, min(a_up, -a_down) if a_down < 0
+                     else 0.0, shift, cfg.predictive.manoeuvre_margin)
 
     def update(self, leader, states: dict, ids, slots, traffic: dict, t: float,
                leader_course_rad: float | None = None) -> AvoidanceBias:
@@ -101,21 +143,21 @@ class StationAvoidance:
         cmd, index = self._evaluate(leader, states, ids, slots, traffic, t, leader_course_rad)
         lat = float(cmd.lateral_m[0])
         lc = self.leader_cfg
-        if lc is not None:
-            # inverse of the leader's cross-track law: it settles on the displaced line
-            course = (math.radians(lc.max_intercept_deg) * (2 / math.pi)
-                      * math.atan(lc.cross_track_gain_1_m * lat))
-        else:
-            course = math.atan2(lat, self.apf.cfg.limits.course_lookahead_m)
-        ddx, ddy = np.zeros(len(ids)), np.zeros(len(ids))
+        # inverse of the leader's cross-track law: it settles on the displaced line
+        course = (math.radians(lc.max_intercept_deg) * (2 / math.pi)
+                  * math.atan(lc.cross_track_gain_1_m * lat))
+        up = np.zeros(len(index)) if cmd.up_m is None else cmd.up_m
+        ddx, ddy, ddh = np.zeros(len(ids)), np.zeros(len(ids)), np.zeros(len(ids))
         for n, s in enumerate(ids):
             if s in index:
-                ddx[n], ddy[n] = cmd.along_m[index[s]], cmd.lateral_m[index[s]]
-        return AvoidanceBias(course, 0.0, ddx, ddy, np.zeros(len(ids)))
+                k = index[s]
+                ddx[n], ddy[n], ddh[n] = cmd.along_m[k], cmd.lateral_m[k], up[k]
+        return AvoidanceBias(course, float(up[0]), ddx, ddy, ddh)
 
 
 def make_avoidance(mode: str, knowledge, gcs_cfg=None) -> StationAvoidance | None:
-    """The station's avoidance for ``mode`` (``lookahead`` | ``paper`` | ``off`` -> None)."""
+    """The station's avoidance for ``mode`` (``predictive`` | ``lookahead`` | ``paper`` |
+    ``off`` -> None)."""
     if mode == "off":
         return None
     if gcs_cfg is None:

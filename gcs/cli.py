@@ -52,7 +52,7 @@ def add_parser(sub) -> argparse.ArgumentParser:
                    help="link of one vehicle (default udpout:127.0.0.1:14560+SYSID); repeatable")
     p.add_argument("--controller", choices=("pid", "fc", "affc"),
                    help="follower controller (default: the scenario's)")
-    p.add_argument("--apf", choices=("lookahead", "paper", "off"),
+    p.add_argument("--apf", choices=("predictive", "lookahead", "paper", "off"),
                    help="obstacle avoidance mode (default: the scenario's)")
     p.add_argument("--forward", metavar="CONN",
                    help="mirror all traffic to a GCS such as QGroundControl or MAVProxy, e.g. "

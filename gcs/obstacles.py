@@ -229,6 +229,35 @@ def pairs_within(a_xy_m: np.ndarray, b_xy_m: np.ndarray, radius_m: float,
     return i, j
 
 
+def candidate_pairs(a_xy_m: np.ndarray, a_vxy_m_s: np.ndarray, obs: ObstacleSet,
+                    ext_m: np.ndarray, t_lo_s: float, t_hi_s: float,
+                    same: bool = False) -> tuple[np.ndarray, np.ndarray]:
+    """Pairs (i, j) of straight paths ``a + v t`` (N, 2) and obstacles that may come within
+    ``ext_m[j]`` (m, horizontal) of each other for some t in [t_lo_s, t_hi_s] (a superset).
+
+    Only relative motion matters. It is bounded through a common reference velocity v (the mean
+    path velocity): |v_a - v_o| <= |v_a - v| + |v_o - v|. A pair can come within ext of each
+    other over the window only if their mid-window positions are within that bound plus ext, so
+    a formation flying together queries a small radius whatever its size (O(N)), while static
+    obstacles still get the full path length. With ``same`` the obstacles are the paths
+    themselves (pairs i != j in both orders).
+    """
+    if len(obs) == 0 or a_xy_m.shape[0] == 0:
+        return np.zeros(0, dtype=np.intp), np.zeros(0, dtype=np.intp)
+    t_mid, half = 0.5 * (t_hi_s + t_lo_s), 0.5 * (t_hi_s - t_lo_s)
+    mid_a = a_xy_m + a_vxy_m_s * t_mid
+    ovel = obs.vxy_m_s
+    mid_o = obs.xy_m + ovel * t_mid
+    v_ref = a_vxy_m_s.mean(axis=0)
+    dev_a = np.hypot(*(a_vxy_m_s - v_ref).T)
+    dev_o = np.hypot(*(ovel - v_ref).T)
+    cutoff = float((dev_a.max() + dev_o.max()) * half + np.max(ext_m))
+    i, j = pairs_within(mid_a, mid_o, cutoff, same=same)
+    rel_len = np.hypot(*(a_vxy_m_s[i] - ovel[j]).T) * half
+    keep = np.hypot(*(mid_a[i] - mid_o[j]).T) <= rel_len + ext_m[j]
+    return i[keep], j[keep]
+
+
 def track_axes(course_rad) -> tuple[np.ndarray, np.ndarray]:
     """Unit forward ``t`` and right ``n`` horizontal vectors (N, 2) for track angles (rad from north)."""
     chi = np.atleast_1d(np.asarray(course_rad, dtype=float))

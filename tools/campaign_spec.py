@@ -139,7 +139,7 @@ class Campaign:
     seeds: tuple[int, ...] = (0,)
     duration_s: float | None = field(default=None, metadata=rng(0.0, 86_400.0, lo_open=True))
     timeout_s: float = field(default=600.0, metadata=rng(0.0, 86_400.0, lo_open=True))
-    apf: Literal["lookahead", "paper", "off"] | None = None
+    apf: Literal["predictive", "lookahead", "paper", "off"] | None = None
     description: str = ""
     fixed: dict[str, Any] = field(default_factory=dict)
     grid: dict[str, tuple[Any, ...]] = field(default_factory=dict)

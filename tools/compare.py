@@ -35,7 +35,7 @@ def add_parser(sub) -> argparse.ArgumentParser:
     p.add_argument("--out", metavar="DIR",
                    help="output folder (default runs/compare-<scenario>-<time>)")
     p.add_argument("--duration", type=float, help="stop each run after this simulation time (s)")
-    p.add_argument("--apf", choices=("lookahead", "paper", "off"),
+    p.add_argument("--apf", choices=("predictive", "lookahead", "paper", "off"),
                    help="obstacle avoidance (default: the scenario's)")
     p.add_argument("--quiet", action="store_true", help="no progress display")
     p.set_defaults(func=run)

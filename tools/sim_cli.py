@@ -33,7 +33,7 @@ def add_parser(sub) -> argparse.ArgumentParser:
     p.add_argument("scenario", help="scenario YAML (e.g. config/missions/paper_wedge.yaml)")
     p.add_argument("--controller", choices=("pid", "fc", "affc"),
                    help="follower controller (default: the scenario's)")
-    p.add_argument("--apf", choices=("lookahead", "paper", "off"),
+    p.add_argument("--apf", choices=("predictive", "lookahead", "paper", "off"),
                    help="obstacle avoidance (default: the scenario's)")
     p.add_argument("--seed", type=int, default=0, help="seed for turbulence and links (default 0)")
     p.add_argument("--link-profile", metavar="FILE",

@@ -1,0 +1,359 @@
+"""The predictive improved potential field: Eq. 23 along predicted paths, minimised over a 3-D shift.
+
+Mode ``predictive`` of :mod:`gcs.apf` (docs/avoidance.md has the derivation and the numbers).
+
+Each aircraft ``i`` has a reference path ``p_i(t) = path_pos_i + path_vel_i t`` (its slot moving
+with the leader; the leader's own position moving along its reference course) and looks for the
+shift ``d = (a, l, u)`` of that path (``a`` along its track, ``l`` to the right, ``u`` up; m)
+that minimises the field::
+
+    E_i(d) = E_att(d) + sum_j w(t*_ij) max_t E_rep(rho_ij(t; d))                     (1)
+    E_att  = 0.5 K_att [(a / L_a)^2 + (l / L_l)^2 + (u / L_u)^2]
+    E_rep  = 0.5 K_rep (d0/rho - 1)^2 G exp(-zeta rho / d0)     0 < rho < d0, else 0
+    G      = min(rho_g / D_r, 1)^n
+
+``E_rep`` is Eq. 23 with distances in units of the influence radius d0 (the exponent normalised
+as in the ``d0`` choice of ``exponent_distance``, the goal factor normalised by the reaction
+distance ``D_r``, saturating at 1 so that it only acts, as in the paper, near the goal).
+``rho_ij(t; d)`` is the 3-D distance from the shifted path point at ``t`` to threat ``j``'s
+surface at ``t`` (moving obstacles and other aircraft on their predicted straight paths), sampled
+over ``t in [-hold_s, horizon_s]``; the pair's term is the largest sample (the worst point of the
+predicted encounter). Below ``floor * d0`` the repulsion continues linearly with its slope at the
+floor, so that E is C1 everywhere, also inside an obstacle, and its gradient points out.
+``w(t*)`` weights a pair by the time to go to its closest approach on the *unshifted* reference
+path (so that shifting along track cannot buy a lower weight): 0 at ``horizon_s``, 1 from
+``t_full_s`` down to 0 s, back to 0 at ``-hold_s``. The attraction's lengths ``L`` are what the
+aircraft can do in ``t_full_s`` (:class:`Reach`): a metre of climb costs what a metre of S-turn
+does in proportion to the aircraft's capability in each axis.
+
+The gradient of (1) is exact (the argmax sample's, a.e.; tests compare with finite differences).
+E is minimised by preconditioned gradient descent with backtracking (step ``L^2 / K_att`` times
+the gradient: one step solves the attraction alone) from several starts:
+
+- the previous tick's shift (hysteresis: a side once chosen is kept),
+- a lateral shift to each side by the largest ``radius + d0`` in range,
+- a climb to ``d0`` above the highest top in range (when within ``L_u``).
+
+This is the symmetry breaking of the head-on trap: on a slot line through an obstacle's axis the
+gradient at ``d = 0`` has no lateral component (a radial field pushes only backwards), but the two
+lateral starts and the climb start reach the minima on either side and above. The lowest energy
+wins; candidates within ``tie_fraction`` of it are a tie, and a tie goes to the previous shift,
+then to the preferred side (``side_hint``: away from the formation's centre for followers, the
+config's ``default_side`` otherwise), then to the lower energy.
+
+Other aircraft are point threats at their actual positions plus their own planned shift of the
+previous tick (``neighbour_shift_m``), moving with the velocities the caller gives: a follower
+whose shift would bring it near a neighbour is pushed away by that neighbour's field.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from mission.angles import G0_M_S2
+from mission.configio import rng
+
+from .obstacles import (KIND_AIRCRAFT, ObstacleSet, aircraft_obstacles, closest_approach,
+                        candidate_pairs, surface_distance, track_axes)
+
+
+@dataclass(frozen=True)
+class FieldConfig:
+    """``config/apf.yaml`` ``predictive``: timing margin, sampling, floor, solver, tie rule."""
+
+    manoeuvre_margin: float = field(default=2.0, metadata=rng(1.0, 10.0))
+    samples: int = field(default=41, metadata=rng(2, 2000))
+    floor: float = field(default=0.05, metadata=rng(0.0, 1.0, lo_open=True))
+    iterations: int = field(default=25, metadata=rng(1, 1000))
+    tie_fraction: float = field(default=0.05, metadata=rng(0.0, 1.0))
+    min_time_to_go_s: float = field(default=5.0, metadata=rng(0.0, None, lo_open=True))
+
+
+@dataclass(frozen=True)
+class Reach:
+    """What the aircraft can do, and the field's timing derived from it (docs/avoidance.md).
+
+    ``t_manoeuvre_s``: an S-turn that moves the track sideways by ``shift_m`` at the bank limit;
+    full weight from ``t_full_s`` = margin x that to go, ramped in from ``horizon_s`` = t_full +
+    t_manoeuvre, out over ``hold_s`` = t_manoeuvre after the closest approach. ``along_m``,
+    ``lateral_m``, ``up_m``: the displacement the aircraft can make in ``t_full_s`` along track
+    (accelerate then decelerate), sideways (S-turn at the bank limit) and up (at the climb
+    angle limit). ``reaction_m``: the distance flown over the horizon.
+    """
+
+    t_manoeuvre_s: float
+    t_full_s: float
+    horizon_s: float
+    hold_s: float
+    along_m: float
+    lateral_m: float
+    up_m: float
+    reaction_m: float
+
+    @property
+    def lengths_m(self) -> np.ndarray:
+        """(3,) attraction lengths (along, lateral, up; m)."""
+        return np.array([self.along_m, self.lateral_m, self.up_m])
+
+
+def s_turn_time_s(shift_m: float, speed_m_s: float, radius_m: float) -> float:
+    """Time (s) of two opposite arcs of ``radius_m`` that move the track sideways by ``shift_m``
+    (beyond 2 R: two quarter turns and a straight cross leg)."""
+    if shift_m <= 2.0 * radius_m:
+        return 2.0 * radius_m * math.acos(1.0 - shift_m / (2.0 * radius_m)) / speed_m_s
+    return (math.pi * radius_m + shift_m - 2.0 * radius_m) / speed_m_s
+
+
+def s_turn_shift_m(t_s: float, speed_m_s: float, radius_m: float) -> float:
+    """Sideways displacement (m) an S-turn of ``t_s`` at ``radius_m`` makes (inverse of the above)."""
+    theta = speed_m_s * t_s / (2.0 * radius_m)
+    if theta <= math.pi / 2:
+        return 2.0 * radius_m * (1.0 - math.cos(theta))
+    return 2.0 * radius_m + speed_m_s * t_s - math.pi * radius_m
+
+
+def reach(speed_m_s: float, bank_rad: float, gamma_rad: float, accel_m_s2: float,
+          shift_m: float, margin: float) -> Reach:
+    """:class:`Reach` of an aircraft at ``speed_m_s`` with its bank, climb-angle and along-track
+    acceleration limits (rad, rad, m/s^2), for a sideways shift ``shift_m`` (m)."""
+    v = max(speed_m_s, 1.0)
+    radius = v * v / (G0_M_S2 * math.tan(bank_rad))
+    t_m = s_turn_time_s(shift_m, v, radius)
+    t_full = margin * t_m
+    return Reach(t_m, t_full, t_full + t_m, t_m, 0.25 * accel_m_s2 * t_full ** 2,
+                 s_turn_shift_m(t_full, v, radius), v * math.sin(gamma_rad) * t_full,
+                 v * (t_full + t_m))
+
+
+@dataclass(frozen=True, eq=False)
+class _Pairs:
+    """Per (aircraft, threat) pair: the sampled unshifted geometry and the pair's constants."""
+
+    i: np.ndarray          # aircraft index (P,)
+    j: np.ndarray          # threat index (P,)
+    rx: np.ndarray         # (P, S) horizontal offsets aircraft - threat axis (m), unshifted
+    ry: np.ndarray
+    h: np.ndarray          # (P, S) aircraft altitude (m), unshifted
+    bottom: np.ndarray     # (P, S) threat extent (m)
+    top: np.ndarray
+    gx: np.ndarray         # (P, S) aircraft - goal, unshifted (m)
+    gy: np.ndarray
+    gh: np.ndarray
+    radius: np.ndarray     # (P,)
+    d0: np.ndarray
+    w: np.ndarray          # time weight
+    t_star: np.ndarray
+
+
+def _time_weight(t_star: np.ndarray, r: Reach) -> np.ndarray:
+    w_in = np.clip((r.horizon_s - t_star) / (r.horizon_s - r.t_full_s), 0.0, 1.0)
+    w_out = np.clip(1.0 + t_star / r.hold_s, 0.0, 1.0)
+    return w_in * w_out
+
+
+def _pairs(cfg, fc: FieldConfig, r: Reach, path_pos, path_vel, obs: ObstacleSet, goal) -> _Pairs:
+    t_lo, t_hi = -r.hold_s, r.horizon_s
+    d0_all = cfg.d0_by_kind()[obs.kind]
+    ext = obs.radius_m + d0_all + r.lateral_m
+    i, j = candidate_pairs(path_pos[:, :2], path_vel[:, :2], obs, ext, t_lo, t_hi)
+    keep = ~((obs.kind[j] == KIND_AIRCRAFT) & (obs.ident[j] == i))
+    i, j = i[keep], j[keep]
+    rel0 = path_pos[i, :2] - obs.xy_m[j]
+    vrel = path_vel[i, :2] - obs.vxy_m_s[j]
+    t_star, b, _ = closest_approach(rel0, vrel, t_lo, t_hi, np.zeros((i.size, 2)))
+    w = _time_weight(t_star, r)
+    near = (w > 0) & (np.hypot(b[:, 0], b[:, 1]) < ext[j])
+    i, j, t_star, w, rel0, vrel = i[near], j[near], t_star[near], w[near], rel0[near], vrel[near]
+    t = np.linspace(t_lo, t_hi, fc.samples)[None, :]
+    vh = obs.vh_m_s[j, None] * t
+    h = path_pos[i, 2, None] + path_vel[i, 2, None] * t
+    ax = path_pos[i, 0, None] + path_vel[i, 0, None] * t
+    ay = path_pos[i, 1, None] + path_vel[i, 1, None] * t
+    return _Pairs(i, j, rel0[:, 0, None] + vrel[:, 0, None] * t,
+                  rel0[:, 1, None] + vrel[:, 1, None] * t, h,
+                  obs.bottom_m[j, None] + vh, obs.top_m[j, None] + vh,
+                  ax - goal[0], ay - goal[1], h - goal[2], obs.radius_m[j], d0_all[j], w, t_star)
+
+
+def _rep(cfg, fc: FieldConfig, rho: np.ndarray, d0: np.ndarray):
+    """Eq. 23 in units of d0 without the goal factor, and its derivative d/d rho (1/m); C1 below
+    the floor (linear extension), 0 from d0 on."""
+    g = cfg.gains
+    q = np.maximum(rho, fc.floor * d0) / d0
+    u = 1.0 / q - 1.0
+    ex = np.exp(-g.zeta * q)
+    e = 0.5 * g.k_rep * u * u * ex
+    de = 0.5 * g.k_rep * ex * (-2.0 * u / (q * q) - g.zeta * u * u) / d0
+    below = rho < fc.floor * d0
+    e = np.where(below, e + de * (rho - fc.floor * d0), e)
+    act = rho < d0
+    return np.where(act, e, 0.0), np.where(act, de, 0.0)
+
+
+def _pair_energy(cfg, fc: FieldConfig, pr: _Pairs, t_hat, n_hat, d: np.ndarray, reach_m: float,
+                 with_grad: bool = True):
+    """Per pair: w max_t E_rep at the shift ``d`` (P, 3; track frame) and its gradient (P, 3)."""
+    th, nh = t_hat[pr.i], n_hat[pr.i]
+    sx = th[:, 0] * d[:, 0] + nh[:, 0] * d[:, 1]
+    sy = th[:, 1] * d[:, 0] + nh[:, 1] * d[:, 1]
+    rho, (drx, dry, drh) = surface_distance(pr.rx + sx[:, None], pr.ry + sy[:, None],
+                                            pr.h + d[:, 2, None], 0.0, 0.0, pr.radius[:, None],
+                                            pr.bottom, pr.top, with_grad=True)
+    e_r, de_r = _rep(cfg, fc, rho, pr.d0[:, None])
+    gx, gy, gh = pr.gx + sx[:, None], pr.gy + sy[:, None], pr.gh + d[:, 2, None]
+    rho_g = np.sqrt(gx * gx + gy * gy + gh * gh)
+    n = cfg.gains.n
+    ratio = np.minimum(rho_g / reach_m, 1.0)
+    big_g = ratio ** n
+    e = e_r * big_g
+    k = np.argmax(e, axis=1)
+    rows = np.arange(k.size)
+    energy = pr.w * e[rows, k]
+    if not with_grad:
+        return energy, None, rho[rows, k]
+    sel = (rows, k)
+    # d big_g / d p = n ratio^(n-1) / reach * (p - goal) / rho_g, inside the reach
+    dg = np.where(ratio[sel] < 1.0, n * ratio[sel] ** (n - 1.0) / reach_m
+                  / np.maximum(rho_g[sel], 1e-9), 0.0)
+    wx = de_r[sel] * big_g[sel] * drx[sel] + e_r[sel] * dg * gx[sel]
+    wy = de_r[sel] * big_g[sel] * dry[sel] + e_r[sel] * dg * gy[sel]
+    wh = de_r[sel] * big_g[sel] * drh[sel] + e_r[sel] * dg * gh[sel]
+    grad = np.stack([wx * th[:, 0] + wy * th[:, 1], wx * nh[:, 0] + wy * nh[:, 1], wh], axis=1)
+    return energy, pr.w[:, None] * grad, rho[rows, k]
+
+
+def field_energy(cfg, fc: FieldConfig, pr: _Pairs, t_hat, n_hat, d: np.ndarray, r: Reach,
+                 n_ac: int, with_grad: bool = True):
+    """E_i(d_i) of (1) for every aircraft (``d``: (N, 3) shifts, track frame) and dE/dd (N, 3)."""
+    lengths = r.lengths_m
+    k_att = cfg.gains.k_att
+    e = 0.5 * k_att * np.sum((d / lengths) ** 2, axis=1)
+    grad = k_att * d / lengths ** 2
+    if pr.i.size:
+        ep, gp, _ = _pair_energy(cfg, fc, pr, t_hat, n_hat, d[pr.i], r.reaction_m, with_grad)
+        e = e + np.bincount(pr.i, weights=ep, minlength=n_ac)
+        if with_grad:
+            for c in range(3):
+                grad[:, c] += np.bincount(pr.i, weights=gp[:, c], minlength=n_ac)
+    return e, grad
+
+
+def _descend(cfg, fc, pr, t_hat, n_hat, d, r: Reach, box_lo, box_hi):
+    """Projected, preconditioned gradient descent with per-row backtracking from shifts ``d``."""
+    n = d.shape[0]
+    precond = r.lengths_m ** 2 / max(cfg.gains.k_att, 1e-9)
+    step = np.ones(n)
+    e, g = field_energy(cfg, fc, pr, t_hat, n_hat, d, r, n)
+    for _ in range(fc.iterations):
+        trial = np.clip(d - step[:, None] * precond * g, box_lo, box_hi)
+        e_t, g_t = field_energy(cfg, fc, pr, t_hat, n_hat, trial, r, n)
+        ok = e_t < e
+        d = np.where(ok[:, None], trial, d)
+        e = np.where(ok, e_t, e)
+        g = np.where(ok[:, None], g_t, g)
+        step = np.where(ok, np.minimum(step * 2.0, 1.0), step * 0.25)
+    return d, e
+
+
+@dataclass(frozen=True, eq=False)
+class FieldResult:
+    """Per aircraft: the chosen shift (N, 3; along, lateral, up; m), its energy, and the acting
+    threat (largest pair term: kind, ident, time to go s, rho m at the shifted path; -1 / NaN)."""
+
+    shift_m: np.ndarray
+    energy: np.ndarray
+    kind: np.ndarray
+    ident: np.ndarray
+    t_star_s: np.ndarray
+    rho_m: np.ndarray
+
+
+def solve_field(cfg, fc: FieldConfig, r: Reach, pos_m, vel_m_s, obstacles: ObstacleSet, *,
+                path_pos_m, path_vel_m_s, ref_course_rad, goal_m, side_n, warm_m=None,
+                neighbour_shift_m=None, max_m=None) -> FieldResult:
+    """Minimise (1) for N aircraft (module doc). ``side_n`` (N,): preferred side, +1 right / -1
+    left. ``warm_m`` (N, 3): the previous shifts (track frame). ``neighbour_shift_m`` (N, 3): the
+    world-frame displacement (x, y, h; m) each aircraft plans, added to its position as a threat
+    to the others. ``max_m`` (3,): command limits (along, lateral, up; m)."""
+    pos = np.asarray(pos_m, dtype=float).reshape(-1, 3)
+    n_ac = pos.shape[0]
+    vel = np.asarray(vel_m_s, dtype=float).reshape(-1, 3)
+    path_pos = np.asarray(path_pos_m, dtype=float).reshape(-1, 3)
+    path_vel = np.asarray(path_vel_m_s, dtype=float).reshape(-1, 3)
+    chi = np.broadcast_to(np.asarray(ref_course_rad, dtype=float), (n_ac,))
+    t_hat, n_hat = track_axes(chi)
+    shift_ac = np.zeros((n_ac, 3)) if neighbour_shift_m is None else np.asarray(neighbour_shift_m)
+    ac = aircraft_obstacles(pos + shift_ac, vel, cfg.aircraft.min_separation_m,
+                            ident=np.arange(n_ac)) if n_ac > 1 else ObstacleSet.empty()
+    threats = ObstacleSet.concat(obstacles, ac)
+    # no goal known: far away, the goal factor is 1
+    goal = path_pos.mean(axis=0) + 1e12 if goal_m is None else np.asarray(goal_m, dtype=float)
+    pr = _pairs(cfg, fc, r, path_pos, path_vel, threats, goal)
+    hi = r.lengths_m.copy() if max_m is None else np.minimum(r.lengths_m, max_m)
+    box_lo, box_hi = -hi, hi
+    warm = np.zeros((n_ac, 3)) if warm_m is None else np.clip(warm_m, box_lo, box_hi)
+    lat = np.zeros(n_ac)
+    up = np.full(n_ac, np.nan)
+    if pr.i.size:
+        ext = pr.radius + pr.d0
+        np.maximum.at(lat, pr.i, ext)
+        top_gap = pr.top[np.arange(pr.i.size), 0] - pr.h[:, 0] + pr.d0
+        top_gap = np.where(np.isfinite(top_gap), top_gap, np.inf)
+        np.fmax.at(up, pr.i, np.maximum(top_gap, pr.d0))
+    up = np.where(np.isfinite(up) & (up <= hi[2]), up, 0.0)
+    lat = np.minimum(lat, hi[1])
+    starts = [warm,
+              np.stack([np.zeros(n_ac), side_n * lat, np.zeros(n_ac)], axis=1),
+              np.stack([np.zeros(n_ac), -side_n * lat, np.zeros(n_ac)], axis=1),
+              np.stack([np.zeros(n_ac), np.zeros(n_ac), up], axis=1)]
+    k = len(starts)
+    idx = np.tile(np.arange(n_ac), k)
+    pr_k = _repeat_pairs(pr, n_ac, k)
+    d, e = _descend(cfg, fc, pr_k, t_hat[idx], n_hat[idx], np.concatenate(starts), r,
+                    box_lo, box_hi)
+    d, e = d.reshape(k, n_ac, 3), e.reshape(k, n_ac)
+    best = _choose(d, e, side_n, fc.tie_fraction)
+    shift = d[best, np.arange(n_ac)]
+    return _result(cfg, fc, pr, t_hat, n_hat, shift, e[best, np.arange(n_ac)], r, threats, n_ac)
+
+
+def _repeat_pairs(pr: _Pairs, n_ac: int, k: int) -> _Pairs:
+    """The pairs once per start: aircraft index ``i + s n_ac`` for start ``s``."""
+    i = np.concatenate([pr.i + s * n_ac for s in range(k)])
+    rep = {f: np.concatenate([getattr(pr, f)] * k) for f in _Pairs.__dataclass_fields__
+           if f != "i"}
+    return _Pairs(i=i, **rep)
+
+
+def _choose(d: np.ndarray, e: np.ndarray, side_n: np.ndarray, tie: float) -> np.ndarray:
+    """Index of the start whose minimum is kept, per aircraft (module doc: ties)."""
+    e_min = e.min(axis=0)
+    tied = e <= e_min * (1.0 + tie) + 1e-12
+    # rank: previous shift first, then the preferred side, then energy
+    pref = np.sign(d[:, :, 1]) == side_n[None, :]
+    rank = np.where(tied, 0.0, 2.0) + np.where(pref, 0.0, 1.0)
+    rank[0] = np.where(tied[0], -1.0, rank[0])
+    order = np.lexsort((e, rank), axis=0)
+    return order[0]
+
+
+def _result(cfg, fc, pr, t_hat, n_hat, shift, energy, r, threats, n_ac) -> FieldResult:
+    kind = np.full(n_ac, -1, dtype=np.int8)
+    ident = np.full(n_ac, -1, dtype=np.int64)
+    t_star = np.full(n_ac, np.nan)
+    rho_m = np.full(n_ac, np.nan)
+    if pr.i.size:
+        ep, _, rho = _pair_energy(cfg, fc, pr, t_hat, n_hat, shift[pr.i], r.reaction_m, False)
+        order = np.lexsort((ep, pr.i))
+        last = np.r_[pr.i[order][1:] != pr.i[order][:-1], True]
+        sel = order[last]
+        sel = sel[ep[sel] > 0]
+        a = pr.i[sel]
+        kind[a] = threats.kind[pr.j[sel]]
+        ident[a] = threats.ident[pr.j[sel]]
+        t_star[a] = pr.t_star[sel]
+        rho_m[a] = rho[sel]
+    return FieldResult(shift, energy, kind, ident, t_star, rho_m)

@@ -1,0 +1,189 @@
+"""The predictive improved field (gcs/apf_field.py): exact gradient against finite differences,
+the reach derived from the aircraft, symmetry breaking of the head-on trap, the vertical
+component, aircraft repelling each other, and the station wiring (ddh, leader altitude bias)."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+
+from gcs.apf import Apf, load_apf_config
+from gcs.apf_field import (_pairs, field_energy, reach, s_turn_shift_m, s_turn_time_s)
+from gcs.obstacles import ObstacleSet, moving_obstacles, static_obstacles, track_axes
+
+V_M_S = 200.0
+BANK_RAD = math.radians(45.0)
+GAMMA_RAD = math.radians(8.0)
+ALT_M = 3000.0
+
+
+@pytest.fixture(scope="module")
+def cfg():
+    return load_apf_config()
+
+
+@pytest.fixture(scope="module")
+def rch():
+    return reach(V_M_S, BANK_RAD, GAMMA_RAD, 2.0, 400.0, 2.0)
+
+
+def _cmd(cfg, rch, pos, vel, obs, hint=None, goal=(70000.0, 0.0, ALT_M), **kw):
+    return Apf(cfg).commands(np.asarray(pos, float), np.asarray(vel, float), obs, goal_m=goal,
+                             mode="predictive", reach=rch, side_hint=hint, **kw)
+
+
+def test_s_turn_time_and_shift_are_inverse():
+    radius = V_M_S ** 2 / (9.80665 * math.tan(BANK_RAD))
+    for shift in (50.0, 400.0, 2 * radius, 3 * radius):
+        t = s_turn_time_s(shift, V_M_S, radius)
+        assert s_turn_shift_m(t, V_M_S, radius) == pytest.approx(shift, rel=1e-9)
+
+
+def test_reach_timing_follows_the_aircraft(rch):
+    assert rch.t_full_s == pytest.approx(2.0 * rch.t_manoeuvre_s)
+    assert rch.horizon_s == pytest.approx(rch.t_full_s + rch.t_manoeuvre_s)
+    assert rch.reaction_m == pytest.approx(V_M_S * rch.horizon_s)
+    assert rch.up_m == pytest.approx(V_M_S * math.sin(GAMMA_RAD) * rch.t_full_s)
+    # a tighter bank or a slower aircraft manoeuvres in less distance
+    slow = reach(100.0, BANK_RAD, GAMMA_RAD, 2.0, 400.0, 2.0)
+    steep = reach(V_M_S, math.radians(60.0), GAMMA_RAD, 2.0, 400.0, 2.0)
+    assert slow.reaction_m < rch.reaction_m and steep.reaction_m < rch.reaction_m
+
+
+def _setup(cfg, rch, pos, vel, obs, course=0.0):
+    pos = np.atleast_2d(np.asarray(pos, float))
+    vel = np.atleast_2d(np.asarray(vel, float))
+    pr = _pairs(cfg, cfg.predictive, rch, pos, vel, obs, np.array([70000.0, 0.0, ALT_M]))
+    t_hat, n_hat = track_axes(np.full(pos.shape[0], course))
+    return pr, t_hat, n_hat
+
+
+@pytest.mark.parametrize("near_goal", [False, True])
+def test_field_gradient_matches_central_differences(cfg, rch, near_goal):
+    """dE/dd of (1) against central differences at random shifts beside, above and near a
+    moving obstacle and another aircraft (also within the reaction distance of the goal, where
+    the goal factor G varies)."""
+    gen = np.random.default_rng(3)
+    obs = ObstacleSet.concat(static_obstacles([6000.0], [120.0], 200.0, 3100.0),
+                             moving_obstacles([5000.0], [-2500.0], [0.0], [60.0], 150.0, 4000.0))
+    x_goal = 9000.0 if near_goal else 70000.0
+    pos = np.array([[0.0, 0.0, ALT_M]])
+    vel = np.array([[V_M_S, 0.0, 0.0]])
+    pr = _pairs(cfg, cfg.predictive, rch, pos, vel, obs, np.array([x_goal, 0.0, ALT_M]))
+    t_hat, n_hat = track_axes(np.zeros(1))
+    checked = 0
+    for _ in range(200):
+        d = np.array([[gen.uniform(-50, 50), gen.uniform(-450, 450), gen.uniform(-60, 250)]])
+        e0, g = field_energy(cfg, cfg.predictive, pr, t_hat, n_hat, d, rch, 1)
+        if e0[0] <= 0.5 * cfg.gains.k_att * np.sum((d / rch.lengths_m) ** 2) + 1e-12:
+            continue  # no repulsion here: nothing to check beyond the attraction
+        h = 1e-3
+        num = np.zeros(3)
+        for k in range(3):
+            dp, dm = d.copy(), d.copy()
+            dp[0, k] += h
+            dm[0, k] -= h
+            num[k] = (field_energy(cfg, cfg.predictive, pr, t_hat, n_hat, dp, rch, 1)[0][0]
+                      - field_energy(cfg, cfg.predictive, pr, t_hat, n_hat, dm, rch, 1)[0][0]) / (2 * h)
+        if np.abs(num - g[0]).max() > 1e-4 * max(1.0, np.abs(num).max()):
+            # the worst sample switched inside the difference step (a kink of the max)
+            continue
+        checked += 1
+    assert checked >= 50
+
+
+def test_repulsion_points_out_inside_the_obstacle(cfg, rch):
+    """Below the floor the repulsion continues linearly: the gradient still points out."""
+    obs = static_obstacles([6000.0], [0.0], 200.0, 4000.0)
+    pr, t_hat, n_hat = _setup(cfg, rch, [0.0, 0.0, ALT_M], [V_M_S, 0.0, 0.0], obs)
+    for lat in (-150.0, -60.0, 60.0, 150.0):
+        _, g = field_energy(cfg, cfg.predictive, pr, t_hat, n_hat, np.array([[0.0, lat, 0.0]]),
+                            rch, 1)
+        assert np.sign(-g[0, 1]) == np.sign(lat)  # descent moves further out
+
+
+@pytest.mark.parametrize("hint", [-1.0, 1.0])
+def test_head_on_trap_breaks_to_the_preferred_side(cfg, rch, hint):
+    """A slot line through an obstacle's axis: the gradient at d = 0 has no lateral part; the
+    shift goes sideways, to the side hint, clear of the obstacle's influence."""
+    obs = static_obstacles([6000.0], [0.0], 200.0, 4000.0)
+    pr, t_hat, n_hat = _setup(cfg, rch, [0.0, 0.0, ALT_M], [V_M_S, 0.0, 0.0], obs)
+    _, g0 = field_energy(cfg, cfg.predictive, pr, t_hat, n_hat, np.zeros((1, 3)), rch, 1)
+    assert abs(g0[0, 1]) < 1e-12
+    c = _cmd(cfg, rch, [[0.0, 0.0, ALT_M]], [[V_M_S, 0.0, 0.0]], obs, hint=[hint])
+    assert np.sign(c.lateral_m[0]) == hint
+    assert abs(c.lateral_m[0]) > 200.0 + cfg.gains.d0_static_m / 2
+    assert c.predicted_rho_m[0] > 30.0
+    # hysteresis: started from the other side's shift, it stays there
+    other = np.array([[0.0, -hint * 380.0, 0.0]])
+    c2 = _cmd(cfg, rch, [[0.0, 0.0, ALT_M]], [[V_M_S, 0.0, 0.0]], obs, hint=[hint], warm_m=other)
+    assert np.sign(c2.lateral_m[0]) == -hint
+
+
+def test_vertical_pass_over_a_low_top(cfg, rch):
+    """An obstacle whose top is just below the path: the shift is a climb (dh), not a swerve;
+    a tall one: a swerve, dh 0."""
+    low = static_obstacles([6000.0], [0.0], 200.0, ALT_M - 50.0)
+    c = _cmd(cfg, rch, [[0.0, 0.0, ALT_M]], [[V_M_S, 0.0, 0.0]], low, hint=[-1.0])
+    assert c.up_m[0] > 50.0 and abs(c.lateral_m[0]) < 1.0
+    assert c.up_m[0] <= rch.up_m
+    tall = static_obstacles([6000.0], [0.0], 200.0, ALT_M + 1500.0)
+    c = _cmd(cfg, rch, [[0.0, 0.0, ALT_M]], [[V_M_S, 0.0, 0.0]], tall, hint=[-1.0])
+    assert abs(c.up_m[0]) < 1.0 and c.lateral_m[0] < -200.0
+
+
+def test_aircraft_repel_each_other_and_a_neighbours_shift_counts(cfg, rch):
+    """Two aircraft whose reference paths converge: each is pushed away from the other; a
+    neighbour planning a shift towards an aircraft's path pushes it too."""
+    pos = np.array([[0.0, -150.0, ALT_M], [0.0, 150.0, ALT_M]])
+    vel = np.array([[V_M_S, 5.0, 0.0], [V_M_S, -5.0, 0.0]])
+    c = _cmd(cfg, rch, pos, vel, ObstacleSet.empty(), hint=[-1.0, 1.0])
+    assert c.lateral_m[0] < 0.0 < c.lateral_m[1]
+    # parallel, 400 m apart: no force; the right one plans 300 m to the left: the left one moves
+    pos = np.array([[0.0, -200.0, ALT_M], [0.0, 200.0, ALT_M]])
+    vel = np.array([[V_M_S, 0.0, 0.0], [V_M_S, 0.0, 0.0]])
+    free = _cmd(cfg, rch, pos, vel, ObstacleSet.empty(), hint=[-1.0, 1.0])
+    assert np.allclose(free.lateral_m, 0.0)
+    plan = np.array([[0.0, 0.0, 0.0], [0.0, -300.0, 0.0]])
+    pushed = _cmd(cfg, rch, pos, vel, ObstacleSet.empty(), hint=[-1.0, 1.0],
+                  neighbour_shift_m=plan)
+    assert pushed.lateral_m[0] < -10.0
+
+
+def test_crossing_mover_passes_with_clearance(cfg, rch):
+    """A mover crossing the path at 80 m/s, timed to meet the aircraft: the shift keeps the
+    predicted closest approach clear of its surface."""
+    t_meet = 25.0
+    obs = moving_obstacles([V_M_S * t_meet], [-80.0 * t_meet], [0.0], [80.0], 150.0, 5000.0)
+    c = _cmd(cfg, rch, [[0.0, 0.0, ALT_M]], [[V_M_S, 0.0, 0.0]], obs, hint=[-1.0])
+    assert np.hypot(c.along_m[0], c.lateral_m[0]) > 100.0
+    assert c.predicted_rho_m[0] > 30.0
+
+
+def test_station_outputs_ddh_and_leader_altitude_bias(cfg):
+    """StationAvoidance in predictive mode turns the field's dh into the follower's ddh and the
+    leader's altitude bias."""
+    from types import SimpleNamespace
+
+    from gcs.avoidance import StationAvoidance
+    from mission.scenario import StaticObstacle
+
+    low = StaticObstacle(x_m=6000.0, y_m=-500.0, height_m=ALT_M - 60.0, threat_radius_m=200.0)
+    wp = SimpleNamespace(x_m=70000.0, y_m=0.0, h_m=ALT_M, acceptance_radius_m=1000.0)
+    knowledge = SimpleNamespace(static_obstacles=[low], route=[wp])
+    av = StationAvoidance(Apf(dataclasses.replace(cfg, mode="predictive")), knowledge,
+                          "predictive")
+
+    def state(x, y, h):
+        return SimpleNamespace(sysid=0, x_m=x, y_m=y, h_m=h, vn_m_s=V_M_S, ve_m_s=0.0, vd_m_s=0.0,
+                               mu_rad=0.0, speed_m_s=V_M_S, chi_rad=0.0)
+
+    leader = state(0.0, 0.0, ALT_M)
+    follower = state(-500.0, -500.0, ALT_M)
+    b = av.update(leader, {1: leader, 2: follower}, [2], (np.array([-500.0]), np.array([-500.0]),
+                                                          np.array([0.0])), {}, 0.0, 0.0)
+    assert b.ddh_m[0] > 60.0 and abs(b.ddy_m[0]) < 1.0
+    assert b.leader_h_m == pytest.approx(0.0, abs=1.0)
