@@ -49,6 +49,9 @@ class FakeHost:
                 self.stalls.remove((start, seconds, who))
                 end += seconds
                 self.next_setpoint_s = max(self.next_setpoint_s, end)
+                # a TIMESYNC request that reached the socket as the host paused
+                self.inbox.append(self.client.pack(mavlink2.MAVLink_timesync_message(0, 12345)))
+                self.timesync_at_resume_s = self.vehicle.t_s
         for start, seconds in list(self.lag):
             if start <= end:
                 self.lag.remove((start, seconds))
@@ -112,6 +115,11 @@ def test_whole_host_stall_slips_the_clock_without_failsafe(speedup):
     assert stats.sim_s == pytest.approx((stats.wall_s - stats.slipped_wall_s) * speedup,
                                         abs=2 * host.vehicle.plant.dt_s)
     assert any("Host stall 3.00s" in text for _, text in host.vehicle.events)
+    # answered on the slipped clock: no stall's worth of offset for the GCS
+    reply = [m for m in host.client.of_type("TIMESYNC") if m.ts1 == 12345]
+    assert len(reply) == 1
+    assert reply[0].tc1 * 1e-9 == pytest.approx(host.timesync_at_resume_s,
+                                                abs=2 * host.vehicle.plant.dt_s)
     debug = [m for m in host.client.of_type("STATUSTEXT") if "Host stall" in m.text]
     assert len(debug) == 1 and debug[0].severity == 7  # MAV_SEVERITY_DEBUG
 

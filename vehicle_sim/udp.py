@@ -184,14 +184,6 @@ def run_realtime(vehicle, transport: UdpTransport, speedup: float,
     next_tick = wall0 + 1.0
     while not should_stop():
         now = clock()
-        gap_s = stalls.check(now)
-        if gap_s > 0.0:
-            origin["wall_s"] += gap_s
-            stats.slips += 1
-            stats.slipped_wall_s += gap_s
-            stats.slipped_sim_s += gap_s * speedup
-            vehicle.statustext(MAV_SEVERITY_DEBUG, f"Host stall {gap_s:.2f}s: clock slipped "
-                                                   f"{gap_s * speedup:.2f}s")
         target = sim0 + (now - origin["wall_s"]) * speedup
         if duration_s is not None and vehicle.t_s - sim0 >= duration_s:
             break
@@ -210,7 +202,18 @@ def run_realtime(vehicle, transport: UdpTransport, speedup: float,
             stats.lagging_steps += n - 1
         timeout = max(0.0, (vehicle.t_s + dt - target) / speedup)
         stalls.expect(now + n * step_cost_s + timeout)
-        if wait(transport.sock, timeout):
+        readable = wait(transport.sock, timeout)
+        # a stall is slipped before anything that arrived meanwhile is handled: a TIMESYNC
+        # answered on the unslipped clock would tell the GCS the stall's length as an offset
+        gap_s = stalls.check(clock())
+        if gap_s > 0.0:
+            origin["wall_s"] += gap_s
+            stats.slips += 1
+            stats.slipped_wall_s += gap_s
+            stats.slipped_sim_s += gap_s * speedup
+            vehicle.statustext(MAV_SEVERITY_DEBUG, f"Host stall {gap_s:.2f}s: clock slipped "
+                                                   f"{gap_s * speedup:.2f}s")
+        if readable:
             for data, addr in transport.receive():
                 stats.datagrams_in += 1
                 # the sender is (re)registered before its messages are handled: a first
