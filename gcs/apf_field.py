@@ -43,7 +43,12 @@ config's ``default_side`` otherwise), then to the lower energy.
 
 Other aircraft are point threats at their actual positions plus their own planned shift of the
 previous tick (``neighbour_shift_m``), moving with the velocities the caller gives: a follower
-whose shift would bring it near a neighbour is pushed away by that neighbour's field.
+whose shift would bring it near a neighbour is pushed away by that neighbour's field. Their
+encounters are looked at over the next ``t_manoeuvre_s`` only, at full weight: a controlled
+aircraft changes its velocity in about that time (a follower in a formation change turns back
+to its slot), so a straight line extrapolated further, or backwards, is fiction (a first run of
+the paper scenario, extrapolating Follower 1's S-turn 11 s backwards, put it on Follower 2's slot
+and shifted that slot 380 m).
 """
 
 from __future__ import annotations
@@ -146,6 +151,7 @@ class _Pairs:
     d0: np.ndarray
     w: np.ndarray          # time weight
     t_star: np.ndarray
+    valid: np.ndarray      # (P, S) samples inside the pair's window
 
 
 def _time_weight(t_star: np.ndarray, r: Reach) -> np.ndarray:
@@ -163,10 +169,14 @@ def _pairs(cfg, fc: FieldConfig, r: Reach, path_pos, path_vel, obs: ObstacleSet,
     i, j = i[keep], j[keep]
     rel0 = path_pos[i, :2] - obs.xy_m[j]
     vrel = path_vel[i, :2] - obs.vxy_m_s[j]
-    t_star, b, _ = closest_approach(rel0, vrel, t_lo, t_hi, np.zeros((i.size, 2)))
-    w = _time_weight(t_star, r)
+    # another aircraft: only its next t_manoeuvre (module doc), at full weight
+    ac = obs.kind[j] == KIND_AIRCRAFT
+    lo = np.where(ac, 0.0, t_lo)
+    hi = np.where(ac, r.t_manoeuvre_s, t_hi)
+    t_star, b, _ = closest_approach(rel0, vrel, lo, hi, np.zeros((i.size, 2)))
+    w = np.where(ac, 1.0, _time_weight(t_star, r))
     near = (w > 0) & (np.hypot(b[:, 0], b[:, 1]) < ext[j])
-    i, j, t_star, w, rel0, vrel = i[near], j[near], t_star[near], w[near], rel0[near], vrel[near]
+    i, j, t_star, w, rel0, vrel, lo, hi = (x[near] for x in (i, j, t_star, w, rel0, vrel, lo, hi))
     t = np.linspace(t_lo, t_hi, fc.samples)[None, :]
     vh = obs.vh_m_s[j, None] * t
     h = path_pos[i, 2, None] + path_vel[i, 2, None] * t
@@ -175,7 +185,8 @@ def _pairs(cfg, fc: FieldConfig, r: Reach, path_pos, path_vel, obs: ObstacleSet,
     return _Pairs(i, j, rel0[:, 0, None] + vrel[:, 0, None] * t,
                   rel0[:, 1, None] + vrel[:, 1, None] * t, h,
                   obs.bottom_m[j, None] + vh, obs.top_m[j, None] + vh,
-                  ax - goal[0], ay - goal[1], h - goal[2], obs.radius_m[j], d0_all[j], w, t_star)
+                  ax - goal[0], ay - goal[1], h - goal[2], obs.radius_m[j], d0_all[j], w, t_star,
+                  (t >= lo[:, None] - 1e-9) & (t <= hi[:, None] + 1e-9))
 
 
 def _rep(cfg, fc: FieldConfig, rho: np.ndarray, d0: np.ndarray):
@@ -208,7 +219,7 @@ def _pair_energy(cfg, fc: FieldConfig, pr: _Pairs, t_hat, n_hat, d: np.ndarray, 
     n = cfg.gains.n
     ratio = np.minimum(rho_g / reach_m, 1.0)
     big_g = ratio ** n
-    e = e_r * big_g
+    e = np.where(pr.valid, e_r * big_g, 0.0)
     k = np.argmax(e, axis=1)
     rows = np.arange(k.size)
     energy = pr.w * e[rows, k]

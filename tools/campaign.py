@@ -17,6 +17,7 @@ the failed and timed-out ones again). Docs: docs/campaigns.md.
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import logging
 import os
@@ -70,6 +71,9 @@ def add_parser(sub) -> argparse.ArgumentParser:
     p.add_argument("--one-worker-first", type=int, metavar="N",
                    help="scaling check: fly the first N pending runs on one worker only, then the "
                         "rest on all workers; writes OUT/throughput.json (runs/s of each phase)")
+    p.add_argument("--apf", choices=("predictive", "lookahead", "paper", "off"),
+                   help="avoidance mode of every run instead of the file's `apf` (same draws: "
+                        "a paired comparison; default folder runs/campaigns/<name>-<apf>)")
     p.add_argument("--dry-run", action="store_true", help="list the runs and exit")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=run)
@@ -82,7 +86,10 @@ def add_parser(sub) -> argparse.ArgumentParser:
 
 def run(args) -> int:
     camp = load_campaign(args.campaign)
-    out = Path(args.out or f"runs/campaigns/{camp.name}")
+    apf = getattr(args, "apf", None)
+    out = Path(args.out or f"runs/campaigns/{camp.name}" + (f"-{apf}" if apf else ""))
+    if apf:
+        camp = dataclasses.replace(camp, apf=apf)
     if args.dry_run:
         runs = expand(camp, campaign_file(args.campaign))
         done = {r["key"] for r in read_rows(out)}
@@ -92,7 +99,7 @@ def run(args) -> int:
         print(f"{len(runs)} runs, {sum(s.key in done for s in runs)} done in {out}")
         return 0
     s = run_campaign(args.campaign, out, scheduler=args.scheduler, workers=args.workers,
-                     retry_failed=args.retry_failed, limit=args.limit,
+                     retry_failed=args.retry_failed, limit=args.limit, apf=apf,
                      one_worker_first=args.one_worker_first, show_progress=not args.quiet)
     print(f"campaign {camp.name}: {s.planned} runs planned, {s.skipped} done before, "
           f"{s.flown} flown now ({s.ok} ok, {s.failed} failed, {s.timeout} timeout) in "
@@ -154,13 +161,16 @@ def warm_up(scenario_data: dict, name: str) -> str:
 def run_campaign(campaign_path, out_dir: Path, *, scheduler: str | None = None,
                  workers: int | None = None, retry_failed: bool = False, limit: int | None = None,
                  one_worker_first: int | None = None, show_progress: bool = False,
-                 on_row=None) -> CampaignSummary:
+                 on_row=None, apf: str | None = None) -> CampaignSummary:
     """Fly the campaign's pending runs; returns a :class:`CampaignSummary` (see module doc).
 
-    ``on_row(row)`` is called on the client after each row is stored (tests use it).
+    ``on_row(row)`` is called on the client after each row is stored (tests use it); ``apf``
+    replaces the file's avoidance mode.
     """
     campaign_path = campaign_file(campaign_path)
     camp = load_campaign(campaign_path)
+    if apf:
+        camp = dataclasses.replace(camp, apf=apf)
     runs = expand(camp, campaign_path)
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)

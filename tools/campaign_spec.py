@@ -45,6 +45,7 @@ from mission.scenario import resolve_scenario_path, scenario_from_mapping
 from tools.impairment import GilbertElliott
 
 Turbulence = Literal["none", "light", "moderate", "severe"]
+ObstacleCase = Literal["none", "slot_line", "gap_pair", "crossing"]
 
 
 @dataclass(frozen=True)
@@ -56,7 +57,8 @@ class RunParams:
     a name under config/links/) is used instead when set (then the others must stay 0 / none).
     Initial dispersion: every aircraft's start is shifted by normal draws with these standard
     deviations (seeded by ``seed``), keeping the scenario's minimum separation. Model mismatch:
-    the onboard NDI model's control effectiveness and lift scales (config/ndi.yaml).
+    the onboard NDI model's control effectiveness and lift scales (config/ndi.yaml). Formation
+    and obstacles on the path: ``formation`` and ``obstacle_*`` (:mod:`tools.campaign_obstacles`).
     """
 
     controller: Literal["pid", "fc", "affc"] | None = None
@@ -76,6 +78,16 @@ class RunParams:
     dispersion_heading_deg: float = field(default=0.0, metadata=rng(0.0, 45.0))
     effectiveness_scale: float = field(default=1.0, metadata=rng(0.5, 2.0))
     lift_scale: float = field(default=1.0, metadata=rng(0.5, 2.0))
+    formation: str | None = None
+    obstacle_case: ObstacleCase = "none"
+    obstacle_pick: float = field(default=0.0, metadata=rng(0.0, 1.0))
+    obstacle_ahead_m: float = field(default=10_000.0, metadata=rng(0.0, 200_000.0, lo_open=True))
+    obstacle_offset_m: float = field(default=0.0, metadata=rng(-10_000.0, 10_000.0))
+    obstacle_radius_m: float = field(default=200.0, metadata=rng(0.0, 10_000.0, lo_open=True))
+    obstacle_top_m: float = field(default=1_000.0, metadata=rng(-20_000.0, 20_000.0))
+    obstacle_gap_m: float = field(default=300.0, metadata=rng(0.0, 20_000.0, lo_open=True))
+    obstacle_speed_m_s: float = field(default=50.0, metadata=rng(0.0, 1_000.0))
+    obstacle_bearing_deg: float = field(default=90.0, metadata=rng(-360.0, 360.0))
 
     def __post_init__(self):
         if self.link_profile is not None and (self.latency_s or self.jitter_s or self.loss_prob

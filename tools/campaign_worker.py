@@ -23,6 +23,7 @@ import yaml
 from mission.configio import ConfigError, to_mapping
 from mission.scenario import scenario_from_mapping
 
+from .campaign_obstacles import place_obstacles
 from .campaign_spec import RunSpec, project_fingerprint
 from .impairment import DirectionProfile, LinkProfile, LinkProfiles
 
@@ -33,9 +34,10 @@ class RunTimeout(Exception):
 
 
 def per_run_scenario(spec: RunSpec) -> dict:
-    """The scenario mapping for this run: world overrides and dispersed initial states."""
+    """The scenario mapping for this run: formation and obstacles, world overrides and dispersed
+    initial states."""
     p = spec.params
-    base = scenario_from_mapping(spec.scenario_data, spec.scenario_name)
+    base = place_obstacles(scenario_from_mapping(spec.scenario_data, spec.scenario_name), p)
     world = base.world
     changes = {k: getattr(p, k) for k in ("wind_north_m_s", "wind_east_m_s", "wind_down_m_s",
                                            "turbulence") if getattr(p, k) is not None}
