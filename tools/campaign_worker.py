@@ -115,6 +115,12 @@ def flatten_metrics(m: dict) -> dict:
             if v is not None:
                 flat_obs.append(v)
     row["min_obstacle_distance_overall_m"] = min(flat_obs, default=None)
+    slot = m.get("slot_error") or {}
+    for sysid, st in slot.items():
+        for name, v in st.items():
+            row[f"slot_error.{sysid}.{name}"] = v
+    row["slot_error_max_overall_m"] = max((st.get("max_m") for st in slot.values()
+                                           if st.get("max_m") is not None), default=None)
     for sysid, st in (m.get("links") or {}).items():
         for name, v in st.items():
             row[f"links.{sysid}.{name}"] = v
