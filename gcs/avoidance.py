@@ -66,7 +66,8 @@ class StationAvoidance:
         self.traffic_radius_m, self.traffic_safe_m = traffic_radius_m, traffic_safe_m
 
     def _evaluate(self, leader, states: dict, ids, slots, traffic: dict, t: float,
-                  leader_course_rad: float | None):
+                  leader_course_rad: float | None, cross_track_m: float = 0.0,
+                  leader_h_ref_m: float | None = None):
         sys_ids = [leader.sysid] + [s for s in ids if states.get(s) is not None]
         st = [leader] + [states[s] for s in sys_ids[1:]]
         pos = np.array([(s.x_m, s.y_m, s.h_m) for s in st])
@@ -88,6 +89,13 @@ class StationAvoidance:
         path = pos.copy()
         path[1:, :2] = pos[0, :2] + t_hat * dx[k, None] + n_hat * dy[k, None]
         path[1:, 2] = pos[0, 2] + dh[k]
+        if self.mode == "predictive":
+            # the leader's reference is its route line (altitude), not where it flies now: its
+            # shift is then the displacement of that line, which the cross-track law settles on
+            _, n_l = track_axes(chi_l)
+            path[0, :2] -= n_l[0] * cross_track_m
+            if leader_h_ref_m is not None:
+                path[0, 2] = leader_h_ref_m
         v_l = math.hypot(vel[0, 0], vel[0, 1])
         pvel = np.tile(vel[0], (len(st), 1))
         pvel[0, :2] = v_l * np.array([math.cos(chi_l), math.sin(chi_l)])
@@ -136,11 +144,14 @@ class StationAvoidance:
                      else 0.0, shift, cfg.predictive.manoeuvre_margin)
 
     def update(self, leader, states: dict, ids, slots, traffic: dict, t: float,
-               leader_course_rad: float | None = None) -> AvoidanceBias:
+               leader_course_rad: float | None = None, cross_track_m: float = 0.0,
+               leader_h_ref_m: float | None = None) -> AvoidanceBias:
         """One evaluation per guidance tick, for the leader and every follower;
         ``leader_course_rad``: the leader's reference course (None: towards the next route
-        point)."""
-        cmd, index = self._evaluate(leader, states, ids, slots, traffic, t, leader_course_rad)
+        point); ``cross_track_m`` (m, right) and ``leader_h_ref_m`` (m): where the leader is
+        from its route line and the route's altitude (the predictive mode shifts that line)."""
+        cmd, index = self._evaluate(leader, states, ids, slots, traffic, t, leader_course_rad,
+                                    cross_track_m, leader_h_ref_m)
         lat = float(cmd.lateral_m[0])
         lc = self.leader_cfg
         # inverse of the leader's cross-track law: it settles on the displaced line

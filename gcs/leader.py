@@ -128,6 +128,8 @@ class LeaderGuidance:
         self._thrust_0 = 0.0
         self.course_cmd_rad = 0.0
         self.reference_course_rad: float | None = None  # route leg / planned turn track, rad
+        self.cross_track_m = 0.0  # right of the leg / planned turn being flown, m
+        self.reference_h_m: float | None = None  # the route's altitude being flown, m
         self.reached: list[int] = []
 
     @property
@@ -180,6 +182,7 @@ class LeaderGuidance:
             return None
         chi = float(path.chi_rad[k])
         e = -(s.x_m - path.x_m[k]) * math.sin(chi) + (s.y_m - path.y_m[k]) * math.cos(chi)
+        self.cross_track_m = e
         course = chi - chi_int * math.atan(self.cfg.cross_track_gain_1_m * e)
         v = max(s.speed_m_s, 50.0)
         return course, math.atan(v * float(path.omega_rad_s[k]) / G0)
@@ -230,8 +233,10 @@ class LeaderGuidance:
                 self.index += 1
                 continue
             e = -(s.x_m - x0) * math.sin(track) + (s.y_m - y0) * math.cos(track)
+            self.cross_track_m = e
             return wrap_pi(track - chi_int * math.atan(cfg.cross_track_gain_1_m * e)), wp.h_m, 0.0
         last = self.route[-1] if self.route else None
+        self.cross_track_m = 0.0
         return s.chi_rad, (last.h_m if last else s.h_m), 0.0
 
     def update(self, s: AircraftState, dt_s: float, limits: TurnLimits,
@@ -242,6 +247,7 @@ class LeaderGuidance:
         cfg = self.cfg
         course, h_c, bank_ff = self.route_course(s, limits)
         self.reference_course_rad = self._reference_course(s)
+        self.reference_h_m = h_c
         course = wrap_pi(course + course_bias_rad)
         self.course_cmd_rad = course
         v = max(s.speed_m_s, 50.0)

@@ -273,7 +273,8 @@ class GroundStation:
                         if v is not None and v.age_s <= self.cfg.lost_obstacle_s}
                 self._bias = self.avoidance.update(leader, seen, ids, tuple(
                     np.array(d) for d in (dx, dy, dh)), self.traffic, t,
-                    self.leader.reference_course_rad)
+                    self.leader.reference_course_rad, self.leader.cross_track_m,
+                    self.leader.reference_h_m)
                 self._next_avoidance_s = t + 1.0 / self.cfg.avoidance_rate_hz - 1e-9
             b = self._bias
             course_bias, h_bias = b.leader_course_rad, b.leader_h_m

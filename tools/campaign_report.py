@@ -3,7 +3,8 @@
 Reads DIR/rows.jsonl (the journal, :mod:`tools.campaign_results`) and writes DIR/report.md with:
 the headline table (per controller, per latency x loss: success rate and Follower 2's e_ss),
 success rate against latency and loss, metric distributions per controller (box plots) and the
-sensitivity to turbulence and NDI model mismatch. A run "succeeds" when it finished (status ok)
+sensitivity to turbulence and NDI model mismatch, and for runs with obstacles on the path their
+distances and slot errors (:mod:`tools.campaign_obstacle_report`). A run "succeeds" when it finished (status ok)
 with no safety violation; failed / timed-out runs count as not successful and are listed.
 Follower 2 is the scenario's second follower by sysid (sysid 3 in paper_wedge and quick_trio).
 """
@@ -17,6 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .campaign_obstacle_report import has_obstacles, obstacle_section
 from .campaign_results import read_rows
 from .report_data import write_text_atomic
 
@@ -35,12 +37,15 @@ def add_parser(sub) -> argparse.ArgumentParser:
                     "against latency and loss, metric distributions per controller, sensitivity "
                     "to turbulence and model mismatch, from DIR/rows.jsonl.")
     p.add_argument("dir", metavar="DIR", help="campaign results folder (`formation campaign --out`)")
+    p.add_argument("--against", metavar="DIR2",
+                   help="another results folder of the same campaign (e.g. `formation campaign "
+                        "--apf paper`): its obstacle distributions drawn beside DIR's")
     p.set_defaults(func=run)
     return p
 
 
 def run(args) -> int:
-    path = write_campaign_report(Path(args.dir))
+    path = write_campaign_report(Path(args.dir), getattr(args, "against", None))
     print(f"wrote {path}")
     return 0
 
@@ -204,8 +209,10 @@ def _sensitivity_table(rows, key, bins) -> list[str]:
     return lines
 
 
-def write_campaign_report(out_dir: Path) -> Path:
-    """Write out_dir/report.md and its PNGs; returns the markdown path."""
+def write_campaign_report(out_dir: Path, against: Path | None = None) -> Path:
+    """Write out_dir/report.md and its PNGs; returns the markdown path. Runs with obstacles on
+    the path get :func:`tools.campaign_obstacle_report.obstacle_section` (``against``: a
+    second folder drawn beside)."""
     rows = _enrich(read_rows(out_dir))
     if not rows:
         raise FileNotFoundError(f"{out_dir}: no rows (rows.jsonl) to report")
@@ -250,6 +257,8 @@ def write_campaign_report(out_dir: Path) -> Path:
         ("< 0.9", lambda r: (r.get("effectiveness_scale") or 1.0) < 0.9),
         ("0.9 - 1.1", lambda r: 0.9 <= (r.get("effectiveness_scale") or 1.0) <= 1.1),
         ("> 1.1", lambda r: (r.get("effectiveness_scale") or 1.0) > 1.1)])
+    if has_obstacles(rows):
+        lines += obstacle_section(rows, out_dir, None if against is None else Path(against))
     bad = [r for r in rows if r.get("status") != "ok"]
     if bad:
         lines += ["", "## Runs that did not finish", "", "| key | controller | status | error |",

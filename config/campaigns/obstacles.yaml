@@ -1,5 +1,5 @@
 # Random obstacles on the formation's path (docs/avoidance.md, "Random obstacles"): 210 runs of
-# 90 s on obstacle_field (5 aircraft, 3000 m, 200 m/s), ~30 min on 2 workers.
+# 70 s on obstacle_field (5 aircraft, 3000 m, 200 m/s), ~30 min on 2 workers.
 #   formation campaign config/campaigns/obstacles.yaml --workers 2             # predictive field
 #   formation campaign config/campaigns/obstacles.yaml --workers 2 --apf paper # same draws, Eq. 23 literally
 #   formation campaign-report runs/campaigns/obstacles
@@ -7,7 +7,7 @@
 name: obstacles
 description: static cylinders on a random follower's slot line, pairs with a gap narrower than the formation, movers crossing at 30-100 m/s from random bearings; 5 formations, 2 seeds x 7 draws
 scenario: obstacle_field
-duration_s: 90
+duration_s: 70
 timeout_s: 600
 apf: predictive
 seeds: [0, 1]
@@ -20,7 +20,7 @@ random:
   draws: 7
   params:
     obstacle_pick: {dist: uniform, low: 0.0, high: 1.0}           # which follower's slot line
-    obstacle_ahead_m: {dist: uniform, low: 9000.0, high: 14000.0} # met 45-70 s into the run
+    obstacle_ahead_m: {dist: uniform, low: 8000.0, high: 11000.0} # met 40-55 s into the run
     obstacle_offset_m: {dist: normal, mean: 0.0, std: 60.0, low: -150.0, high: 150.0}
     obstacle_radius_m: {dist: uniform, low: 100.0, high: 300.0}
     obstacle_top_m: {dist: uniform, low: -200.0, high: 1500.0}    # below 0: a top under the formation
