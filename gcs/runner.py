@@ -216,6 +216,7 @@ def resume_after_stall(station, clock: SimClock, leader_sysid: int, gap_s: float
                    else 0.0)
     clock.slip(gap_s, last_tick_s)
     heard_before = {sid: link.health.received for sid, link in station.links.items()}
+    seen_failsafes = len(station.failsafes)
     for link in station.links.values():
         link.health.host_stalled()
     for _ in range(MAX_DRAIN_POLLS):
@@ -230,6 +231,8 @@ def resume_after_stall(station, clock: SimClock, leader_sysid: int, gap_s: float
     for sid, link in station.links.items():
         if link.health.received != heard_before[sid]:
             link.health.last_message_s = now
+    for event in station.failsafes[seen_failsafes:]:  # seen in the backlog: stamped now
+        event["t_s"] = round(now, 3)
     station.heartbeat(now)  # with a TIMESYNC request on every link
     log.info("host stall of %.2f s: clock slipped, guidance resumes at t=%.2f s", gap_s, now)
 
