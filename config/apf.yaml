@@ -2,7 +2,8 @@
 # gcs.apf.load_apf_config into frozen dataclasses; unknown keys are rejected.
 # Units: metres, seconds, radians; local frame x north, y east, h up.
 
-mode: lookahead            # lookahead (default: field along the predicted path) | paper (Eq. 23 at
+mode: predictive           # predictive (default: the improved field along predicted paths, in 3-D,
+                           # docs/avoidance.md) | lookahead (geometric closest-approach shift) | paper (Eq. 23 at
                            # the current position, Table 6 literally)
 
 # exp(-zeta * rho / L) in Eq. 23. SPEC fact (a): with rho in metres (L = 1 m, "metres") the factor
@@ -47,8 +48,9 @@ limits:
 
 predictive:                # the predictive improved field (gcs/apf_field.py, docs/avoidance.md)
   manoeuvre_margin: 2.0    # full weight from 2x the S-turn time that clears the widest threat
-  samples: 41              # field samples along [-hold, horizon] of the predicted encounter
+  samples: 21              # field samples along [-hold, horizon], plus the closest approach
   floor: 0.05              # below 0.05 d0 from the surface the repulsion continues linearly (C1)
-  iterations: 25           # descent steps from each start
+  iterations: 25           # descent steps from each start, at most...
+  tolerance_m: 1.0         # ...until no step moves a shift by more than this
   tie_fraction: 0.05       # minima within 5 % of the lowest energy are a tie (kept / preferred side)
   min_time_to_go_s: 5.0    # leader speed bias = along-track shift / max(time to go, this)

@@ -1,6 +1,11 @@
-"""Improved artificial potential field (APF) obstacle avoidance (SPEC section 2, paper Eq. 23).
+"""Improved artificial potential field (APF) obstacle avoidance (paper Eq. 23; docs/avoidance.md).
 
-Two modes, selected by ``config/apf.yaml`` ``mode`` (or per call):
+Three modes, selected by ``config/apf.yaml`` ``mode`` (or per call):
+
+``predictive`` (default)
+    The improved field along each aircraft's predicted path, summed over every threat and
+    minimised over a 3-D shift of its reference: :mod:`gcs.apf_field`,
+    :func:`predictive_commands`.
 
 ``paper``
     Eq. 23 literally, at the aircraft's *current* position::
@@ -17,7 +22,7 @@ Two modes, selected by ``config/apf.yaml`` ``mode`` (or per call):
     is the command, mapped to a lateral displacement ``L_c tan(dchi)`` (see below). This mode is
     kept to show SPEC fact (b): a 200 m influence radius at 200 m/s leaves about a second.
 
-``lookahead`` (default)
+``lookahead``
     For every aircraft and every obstacle (KD-tree pairs, :func:`gcs.obstacles.pairs_within`) the
     straight-line predicted path of the aircraft (``path_pos_m`` + ``path_vel_m_s`` t, defaulting
     to its current position and velocity) is compared with the obstacle's predicted position over
@@ -132,7 +137,7 @@ class OutputLimits:
 class ApfConfig:
     """``config/apf.yaml``: mode, Eq. 23 exponent normalisation, gains and the look-ahead knobs."""
 
-    mode: Literal["predictive", "lookahead", "paper"] = "lookahead"
+    mode: Literal["predictive", "lookahead", "paper"] = "predictive"
     exponent_distance: Literal["d0", "metres"] = "d0"
     min_rho_m: float = field(default=1.0, metadata=_POS)
     gains: ApfGains = ApfGains()

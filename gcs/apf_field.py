@@ -17,7 +17,8 @@ as in the ``d0`` choice of ``exponent_distance``, the goal factor normalised by 
 distance ``D_r``, saturating at 1 so that it only acts, as in the paper, near the goal).
 ``rho_ij(t; d)`` is the 3-D distance from the shifted path point at ``t`` to threat ``j``'s
 surface at ``t`` (moving obstacles and other aircraft on their predicted straight paths), sampled
-over ``t in [-hold_s, horizon_s]``; the pair's term is the largest sample (the worst point of the
+over ``t in [-hold_s, horizon_s]`` and at the closest approach of the unshifted paths; the
+pair's term is the largest sample (the worst point of the
 predicted encounter). Below ``floor * d0`` the repulsion continues linearly with its slope at the
 floor, so that E is C1 everywhere, also inside an obstacle, and its gradient points out.
 ``w(t*)`` weights a pair by the time to go to its closest approach on the *unshifted* reference
@@ -28,7 +29,8 @@ does in proportion to the aircraft's capability in each axis.
 
 The gradient of (1) is exact (the argmax sample's, a.e.; tests compare with finite differences).
 E is minimised by preconditioned gradient descent with backtracking (step ``L^2 / K_att`` times
-the gradient: one step solves the attraction alone) from several starts:
+the gradient: one step solves the attraction alone; until no row's step moves it by more than
+``tolerance_m``) from several starts:
 
 - the previous tick's shift (hysteresis: a side once chosen is kept),
 - a lateral shift to each side by the largest ``radius + d0`` in range,
@@ -73,6 +75,7 @@ class FieldConfig:
     samples: int = field(default=41, metadata=rng(2, 2000))
     floor: float = field(default=0.05, metadata=rng(0.0, 1.0, lo_open=True))
     iterations: int = field(default=25, metadata=rng(1, 1000))
+    tolerance_m: float = field(default=1.0, metadata=rng(0.0, None, lo_open=True))
     tie_fraction: float = field(default=0.05, metadata=rng(0.0, 1.0))
     min_time_to_go_s: float = field(default=5.0, metadata=rng(0.0, None, lo_open=True))
 
@@ -177,7 +180,9 @@ def _pairs(cfg, fc: FieldConfig, r: Reach, path_pos, path_vel, obs: ObstacleSet,
     w = np.where(ac, 1.0, _time_weight(t_star, r))
     near = (w > 0) & (np.hypot(b[:, 0], b[:, 1]) < ext[j])
     i, j, t_star, w, rel0, vrel, lo, hi = (x[near] for x in (i, j, t_star, w, rel0, vrel, lo, hi))
-    t = np.linspace(t_lo, t_hi, fc.samples)[None, :]
+    # the grid plus the closest approach of the unshifted paths (a grid alone can straddle it)
+    t = np.concatenate([np.broadcast_to(np.linspace(t_lo, t_hi, fc.samples), (i.size, fc.samples)),
+                        t_star[:, None]], axis=1)
     vh = obs.vh_m_s[j, None] * t
     h = path_pos[i, 2, None] + path_vel[i, 2, None] * t
     ax = path_pos[i, 0, None] + path_vel[i, 0, None] * t
@@ -187,7 +192,6 @@ def _pairs(cfg, fc: FieldConfig, r: Reach, path_pos, path_vel, obs: ObstacleSet,
                   obs.bottom_m[j, None] + vh, obs.top_m[j, None] + vh,
                   ax - goal[0], ay - goal[1], h - goal[2], obs.radius_m[j], d0_all[j], w, t_star,
                   (t >= lo[:, None] - 1e-9) & (t <= hi[:, None] + 1e-9))
-
 
 def _rep(cfg, fc: FieldConfig, rho: np.ndarray, d0: np.ndarray):
     """Eq. 23 in units of d0 without the goal factor, and its derivative d/d rho (1/m); C1 below
@@ -260,6 +264,9 @@ def _descend(cfg, fc, pr, t_hat, n_hat, d, r: Reach, box_lo, box_hi):
     e, g = field_energy(cfg, fc, pr, t_hat, n_hat, d, r, n)
     for _ in range(fc.iterations):
         trial = np.clip(d - step[:, None] * precond * g, box_lo, box_hi)
+        moved = np.abs(trial - d).max(axis=1)
+        if moved.max() < fc.tolerance_m:
+            break  # every row has converged (or is pinned to the box)
         e_t, g_t = field_energy(cfg, fc, pr, t_hat, n_hat, trial, r, n)
         ok = e_t < e
         d = np.where(ok[:, None], trial, d)

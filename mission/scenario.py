@@ -205,7 +205,7 @@ class GuidanceSelection:
     """Which follower controller the GCS runs and which APF mode (SPEC section 2)."""
 
     controller: Literal["pid", "fc", "affc"] = "affc"
-    apf_mode: Literal["predictive", "lookahead", "paper"] = "lookahead"
+    apf_mode: Literal["predictive", "lookahead", "paper"] = "predictive"
 
 
 @dataclass(frozen=True)

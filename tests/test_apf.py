@@ -251,15 +251,15 @@ def test_inter_aircraft_repulsion_keeps_100_m(cfg, case):
 # --------------------------------------------------------------------------- outputs, scale
 
 def test_commands_in_the_wedge_pick_sides_away_from_the_formation(cfg, scenario):
-    """Wedge slots with the leader at x = 34.5 km: F4 (dy=-1000) on obstacle 2's axis goes left
-    (more -y); the leader and F1 (dy=+500), which pass obstacle 1 about 50 m outside its threat
+    """Look-ahead mode. Wedge slots with the leader at x = 34.5 km: F4 (dy=-1000) on obstacle
+    2's axis goes left (more -y); the leader and F1 (dy=+500), which pass obstacle 1 about 50 m outside its threat
     surface, are left alone (SPEC: they pass it without avoiding; clearance_static_m 45 m), and
     so are F2 and F3."""
     slots = np.array([[0, 0], [-500, 500], [-500, -500], [-1000, 1000], [-1000, -1000]], float)
     ref = np.column_stack([34500.0 + slots[:, 0], slots[:, 1], np.full(5, ALT_M)])
     vel = np.tile([SPEED_M_S, 0.0, 0.0], (5, 1))
     cmd = Apf(cfg).commands(ref, vel, static_from_specs(scenario.static_obstacles),
-                            side_hint=np.sign(slots[:, 1]), ref_course_rad=0.0)
+                            side_hint=np.sign(slots[:, 1]), ref_course_rad=0.0, mode="lookahead")
     lat = cmd.lateral_m
     # F4 pushed well sideways (the full paper run passes obstacle 2 ~46 m outside its threat
     # surface), everyone else untouched

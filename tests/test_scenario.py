@@ -62,7 +62,7 @@ def test_paper_wedge_is_spec_section_2():
     assert s.route.speed_m_s == 200
     assert s.min_separation_m == 100
     assert s.world.adsb_range_m == 20000 and s.world.turbulence == "none"
-    assert (s.guidance.controller, s.guidance.apf_mode) == ("affc", "lookahead")
+    assert (s.guidance.controller, s.guidance.apf_mode) == ("affc", "predictive")
     assert s.links is None
 
 

@@ -35,4 +35,4 @@ route:
   target_radius_m: 1000
   time_limit_s: 260
 
-guidance: {controller: affc, apf_mode: lookahead}
+guidance: {controller: affc, apf_mode: predictive}

@@ -41,4 +41,4 @@ route:
 
 world: {turbulence: light}
 
-guidance: {controller: affc, apf_mode: lookahead}
+guidance: {controller: affc, apf_mode: predictive}

@@ -37,4 +37,4 @@ route:
 
 world: {wind_north_m_s: 6, wind_east_m_s: 8}
 
-guidance: {controller: affc, apf_mode: lookahead}
+guidance: {controller: affc, apf_mode: predictive}

@@ -55,4 +55,4 @@ route:
   target_radius_m: 1000
   time_limit_s: 300
 
-guidance: {controller: affc, apf_mode: lookahead}
+guidance: {controller: affc, apf_mode: predictive}

@@ -57,6 +57,6 @@ world:
   turbulence: none
   adsb_range_m: 20000       # ADS-B receiver range of every aircraft
 
-guidance: {controller: affc, apf_mode: lookahead}
+guidance: {controller: affc, apf_mode: predictive}
 links: null                 # no link impairment profile
 min_separation_m: 100       # every pair of aircraft keeps >= 100 m for the whole run

@@ -37,4 +37,4 @@ static_obstacles:
   # slot (dy +500 m), so follower 3 has to avoid it while the leader passes 500 m clear.
   - {x_m: 15000, y_m: 700, height_m: 4000, threat_radius_m: 200, safe_distance_m: 30}
 
-guidance: {controller: affc, apf_mode: lookahead}
+guidance: {controller: affc, apf_mode: predictive}

@@ -45,4 +45,4 @@ world:
   turbulence: none
   adsb_range_m: 20000
 
-guidance: {controller: affc, apf_mode: lookahead}   # no obstacles here; tools.tune flies with --apf off
+guidance: {controller: affc, apf_mode: predictive}   # no obstacles here; tools.tune flies with --apf off
