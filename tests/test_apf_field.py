@@ -187,3 +187,31 @@ def test_station_outputs_ddh_and_leader_altitude_bias(cfg):
                                                           np.array([0.0])), {}, 0.0, 0.0)
     assert b.ddh_m[0] > 60.0 and abs(b.ddy_m[0]) < 1.0
     assert b.leader_h_m == pytest.approx(0.0, abs=1.0)
+
+
+def test_leader_shift_is_of_its_route_line(cfg):
+    """The leader's reference is its route line: flying off it by e (cross_track_m), it gets
+    the same displacement of the line, so the cross-track law settles on the displaced line
+    (the station's inverse of that law turns the same shift into the same course bias)."""
+    from types import SimpleNamespace
+
+    from gcs.avoidance import StationAvoidance
+    from mission.scenario import StaticObstacle
+
+    tall = StaticObstacle(x_m=6000.0, y_m=0.0, height_m=ALT_M + 1000.0, threat_radius_m=200.0)
+    wp = SimpleNamespace(x_m=70000.0, y_m=0.0, h_m=ALT_M, acceptance_radius_m=1000.0)
+    knowledge = SimpleNamespace(static_obstacles=[tall], route=[wp])
+
+    def leader_at(y):
+        return SimpleNamespace(sysid=1, x_m=0.0, y_m=y, h_m=ALT_M, vn_m_s=V_M_S, ve_m_s=0.0,
+                               vd_m_s=0.0, mu_rad=0.0, speed_m_s=V_M_S, chi_rad=0.0)
+
+    courses = []
+    for e in (0.0, -150.0):
+        av = StationAvoidance(Apf(cfg), knowledge, "predictive")
+        lead = leader_at(e)
+        b = av.update(lead, {1: lead}, [], (np.zeros(0), np.zeros(0), np.zeros(0)), {}, 0.0,
+                      0.0, e, ALT_M)
+        courses.append(b.leader_course_rad)
+    assert courses[0] == pytest.approx(courses[1], abs=1e-3)
+    assert courses[0] != 0.0
