@@ -74,6 +74,11 @@ class FakeHost:
     def receive(self):
         out = [(frame, ("127.0.0.1", 14550)) for frame in self.inbox]
         self.inbox.clear()
+        for start, seconds, who in list(self.stalls):
+            if start <= self.now_s and who == "handling":  # paused while handling them
+                self.stalls.remove((start, seconds, who))
+                self.now_s += seconds
+                self.next_setpoint_s = max(self.next_setpoint_s, self.now_s)
         return out
 
     def add_peer(self, addr) -> None:
@@ -122,6 +127,13 @@ def test_whole_host_stall_slips_the_clock_without_failsafe(speedup):
                                                 abs=2 * host.vehicle.plant.dt_s)
     debug = [m for m in host.client.of_type("STATUSTEXT") if "Host stall" in m.text]
     assert len(debug) == 1 and debug[0].severity == 7  # MAV_SEVERITY_DEBUG
+
+
+def test_a_stall_while_handling_datagrams_is_slipped_too():
+    host = FakeHost(stalls=[(102.0, 3.0, "handling")])
+    stats = host.run(6.0)
+    assert _failsafes(host.vehicle) == []
+    assert stats.slips == 1 and stats.slipped_wall_s == pytest.approx(3.0, abs=0.02)
 
 
 def test_small_lateness_is_caught_up_not_slipped():

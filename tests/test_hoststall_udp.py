@@ -82,14 +82,19 @@ def _fly_with_a_stop(tmp_path, stop_gcs_only: bool) -> tuple[Path, str, dict[int
             if not stopped and line.startswith("gcs: t=") and \
                     float(line.split("=", 1)[1].split()[0]) >= STOP_AT_S:
                 kids = _children(proc.pid)
-                targets = [p for p in kids if _is_gcs(p)] if stop_gcs_only else [proc.pid, *kids]
-                assert len(targets) == (1 if stop_gcs_only else 5), (kids, targets)
+                gcs = [p for p in kids if _is_gcs(p)]
+                # a host resumes every process at once; signalled one by one, the vehicles stop
+                # first and resume last, so that this (possibly descheduled) test process cannot
+                # leave them running without their GCS
+                targets = gcs if stop_gcs_only else [*(p for p in kids if p not in gcs), *gcs,
+                                                     proc.pid]
+                assert len(gcs) == 1 and len(targets) == (1 if stop_gcs_only else 5), kids
                 for p in targets:
                     os.kill(p, signal.SIGSTOP)
                 time.sleep(STOP_WALL_S)  # the stall itself: wall time is what is under test
                 if stop_gcs_only:
                     during = _stats(out)
-                for p in targets:
+                for p in reversed(targets):
                     os.kill(p, signal.SIGCONT)
                 stopped = True
         proc.wait(timeout=60)

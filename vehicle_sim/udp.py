@@ -181,9 +181,22 @@ def run_realtime(vehicle, transport: UdpTransport, speedup: float,
     stalls = StallDetector(stall_bound_s(
         STALL_FRACTION_OF_FS * vehicle.settings.failsafe.short_timeout_s, speedup))
     step_cost_s = 0.0  # wall time one plant step takes (running mean), part of the expected wake
+    handling_s = 0.0  # wall time from the wake-up to the next pass (running mean)
     next_tick = wall0 + 1.0
+
+    def slip_over_stall(now_s: float) -> None:
+        gap_s = stalls.check(now_s)
+        if gap_s > 0.0:
+            origin["wall_s"] += gap_s
+            stats.slips += 1
+            stats.slipped_wall_s += gap_s
+            stats.slipped_sim_s += gap_s * speedup
+            vehicle.statustext(MAV_SEVERITY_DEBUG, f"Host stall {gap_s:.2f}s: clock slipped "
+                                                   f"{gap_s * speedup:.2f}s")
+
     while not should_stop():
         now = clock()
+        slip_over_stall(now)  # stalled while handling what arrived (or writing the stats)
         target = sim0 + (now - origin["wall_s"]) * speedup
         if duration_s is not None and vehicle.t_s - sim0 >= duration_s:
             break
@@ -205,14 +218,9 @@ def run_realtime(vehicle, transport: UdpTransport, speedup: float,
         readable = wait(transport.sock, timeout)
         # a stall is slipped before anything that arrived meanwhile is handled: a TIMESYNC
         # answered on the unslipped clock would tell the GCS the stall's length as an offset
-        gap_s = stalls.check(clock())
-        if gap_s > 0.0:
-            origin["wall_s"] += gap_s
-            stats.slips += 1
-            stats.slipped_wall_s += gap_s
-            stats.slipped_sim_s += gap_s * speedup
-            vehicle.statustext(MAV_SEVERITY_DEBUG, f"Host stall {gap_s:.2f}s: clock slipped "
-                                                   f"{gap_s * speedup:.2f}s")
+        woke = clock()
+        slip_over_stall(woke)
+        stalls.expect(woke + handling_s)
         if readable:
             for data, addr in transport.receive():
                 stats.datagrams_in += 1
@@ -223,6 +231,9 @@ def run_realtime(vehicle, transport: UdpTransport, speedup: float,
             next_tick = now + 1.0
             stats.wall_s, stats.sim_s = now - wall0, vehicle.t_s - sim0
             on_tick(stats)
+        handled_s = clock() - woke
+        if handled_s <= stalls.bound_s:  # a stall while handling is not the handling's cost
+            handling_s += 0.05 * (handled_s - handling_s)
     stats.wall_s = clock() - wall0
     stats.sim_s = vehicle.t_s - sim0
     stats.datagrams_out = transport.sent
