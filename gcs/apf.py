@@ -16,47 +16,20 @@ Three modes, selected by ``config/apf.yaml`` ``mode`` (or per call):
     with rho the distance to the threat surface (:mod:`gcs.obstacles`, 3-D), rho_g the 3-D distance
     to the goal and the exact analytic gradient with respect to the aircraft position (x, y, h).
     ``L`` is ``exponent_distance``: ``metres`` (L = 1 m, the paper's literal text: e^-40 at 100 m,
-    SPEC fact (a)) or ``d0`` (L = d0, default). rho is floored at ``min_rho_m``; below the floor
+    docs/avoidance.md) or ``d0`` (L = d0, default). rho is floored at ``min_rho_m``; below the floor
     the force is held at its value at the floor (no longer a gradient: the aircraft is inside).
     The force is a direction of travel: its deflection ``dchi`` from the pure attraction direction
     is the command, mapped to a lateral displacement ``L_c tan(dchi)`` (see below). This mode is
-    kept to show SPEC fact (b): a 200 m influence radius at 200 m/s leaves about a second.
+    kept to show that a 200 m influence radius at 200 m/s leaves about a second
+    (docs/avoidance.md, "Gains from the aircraft").
 
 ``lookahead``
-    For every aircraft and every obstacle (KD-tree pairs, :func:`gcs.obstacles.pairs_within`) the
-    straight-line predicted path of the aircraft (``path_pos_m`` + ``path_vel_m_s`` t, defaulting
-    to its current position and velocity) is compared with the obstacle's predicted position over
-    t in [-hold_after_s, horizon_s] (velocity-aware: relative motion). The exact horizontal closest
-    approach (time ``t*``, miss vector ``b``) and the field's distance ``rho`` sampled along the path
-    (3-D, so passing above a top counts) give, per pair:
+    A geometric closest-approach shift to a clearance target, Eq. 23 ranking the threats:
+    :mod:`gcs.apf_lookahead`.
 
-    - the threat: the pair acts if min rho < d0; its rank is the Eq. 23 field shape
-      ``(1/rho - 1/d0)^2 exp(-zeta rho / d0)`` at that minimum times the time weight below; per
-      aircraft the most threatening obstacle and the most threatening other aircraft act;
-    - the side: ``m = b . p`` is the signed lateral miss (``p`` the unit normal to the relative
-      velocity). If ``|m| >= on_axis_band_m`` the aircraft passes on the side it is already on
-      (the radial push). Inside the band -- the head-on trap, where a radial field only pushes
-      backwards -- the push is made *tangential* on a preferred side: other aircraft: both to
-      their right (``aircraft.head_on_side``, rules of the air); a moving obstacle crossing faster
-      than ``behind_speed_m_s``: behind it (against its lateral velocity); otherwise the side
-      ``side_hint`` gives, which the GCS sets to the side of the leader's track the aircraft's slot
-      is on (sign of the slot's dy: away from the formation centre), else ``default_side``;
-    - the magnitude: the shift of the predicted path that puts the closest approach at
-      ``clearance_*_m`` from the threat surface: ``dm = s (R + clearance) - m``, shared between a
-      lateral shift ``d_lat`` and an along-track shift ``d_al`` by least squares
-      (``g d_lat + a d_al = dm``, g and a the effectiveness of each, cost d_lat^2 + d_al^2 / w,
-      w = ``along_track_weight``), times the time weight: 0 at ``horizon_s`` to go, 1 from
-      ``full_weight_s``, back to 0 ``hold_after_s`` after the closest approach.
-
-    The aircraft's own predicted path is the *reference* path the GCS passes (slot reference moving
-    with the leader for followers, route line for the leader), so the command -- a displacement of
-    that reference -- does not chase the aircraft's own avoidance manoeuvre (evaluated from the
-    actual state, the miss would grow as the aircraft turns away and the command would shrink).
-    Other aircraft are obstacles at their *actual* positions and velocities.
-
-Output (:class:`AvoidanceCommand`), one representation for both modes: a displacement of the
+Output (:class:`AvoidanceCommand`), one representation for all modes: a displacement of the
 aircraft's reference in its horizontal track frame (``lateral_m`` right-positive, ``along_m``
-forward) plus ``speed_bias_m_s``. :func:`slot_reference` turns it into a modified slot reference for
+forward; ``up_m`` in predictive mode) plus ``speed_bias_m_s``. :func:`slot_reference` turns it into a modified slot reference for
 a follower, :func:`leader_course` into a modified course (and speed) for the leader.
 """
 
@@ -69,11 +42,11 @@ from typing import Literal
 
 import numpy as np
 
-from gcs.arrayops import clip
-from gcs.obstacles import (KIND_AIRCRAFT, KIND_MOVING, ObstacleSet, aircraft_obstacles,
-                           angle_from, candidate_pairs, closest_approach, moving_obstacles,
-                           pairs_within, static_obstacles, surface_distance, track_axes)
 from gcs.apf_field import FieldConfig, Reach, solve_field
+from gcs.apf_lookahead import drop_self, nan_as, side_sign, threats
+from gcs.arrayops import clip
+from gcs.obstacles import (ObstacleSet, aircraft_obstacles, angle_from, moving_obstacles,
+                           pairs_within, static_obstacles, surface_distance, track_axes)
 from mission.configio import config_path, load_yaml, rng
 
 _POS = rng(0.0, None, lo_open=True)
@@ -206,10 +179,6 @@ def _exp_length(cfg: ApfConfig, d0: np.ndarray) -> np.ndarray:
     return d0 if cfg.exponent_distance == "d0" else np.ones_like(d0)
 
 
-def _drop_self(kind_j: np.ndarray, ident_j: np.ndarray, i: np.ndarray) -> np.ndarray:
-    return ~((kind_j == KIND_AIRCRAFT) & (ident_j == i))
-
-
 # --------------------------------------------------------------------------- paper mode (Eq. 23)
 
 def paper_field(cfg: ApfConfig, pos_m, goal_m, obstacles: ObstacleSet) -> PaperField:
@@ -232,7 +201,7 @@ def paper_field(cfg: ApfConfig, pos_m, goal_m, obstacles: ObstacleSet) -> PaperF
     if len(obs) and n_pts:
         d0_all = cfg.d0_by_kind()[obs.kind]
         i, j = pairs_within(p[:, :2], obs.xy_m, float(np.max(obs.radius_m + d0_all)))
-        keep = _drop_self(obs.kind[j], obs.ident[j], i)
+        keep = drop_self(obs.kind[j], obs.ident[j], i)
         i, j = i[keep], j[keep]
         rho, (gx, gy, gh) = surface_distance(p[i, 0], p[i, 1], p[i, 2], obs.x_m[j], obs.y_m[j],
                                              obs.radius_m[j], obs.bottom_m[j], obs.top_m[j],
@@ -287,112 +256,6 @@ def paper_commands(cfg: ApfConfig, pos_m, obstacles: ObstacleSet, goal_m, *,
 
 # --------------------------------------------------------------------------- look-ahead mode
 
-@dataclass(frozen=True, eq=False)
-class _Best:
-    """Per aircraft: command of its most threatening pair (zeros / NaN where none)."""
-
-    lateral_m: np.ndarray
-    along_m: np.ndarray
-    t_star_s: np.ndarray
-    rho_m: np.ndarray
-    kind: np.ndarray
-    ident: np.ndarray
-
-
-def _nan_as(x: np.ndarray, value: float) -> np.ndarray:
-    """``x`` with NaN replaced by ``value`` (np.nan_to_num for finite-or-NaN input, without its
-    Python-level overhead)."""
-    return np.where(np.isnan(x), value, x)
-
-
-def _side_sign(side: str) -> float:
-    return 1.0 if side == "right" else -1.0
-
-
-def _threats(cfg: ApfConfig, path_pos: np.ndarray, path_vel: np.ndarray, t_hat: np.ndarray,
-             n_hat: np.ndarray, side_n: np.ndarray, obs: ObstacleSet, same: bool) -> _Best:
-    """Look-ahead evaluation of N predicted paths against ``obs`` (module doc); best pair each."""
-    la = cfg.lookahead
-    n_ac = path_pos.shape[0]
-    best = _Best(np.zeros(n_ac), np.zeros(n_ac), np.full(n_ac, np.nan), np.full(n_ac, np.nan),
-                 np.full(n_ac, -1, dtype=np.int8), np.full(n_ac, -1, dtype=np.int64))
-    if n_ac == 0 or len(obs) == 0:
-        return best
-    t_lo, t_hi = -la.hold_after_s, la.horizon_s
-    d0_all = cfg.d0_by_kind()[obs.kind]
-    ext = obs.radius_m + d0_all
-    ovel = obs.vxy_m_s
-    i, j = candidate_pairs(path_pos[:, :2], path_vel[:, :2], obs, ext, t_lo, t_hi, same=same)
-    if not same:
-        keep = _drop_self(obs.kind[j], obs.ident[j], i)
-        i, j = i[keep], j[keep]
-    if i.size == 0:
-        return best
-    t_star, b, p_hat = closest_approach(path_pos[i, :2] - obs.xy_m[j], path_vel[i, :2] - ovel[j],
-                                        t_lo, t_hi, n_hat[i])
-    bn = np.hypot(b[:, 0], b[:, 1])
-    m = np.einsum("ij,ij->i", b, p_hat)
-    # |b| is the minimum horizontal distance over the window, a lower bound of the 3-D rho: pairs
-    # that stay beyond d0 horizontally cannot threaten (this prunes before the sampling)
-    d0 = d0_all[j]
-    near = bn - obs.radius_m[j] < d0
-    if not near.any():
-        return best
-    i, j, t_star, b, p_hat, m, d0 = (x[near] for x in (i, j, t_star, b, p_hat, m, d0))
-    # the field's distance sampled along the predicted paths (3-D), plus t*
-    grid = np.broadcast_to(np.linspace(t_lo, t_hi, la.samples), (i.size, la.samples))
-    times = np.concatenate([grid, t_star[:, None]], axis=1)
-    obs_vh = obs.vh_m_s[j, None] * times
-    rho = surface_distance(path_pos[i, 0, None] + path_vel[i, 0, None] * times,
-                           path_pos[i, 1, None] + path_vel[i, 1, None] * times,
-                           path_pos[i, 2, None] + path_vel[i, 2, None] * times,
-                           obs.x_m[j, None] + ovel[j, 0, None] * times,
-                           obs.y_m[j, None] + ovel[j, 1, None] * times,
-                           obs.radius_m[j, None], obs.bottom_m[j, None] + obs_vh,
-                           obs.top_m[j, None] + obs_vh)
-    rho_min = rho.min(axis=1)
-    kind = obs.kind[j]
-    # side: natural (already on that side) outside the band, preferred inside it
-    g = np.einsum("ij,ij->i", n_hat[i], p_hat)
-    a = np.einsum("ij,ij->i", t_hat[i], p_hat)
-    w_lat = np.einsum("ij,ij->i", n_hat[i], ovel[j])
-    pref_n = side_n[i].copy()
-    behind = (kind == KIND_MOVING) & (np.abs(w_lat) >= la.behind_speed_m_s)
-    pref_n = np.where(behind, -np.sign(w_lat), pref_n)
-    pref_n = np.where(kind == KIND_AIRCRAFT, _side_sign(cfg.aircraft.head_on_side), pref_n)
-    pref_p = pref_n * np.where(np.abs(g) > 1e-6, np.sign(g), 1.0)
-    natural = np.sign(m)
-    s = np.where((np.abs(m) < la.on_axis_band_m) | (natural == 0), pref_p, natural)
-    target = obs.radius_m[j] + cfg.clearance_by_kind()[kind]
-    dm = np.where(s * m < target, s * target - m, 0.0)
-    wa = la.along_track_weight
-    den = np.maximum(g * g + wa * a * a, 1e-2)
-    d_lat = g * dm / den
-    d_al = wa * a * dm / den
-    # time weight: ramp in over [horizon, full_weight], out over hold_after after closest approach
-    w_in = np.clip((t_hi - t_star) / (t_hi - la.full_weight_s), 0.0, 1.0)
-    w_out = np.clip(1.0 + t_star / la.hold_after_s, 0.0, 1.0)
-    w = w_in * w_out * (rho_min < d0)
-    rr = np.maximum(rho_min, cfg.min_rho_m)
-    shape = (1.0 / rr - 1.0 / d0) ** 2 * np.exp(-cfg.gains.zeta * rr / d0)
-    score = shape * w
-    act = score > 0
-    if not act.any():
-        return best
-    idx = np.flatnonzero(act)
-    order = idx[np.lexsort((score[idx], i[idx]))]      # by aircraft, then score ascending
-    last = np.r_[i[order][1:] != i[order][:-1], True]
-    sel = order[last]
-    ac = i[sel]
-    best.lateral_m[ac] = d_lat[sel] * w[sel]
-    best.along_m[ac] = d_al[sel] * w[sel]
-    best.t_star_s[ac] = t_star[sel]
-    best.rho_m[ac] = rho_min[sel]
-    best.kind[ac] = kind[sel]
-    best.ident[ac] = obs.ident[j[sel]]
-    return best
-
-
 def lookahead_commands(cfg: ApfConfig, pos_m, vel_m_s, obstacles: ObstacleSet, *,
                        path_pos_m=None, path_vel_m_s=None, ref_course_rad=None, side_hint=None,
                        include_aircraft: bool = True) -> AvoidanceCommand:
@@ -418,18 +281,18 @@ def lookahead_commands(cfg: ApfConfig, pos_m, vel_m_s, obstacles: ObstacleSet, *
     la, lim = cfg.lookahead, cfg.limits
     hint = (np.zeros(n_ac) if side_hint is None
             else np.broadcast_to(np.sign(np.asarray(side_hint, dtype=float)), (n_ac,)))
-    side_n = np.where(hint == 0, _side_sign(la.default_side), hint)
-    obs_best = _threats(cfg, path_pos, path_vel, t_hat, n_hat, side_n, obstacles, same=False)
+    side_n = np.where(hint == 0, side_sign(la.default_side), hint)
+    obs_best = threats(cfg, path_pos, path_vel, t_hat, n_hat, side_n, obstacles, same=False)
     lateral, along = obs_best.lateral_m.copy(), obs_best.along_m.copy()
     tgo_min = la.min_time_to_go_s
-    speed = obs_best.along_m / np.maximum(_nan_as(obs_best.t_star_s, tgo_min), tgo_min)
+    speed = obs_best.along_m / np.maximum(nan_as(obs_best.t_star_s, tgo_min), tgo_min)
     if include_aircraft and n_ac > 1:
         ac_obs = aircraft_obstacles(pos, vel, cfg.aircraft.min_separation_m, ident=np.arange(n_ac))
-        ac_best = _threats(cfg, path_pos, path_vel, t_hat, n_hat, side_n, ac_obs,
+        ac_best = threats(cfg, path_pos, path_vel, t_hat, n_hat, side_n, ac_obs,
                            same=path_pos_m is None and path_vel_m_s is None)
         lateral += ac_best.lateral_m
         along += ac_best.along_m
-        speed += ac_best.along_m / np.maximum(_nan_as(ac_best.t_star_s, tgo_min), tgo_min)
+        speed += ac_best.along_m / np.maximum(nan_as(ac_best.t_star_s, tgo_min), tgo_min)
     return AvoidanceCommand(clip(lateral, -lim.max_lateral_m, lim.max_lateral_m),
                             clip(along, -lim.max_along_m, lim.max_along_m),
                             clip(speed, -lim.max_speed_bias_m_s, lim.max_speed_bias_m_s),
@@ -455,13 +318,13 @@ def predictive_commands(cfg: ApfConfig, reach: Reach, pos_m, vel_m_s, obstacles:
            else np.broadcast_to(np.asarray(ref_course_rad, dtype=float), (n_ac,)))
     hint = (np.zeros(n_ac) if side_hint is None
             else np.broadcast_to(np.sign(np.asarray(side_hint, dtype=float)), (n_ac,)))
-    side_n = np.where(hint == 0, _side_sign(cfg.lookahead.default_side), hint)
+    side_n = np.where(hint == 0, side_sign(cfg.lookahead.default_side), hint)
     lim = cfg.limits
     res = solve_field(cfg, cfg.predictive, reach, pos, vel, obstacles, path_pos_m=path_pos,
                       path_vel_m_s=path_vel, ref_course_rad=chi, goal_m=goal_m, side_n=side_n,
                       warm_m=warm_m, neighbour_shift_m=neighbour_shift_m,
                       max_m=np.array([lim.max_along_m, lim.max_lateral_m, np.inf]))
-    tgo = np.maximum(_nan_as(res.t_star_s, cfg.predictive.min_time_to_go_s),
+    tgo = np.maximum(nan_as(res.t_star_s, cfg.predictive.min_time_to_go_s),
                      cfg.predictive.min_time_to_go_s)
     speed = clip(res.shift_m[:, 0] / tgo, -lim.max_speed_bias_m_s, lim.max_speed_bias_m_s)
     return AvoidanceCommand(res.shift_m[:, 1].copy(), res.shift_m[:, 0].copy(), speed,
