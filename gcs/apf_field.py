@@ -29,7 +29,8 @@ does in proportion to the aircraft's capability in each axis.
 
 The gradient of (1) is exact (the argmax sample's, a.e.; tests compare with finite differences).
 E is minimised by preconditioned gradient descent with backtracking (step ``L^2 / K_att`` times
-the gradient: one step solves the attraction alone; until no row's step moves it by more than
+the gradient: one step solves the attraction alone; no step longer than half the smallest d0,
+so that no step jumps over a threat; until no row's step moves it by more than
 ``tolerance_m``) from several starts:
 
 - the previous tick's shift (hysteresis: a side once chosen is kept),
@@ -260,10 +261,16 @@ def _descend(cfg, fc, pr, t_hat, n_hat, d, r: Reach, box_lo, box_hi):
     """Projected, preconditioned gradient descent with per-row backtracking from shifts ``d``."""
     n = d.shape[0]
     precond = r.lengths_m ** 2 / max(cfg.gains.k_att, 1e-9)
+    # no step longer than half the smallest influence radius: a step must not jump over a
+    # threat (another aircraft is a point: one long step could cross it to the far side)
+    max_step = 0.5 * float(np.min(cfg.d0_by_kind()))
     step = np.ones(n)
     e, g = field_energy(cfg, fc, pr, t_hat, n_hat, d, r, n)
     for _ in range(fc.iterations):
-        trial = np.clip(d - step[:, None] * precond * g, box_lo, box_hi)
+        delta = step[:, None] * precond * g
+        norm = np.linalg.norm(delta, axis=1)
+        delta *= np.minimum(1.0, max_step / np.maximum(norm, 1e-12))[:, None]
+        trial = np.clip(d - delta, box_lo, box_hi)
         moved = np.abs(trial - d).max(axis=1)
         if moved.max() < fc.tolerance_m:
             break  # every row has converged (or is pinned to the box)
