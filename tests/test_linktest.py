@@ -5,6 +5,7 @@ import itertools
 import math
 
 import pytest
+import yaml
 
 from gcs.controllers import make_controller
 from tools.impairment import DirectionProfile, LinkProfile, LinkProfiles
@@ -19,9 +20,15 @@ PAPER = "config/missions/paper_wedge.yaml"
 @pytest.fixture(scope="module")
 def subset(tmp_path_factory):
     out = tmp_path_factory.mktemp("linktest")
+    # the look-ahead avoidance: the predictive field starts avoiding obstacles 1 and 2 inside
+    # the e_ss window these bounds are about (docs/turns.md, "Results")
+    data = yaml.safe_load(open(PAPER))
+    data["guidance"]["apf_mode"] = "lookahead"
+    paper = out / "paper_wedge.yaml"
+    paper.write_text(yaml.safe_dump(data))
     matrix = Matrix(latency_s=(0.0,), combined=(Combined(latency_s=0.1, loss=0.05),
                                                  Combined(latency_s=0.5, loss=0.2)))
-    rows = run_matrix(PAPER, matrix, out, "affc", seed=0, show_progress=False, jobs=2)
+    rows = run_matrix(str(paper), matrix, out, "affc", seed=0, show_progress=False, jobs=2)
     return out, {r["case"]: r for r in rows}
 
 

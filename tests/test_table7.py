@@ -1,7 +1,9 @@
 """Table 7's flight on the paper scenario (lockstep, seed 0, `formation compare --duration 155`)
 for PID, FC and AFFC: every Follower 2 (sysid 3) response metric is measured and the formation
 stays safe. Which controller wins is a finding reported with its figures (docs/tuning.md,
-README), not something a test asserts."""
+README), not something a test asserts. Flown with the look-ahead avoidance: the predictive
+field starts avoiding obstacles 1 and 2 inside the paper's e_ss window (docs/turns.md,
+"Results"), which would measure the avoidance, not the formation change."""
 
 import pytest
 
@@ -13,7 +15,8 @@ METRICS = ("rise_time_s", "settling_time_s", "overshoot_pct", "steady_state_erro
 
 @pytest.fixture(scope="module")
 def table7():
-    return {kind: simulate(PAPER, kind, seed=0, duration_s=155.0) for kind in ("pid", "fc", "affc")}
+    return {kind: simulate(PAPER, kind, apf="lookahead", seed=0, duration_s=155.0)
+            for kind in ("pid", "fc", "affc")}
 
 
 @pytest.mark.parametrize("kind", ["pid", "fc", "affc"])
