@@ -529,9 +529,10 @@ def test_stored_lists_change_only_on_complete_valid_uploads(sequence):
                                                      0, 0, 0, 0, math.nan, 121.5, 100.0,
                                                      mission_type)
             elif i == at and corrupt == "nan_alt":
-                msg.z = math.nan
-                if it.command not in Z_REQUIRED_COMMANDS:
-                    corrupt = "none"  # NaN z means "unset" there (e.g. a formation change)
+                if it.command in Z_REQUIRED_COMMANDS:
+                    msg.z = math.nan
+                else:  # NaN z means "unset" there (e.g. a formation change): not a corruption
+                    corrupt = "none"
             elif i == at and corrupt == "seq_skip":
                 msg.seq = i + 1
             link.inject(msg)
