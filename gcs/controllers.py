@@ -124,11 +124,12 @@ class FCConfig:
     pid_config: str = "pid.yaml"
     gain_table: str = "../fuzzy/table1_pid_gains.yaml"
     channels: FuzzyChannels
-    # Table 1 is antisymmetric in sign (row NL raises Kp where row PL lowers it), so applied
-    # to e = desired - current literally it speeds up negative steps and slows positive ones.
-    # "magnitude" evaluates it at (-|e*|, -sign(e) ec*): the same schedule for a step either
-    # way (error magnitude, and whether it is shrinking or growing); "signed" is the literal use.
-    error_sign: Literal["magnitude", "signed"] = "magnitude"
+    # "signed" (default) is Table 1 as the paper writes it: e* and ec* of e = desired - current
+    # and its rate. Table 1 is antisymmetric in sign (row NL raises Kp where row PL lowers it),
+    # so it schedules a positive step differently from a negative one. "magnitude" evaluates
+    # it at (-|e*|, -sign(e) ec*): the same schedule for a step either way (the error's size,
+    # and whether it is shrinking or growing). docs/tuning.md gives results of both.
+    error_sign: Literal["magnitude", "signed"] = "signed"
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -138,7 +139,13 @@ class AFFCConfig:
     description: str = ""
     fc_config: str = "fc.yaml"
     factor_table: str = "../fuzzy/table2_factor.yaml"
-    adapt_k_u: bool = True      # divide k_u by the factor (SPEC); False: adapt k_e, k_ec only
+    adapt_k_u: bool = True      # divide k_u by the factor; False: adapt k_e, k_ec only
+    # Table 2's output range (the adaptive layer the AFFC's tuning may move): the output
+    # memberships placed at center + spread (p - 1) for the table's own peaks p, so the factor
+    # is f = center + spread (f_table - 1) (the centroid moves with an affine map of its
+    # universe). 1, 1: Table 2 as written. Dimensionless.
+    factor_center: float = field(default=1.0, metadata=rng(0.0, None, lo_open=True))
+    factor_spread: float = field(default=1.0, metadata=rng(0.0, None))
 
 
 def _resolve(base_file: Path, ref: str) -> Path:
@@ -317,13 +324,21 @@ class AFFCController(FCController):
         super().__init__(n_followers, pid, fc, gain_table)
         if factor_table.n_outputs != 1:
             raise ValueError("the factor table must have one output")
+        lowest = affc.factor_center + affc.factor_spread * (min(factor_table.output_ranges[0])
+                                                           - 1.0)
+        if lowest <= 0.0:
+            raise ValueError(f"factor_center {affc.factor_center} and factor_spread "
+                             f"{affc.factor_spread} put Table 2's lowest output at {lowest:.3g}: "
+                             "it must stay > 0")
         self.affc_config = affc
         self.factor_table = factor_table
         self.last_factor = np.ones((self.n_followers, len(CHANNELS)))
 
     def factor(self, e: np.ndarray, ec: np.ndarray) -> np.ndarray:
-        """Table 2 factor (n, 7) from the nominally quantised (e, ec)."""
-        return self.factor_table.evaluate(self.k_e0 * e, self.k_ec0 * ec)[..., 0]
+        """Table 2 factor (n, 7) from the nominally quantised (e, ec), in the configured range."""
+        f = self.factor_table.evaluate(self.k_e0 * e, self.k_ec0 * ec)[..., 0]
+        c, s = self.affc_config.factor_center, self.affc_config.factor_spread
+        return f if (c, s) == (1.0, 1.0) else c + s * (f - 1.0)
 
     def scales(self, e, ec):
         f = self.factor(e, ec)

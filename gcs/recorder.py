@@ -5,6 +5,12 @@ Arrays (n_t rows; aircraft columns in ``sysids`` order, followers in ``follower_
 ``alpha``, ``mu`` rad; ``e_x``, ``e_y``, ``e_z`` m (slot error, desired - current, leader
 track frame); ``r_x``, ``r_y``, ``r_z`` m (follower position relative to the leader, track
 frame); ``cmd_alpha``, ``cmd_mu`` rad and ``cmd_thrust`` 0..1 per aircraft; ``formation`` id.
+
+Where the recorder is given a ``truth`` source (the lockstep sim: the JSBSim plants' own state),
+each row also holds the truth at the same tick: ``truth_x``, ``truth_y``, ``truth_h`` m per
+aircraft (local frame) and ``truth_r_x``, ``truth_r_y``, ``truth_r_z`` m per follower (relative
+to the true leader, in the true leader's track frame). :func:`truth_series` turns such a series
+into one metrics can read as if the GCS had seen the truth (docs/tuning.md, "Truth and estimate").
 """
 
 from __future__ import annotations
@@ -12,11 +18,13 @@ from __future__ import annotations
 import os
 import tempfile
 from pathlib import Path
+from typing import Callable
 
 import numpy as np
 
 from mission.formation import relative_in_track_frame_1
 
+TRUTH_FIELDS = ("truth_x", "truth_y", "truth_h", "truth_r_x", "truth_r_y", "truth_r_z")
 _AC_FIELDS = ("x", "y", "h", "V", "roll", "pitch", "yaw", "gamma", "chi", "alpha", "mu")
 _ATTRS = ("x_m", "y_m", "h_m", "speed_m_s", "roll_rad", "pitch_rad", "yaw_rad", "gamma_rad",
           "chi_rad", "alpha_rad", "mu_rad")
@@ -24,7 +32,8 @@ _ATTRS = ("x_m", "y_m", "h_m", "speed_m_s", "roll_rad", "pitch_rad", "yaw_rad", 
 
 class Recorder:
     def __init__(self, sysids: tuple[int, ...], leader_sysid: int, every_n_ticks: int = 1,
-                 stale_s: float = 3.0):
+                 stale_s: float = 3.0, truth: Callable[[], dict] | None = None):
+        """``truth()``: sysid -> (x_m, y_m, h_m, chi_rad) of the true state now, or None."""
         self.sysids = tuple(sysids)
         self.leader = leader_sysid
         self.every = every_n_ticks
@@ -34,6 +43,16 @@ class Recorder:
                                                        "cmd_mu", "cmd_thrust")}
         self.follower_ids: tuple[int, ...] = ()
         self.stale_s = stale_s  # states predicted further than this are not data: NaN
+        self.truth = None
+        if truth is not None:
+            self.attach_truth(truth)
+
+    def attach_truth(self, truth: Callable[[], dict]) -> None:
+        """Record ``truth()`` (see ``__init__``) from the next row on; before the first row."""
+        if self.rows["t"]:
+            raise RuntimeError("attach the truth source before the first row")
+        self.truth = truth
+        self.rows.update({k: [] for k in TRUTH_FIELDS})
 
     def record(self, t: float, states: dict, errors: np.ndarray, follower_ids, commands: dict,
                formation_id: int) -> None:
@@ -65,8 +84,22 @@ class Recorder:
         r["r_x"].append(rel[:, 0])
         r["r_y"].append(rel[:, 1])
         r["r_z"].append(rel[:, 2])
+        if self.truth is not None:
+            self._record_truth(self.truth())
         for key, attr in (("cmd_alpha", "alpha_rad"), ("cmd_mu", "mu_rad"), ("cmd_thrust", "thrust")):
             r[key].append([getattr(commands[s], attr) if s in commands else nan for s in self.sysids])
+
+    def _record_truth(self, truth: dict) -> None:
+        nan = float("nan")
+        r = self.rows
+        for k, key in enumerate(("truth_x", "truth_y", "truth_h")):
+            r[key].append([truth[s][k] if s in truth else nan for s in self.sysids])
+        lead = truth.get(self.leader)
+        rel = [relative_in_track_frame_1(lead[0], lead[1], lead[2], lead[3], *truth[s][:3])
+               if lead is not None and s in truth else (nan, nan, nan) for s in self.follower_ids]
+        rel = np.asarray(rel, dtype=float).reshape(len(self.follower_ids), 3)
+        for k, key in enumerate(("truth_r_x", "truth_r_y", "truth_r_z")):
+            r[key].append(rel[:, k])
 
     def arrays(self) -> dict[str, np.ndarray]:
         out = {k: np.asarray(v, dtype=float) for k, v in self.rows.items()}
@@ -85,3 +118,18 @@ class Recorder:
         os.chmod(tmp, 0o644)
         os.replace(tmp, path)
         return path
+
+
+def truth_series(series: dict) -> dict | None:
+    """``series`` with positions and slot errors taken from its truth columns (None if it has
+    none): x, y, h and r_* become the truth's, e_* = e_* + r_* - truth_r_* (the GCS's desired
+    slot, measured from where the aircraft truly are). Everything else is the GCS's record."""
+    if "truth_x" not in series or len(series["truth_x"]) != len(series["t"]):
+        return None
+    out = dict(series)
+    for a in ("x", "y", "h"):
+        out[a] = series[f"truth_{a}"]
+    for a in ("x", "y", "z"):
+        out[f"r_{a}"] = series[f"truth_r_{a}"]
+        out[f"e_{a}"] = series[f"e_{a}"] + series[f"r_{a}"] - series[f"truth_r_{a}"]
+    return out

@@ -196,6 +196,9 @@ class RunSpec:
     timeout_s: float
     apf: str | None
     fingerprint: dict
+    # candidate controller configs (file name -> YAML text) flown instead of
+    # config/controllers/ (`formation tune`'s evaluations); empty: the project's
+    controller_files: tuple[tuple[str, str], ...] = ()
 
     def inputs(self) -> dict:
         """The row's input columns."""

@@ -131,6 +131,13 @@ def flatten_metrics(m: dict) -> dict:
     row["n_failsafe_events"] = len(fs)
     row["failsafe_events"] = json.dumps(fs)
     row["safe"] = not viol
+    truth = m.get("truth")
+    if truth:  # the same metrics from the plants' true states (lockstep runs)
+        flat = flatten_metrics(truth)
+        for k in ("sim_time_s", "sim_wall_time_s", "end_reason", "controller_flown",
+                  "n_failsafe_events", "failsafe_events"):
+            flat.pop(k, None)
+        row.update({f"truth.{k}": v for k, v in flat.items()})
     return row
 
 
@@ -167,7 +174,13 @@ def execute_run(spec: RunSpec) -> dict:
         with tempfile.TemporaryDirectory(prefix="campaign-") as tmp:
             scen = Path(tmp) / f"{spec.scenario_name}.yaml"
             scen.write_text(yaml.safe_dump(per_run_scenario(spec), sort_keys=False))
+            ctrl_path = None
+            if spec.controller_files:
+                for name, text in spec.controller_files:
+                    (Path(tmp) / name).write_text(text)
+                ctrl_path = Path(tmp) / f"{spec.params.controller}.yaml"
             metrics = simulate(str(scen), controller=spec.params.controller, apf=spec.apf,
+                               controller_path=ctrl_path,
                                seed=spec.params.seed, duration_s=spec.duration_s,
                                progress=watchdog, link_profile=link_profiles(spec),
                                settings=vehicle_settings(spec.params.effectiveness_scale,

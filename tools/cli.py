@@ -28,6 +28,7 @@ SUBCOMMAND_MODULES = (
     "tools.report",  # registers `report` and `compare` (tools.compare)
     "tools.campaign",  # registers `campaign` and `campaign-report` (tools.campaign_report)
     "tools.apf_compare",
+    "tools.tune",
 )
 
 

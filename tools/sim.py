@@ -80,6 +80,17 @@ class World:
             self.station.tick(self.t_s)
             self.gcs_wall_s += time.perf_counter() - w1
 
+    def truth(self) -> dict[int, tuple[float, float, float, float]]:
+        """sysid -> (x_m north, y_m east, h_m up, chi_rad track) of every plant's true state,
+        in the scenario's local frame (the recorder's truth source)."""
+        origin = self.scenario.origin
+        out = {}
+        for sysid, v in self.vehicles.items():
+            s = v.plant.state
+            x, y, h = origin.to_local(s.lat_deg, s.lon_deg, s.alt_m)
+            out[sysid] = (x, y, h, s.course_rad + origin.north_offset_rad(s.lat_deg, s.lon_deg))
+        return out
+
     def client(self, sysid: int) -> MissionClient:
         """A mission client on the GCS side of ``sysid``'s link, advancing the world to wait."""
         link = self.links[sysid]

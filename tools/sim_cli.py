@@ -11,8 +11,9 @@ import numpy as np
 from gcs.avoidance import make_avoidance
 from gcs.config import load_gcs_config
 from gcs.controllers import make_controller
-from gcs.recorder import Recorder
-from gcs.runner import RunResult, metrics_record, write_json_atomic
+from gcs.metrics import compute_metrics
+from gcs.recorder import Recorder, truth_series
+from gcs.runner import RunResult, _rounded, metrics_record, write_json_atomic
 from gcs.tlog import TlogWriter
 from mission.scenario import load_scenario
 
@@ -49,9 +50,10 @@ def add_parser(sub) -> argparse.ArgumentParser:
 
 
 def make_world(scenario_path: str, controller: str | None = None, apf: str | None = None,
-               seed: int = 0, link_profile=None, settings=None):
+               seed: int = 0, link_profile=None, settings=None, controller_path=None):
     """The lockstep world of a scenario, its GCS flying ``controller`` with the ``apf`` mode
-    (defaults: the scenario's), and the recorder its GCS feeds; arguments as :func:`simulate`."""
+    (defaults: the scenario's), and the recorder its GCS feeds (with the plants' truth);
+    arguments as :func:`simulate`."""
     scenario = load_scenario(scenario_path)
     kind = controller or scenario.guidance.controller
     mode = apf or scenario.guidance.apf_mode
@@ -60,16 +62,23 @@ def make_world(scenario_path: str, controller: str | None = None, apf: str | Non
     profiles = link_profile or scenario.links  # a LinkProfiles, a profile file/name, or None
     if isinstance(profiles, (str, Path)):
         profiles = load_link_profiles(profiles)
-    world = build_world(scenario_path, seed, lambda n: make_controller(kind, n), cfg, recorder,
+    world = build_world(scenario_path, seed, lambda n: make_controller(kind, n, controller_path), cfg, recorder,
                         None, profiles, settings)
     world.station.avoidance = make_avoidance(mode, world.station.knowledge, cfg)
+    recorder.attach_truth(world.truth)
     return world, recorder
 
 
 def simulate(scenario_path: str, controller: str | None = None, apf: str | None = None,
              seed: int = 0, out_dir: Path | None = None, duration_s: float | None = None,
-             progress=None, report: bool = False, link_profile=None, settings=None) -> dict:
+             progress=None, report: bool = False, link_profile=None, settings=None,
+             controller_path: str | Path | None = None) -> dict:
     """Fly one lockstep run; write the run folder if ``out_dir``; return metrics.json's dict.
+
+    metrics.json's metrics are the GCS's (from its estimate of every aircraft); its ``truth``
+    holds the same metrics from the JSBSim plants' true states (docs/tuning.md, "Truth and
+    estimate"). ``controller_path``: the controller's YAML file (default
+    config/controllers/<controller>.yaml).
 
     ``link_profile``: a :class:`tools.impairment.LinkProfiles`, a profile file or name under
     config/links/, or None (the scenario's ``links``, else clean links). ``settings``: the
@@ -77,7 +86,8 @@ def simulate(scenario_path: str, controller: str | None = None, apf: str | None 
     the project's config/.
     """
     wall0 = time.perf_counter()
-    world, recorder = make_world(scenario_path, controller, apf, seed, link_profile, settings)
+    world, recorder = make_world(scenario_path, controller, apf, seed, link_profile, settings,
+                                 controller_path)
     scenario = world.scenario
     kind = controller or scenario.guidance.controller
     tlog = None
@@ -96,14 +106,26 @@ def simulate(scenario_path: str, controller: str | None = None, apf: str | None 
                   "action": text.rsplit(" ", 1)[-1]}
                  for sysid, v in world.vehicles.items() for t, text in v.events
                  if text.startswith("Failsafe")]
-    record = metrics_record(scenario, kind, "sim", seed, result, recorder.arrays(), world.station,
+    series = recorder.arrays()
+    record = metrics_record(scenario, kind, "sim", seed, result, series, world.station,
                             sorted(failsafes, key=lambda e: (e["t_s"], e["sysid"])))
+    record["truth"] = truth_metrics(series, scenario)
     if out_dir is not None:
         recorder.save(out_dir / "series.npz")
         write_json_atomic(out_dir / "metrics.json", record)
         if report:
             write_report(out_dir, scenario_path)
     return record
+
+
+def truth_metrics(series: dict, scenario) -> dict | None:
+    """The formation-change, slot, separation and obstacle metrics of the plants' truth."""
+    truth = truth_series(series)
+    if truth is None:
+        return None
+    m = compute_metrics(truth, scenario)
+    return _rounded({k: m[k] for k in ("formation_change", "slot_error", "min_separation_m",
+                                        "min_obstacle_distance_m", "safety_violations")})
 
 
 def run(args) -> int:

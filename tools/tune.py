@@ -1,147 +1,118 @@
-"""Tune the formation controllers' base gains and fuzzy scalings against the JSBSim f15.
+"""`formation tune --controller K`: tune one controller on the training set, for its own objective.
 
-    python -m tools.tune --controller pid  [--budget 40] [--scenario config/missions/tune_trio.yaml]
-    python -m tools.tune --controller fc   ...
-    python -m tools.tune --controller affc ...
-    python -m tools.tune --controller pid --evaluate          # score the current config only
+What it does (docs/tuning.md, "Protocol", has the method and the results):
 
-What it does (docs/tuning.md has the method, the results and the reasoning):
-
-- Round 2 (docs/tuning.md): the default is the full paper scenario
-  (config/missions/paper_wedge.yaml, ``--apf lookahead --duration 155``, exactly what
-  ``formation compare ... --duration 155`` flies); round 1's reduced setting below is
-  ``--scenario config/missions/tune_trio.yaml --apf off --duration 150``.
-- Each evaluation flies a short lockstep simulation (tools.sim.build_world / fly, the same
-  vehicle and GCS code as ``formation sim``) of a reduced paper scenario with APF off, seed 0
-  (deterministic): default ``config/missions/tune_trio.yaml`` = leader + Follower 2 (sysid 3,
-  the Table 7 aircraft: +500 m dx, -500 m dy) + Follower 4 (sysid 5: +1000 m dx, -1000 m dy,
-  the largest step, which shows overshoot), 150 s, the column -> wedge change at t = 50 s.
-  The candidate config is written to a temporary folder; the repository is not touched
-  until the end (``--write``, default on, writes the tuned YAML into config/controllers/).
-- Objective (lower is better), from gcs.metrics (t_r, t_s, OS, e_ss on [t_c, t_c + 100 s]):
-  for sysid 3, dx and dy: t_r + t_s + W_ESS * e_ss + W_OS * max(0, OS - 0.5 %);
-  for the other tuning followers: W_OS_OTHER * OS + W_TS_OTHER * t_s;
-  for every follower: W_DH * e_ss(dh) (hold the altitude).
-  An unsettled response counts t_s = T_UNSETTLED.
-  FC and AFFC add a dominance penalty (``dominance_penalty``): W_DOM * (shortfall + margin)
-  for each sysid-3 t_r, t_s, e_ss (dx, dy) that is not better than the controller they add a
-  layer to (FC over PID, AFFC over FC, flown once at the start with the current configs); a
-  fuzzy layer is only worth having if it improves on what it is added to (``--no-dominate``
-  drops it).
-- Parameters (``PARAMS``): per controller kind, the parameters that kind adds:
-  pid  -> base gains of pid.yaml (shared by all three controllers): kp/ki of x, y, kp of the
-          damping channels v and chi, the y-channel limit (largest intercept angle), z/gamma;
-  fc   -> the Table 1 scalings of fc.yaml (e_max, ec_max, dkp/dki/dkd_max of x and y, dkp_max
-          of v and chi) over the tuned pid.yaml;
-  affc -> the same Table 1 scalings, but as the nominal factors of the AFFC (affc_fc.yaml,
-          referenced by affc.yaml), with Table 2 adapting them online; over the tuned pid.yaml.
-  The rule tables (config/fuzzy/) are the paper's and are never changed.
-- Search: deterministic coordinate search with multiplicative steps: for each parameter in
-  turn try value * s and value / s, keep the best; after a sweep without improvement s shrinks
-  (s <- sqrt(s)); stop after ``--budget`` evaluations. Same search, start step and budget for
-  every controller kind (the same tuning effort for each). PID starts from the first-principles
-  gains documented in pid.yaml; FC and AFFC from the fc.yaml first values.
+- **What is searched.** Each controller kind owns a layer of parameters (``PARAMS``):
+  ``pid`` the base gains of pid.yaml (kp, ki, kd of x, y, z; kp of the damping channels v, chi,
+  gamma and of mu; the x and y output limits), which FC and AFFC are built on; ``fc`` the
+  Table 1 scalings of fc.yaml (e_max, ec_max, dkp/dki/dkd_max of x and y, dkp_max of v and chi)
+  over pid.yaml; ``affc`` only its adaptive layer, Table 2's output range (factor_center,
+  factor_spread of affc.yaml) over fc.yaml. The rule tables are the paper's and never change.
+- **Where.** Every candidate flies every run of the training set (config/training/, see
+  :mod:`tools.protocol`) in lockstep on the campaign engine (Dask; a LocalCluster of one
+  process per core by default), with the truth of the JSBSim plants scored. A training set
+  holding an evaluation scenario is refused before anything flies.
+- **The objective**, the same for every kind and with no term that refers to another
+  controller: the mean over the training runs of, for every follower and axis (dx, dy, dh)
+  whose slot steps, t_r + t_s + W_OS * overshoot% + W_ESS * e_ss; for an axis that holds,
+  W_ESS * e_ss; T_UNSETTLED for a t_r or t_s never reached; W_UNSAFE per safety violation;
+  J_FAILED for a run that did not fly. Lower is better.
+- **The search**, the same for every kind: a deterministic coordinate search with
+  multiplicative steps. For each parameter in turn, value * s and value / s are flown (two
+  evaluations, together), and the better replaces the best if it improves on it; after a sweep
+  without improvement s <- sqrt(s); stop at ``--budget`` evaluations or when s < ``min_step``.
+  A gain at 0 with a nonzero ki starts at kd = kp T_i / 4 = kp^2 / (4 ki) (Ziegler-Nichols'
+  T_d = T_i / 4), so that a zero derivative gain is searchable.
+- **The tuning folder** (``--out``, default runs/tune/<controller>-<time>/): tune.json (the
+  controller, budget, evaluations used, search settings, objective weights, the training set,
+  the commit, the start and best parameters and scores, wall time), evaluations.jsonl (every
+  evaluation: parameters, score, each run's score), best/ (the controller files of the best
+  candidate). ``--write`` installs the tuned kind's file into config/controllers/.
 """
 
 from __future__ import annotations
 
 import argparse
 import copy
+import hashlib
 import json
 import math
-import sys
-import tempfile
+import subprocess
 import time
 from pathlib import Path
+from typing import Callable
 
-import yaml
-
-from gcs.avoidance import make_avoidance
-from gcs.config import load_gcs_config
-from gcs.controllers import CONTROLLER_DIR, make_controller
-from gcs.metrics import compute_metrics
-from gcs.recorder import Recorder
+from gcs.controllers import CONTROLLER_DIR
 from mission.configio import config_path, read_yaml
 from mission.scenario import load_scenario
 
-from .sim import build_world, fly
+from .protocol import (DEFAULT_FAMILY, DEFAULT_TRAINING, ProtocolError, TrainingSet, check_disjoint,
+                       load_family, load_training_set, training_dict)
 
-DEFAULT_SCENARIO = "config/missions/paper_wedge.yaml"   # the full paper scenario (round 2)
-TARGET = "3"                 # Follower 2 of the paper (Table 7)
-W_ESS = 20.0                 # s per m of steady-state error
-W_OS = 20.0                  # s per % of overshoot above 0.5 % (sysid 3)
-W_OS_OTHER = 1.0             # s per % of overshoot (other followers)
-W_TS_OTHER = 0.25            # s per s of settling time (other followers)
-OS_OTHER_HI = 3.0            # % of overshoot above which the other followers pay more
-W_OS_OTHER_HI = 5.0          # s per % of overshoot above OS_OTHER_HI (other followers)
-W_DH = 2.0                   # s per m of altitude steady-state error (every follower)
-T_UNSETTLED = 120.0          # settling time counted for "never settled" (s)
-RUN = {"duration_s": 150.0, "apf": "off"}     # per-evaluation flight (command line)
-
+KINDS = ("pid", "fc", "affc")
+FILES = {"pid": "pid.yaml", "fc": "fc.yaml", "affc": "affc.yaml"}
 PARAMS = {
-    "pid": ("pid:x.kp", "pid:v.kp", "pid:x.ki", "pid:x.lim", "pid:y.kp", "pid:chi.kp",
-            "pid:y.ki", "pid:y.lim", "pid:z.kp", "pid:gamma.kp"),
+    "pid": ("pid:x.kp", "pid:x.ki", "pid:x.kd", "pid:x.lim", "pid:v.kp",
+            "pid:y.kp", "pid:y.ki", "pid:y.kd", "pid:y.lim", "pid:chi.kp", "pid:mu.kp",
+            "pid:z.kp", "pid:z.ki", "pid:z.kd", "pid:gamma.kp"),
     "fc": ("fc:x.e_max", "fc:x.ec_max", "fc:x.dkp_max", "fc:x.dki_max", "fc:x.dkd_max",
            "fc:y.e_max", "fc:y.ec_max", "fc:y.dkp_max", "fc:y.dki_max", "fc:y.dkd_max",
            "fc:v.dkp_max", "fc:chi.dkp_max"),
+    "affc": ("affc:factor_center", "affc:factor_spread"),
 }
-PARAMS["affc"] = tuple(p.replace("fc:", "affc:") for p in PARAMS["fc"]) + ("t2:out.spread",)
-T2_SPREAD_MAX = 1.4          # keeps the lowest Table 2 output peak (1 - 0.6 s) above 0.16
-FILES = {"pid": "pid.yaml", "fc": "fc.yaml", "affc": "affc_fc.yaml"}
+W_OS = 2.0            # s per % of overshoot
+W_ESS = 20.0          # s per m of steady-state error
+T_UNSETTLED = 120.0   # s counted for a rise or settling never reached in the 100 s window
+W_UNSAFE = 1000.0     # per safety violation
+J_FAILED = 5000.0     # a run that did not fly
+WEIGHTS = {"W_OS": W_OS, "W_ESS": W_ESS, "T_UNSETTLED": T_UNSETTLED, "W_UNSAFE": W_UNSAFE,
+           "J_FAILED": J_FAILED}
 
 
 # -- candidate configs ------------------------------------------------------------------------
 def load_configs(src: Path = CONTROLLER_DIR) -> dict:
-    """The three editable config mappings: pid, fc (FC scalings), affc (AFFC nominal scalings)."""
-    affc_fc = src / FILES["affc"]
-    t2 = read_yaml(config_path("fuzzy", "table2_factor.yaml"))
-    peaks = [st["params"][1] for st in t2["outputs"][0]["sets"]]
-    return {"pid": read_yaml(src / FILES["pid"]), "fc": read_yaml(src / FILES["fc"]),
-            "affc": read_yaml(affc_fc if affc_fc.exists() else src / FILES["fc"]),
-            "t2_spread": (max(peaks) - min(peaks)) / 1.2}     # 1.0 = peaks 0.4 ... 1.6
+    """The editable mappings ``{"pid": ..., "fc": ..., "affc": ...}`` of config/controllers/."""
+    return {k: read_yaml(src / f) for k, f in FILES.items()}
 
 
-def table2_with_spread(spread: float) -> dict:
-    """config/fuzzy/table2_factor.yaml with its output sets placed at 1 + spread (p - 1),
-    p = the paper-shaped peaks 0.4, 0.6, ..., 1.6 (spread 1). Only the membership placement of
-    the output universe changes; the rules are the paper's."""
-    t2 = read_yaml(config_path("fuzzy", "table2_factor.yaml"))
-    peaks = [0.4 + 0.2 * k for k in range(7)]
-    f = [round(1.0 + spread * (p - 1.0), 6) for p in peaks]
-    out = t2["outputs"][0]
-    out["universe"] = [f[0], f[-1]]
-    out["step"] = round((f[-1] - f[0]) / 120.0, 6)
-    for k, st in enumerate(out["sets"]):
-        st["params"] = [f[max(k - 1, 0)], f[k], f[min(k + 1, 6)]]
-    return t2
+def _channel_param(cfgs: dict, name: str) -> tuple[dict, str]:
+    kind, path = name.split(":")
+    if "." not in path:
+        return cfgs[kind], path
+    ch, key = path.split(".")
+    return cfgs[kind]["channels"][ch], key
 
 
 def get_param(cfgs: dict, name: str) -> float:
-    if name == "t2:out.spread":
-        return float(cfgs.get("t2_spread", 1.0))
-    f, path = name.split(":")
-    ch, key = path.split(".")
-    c = cfgs[f]["channels"][ch]
-    return float(c["out_max"] if key == "lim" else c[key])
+    d, key = _channel_param(cfgs, name)
+    return float(d["out_max"] if key == "lim" else d.get(key, 0.0))
 
 
 def set_param(cfgs: dict, name: str, value: float) -> None:
-    if name == "t2:out.spread":
-        cfgs["t2_spread"] = min(float(value), T2_SPREAD_MAX)
-        return
-    f, path = name.split(":")
-    ch, key = path.split(".")
-    c = cfgs[f]["channels"][ch]
-    if key == "lim":                       # symmetric channel limit
-        c["out_min"], c["out_max"] = -float(value), float(value)
+    d, key = _channel_param(cfgs, name)
+    if key == "lim":                       # a symmetric channel limit
+        d["out_min"], d["out_max"] = -float(value), float(value)
     else:
-        c[key] = float(value)
+        d[key] = float(value)
+
+
+def start_value(cfgs: dict, name: str) -> float | None:
+    """A parameter's first value: its own, or for a zero kd of a channel with kp and ki the
+    Ziegler-Nichols kd = kp^2 / (4 ki); None if it cannot be searched multiplicatively."""
+    v = get_param(cfgs, name)
+    if v > 0.0:
+        return v
+    if name.endswith(".kd"):
+        d, _ = _channel_param(cfgs, name)
+        if d.get("kp", 0.0) > 0.0 and d.get("ki", 0.0) > 0.0:
+            return d["kp"] ** 2 / (4.0 * d["ki"])
+    return None
 
 
 def _g(v):
     """Number text YAML 1.1 reads as a float (a mantissa with a dot: 5.0e-05, not 5e-05)."""
     if not isinstance(v, float):
-        return v
+        return json.dumps(v) if isinstance(v, str) else v
     t = f"{v:.6g}"
     if "e" in t and "." not in t.split("e")[0]:
         m, x = t.split("e")
@@ -151,250 +122,255 @@ def _g(v):
     return t
 
 
-def _flow(d: dict) -> str:
-    return "{" + ", ".join(f"{k}: {_g(v)}" for k, v in d.items()) + "}"
-
-
 def dump(cfg: dict, header: str = "") -> str:
-    """YAML text of a controller mapping, one flow line per channel / command."""
+    """YAML text of a controller mapping, one flow line per channel or command."""
     lines = [f"# {h}" if h else "#" for h in header.splitlines()] if header else []
     for k, v in cfg.items():
         if isinstance(v, dict) and all(isinstance(x, dict) for x in v.values()):
             lines.append(f"{k}:")
             w = max(len(n) for n in v) + 1
-            lines += [f"  {(n + ':').ljust(w)} {_flow(x)}" for n, x in v.items()]
+            lines += [f"  {(n + ':').ljust(w)} "
+                      + "{" + ", ".join(f"{a}: {_g(b)}" for a, b in x.items()) + "}"
+                      for n, x in v.items()]
         else:
-            lines.append(f"{k}: {json.dumps(v) if isinstance(v, str) else v}")
+            lines.append(f"{k}: {_g(v)}")
     return "\n".join(lines) + "\n"
 
 
-def write_folder(cfgs: dict, folder: Path) -> None:
-    """pid.yaml, fc.yaml, affc_fc.yaml, affc.yaml in ``folder`` (tables by absolute path)."""
+def controller_files(cfgs: dict) -> tuple[tuple[str, str], ...]:
+    """The candidate's files as (name, YAML text): pid.yaml, fc.yaml and affc.yaml in one
+    folder, each referencing the others by name and the rule tables by absolute path."""
     t1 = str(config_path("fuzzy", "table1_pid_gains.yaml"))
     t2 = str(config_path("fuzzy", "table2_factor.yaml"))
-    if abs(cfgs.get("t2_spread", 1.0) - 1.0) > 1e-9:
-        t2 = str(folder / "table2_factor.yaml")
-        Path(t2).write_text(yaml.safe_dump(table2_with_spread(cfgs["t2_spread"]),
-                                           sort_keys=False))
-    (folder / "pid.yaml").write_text(dump(cfgs["pid"]))
-    for key in ("fc", "affc"):
-        c = dict(cfgs[key], pid_config="pid.yaml", gain_table=t1)
-        (folder / FILES[key]).write_text(dump(c))
-    affc = read_yaml(CONTROLLER_DIR / "affc.yaml")
-    affc.update(fc_config=FILES["affc"], factor_table=t2)
-    (folder / "affc.yaml").write_text(dump(affc))
+    fc = dict(cfgs["fc"], pid_config="pid.yaml", gain_table=t1)
+    affc = dict(cfgs["affc"], fc_config="fc.yaml", factor_table=t2)
+    return (("pid.yaml", dump(cfgs["pid"])), ("fc.yaml", dump(fc)), ("affc.yaml", dump(affc)))
 
 
-# -- one evaluation ---------------------------------------------------------------------------
-_GCS = []
-
-
-def _gcs_config():
-    """config/gcs.yaml, read once per tuning run (all candidates see the same GCS settings)."""
-    if not _GCS:
-        _GCS.append(load_gcs_config())
-    return _GCS[0]
-
-
-def fly_once(kind: str, cfgs: dict, scenario: str, duration_s: float | None = None,
-             seed: int = 0, apf: str | None = None) -> dict:
-    """Fly ``scenario`` with controller ``kind`` built from ``cfgs``; gcs.metrics' dict.
-
-    ``duration_s`` defaults to RUN["duration_s"], ``apf`` to RUN["apf"] (set from the command
-    line: ``off`` for the reduced tuning scenarios, ``lookahead`` for the full paper one)."""
-    duration_s = RUN["duration_s"] if duration_s is None else duration_s
-    apf = RUN["apf"] if apf is None else apf
-    sc = load_scenario(scenario)
-    with tempfile.TemporaryDirectory(prefix="tune-") as tmp:
-        folder = Path(tmp)
-        write_folder(cfgs, folder)
-        path = folder / f"{kind}.yaml"
-        rec = Recorder(tuple(sorted(a.sysid for a in sc.aircraft)), sc.leader().sysid)
-        cfg = _gcs_config()
-        world = build_world(scenario, seed, lambda n: make_controller(kind, n, path), cfg, rec)
-        world.station.avoidance = make_avoidance(apf, world.station.knowledge, cfg)
-        fly(world, duration_s)
-    LAST["series"] = rec.arrays()
-    return compute_metrics(LAST["series"], sc)
-
-
-LAST: dict = {}              # the last evaluation's time series (for inspection)
-DOMINATE = {"pid": None, "fc": "pid", "affc": "fc"}   # the layer each one must beat
-W_DOM = {"rise_time_s": 20.0, "settling_time_s": 20.0, "steady_state_error_m": 200.0}
-DOM_MARGIN = {"rise_time_s": 0.1, "settling_time_s": 0.1, "steady_state_error_m": 0.01}
-
-
-def dominance_penalty(m: dict, ref: dict | None, target: str = TARGET) -> float:
-    """W_DOM * (shortfall + margin) for every sysid-3 t_r, t_s, e_ss (dx, dy) not better than
-    in ``ref`` (the metrics of the controller this one adds a layer to)."""
-    if ref is None:
-        return 0.0
+# -- the objective ----------------------------------------------------------------------------
+def run_score(row: dict) -> float:
+    """One training run's score from its campaign row (truth metrics); see the module doc."""
+    if row.get("status") != "ok":
+        return J_FAILED
+    pre = "truth.formation_change."
+    keys = [k for k in row if k.startswith(pre)]
     j = 0.0
-    for ax in ("dx", "dy"):
-        c, r = m["formation_change"][target][ax], ref["formation_change"][target][ax]
-        for k, w in W_DOM.items():
-            cv = c[k] if c[k] is not None else T_UNSETTLED
-            rv = r[k] if r[k] is not None else T_UNSETTLED
-            if cv > rv - DOM_MARGIN[k]:
-                j += w * (cv - rv + DOM_MARGIN[k])
-    return j
-
-
-def score(m: dict, target: str = TARGET, ref: dict | None = None) -> float:
-    """The objective (module doc); lower is better."""
-    j = dominance_penalty(m, ref, target)
-    for s, fc in m["formation_change"].items():
-        for ax in ("dx", "dy"):
-            r = fc[ax]
-            if r["rise_time_s"] is None and r["overshoot_pct"] is None:
-                continue                                     # no step on this axis
-            ts = r["settling_time_s"] if r["settling_time_s"] is not None else T_UNSETTLED
-            os_ = r["overshoot_pct"] or 0.0
-            if s == target:
-                tr = r["rise_time_s"] if r["rise_time_s"] is not None else T_UNSETTLED
-                j += tr + ts + W_ESS * (r["steady_state_error_m"] or 0.0) \
-                    + W_OS * max(0.0, os_ - 0.5)
-            else:
-                j += W_OS_OTHER * os_ + W_TS_OTHER * ts \
-                    + W_OS_OTHER_HI * max(0.0, os_ - OS_OTHER_HI)
-        j += W_DH * (fc["dh"]["steady_state_error_m"] or 0.0)
-    return j
-
-
-def summary(m: dict) -> str:
-    out = []
-    for s, fc in m["formation_change"].items():
-        parts = []
-        for ax in ("dx", "dy"):
-            r = fc[ax]
-            if r["rise_time_s"] is None and r["overshoot_pct"] is None:
+    for sysid in sorted({k[len(pre):].split(".")[0] for k in keys}):
+        for ax in ("dx", "dy", "dh"):
+            base = f"{pre}{sysid}.{ax}."
+            tr, ts = row.get(base + "rise_time_s"), row.get(base + "settling_time_s")
+            os_, ess = row.get(base + "overshoot_pct"), row.get(base + "steady_state_error_m")
+            ess = T_UNSETTLED / W_ESS if ess is None else ess   # window not flown: as unsettled
+            if os_ is None:                                      # this axis holds
+                j += W_ESS * ess
                 continue
-            f = lambda v: "  -  " if v is None else f"{v:5.1f}"       # noqa: E731
-            parts.append(f"{ax} tr {f(r['rise_time_s'])} ts {f(r['settling_time_s'])} "
-                         f"os {f(r['overshoot_pct'])} ess {r['steady_state_error_m']:.2f}")
-        out.append(f"  {s}: " + " | ".join(parts)
-                   + f" | dh ess {fc['dh']['steady_state_error_m']:.2f}")
-    return "\n".join(out)
+            j += (T_UNSETTLED if tr is None else tr) + (T_UNSETTLED if ts is None else ts) \
+                + W_OS * os_ + W_ESS * ess
+    return j + W_UNSAFE * float(row.get("truth.n_safety_violations") or 0)
 
 
-# -- search -----------------------------------------------------------------------------------
-def coordinate_search(kind: str, cfgs: dict, scenario: str, budget: int, step: float = 1.5,
-                      min_step: float = 1.05, log=print,
-                      ref: dict | None = None) -> tuple[dict, float, dict]:
-    """Multiplicative coordinate search over PARAMS[kind]; returns (cfgs, score, metrics)."""
-    names = [p for p in PARAMS[kind] if get_param(cfgs, p) > 0.0]
-    best = copy.deepcopy(cfgs)
-    m = fly_once(kind, best, scenario)
-    j_best, m_best, n = score(m, ref=ref), m, 1
-    log(f"[0] start J={j_best:.2f}\n{summary(m)}")
-    while n < budget and step > min_step:
-        improved = False
-        for p in names:
-            v0 = get_param(best, p)
-            for v in (v0 * step, v0 / step):
-                if n >= budget:
-                    break
-                cand = copy.deepcopy(best)
-                set_param(cand, p, v)
-                try:
-                    m = fly_once(kind, cand, scenario)
-                    j = score(m, ref=ref)
-                except Exception as exc:                 # a config the loader refuses
-                    log(f"[{n}] {p}={v:.4g} failed: {exc}")
-                    continue                             # not counted in the budget
-                n += 1
-                log(f"[{n}] {p}={v:.4g} J={j:.2f} (best {j_best:.2f})")
-                if j < j_best - 1e-6:
-                    best, j_best, m_best, improved = cand, j, m, True
-                    log(summary(m))
-                    break
-        if not improved:
-            step = math.sqrt(step)
-            log(f"step -> {step:.3f}")
-    return best, j_best, m_best
+def score(rows: list[dict]) -> float:
+    """The objective: the mean of the runs' scores."""
+    return sum(run_score(r) for r in rows) / len(rows)
 
 
-HEADERS = {
-    "pid": "Base PID formation controller (SPEC section 2, Eq. 12), loaded by gcs/controllers.py;\n"
-           "also the base gains of FC (fc.yaml) and AFFC (affc_fc.yaml).",
-    "fc": "Fuzzy PID (FC, SPEC section 2): pid.yaml base gains plus Table 1 corrections.\n"
-          "Per channel: e* = k_e e, ec* = k_ec ec, k_e = 3/e_max, k_ec = 3/ec_max; Table 1 gives\n"
-          "(dKp, dKi, dKd) in [-3, 3], times k_u = (dkp_max, dki_max, dkd_max)/3, added to the\n"
-          "base gains (floored at 0). Units: e_max error units, ec_max error units/s, dk*_max\n"
-          "gain units of pid.yaml.",
-    "affc": "Nominal quantisation factors of the AFFC (same format as fc.yaml; referenced by\n"
-            "affc.yaml): k_e0 = 3/e_max, k_ec0 = 3/ec_max, k_u0 = dk*_max/3, which Table 2\n"
-            "adapts online (k_e = f k_e0, k_ec = f k_ec0, k_u = k_u0/f).",
-}
+# -- evaluation on the campaign engine ---------------------------------------------------------
+def training_specs(training: TrainingSet, kind: str, cfgs: dict) -> list:
+    """One :class:`tools.campaign_spec.RunSpec` per training run, flying candidate ``cfgs``."""
+    import dataclasses
 
+    from .campaign_spec import RunSpec, project_fingerprint
 
-def write_tuned(kind: str, cfgs: dict, j: float, m: dict, argv: list[str],
-                dest: Path = CONTROLLER_DIR) -> Path:
-    key = kind
-    c = dict(cfgs[key])
-    if key != "pid":
-        c = {"description": c.get("description", ""), "pid_config": "pid.yaml",
-             "gain_table": "../fuzzy/table1_pid_gains.yaml",
-             "error_sign": c.get("error_sign", "magnitude"), "channels": c["channels"]}
-    header = (HEADERS[key] + "\n\nTUNED by tools/tune.py (docs/tuning.md): python -m tools.tune "
-              + " ".join(argv) + f"\nobjective J = {j:.2f} on the tuning scenario; sysid 3 etc.:\n"
-              + summary(m).replace("  ", " ") + "\nUnits of the channel keys: see "
-              "gcs/pid.py (PIDChannelConfig) and gcs/controllers.py.")
-    out = dest / FILES[key]
-    out.write_text(dump(c, header))
-    if key == "affc":
-        affc = read_yaml(dest / "affc.yaml")
-        if affc.get("fc_config") != FILES["affc"]:
-            affc.update(fc_config=FILES["affc"], description="AFFC over its own nominal "
-                        "scalings (affc_fc.yaml, tuned by tools/tune.py)")
-            (dest / "affc.yaml").write_text(dump(affc, "AFFC (SPEC section 2): the FC of "
-                                                 "fc_config with Table 2 adaptive factors."))
-        spread = cfgs.get("t2_spread", 1.0)
-        if abs(spread - 1.0) > 1e-9:       # membership placement only; the rules untouched
-            sets = table2_with_spread(spread)["outputs"][0]
-            print("Table 2 output universe to set in config/fuzzy/table2_factor.yaml:",
-                  sets["universe"], [st["params"] for st in sets["sets"]])
+    files = controller_files(cfgs)
+    fp = project_fingerprint()
+    out = []
+    for i, run in enumerate(training.runs):
+        data = read_yaml(run.path)
+        params = dataclasses.replace(run.params, controller=kind)
+        key = hashlib.sha256(json.dumps([run.scenario, repr(params), files], sort_keys=True)
+                             .encode()).hexdigest()[:16]
+        out.append(RunSpec(key, i, f"tune-{training.name}", load_scenario(run.path).name, data,
+                           params, None, training.duration_s, 900.0, training.apf, fp, files))
     return out
 
 
-def main(argv: list[str] | None = None) -> int:
-    argv = sys.argv[1:] if argv is None else argv
-    ap = argparse.ArgumentParser(prog="python -m tools.tune", description=__doc__.split("\n\n")[0])
-    ap.add_argument("--controller", choices=("pid", "fc", "affc"), required=True)
-    ap.add_argument("--scenario", default=DEFAULT_SCENARIO)
-    ap.add_argument("--budget", type=int, default=40, help="simulations (default 40)")
-    ap.add_argument("--apf", choices=("lookahead", "paper", "off"), default="lookahead",
-                    help="avoidance during the evaluations (default lookahead, as the paper "
-                         "scenario is flown; off for the reduced tune_*.yaml scenarios)")
-    ap.add_argument("--duration", type=float, default=155.0,
-                    help="simulated time per evaluation, s (default 155: the formation-change "
-                         "metrics are judged on [50, 150] s)")
-    ap.add_argument("--step", type=float, default=1.5, help="first multiplicative step")
-    ap.add_argument("--evaluate", action="store_true", help="score the current config only")
-    ap.add_argument("--no-write", action="store_true", help="do not write the tuned YAML")
-    ap.add_argument("--no-dominate", action="store_true",
-                    help="drop the penalty for not beating the underlying controller")
-    a = ap.parse_args(argv)
-    RUN.update(duration_s=a.duration, apf=a.apf)
+class Evaluator:
+    """Flies candidates' training runs on a Dask client; one call = several candidates."""
+
+    def __init__(self, client, training: TrainingSet, kind: str):
+        self.client, self.training, self.kind = client, training, kind
+
+    def __call__(self, candidates: list[dict]) -> list[tuple[float, list[dict]]]:
+        from .campaign_worker import execute_run
+
+        specs = [training_specs(self.training, self.kind, c) for c in candidates]
+        futs = [[self.client.submit(execute_run, s, key=f"tune-{s.key}-{n}-{time.time_ns()}",
+                                    pure=False) for s in group] for n, group in enumerate(specs)]
+        out = []
+        for group in futs:
+            rows = [f.result() for f in group]
+            out.append((score(rows), rows))
+        return out
+
+
+# -- the search -------------------------------------------------------------------------------
+def coordinate_search(kind: str, cfgs: dict, evaluate: Callable, budget: int, step: float = 1.5,
+                      min_step: float = 1.05, log=print, record=None) -> dict:
+    """The search of the module doc; returns {cfgs, score, evaluations, start_score}."""
+    names = [p for p in PARAMS[kind] if start_value(cfgs, p) is not None]
+    best = copy.deepcopy(cfgs)
+    (j_best, rows), = evaluate([best])
+    n = 1
+    j0 = j_best
+    if record:
+        record({"n": n, "param": None, "value": None, "score": j_best, "accepted": True,
+                "params": {p: get_param(best, p) for p in PARAMS[kind]}, "runs": rows})
+    log(f"[1] start J={j_best:.2f}")
+    while n < budget and step >= min_step:
+        improved = False
+        for p in names:
+            if n >= budget:
+                break
+            v0 = get_param(best, p) or start_value(best, p)
+            values = [v0 * step, v0 / step] if get_param(best, p) > 0 else [v0]
+            values = values[:budget - n]
+            cands = []
+            for v in values:
+                c = copy.deepcopy(best)
+                set_param(c, p, v)
+                cands.append(c)
+            results = evaluate(cands)
+            k_best = min(range(len(cands)), key=lambda k: results[k][0])
+            accepted = results[k_best][0] < j_best - 1e-6
+            for k, ((j, rows), v, c) in enumerate(zip(results, values, cands)):
+                n += 1
+                log(f"[{n}] {p}={v:.4g} J={j:.2f} (best {j_best:.2f})")
+                if record:
+                    record({"n": n, "param": p, "value": v, "score": j,
+                            "accepted": accepted and k == k_best,
+                            "params": {q: get_param(c, q) for q in PARAMS[kind]}, "runs": rows})
+            if accepted:
+                best, j_best, improved = cands[k_best], results[k_best][0], True
+        if not improved:
+            step = math.sqrt(step)
+            log(f"step -> {step:.4f}")
+    return {"cfgs": best, "score": j_best, "evaluations": n, "start_score": j0}
+
+
+def commit() -> str:
+    """The repository's commit (with ``+dirty`` if it has uncommitted changes), or unknown."""
+    try:
+        root = Path(__file__).resolve().parent.parent
+        sha = subprocess.run(["git", "rev-parse", "HEAD"], cwd=root, capture_output=True,
+                             text=True, check=True).stdout.strip()
+        dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"],
+                               cwd=root, capture_output=True, text=True).stdout.strip()
+        return sha + ("+dirty" if dirty else "")
+    except (OSError, subprocess.CalledProcessError):
+        return "unknown"
+
+
+def tune(kind: str, out_dir: Path, *, training_path=DEFAULT_TRAINING, family_path=DEFAULT_FAMILY,
+         budget: int = 40, step: float = 1.5, min_step: float = 1.05, workers: int | None = None,
+         scheduler: str | None = None, log=print) -> dict:
+    """Tune ``kind`` (see the module doc); writes the tuning folder, returns tune.json's dict."""
+    from .campaign import dask_client
+
+    training = load_training_set(training_path)
+    check_disjoint(training, load_family(family_path))
+    out_dir = Path(out_dir)
+    (out_dir / "best").mkdir(parents=True, exist_ok=True)
     cfgs = load_configs()
     t0 = time.perf_counter()
-    if a.evaluate:
-        m = fly_once(a.controller, cfgs, a.scenario)
-        print(f"J={score(m):.2f}\n{summary(m)}")
+    evals = (out_dir / "evaluations.jsonl").open("w")
+
+    def record(entry):
+        evals.write(json.dumps(entry, default=str) + "\n")
+        evals.flush()
+
+    info = {"controller": kind, "budget": budget, "search": {"method": "coordinate",
+            "step": step, "min_step": min_step, "params": list(PARAMS[kind])},
+            "objective": WEIGHTS, "training": training_dict(training),
+            "family_checked": str(family_path), "commit": commit(),
+            "started_at": time.strftime("%Y-%m-%dT%H:%M:%S%z"),
+            "start": {p: get_param(cfgs, p) for p in PARAMS[kind]}}
+    try:
+        with dask_client(scheduler, workers) as client:
+            res = coordinate_search(kind, cfgs, Evaluator(client, training, kind), budget, step,
+                                    min_step, log, record)
+    finally:
+        evals.close()
+    best = res["cfgs"]
+    for name, text in controller_files(best):
+        (out_dir / "best" / name).write_text(text)
+    info.update(best={p: get_param(best, p) for p in PARAMS[kind]}, start_score=res["start_score"],
+                best_score=res["score"], evaluations=res["evaluations"],
+                wall_time_s=round(time.perf_counter() - t0, 1))
+    (out_dir / "tune.json").write_text(json.dumps(info, indent=2) + "\n")
+    return info
+
+
+def install(kind: str, tune_dir: Path, dest: Path = CONTROLLER_DIR) -> Path:
+    """Write the tuned kind's file from a tuning folder into ``dest`` (config/controllers/)."""
+    info = json.loads((Path(tune_dir) / "tune.json").read_text())
+    cfgs = load_configs(dest)
+    for p, v in info["best"].items():
+        set_param(cfgs, p, v)
+    header = (f"Tuned by `formation tune --controller {kind}` (docs/tuning.md, \"Protocol\"):\n"
+              f"training set {info['training']['name']}, budget {info['budget']}, "
+              f"{info['evaluations']} evaluations, J {info['start_score']:.2f} -> "
+              f"{info['best_score']:.2f}, commit {info['commit'][:12]}.\n"
+              "Units of the channel keys: gcs/pid.py (PIDChannelConfig), gcs/controllers.py.")
+    out = dest / FILES[kind]
+    out.write_text(dump(cfgs[kind], header))
+    return out
+
+
+def add_parser(sub) -> argparse.ArgumentParser:
+    p = sub.add_parser(
+        "tune", help="tune one controller's own parameters on the training set",
+        description="Tune the parameters controller K owns (pid: the base gains; fc: the Table 1 "
+                    "scalings over pid.yaml; affc: Table 2's output range over fc.yaml) on the "
+                    "training set (config/training/), never on an evaluation scenario, with the "
+                    "same objective, search and budget for every controller. Writes a tuning "
+                    "folder; --write installs the result into config/controllers/.")
+    p.add_argument("--controller", choices=KINDS, required=True)
+    p.add_argument("--budget", type=int, default=40, help="evaluations (candidates flown over "
+                   "the whole training set; default 40)")
+    p.add_argument("--training", default=str(DEFAULT_TRAINING), metavar="FILE",
+                   help="training set (default config/training/training.yaml)")
+    p.add_argument("--family", default=str(DEFAULT_FAMILY), metavar="FILE",
+                   help="the held-out family it must not share a scenario with (default "
+                        "config/evaluation/heldout.yaml)")
+    p.add_argument("--step", type=float, default=1.5, help="first multiplicative step (1.5)")
+    p.add_argument("--out", metavar="DIR", help="tuning folder (default runs/tune/<K>-<time>)")
+    p.add_argument("--workers", type=int, metavar="N", help="LocalCluster worker processes "
+                   "(default one per core)")
+    p.add_argument("--scheduler", metavar="ADDR", help="a running Dask scheduler instead")
+    p.add_argument("--write", action="store_true",
+                   help="install the tuned file into config/controllers/")
+    p.add_argument("--install", metavar="DIR",
+                   help="install the result of an earlier tuning folder and exit")
+    p.set_defaults(func=run)
+    return p
+
+
+def run(args) -> int:
+    if args.install:
+        print("wrote", install(args.controller, Path(args.install)))
         return 0
-    ref = None
-    if DOMINATE[a.controller] and not a.no_dominate:
-        ref = fly_once(DOMINATE[a.controller], cfgs, a.scenario)
-        print(f"reference {DOMINATE[a.controller]}:\n{summary(ref)}", flush=True)
-    best, j, m = coordinate_search(a.controller, cfgs, a.scenario, a.budget, a.step,
-                                   log=lambda s: print(s, flush=True), ref=ref)
-    print(f"best J={j:.2f} after {time.perf_counter() - t0:.0f} s\n{summary(m)}")
-    for p in PARAMS[a.controller]:
-        print(f"  {p} = {get_param(best, p):.4g}")
-    if not a.no_write:
-        print("wrote", write_tuned(a.controller, best, j, m, argv))
+    out = Path(args.out or f"runs/tune/{args.controller}-{time.strftime('%Y%m%d-%H%M%S')}")
+    try:
+        info = tune(args.controller, out, training_path=args.training, family_path=args.family,
+                    budget=args.budget, step=args.step, workers=args.workers,
+                    scheduler=args.scheduler, log=lambda s: print(s, flush=True))
+    except ProtocolError as exc:
+        print(f"formation tune: {exc}")
+        return 2
+    print(f"{args.controller}: J {info['start_score']:.2f} -> {info['best_score']:.2f} after "
+          f"{info['evaluations']} evaluations in {info['wall_time_s']:.0f} s; folder {out}")
+    for p, v in info["best"].items():
+        print(f"  {p} = {v:.6g}")
+    if args.write:
+        print("wrote", install(args.controller, out))
     return 0
-
-
-if __name__ == "__main__":
-    raise SystemExit(main())

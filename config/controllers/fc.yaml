@@ -14,7 +14,7 @@
 description: "fuzzy PID over the pid.yaml base gains"
 pid_config: "pid.yaml"
 gain_table: "../fuzzy/table1_pid_gains.yaml"
-error_sign: "magnitude"
+error_sign: "signed"
 channels:
   x:     {e_max: 131.492, ec_max: 112.5, dkp_max: 0.00950625, dki_max: 0.000169, dkd_max: 0.015}
   v:     {e_max: 30.0, ec_max: 5.0, dkp_max: 0.0166667, dki_max: 0.0, dkd_max: 0.0}

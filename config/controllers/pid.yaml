@@ -1,5 +1,5 @@
 # Base PID formation controller (SPEC section 2, Eq. 12), loaded by gcs/controllers.py;
-# also the base gains of FC (fc.yaml) and AFFC (affc_fc.yaml).
+# also the base gains of FC (fc.yaml) and so of the AFFC (affc.yaml -> fc.yaml).
 #
 # TUNED by tools/tune.py (docs/tuning.md): python -m tools.tune --controller pid --budget 28
 # objective J = 330.59 on the tuning scenario; sysid 3 etc.:

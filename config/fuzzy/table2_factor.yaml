@@ -44,6 +44,10 @@ outputs:
       - {label: L,  kind: trimf, params: [1.2, 1.4, 1.6]}
       - {label: VL, kind: trimf, params: [1.4, 1.6, 1.6]}
 # rows: e = NL NM NS ZE PS PM PL; columns: ec = NL NM NS ZE PS PM PL
+# Row NM, column PL: the paper's text prints row NM as "S MS M M M MS MS"; this table uses S.
+# Every other cell makes the table symmetric under e -> -e (row NM = row PM) and ec -> -ec
+# (each row a palindrome), and row PM ends in S; the printed MS is the one cell that would break
+# both symmetries (docs/tuning.md, "Tables 1 and 2").
 rules:
   - [VS, S,  MS, M,  MS, S,  VS]   # e NL
   - [S,  MS, M,  M,  M,  MS, S ]   # e NM

@@ -1,0 +1,20 @@
+# The held-out evaluation of `formation compare --family` (docs/tuning.md, "Protocol"): the
+# paper scenario and four others none of which `formation tune` may train on (it refuses a
+# training set holding any of them, by name or as the same flight under another name): another
+# formation at 6000 m / 230 m/s (high_diamond), 1500 m / 170 m/s in wind (low_slow), a 60-degree
+# turn of seven aircraft (echelon_turn), a step then a 90-degree turn of three (trio_turn).
+# Each flown with pid, fc and affc over the same seeds; per seed the same random wind,
+# turbulence and initial dispersion for every controller (a paired comparison).
+name: heldout
+description: "paper scenario + four held-out scenarios, 20 seeds, wind, turbulence, dispersion"
+seeds: 20
+timeout_s: 900
+scenarios: [paper_wedge, high_diamond, low_slow, echelon_turn, trio_turn]
+random:
+  draws: 1
+  params:
+    wind_north_m_s: {dist: normal, mean: 0.0, std: 4.0, low: -12.0, high: 12.0}
+    wind_east_m_s: {dist: normal, mean: 0.0, std: 4.0, low: -12.0, high: 12.0}
+    turbulence: {dist: choice, values: [none, light]}
+    dispersion_pos_m: {dist: choice, values: [20.0]}
+    dispersion_alt_m: {dist: choice, values: [10.0]}
