@@ -28,6 +28,10 @@ from .tlog import TlogWriter
 
 log = logging.getLogger("gcs")
 BASE_PORT = 14560
+# the line the GCS prints once it has the mission and is about to guide: `formation run` starts
+# the vehicles' held clocks on it, so the flight starts where `formation sim`'s does
+# (docs/architecture.md, "Time")
+READY_PREFIX = "gcs: flying "
 
 
 def parse_vehicle_args(items: list[str]) -> dict[int, str]:
@@ -153,7 +157,7 @@ def run(args) -> int:
 
         station.tap = tap
         station.request_streams(0.0)
-        print(f"gcs: flying {scenario.name} with {controller_kind}, apf {apf_mode}, "
+        print(f"{READY_PREFIX}{scenario.name} with {controller_kind}, apf {apf_mode}, "
               f"{len(knowledge.followers)} followers, signing {'on' if key else 'off'}",
               flush=True)
         clock = SimClock(args.speedup)

@@ -43,6 +43,9 @@ TYPE_MASK_IGNORE_RATES = 0b111
 N_ERRORS = 7
 MAX_TRAFFIC = 256  # ADS-B targets tracked
 MAX_EVENTS = 2000  # e_x, e_y, e_z, e_V, e_gamma, e_chi, e_mu
+# seconds a tick may fall before a grid instant of simulation time and still count as on it
+# (rounding of the summed plant steps; far below one 1/120 s step)
+GRID_SLACK_S = 1e-6
 
 
 @dataclass
@@ -85,7 +88,9 @@ class GroundStation:
         self.holding = False  # followers in safe hold because the leader is lost
         self.failsafes: list[dict] = []  # vehicle failsafes seen (mode changes we did not ask)
         self._bias = None  # the avoidance's last output, held between its evaluations
-        self._next_avoidance_s = 0.0
+        # the avoidance runs on a fixed grid of simulation time from its first evaluation
+        # (docs/architecture.md, "Time"): (grid origin, index of the next evaluation)
+        self._avoidance_grid: tuple[float, int] | None = None
         self.envelope = load_envelope()
         self._limits = None  # (key, TurnLimits) of the formation in force
         self.reported_thrust: dict[int, float] = {}  # VFR_HUD throttle of each vehicle, 0..1
@@ -267,7 +272,7 @@ class GroundStation:
         dh = [slots[s].dh_m for s in ids]
         course_bias = h_bias = 0.0
         if self.avoidance is not None:
-            if t >= self._next_avoidance_s or self._bias is None:
+            if self._avoidance_due(t):
                 # a lost aircraft stays an obstacle at its dead-reckoned position for a while
                 seen = {k: v for k, v in states.items()
                         if v is not None and v.age_s <= self.cfg.lost_obstacle_s}
@@ -275,7 +280,6 @@ class GroundStation:
                     np.array(d) for d in (dx, dy, dh)), self.traffic, t,
                     self.leader.reference_course_rad, self.leader.cross_track_m,
                     self.leader.reference_h_m)
-                self._next_avoidance_s = t + 1.0 / self.cfg.avoidance_rate_hz - 1e-9
             b = self._bias
             course_bias, h_bias = b.leader_course_rad, b.leader_h_m
             dx = [a + d for a, d in zip(dx, b.ddx_m.tolist())]
@@ -308,6 +312,27 @@ class GroundStation:
             self._send(s, fs[i], WindCommand(alpha, bank, thrust), t)
         if self.recorder is not None:
             self.recorder.record(t, states, E, ids, self.last_commands, fid)
+
+    def _avoidance_due(self, t: float) -> bool:
+        """Whether the avoidance is evaluated at guidance time ``t`` (s): at the first tick on
+        or after each instant origin + k / avoidance_rate_hz, the origin being its first
+        evaluation. The grid is fixed, not re-anchored on the tick that ran: over UDP the ticks
+        come a few ms late, and an interval counted from each late tick drifts the
+        evaluations off lockstep's (to 17-59 ms after 200 s of flight), where the held output
+        (and a jump of a slot shift, at a side change of the field) then falls ticks apart
+        from ``formation sim``'s. In lockstep the ticks land on the grid: the same instants as
+        an interval counted from each tick."""
+        period = 1.0 / self.cfg.avoidance_rate_hz
+        if self._avoidance_grid is None:
+            self._avoidance_grid = (t, 1)
+            return True
+        origin, k = self._avoidance_grid
+        if t < origin + k * period - GRID_SLACK_S:
+            return False
+        # the next grid instant after t (after a stall of ours: no burst of evaluations)
+        k = max(k + 1, int(math.floor((t - origin + GRID_SLACK_S) / period)) + 1)
+        self._avoidance_grid = (origin, k)
+        return True
 
     def _trim_update(self, leader: AircraftState) -> None:
         """Low-pass the leader's 1-g alpha (its measured alpha times cos(bank)): the formation's

@@ -14,7 +14,7 @@ from mission.hoststall import MIN_STALL_WALL_S, StallDetector, stall_bound_s
 from tests.lockstep import Client, mavlink2
 from vehicle_sim.autopilot import Mode
 from vehicle_sim.config import load_settings
-from vehicle_sim.udp import STALL_FRACTION_OF_FS, run_realtime
+from vehicle_sim.udp import STALL_FRACTION_OF_FS, hold_clock, parse_start_line, run_realtime
 from vehicle_sim.vehicle import Vehicle, VehicleSpec
 
 SETPOINT_PERIOD_S = 0.1  # the test GCS's setpoint interval (wall = simulation at speedup 1)
@@ -212,3 +212,69 @@ def test_timesync_offsets_restart_after_a_stall_or_a_clock_step():
     # ... but not by a slow round trip, whose offset is uncertain by half of it
     assert _reply(h, 31.0, 0.4, 0.5)
     assert h.clock_steps == 2 and len(h.clock_offsets_s) == 2
+
+
+class HeldHost:
+    """An injected wall clock and socket for a held start: what a client sends is queued and
+    handed over at the next wait; the launcher's start line arrives at ``release_at_s`` and
+    names the instant ``start_at_s``."""
+
+    def __init__(self, release_at_s: float, start_at_s: float):
+        self.now_s = 100.0
+        self.release_at_s, self.start_at_s = release_at_s, start_at_s
+        self.client = Client()
+        self.vehicle = Vehicle(VehicleSpec(sysid=1), load_settings(), self.client.feed)
+        self.vehicle.start()
+        self.sock = object()
+        self.sent = 0
+        self.inbox: list[bytes] = []
+
+    def clock(self) -> float:
+        return self.now_s
+
+    def wait(self, sock, timeout_s: float) -> bool:
+        self.now_s += timeout_s + 1e-7
+        return bool(self.inbox)
+
+    def receive(self):
+        out = [(frame, ("127.0.0.1", 14550)) for frame in self.inbox]
+        self.inbox.clear()
+        return out
+
+    def add_peer(self, addr) -> None:
+        pass
+
+    def release(self):
+        return self.start_at_s if self.now_s >= self.release_at_s else None
+
+
+def test_held_clock_answers_but_does_not_fly_until_the_common_start_instant():
+    """--hold-clock: the plant stays at t = 0 while the vehicle answers (TIMESYNC at t = 0, the
+    mission protocol) and heartbeats on wall time, with no position telemetry; the clock then
+    starts at the instant the start line names (in the future here), not when it was read."""
+    host = HeldHost(release_at_s=103.0, start_at_s=103.25)
+    host.inbox.append(host.client.pack(mavlink2.MAVLink_timesync_message(0, 777)))
+    host.inbox.append(host.client.pack(mavlink2.MAVLink_mission_request_list_message(1, 1, 0)))
+    start = hold_clock(host.vehicle, host, host.release, lambda: False, clock=host.clock,
+                       wait=host.wait)
+    assert start == 103.25
+    assert host.vehicle.t_s == 0.0
+    assert len(host.client.of_type("HEARTBEAT")) == 3  # at 100, 101, 102 s of wall time
+    assert host.client.of_type("GLOBAL_POSITION_INT") == []
+    (ts,) = [m for m in host.client.of_type("TIMESYNC") if m.ts1 == 777]
+    assert ts.tc1 == 1  # t = 0 (1 ns: a zero tc1 would read as a request)
+    assert host.client.of_type("MISSION_COUNT")
+    stats = run_realtime(host.vehicle, host, 1.0, lambda: host.now_s >= 105.25,
+                         clock=host.clock, wait=host.wait, start_wall_s=start)
+    assert host.vehicle.t_s == pytest.approx(2.0, abs=2 * host.vehicle.plant.dt_s)
+    assert stats.slips == 0
+    first = min(m.time_boot_ms for m in host.client.of_type("GLOBAL_POSITION_INT"))
+    assert first <= 1000 * 2 * host.vehicle.plant.dt_s
+
+
+def test_start_line_parsing():
+    assert parse_start_line("start 123.5") == 123.5
+    assert parse_start_line("start", clock=lambda: 7.0) == 7.0
+    assert parse_start_line("go") is None
+    assert parse_start_line("start soon") is None
+    assert parse_start_line("start nan") is None

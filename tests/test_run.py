@@ -8,7 +8,7 @@ import time
 
 import pytest
 
-from tests.udp_helpers import ROOT, formation_cmd
+from tests.udp_helpers import ROOT, connect, formation_cmd, free_udp_port, wait_for
 
 pytestmark = pytest.mark.udp
 ENV = {**os.environ, "PYTHONPATH": str(ROOT)}
@@ -68,3 +68,31 @@ def test_gcs_without_vehicles_fails_clearly(tmp_path):
                        cwd=ROOT, env=ENV, capture_output=True, text=True, timeout=60)
     assert r.returncode == 1
     assert "no heartbeat within 1 s from sysid 1 on udpout:127.0.0.1:9" in r.stderr
+
+
+def test_held_vehicle_answers_at_t0_and_flies_from_the_start_instant():
+    """`formation vehicle --hold-clock` (what `formation run` starts): over real UDP it
+    heartbeats and answers TIMESYNC at t = 0 but sends no position while held; after the start
+    line its telemetry is stamped from t = 0. The default (no option) flies from the start:
+    every other UDP test uses it."""
+    port = free_udp_port()
+    proc = subprocess.Popen(formation_cmd("vehicle", "--sysid", "1", "--link",
+                                          f"udpin:127.0.0.1:{port}", "--hold-clock"),
+                            cwd=ROOT, env=ENV, text=True, stdin=subprocess.PIPE,
+                            stdout=subprocess.PIPE, stderr=subprocess.DEVNULL)
+    try:
+        assert proc.stdout.readline().startswith("vehicle ")
+        m = connect(port)
+        for request in (11, 12):
+            m.mav.timesync_send(0, request)
+            reply = wait_for(m, "TIMESYNC", lambda r, q=request: r.ts1 == q)
+            assert reply is not None and reply.tc1 == 1  # the held clock: t = 0
+        assert wait_for(m, "GLOBAL_POSITION_INT", timeout_s=1.0) is None
+        proc.stdin.write("start\n")
+        proc.stdin.flush()
+        first = wait_for(m, "GLOBAL_POSITION_INT", timeout_s=10.0)
+        # held for over a second above: a clock that ran from the process start would be past 1 s
+        assert first is not None and first.time_boot_ms < 1000
+    finally:
+        proc.send_signal(signal.SIGTERM)
+        proc.wait(timeout=10)

@@ -4,8 +4,12 @@ A real-time `formation run` should fly like `formation sim` of the same scenario
 the formation-change step response. Per follower, on the time both series cover:
 
 - the RMS difference of the slot-error series (e_x, e_y, e_z, m; the sim's series linearly
-  interpolated onto the run's guidance ticks), per axis and as the 3-D norm; the ticks at a
-  formation change, where the slot itself jumps, are left out;
+  interpolated onto the run's guidance ticks), per axis and as the 3-D norm; the ticks where
+  the slot itself jumps are left out: at a formation change, and at a jump of the avoidance's
+  slot shift that both flights make (a side change of the field: hundreds of metres between two
+  evaluations, made a tick or two apart in the two runs' timing, see :func:`slot_jumps`). A
+  jump only one of them makes is a different decision and stays in. ``jump_ticks_left_out``
+  counts the ticks left out at shift jumps;
 - the largest jump of the 3-D slot error between two consecutive ticks of one formation (m),
   run and sim;
 - bank-command sign changes per minute (``cmd_mu`` crossing zero), run and sim, and their
@@ -24,6 +28,7 @@ import numpy as np
 from .report_data import RunData, fmt, load_run, md_table, write_text_atomic
 
 AXES = ("e_x", "e_y", "e_z")
+REL = ("r_x", "r_y", "r_z")
 
 
 def sign_changes_per_min(t: np.ndarray, u: np.ndarray) -> float | None:
@@ -47,6 +52,55 @@ def _max_jump(e: np.ndarray, formation: np.ndarray) -> float | None:
     return float(np.max(jumps[same])) if same.any() else None
 
 
+def avoidance_period_s() -> float:
+    """Seconds between two evaluations of the avoidance (its output is held in between)."""
+    from gcs.config import load_gcs_config
+
+    return 1.0 / load_gcs_config().avoidance_rate_hz
+
+
+def slot_jumps(data: RunData, sysid: int, hold_s: float) -> list[tuple[float, float, np.ndarray]]:
+    """The jumps of follower ``sysid``'s commanded slot (slot error plus relative position:
+    the slot with the avoidance's shift, in the leader's track frame) within one formation:
+    (time before, time after, the jump's vector, m) wherever it moves between two ticks by
+    more than the follower flies in ``hold_s`` (one evaluation of the avoidance: a slot that
+    moves that fast is no path to fly, it is a new decision)."""
+    if any(k not in data.series for k in (*REL, "V")):
+        return []  # a series without the relative positions: no slot to follow
+    j = data.fcolumn(sysid)
+    t = data.t
+    slot = np.stack([data.series[a][:, j] + data.series[r][:, j] for a, r in zip(AXES, REL)],
+                    axis=1)
+    speed = data.series["V"][:, data.column(sysid)]
+    step = np.diff(slot, axis=0)
+    size = np.linalg.norm(step, axis=1)
+    form = data.series["formation"]
+    with np.errstate(invalid="ignore"):
+        big = (size > speed[1:] * hold_s) & (form[1:] == form[:-1])
+    return [(float(t[i]), float(t[i + 1]), step[i]) for i in np.nonzero(big)[0]]
+
+
+def paired_jump_windows(run_jumps: list, sim_jumps: list, hold_s: float) -> list[tuple[float, float]]:
+    """(start, end) s of each jump the two flights both make: a run jump and a sim jump less
+    than two evaluations apart whose vectors agree to half the sim's; the window spans both
+    (from the earlier tick before to the later tick after)."""
+    windows, used = [], set()
+    for rb, ra, rv in run_jumps:
+        best = None
+        for k, (sb, sa, sv) in enumerate(sim_jumps):
+            if k in used or abs(ra - sa) > 2.0 * hold_s:
+                continue
+            if np.linalg.norm(rv - sv) > 0.5 * np.linalg.norm(sv):
+                continue
+            if best is None or abs(ra - sa) < abs(ra - sim_jumps[best][1]):
+                best = k
+        if best is not None:
+            used.add(best)
+            sb, sa, _ = sim_jumps[best]
+            windows.append((min(rb, sb), max(ra, sa)))
+    return windows
+
+
 def follower_agreement(run: RunData, sim: RunData, sysid: int,
                        start_s: float | None = None) -> dict:
     """The agreement figures of follower ``sysid`` (see the module docstring), on the time
@@ -64,8 +118,16 @@ def follower_agreement(run: RunData, sim: RunData, sysid: int,
     fr, fs = run.series["formation"][keep], sim.series["formation"]
     after = np.clip(np.searchsorted(ts, tr[keep]), 1, ts.size - 1)
     same_slot = (fs[after - 1] == fs[after]) & (fr == fs[after])
+    hold_s = avoidance_period_s()
+    at_jump = np.zeros(tr[keep].size, dtype=bool)
+    for a, b in paired_jump_windows(slot_jumps(run, sysid, hold_s), slot_jumps(sim, sysid, hold_s),
+                                    hold_s):
+        at_jump |= (tr[keep] > a) & (tr[keep] < b)
     ok = np.all(np.isfinite(d), axis=1) & same_slot
-    out: dict = {"overlap_s": float(hi - lo), "samples": int(ok.sum())}
+    jump_out = int(np.count_nonzero(ok & at_jump))
+    ok &= ~at_jump
+    out: dict = {"overlap_s": float(hi - lo), "samples": int(ok.sum()),
+                 "jump_ticks_left_out": jump_out}
     for k, a in enumerate(AXES):
         out[f"rms_{a}_m"] = float(np.sqrt(np.mean(d[ok, k] ** 2))) if ok.any() else None
     out["rms_3d_m"] = float(np.sqrt(np.mean(np.sum(d[ok] ** 2, axis=1)))) if ok.any() else None
@@ -119,7 +181,8 @@ def _rows(run: RunData, figures: dict[int, dict]) -> list[list[str]]:
     return [[run.label(s), fmt(f["overlap_s"], 0), fmt(f["rms_e_x_m"]), fmt(f["rms_e_y_m"]),
              fmt(f["rms_e_z_m"]), f"**{fmt(f['rms_3d_m'])}**", fmt(f["max_jump_run_m"]),
              fmt(f["max_jump_sim_m"]), fmt(f["bank_sign_changes_per_min_run"], 1),
-             fmt(f["bank_sign_changes_per_min_sim"], 1), fmt(f["bank_sign_changes_ratio"], 2)]
+             fmt(f["bank_sign_changes_per_min_sim"], 1), fmt(f["bank_sign_changes_ratio"], 2),
+             str(f["jump_ticks_left_out"])]
             for s, f in figures.items()]
 
 
@@ -137,11 +200,11 @@ def write_against(run_dir: str | Path, sim_dir: str | Path, scenario=None) -> Pa
     m = run.metrics
     heads = ["follower", "overlap (s)", "RMS Δe_x (m)", "RMS Δe_y (m)", "RMS Δe_z (m)",
              "RMS |Δe| (m)", "max jump run (m)", "max jump sim (m)", "bank sign changes/min run",
-             "sim", "run/sim"]
+             "sim", "run/sim", "ticks left out at shift jumps"]
     later = ("" if start is None else
              f"\n\n## After the join (from the first formation change, t = {start:g} s)\n\n"
              + md_table(heads, _rows(run, agreement(run_dir, sim_dir, scenario, start)),
-                        "l" + "r" * 10))
+                        "l" + "r" * 11))
     text = "\n\n".join([
         f"# Run against sim: {m.get('scenario')}",
         md_table(["", ""], [["run", f"`{run.run_dir}`"], ["sim", f"`{Path(sim_dir)}`"],
@@ -150,8 +213,10 @@ def write_against(run_dir: str | Path, sim_dir: str | Path, scenario=None) -> Pa
                  "ll"),
         "## Over the whole flight\n\nSlot-error RMS difference (run minus sim, the sim "
         "interpolated onto the run's ticks), the largest jump of the slot error between two "
-        "ticks, and bank-command sign changes per minute.\n\n"
-        + md_table(heads, _rows(run, figures), "l" + "r" * 10) + later,
+        "ticks, and bank-command sign changes per minute. Left out: the ticks of a formation "
+        "change, and the ticks between the two flights' instants of a jump of the avoidance's "
+        "slot shift both make (counted in the last column).\n\n"
+        + md_table(heads, _rows(run, figures), "l" + "r" * 11) + later,
         "## Formation change\n\n" + md_table(["follower", "axis", "metric", "run (s)", "sim (s)",
                                              "run vs sim"], resp, "lllrrr"),
     ]) + "\n"

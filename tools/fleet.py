@@ -65,7 +65,10 @@ class Fleet:
 
     def __init__(self, scenario_path: str, speedup: float = 1.0, seed: int = 0,
                  links: dict[int, str] | None = None, log_dir: Path | None = None,
-                 signing_key: SigningKey | None = None):
+                 signing_key: SigningKey | None = None, hold_clock: bool = False):
+        # hold_clock: every vehicle's simulation clock is held at 0 until release() (standard
+        # input is then a pipe from us; docs/architecture.md, "Time")
+        self.hold_clock = hold_clock
         self.signing_key = signing_key  # handed to the vehicles in their environment, not argv
         self.scenario_path = str(scenario_path)
         self.scenario = load_scenario(scenario_path)
@@ -87,10 +90,13 @@ class Fleet:
                     self.log_dir.mkdir(parents=True, exist_ok=True)
                     out = open(self.log_dir / f"vehicle{ac.sysid}.log", "w")  # noqa: SIM115
                     extra = ("--stats-file", str(self.stats_path(ac.sysid)))
+                if self.hold_clock:
+                    extra += ("--hold-clock",)
                 proc = subprocess.Popen(
                     vehicle_command(self.scenario_path, ac.sysid, link, self.speedup, self.seed,
                                     extra),
                     cwd=ROOT, env=env, stdout=subprocess.PIPE, stderr=out, text=True,
+                    stdin=subprocess.PIPE if self.hold_clock else None,
                     start_new_session=True, preexec_fn=_die_with_parent)
                 self.members.append(Member(ac.sysid, link, proc))
             for m in self.members:  # each prints one line once its socket is open
@@ -106,6 +112,17 @@ class Fleet:
         """The vehicle's stats file (counters, host stalls) when the fleet keeps logs."""
         return None if self.log_dir is None else self.log_dir / f"vehicle{sysid}_stats.json"
 
+    def release(self, start_monotonic_s: float) -> None:
+        """Start every held vehicle's simulation clock at the ``time.monotonic()`` instant
+        ``start_monotonic_s`` (the same for all: they fly one clock, as in lockstep)."""
+        for m in self.members:
+            if m.proc.stdin is not None and m.proc.poll() is None:
+                try:
+                    m.proc.stdin.write(f"start {start_monotonic_s:.6f}\n")
+                    m.proc.stdin.flush()
+                except OSError:  # it died meanwhile: the run reports it
+                    pass
+
     def dead(self) -> list[Member]:
         return [m for m in self.members if m.proc.poll() is not None]
 
@@ -120,8 +137,12 @@ class Fleet:
             except subprocess.TimeoutExpired:
                 os.killpg(m.proc.pid, signal.SIGKILL)
                 m.proc.wait()
-            if m.proc.stdout:
-                m.proc.stdout.close()
+            for pipe in (m.proc.stdout, m.proc.stdin):
+                if pipe:
+                    try:
+                        pipe.close()
+                    except OSError:
+                        pass
 
 
 def add_parser(sub) -> argparse.ArgumentParser:

@@ -1,10 +1,18 @@
 """`formation run SCENARIO`: the paper's experiment flown by real processes over real UDP.
 
 1. `formation fleet`-style: one `formation vehicle` process per aircraft (logs in the run
-   folder); the vehicles also broadcast the scenario's moving obstacles as ADS-B traffic;
+   folder), each with its simulation clock held at 0 (``--hold-clock``: the aircraft frozen at
+   its initial state); the vehicles also broadcast the scenario's moving obstacles as ADS-B
+   traffic;
 2. the scenario's mission and fence are uploaded to the leader over MAVLink (mission protocol);
-3. `formation gcs` is started as its own process on the same links, downloads the mission
-   and flies it (its progress lines are shown here);
+3. `formation gcs` is started as its own process on the same links and downloads the mission;
+   once it says it is ready (:data:`gcs.cli.READY_PREFIX`), every vehicle's clock is started at
+   one wall instant, so the flight starts as `formation sim`'s does: all clocks at t = 0
+   together, the GCS guiding from the first samples (docs/architecture.md, "Time"). With a
+   link profile the clocks are started together before the upload instead (the proxies need
+   the epoch of simulation time when they start), so the mission transfer and the GCS's start
+   are flown, as the mission transfer through impaired links is in `formation sim`. The GCS
+   then flies the scenario (its progress lines are shown here);
 4. when the GCS ends (target reached / time limit) every process is stopped; on Ctrl-C, or
    when the GCS dies, too. A vehicle that dies is reported and the run goes on without it (the
    GCS treats its link as lost);
@@ -19,12 +27,14 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import select
 import signal
 import subprocess
 import sys
 import time
 from pathlib import Path
 
+from gcs.cli import READY_PREFIX
 from gcs.link import LINK_ID_UPLOADER, UdpLink
 from gcs.runner import GcsError, upload_scenario, wait_for_heartbeats, write_json_atomic
 from mission.configio import positive_seconds
@@ -38,6 +48,10 @@ from .impairment import LinkProfile, load_link_profiles
 from .report import write_report
 
 LINKEM_BASE_PORT = 15560  # linkem for sysid N listens on 15560 + N
+# wall seconds from the release to the instant the vehicles' clocks start: time for each
+# vehicle (polling its start line every vehicle_sim.udp.HOLD_POLL_S) to read it beforehand;
+# one that reads it late (descheduled) catches up to the common instant
+START_LEAD_S = 0.25
 
 
 def add_parser(sub) -> argparse.ArgumentParser:
@@ -105,14 +119,18 @@ def run(args) -> int:
     signal.signal(signal.SIGINT, lambda *a: stop.update(flag=True))
     base = args.base_port
     fleet = Fleet(args.scenario, args.speedup, args.seed, log_dir=out, signing_key=key,
-                  links={ac.sysid: f"udpin:127.0.0.1:{base + ac.sysid}" for ac in scenario.aircraft})
+                  links={ac.sysid: f"udpin:127.0.0.1:{base + ac.sysid}" for ac in scenario.aircraft},
+                  hold_clock=True)
     gcs = None
     proxies: list[subprocess.Popen] = []
     code = 0
+    epoch = None  # Unix time of simulation time 0, once the clocks are started
     try:
         fleet.start()
-        print(f"run: {len(fleet.members)} vehicles up: "
+        print(f"run: {len(fleet.members)} vehicles up, clocks held at t=0: "
               + ", ".join(f"{m.sysid}@{m.link.split(':', 1)[1]}" for m in fleet.members), flush=True)
+        if args.link_profile:
+            epoch = release_clocks(fleet, "before the upload (link profile)")
         leader = scenario.leader().sysid
         link = UdpLink(leader, f"udpout:127.0.0.1:{base + leader}", signing_key=key,
                        link_id=LINK_ID_UPLOADER)
@@ -120,7 +138,6 @@ def run(args) -> int:
         try:
             wait_for_heartbeats({leader: link}, 20.0)
             upload_scenario(link, scenario)
-            epoch = leader_epoch(link, args.speedup)
         finally:
             link.close()
         print(f"run: mission and fence uploaded to the leader (sysid {leader})", flush=True)
@@ -140,12 +157,14 @@ def run(args) -> int:
                 stop["flag"] = False
             for line in _lines(gcs):
                 print(line, flush=True)
+                if epoch is None and line.startswith(READY_PREFIX):
+                    epoch = release_clocks(fleet, "the GCS is ready")
             for m in fleet.dead():
                 if m.sysid not in reported_dead:
                     reported_dead.add(m.sysid)
                     print(f"run: vehicle {m.sysid} exited (code {m.proc.returncode}); the GCS "
                           "flies on without it", file=sys.stderr, flush=True)
-            time.sleep(0.1)
+            select.select([gcs.stdout], [], [], 0.1)  # a line (the GCS ready) is seen at once
         for line in _lines(gcs, final=True):
             print(line, flush=True)
         if gcs.returncode != 0:
@@ -201,21 +220,14 @@ def stalls_and_failsafes(record: dict) -> str:
             f"host): " + (", ".join(parts) if parts else "none recorded"))
 
 
-def leader_epoch(link: UdpLink, speedup: float, wait_s: float = 2.0) -> float | None:
-    """The wall time (Unix s) at which the leader's simulation time was 0, from its
-    telemetry's time_boot_ms; None if it sent none within ``wait_s``."""
-    t_end = time.monotonic() + wait_s
-    newest = None
-    while time.monotonic() < t_end:
-        msgs = link.poll(0.0)  # drain the backlog: only the newest sample dates the clock
-        boot = [m.time_boot_ms for m in msgs if hasattr(m, "time_boot_ms")]
-        if boot:
-            newest = time.time() - max(boot) * 1e-3 / speedup
-        if not msgs and newest is not None:
-            return newest
-        if not msgs:
-            time.sleep(0.01)
-    return newest
+def release_clocks(fleet: Fleet, why: str) -> float:
+    """Start every vehicle's held clock at one instant, :data:`START_LEAD_S` from now; returns
+    that instant as Unix time (the epoch of simulation time, for the link proxies)."""
+    start = time.monotonic() + START_LEAD_S
+    fleet.release(start)
+    epoch = time.time() + (start - time.monotonic())
+    print(f"run: vehicle clocks started together ({why})", flush=True)
+    return epoch
 
 
 def start_linkems(args, scenario, env: dict, out: Path,
@@ -248,13 +260,20 @@ def start_linkems(args, scenario, env: dict, out: Path,
 
 
 def _lines(proc: subprocess.Popen, final: bool = False) -> list[str]:
+    """The complete lines the process has written since the last call (a line it is still
+    writing waits for the next call); ``final``: everything up to its end."""
     if final:
         os.set_blocking(proc.stdout.fileno(), True)
-        return [ln.rstrip() for ln in proc.stdout.read().splitlines()]
+        text = getattr(proc, "_partial_line", "") + proc.stdout.read()
+        return [ln.rstrip() for ln in text.splitlines()]
     out = []
     while True:
         ln = proc.stdout.readline()
         if not ln:
             return out
-        out.append(ln.rstrip())
-
+        partial = getattr(proc, "_partial_line", "") + ln
+        if not partial.endswith("\n"):
+            proc._partial_line = partial
+            return out
+        proc._partial_line = ""
+        out.append(partial.rstrip())

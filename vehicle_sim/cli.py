@@ -9,6 +9,7 @@ import math
 import os
 import signal
 import sys
+import time
 
 from mission.configio import ConfigError
 from mission.signing import SigningKeyError, add_signing_args, key_from_args
@@ -16,7 +17,7 @@ from mission.signing import SigningKeyError, add_signing_args, key_from_args
 from .autopilot import Mode
 from .config import load_settings
 from .plant import Atmosphere
-from .udp import LinkError, UdpLink, UdpTransport, run_realtime
+from .udp import LinkError, StartLine, UdpLink, UdpTransport, hold_clock, run_realtime
 from .vehicle import Traffic, Vehicle, VehicleSpec
 
 log = logging.getLogger("vehicle")
@@ -72,6 +73,15 @@ def add_parser(sub) -> argparse.ArgumentParser:
                    help="write the receive counters (dropped / rejected input by reason) and "
                         "the host stalls the clock slipped over to FILE as JSON every second and "
                         "at exit (used by tools/fuzz.py and `formation run`)")
+    p.add_argument("--hold-clock", action="store_true",
+                   help="hold the simulation clock at 0 (the aircraft frozen at its initial state) "
+                        "until a line 'start [MONOTONIC_S]' on standard input: the clock starts at "
+                        "that time.monotonic() instant (default: on reading it; end of input: at "
+                        "once). Meanwhile MAVLink is answered (missions, parameters, commands, "
+                        "TIMESYNC at t=0) and a HEARTBEAT is sent every second, no other "
+                        "telemetry. For launchers that start several vehicles' clocks together "
+                        "once their GCS is ready (`formation run`); without it the clock runs from "
+                        "the start")
     add_signing_args(p, "the vehicle")
     p.add_argument("--allow-setup-signing", action="store_true",
                    help="with signing off, accept an unsigned SETUP_SIGNING (e.g. MAVProxy's "
@@ -130,8 +140,16 @@ def run(args) -> int:
         if args.stats_file:
             def on_tick(stats):
                 write_stats(args.stats_file, vehicle, stats)
+        start_s = None
+        if args.hold_clock:
+            log.info("simulation clock held at t=%.1f s until a start line on stdin", vehicle.t_s)
+            start_s = hold_clock(vehicle, transport, StartLine(sys.stdin.fileno()),
+                                 lambda: stop["flag"])
+            if start_s is None:
+                return 0
+            log.info("simulation clock starts %.3f s from now", start_s - time.monotonic())
         stats = run_realtime(vehicle, transport, args.speedup, lambda: stop["flag"],
-                             args.duration, on_tick)
+                             args.duration, on_tick, start_wall_s=start_s)
         if args.stats_file:
             write_stats(args.stats_file, vehicle, stats)
     finally:

@@ -11,11 +11,18 @@ Pacing: simulation time advances at ``speedup`` times wall time; the loop sleeps
 until the next step is due or a datagram arrives. If the CPU cannot keep up the runner steps
 as fast as it can and counts the lag (``stats``); if the host stalled the process, the
 simulation clock slips instead (:func:`run_realtime`).
+
+Held start (:func:`hold_clock`, ``formation vehicle --hold-clock``): a launcher that starts
+several vehicles and a GCS holds every vehicle's simulation clock at its initial time (the plant
+frozen at its initial state, as an ArduPilot SITL waits for its first connection) while the
+mission is uploaded and the GCS gets ready, then starts all the clocks at one wall instant
+(docs/architecture.md, "Time"). A lone vehicle's clock runs from its start.
 """
 
 from __future__ import annotations
 
 import logging
+import os
 import select
 import socket
 import time
@@ -30,6 +37,8 @@ MAV_SEVERITY_DEBUG = mavlink2.MAV_SEVERITY_DEBUG
 log = logging.getLogger("vehicle.udp")
 MAX_DATAGRAMS_PER_WAKE = 256
 MAX_CATCHUP_STEPS = 240
+HOLD_POLL_S = 0.02  # wall seconds between two looks at the start line while the clock is held
+HOLD_HEARTBEAT_S = 1.0  # wall seconds between two HEARTBEATs while the clock is held
 # back later than expected by this fraction of FS_SHORT_TIMEOUT of simulation time (and at
 # least MIN_STALL_WALL_S of wall time): a host stall. A catch-up burst that long flies without
 # setpoints for a third of the failsafe's timeout at most; shorter lateness (a descheduled
@@ -148,11 +157,95 @@ def _select_wait(sock, timeout_s: float) -> bool:
     return bool(ready)
 
 
+class StartLine:
+    """The start of a held clock, read from a file descriptor (the vehicle's standard input):
+    one line ``start MONOTONIC_S`` (the ``time.monotonic()`` instant, CLOCK_MONOTONIC seconds,
+    which every process of one host shares, at which the simulation clock starts) or ``start``
+    (now). End of file also means now: a held vehicle nobody can release would never fly.
+
+    Calling it never blocks; it returns the start instant once the line has arrived, else None.
+    Other lines are ignored (logged).
+    """
+
+    def __init__(self, fd: int, clock: Callable[[], float] = time.monotonic):
+        self.fd = fd
+        self.clock = clock
+        self._buf = b""
+        self.start_s: float | None = None
+
+    def __call__(self) -> float | None:
+        while self.start_s is None:
+            try:
+                ready, _, _ = select.select([self.fd], [], [], 0.0)
+            except InterruptedError:
+                return None
+            if not ready:
+                return None
+            chunk = os.read(self.fd, 4096)
+            if not chunk:
+                self.start_s = self.clock()
+                break
+            self._buf += chunk
+            while b"\n" in self._buf and self.start_s is None:
+                line, self._buf = self._buf.split(b"\n", 1)
+                self.start_s = parse_start_line(line.decode("ascii", "replace"), self.clock)
+        return self.start_s
+
+
+def parse_start_line(line: str, clock: Callable[[], float] = time.monotonic) -> float | None:
+    """``start`` -> now; ``start T`` -> T (monotonic seconds); anything else -> None."""
+    words = line.split()
+    if not words or words[0] != "start" or len(words) > 2:
+        if words:
+            log.warning("ignored %r on the start line (expected 'start [MONOTONIC_S]')", line)
+        return None
+    if len(words) == 1:
+        return clock()
+    try:
+        t = float(words[1])
+    except ValueError:
+        log.warning("ignored %r: %r is not a time", line, words[1])
+        return None
+    return t if t == t and abs(t) != float("inf") else None
+
+
+def hold_clock(vehicle, transport: UdpTransport, release: Callable[[], float | None],
+               should_stop: Callable[[], bool], clock: Callable[[], float] = time.monotonic,
+               wait: Callable[[object, float], bool] = _select_wait) -> float | None:
+    """Hold ``vehicle``'s simulation clock at its initial time until ``release()`` gives the
+    wall instant (``clock`` seconds) at which it starts; returns that instant (None if told to
+    stop first). Pass it to :func:`run_realtime` as ``start_wall_s``.
+
+    Meanwhile the plant is not stepped (the aircraft is frozen at its initial state) and the
+    vehicle answers what arrives as it always does (heartbeats of a GCS, the mission protocol,
+    parameters, commands such as SET_MESSAGE_INTERVAL, TIMESYNC: at its initial time), and
+    sends a HEARTBEAT every :data:`HOLD_HEARTBEAT_S` of wall time so that a GCS finds it; no
+    other telemetry (a GLOBAL_POSITION_INT would date a clock that does not run). Timeouts on
+    simulation time (the mission server's) do not run while held.
+    """
+    next_heartbeat = clock()
+    while not should_stop():
+        start = release()
+        if start is not None:
+            return start
+        now = clock()
+        if now >= next_heartbeat:
+            for cls, args in vehicle.telemetry.stream(mavlink2.MAVLINK_MSG_ID_HEARTBEAT):
+                vehicle.framing.send_args(cls, *args)
+            next_heartbeat = now + HOLD_HEARTBEAT_S
+        if wait(transport.sock, min(HOLD_POLL_S, max(0.0, next_heartbeat - now))):
+            for data, addr in transport.receive():
+                vehicle.receive(data, addr, transport.add_peer)
+        vehicle.params.pump()  # a PARAM_REQUEST_LIST is answered while held too
+    return None
+
+
 def run_realtime(vehicle, transport: UdpTransport, speedup: float,
                  should_stop: Callable[[], bool], duration_s: float | None = None,
                  on_tick: Callable[[RunStats], None] | None = None,
                  clock: Callable[[], float] = time.monotonic,
-                 wait: Callable[[object, float], bool] = _select_wait) -> RunStats:
+                 wait: Callable[[object, float], bool] = _select_wait,
+                 start_wall_s: float | None = None) -> RunStats:
     """Step ``vehicle`` at ``speedup`` x real time, feeding it datagrams, until told to stop.
 
     The simulation clock runs continuously with wall time (``target``); a plant step for time
@@ -171,10 +264,15 @@ def run_realtime(vehicle, transport: UdpTransport, speedup: float,
     counted in the stats and announced by a STATUSTEXT at debug severity. Smaller lateness is
     caught up as before, at most :data:`MAX_CATCHUP_STEPS` steps per wake-up. ``clock`` (wall
     seconds) and ``wait(sock, timeout_s) -> readable`` are injectable for tests.
+
+    ``start_wall_s``: the ``clock`` instant at which the simulation clock reads its initial
+    time (a held start, :func:`hold_clock`; default: now). Before it no step is taken; a loop
+    that gets there late catches up to it as to any lateness, so vehicles released at one
+    instant keep one clock.
     """
     stats = RunStats()
     dt = vehicle.plant.dt_s
-    wall0 = clock()
+    wall0 = clock() if start_wall_s is None else start_wall_s
     sim0 = vehicle.t_s
     origin = {"wall_s": wall0}  # wall time at which the (slipping) simulation clock read sim0
     vehicle.clock_s = lambda: sim0 + (clock() - origin["wall_s"]) * speedup
