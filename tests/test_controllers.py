@@ -80,7 +80,7 @@ _TOY_FC = {
 }
 
 
-def toy_controller(kind, n, folder):
+def toy_controller(kind, n, folder, error_sign="signed"):
     """``kind`` built from the test-local gains above (files written into ``folder``)."""
     import yaml
     from mission.configio import config_path
@@ -88,7 +88,7 @@ def toy_controller(kind, n, folder):
     pid["channels"] = {c: dict(v, kd=0.0, d_filter_tau_s=0.2) for c, v in _TOY_CH.items()}
     keys = ("e_max", "ec_max", "dkp_max", "dki_max", "dkd_max")
     fc = {"pid_config": "pid.yaml", "gain_table": str(config_path("fuzzy", "table1_pid_gains.yaml")),
-          "channels": {c: dict(zip(keys, v)) for c, v in _TOY_FC.items()}}
+          "error_sign": error_sign, "channels": {c: dict(zip(keys, v)) for c, v in _TOY_FC.items()}}
     affc = {"fc_config": "fc.yaml",
             "factor_table": str(config_path("fuzzy", "table2_factor.yaml"))}
     for name, data in (("pid", pid), ("fc", fc), ("affc", affc)):
@@ -96,17 +96,24 @@ def toy_controller(kind, n, folder):
     return C.make_controller(kind, n, folder / f"{kind}.yaml")
 
 
-@pytest.mark.parametrize("kind", KINDS)
-def test_step_500_m_converges_with_bounded_overshoot(kind, tmp_path):
-    ctrl = toy_controller(kind, 2, tmp_path)
+@pytest.mark.parametrize("kind,error_sign", [("pid", "signed"), ("fc", "signed"),
+                                             ("affc", "signed"), ("fc", "magnitude"),
+                                             ("affc", "magnitude")])
+def test_step_500_m_converges_with_bounded_overshoot(kind, error_sign, tmp_path):
+    ctrl = toy_controller(kind, 2, tmp_path, error_sign)
     steps = np.array([[500.0, -500.0, 50.0], [-500.0, 500.0, -50.0]])
     hist = fly(ctrl, steps)
-    # all errors settle near zero, overshoot (past the target, % of step) bounded
-    assert np.abs(hist[-1]).max() < 1.0
+    # all errors settle near zero (within 0.5 % of the step; Table 1 as written schedules a
+    # positive step more slowly than a negative one), overshoot (% of step) bounded
+    assert (np.abs(hist[-1]) < 0.005 * np.abs(steps)).all()
     overshoot = (-np.sign(steps) * hist).max(axis=0) / np.abs(steps) * 100.0
     # bounded, not small: the toy's z loop (P + I, T_i 13.5 s, 0.3 s alpha lag) overshoots
     # ~11 % under the closing-rate integral condition (gcs/pid.py)
-    assert overshoot[:, :2].max() < 3.0 and overshoot[:, 2].max() < 15.0
+    # (Table 1 as written lowers Kp and raises Ki on a large positive error: the +500 m x step
+    # of the toy overshoots ~10 % and its +50 m z step ~23 %; the magnitude variant schedules
+    # both signs alike)
+    xy_bound, z_bound = (15.0, 30.0) if kind != "pid" and error_sign == "signed" else (3.0, 15.0)
+    assert overshoot[:, :2].max() < xy_bound and overshoot[:, 2].max() < z_bound
     t90 = [np.argmax(np.abs(hist[:, 0, i]) <= 0.1 * abs(steps[0, i])) * DT for i in range(3)]
     assert t90[0] < 40.0 and t90[1] < 20.0
 

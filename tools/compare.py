@@ -30,7 +30,19 @@ def add_parser(sub) -> argparse.ArgumentParser:
         description="Fly SCENARIO in lockstep with each follower controller (pid, fc, affc; same "
                     "seed), write each run folder with its report under DIR/<controller>/, and "
                     "DIR/compare.md with Table 7 for Follower 2 beside the paper's values.")
-    p.add_argument("scenario", help="scenario YAML (e.g. config/missions/paper_wedge.yaml)")
+    p.add_argument("scenario", nargs="?",
+                   help="scenario YAML (e.g. config/missions/paper_wedge.yaml); or --family")
+    p.add_argument("--family", metavar="FILE",
+                   help="instead of one scenario: fly every scenario of a held-out family "
+                        "(config/evaluation/heldout.yaml) with each controller over many seeds "
+                        "on the campaign engine and write the statistics (medians, bootstrap "
+                        "intervals, paired Wilcoxon tests, success rates) to DIR/compare.md")
+    p.add_argument("--seeds", type=int, metavar="N",
+                   help="with --family: seeds 0..N-1 (default: the family file's)")
+    p.add_argument("--workers", type=int, metavar="N",
+                   help="with --family: LocalCluster worker processes (default one per core)")
+    p.add_argument("--scheduler", metavar="ADDR",
+                   help="with --family: a running Dask scheduler (tcp://HOST:8786)")
     p.add_argument("--seed", type=int, default=0, help="seed for all three runs (default 0)")
     p.add_argument("--out", metavar="DIR",
                    help="output folder (default runs/compare-<scenario>-<time>)")
@@ -44,6 +56,20 @@ def add_parser(sub) -> argparse.ArgumentParser:
 
 def run(args) -> int:
     from mission.scenario import load_scenario
+
+    if args.family:
+        from .compare_family import compare_family
+        from .protocol import load_family
+
+        fam = load_family(args.family)
+        out = Path(args.out or f"runs/compare-{fam.name}-{time.strftime('%Y%m%d-%H%M%S')}")
+        path = compare_family(args.family, out, seeds=args.seeds, workers=args.workers,
+                              scheduler=args.scheduler, show_progress=not args.quiet)
+        print(f"comparison: {path}")
+        return 0
+    if not args.scenario:
+        print("formation compare: a SCENARIO or --family FILE")
+        return 2
 
     scenario = load_scenario(args.scenario)
     out = Path(args.out or f"runs/compare-{scenario.name}-{time.strftime('%Y%m%d-%H%M%S')}")

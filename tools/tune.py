@@ -158,6 +158,8 @@ def run_score(row: dict) -> float:
     for sysid in sorted({k[len(pre):].split(".")[0] for k in keys}):
         for ax in ("dx", "dy", "dh"):
             base = f"{pre}{sysid}.{ax}."
+            if base + "steady_state_error_m" not in row:
+                continue                                     # not measured in this run
             tr, ts = row.get(base + "rise_time_s"), row.get(base + "settling_time_s")
             os_, ess = row.get(base + "overshoot_pct"), row.get(base + "steady_state_error_m")
             ess = T_UNSETTLED / W_ESS if ess is None else ess   # window not flown: as unsettled

@@ -1,0 +1,244 @@
+"""The tuning and evaluation protocol: disjoint sets, one objective, equal budgets, statistics.
+
+These check the protocol's mechanics (docs/tuning.md, "Protocol"), never which controller wins.
+"""
+
+from __future__ import annotations
+
+import copy
+import json
+
+import numpy as np
+import pytest
+import yaml
+from scipy.stats import wilcoxon
+
+from gcs import controllers as C
+from gcs.recorder import truth_series
+from mission.configio import ConfigError
+from mission.scenario import resolve_scenario_path
+from tools import compare_family as CF
+from tools import tune as T
+from tools.protocol import (ProtocolError, check_disjoint, load_family, load_training_set)
+
+
+def test_shipped_training_set_and_family_are_disjoint():
+    training, family = load_training_set(), load_family()
+    check_disjoint(training, family)
+    assert len(family.scenarios) >= 5 and "paper_wedge" in family.scenarios
+    assert len(training.runs) >= 4
+
+
+def _training_file(tmp_path, scenario_path, extra=""):
+    f = tmp_path / "training.yaml"
+    f.write_text(f"name: t\nruns:\n  - {{scenario: {scenario_path}, seed: 1{extra}}}\n")
+    return f
+
+
+def test_refuses_an_evaluation_scenario_by_name(tmp_path):
+    f = _training_file(tmp_path, resolve_scenario_path("high_diamond"))
+    with pytest.raises(ProtocolError, match="high_diamond"):
+        check_disjoint(load_training_set(f), load_family())
+
+
+def test_refuses_the_paper_scenario_under_another_name(tmp_path):
+    data = yaml.safe_load(resolve_scenario_path("paper_wedge").read_text())
+    data["name"] = "my_wedge"
+    data["world"] = {"turbulence": "light"}          # another sky is still the same flight
+    scen = tmp_path / "my_wedge.yaml"
+    scen.write_text(yaml.safe_dump(data))
+    with pytest.raises(ProtocolError, match="same flight"):
+        check_disjoint(load_training_set(_training_file(tmp_path, scen)), None)
+
+
+def test_training_set_rejects_a_controller_and_unknown_keys(tmp_path):
+    scen = load_training_set().runs[0].path
+    with pytest.raises(ConfigError, match="controller"):
+        load_training_set(_training_file(tmp_path, scen, ", controller: pid"))
+    with pytest.raises(ConfigError, match="bogus"):
+        load_training_set(_training_file(tmp_path, scen, ", bogus: 1"))
+
+
+def test_pid_layer_includes_derivative_gains_and_zero_kd_is_searchable():
+    cfgs = T.load_configs()
+    for ch in ("x", "y", "z"):
+        assert f"pid:{ch}.kd" in T.PARAMS["pid"]
+    c = copy.deepcopy(cfgs)
+    T.set_param(c, "pid:x.kd", 0.0)
+    kp, ki = T.get_param(c, "pid:x.kp"), T.get_param(c, "pid:x.ki")
+    assert T.start_value(c, "pid:x.kd") == pytest.approx(kp ** 2 / (4 * ki))
+
+
+def test_affc_layer_is_only_the_adaptive_factor():
+    assert all(p.startswith("affc:factor_") for p in T.PARAMS["affc"])
+    assert not set(T.PARAMS["affc"]) & set(T.PARAMS["fc"])
+
+
+def test_objective_refers_to_no_other_controller():
+    """The score of a row is a function of that row alone: the same row scores the same
+    whichever controller flew it, and whatever other rows exist."""
+    row = {"status": "ok", "truth.n_safety_violations": 0,
+           "truth.formation_change.3.dx.rise_time_s": 10.0,
+           "truth.formation_change.3.dx.settling_time_s": 20.0,
+           "truth.formation_change.3.dx.overshoot_pct": 1.5,
+           "truth.formation_change.3.dx.steady_state_error_m": 0.25,
+           "truth.formation_change.3.dy.overshoot_pct": None,
+           "truth.formation_change.3.dy.steady_state_error_m": 0.5}
+    expect = 10 + 20 + T.W_OS * 1.5 + T.W_ESS * 0.25 + T.W_ESS * 0.5
+    for c in ("pid", "fc", "affc"):
+        assert T.run_score(dict(row, controller=c)) == pytest.approx(expect)
+    assert T.score([row, row]) == pytest.approx(expect)
+    unsafe = dict(row, **{"truth.n_safety_violations": 2})
+    assert T.run_score(unsafe) == pytest.approx(expect + 2 * T.W_UNSAFE)
+    assert T.run_score({"status": "failed"}) == T.J_FAILED
+
+
+@pytest.mark.parametrize("kind", T.KINDS)
+def test_every_kind_gets_the_same_search_and_budget(kind):
+    """A fake evaluator (a smooth bowl in log-parameters) counts the evaluations."""
+    calls = []
+    start = T.load_configs()
+    target = {p: 1.7 * (T.start_value(start, p) or 1.0) for p in T.PARAMS[kind]}
+
+    def evaluate(cands):
+        out = []
+        for c in cands:
+            calls.append(1)
+            j = sum(np.log(max(T.get_param(c, p), 1e-12) / target[p]) ** 2 for p in target)
+            out.append((float(j), [{"status": "ok"}]))
+        return out
+
+    res = T.coordinate_search(kind, copy.deepcopy(start), evaluate, budget=17)
+    assert res["evaluations"] == len(calls) <= 17
+    assert res["score"] <= res["start_score"]
+    if kind != "affc":                 # enough parameters to spend the whole budget
+        assert len(calls) == 17
+
+
+def test_candidate_files_build_every_controller(tmp_path):
+    cfgs = T.load_configs()
+    T.set_param(cfgs, "affc:factor_spread", 0.8)
+    for name, text in T.controller_files(cfgs):
+        (tmp_path / name).write_text(text)
+    for kind in T.KINDS:
+        ctrl = C.make_controller(kind, 2, tmp_path / f"{kind}.yaml")
+        assert ctrl.kind == kind
+    affc = C.make_controller("affc", 1, tmp_path / "affc.yaml")
+    assert affc.affc_config.factor_spread == 0.8 and affc.fc_config.error_sign == "signed"
+
+
+def test_affc_factor_range_is_an_affine_map_of_table2():
+    base = C.make_controller("affc", 3)
+    e = np.array([[0.0] * 7, [50.0, 200, 5, 3, 0.02, 0.1, 0.1], [500.0, -400, -50, 20, 0.1, 0.4, 0.5]])
+    ec = np.array([[0.0] * 7, [10.0, -20, 1, 1, 0.01, 0.05, 0.1], [-80.0, 60, 10, 4, 0.05, 0.1, 0.5]])
+    f = base.factor(e, ec)
+    cfg = C.AFFCConfig(factor_center=1.1, factor_spread=0.5)
+    moved = C.AFFCController(3, base.config, base.fc_config, base.gain_table, cfg,
+                             base.factor_table)
+    np.testing.assert_allclose(moved.factor(e, ec), 1.1 + 0.5 * (f - 1.0), atol=1e-12)
+    with pytest.raises(ValueError, match="must stay > 0"):
+        C.AFFCController(1, base.config, base.fc_config, base.gain_table,
+                         C.AFFCConfig(factor_center=0.5, factor_spread=1.0), base.factor_table)
+
+
+def test_install_writes_only_the_tuned_kind(tmp_path):
+    dest = tmp_path / "controllers"
+    dest.mkdir()
+    for name in ("pid.yaml", "fc.yaml", "affc.yaml"):
+        (dest / name).write_text((C.CONTROLLER_DIR / name).read_text())
+    before = {n: (dest / n).read_text() for n in ("pid.yaml", "fc.yaml", "affc.yaml")}
+    folder = tmp_path / "tune"
+    folder.mkdir()
+    info = {"best": {"pid:x.kp": 0.0123, "pid:x.kd": 0.004}, "training": {"name": "t"},
+            "budget": 3, "evaluations": 3, "start_score": 2.0, "best_score": 1.0,
+            "commit": "abc"}
+    (folder / "tune.json").write_text(json.dumps(info))
+    T.install("pid", folder, dest)
+    assert (dest / "fc.yaml").read_text() == before["fc.yaml"]
+    assert (dest / "affc.yaml").read_text() == before["affc.yaml"]
+    pid = C.load_pid_config(dest / "pid.yaml")
+    assert pid.channels.x.kp == 0.0123 and pid.channels.x.kd == 0.004
+
+
+# -- statistics ---------------------------------------------------------------------------------
+def test_summary_interval_holds_the_mean_and_is_seeded():
+    x = list(np.random.default_rng(3).normal(10.0, 2.0, 20))
+    s = CF.summary(x)
+    assert s["n"] == 20 and s["ci95"][0] < s["mean"] < s["ci95"][1]
+    assert s["median"] == pytest.approx(float(np.median(x)))
+    assert CF.summary(x) == s
+    assert CF.summary([1.0, 1.0])["ci95"] == [1.0, 1.0]
+    assert CF.summary([None])["n"] == 0
+
+
+def test_paired_test_is_scipys_wilcoxon_on_common_seeds():
+    gen = np.random.default_rng(4)
+    a = {s: float(v) for s, v in enumerate(gen.normal(0, 1, 20))}
+    b = {s: float(v) + 0.3 for s, v in enumerate(gen.normal(0, 1, 20))}
+    b[7] = None
+    r = CF.paired(a, b)
+    seeds = [s for s in a if b[s] is not None]
+    d = np.array([a[s] - b[s] for s in seeds])
+    assert r["n"] == 19 and r["p"] == pytest.approx(wilcoxon(d).pvalue)
+    assert r["wins"] == int((d < 0).sum())
+    assert CF.paired({0: 1.0}, {0: 1.0})["p"] == 1.0
+
+
+def test_run_value_means_the_stepping_followers_and_counts_censoring():
+    row = {"status": "ok",
+           "truth.formation_change.2.dx.overshoot_pct": 1.0,
+           "truth.formation_change.2.dx.settling_time_s": 30.0,
+           "truth.formation_change.3.dx.overshoot_pct": 2.0,
+           "truth.formation_change.3.dx.settling_time_s": None,
+           "truth.formation_change.4.dx.overshoot_pct": None,       # no step on dx
+           "truth.formation_change.4.dx.settling_time_s": None}
+    v, censored = CF.run_value(row, "dx", "settling_time_s")
+    assert v == pytest.approx((30.0 + CF.WINDOW_S) / 2) and censored
+    assert CF.run_value(row, "dx", "settling_time_s", only="2") == (30.0, False)
+    assert CF.run_value({"status": "failed"}, "dx", "settling_time_s") == (None, False)
+
+
+def test_scenario_stats_pairs_by_seed_and_counts_success():
+    rows = []
+    for seed in range(6):
+        for c, ts in (("pid", 40.0), ("fc", 35.0), ("affc", 30.0)):
+            rows.append({"status": "ok", "controller": c, "seed": seed,
+                         "truth.n_safety_violations": 1 if (c == "fc" and seed == 0) else 0,
+                         "truth.formation_change.2.dy.overshoot_pct": 1.0,
+                         "truth.formation_change.2.dy.settling_time_s": ts + seed,
+                         "formation_change.2.dy.overshoot_pct": 1.0,
+                         "formation_change.2.dy.settling_time_s": ts + seed + 0.5})
+    st = CF.scenario_stats("x", rows)
+    assert st["success"]["fc"] == {"n": 6, "ok": 5} and st["success"]["pid"]["ok"] == 6
+    e = next(m for m in st["metrics"] if m["metric"] == "settling_time_s" and m["axis"] == "dy")
+    assert e["per_controller"]["pid"]["median"] == pytest.approx(42.5)
+    assert e["per_controller"]["pid"]["gcs_median"] == pytest.approx(43.0)
+    assert e["pairs"]["affc-fc"]["median_diff"] == pytest.approx(-5.0)
+    assert e["pairs"]["affc-fc"]["wins"] == 6
+
+
+def test_truth_series_measures_errors_from_the_true_positions():
+    series = {"t": np.array([0.0, 1.0]), "x": np.zeros((2, 2)), "y": np.zeros((2, 2)),
+              "h": np.zeros((2, 2)),
+              "e_x": np.array([[5.0], [1.0]]), "e_y": np.array([[0.0], [2.0]]),
+              "e_z": np.array([[0.0], [0.0]]),
+              "r_x": np.array([[-505.0], [-501.0]]), "r_y": np.array([[0.0], [-2.0]]),
+              "r_z": np.array([[0.0], [0.0]]),
+              "truth_x": np.ones((2, 2)), "truth_y": np.ones((2, 2)), "truth_h": np.ones((2, 2)),
+              "truth_r_x": np.array([[-503.0], [-500.0]]), "truth_r_y": np.array([[1.0], [0.0]]),
+              "truth_r_z": np.array([[0.5], [0.0]])}
+    t = truth_series(series)
+    np.testing.assert_allclose(t["e_x"], [[3.0], [0.0]])      # slot -500: desired - true
+    np.testing.assert_allclose(t["e_y"], [[-1.0], [0.0]])
+    np.testing.assert_allclose(t["e_z"], [[-0.5], [0.0]])
+    assert (t["x"] == 1.0).all() and truth_series({"t": np.zeros(2)}) is None
+
+
+def test_lockstep_metrics_hold_the_truth_beside_the_estimate():
+    from tools.sim_cli import simulate
+
+    m = simulate(str(resolve_scenario_path("quick_trio")), duration_s=6.0)
+    assert set(m["truth"]) >= {"formation_change", "slot_error", "min_separation_m",
+                               "safety_violations"}
+    for pair, d in m["min_separation_m"].items():        # the estimate follows the truth
+        assert abs(m["truth"]["min_separation_m"][pair] - d) < 25.0
