@@ -43,6 +43,9 @@ def add_parser(sub) -> argparse.ArgumentParser:
                    help="with --family: LocalCluster worker processes (default one per core)")
     p.add_argument("--scheduler", metavar="ADDR",
                    help="with --family: a running Dask scheduler (tcp://HOST:8786)")
+    p.add_argument("--tuning", nargs="+", metavar="DIR",
+                   help="with --family: tuning folders (formation tune) whose training-set "
+                        "figures go beside the held-out ones")
     p.add_argument("--seed", type=int, default=0, help="seed for all three runs (default 0)")
     p.add_argument("--out", metavar="DIR",
                    help="output folder (default runs/compare-<scenario>-<time>)")
@@ -64,7 +67,8 @@ def run(args) -> int:
         fam = load_family(args.family)
         out = Path(args.out or f"runs/compare-{fam.name}-{time.strftime('%Y%m%d-%H%M%S')}")
         path = compare_family(args.family, out, seeds=args.seeds, workers=args.workers,
-                              scheduler=args.scheduler, show_progress=not args.quiet)
+                              scheduler=args.scheduler, show_progress=not args.quiet,
+                              tune_dirs=args.tuning or ())
         print(f"comparison: {path}")
         return 0
     if not args.scenario:

@@ -281,6 +281,57 @@ def render(stats: list[dict], family_path, seeds: int) -> str:
     return "\n\n".join(out) + "\n"
 
 
+def in_sample(tune_dirs: list[Path]) -> dict:
+    """Per controller, from its tuning folder: the best candidate's training runs (the
+    in-sample figures), formation means over the runs, and the search's record."""
+    out = {}
+    for d in tune_dirs:
+        d = Path(d)
+        info = json.loads((d / "tune.json").read_text())
+        best = None
+        for line in (d / "evaluations.jsonl").read_text().splitlines():
+            e = json.loads(line)
+            if "runs" in e and (best is None or e["score"] < best["score"]):
+                best = e
+        vals = {}
+        for axis in ("dx", "dy", "dh"):
+            for metric, _ in STEP_METRICS:
+                v = [run_value(r, axis, metric)[0] for r in best["runs"]]
+                v = [x for x in v if x is not None]
+                if v:
+                    vals[f"{axis}.{metric}"] = float(np.mean(v))
+        slot = [slot_values(r)[0] for r in best["runs"]]
+        slot = [x for x in slot if x is not None]
+        vals["slot_mean_last_50s_m"] = float(np.mean(slot)) if slot else None
+        out[info["controller"]] = {"folder": str(d), "budget": info["budget"],
+                                   "evaluations": info["evaluations"],
+                                   "start_score": info["start_score"],
+                                   "best_score": info["best_score"],
+                                   "wall_time_s": info["wall_time_s"], "commit": info["commit"],
+                                   "runs": len(best["runs"]), "values": vals}
+    return out
+
+
+def render_in_sample(ins: dict) -> str:
+    from .report_data import md_table
+
+    ctrls = [c for c in CONTROLLERS if c in ins]
+    rows = [["tuning folder"] + [f"`{ins[c]['folder']}`" for c in ctrls],
+            ["budget / evaluations used"] + [f"{ins[c]['budget']} / {ins[c]['evaluations']}"
+                                             for c in ctrls],
+            ["objective J, start -> best"] + [f"{ins[c]['start_score']:.1f} -> "
+                                              f"{ins[c]['best_score']:.1f}" for c in ctrls],
+            ["wall time (s)"] + [f"{ins[c]['wall_time_s']:.0f}" for c in ctrls]]
+    keys = [k for k in ins[ctrls[0]]["values"]]
+    for k in keys:
+        label = ("slot error, last 50 s (m)" if "." not in k
+                 else k.split(".")[0] + " " + dict(STEP_METRICS)[k.split(".")[1]])
+        rows.append([label] + [_f(ins[c]["values"].get(k)) for c in ctrls])
+    return ("## In sample: the training set, each controller's best candidate\n\nFormation "
+            "means over the training runs (truth), as the tuning scored them.\n\n"
+            + md_table(["", *ctrls], rows, "l" + "r" * len(ctrls)))
+
+
 def figure(stats: list[dict], by_scenario_rows: dict[str, list[dict]], path: Path) -> Path:
     """Box plots per scenario: formation-mean t_s (dx, dy) and the last-50 s slot error."""
     from matplotlib.figure import Figure
@@ -318,8 +369,9 @@ def figure(stats: list[dict], by_scenario_rows: dict[str, list[dict]], path: Pat
 
 
 def compare_family(family_path, out_dir, *, seeds=None, workers=None, scheduler=None,
-                   show_progress=True, log=print) -> Path:
-    """Fly the family (resuming) and write compare.md, stats.json and the figure."""
+                   show_progress=True, log=print, tune_dirs=()) -> Path:
+    """Fly the family (resuming) and write compare.md, stats.json and the figure; with
+    ``tune_dirs`` (tuning folders) the in-sample figures beside them."""
     from .campaign_results import read_rows
     from .report_data import write_text_atomic
 
@@ -333,4 +385,8 @@ def compare_family(family_path, out_dir, *, seeds=None, workers=None, scheduler=
     (out_dir / "stats.json").write_text(json.dumps(stats, indent=2) + "\n")
     fig = figure(stats, rows, out_dir / "compare_family.png")
     text = render(stats, family_path, n) + f"\n![held-out family]({fig.name})\n"
+    if tune_dirs:
+        ins = in_sample(tune_dirs)
+        (out_dir / "in_sample.json").write_text(json.dumps(ins, indent=2) + "\n")
+        text += "\n" + render_in_sample(ins) + "\n"
     return write_text_atomic(out_dir / "compare.md", text)
