@@ -312,13 +312,29 @@ def tune(kind: str, out_dir: Path, *, training_path=DEFAULT_TRAINING, family_pat
     return info
 
 
+ROLES = {
+    "pid": "Base PID formation controller (Eq. 12; gcs/controllers.py), the base gains of FC\n"
+           "(fc.yaml) and so of the AFFC (affc.yaml -> fc.yaml). The trims the channels add\n"
+           "to come from the aircraft each tick (docs/turns.md, \"Trims\"), not from this file.",
+    "fc": "Fuzzy PID (FC): the pid.yaml base gains plus Table 1 corrections. Per channel\n"
+          "e* = k_e e, ec* = k_ec ec, k_e = 3/e_max, k_ec = 3/ec_max; Table 1's (dKp, dKi, dKd)\n"
+          "in [-3, 3] times k_u = (dkp_max, dki_max, dkd_max)/3 are added to the base gains\n"
+          "(floored at 0). Units: e_max error units, ec_max error units/s, dk*_max gain units.",
+    "affc": "AFFC: the FC of fc_config (its nominal scalings k_e0, k_ec0, k_u0) with Table 2's\n"
+            "adaptive factor f: k_e = f k_e0, k_ec = f k_ec0, k_u = k_u0 / f, where\n"
+            "f = factor_center + factor_spread (f_table - 1) (docs/tuning.md, \"AFFC\").",
+}
+
+
 def install(kind: str, tune_dir: Path, dest: Path = CONTROLLER_DIR) -> Path:
     """Write the tuned kind's file from a tuning folder into ``dest`` (config/controllers/)."""
     info = json.loads((Path(tune_dir) / "tune.json").read_text())
     cfgs = load_configs(dest)
     for p, v in info["best"].items():
         set_param(cfgs, p, v)
-    header = (f"Tuned by `formation tune --controller {kind}` (docs/tuning.md, \"Protocol\"):\n"
+    cfgs[kind]["description"] = f"tuned by formation tune on the training set {info['training']['name']}"
+    header = (ROLES[kind] + "\n\n"
+              f"Tuned by `formation tune --controller {kind}` (docs/tuning.md, \"Protocol\"):\n"
               f"training set {info['training']['name']}, budget {info['budget']}, "
               f"{info['evaluations']} evaluations, J {info['start_score']:.2f} -> "
               f"{info['best_score']:.2f}, commit {info['commit'][:12]}.\n"
