@@ -46,6 +46,9 @@ MAX_EVENTS = 2000  # e_x, e_y, e_z, e_V, e_gamma, e_chi, e_mu
 # seconds a tick may fall before a grid instant of simulation time and still count as on it
 # (rounding of the summed plant steps; far below one 1/120 s step)
 GRID_SLACK_S = 1e-6
+# a guidance step stands for at most this many periods (the GCS runner's stall bound,
+# gcs.runner.STALL_TICKS: a longer gap is a host stall, handled there)
+MAX_STEP_PERIODS = 25
 
 
 @dataclass
@@ -91,6 +94,7 @@ class GroundStation:
         # the avoidance runs on a fixed grid of simulation time from its first evaluation
         # (docs/architecture.md, "Time"): (grid origin, index of the next evaluation)
         self._avoidance_grid: tuple[float, int] | None = None
+        self._last_step_s: float | None = None  # time of the last guidance step that commanded
         self.envelope = load_envelope()
         self._limits = None  # (key, TurnLimits) of the formation in force
         self.reported_thrust: dict[int, float] = {}  # VFR_HUD throttle of each vehicle, 0..1
@@ -289,8 +293,9 @@ class GroundStation:
             if self.leader_sysid not in self.reported_thrust:
                 return  # its throttle not heard yet: it holds its course until then
             self.leader.handover(leader, self.reported_thrust[self.leader_sysid])
-        self._trim_update(leader)
-        lead_cmd = self.leader.update(leader, self.period_s, self._turn_limits(fid, leader),
+        step_s = self._step_s(t)
+        self._trim_update(leader, step_s)
+        lead_cmd = self.leader.update(leader, step_s, self._turn_limits(fid, leader),
                                       course_bias, h_bias)
         self._send(self.leader_sysid, leader, lead_cmd, t)
         if n == 0 or self.holding:
@@ -302,7 +307,7 @@ class GroundStation:
         for i, s in enumerate(ids):
             if ok[i] and s not in self._engaged:
                 self._engage(i, s, fs[i], E, rates, ff)
-        out = self.controller.update(E, self.period_s, error_rates=rates,
+        out = self.controller.update(E, step_s, error_rates=rates,
                                      feedforward=ff).tolist()
         self.last_errors = E
         for i, s in enumerate(ids):
@@ -334,15 +339,29 @@ class GroundStation:
         self._avoidance_grid = (origin, k)
         return True
 
-    def _trim_update(self, leader: AircraftState) -> None:
+    def _step_s(self, t: float) -> float:
+        """The time step (s) of the guidance step at ``t``: the whole number of guidance periods
+        since the previous one (at least 1, at most :data:`MAX_STEP_PERIODS`). In lockstep the
+        ticks fall on plant steps 1/60 or 1/40 s apart, one period each; over UDP a GCS
+        descheduled for 80 ms (a loaded host) ticks once for 5 periods, and the controllers'
+        derivatives, filters and integrators must see the 0.1 s that passed, not 0.02 s: a
+        difference over 0.1 s divided by 0.02 s saturated a bank command (docs/realtime.md)."""
+        periods = 1
+        if self._last_step_s is not None:
+            periods = int(round((t - self._last_step_s) / self.period_s))
+            periods = min(max(periods, 1), MAX_STEP_PERIODS)
+        self._last_step_s = t
+        return periods * self.period_s
+
+    def _trim_update(self, leader: AircraftState, step_s: float) -> None:
         """Low-pass the leader's 1-g alpha (its measured alpha times cos(bank)): the formation's
-        alpha trim at its flight condition (docs/turns.md, "Trims")."""
+        alpha trim at its flight condition (docs/turns.md, "Trims"); ``step_s``: the time step."""
         a1g = leader.alpha_rad * math.cos(leader.mu_rad)
         if self.alpha_1g_rad is None:
             self.alpha_1g_rad = a1g
         else:
             self.alpha_1g_rad += (a1g - self.alpha_1g_rad) * min(
-                1.0, self.period_s / self.cfg.trim_filter_s)
+                1.0, step_s / self.cfg.trim_filter_s)
 
     def _turn_limits(self, fid: int, leader: AircraftState):
         """Bank and turn-rate acceleration the formation ``fid`` allows the leader, at its

@@ -278,3 +278,21 @@ def test_start_line_parsing():
     assert parse_start_line("go") is None
     assert parse_start_line("start soon") is None
     assert parse_start_line("start nan") is None
+
+
+def test_a_late_guidance_tick_steps_the_controllers_by_the_periods_that_passed():
+    """A GCS descheduled for 80 ms ticks once for 5 periods: its controllers step 0.1 s, not
+    0.02 s; lockstep's ticks (plant steps 1/60 or 1/40 s apart) are one period each; a gap
+    past the runner's stall bound counts as that bound."""
+    from types import SimpleNamespace
+
+    from gcs.station import MAX_STEP_PERIODS, GroundStation
+
+    st = SimpleNamespace(period_s=0.02, _last_step_s=None)
+    step = lambda t: GroundStation._step_s(st, t)  # noqa: E731
+    assert step(10.0) == pytest.approx(0.02)
+    assert step(10.0 + 1 / 60) == pytest.approx(0.02)
+    assert step(10.0 + 1 / 60 + 1 / 40) == pytest.approx(0.02)
+    t = 10.0 + 1 / 60 + 1 / 40
+    assert step(t + 0.097) == pytest.approx(0.1)
+    assert step(t + 0.097 + 3.0) == pytest.approx(MAX_STEP_PERIODS * 0.02)

@@ -10,8 +10,8 @@ the formation-change step response. Per follower, on the time both series cover:
   evaluations, made a tick or two apart in the two runs' timing, see :func:`slot_jumps`). A
   jump only one of them makes is a different decision and stays in. ``jump_ticks_left_out``
   counts the ticks left out at shift jumps;
-- the largest jump of the 3-D slot error between two consecutive ticks of one formation (m),
-  run and sim;
+- the largest jump of the 3-D slot error between two consecutive ticks of one formation and
+  one shift (m; a jump of the avoidance's shift left out), run and sim;
 - bank-command sign changes per minute (``cmd_mu`` crossing zero), run and sim, and their
   ratio: a chattering command shows here long before it shows in a step response;
 - rise and settling time of the formation change per axis, run and sim (from metrics.json).
@@ -41,14 +41,18 @@ def sign_changes_per_min(t: np.ndarray, u: np.ndarray) -> float | None:
     return float(np.count_nonzero(s[1:] != s[:-1]) / span_min) if span_min > 0 else None
 
 
-def _max_jump(e: np.ndarray, formation: np.ndarray) -> float | None:
+def _max_jump(e: np.ndarray, formation: np.ndarray, t: np.ndarray | None = None,
+              slot_jump_times: tuple = ()) -> float | None:
     """Largest change of the 3-D slot error between consecutive finite samples of the same
-    formation (m): a formation change moves the slot itself."""
+    formation (m): a formation change moves the slot itself, and so does a jump of the
+    avoidance's shift (``slot_jump_times``: the times after each, :func:`slot_jumps`)."""
     ok = np.all(np.isfinite(e), axis=1)
     if ok.sum() < 2:
         return None
     jumps = np.linalg.norm(np.diff(e[ok], axis=0), axis=1)
     same = formation[ok][1:] == formation[ok][:-1]
+    if t is not None and slot_jump_times:
+        same &= ~np.isin(t[ok][1:], np.asarray(slot_jump_times))
     return float(np.max(jumps[same])) if same.any() else None
 
 
@@ -119,9 +123,9 @@ def follower_agreement(run: RunData, sim: RunData, sysid: int,
     after = np.clip(np.searchsorted(ts, tr[keep]), 1, ts.size - 1)
     same_slot = (fs[after - 1] == fs[after]) & (fr == fs[after])
     hold_s = avoidance_period_s()
+    jumps_r, jumps_s = slot_jumps(run, sysid, hold_s), slot_jumps(sim, sysid, hold_s)
     at_jump = np.zeros(tr[keep].size, dtype=bool)
-    for a, b in paired_jump_windows(slot_jumps(run, sysid, hold_s), slot_jumps(sim, sysid, hold_s),
-                                    hold_s):
+    for a, b in paired_jump_windows(jumps_r, jumps_s, hold_s):
         at_jump |= (tr[keep] > a) & (tr[keep] < b)
     ok = np.all(np.isfinite(d), axis=1) & same_slot
     jump_out = int(np.count_nonzero(ok & at_jump))
@@ -132,9 +136,10 @@ def follower_agreement(run: RunData, sim: RunData, sysid: int,
         out[f"rms_{a}_m"] = float(np.sqrt(np.mean(d[ok, k] ** 2))) if ok.any() else None
     out["rms_3d_m"] = float(np.sqrt(np.mean(np.sum(d[ok] ** 2, axis=1)))) if ok.any() else None
     keep_s = (ts >= lo) & (ts <= hi)
-    out["max_jump_run_m"] = _max_jump(er, fr)
+    out["max_jump_run_m"] = _max_jump(er, fr, tr[keep], tuple(j[1] for j in jumps_r))
     out["max_jump_sim_m"] = _max_jump(
-        np.stack([sim.series[a][keep_s, js] for a in AXES], axis=1), fs[keep_s])
+        np.stack([sim.series[a][keep_s, js] for a in AXES], axis=1), fs[keep_s], ts[keep_s],
+        tuple(j[1] for j in jumps_s))
     cr = run.column(sysid)
     cs = sim.column(sysid)
     out["bank_sign_changes_per_min_run"] = sign_changes_per_min(tr[keep],

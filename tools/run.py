@@ -130,7 +130,7 @@ def run(args) -> int:
         print(f"run: {len(fleet.members)} vehicles up, clocks held at t=0: "
               + ", ".join(f"{m.sysid}@{m.link.split(':', 1)[1]}" for m in fleet.members), flush=True)
         if args.link_profile:
-            epoch = release_clocks(fleet, "before the upload (link profile)")
+            epoch = release_clocks(fleet, "before the upload, for the link proxies")
         leader = scenario.leader().sysid
         link = UdpLink(leader, f"udpout:127.0.0.1:{base + leader}", signing_key=key,
                        link_id=LINK_ID_UPLOADER)
@@ -226,7 +226,7 @@ def release_clocks(fleet: Fleet, why: str) -> float:
     start = time.monotonic() + START_LEAD_S
     fleet.release(start)
     epoch = time.time() + (start - time.monotonic())
-    print(f"run: vehicle clocks started together ({why})", flush=True)
+    print(f"run: vehicle clocks started together: {why}", flush=True)
     return epoch
 
 
