@@ -1,7 +1,12 @@
+# Fuzzy PID (FC): the pid.yaml base gains plus Table 1 corrections. Per channel
+# e* = k_e e, ec* = k_ec ec, k_e = 3/e_max, k_ec = 3/ec_max; Table 1's (dKp, dKi, dKd)
+# in [-3, 3] times k_u = (dkp_max, dki_max, dkd_max)/3 are added to the base gains
+# (floored at 0). Units: e_max error units, ec_max error units/s, dk*_max gain units.
+#
 # Tuned by `formation tune --controller fc` (docs/tuning.md, "Protocol"):
 # training set default, budget 40, 40 evaluations, J 1814.60 -> 349.00, commit 6d11c4456ded.
 # Units of the channel keys: gcs/pid.py (PIDChannelConfig), gcs/controllers.py.
-description: "fuzzy PID over the pid.yaml base gains"
+description: "tuned by formation tune on the training set default"
 pid_config: "pid.yaml"
 gain_table: "../fuzzy/table1_pid_gains.yaml"
 error_sign: "signed"
