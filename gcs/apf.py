@@ -303,10 +303,12 @@ def lookahead_commands(cfg: ApfConfig, pos_m, vel_m_s, obstacles: ObstacleSet, *
 
 def predictive_commands(cfg: ApfConfig, reach: Reach, pos_m, vel_m_s, obstacles: ObstacleSet, *,
                         goal_m=None, path_pos_m=None, path_vel_m_s=None, ref_course_rad=None,
-                        side_hint=None, warm_m=None, neighbour_shift_m=None) -> AvoidanceCommand:
+                        side_hint=None, warm_m=None, neighbour_shift_m=None, guided=None,
+                        design_sep_m=None, gives_way=None) -> AvoidanceCommand:
     """Predictive mode (:mod:`gcs.apf_field`) for N aircraft, arguments as
     :func:`lookahead_commands`; ``warm_m`` (N, 3) the previous shifts (along, lateral, up; m),
-    ``neighbour_shift_m`` (N, 3) each aircraft's planned world-frame displacement (m). The
+    ``neighbour_shift_m`` (N, 3) each aircraft's planned world-frame displacement (m),
+    ``guided``, ``design_sep_m`` and ``gives_way`` as :func:`gcs.apf_field.solve_field`. The
     speed bias is the along-track shift over the time to go (at least ``min_time_to_go_s``).
     """
     pos = _as3(pos_m)
@@ -322,7 +324,8 @@ def predictive_commands(cfg: ApfConfig, reach: Reach, pos_m, vel_m_s, obstacles:
     lim = cfg.limits
     res = solve_field(cfg, cfg.predictive, reach, pos, vel, obstacles, path_pos_m=path_pos,
                       path_vel_m_s=path_vel, ref_course_rad=chi, goal_m=goal_m, side_n=side_n,
-                      warm_m=warm_m, neighbour_shift_m=neighbour_shift_m,
+                      warm_m=warm_m, neighbour_shift_m=neighbour_shift_m, guided=guided,
+                      design_sep_m=design_sep_m, gives_way=gives_way,
                       max_m=np.array([lim.max_along_m, lim.max_lateral_m, np.inf]))
     tgo = np.maximum(nan_as(res.t_star_s, cfg.predictive.min_time_to_go_s),
                      cfg.predictive.min_time_to_go_s)
@@ -343,10 +346,11 @@ class Apf:
     def commands(self, pos_m, vel_m_s, obstacles: ObstacleSet, *, goal_m=None, path_pos_m=None,
                  path_vel_m_s=None, ref_course_rad=None, side_hint=None,
                  mode: str | None = None, reach: Reach | None = None, warm_m=None,
-                 neighbour_shift_m=None) -> AvoidanceCommand:
+                 neighbour_shift_m=None, **field_inputs) -> AvoidanceCommand:
         """Avoidance commands for N aircraft (see :func:`lookahead_commands`, :func:`paper_commands`,
-        :func:`predictive_commands`; ``reach``, ``warm_m`` and ``neighbour_shift_m`` are the
-        predictive mode's).
+        :func:`predictive_commands`; ``reach``, ``warm_m``, ``neighbour_shift_m`` and the
+        ``field_inputs`` (``guided``, ``design_sep_m``, ``gives_way``) are the predictive
+        mode's).
 
         Paper mode needs ``goal_m`` ((3,) or (N, 3), m), adds the other aircraft (at their
         current positions) to ``obstacles`` and ignores the path and side arguments (Eq. 23 acts
@@ -359,7 +363,8 @@ class Apf:
             return predictive_commands(self.cfg, reach, pos_m, vel_m_s, obstacles, goal_m=goal_m,
                                        path_pos_m=path_pos_m, path_vel_m_s=path_vel_m_s,
                                        ref_course_rad=ref_course_rad, side_hint=side_hint,
-                                       warm_m=warm_m, neighbour_shift_m=neighbour_shift_m)
+                                       warm_m=warm_m, neighbour_shift_m=neighbour_shift_m,
+                                       **field_inputs)
         if mode == "lookahead":
             return lookahead_commands(self.cfg, pos_m, vel_m_s, obstacles, path_pos_m=path_pos_m,
                                       path_vel_m_s=path_vel_m_s, ref_course_rad=ref_course_rad,

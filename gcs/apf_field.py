@@ -44,9 +44,18 @@ wins; candidates within ``tie_fraction`` of it are a tie, and a tie goes to the 
 then to the preferred side (``side_hint``: away from the formation's centre for followers, the
 config's ``default_side`` otherwise), then to the lower energy.
 
-Other aircraft are point threats at their actual positions plus their own planned shift of the
-previous tick (``neighbour_shift_m``), moving with the velocities the caller gives: a follower
-whose shift would bring it near a neighbour is pushed away by that neighbour's field. Their
+The descent is projected on what the aircraft can still fly: before its next obstacle
+encounter (time to go ``t_go``, until the obstacle's extent plus d0 is passed) a shift moves from
+the previous one by no more than :meth:`Reach.within_m` of ``t_go`` (the S-turn, the climb and
+the along-track manoeuvre of the attraction lengths, flown in ``t_go``), so a side chosen late
+is kept.
+
+Other aircraft are point threats flying, from where they are, to their reference path plus
+their own planned shift of the previous evaluation (``neighbour_shift_m``) within
+``t_manoeuvre_s`` (unguided ones, a lost link, on their own velocity): a follower whose shift
+would bring it near a neighbour is pushed away by that neighbour's field. A pair's influence
+radius is at most its designed separation (``design_sep_m``), and an aircraft that does not
+give way (``gives_way``: the leader) ignores the others. Their
 encounters are looked at over the next ``t_manoeuvre_s`` only, at full weight: a controlled
 aircraft changes its velocity in about that time (a follower in a formation change turns back
 to its slot), so a straight line extrapolated further, or backwards, is fiction (a first run of
@@ -56,6 +65,7 @@ and shifted that slot 380 m).
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass, field
 
@@ -101,11 +111,26 @@ class Reach:
     lateral_m: float
     up_m: float
     reaction_m: float
+    speed_m_s: float = math.inf
+    turn_radius_m: float = math.inf
+    accel_m_s2: float = math.inf
+    climb_m_s: float = math.inf
 
     @property
     def lengths_m(self) -> np.ndarray:
         """(3,) attraction lengths (along, lateral, up; m)."""
         return np.array([self.along_m, self.lateral_m, self.up_m])
+
+    def within_m(self, t_s: np.ndarray) -> np.ndarray:
+        """(n, 3) displacement (along, lateral, up; m) the aircraft can still make in ``t_s``
+        (n,) seconds, by the same manoeuvres as the lengths (capped by them; unbounded when
+        the aircraft's speed is not given)."""
+        t = np.maximum(np.asarray(t_s, dtype=float), 0.0)
+        if not math.isfinite(self.speed_m_s):
+            return np.broadcast_to(self.lengths_m, (t.size, 3)).copy()
+        lat = np.array([s_turn_shift_m(float(x), self.speed_m_s, self.turn_radius_m) for x in t])
+        out = np.column_stack([0.25 * self.accel_m_s2 * t * t, lat, self.climb_m_s * t])
+        return np.minimum(out, self.lengths_m)
 
 
 def s_turn_time_s(shift_m: float, speed_m_s: float, radius_m: float) -> float:
@@ -134,7 +159,7 @@ def reach(speed_m_s: float, bank_rad: float, gamma_rad: float, accel_m_s2: float
     t_full = margin * t_m
     return Reach(t_m, t_full, t_full + t_m, t_m, 0.25 * accel_m_s2 * t_full ** 2,
                  s_turn_shift_m(t_full, v, radius), v * math.sin(gamma_rad) * t_full,
-                 v * (t_full + t_m))
+                 v * (t_full + t_m), v, radius, accel_m_s2, v * math.sin(gamma_rad))
 
 
 @dataclass(frozen=True, eq=False)
@@ -298,11 +323,17 @@ class FieldResult:
 
 def solve_field(cfg, fc: FieldConfig, r: Reach, pos_m, vel_m_s, obstacles: ObstacleSet, *,
                 path_pos_m, path_vel_m_s, ref_course_rad, goal_m, side_n, warm_m=None,
-                neighbour_shift_m=None, max_m=None) -> FieldResult:
+                neighbour_shift_m=None, max_m=None, guided=None,
+                design_sep_m=None, gives_way=None) -> FieldResult:
     """Minimise (1) for N aircraft (module doc). ``side_n`` (N,): preferred side, +1 right / -1
     left. ``warm_m`` (N, 3): the previous shifts (track frame). ``neighbour_shift_m`` (N, 3): the
-    world-frame displacement (x, y, h; m) each aircraft plans, added to its position as a threat
-    to the others. ``max_m`` (3,): command limits (along, lateral, up; m)."""
+    world-frame displacement (x, y, h; m) each aircraft plans: as a threat to the others it flies
+    from ``pos_m`` to its reference ``path_pos_m`` plus that shift within ``t_manoeuvre_s`` if
+    ``guided`` (N,) bool, default all; else on its velocity. ``design_sep_m`` (N, N): the
+    designed separation of the aircraft's references (m; the formation's slots), which caps a
+    pair's influence radius. ``gives_way`` (N,) bool: the
+    aircraft that avoid other aircraft (default all; the leader's followers give way to it).
+    ``max_m`` (3,): command limits (along, lateral, up; m)."""
     pos = np.asarray(pos_m, dtype=float).reshape(-1, 3)
     n_ac = pos.shape[0]
     vel = np.asarray(vel_m_s, dtype=float).reshape(-1, 3)
@@ -311,15 +342,46 @@ def solve_field(cfg, fc: FieldConfig, r: Reach, pos_m, vel_m_s, obstacles: Obsta
     chi = np.broadcast_to(np.asarray(ref_course_rad, dtype=float), (n_ac,))
     t_hat, n_hat = track_axes(chi)
     shift_ac = np.zeros((n_ac, 3)) if neighbour_shift_m is None else np.asarray(neighbour_shift_m)
-    ac = aircraft_obstacles(pos + shift_ac, vel, cfg.aircraft.min_separation_m,
+    guided_ac = (np.ones(n_ac, dtype=bool) if guided is None
+                 else np.broadcast_to(np.asarray(guided, dtype=bool), (n_ac,)))
+    # another aircraft as a threat: from where it is, converging on its reference plus its
+    # planned shift within t_manoeuvre (a guided aircraft flies to its shifted reference; its
+    # current velocity extrapolated overshoots that reference, and its position plus the shift
+    # counts a shift already flown twice); an unguided one (lost link) on its own velocity
+    aim = (path_pos + shift_ac - pos) / max(r.t_manoeuvre_s, 1e-6)
+    vel_ac = np.where(guided_ac[:, None], path_vel + aim, vel)
+    ac = aircraft_obstacles(pos, vel_ac, cfg.aircraft.min_separation_m,
                             ident=np.arange(n_ac)) if n_ac > 1 else ObstacleSet.empty()
     threats = ObstacleSet.concat(obstacles, ac)
     # no goal known: far away, the goal factor is 1
     goal = path_pos.mean(axis=0) + 1e12 if goal_m is None else np.asarray(goal_m, dtype=float)
     pr = _pairs(cfg, fc, r, path_pos, path_vel, threats, goal)
+    if gives_way is not None and pr.i.size:
+        yields = np.asarray(gives_way, dtype=bool)[pr.i] | (threats.kind[pr.j] != KIND_AIRCRAFT)
+        pr = _Pairs(**{f: getattr(pr, f)[yields] for f in _Pairs.__dataclass_fields__})
+    if design_sep_m is not None and pr.i.size:
+        # two aircraft designed closer than d0 (their references' separation) do not repel at
+        # that designed separation: the pair's influence radius is the smaller of the two
+        sep = np.asarray(design_sep_m, dtype=float)
+        ac_pair = threats.kind[pr.j] == KIND_AIRCRAFT
+        other = np.where(ac_pair, threats.ident[pr.j], 0)
+        pr = dataclasses.replace(pr, d0=np.where(ac_pair, np.minimum(pr.d0, sep[pr.i, other]),
+                                                 pr.d0))
     hi = r.lengths_m.copy() if max_m is None else np.minimum(r.lengths_m, max_m)
-    box_lo, box_hi = -hi, hi
-    warm = np.zeros((n_ac, 3)) if warm_m is None else np.clip(warm_m, box_lo, box_hi)
+    warm = np.zeros((n_ac, 3)) if warm_m is None else np.clip(warm_m, -hi, hi)
+    # what the aircraft can still do before its next obstacle encounter: a shift can move from
+    # the previous one only by what is flyable in the time to go (a side chosen 5 s before the
+    # obstacle cannot be swapped for the other, 900 m away: the S-turn moves 50 m in 5 s)
+    t_go = np.full(n_ac, np.inf)
+    if pr.i.size:
+        # an obstacle counts until the aircraft has passed it (its extent plus d0 behind)
+        passed = pr.t_star < -(pr.radius + pr.d0) / min(r.speed_m_s, 1e9)
+        obstacle_pair = (threats.kind[pr.j] != KIND_AIRCRAFT) & ~passed
+        np.minimum.at(t_go, pr.i[obstacle_pair], np.maximum(pr.t_star[obstacle_pair], 0.0))
+    slack = np.where(np.isfinite(t_go)[:, None], r.within_m(np.where(np.isfinite(t_go), t_go,
+                                                                       0.0)), np.inf)
+    box_lo = np.maximum(-hi, np.where(warm_m is None, -np.inf, warm - slack))
+    box_hi = np.minimum(hi, np.where(warm_m is None, np.inf, warm + slack))
     lat = np.zeros(n_ac)
     up = np.full(n_ac, np.nan)
     if pr.i.size:
@@ -337,8 +399,9 @@ def solve_field(cfg, fc: FieldConfig, r: Reach, pos_m, vel_m_s, obstacles: Obsta
     k = len(starts)
     idx = np.tile(np.arange(n_ac), k)
     pr_k = _repeat_pairs(pr, n_ac, k)
-    d, e = _descend(cfg, fc, pr_k, t_hat[idx], n_hat[idx], np.concatenate(starts), r,
-                    box_lo, box_hi)
+    lo_k, hi_k = np.tile(box_lo, (k, 1)), np.tile(box_hi, (k, 1))
+    d, e = _descend(cfg, fc, pr_k, t_hat[idx], n_hat[idx],
+                    np.clip(np.concatenate(starts), lo_k, hi_k), r, lo_k, hi_k)
     d, e = d.reshape(k, n_ac, 3), e.reshape(k, n_ac)
     best = _choose(d, e, side_n, fc.tie_fraction)
     shift = d[best, np.arange(n_ac)]

@@ -55,9 +55,12 @@ class StationAvoidance:
 
     def __init__(self, apf: Apf, knowledge, mode: str, leader_cfg=None,
                  traffic_radius_m: float = 150.0, traffic_safe_m: float = 30.0,
-                 envelope: Envelope | None = None):
+                 envelope: Envelope | None = None, stale_s: float | None = None):
         self.apf, self.knowledge, self.mode = apf, knowledge, mode
-        self.leader_cfg = load_gcs_config().leader if leader_cfg is None else leader_cfg
+        gcs_cfg = load_gcs_config() if leader_cfg is None or stale_s is None else None
+        self.leader_cfg = gcs_cfg.leader if leader_cfg is None else leader_cfg
+        # a state predicted further than the link's heartbeat timeout is no longer guided
+        self.stale_s = gcs_cfg.heartbeat_timeout_s if stale_s is None else stale_s
         self.envelope = load_envelope() if envelope is None else envelope
         self._shift: dict[int, np.ndarray] = {}  # sysid -> last (along, lateral, up) shift, m
         self.static = ObstacleSet.concat(*(
@@ -89,6 +92,7 @@ class StationAvoidance:
         path = pos.copy()
         path[1:, :2] = pos[0, :2] + t_hat * dx[k, None] + n_hat * dy[k, None]
         path[1:, 2] = pos[0, 2] + dh[k]
+        comp = np.zeros(3)  # the leader's planned, not yet flown shift (follower track frame, m)
         if self.mode == "predictive":
             # the leader's reference is its route line (altitude), not where it flies now: its
             # shift is then the displacement of that line, which the cross-track law settles on
@@ -99,6 +103,11 @@ class StationAvoidance:
         v_l = math.hypot(vel[0, 0], vel[0, 1])
         pvel = np.tile(vel[0], (len(st), 1))
         pvel[0, :2] = v_l * np.array([math.cos(chi_l), math.sin(chi_l)])
+        if self.mode == "predictive":
+            # the slots move with the leader's reference motion: while it flies a shift its
+            # track is off its reference course (by up to the intercept angle), and slots
+            # extrapolated along that transient track sweep sideways by V t sin(angle)
+            pvel[1:, :2] = pvel[0, :2]
         course = np.r_[chi_l, np.full(len(st) - 1, leader.chi_rad)]
         hint = np.r_[0.0, np.sign(dy[k])]
         movers = [v for v in traffic.values()]
@@ -109,20 +118,49 @@ class StationAvoidance:
         goal = self.knowledge.route[-1] if self.knowledge.route else None
         goal_m = None if goal is None else np.array([goal.x_m, goal.y_m, goal.h_m])
         obstacles = ObstacleSet.concat(self.static, mov)
-        extra = {}
-        if self.mode == "predictive":
-            warm = np.array([self._shift.get(s, np.zeros(3)) for s in sys_ids])
-            th, nh = track_axes(course)
-            planned = np.column_stack([th * warm[:, :1] + nh * warm[:, 1:2], warm[:, 2]])
-            extra = dict(reach=self.reach(leader, obstacles), warm_m=warm,
-                         neighbour_shift_m=planned)
+        if self.mode != "predictive":
+            cmd = self.apf.commands(pos, vel, obstacles, goal_m=goal_m, path_pos_m=path,
+                                    path_vel_m_s=pvel, ref_course_rad=course, side_hint=hint,
+                                    mode=self.mode)
+            return cmd, {s: n for n, s in enumerate(sys_ids)}, comp
+        rch = self.reach(leader, obstacles)
+        warm = np.array([self._shift.get(s, np.zeros(3)) for s in sys_ids])
+        # 1. the leader, on its own: its followers give way to it (docs/avoidance.md, "The
+        # formation: the leader's shift and the slots")
+        lead = self.apf.commands(pos[:1], vel[:1], obstacles, goal_m=goal_m,
+                                 path_pos_m=path[:1], path_vel_m_s=pvel[:1],
+                                 ref_course_rad=course[:1], side_hint=hint[:1], mode=self.mode,
+                                 reach=rch, warm_m=warm[:1])
+        plan = np.array([lead.along_m[0], lead.lateral_m[0], lead.up_m[0]])
+        warm[0] = plan
+        # 2. the followers' slots where that shift will put them: the part of it (lateral, up)
+        # the leader has not flown yet moves every slot now, so that a follower's own field,
+        # not the leader's progress along its shift, decides where its slot goes
+        flown = np.array([cross_track_m, pos[0, 2] - path[0, 2]])
+        rest = plan[1:] - np.clip(flown, np.minimum(plan[1:], 0.0), np.maximum(plan[1:], 0.0))
+        _, n_l = track_axes(chi_l)
+        comp_xy = n_l[0] * rest[0]
+        path[1:, :2] += comp_xy
+        path[1:, 2] += rest[1]
+        comp = np.array([comp_xy @ t_hat[0], comp_xy @ n_hat[0], rest[1]])
+        th, nh = track_axes(course)
+        planned = np.column_stack([th * warm[:, :1] + nh * warm[:, 1:2], warm[:, 2]])
+        # the formation's designed geometry: the leader at the origin, the slots
+        offs = np.column_stack([np.r_[0.0, dx[k]], np.r_[0.0, dy[k]], np.r_[0.0, dh[k]]])
+        design = np.linalg.norm(offs[:, None, :] - offs[None, :, :], axis=2)
         cmd = self.apf.commands(pos, vel, obstacles, goal_m=goal_m, path_pos_m=path,
                                 path_vel_m_s=pvel, ref_course_rad=course, side_hint=hint,
-                                mode=self.mode, **extra)
-        if cmd.up_m is not None:
-            self._shift = {s: np.array([cmd.along_m[n], cmd.lateral_m[n], cmd.up_m[n]])
-                           for n, s in enumerate(sys_ids)}
-        return cmd, {s: n for n, s in enumerate(sys_ids)}
+                                mode=self.mode, reach=rch, warm_m=warm,
+                                neighbour_shift_m=planned, design_sep_m=design,
+                                gives_way=np.r_[False, np.ones(len(k), dtype=bool)],
+                                guided=np.array([getattr(s, "age_s", 0.0) <= self.stale_s
+                                                 for s in st]))
+        for f in ("lateral_m", "along_m", "speed_bias_m_s", "threat_kind", "threat_ident",
+                  "time_to_go_s", "predicted_rho_m", "up_m"):
+            getattr(cmd, f)[0] = getattr(lead, f)[0]  # the leader's row is stage 1's
+        self._shift = {s: np.array([cmd.along_m[n], cmd.lateral_m[n], cmd.up_m[n]])
+                       for n, s in enumerate(sys_ids)}
+        return cmd, {s: n for n, s in enumerate(sys_ids)}, comp
 
     def reach(self, leader, obstacles: ObstacleSet) -> Reach:
         """The formation's :class:`gcs.apf_field.Reach` at the leader's speed and altitude: bank
@@ -150,7 +188,7 @@ class StationAvoidance:
         ``leader_course_rad``: the leader's reference course (None: towards the next route
         point); ``cross_track_m`` (m, right) and ``leader_h_ref_m`` (m): where the leader is
         from its route line and the route's altitude (the predictive mode shifts that line)."""
-        cmd, index = self._evaluate(leader, states, ids, slots, traffic, t, leader_course_rad,
+        cmd, index, comp = self._evaluate(leader, states, ids, slots, traffic, t, leader_course_rad,
                                     cross_track_m, leader_h_ref_m)
         lat = float(cmd.lateral_m[0])
         lc = self.leader_cfg
@@ -162,7 +200,8 @@ class StationAvoidance:
         for n, s in enumerate(ids):
             if s in index:
                 k = index[s]
-                ddx[n], ddy[n], ddh[n] = cmd.along_m[k], cmd.lateral_m[k], up[k]
+                ddx[n], ddy[n], ddh[n] = (cmd.along_m[k] + comp[0], cmd.lateral_m[k] + comp[1],
+                                          up[k] + comp[2])
         return AvoidanceBias(course, float(up[0]), ddx, ddy, ddh)
 
 
@@ -174,4 +213,5 @@ def make_avoidance(mode: str, knowledge, gcs_cfg=None) -> StationAvoidance | Non
     if gcs_cfg is None:
         return StationAvoidance(Apf(), knowledge, mode)
     return StationAvoidance(Apf(), knowledge, mode, gcs_cfg.leader, gcs_cfg.adsb_obstacle_radius_m,
-                            gcs_cfg.adsb_obstacle_safe_distance_m)
+                            gcs_cfg.adsb_obstacle_safe_distance_m,
+                            stale_s=gcs_cfg.heartbeat_timeout_s)

@@ -215,3 +215,98 @@ def test_leader_shift_is_of_its_route_line(cfg):
         courses.append(b.leader_course_rad)
     assert courses[0] == pytest.approx(courses[1], abs=1e-3)
     assert courses[0] != 0.0
+
+
+def test_a_neighbour_is_predicted_on_its_reference_not_its_transient(cfg, rch):
+    """A guided neighbour flies to its reference plus its planned shift: a shift it has flown
+    is not counted twice, and a transient velocity is not extrapolated past its reference; a
+    neighbour that is not guided (stale link) stays on its own velocity."""
+    pos = np.array([[0.0, 0.0, ALT_M], [0.0, 350.0, ALT_M]])
+    vel = np.array([[V_M_S, 0.0, 0.0], [V_M_S, 0.0, 0.0]])
+    ref = np.array([[0.0, 0.0, ALT_M], [0.0, 600.0, ALT_M]])
+    # the neighbour's reference is 600 m to the right, it planned -250 m and has flown it
+    plan = np.array([[0.0, 0.0, 0.0], [0.0, -250.0, 0.0]])
+    flown = _cmd(cfg, rch, pos, vel, ObstacleSet.empty(), hint=[-1.0, 1.0], path_pos_m=ref,
+                 path_vel_m_s=vel, neighbour_shift_m=plan)
+    assert abs(flown.lateral_m[0]) < 1.0
+    # on its reference, 500 m to the right, closing at 40 m/s in a formation change: no threat
+    pos = np.array([[0.0, 0.0, ALT_M], [0.0, 500.0, ALT_M]])
+    moving = np.array([[V_M_S, 0.0, 0.0], [V_M_S, -40.0, 0.0]])
+    steady = _cmd(cfg, rch, pos, moving, ObstacleSet.empty(), hint=[-1.0, 1.0],
+                  path_pos_m=pos, path_vel_m_s=vel)
+    assert abs(steady.lateral_m[0]) < 1.0
+    lost = _cmd(cfg, rch, pos, moving, ObstacleSet.empty(), hint=[-1.0, 1.0], path_pos_m=pos,
+                path_vel_m_s=vel, guided=np.array([True, False]))
+    assert lost.lateral_m[0] < -10.0
+
+
+def test_designed_separation_caps_the_aircraft_influence_radius(cfg, rch):
+    """Two slots designed 200 m apart (closer than the aircraft d0, 300 m) do not repel at that
+    separation; without the design they do."""
+    pos = np.array([[0.0, -100.0, ALT_M], [0.0, 100.0, ALT_M]])
+    vel = np.array([[V_M_S, 0.0, 0.0], [V_M_S, 0.0, 0.0]])
+    free = _cmd(cfg, rch, pos, vel, ObstacleSet.empty(), hint=[-1.0, 1.0])
+    assert free.lateral_m[0] < -10.0 < 10.0 < free.lateral_m[1]
+    design = np.array([[0.0, 200.0], [200.0, 0.0]])
+    kept = _cmd(cfg, rch, pos, vel, ObstacleSet.empty(), hint=[-1.0, 1.0], design_sep_m=design)
+    assert np.allclose(kept.lateral_m, 0.0, atol=1.0)
+
+
+def test_a_side_is_kept_when_the_other_is_not_flyable_in_time(cfg, rch):
+    """A cylinder 5 s ahead, the previous shift on its preferred side's far side: the shift
+    moves from the previous one by no more than the S-turn flies in the time to go."""
+    t_go = 5.0
+    obs = static_obstacles([V_M_S * t_go], [0.0], 200.0, ALT_M + 1000.0)
+    warm = np.array([[0.0, 420.0, 0.0]])  # passing on the right, 220 m from the surface
+    c = _cmd(cfg, rch, [[0.0, 0.0, ALT_M]], [[V_M_S, 0.0, 0.0]], obs, hint=[-1.0], warm_m=warm)
+    free = _cmd(cfg, rch, [[0.0, 0.0, ALT_M]], [[V_M_S, 0.0, 0.0]], obs, hint=[-1.0])
+    assert free.lateral_m[0] < 0.0  # with no history: the preferred (left) side
+    within = rch.within_m(np.array([t_go]))[0]
+    assert within[1] < 100.0
+    assert abs(c.lateral_m[0] - warm[0, 1]) <= within[1] + 1e-6
+    assert c.lateral_m[0] > 0.0
+
+
+def test_within_is_the_manoeuvre_in_the_time_to_go(rch):
+    """What is flyable in t: the S-turn's sideways shift, the climb at gamma_max, the
+    accelerate-decelerate along track; the attraction lengths at t_full."""
+    w = rch.within_m(np.array([0.0, 5.0, rch.t_full_s, 10 * rch.t_full_s]))
+    assert np.allclose(w[0], 0.0)
+    assert w[1, 1] == pytest.approx(s_turn_shift_m(5.0, V_M_S, rch.turn_radius_m))
+    assert w[1, 2] == pytest.approx(V_M_S * math.sin(GAMMA_RAD) * 5.0)
+    assert np.allclose(w[2], rch.lengths_m) and np.allclose(w[3], rch.lengths_m)
+
+
+def test_station_moves_the_slots_by_the_leaders_unflown_shift(cfg):
+    """The part of the leader's planned shift it has not flown yet moves every follower's slot
+    command at once; flown, it is in the slot through the leader; no shift, no move."""
+    from types import SimpleNamespace
+
+    from gcs.avoidance import StationAvoidance
+    from mission.scenario import StaticObstacle
+
+    tall = StaticObstacle(x_m=6000.0, y_m=0.0, height_m=ALT_M + 1000.0, threat_radius_m=200.0)
+    wp = SimpleNamespace(x_m=70000.0, y_m=0.0, h_m=ALT_M, acceptance_radius_m=1000.0)
+
+    def state(sysid, x, y):
+        return SimpleNamespace(sysid=sysid, x_m=x, y_m=y, h_m=ALT_M, vn_m_s=V_M_S, ve_m_s=0.0,
+                               vd_m_s=0.0, mu_rad=0.0, speed_m_s=V_M_S, chi_rad=0.0)
+
+    slots = (np.array([-500.0]), np.array([-500.0]), np.array([0.0]))
+    plan = None
+    for frac in (0.0, 0.5, 1.0):
+        av = StationAvoidance(Apf(cfg), SimpleNamespace(static_obstacles=[tall], route=[wp]),
+                              "predictive")
+        e = 0.0 if plan is None else frac * plan
+        lead = state(1, 0.0, e)
+        b = av.update(lead, {1: lead, 2: state(2, -500.0, e - 500.0)}, [2], slots, {}, 0.0,
+                      0.0, e, ALT_M)
+        plan = av._shift[1][1] if plan is None else plan
+        assert abs(plan) > 200.0
+        assert b.ddy_m[0] == pytest.approx((1.0 - frac) * plan, abs=2.0)
+    free = StationAvoidance(Apf(cfg), SimpleNamespace(static_obstacles=[], route=[wp]),
+                            "predictive")
+    lead = state(1, 0.0, 0.0)
+    b = free.update(lead, {1: lead, 2: state(2, -500.0, -500.0)}, [2], slots, {}, 0.0, 0.0,
+                    0.0, ALT_M)
+    assert b.ddy_m[0] == 0.0 and b.leader_course_rad == 0.0
