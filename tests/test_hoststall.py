@@ -296,3 +296,66 @@ def test_a_late_guidance_tick_steps_the_controllers_by_the_periods_that_passed()
     t = 10.0 + 1 / 60 + 1 / 40
     assert step(t + 0.097) == pytest.approx(0.1)
     assert step(t + 0.097 + 3.0) == pytest.approx(MAX_STEP_PERIODS * 0.02)
+
+
+class LoneHost(FakeHost):
+    """The vehicle's process is descheduled for ``seconds`` at wall time ``start``. With
+    ``gcs_ran`` the GCS runs on meanwhile: its setpoints (every 0.1 s) arrive during the gap,
+    stamped by the kernel (``stamped``); without, the whole host was paused and the GCS's first
+    setpoint arrives as it resumes, at the gap's end."""
+
+    def __init__(self, start: float, seconds: float, gcs_ran: bool = True, stamped: bool = True):
+        super().__init__()
+        self.lone = [(start, seconds)]
+        self.gcs_ran, self.stamped = gcs_ran, stamped
+        self.arrivals_s: list = []
+        self.pending: list = []  # (arrival wall time, frame)
+
+    def wait(self, sock, timeout_s: float) -> bool:
+        end = self.now_s + timeout_s + 1e-7
+        for start, seconds in list(self.lone):
+            if start <= end:
+                self.lone.remove((start, seconds))
+                t = end
+                while self.gcs_ran and t < end + seconds:
+                    self.pending.append((t, self._setpoint()))
+                    t += SETPOINT_PERIOD_S
+                end += seconds
+                self.next_setpoint_s = end
+        self.now_s = end
+        if self.now_s >= self.next_setpoint_s:
+            self.pending.append((self.now_s, self._setpoint()))
+            self.setpoints_sent_at.append(self.vehicle.t_s)
+            self.next_setpoint_s = self.now_s + SETPOINT_PERIOD_S
+        return bool(self.pending)
+
+    def receive(self):
+        out = [(frame, ("127.0.0.1", 14550)) for _, frame in self.pending]
+        self.arrivals_s = [a if self.stamped else None for a, _ in self.pending]
+        self.pending.clear()
+        return out
+
+
+def test_a_stall_of_the_vehicle_alone_is_caught_up_while_the_host_s_is_slipped():
+    """0.8 s descheduled while the GCS's setpoints kept arriving: the others' clocks ran on, so
+    the vehicle catches up (no slip, its clock stays on wall time, no failsafe); the same gap
+    with nothing arriving meanwhile (the host paused), or without arrival stamps, is slipped."""
+    dt = 1.0 / 120.0
+    alone = LoneHost(102.0, 0.8)
+    stats = alone.run(5.0)
+    assert (stats.slips, stats.lone_stalls) == (0, 1)
+    assert stats.lone_stalled_wall_s == pytest.approx(0.8, abs=0.02)
+    assert stats.sim_s == pytest.approx(stats.wall_s, abs=2 * dt)
+    assert _failsafes(alone.vehicle) == []
+    assert any("the GCS ran on" in text for _, text in alone.vehicle.events)
+    for host in (LoneHost(102.0, 0.8, gcs_ran=False), LoneHost(102.0, 0.8, stamped=False)):
+        stats = host.run(5.0)
+        assert (stats.slips, stats.lone_stalls) == (1, 0)
+        assert stats.sim_s == pytest.approx(stats.wall_s - 0.8, abs=0.02)
+    # longer than FS_SHORT_TIMEOUT: what arrived meanwhile is handled as the catch-up reaches
+    # the time it arrived at, so the setpoints keep the failsafe quiet through the burst
+    long = LoneHost(102.0, 2.0)
+    stats = long.run(5.0)
+    assert (stats.slips, stats.lone_stalls) == (0, 1)
+    assert stats.sim_s == pytest.approx(stats.wall_s, abs=2 * dt)
+    assert _failsafes(long.vehicle) == []

@@ -200,7 +200,10 @@ def add_vehicle_stalls(metrics_path: Path, fleet: Fleet) -> dict:
             continue
         vehicles[str(m.sysid)] = {"count": stats.get("slips", 0),
                                   "wall_s": round(stats.get("slipped_wall_s", 0.0), 4),
-                                  "sim_s": round(stats.get("slipped_sim_s", 0.0), 4)}
+                                  "sim_s": round(stats.get("slipped_sim_s", 0.0), 4),
+                                  # its own stalls while the GCS ran on: caught up, not slipped
+                                  "alone_caught_up": stats.get("lone_stalls", 0),
+                                  "alone_wall_s": round(stats.get("lone_stalled_wall_s", 0.0), 4)}
     record.setdefault("host_stalls", {})["vehicles"] = vehicles
     write_json_atomic(metrics_path, record)
     return record
@@ -215,6 +218,8 @@ def stalls_and_failsafes(record: dict) -> str:
         g = stalls["gcs"]
         parts.append(f"GCS {g['count']} ({g['wall_s']:.1f} s)")
     parts += [f"vehicle {s} {v['count']} ({v['wall_s']:.1f} s)"
+              + (f" + {v['alone_caught_up']} alone, caught up ({v['alone_wall_s']:.1f} s)"
+                 if v.get("alone_caught_up") else "")
               for s, v in sorted((stalls.get("vehicles") or {}).items(), key=lambda kv: int(kv[0]))]
     return (f"{len(fs)} failsafe events; host stalls slipped over (simulation paused with the "
             f"host): " + (", ".join(parts) if parts else "none recorded"))

@@ -155,8 +155,9 @@ def run(args) -> int:
     finally:
         transport.close()
     log.info("stopped at t=%.1f s sim (%.1f s wall, max lag %.3f s, %d host stalls slipped over: "
-             "%.2f s wall)", stats.sim_s, stats.wall_s, stats.max_lag_s, stats.slips,
-             stats.slipped_wall_s)
+             "%.2f s wall; %d stalls of this process alone caught up: %.2f s wall)", stats.sim_s,
+             stats.wall_s, stats.max_lag_s, stats.slips, stats.slipped_wall_s, stats.lone_stalls,
+             stats.lone_stalled_wall_s)
     return 0
 
 
@@ -165,7 +166,8 @@ def write_stats(path: str, vehicle: Vehicle, stats) -> None:
     data = {"t_s": vehicle.t_s, "mode": vehicle.mode.name, "datagrams_in": stats.datagrams_in,
             "wall_s": stats.wall_s, "sim_s": stats.sim_s, "max_lag_s": stats.max_lag_s,
             "slips": stats.slips, "slipped_wall_s": stats.slipped_wall_s,
-            "slipped_sim_s": stats.slipped_sim_s,
+            "slipped_sim_s": stats.slipped_sim_s, "lone_stalls": stats.lone_stalls,
+            "lone_stalled_wall_s": stats.lone_stalled_wall_s,
             "failsafe_events": [{"t_s": e.t_s, "state": e.state.value, "action": e.action,
                                  "silent_s": e.silent_s} for e in vehicle.failsafe.history],
             "signing": vehicle.framing.signing_required, **vehicle.rx_counters()}

@@ -25,6 +25,8 @@ import logging
 import os
 import select
 import socket
+import struct
+import sys
 import time
 from collections import OrderedDict
 from dataclasses import dataclass
@@ -45,6 +47,10 @@ HOLD_HEARTBEAT_S = 1.0  # wall seconds between two HEARTBEATs while the clock is
 # process on a loaded host: 0.1-0.3 s measured) is caught up, which keeps every vehicle's clock
 # on wall time and so in step with the others' (docs/architecture.md, "Time")
 STALL_FRACTION_OF_FS = 1.0 / 3.0
+# kernel receive time stamps of datagrams (Linux: SO_TIMESTAMPNS, not exported by Python's
+# socket module); None where unavailable, and then every stall is slipped
+SO_TIMESTAMPNS = getattr(socket, "SO_TIMESTAMPNS", 35 if sys.platform.startswith("linux") else None)
+_TIMESPEC = struct.Struct("@ll")
 
 
 class LinkError(ValueError):
@@ -85,6 +91,8 @@ class RunStats:
     slips: int = 0  # host stalls the simulation clock slipped over (docs/architecture.md, "Time")
     slipped_wall_s: float = 0.0  # wall time of those stalls, summed
     slipped_sim_s: float = 0.0  # simulation time not flown because of them (wall x speedup)
+    lone_stalls: int = 0  # stalls of this process alone (the GCS ran on), caught up, not slipped
+    lone_stalled_wall_s: float = 0.0  # wall time of those, summed
 
 
 class UdpTransport:
@@ -98,6 +106,10 @@ class UdpTransport:
         self.peers: OrderedDict[tuple, float] = OrderedDict()
         self.fixed_peer: tuple | None = None
         self.sent = 0
+        # the arrival time (time.monotonic() seconds) of each datagram of the last receive(),
+        # from the kernel's time stamps; None for each if the socket has none
+        self.arrivals_s: list[float | None] = []
+        self._stamped = False
 
     def start(self) -> None:
         sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
@@ -109,6 +121,12 @@ class UdpTransport:
             sock.bind(("0.0.0.0", 0))
             self.fixed_peer = (socket.gethostbyname(self.link.host), self.link.port)
         sock.setblocking(False)
+        if SO_TIMESTAMPNS is not None:
+            try:
+                sock.setsockopt(socket.SOL_SOCKET, SO_TIMESTAMPNS, 1)
+                self._stamped = True
+            except OSError:
+                self._stamped = False
         self.sock = sock
 
     def close(self) -> None:
@@ -129,15 +147,29 @@ class UdpTransport:
                 pass
 
     def receive(self) -> list[tuple[bytes, tuple]]:
+        """Every queued datagram (at most MAX_DATAGRAMS_PER_WAKE) as (data, sender);
+        :attr:`arrivals_s` gets their arrival times."""
         out = []
+        self.arrivals_s = []
+        mono_minus_real = time.monotonic() - time.time()
         for _ in range(MAX_DATAGRAMS_PER_WAKE):
+            arrival = None
             try:
-                data, addr = self.sock.recvfrom(65535)
+                if self._stamped:
+                    data, anc, _, addr = self.sock.recvmsg(65535, socket.CMSG_SPACE(_TIMESPEC.size))
+                    for level, kind, payload in anc:
+                        if level == socket.SOL_SOCKET and kind == SO_TIMESTAMPNS \
+                                and len(payload) >= _TIMESPEC.size:
+                            sec, nsec = _TIMESPEC.unpack_from(payload)
+                            arrival = sec + nsec * 1e-9 + mono_minus_real
+                else:
+                    data, addr = self.sock.recvfrom(65535)
             except (BlockingIOError, InterruptedError):
                 break
             except OSError:
                 continue
             out.append((data, addr))
+            self.arrivals_s.append(arrival)
         return out
 
     def add_peer(self, addr: tuple) -> None:
@@ -240,6 +272,17 @@ def hold_clock(vehicle, transport: UdpTransport, release: Callable[[], float | N
     return None
 
 
+def sender_ran_during(arrivals_s, gap_start_s: float, gap_end_s: float) -> bool:
+    """Whether a datagram arrived in the middle half of a gap (wall seconds) of our loop: its
+    sender ran while we did not, so the gap was a stall of our process alone, not of the host.
+    When the host pauses every process (a VM paused, SIGSTOP of them all) nothing is sent
+    meanwhile: what was sent before the pause arrived before it, what the others sent on
+    resuming arrives at its end."""
+    quarter = 0.25 * (gap_end_s - gap_start_s)
+    lo, hi = gap_start_s + quarter, gap_end_s - quarter
+    return any(a is not None and lo < a < hi for a in arrivals_s)
+
+
 def run_realtime(vehicle, transport: UdpTransport, speedup: float,
                  should_stop: Callable[[], bool], duration_s: float | None = None,
                  on_tick: Callable[[RunStats], None] | None = None,
@@ -282,15 +325,28 @@ def run_realtime(vehicle, transport: UdpTransport, speedup: float,
     handling_s = 0.0  # wall time from the wake-up to the next pass (running mean)
     next_tick = wall0 + 1.0
 
+    # datagrams of a stall of this process alone, each with the simulation time it arrived at:
+    # handled in order as the catch-up reaches that time (as they would have been)
+    backlog: list[tuple[float, bytes, tuple]] = []
+
+    def handle(data: bytes, addr) -> None:
+        stats.datagrams_in += 1
+        # the sender is (re)registered before its messages are handled: a first request, or
+        # one after a silence > peer_timeout_s, gets its answer
+        vehicle.receive(data, addr, transport.add_peer)
+
+    def slip(gap_s: float) -> None:
+        origin["wall_s"] += gap_s
+        stats.slips += 1
+        stats.slipped_wall_s += gap_s
+        stats.slipped_sim_s += gap_s * speedup
+        vehicle.statustext(MAV_SEVERITY_DEBUG, f"Host stall {gap_s:.2f}s: clock slipped "
+                                               f"{gap_s * speedup:.2f}s")
+
     def slip_over_stall(now_s: float) -> None:
         gap_s = stalls.check(now_s)
         if gap_s > 0.0:
-            origin["wall_s"] += gap_s
-            stats.slips += 1
-            stats.slipped_wall_s += gap_s
-            stats.slipped_sim_s += gap_s * speedup
-            vehicle.statustext(MAV_SEVERITY_DEBUG, f"Host stall {gap_s:.2f}s: clock slipped "
-                                                   f"{gap_s * speedup:.2f}s")
+            slip(gap_s)
 
     while not should_stop():
         now = clock()
@@ -300,8 +356,14 @@ def run_realtime(vehicle, transport: UdpTransport, speedup: float,
             break
         n = 0
         while vehicle.t_s + dt <= target and n < MAX_CATCHUP_STEPS:
+            while backlog and backlog[0][0] <= vehicle.t_s:
+                handle(*backlog.pop(0)[1:])
             vehicle.step()
             n += 1
+        if backlog and vehicle.t_s + dt > target:  # caught up: what is left is due now
+            for _, data, addr in backlog:
+                handle(data, addr)
+            backlog.clear()
         stats.steps += n
         busy_s = clock() - now
         if n and busy_s <= stalls.bound_s:  # a stall while stepping is not the steps' cost
@@ -317,14 +379,28 @@ def run_realtime(vehicle, transport: UdpTransport, speedup: float,
         # a stall is slipped before anything that arrived meanwhile is handled: a TIMESYNC
         # answered on the unslipped clock would tell the GCS the stall's length as an offset
         woke = clock()
-        slip_over_stall(woke)
+        gap_s = stalls.check(woke)
+        batch = transport.receive() if readable or gap_s > 0.0 else []
+        arrivals = list(getattr(transport, "arrivals_s", ()))
+        alone = gap_s > 0.0 and sender_ran_during(arrivals, woke - gap_s, woke)
+        if alone:
+            # stalled alone (the GCS's datagrams kept arriving): the others' clocks ran on, so
+            # ours catches up instead of slipping, and what arrived meanwhile is handled at
+            # the simulation time it arrived at (docs/architecture.md, "Time")
+            stats.lone_stalls += 1
+            stats.lone_stalled_wall_s += gap_s
+            vehicle.statustext(MAV_SEVERITY_DEBUG, f"Process stall {gap_s:.2f}s, the GCS ran "
+                                                   "on: clock caught up")
+        elif gap_s > 0.0:
+            slip(gap_s)
         stalls.expect(woke + handling_s)
-        if readable:
-            for data, addr in transport.receive():
-                stats.datagrams_in += 1
-                # the sender is (re)registered before its messages are handled: a first
-                # request, or one after a silence > peer_timeout_s, gets its answer
-                vehicle.receive(data, addr, transport.add_peer)
+        if alone or backlog:  # behind the backlog, in the order they arrived
+            for (data, addr), a in zip(batch, arrivals + [None] * (len(batch) - len(arrivals))):
+                at = vehicle.t_s if a is None else sim0 + (a - origin["wall_s"]) * speedup
+                backlog.append((max(at, backlog[-1][0] if backlog else at), data, addr))
+        else:
+            for data, addr in batch:
+                handle(data, addr)
         if on_tick is not None and now >= next_tick:
             next_tick = now + 1.0
             stats.wall_s, stats.sim_s = now - wall0, vehicle.t_s - sim0
