@@ -1,10 +1,13 @@
-# AFFC: the FC of fc_config (its tuned nominal scalings k_e0, k_ec0, k_u0) with Table 2's
-# adaptive factor f: k_e = f k_e0, k_ec = f k_ec0, k_u = k_u0 / f (docs/tuning.md, "AFFC").
-# Tuning the AFFC (formation tune --controller affc) moves only its adaptive layer: Table 2's
-# output range, f = factor_center + factor_spread (f_table - 1); never the FC's scalings.
-description: "FC (fc.yaml) with the Table 2 adaptive factor"
+# AFFC: the FC of fc_config (its nominal scalings k_e0, k_ec0, k_u0) with Table 2's
+# adaptive factor f: k_e = f k_e0, k_ec = f k_ec0, k_u = k_u0 / f, where
+# f = factor_center + factor_spread (f_table - 1) (docs/tuning.md, "AFFC").
+#
+# Tuned by `formation tune --controller affc` (docs/tuning.md, "Protocol"):
+# training set default, budget 40, 40 evaluations, J 398.70 -> 311.14, commit f07292d79dd5.
+# Units of the channel keys: gcs/pid.py (PIDChannelConfig), gcs/controllers.py.
+description: "tuned by formation tune on the training set default"
 fc_config: "fc.yaml"
 factor_table: "../fuzzy/table2_factor.yaml"
 adapt_k_u: True
-factor_center: 1.0
-factor_spread: 1.0
+factor_center: 57.665
+factor_spread: 25.6289
