@@ -208,8 +208,11 @@ def test_handover_offset_decays():
     ctrl = C.make_controller("pid", 1)
     tau = ctrl.bank.decay_s
     assert np.isfinite(tau).any()
-    e = np.array([[100.0, -80.0, 40.0, 0.0, 0.0, 0.0, 0.0]])
+    # errors small enough that neither controller saturates a command (saturation stops
+    # integration, and the two would then integrate for different times)
+    e = np.array([[10.0, -8.0, 4.0, 0.0, 0.0, 0.0, 0.0]])
     fresh = C.make_controller("pid", 1)
+    fresh.bank.prime(e, np.ones(1, dtype=bool))    # its derivative starts as the hand-over's
     fresh.update(e, DT)
     target = np.array([0.09, 0.7, 0.4])
     ctrl.handover(target, errors=e)
@@ -243,7 +246,11 @@ def test_deferred_handover_completes_on_next_update():
 
 
 def test_affc_factor_follows_table2():
-    ctrl = C.make_controller("affc", 3)
+    """Table 2 as written (factor range center 1, spread 1; the tuned range is an affine map
+    of it, tests/test_protocol.py)."""
+    shipped = C.make_controller("affc", 3)
+    ctrl = C.AFFCController(3, shipped.config, shipped.fc_config, shipped.gain_table,
+                            C.AFFCConfig(), shipped.factor_table)
     emax = np.array([c.e_max for c in ctrl.fc_config.channels.as_tuple()])
     ecmax = np.array([c.ec_max for c in ctrl.fc_config.channels.as_tuple()])
     e = np.stack([0.0 * emax, 1.0 * emax, -1.0 * emax])
