@@ -128,7 +128,9 @@ def test_candidate_files_build_every_controller(tmp_path):
 
 
 def test_affc_factor_range_is_an_affine_map_of_table2():
-    base = C.make_controller("affc", 3)
+    shipped = C.make_controller("affc", 3)
+    base = C.AFFCController(3, shipped.config, shipped.fc_config, shipped.gain_table,
+                            C.AFFCConfig(), shipped.factor_table)      # Table 2 as written
     e = np.array([[0.0] * 7, [50.0, 200, 5, 3, 0.02, 0.1, 0.1], [500.0, -400, -50, 20, 0.1, 0.4, 0.5]])
     ec = np.array([[0.0] * 7, [10.0, -20, 1, 1, 0.01, 0.05, 0.1], [-80.0, 60, 10, 4, 0.05, 0.1, 0.5]])
     f = base.factor(e, ec)
