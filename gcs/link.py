@@ -82,6 +82,13 @@ class LinkHealth:
             return False
         self.rtt_s.append(rtt)
         offset = tc1 * 1e-9 - (sent + 0.5 * rtt)
+        usual = sorted(self.rtt_s)[len(self.rtt_s) // 2]
+        if self.clock_offsets_s and rtt > max(CLOCK_STEP_S, 2.0 * usual):
+            # a round trip far longer than the link's usual one (the vehicle, or we, were
+            # descheduled in between) dates the vehicle's clock only to half of it: a leader
+            # that answered 150 ms late moved the median offset 75 ms, its track 15-30 m
+            # (docs/realtime.md); the round trip still counts, the offset does not
+            return True
         if self.clock_offsets_s and rtt < CLOCK_STEP_S and (
                 self._stalled or abs(offset - self.clock_offset_s) > CLOCK_STEP_S):
             # a clock slipped over a host stall (every process by its own measure of it, a

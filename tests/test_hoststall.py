@@ -209,9 +209,16 @@ def test_timesync_offsets_restart_after_a_stall_or_a_clock_step():
     # a clock that slipped by more than CLOCK_STEP_S (a vehicle alone): restarted at once ...
     assert _reply(h, 30.0, 0.001, 0.2 - 3 * CLOCK_STEP_S)
     assert h.clock_offset_s == pytest.approx(0.2 - 3 * CLOCK_STEP_S, abs=1e-6)
-    # ... but not by a slow round trip, whose offset is uncertain by half of it
+    # ... but not by a slow round trip, whose offset is uncertain by half of it: nor does it
+    # count in the median (a vehicle that answered 150 ms late moved the leader's track 30 m)
     assert _reply(h, 31.0, 0.4, 0.5)
-    assert h.clock_steps == 2 and len(h.clock_offsets_s) == 2
+    assert h.clock_steps == 2 and len(h.clock_offsets_s) == 1
+    assert h.clock_offset_s == pytest.approx(0.2 - 3 * CLOCK_STEP_S, abs=1e-6)
+    # on a link whose usual round trip is long (100 ms each way), its replies are offsets
+    slow = LinkHealth()
+    for k in range(5):
+        assert _reply(slow, 10.0 + k, 0.2 + 0.01 * k, 0.1)
+    assert len(slow.clock_offsets_s) == 5
 
 
 class HeldHost:
