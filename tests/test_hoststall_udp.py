@@ -129,8 +129,10 @@ def test_gcs_alone_stopped_3_s_vehicles_hold_course_then_rejoin(tmp_path):
     m = json.loads((out / "metrics.json").read_text())
     assert m["end_reason"] == "time_limit"
     for sysid in (1, 2, 3):
-        # the vehicles' clocks ran on: each held course (CRUISE) on time, once ...
-        events = after[sysid]["failsafe_events"]
+        # the vehicles' clocks ran on: each held course (CRUISE) on time, once ... (in the
+        # flight: once the GCS ends at DURATION_S the vehicles, still running until the
+        # launcher stops them, hold course again on a loaded host, as they should)
+        events = [e for e in after[sysid]["failsafe_events"] if e["t_s"] <= DURATION_S]
         assert [e["action"] for e in events] == ["hold_course"], (sysid, events)
         assert SHORT_TIMEOUT_S <= events[0]["silent_s"] <= SHORT_TIMEOUT_S + MARGIN_S
         assert during[sysid]["mode"] == "CRUISE", (sysid, during[sysid])
