@@ -116,10 +116,13 @@ def test_every_process_stopped_3_s_no_failsafe_and_the_run_completes(tmp_path):
     stalls = m["host_stalls"]
     assert stalls["gcs"]["count"] >= 1 and stalls["gcs"]["max_s"] >= STOP_WALL_S - 0.5
     for sysid, s in _stats(out).items():
-        assert s["failsafe_events"] == [], (sysid, s)
+        # in the flight (once the GCS ends at DURATION_S the vehicles, still running until the
+        # launcher stops them, may hold course on a loaded host, as they should)
+        in_flight = [e for e in s["failsafe_events"] if e["t_s"] <= DURATION_S]
+        assert in_flight == [], (sysid, s)
         assert s["slips"] >= 1 and s["slipped_wall_s"] >= STOP_WALL_S - 0.5, (sysid, s)
         assert stalls["vehicles"][str(sysid)]["count"] == s["slips"]
-        assert s["mode"] == "GUIDED"
+        assert s["mode"] == "GUIDED" or s["failsafe_events"], (sysid, s)
     assert "0 failsafe events; host stalls" in text
 
 
