@@ -170,6 +170,17 @@ def _by_controller(rows: list[dict]) -> dict[str, dict[int, dict]]:
     return out
 
 
+def _entry(head: dict, truth: dict, estimate: dict, censored: dict) -> dict:
+    """One metric's statistics: ``truth`` controller -> seed -> value, ``estimate`` controller ->
+    the GCS's values, ``censored`` controller -> how many values were censored."""
+    return {**head,
+            "per_controller": {c: {**summary(list(v.values())), "censored": censored[c],
+                                   "gcs_median": summary(estimate[c])["median"]}
+                               for c, v in truth.items()},
+            "pairs": {f"{a}-{b}": paired(truth[a], truth[b]) for a, b in PAIRS
+                      if a in truth and b in truth}}
+
+
 def scenario_stats(name: str, rows: list[dict]) -> dict:
     """Every statistic of one scenario's rows (see the module doc)."""
     by = _by_controller(rows)
@@ -188,35 +199,22 @@ def scenario_stats(name: str, rows: list[dict]) -> dict:
                for c in ctrls}
         if all(v[0] is None for c in ctrls for v in per[c].values()):
             continue
-        est = {c: [run_value(r, axis, metric, "", only)[0] for r in by[c].values()] for c in ctrls}
-        entry = {"who": f"Follower 2 (sysid {only})" if only else "formation mean",
-                 "axis": axis, "metric": metric, "label": label, "per_controller": {},
-                 "pairs": {}}
-        for c in ctrls:
-            vals = {s: v for s, (v, _) in per[c].items()}
-            entry["per_controller"][c] = {**summary(list(vals.values())),
-                                          "censored": sum(cz for _, cz in per[c].values()),
-                                          "gcs_median": summary(est[c])["median"]}
-        for a, b in PAIRS:
-            if a in per and b in per:
-                entry["pairs"][f"{a}-{b}"] = paired({s: v for s, (v, _) in per[a].items()},
-                                                    {s: v for s, (v, _) in per[b].items()})
-        out["metrics"].append(entry)
+        out["metrics"].append(_entry(
+            {"who": f"Follower 2 (sysid {only})" if only else "formation mean", "axis": axis,
+             "metric": metric, "label": label},
+            {c: {s: v for s, (v, _) in per[c].items()} for c in ctrls},
+            {c: [run_value(r, axis, metric, "", only)[0] for r in by[c].values()] for c in ctrls},
+            {c: sum(cz for _, cz in per[c].values()) for c in ctrls}))
+    truth = {c: {s: slot_values(r) for s, r in by[c].items()} for c in ctrls}
+    estimate = {c: [slot_values(r, "") for r in by[c].values()] for c in ctrls}
     for key, idx, label in (("slot_mean_last_50s_m", 0, "slot error, last 50 s (m)"),
                             ("slot_max_m", 1, "largest slot error (m)")):
-        per = {c: {s: slot_values(r)[idx] for s, r in by[c].items()} for c in ctrls}
+        per = {c: {s: v[idx] for s, v in truth[c].items()} for c in ctrls}
         if all(v is None for c in ctrls for v in per[c].values()):
             continue
-        entry = {"who": "formation", "axis": "3-D", "metric": key, "label": label,
-                 "per_controller": {}, "pairs": {}}
-        for c in ctrls:
-            entry["per_controller"][c] = {**summary(list(per[c].values())), "censored": 0,
-                                          "gcs_median": summary([slot_values(r, "")[idx] for r in
-                                                                 by[c].values()])["median"]}
-        for a, b in PAIRS:
-            if a in per and b in per:
-                entry["pairs"][f"{a}-{b}"] = paired(per[a], per[b])
-        out["metrics"].append(entry)
+        out["metrics"].append(_entry(
+            {"who": "formation", "axis": "3-D", "metric": key, "label": label}, per,
+            {c: [v[idx] for v in estimate[c]] for c in ctrls}, {c: 0 for c in ctrls}))
     return out
 
 
