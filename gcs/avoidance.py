@@ -20,6 +20,7 @@ from .apf_field import Reach, reach
 from .config import load_gcs_config
 from .formation_turns import Envelope, load_envelope
 from .obstacles import KIND_AIRCRAFT, ObstacleSet, moving_obstacles, static_obstacles, track_axes
+from .state import turn_rate_rad_s
 
 
 @dataclass(frozen=True)
@@ -75,7 +76,7 @@ class StationAvoidance:
         st = [leader] + [states[s] for s in sys_ids[1:]]
         pos = np.array([(s.x_m, s.y_m, s.h_m) for s in st])
         vel = np.array([(s.vn_m_s, s.ve_m_s, -s.vd_m_s) for s in st])
-        omega = G0_M_S2 * math.tan(max(-1.3, min(1.3, leader.mu_rad))) / max(leader.speed_m_s, 50.0)
+        omega = turn_rate_rad_s(leader)
         rel = pos[:, :2] - pos[0, :2]
         vel[:, 0] += omega * rel[:, 1]  # v - omega x r, omega about the down axis
         vel[:, 1] -= omega * rel[:, 0]

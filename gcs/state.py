@@ -46,10 +46,37 @@ class AircraftState(NamedTuple):
     beta_rad: float
     mu_rad: float
     age_s: float = 0.0  # how far it was predicted forward from the last sample (s)
+    # Euler yaw rate (rad/s) from ATTITUDE's body rates: the air-relative turn rate, 0 in
+    # straight flight whatever bank the aircraft trims at; NaN if the vehicle sent none
+    yaw_rate_rad_s: float = math.nan
 
     @property
     def ground_speed_m_s(self) -> float:
         return math.hypot(self.vn_m_s, self.ve_m_s)
+
+
+def euler_yaw_rate(roll_rad: float, pitch_rad: float, q_rad_s: float, r_rad_s: float) -> float:
+    """psi_dot = (q sin(phi) + r cos(phi)) / cos(theta) (rad/s); NaN if a rate is not finite."""
+    if not (math.isfinite(q_rad_s) and math.isfinite(r_rad_s)):
+        return math.nan
+    return (q_rad_s * math.sin(roll_rad) + r_rad_s * math.cos(roll_rad)) / max(
+        math.cos(pitch_rad), 0.1)
+
+
+def turn_rate_rad_s(s: AircraftState) -> float:
+    """The aircraft's turn rate (rad/s, positive to the right), the rate its track frame turns.
+
+    Its Euler yaw rate (measured, from the body rates), bounded by the coordinated turn at
+    1.3 rad of bank; the coordinated turn at its bank, g tan(mu) / V, only when the vehicle
+    reports no rates. Not the bank alone: an aircraft flying straight may trim at a small
+    bank (the F-15 model at about -0.1 degree), which the coordinated formula reads as a turn
+    (docs/turns.md, "Slot motion").
+    """
+    bound = G0 * math.tan(1.3) / max(s.speed_m_s, 50.0)
+    r = s.yaw_rate_rad_s
+    if math.isfinite(r):
+        return max(-bound, min(bound, r))
+    return G0 * math.tan(max(-1.3, min(1.3, s.mu_rad))) / max(s.speed_m_s, 50.0)
 
 
 class StateTracker:
@@ -59,7 +86,7 @@ class StateTracker:
         self.sysid = sysid
         self.origin = origin
         self._pos = None  # raw GLOBAL_POSITION_INT fields (t_s, lat, lon, alt, vn, ve, vd)
-        self._att = None  # (t_s, roll, pitch, yaw)
+        self._att = None  # (t_s, roll, pitch, yaw, yaw rate)
         self._state: AircraftState | None = None
         self._dirty = False
         self.samples = 0
@@ -81,7 +108,8 @@ class StateTracker:
             if not (math.isfinite(msg.roll) and math.isfinite(msg.pitch)
                     and math.isfinite(msg.yaw)):
                 return False
-            self._att = (msg.time_boot_ms * 1e-3, msg.roll, msg.pitch, msg.yaw)
+            self._att = (msg.time_boot_ms * 1e-3, msg.roll, msg.pitch, msg.yaw,
+                         euler_yaw_rate(msg.roll, msg.pitch, msg.pitchspeed, msg.yawspeed))
         else:
             return False
         self._dirty = True
@@ -94,7 +122,7 @@ class StateTracker:
         if self._dirty and self._pos is not None and self._att is not None:
             t, lat, lon, alt, vn, ve, vd = self._pos
             x, y, h = self.origin.to_local(lat, lon, alt)
-            _, roll, pitch, yaw = self._att
+            _, roll, pitch, yaw, yaw_rate = self._att
             # velocity and yaw come in the aircraft's own north-east axes: turn them into the
             # local frame's (the meridian convergence; off the origin's meridian a track frame
             # built on the raw track would be rotated against the positions)
@@ -108,12 +136,13 @@ class StateTracker:
             # the position must be carried forward from its own sample time, not from a newer
             # ATTITUDE's (with jitter the two arrive in either order); attitude changes slowly
             self._state = AircraftState(self.sysid, t, x, y, h, vn, ve, vd,
-                                        roll, pitch, yaw, v, gamma, chi, alpha, beta, mu)
+                                        roll, pitch, yaw, v, gamma, chi, alpha, beta, mu,
+                                        0.0, yaw_rate)
             self._dirty = False
         return self._state
 
     def predict(self, t_s: float) -> AircraftState | None:
-        """The state carried to ``t_s`` (coordinated turn at the current bank), forward or
+        """The state carried to ``t_s`` (at its turn rate, :func:`turn_rate_rad_s`), forward or
         back: a sample stamped after ``t_s`` (the GCS's clock and the vehicle's, mapped by
         TIMESYNC, agree only to a few ms; a guidance tick runs a little late) is carried back,
         not used as it is (at 200 m/s, 9 ms is 1.8 m of slot error)."""
@@ -124,7 +153,7 @@ class StateTracker:
         if dt == 0.0:
             return s
         vg = s.ground_speed_m_s
-        chi_dot = G0 * math.tan(max(-1.3, min(1.3, s.mu_rad))) / max(s.speed_m_s, 50.0)
+        chi_dot = turn_rate_rad_s(s)
         chi = s.chi_rad + chi_dot * dt
         if abs(chi_dot) > 1e-6:
             dx = vg * (math.sin(chi) - math.sin(s.chi_rad)) / chi_dot
@@ -136,4 +165,5 @@ class StateTracker:
                              vg * math.cos(chi), vg * math.sin(chi), s.vd_m_s, s.roll_rad,
                              s.pitch_rad, s.yaw_rad + chi_dot * dt, s.speed_m_s, s.gamma_rad, chi,
                              s.alpha_rad, s.beta_rad, s.mu_rad,
-                             s.age_s + dt if dt > 0.0 else s.age_s)  # a future sample is fresh
+                             s.age_s + dt if dt > 0.0 else s.age_s,  # a future sample is fresh
+                             s.yaw_rate_rad_s)

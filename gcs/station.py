@@ -33,7 +33,7 @@ from .config import GcsConfig
 from .formation_turns import load_envelope, turn_limits
 from .leader import LeaderGuidance, WindCommand
 from .mission_knowledge import MissionKnowledge
-from .state import AircraftState, StateTracker
+from .state import AircraftState, StateTracker, turn_rate_rad_s
 
 log = logging.getLogger("gcs")
 GUIDED = 15
@@ -394,7 +394,9 @@ class GroundStation:
         lx, ly, lh, lchi = leader.x_m, leader.y_m, leader.h_m, leader.chi_rad
         c, sn = math.cos(lchi), math.sin(lchi)  # for the rates below
         v_l = max(leader.speed_m_s, 50.0)
-        chi_dot = G0_M_S2 * math.tan(max(-1.3, min(1.3, leader.mu_rad))) / v_l
+        chi_dot = turn_rate_rad_s(leader)
+        # the leader's bank beyond its turn's coordinated bank: its trim, which the slots share
+        mu_trim = leader.mu_rad - math.atan(leader.speed_m_s * chi_dot / G0_M_S2)
         alpha_1g = self.alpha_1g_rad if self.alpha_1g_rad is not None else nan
         thrust_trim = self.leader.thrust_trim
         e_rows, r_rows, ff_rows = [], [], []
@@ -410,7 +412,7 @@ class GroundStation:
             u, w = v_l - chi_dot * sy, chi_dot * sx
             k_speed = math.hypot(u, w) / v_l
             v_slot = k_speed * leader.speed_m_s
-            mu_slot = math.atan(v_slot * chi_dot / G0_M_S2)
+            mu_slot = mu_trim + math.atan(v_slot * chi_dot / G0_M_S2)
             e_chi = wrap_pi(lchi + math.atan2(w, u) - f.chi_rad)
             e_rows.append((ex, ey, ez, v_slot - f.speed_m_s,
                            leader.gamma_rad - f.gamma_rad, e_chi, mu_slot - f.mu_rad))

@@ -5,8 +5,8 @@ What it does (docs/tuning.md, "Protocol", has the method and the results):
 - **What is searched.** Each controller kind owns a layer of parameters (``PARAMS``):
   ``pid`` the base gains of pid.yaml (kp, ki, kd of x, y, z; kp of the damping channels v, chi,
   gamma and of mu; the x and y output limits), which FC and AFFC are built on; ``fc`` the
-  Table 1 scalings of fc.yaml (e_max, ec_max, dkp/dki/dkd_max of x and y, dkp_max of v and chi)
-  over pid.yaml; ``affc`` only its adaptive layer, Table 2's output range (factor_center,
+  Table 1 scalings of fc.yaml (e_max, ec_max, dkp/dki/dkd_max of x and y, dkp/dki/dkd_max of
+  z, dkp_max of v and chi: the channels whose base gains pid searches) over pid.yaml; ``affc`` only its adaptive layer, Table 2's output range (factor_center,
   factor_spread of affc.yaml) over fc.yaml. The rule tables are the paper's and never change.
 - **Where.** Every candidate flies every run of the training set (config/training/, see
   :mod:`tools.protocol`) in lockstep on the campaign engine (Dask; a LocalCluster of one
@@ -57,7 +57,7 @@ PARAMS = {
             "pid:z.kp", "pid:z.ki", "pid:z.kd", "pid:gamma.kp"),
     "fc": ("fc:x.e_max", "fc:x.ec_max", "fc:x.dkp_max", "fc:x.dki_max", "fc:x.dkd_max",
            "fc:y.e_max", "fc:y.ec_max", "fc:y.dkp_max", "fc:y.dki_max", "fc:y.dkd_max",
-           "fc:v.dkp_max", "fc:chi.dkp_max"),
+           "fc:z.dkp_max", "fc:z.dki_max", "fc:z.dkd_max", "fc:v.dkp_max", "fc:chi.dkp_max"),
     "affc": ("affc:factor_center", "affc:factor_spread"),
 }
 W_OS = 2.0            # s per % of overshoot
