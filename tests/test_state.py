@@ -4,20 +4,50 @@ import math
 
 import pytest
 
-from gcs.state import StateTracker
+from gcs.state import StateTracker, turn_rate_rad_s
+from mission.angles import G0_M_S2
 from mission.framing import mavlink2
 from mission.geodesy import GeoOrigin
 
 ORIGIN = GeoOrigin(31.2, 121.5, 0.0)
 
 
-def _tracker(t_ms: int, bank_rad: float = 0.0) -> StateTracker:
-    """One sample at ``t_ms``: 3000 m up, 200 m/s north, wings at ``bank_rad``."""
+def _body_rates(bank_rad: float, pitch_rad: float, yaw_rate_rad_s: float) -> tuple:
+    """(p, q, r) of a steady turn at ``yaw_rate_rad_s``: q = w sin(phi) cos(theta), r = w cos(phi)
+    cos(theta)."""
+    c = math.cos(pitch_rad) * yaw_rate_rad_s
+    return 0.0, c * math.sin(bank_rad), c * math.cos(bank_rad)
+
+
+def _tracker(t_ms: int, bank_rad: float = 0.0, yaw_rate_rad_s: float | None = None
+             ) -> StateTracker:
+    """One sample at ``t_ms``: 3000 m up, 200 m/s north, wings at ``bank_rad``, turning at
+    ``yaw_rate_rad_s`` (default: the coordinated turn at that bank)."""
+    if yaw_rate_rad_s is None:
+        yaw_rate_rad_s = G0_M_S2 * math.tan(bank_rad) / 200.0
     tr = StateTracker(2, ORIGIN)
     tr.on_message(mavlink2.MAVLink_global_position_int_message(
         t_ms, 312_000_000, 1_215_000_000, 3_000_000, 3_000_000, 20_000, 0, 0, 0))
-    tr.on_message(mavlink2.MAVLink_attitude_message(t_ms, bank_rad, 0.05, 0.0, 0.0, 0.0, 0.0))
+    tr.on_message(mavlink2.MAVLink_attitude_message(
+        t_ms, bank_rad, 0.05, 0.0, *_body_rates(bank_rad, 0.05, yaw_rate_rad_s)))
     return tr
+
+
+@pytest.mark.parametrize("bank_rad, yaw_rate", [(0.5, 0.0259), (-0.002, 0.0), (0.3, -0.01)])
+def test_the_turn_rate_is_the_measured_yaw_rate_not_the_bank(bank_rad, yaw_rate):
+    """An aircraft may fly straight at a small trim bank: its turn rate is its Euler yaw rate
+    from the body rates, whatever the bank says (docs/turns.md, "Slot motion")."""
+    s = _tracker(1000, bank_rad, yaw_rate).state
+    assert turn_rate_rad_s(s) == pytest.approx(yaw_rate, abs=1e-12)
+    fwd = StateTracker.predict(_tracker(1000, bank_rad, yaw_rate), 2.0)
+    assert fwd.chi_rad - s.chi_rad == pytest.approx(yaw_rate, abs=1e-12)
+
+
+def test_without_body_rates_the_turn_is_the_coordinated_one_and_bounded():
+    s = _tracker(1000, 0.5).state._replace(yaw_rate_rad_s=math.nan)
+    assert turn_rate_rad_s(s) == pytest.approx(G0_M_S2 * math.tan(s.mu_rad) / s.speed_m_s)
+    wild = s._replace(yaw_rate_rad_s=50.0)   # out of range: bounded by a 1.3 rad coordinated turn
+    assert turn_rate_rad_s(wild) == pytest.approx(G0_M_S2 * math.tan(1.3) / s.speed_m_s)
 
 
 def test_a_sample_is_carried_forward_to_the_guidance_time():
