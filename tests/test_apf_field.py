@@ -204,7 +204,8 @@ def test_leader_shift_is_of_its_route_line(cfg):
 
     def leader_at(y):
         return SimpleNamespace(sysid=1, x_m=0.0, y_m=y, h_m=ALT_M, vn_m_s=V_M_S, ve_m_s=0.0,
-                               vd_m_s=0.0, mu_rad=0.0, yaw_rate_rad_s=0.0, speed_m_s=V_M_S, chi_rad=0.0)
+                               vd_m_s=0.0, mu_rad=0.0, yaw_rate_rad_s=0.0, speed_m_s=V_M_S,
+                               chi_rad=0.0)
 
     courses = []
     for e in (0.0, -150.0):
@@ -290,7 +291,8 @@ def test_station_moves_the_slots_by_the_leaders_unflown_shift(cfg):
 
     def state(sysid, x, y):
         return SimpleNamespace(sysid=sysid, x_m=x, y_m=y, h_m=ALT_M, vn_m_s=V_M_S, ve_m_s=0.0,
-                               vd_m_s=0.0, mu_rad=0.0, yaw_rate_rad_s=0.0, speed_m_s=V_M_S, chi_rad=0.0)
+                               vd_m_s=0.0, mu_rad=0.0, yaw_rate_rad_s=0.0, speed_m_s=V_M_S,
+                               chi_rad=0.0)
 
     slots = (np.array([-500.0]), np.array([-500.0]), np.array([0.0]))
     plan = None
