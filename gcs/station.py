@@ -382,10 +382,11 @@ class GroundStation:
         (None: no state yet) and their slots (dx, dy, dh) m.
 
         The reference of the speed, track and bank errors is the slot's own motion: the track
-        frame turns at the leader's rate omega (coordinated, from its bank), so the slot
-        (dx, dy) moves at (V_L - omega dy, omega dx) in it (docs/turns.md, "Slot motion").
-        The feed-forward is the alpha trim (the leader's 1-g alpha scaled to the follower's
-        speed and bank), the thrust trim (the leader's) and the slot's coordinated bank.
+        frame turns at the leader's measured turn rate omega, so the slot (dx, dy) moves at
+        (V_L - omega dy, omega dx) in it (docs/turns.md, "Slot motion"). The feed-forward is
+        the alpha trim (the leader's 1-g alpha scaled to the follower's speed and bank), the
+        thrust trim (the leader's) and the slot's bank (the leader's trim bank plus the
+        slot's coordinated bank).
         Plain floats per follower (a few numbers each: one array built at the end is ~5x
         cheaper than numpy on (n,) arrays at this size); the position error is the
         arithmetic of :func:`mission.formation.slot_error`, to the bit.
