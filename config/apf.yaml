@@ -1,4 +1,4 @@
-# Improved artificial potential field (SPEC section 2, paper Eq. 23, Table 6). Loaded by
+# Improved artificial potential field (docs/model.md, "Avoidance"; paper Eq. 23, Table 6). Loaded by
 # gcs.apf.load_apf_config into frozen dataclasses; unknown keys are rejected.
 # Units: metres, seconds, radians; local frame x north, y east, h up.
 
@@ -6,7 +6,7 @@ mode: predictive           # predictive (default: the improved field along predi
                            # docs/avoidance.md) | lookahead (geometric closest-approach shift) | paper (Eq. 23 at
                            # the current position, Table 6 literally)
 
-# exp(-zeta * rho / L) in Eq. 23. SPEC fact (a): with rho in metres (L = 1 m, "metres") the factor
+# exp(-zeta * rho / L) in Eq. 23. docs/model.md fact (a): with rho in metres (L = 1 m, "metres") the factor
 # is e^-40 at 100 m, i.e. no repulsion at all. "d0" uses L = the obstacle's influence radius d0, so
 # the factor runs from 1 at the surface to e^-0.4 = 0.67 at d0. Applies to both modes.
 exponent_distance: d0      # d0 | metres
@@ -21,7 +21,7 @@ gains:                     # Table 6
   zeta: 0.4
 
 lookahead:
-  horizon_s: 30.0          # predicted path looked at up to 30 s (6 km at 200 m/s): SPEC fact (b)
+  horizon_s: 30.0          # predicted path looked at up to 30 s (6 km at 200 m/s): docs/model.md fact (b)
   full_weight_s: 20.0      # a threat's command ramps in from 0 at horizon_s to full at 20 s to go
   hold_after_s: 10.0       # ...and ramps out over 10 s after the closest approach
   samples: 41              # field samples along [-hold_after_s, horizon_s]
@@ -36,7 +36,7 @@ lookahead:
 aircraft:                  # other aircraft as small moving obstacles (points)
   influence_m: 300.0       # d0 for aircraft pairs
   clearance_m: 200.0       # aim for this predicted separation
-  min_separation_m: 100.0  # SPEC: every pair keeps >= 100 m
+  min_separation_m: 100.0  # docs/model.md: every pair keeps >= 100 m
   head_on_side: right      # on-axis encounters: both alter to the right (rules of the air)
 
 limits:

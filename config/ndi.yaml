@@ -1,4 +1,4 @@
-# Onboard NDI autopilot gains and limits (SPEC section 2, four time-scale loops).
+# Onboard NDI autopilot gains and limits (docs/vehicle.md; the paper's four time-scale loops).
 fast:                      # INDI body-rate loop, p q r -> aileron elevator rudder
   k_p_1_s: 10.0
   k_q_1_s: 8.0

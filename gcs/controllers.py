@@ -1,7 +1,7 @@
-"""Formation controllers PID, FC (fuzzy PID) and AFFC behind one interface (SPEC section 2).
+"""Formation controllers PID, FC (fuzzy PID) and AFFC behind one interface (docs/model.md).
 
 Every controller maps the error matrix ``errors`` (n_followers, 7), columns in the order of
-SPEC's E = (e_x, e_y, e_z, e_V, e_gamma, e_chi, e_mu) (m, m, m, m/s, rad, rad, rad; position
+the paper's E = (e_x, e_y, e_z, e_V, e_gamma, e_chi, e_mu) (m, m, m, m/s, rad, rad, rad; position
 errors in the leader's track frame, x forward, y right, z up), to commands (n_followers, 3):
 ``(alpha_c rad, T_c thrust 0..1, mu_c bank rad)``, vectorised over followers, per Eq. 12:
 

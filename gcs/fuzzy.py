@@ -1,6 +1,6 @@
 """Fuzzy inference engine: scikit-fuzzy systems compiled into vectorised lookup tables.
 
-A two-input Mamdani system (SPEC section 2, Tables 1 and 2) is described as data
+A two-input Mamdani system (docs/model.md, Tables 1 and 2) is described as data
 (``config/fuzzy/*.yaml`` -> :class:`FuzzySystemConfig`). :func:`compile_system` builds it with
 scikit-fuzzy's own membership functions (``skfuzzy.trimf`` ...) and membership interpolation,
 runs min-AND / min-implication / max-aggregation inference on every node of a regular

@@ -1,4 +1,4 @@
-"""Metrics of a flight (SPEC sections 2 and 5), from the recorded series and the scenario.
+"""Metrics of a flight (docs/model.md), from the recorded series and the scenario.
 
 Formation-change response, per follower and axis (dx, dy, dh of the leader's track frame),
 measured from the command time t_c of the scenario's first formation change on the follower's

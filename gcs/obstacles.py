@@ -16,7 +16,7 @@ cylinder (negative inside it)::
 
     r  = horizontal distance from the point to the axis
     dz = bottom_m - h  if h < bottom_m;  h - top_m  if h > top_m;  0 otherwise
-    rho = r - radius_m                       if dz == 0   (beside it: SPEC section 2's definition;
+    rho = r - radius_m                       if dz == 0   (beside it: docs/model.md's definition;
                                                            negative = inside the threat radius)
     rho = hypot(max(r - radius_m, 0), dz)    if dz > 0    (above the top: distance to the top disc,
                                                            i.e. straight down onto it when r <= R,

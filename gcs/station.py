@@ -7,7 +7,7 @@ Each guidance tick:
 1. every tracked state is predicted forward to ``now_s``;
 2. the leader's route guidance (+ APF course bias) gives its (alpha_c, mu_c, T_c);
 3. each follower's slot error (desired - current, in the leader's track frame) and the
-   speed / flight-path / track / bank differences form the error matrix E (SPEC section 2),
+   speed / flight-path / track / bank differences form the error matrix E (docs/model.md),
    one row per follower, fed to the formation controller in one vectorised call;
 4. every (alpha_c, mu_c) becomes an attitude quaternion from the wind angles and the
    aircraft's current track (:func:`mission.flightmech.attitude_from_wind_angles`) and is sent

@@ -1,4 +1,4 @@
-"""Scenario <-> MAVLink mission items (SPEC section 3, "Missions over MAVLink").
+"""Scenario <-> MAVLink mission items (docs/missions.md).
 
 Layout of the MISSION list written by :func:`encode_scenario` (``docs/missions.md`` has the table):
 

@@ -16,7 +16,7 @@ MISSION_TYPE_MISSION = mavlink2.MAV_MISSION_TYPE_MISSION  # 0
 MISSION_TYPE_FENCE = mavlink2.MAV_MISSION_TYPE_FENCE  # 1
 MISSION_TYPE_RALLY = mavlink2.MAV_MISSION_TYPE_RALLY  # 2
 
-# Project-specific commands (SPEC section 3, "Missions over MAVLink").
+# Project-specific commands (docs/missions.md).
 CMD_FORMATION_SLOT = mavlink2.MAV_CMD_USER_1  # 31010
 CMD_FORMATION_CHANGE = mavlink2.MAV_CMD_USER_2  # 31011
 

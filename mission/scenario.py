@@ -1,4 +1,4 @@
-"""The scenario model: one YAML file describes one formation flight (SPEC sections 2-3).
+"""The scenario model: one YAML file describes one formation flight (docs/missions.md, "Schema"; docs/model.md).
 
 Loaded with :mod:`mission.configio` into frozen dataclasses, so every field is type- and
 range-checked and unknown keys are rejected. Cross-field rules (one leader, unique sysids, a slot
@@ -202,7 +202,7 @@ class World:
 
 @dataclass(frozen=True)
 class GuidanceSelection:
-    """Which follower controller the GCS runs and which APF mode (SPEC section 2)."""
+    """Which follower controller the GCS runs and which APF mode (docs/model.md)."""
 
     controller: Literal["pid", "fc", "affc"] = "affc"
     apf_mode: Literal["predictive", "lookahead", "paper"] = "predictive"

@@ -1,4 +1,4 @@
-"""APF tests: Eq. 23 and its exact gradient (paper mode), SPEC facts (a) and (b), look-ahead
+"""APF tests: Eq. 23 and its exact gradient (paper mode), docs/model.md facts (a) and (b), look-ahead
 avoidance in a point-mass kinematic simulation, inter-aircraft repulsion, pair-search scaling."""
 
 from __future__ import annotations
@@ -130,7 +130,7 @@ def test_paper_field_is_zero_beyond_d0(cfg):
 
 
 def test_fact_a_literal_exponent_vanishes(cfg):
-    """SPEC 2(a): exp(-0.4 rho) with rho in metres is e^-40 at 100 m: no repulsion at all."""
+    """docs/model.md fact (a): exp(-0.4 rho) with rho in metres is e^-40 at 100 m: no repulsion at all."""
     obs = static_obstacles(38000.0, -1000.0, 200.0, 4500.0)
     p = np.array([[38000.0 - 300.0, -1000.0, 3000.0]])          # rho = 100 m, head-on
     goal = [70000.0, -1000.0, 3000.0]
@@ -253,7 +253,7 @@ def test_inter_aircraft_repulsion_keeps_100_m(cfg, case):
 def test_commands_in_the_wedge_pick_sides_away_from_the_formation(cfg, scenario):
     """Look-ahead mode. Wedge slots with the leader at x = 34.5 km: F4 (dy=-1000) on obstacle
     2's axis goes left (more -y); the leader and F1 (dy=+500), which pass obstacle 1 about 50 m outside its threat
-    surface, are left alone (SPEC: they pass it without avoiding; clearance_static_m 45 m), and
+    surface, are left alone (docs/model.md: they pass it without avoiding; clearance_static_m 45 m), and
     so are F2 and F3."""
     slots = np.array([[0, 0], [-500, 500], [-500, -500], [-1000, 1000], [-1000, -1000]], float)
     ref = np.column_stack([34500.0 + slots[:, 0], slots[:, 1], np.full(5, ALT_M)])

@@ -1,4 +1,4 @@
-"""PID / FC / AFFC formation controllers (SPEC section 2) on a vectorised point-mass plant."""
+"""PID / FC / AFFC formation controllers (docs/model.md) on a vectorised point-mass plant."""
 
 import copy
 
@@ -56,8 +56,8 @@ def fly(ctrl, steps, t_s=150.0):
     return np.array(hist)          # (T, n, 3) position errors
 
 
-# Test-local gains for the point-mass plant above (the first-principles values of the SPEC
-# budget, which suit this plant's 15 m/s^2 idle deceleration). The production gains in
+# Test-local gains for the point-mass plant above (first-principles values of the formation change's
+# physical budget, which suit this plant's 15 m/s^2 idle deceleration). The production gains in
 # config/controllers/ are tuned on the JSBSim f15 (tools/tune.py) and are judged there, not
 # on this toy plant; the step test checks the MECHANICS (convergence, limits, anti-windup).
 _TOY_CH = {

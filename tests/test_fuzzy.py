@@ -1,4 +1,4 @@
-"""The compiled fuzzy engine against scikit-fuzzy's ControlSystemSimulation (SPEC section 2)."""
+"""The compiled fuzzy engine against scikit-fuzzy's ControlSystemSimulation (docs/model.md)."""
 
 import numpy as np
 import pytest

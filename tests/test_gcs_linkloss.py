@@ -1,4 +1,4 @@
-"""GCS behaviour when links go down and come back (SPEC section 3 "GCS"), in lockstep."""
+"""GCS behaviour when links go down and come back (docs/architecture.md, "Links and their impairment"), in lockstep."""
 
 import numpy as np
 

@@ -1,4 +1,4 @@
-"""The dependency direction of SPEC section 1, checked on the source."""
+"""The dependency direction of docs/architecture.md, checked on the source."""
 
 import ast
 from pathlib import Path

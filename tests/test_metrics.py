@@ -1,4 +1,4 @@
-"""Metric definitions (SPEC section 2) against analytic responses."""
+"""Metric definitions (docs/model.md) against analytic responses."""
 
 import numpy as np
 from numpy.testing import assert_allclose

@@ -1,4 +1,4 @@
-"""Scenario model: the shipped files load, paper_wedge is SPEC section 2, every bad field is named."""
+"""Scenario model: the shipped files load, paper_wedge is docs/model.md's, every bad field is named."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""The vehicle's MAVLink endpoint (SPEC section 3 "Vehicle"), in lockstep over encoded bytes."""
+"""The vehicle's MAVLink endpoint (docs/vehicle.md), in lockstep over encoded bytes."""
 
 import math
 

@@ -1,6 +1,6 @@
 """`formation mission`: upload, download, clear, show and export missions.
 
-Files: scenario ``.yaml`` (encoded as SPEC section 3 says), QGC WPL 110 ``.waypoints``/``.txt``
+Files: scenario ``.yaml`` (encoded as docs/missions.md says), QGC WPL 110 ``.waypoints``/``.txt``
 (what MAVProxy's ``wp save``/``wp load`` use; a fence rides in ``NAME.fence.waypoints``) and
 QGroundControl ``.plan``. Vehicles: any pymavlink connection string (``udpout:``, ``udpin:``,
 ``tcp:``, serial...), MAVLink 2, as system 255 / component 190 (a GCS, like MAVProxy).
@@ -19,7 +19,7 @@ from pathlib import Path
 
 from mission.items import MISSION_TYPE_FENCE, MISSION_TYPE_MISSION, MissionItem
 
-DEFAULT_CONN = "udpout:127.0.0.1:14561"  # vehicle sysid 1 (SPEC: 14560 + sysid)
+DEFAULT_CONN = "udpout:127.0.0.1:14561"  # vehicle sysid 1 (README: 14560 + sysid)
 GCS_SYSID = 255
 GCS_COMPID = 190  # MAV_COMP_ID_MISSIONPLANNER
 HEARTBEAT_PERIOD_S = 1.0

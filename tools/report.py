@@ -1,6 +1,6 @@
 """`formation report RUN_DIR`: report.md with the paper's Tables 7-9 beside ours, and the plots.
 
-Reads a run folder (SPEC section 5: metrics.json, series.npz), finds its scenario (``--scenario``,
+Reads a run folder (docs/model.md, "metrics.json": series.npz), finds its scenario (``--scenario``,
 ``RUN_DIR/scenario.yaml``, or the scenario name under ``config/missions/``) and writes
 ``RUN_DIR/report.md`` and the PNGs of :mod:`tools.plots` (the paper's Figures 7-14). Tables come
 from metrics.json (computed by :mod:`gcs.metrics`); a dash marks a null metric. Every file is

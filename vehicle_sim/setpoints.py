@@ -1,7 +1,7 @@
 """Validation of GUIDED setpoints: SET_ATTITUDE_TARGET and SET_POSITION_TARGET_GLOBAL_INT.
 
 A setpoint is either turned into a validated value or rejected with a reason (the vehicle
-counts reasons). Rules (SPEC section 3, "bad input"):
+counts reasons). Rules (docs/security.md):
 - the quaternion must be finite and its norm within 1 % of 1 (corrupt, not normalised);
 - thrust must be finite and in [0, 1] unless the throttle-ignore bit is set;
 - a body rate that is NaN means "unset" (no feed-forward); inf or |rate| > 10 rad/s is rejected;

@@ -1,4 +1,4 @@
-# SPEC section 2, Table 1: fuzzy rule table for the PID gain corrections dKp / dKi / dKd.
+# Table 1 (docs/model.md, "Formation control"): fuzzy rule table for the PID gain corrections dKp / dKi / dKd.
 # Loaded by gcs/fuzzy.py (FuzzySystemConfig). Mamdani: AND = min, implication = min (clip),
 # aggregation = max, defuzzification = centroid. The system is compiled once into a lookup grid
 # (grid_points x grid_points over the two input universes) and evaluated by bilinear interpolation.
@@ -8,7 +8,7 @@
 # multiplies them by k_u = u_max / n (per channel and gain, config/controllers/fc.yaml) to get
 # the gain corrections in the channel's gain units.
 name: table1_pid_gains
-description: "SPEC Table 1: dKp/dKi/dKd corrections from (e, ec)"
+description: "Table 1: dKp/dKi/dKd corrections from (e, ec)"
 defuzz_method: centroid
 grid_points: 241          # lookup grid: 241 x 241 nodes, spacing 0.025 over [-3, 3] (121 gives 1.1 % max error on dKd)
 inputs:

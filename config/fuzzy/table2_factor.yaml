@@ -1,4 +1,4 @@
-# SPEC section 2, Table 2: fuzzy rule table for the adaptive factor of k_e and k_ec (AFFC).
+# Table 2 (docs/model.md, "Formation control"): fuzzy rule table for the adaptive factor of k_e and k_ec (AFFC).
 # Loaded by gcs/fuzzy.py (FuzzySystemConfig); Mamdani min/max, centroid, compiled lookup grid.
 #
 # Inputs: quantised e* = k_e0 * e and ec* = k_ec0 * ec with the nominal (FC) quantisation
@@ -12,7 +12,7 @@
 # shoulder sets at the ends, the centroid spans about [0.467, 1.533]: f = 1.533 at e = ec = 0,
 # f = 0.467 at the corners |e| = |ec| = 3, f = 1.0 on the M plateau.
 name: table2_factor
-description: "SPEC Table 2: adaptive factor for k_e and k_ec (k_u inversely)"
+description: "Table 2: adaptive factor for k_e and k_ec (k_u inversely)"
 defuzz_method: centroid
 grid_points: 241          # lookup grid 241 x 241 (spacing 0.025)
 inputs:

@@ -1,4 +1,4 @@
-# The paper's scenario (Gong et al., Drones 2024, 8(8), 344), as decoded in SPEC section 2.
+# The paper's scenario (Gong et al., Drones 2024, 8(8), 344), as decoded in docs/model.md.
 # Local frame: x north, y east, h up (m) about the geodetic origin below.
 # Formation offsets: dx forward along the leader's ground track, dy right, dh up (m).
 name: paper_wedge
@@ -21,7 +21,7 @@ formations:
       3: {dx_m: -1000, dy_m: 0, dh_m: 0}
       4: {dx_m: -1500, dy_m: 0, dh_m: 0}
       5: {dx_m: -2000, dy_m: 0, dh_m: 0}
-  # Table 4 (signs reconstructed, SPEC section 2): F1/F3 to the right (+y), F2/F4 to the left.
+  # Table 4 (signs reconstructed, docs/model.md): F1/F3 to the right (+y), F2/F4 to the left.
   wedge:
     slots:
       2: {dx_m: -500,  dy_m: 500,   dh_m: 0}
