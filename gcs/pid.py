@@ -15,6 +15,14 @@
   proportional action -- does not charge the integrator, so it does not overshoot afterwards
   (docs/turns.md, "Integral action"). No zone in error units: a bound in metres would belong
   to one flight condition.
+- Set-point steps: ``begin_approach(mask)`` marks channels whose set-point has just stepped
+  (a formation change). At the onset of a step the error is large and not yet moving (the
+  aircraft has not responded), so the rule above would read it as steady and charge the
+  integrator with the step itself; the overshoot this leaves decays only at ``T_i``. A marked
+  channel therefore does not integrate until its first approach ends: the error has closed
+  faster than ``T_i`` (moving, and ``e * ec < 0``) and then stops doing so; at the latest after
+  one integral time ``kp / ki`` of the base gains (a channel that cannot close still gets its
+  integral action).
 - Derivative: of the error rate ``ec``, either supplied by the caller (derivative on
   measurement, e.g. relative velocities: no set-point kick) or estimated by a first-order
   filtered difference (time constant ``d_filter_tau_s``); the raw difference is clipped to
@@ -117,6 +125,12 @@ class PIDBank:
         self.e_prev = np.zeros((self.n, self.m))
         self.ec_filt = np.zeros((self.n, self.m))
         self.primed = np.zeros(self.n, dtype=bool)
+        # set-point steps: waiting for the approach to end, it has closed, time since the step
+        self.approach = np.zeros((self.n, self.m), dtype=bool)
+        self.approach_closed = np.zeros((self.n, self.m), dtype=bool)
+        self.approach_age_s = np.zeros((self.n, self.m))
+        self.approach_max_s = np.divide(self.kp0, self.ki0, out=np.full(self.m, np.inf),
+                                        where=self.ki0 > 0.0)   # one base integral time T_i
 
     # -- state -------------------------------------------------------------------------------
     def reset(self, mask: np.ndarray | Sequence[bool] | None = None) -> None:
@@ -127,15 +141,28 @@ class PIDBank:
         self.ec_filt[m] = 0.0
         self.e_prev[m] = 0.0
         self.primed[m] = False
+        self.approach[m] = False
+
+    def begin_approach(self, mask: np.ndarray) -> None:
+        """Mark the channels in ``mask`` (n, m bool) as just given a set-point step: they do
+        not integrate until their first approach ends (module doc, "Set-point steps")."""
+        m = np.asarray(mask, dtype=bool)
+        if m.shape != (self.n, self.m):
+            raise ValueError(f"mask must have shape ({self.n}, {self.m})")
+        self.approach |= m
+        self.approach_closed[m] = False
+        self.approach_age_s[m] = 0.0
+
+    def _state(self) -> tuple[np.ndarray, ...]:
+        return (self.integ, self.e_prev, self.ec_filt, self.primed, self.xfer, self.approach,
+                self.approach_closed, self.approach_age_s)
 
     def snapshot(self) -> tuple[np.ndarray, ...]:
-        return (self.integ.copy(), self.e_prev.copy(), self.ec_filt.copy(), self.primed.copy(),
-                self.xfer.copy())
+        return tuple(a.copy() for a in self._state())
 
     def restore_rows(self, snap: tuple[np.ndarray, ...], rows: np.ndarray) -> None:
         """Put rows ``rows`` (bool mask) back to the state in ``snap``."""
-        for arr, old in zip((self.integ, self.e_prev, self.ec_filt, self.primed, self.xfer),
-                            snap):
+        for arr, old in zip(self._state(), snap):
             arr[rows] = old[rows]
 
     # -- derivative --------------------------------------------------------------------------
@@ -201,10 +228,22 @@ class PIDBank:
         moving = kp * np.abs(ec) > ki * np.abs(e)
         blocked = ((d_i > 0) & (hi | (new > self.i_bound))) | (
             (d_i < 0) & (lo | (new < self._neg_i_bound))) | moving
+        if self.approach.any():
+            self._advance_approach(e, ec, moving, dt_s)
+            blocked |= self.approach
         self.integ = np.where(blocked, self.integ, new)
         if self._any_decay:
             self.xfer = self.xfer * self._decay
         return out
+
+    def _advance_approach(self, e: np.ndarray, ec: np.ndarray, moving: np.ndarray,
+                          dt_s: float) -> None:
+        """End the approaches that have closed and stopped, or outlived one integral time."""
+        a = self.approach
+        self.approach_closed |= a & moving & (e * ec < 0.0)
+        self.approach_age_s = np.where(a, self.approach_age_s + dt_s, 0.0)
+        done = (self.approach_closed & ~moving) | (self.approach_age_s > self.approach_max_s)
+        self.approach = a & ~done
 
     def handover(self, target: np.ndarray, e: np.ndarray, ec: np.ndarray, kp: np.ndarray,
                  kd: np.ndarray, bias: np.ndarray, rows: np.ndarray) -> None:

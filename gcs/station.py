@@ -99,6 +99,7 @@ class GroundStation:
         self._limits = None  # (key, TurnLimits) of the formation in force
         self.reported_thrust: dict[int, float] = {}  # VFR_HUD throttle of each vehicle, 0..1
         self.alpha_1g_rad: float | None = None  # the leader's 1-g alpha, low-passed
+        self._fid: int | None = None  # the formation the followers were last guided to
 
     # -- input ------------------------------------------------------------------------------
     def ingest(self, now_s: float) -> None:
@@ -307,6 +308,7 @@ class GroundStation:
         for i, s in enumerate(ids):
             if ok[i] and s not in self._engaged:
                 self._engage(i, s, fs[i], E, rates, ff)
+        self._note_formation(fid)
         out = self.controller.update(E, step_s, error_rates=rates,
                                      feedforward=ff).tolist()
         self.last_errors = E
@@ -317,6 +319,24 @@ class GroundStation:
             self._send(s, fs[i], WindCommand(alpha, bank, thrust), t)
         if self.recorder is not None:
             self.recorder.record(t, states, E, ids, self.last_commands, fid)
+
+    def _note_formation(self, fid: int) -> None:
+        """At a formation change, tell the controller which followers' slot set-points stepped
+        (x, y, z channels of the error matrix) so that their integrators wait out the approach
+        (gcs/pid.py, "Set-point steps")."""
+        if fid == self._fid:
+            return
+        old, self._fid = self._fid, fid
+        if old is None:
+            return
+        a, b = self.knowledge.formations[old], self.knowledge.formations[fid]
+        stepped = np.zeros((len(self.follower_ids), N_ERRORS), dtype=bool)
+        for i, s in enumerate(self.follower_ids):
+            if s in a and s in b:
+                stepped[i, :3] = (a[s].dx_m != b[s].dx_m, a[s].dy_m != b[s].dy_m,
+                                  a[s].dh_m != b[s].dh_m)
+        if stepped.any():
+            self.controller.begin_approach(stepped)
 
     def _avoidance_due(self, t: float) -> bool:
         """Whether the avoidance is evaluated at guidance time ``t`` (s): at the first tick on

@@ -2,6 +2,7 @@
 
 import json
 
+import numpy as np
 import pytest
 
 from mission.scenario import load_scenario
@@ -82,3 +83,25 @@ def test_an_impairment_that_does_nothing_flies_exactly_as_clean_links(tmp_path):
     a, b = np.load(tmp_path / "a" / "series.npz"), np.load(tmp_path / "b" / "series.npz")
     assert all(np.array_equal(a[k], b[k], equal_nan=True) for k in a.files)
     assert clean["formation_change"] == idle_run["formation_change"]
+
+
+def test_a_formation_change_marks_the_slot_channels_that_stepped():
+    """The station tells the controller which followers' x / y / z set-points a formation change
+    moved (quick_trio: column -> vee at 30 s), once, so their integrators wait out the approach."""
+    from gcs.controllers import make_controller
+    from tools.sim import build_world, fly
+
+    calls = []
+
+    def factory(n):
+        ctrl = make_controller("pid", n)
+        inner = ctrl.begin_approach
+        ctrl.begin_approach = lambda stepped: (calls.append(np.array(stepped)), inner(stepped))
+        return ctrl
+
+    world = build_world(QUICK, controller_factory=factory)
+    fly(world, until_s=34.0)
+    assert len(calls) == 1
+    # follower 2: dx -500 -> -500, dy 0 -> -500; follower 3: dx -1000 -> -500, dy 0 -> +500
+    np.testing.assert_array_equal(calls[0][:, :3], [[False, True, False], [True, True, False]])
+    assert not calls[0][:, 3:].any()

@@ -43,6 +43,43 @@ def test_an_error_moving_faster_than_the_integral_time_is_not_integrated():
     np.testing.assert_allclose(bank.integ[0, 0], 2 * 0.001 * 100.0 * DT)
 
 
+def test_a_set_point_step_is_not_integrated_until_its_approach_ends():
+    bank = _bank(kp=0.01, ki=0.001)  # T_i = 10 s
+    bank.begin_approach(np.array([[True]]))
+    for _ in range(50):
+        _step(bank, 90.0, 0.0)       # the step's onset: large, not yet moving -- held
+    _step(bank, 80.0, +20.0)         # opening fast: not the approach
+    _step(bank, 60.0, -20.0)         # closing faster than T_i: the approach
+    assert bank.integ[0, 0] == 0.0 and bank.approach[0, 0]
+    _step(bank, 5.0, -0.1)           # closing slower than T_i: the approach has ended
+    assert not bank.approach[0, 0]
+    _step(bank, 5.0, 0.0)
+    np.testing.assert_allclose(bank.integ[0, 0], 2 * 0.001 * 5.0 * DT)
+
+
+def test_an_approach_that_never_closes_ends_after_one_integral_time():
+    bank = _bank(kp=0.01, ki=0.001)  # T_i = 10 s
+    bank.begin_approach(np.array([[True]]))
+    n = int(round(10.0 / DT))
+    for _ in range(n):
+        _step(bank, 30.0, 0.0)
+    assert bank.integ[0, 0] == 0.0
+    for _ in range(3):
+        _step(bank, 30.0, 0.0)
+    assert bank.integ[0, 0] > 0.0 and not bank.approach[0, 0]
+
+
+def test_an_approach_holds_only_the_channels_marked():
+    ch = PIDChannelConfig(kp=0.01, ki=0.001, out_min=-10.0, out_max=10.0, rate_limit=1e3)
+    bank = PIDBank(2, [ch, ch], [0, 0], [-10.0], [10.0], [[0, 1]])
+    bank.begin_approach(np.array([[True, False], [False, False]]))
+    e = np.full((2, 2), 3.0)
+    bank.compute(e, np.zeros((2, 2)), bank.kp0, bank.ki0, bank.kd0, np.zeros(1), DT)
+    np.testing.assert_array_equal(bank.integ > 0.0, [[False, True], [True, True]])
+    bank.reset()
+    assert not bank.approach.any()
+
+
 def test_min_turn_radius_abeam_slots_analytic():
     # a slot abeam at dy: V (R + dy) / R = k_max V outside, V (R - dy) / R = k_min V inside
     dy = 1200.0
