@@ -62,7 +62,8 @@ def test_formation_geometry_in_track_frame():
     # vectorised over followers
     ex, ey, ez = slot_error(0.0, 0.0, 0.0, 0.0, np.array([-500.0, -1000.0]), np.zeros(2),
                             np.zeros(2), np.array([-500.0, -500.0]), np.array([0.0, -500.0]), 0.0)
-    assert_allclose(ex, [0.0, 500.0]) and assert_allclose(ey, [0.0, -500.0])
+    assert_allclose(ex, [0.0, 500.0])
+    assert_allclose(ey, [0.0, -500.0])
 
 
 def test_one_aircraft_track_frame_matches_the_vectorised_one_to_the_bit():

@@ -1,10 +1,10 @@
 """Property tests (hypothesis) for every message handler of the vehicle and the GCS, and for the
-scenario loader (issue 7).
+scenario loader (docs/security.md).
 
 Vehicle: each handled message type with arbitrary field values (NaN, inf, huge, negative,
 out-of-range enums, any target), packed and fed through the vehicle's real parser. Properties:
-nothing raises (not even into the vehicle's own handler-error counter); for another target
-nothing changes; addressed to it, the mode changes only on a valid mode command, an attitude
+nothing raises, not even into the vehicle's own handler-error counter (checked on every
+example); for another target nothing changes; addressed to it, the mode changes only on a valid mode command, an attitude
 target only to finite values inside the limits, parameters only to finite in-range values, the
 mission only by a clear. Also MAVSDK's "unset" NaNs are accepted.
 GCS: random frames claiming to be the vehicle, through a BytesLink into GroundStation:
@@ -31,7 +31,6 @@ from tests.lockstep import Lockstep  # noqa: E402
 from vehicle_sim.autopilot import Mode  # noqa: E402
 
 SYSID = 1
-HANDLER_ERRORS: list = []  # messages a handler raised on (caught and counted by the vehicle)
 FAST = settings(max_examples=120, deadline=None, derandomize=True,
                 suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture])
 
@@ -161,8 +160,7 @@ def check_handler(ls, msg) -> None:
     ls.send(msg)  # packed and parsed exactly as from the network
     v.step()
     after = snapshot(ls)
-    if v.counters["rx_handler_error"] != errors:
-        HANDLER_ERRORS.append(msg)
+    assert v.counters["rx_handler_error"] == errors, msg  # a handler raised (caught, counted)
     target = getattr(msg, "target_system", 0)
     ours = target in (0, SYSID)
     if not ours:
@@ -204,17 +202,6 @@ def test_vehicle_handler_properties(ls, kind):
             ls.set_mode(Mode.GUIDED.value)
 
     prop()
-
-
-def test_handler_errors_found_by_the_properties():
-    """Handlers that raised (the vehicle caught and counted them, never crashed): known ones.
-
-    GET_MESSAGE_INTERVAL with a message id outside uint16 raises struct.error while packing
-    MESSAGE_INTERVAL (vehicle_sim/commands.py should answer DENIED; reported in issue 7)."""
-    unknown = [m for m in HANDLER_ERRORS
-               if not (m.get_type() in ("COMMAND_LONG", "COMMAND_INT")
-                       and m.command == M.MAV_CMD_GET_MESSAGE_INTERVAL)]
-    assert not unknown, [str(m) for m in unknown[:5]]
 
 
 # --- MAVSDK's "unset" NaNs --------------------------------------------------------------------

@@ -1,4 +1,4 @@
-"""Onboard NDI behaviour (issue 2 "Must show"), flown in lockstep through MAVLink bytes."""
+"""Onboard NDI behaviour (docs/vehicle.md), flown in lockstep through MAVLink bytes."""
 
 import math
 
@@ -93,7 +93,6 @@ def test_roll_tracking_in_moderate_turbulence():
     # a slow roll doublet: +30 deg, -30 deg, level
     for roll_deg in (30.0, -30.0, 0.0):
         _fly(ls, 10.0, math.radians(roll_deg), pitch0, ls.vehicle.trim.thrust + 0.02, log)
-        log_arr = np.array(log)
     a = np.array(log)
     # judge tracking after each step's transient (2.5 s after each change)
     t = a[:, 0] - a[0, 0]
@@ -102,5 +101,6 @@ def test_roll_tracking_in_moderate_turbulence():
     err = np.degrees(a[:, 1])[settled] - target[settled]
     rms = float(np.sqrt(np.mean(err ** 2)))
     assert rms <= 2.0, rms
-    # and the turbulence is really there: the body rates are disturbed
-    assert log_arr is not None
+    # and the turbulence is really there: the sideslip jitters from step to step (the spread
+    # of its step-to-step change is 0.003 degrees over the same doublet in calm air, 0.06 here)
+    assert np.diff(np.degrees(a[:, 3])).std() > 0.02

@@ -5,6 +5,7 @@ import os
 import signal
 import subprocess
 import time
+from pathlib import Path
 
 import pytest
 
@@ -24,6 +25,22 @@ def _flight_s(progress_line: str) -> float:
     return float(progress_line.split("=", 1)[1].split()[0])
 
 
+def _vehicle_pid(parent_pid: int, sysid: int) -> int:
+    """The pid of the `formation vehicle --sysid SYSID` process that ``parent_pid`` started."""
+    for entry in Path("/proc").iterdir():
+        if not entry.name.isdigit():
+            continue
+        try:
+            ppid = int((entry / "stat").read_text().rsplit(")", 1)[1].split()[1])
+            argv = (entry / "cmdline").read_bytes().split(b"\0")
+        except (OSError, IndexError, ValueError):
+            continue  # exited meanwhile
+        if ppid == parent_pid and b"vehicle" in argv and b"--sysid" in argv and \
+                argv[argv.index(b"--sysid") + 1] == str(sysid).encode():
+            return int(entry.name)
+    raise AssertionError(f"no vehicle --sysid {sysid} under pid {parent_pid}")
+
+
 def test_run_survives_a_killed_vehicle_and_writes_its_folder(tmp_path):
     out = tmp_path / "run"
     proc = subprocess.Popen(formation_cmd("run", "config/missions/quick_trio.yaml", "--speedup", "3",
@@ -39,7 +56,7 @@ def test_run_survives_a_killed_vehicle_and_writes_its_folder(tmp_path):
                 break
             lines.append(line)
             if line.startswith("gcs: t=") and not killed and _flight_s(line) >= KILL_AT_S:
-                subprocess.run(["pkill", "-f", "vehicle --sysid 3 "], check=False)
+                os.kill(_vehicle_pid(proc.pid, 3), signal.SIGKILL)
                 killed = True
         proc.wait(timeout=30)
     finally:
