@@ -1,4 +1,4 @@
-"""AUTO flies a stored 4-waypoint mission (issue 2), uploaded with the mission protocol."""
+"""AUTO flies a stored 4-waypoint mission (docs/vehicle.md), uploaded with the mission protocol."""
 
 import math
 

@@ -1,4 +1,4 @@
-"""Real third-party MAVLink clients against `formation vehicle` (issue 2, "Real clients").
+"""Real third-party MAVLink clients against `formation vehicle` (docs/vehicle.md).
 
 MAVProxy 1.8 (headless, commands typed on stdin) sets modes by name, reads and sets a
 parameter, and round-trips a mission with `wp load` / `wp list`; MAVSDK-Python 4.x connects,

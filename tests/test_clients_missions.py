@@ -1,12 +1,12 @@
-"""Missions through the real MAVProxy client (issues 2 and 3, "Must show").
+"""Missions through the real MAVProxy client (docs/vehicle.md, docs/missions.md).
 
-Issue 2: AUTO flies a 4-waypoint mission that MAVProxy's ``wp load`` put on the vehicle: every
+AUTO flies a 4-waypoint mission that MAVProxy's ``wp load`` put on the vehicle: every
 waypoint passed within its acceptance radius, and the altitude within +-20 m of the commanded one
 between waypoints. Judged from the vehicle's own telemetry (GLOBAL_POSITION_INT at 50 Hz of
 simulation time, MISSION_ITEM_REACHED, MISSION_CURRENT) seen by an independent pymavlink peer;
 the closest approaches are computed here from the position samples, not taken from the vehicle.
 
-Issue 3: a WPL file exported by ``formation mission export`` and loaded with MAVProxy's
+A WPL file exported by ``formation mission export`` and loaded with MAVProxy's
 ``wp load`` (and its fence file with ``fence load``) is the same mission as the scenario uploaded
 by ``formation mission upload``: both vehicles' lists are downloaded and compared item by item.
 
@@ -66,7 +66,7 @@ def _set_interval(obs: Observer, msg_id: int, hz: float, timeout_s: float = 5.0)
     return False
 
 
-# === issue 2: AUTO flies a mission loaded with `wp load` ======================================
+# === AUTO flies a mission loaded with `wp load` ================================================
 
 AUTO_SYSID = 21
 AUTO_SPEEDUP = 20.0
@@ -277,7 +277,7 @@ def test_vehicle_pace_and_mavproxy_output(auto_flight):
     assert pace > 1.0
 
 
-# === issue 3: exported WPL via `wp load` == scenario via `formation mission upload` ============
+# === exported WPL via `wp load` == scenario via `formation mission upload` ======================
 
 SCENARIO = ROOT / "config" / "missions" / "paper_wedge.yaml"
 SYSID_A, SYSID_B = 11, 12

@@ -1,4 +1,4 @@
-"""GCS-link failsafe (issue 2): hold course after FS_SHORT_TIMEOUT, RTL after FS_LONG_TIMEOUT."""
+"""GCS-link failsafe (docs/vehicle.md): hold course after FS_SHORT_TIMEOUT, RTL after FS_LONG_TIMEOUT."""
 
 from tests.lockstep import Lockstep
 from vehicle_sim.autopilot import Mode

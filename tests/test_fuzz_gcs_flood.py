@@ -1,4 +1,4 @@
-"""A flood at the GCS (issue 7): 100,000 datagrams per second into its links while it flies.
+"""A flood at the GCS (docs/security.md): 100,000 datagrams per second into its links while it flies.
 
 The lockstep world (three in-process vehicles, BytesLinks, the real GroundStation): every
 20 ms of simulation time each link gets its share of a 100,000 per (simulated) second flood of

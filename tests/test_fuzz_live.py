@@ -1,4 +1,4 @@
-"""A live vehicle process under fuzzing and flooding (issue 7 "Must show").
+"""A live vehicle process under fuzzing and flooding (docs/security.md).
 
 - 100,000 random and mutated datagrams (tools/fuzz.py): no crash, no mode or attitude change,
   and the vehicle's framing counters equal what a local parser counts for the same datagrams;

@@ -1,4 +1,4 @@
-"""MAVLink 2 signing (issue 7): keys, the vehicle's gate, replay window, SETUP_SIGNING, GCS links.
+"""MAVLink 2 signing (docs/security.md): keys, the vehicle's gate, replay window, SETUP_SIGNING, GCS links.
 
 In lockstep: a vehicle with a key, fed frames packed by pymavlink with the right key, another
 key, no key, or replayed; what took effect is read from the vehicle, what was refused from its

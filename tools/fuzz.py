@@ -1,4 +1,4 @@
-"""Fuzz a live MAVLink endpoint with random and mutated datagrams (issue 7).
+"""Fuzz a live MAVLink endpoint with random and mutated datagrams (docs/security.md).
 
     python -m tools.fuzz --target udpin:127.0.0.1:14561 --count 100000 --seed 1 \
         [--sysid 1] [--stats vehicle-stats.json] [--mode vehicle|gcs]
