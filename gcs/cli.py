@@ -12,6 +12,7 @@ from pathlib import Path
 
 import numpy as np
 
+from mission.atomicio import write_json_atomic
 from mission.configio import ConfigError, positive_seconds
 from mission.protocol import MissionProtocolError
 from mission.scenario import load_scenario
@@ -22,7 +23,7 @@ from .link import UdpLink
 from .mission_knowledge import knowledge_from_items
 from .recorder import Recorder
 from .runner import (GcsError, SimClock, download_mission, fly_realtime, metrics_record,
-                     upload_scenario, wait_for_heartbeats, write_json_atomic)
+                     upload_scenario, wait_for_heartbeats)
 from .station import GroundStation
 from .tlog import TlogWriter
 

@@ -15,13 +15,12 @@ into one metrics can read as if the GCS had seen the truth (docs/tuning.md, "Tru
 
 from __future__ import annotations
 
-import os
-import tempfile
 from pathlib import Path
 from typing import Callable
 
 import numpy as np
 
+from mission.atomicio import atomic_open
 from mission.formation import relative_in_track_frame_1
 
 TRUTH_FIELDS = ("truth_x", "truth_y", "truth_h", "truth_r_x", "truth_r_y", "truth_r_z")
@@ -111,12 +110,8 @@ class Recorder:
     def save(self, path: str | Path) -> Path:
         """Write ``series.npz`` atomically (temp file in the same folder, then rename)."""
         path = Path(path)
-        fd, tmp = tempfile.mkstemp(dir=path.parent, suffix=".npz.tmp")
-        os.close(fd)
-        with open(tmp, "wb") as f:
+        with atomic_open(path, "wb") as f:
             np.savez_compressed(f, **self.arrays())
-        os.chmod(tmp, 0o644)
-        os.replace(tmp, path)
         return path
 
 

@@ -8,14 +8,10 @@ itself slips that estimate as the vehicles slip theirs (docs/architecture.md, "T
 
 from __future__ import annotations
 
-import json
 import logging
-import os
 import select
-import tempfile
 import time
 from dataclasses import dataclass, field
-from pathlib import Path
 from typing import Callable
 
 from mission.encoding import encode_scenario
@@ -235,15 +231,6 @@ def resume_after_stall(station, clock: SimClock, leader_sysid: int, gap_s: float
         event["t_s"] = round(now, 3)
     station.heartbeat(now)  # with a TIMESYNC request on every link
     log.info("host stall of %.2f s: clock slipped, guidance resumes at t=%.2f s", gap_s, now)
-
-
-def write_json_atomic(path: Path, data: dict) -> None:
-    fd, tmp = tempfile.mkstemp(dir=path.parent, suffix=".json.tmp")
-    with os.fdopen(fd, "w") as f:
-        json.dump(data, f, indent=2, sort_keys=False)
-        f.write("\n")
-    os.chmod(tmp, 0o644)
-    os.replace(tmp, path)
 
 
 def _rounded(obj, digits: int = 4):

@@ -16,11 +16,12 @@ from __future__ import annotations
 
 import hashlib
 import os
-import tempfile
 from pathlib import Path
 from typing import Callable
 
 import numpy as np
+
+from mission.atomicio import atomic_open
 
 FORMAT = "fuzzy-table-v1"  # bump when the compiler's output changes for the same config
 
@@ -56,10 +57,8 @@ def cached_values(config_repr: str, shape: tuple[int, ...],
     if path is not None:
         try:
             path.parent.mkdir(parents=True, exist_ok=True)
-            fd, tmp = tempfile.mkstemp(dir=path.parent, suffix=".tmp")
-            with os.fdopen(fd, "wb") as fh:
+            with atomic_open(path, "wb") as fh:
                 np.save(fh, values, allow_pickle=False)
-            os.replace(tmp, path)
         except OSError:
             pass
     return values

@@ -25,7 +25,9 @@ from pathlib import Path
 
 import numpy as np
 
-from .report_data import RunData, fmt, load_run, md_table, write_text_atomic
+from mission.atomicio import write_text_atomic
+
+from .report_data import RunData, fmt, load_run, md_table
 
 AXES = ("e_x", "e_y", "e_z")
 REL = ("r_x", "r_y", "r_z")

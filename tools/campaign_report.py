@@ -18,9 +18,10 @@ from pathlib import Path
 
 import numpy as np
 
+from mission.atomicio import write_text_atomic
+
 from .campaign_obstacle_report import has_obstacles, obstacle_section
 from .campaign_results import read_rows
-from .report_data import write_text_atomic
 
 CONTROLLERS = ("pid", "fc", "affc")
 BOX_METRICS = (("f2_dx_ess", "F2 dx e_ss (m)"), ("f2_dy_ess", "F2 dy e_ss (m)"),

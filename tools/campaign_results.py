@@ -15,8 +15,9 @@ import csv
 import io
 import json
 import os
-import tempfile
 from pathlib import Path
+
+from mission.atomicio import write_bytes_atomic
 
 JOURNAL = "rows.jsonl"
 PARQUET = "results.parquet"
@@ -84,17 +85,6 @@ def columns(rows: list[dict]) -> list[str]:
     return list(seen)
 
 
-def _publish_bytes(path: Path, data: bytes) -> None:
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "wb") as f:
-            f.write(data)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-
-
 def write_tables(out_dir: Path, rows: list[dict]) -> None:
     """Write results.parquet (if pyarrow is installed) and results.csv from ``rows``."""
     out_dir = Path(out_dir)
@@ -104,7 +94,7 @@ def write_tables(out_dir: Path, rows: list[dict]) -> None:
     w.writeheader()
     for r in rows:
         w.writerow({k: ("" if r.get(k) is None else r.get(k)) for k in cols})
-    _publish_bytes(out_dir / CSV, buf.getvalue().encode("utf-8"))
+    write_bytes_atomic(out_dir / CSV, buf.getvalue().encode("utf-8"))
     try:
         import pyarrow as pa
         import pyarrow.parquet as pq
@@ -122,4 +112,4 @@ def write_tables(out_dir: Path, rows: list[dict]) -> None:
     table = pa.table(data)
     sink = pa.BufferOutputStream()
     pq.write_table(table, sink)
-    _publish_bytes(out_dir / PARQUET, sink.getvalue().to_pybytes())
+    write_bytes_atomic(out_dir / PARQUET, sink.getvalue().to_pybytes())

@@ -15,10 +15,12 @@ from pathlib import Path
 
 from matplotlib.figure import Figure
 
+from mission.atomicio import write_text_atomic
+
 from . import plots
 from .report import safety_verdict, write_report
 from .report_data import (CONTROLLER_NAMES, METRICS, PAPER_TABLE7, RunData, fmt, load_run,
-                          md_table, write_text_atomic)
+                          md_table)
 
 CONTROLLERS = ("pid", "fc", "affc")
 WINNER = "🏆"

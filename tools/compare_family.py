@@ -30,6 +30,7 @@ from pathlib import Path
 import numpy as np
 import yaml
 
+from mission.atomicio import write_text_atomic
 from mission.configio import to_mapping
 from mission.scenario import load_scenario, resolve_scenario_path
 
@@ -371,7 +372,6 @@ def compare_family(family_path, out_dir, *, seeds=None, workers=None, scheduler=
     """Fly the family (resuming) and write compare.md, stats.json and the figure; with
     ``tune_dirs`` (tuning folders) the in-sample figures beside them."""
     from .campaign_results import read_rows
-    from .report_data import write_text_atomic
 
     folders = fly_family(family_path, out_dir, seeds=seeds, workers=workers, scheduler=scheduler,
                          show_progress=show_progress, log=log)

@@ -25,7 +25,7 @@ import numpy as np
 import yaml
 
 from mission.angles import G0_M_S2
-from tools.report_data import write_text_atomic
+from mission.atomicio import write_text_atomic
 from vehicle_sim.plant import MAX_THROTTLE_NORM, F15Plant, PlantError, PlantInit
 
 ALTITUDES_M = (500.0, 1500.0, 3000.0, 4500.0, 6000.0, 7500.0, 9000.0, 10500.0, 12000.0)

@@ -25,6 +25,7 @@ from pathlib import Path
 
 import numpy as np
 
+from mission.atomicio import write_text_atomic
 from mission.configio import config_path, load_yaml, rng, to_mapping
 from mission.scenario import load_scenario
 
@@ -165,7 +166,6 @@ def write_profile(profiles: LinkProfiles, path: Path) -> Path:
     linkem read); it also documents the case in its folder."""
     import yaml
 
-    from .report_data import write_text_atomic
 
     write_text_atomic(path, yaml.safe_dump(to_mapping(profiles), sort_keys=False))
     return path
@@ -272,7 +272,6 @@ def _fmt(v) -> str:
 
 def _write(out_dir: Path, scenario_path: str, controller: str, seed: int, rows: list[dict],
            mode: str = "sim") -> None:
-    from .report_data import write_text_atomic
 
     cols = ["case", "f2_dx_settling_s", "f2_dy_settling_s", "f2_dx_ess_m", "f2_dy_ess_m",
             "rms_offset_error_m", "max_offset_error_m", "min_separation_m",

@@ -9,8 +9,6 @@ formation change(s) (grey dashed) and each obstacle's closest approach (red dott
 
 from __future__ import annotations
 
-import os
-import tempfile
 from pathlib import Path
 
 import numpy as np
@@ -18,7 +16,9 @@ from matplotlib.figure import Figure
 from matplotlib.patches import Circle
 from matplotlib.ticker import MaxNLocator
 
-from .report_data import CONTROLLER_NAMES, PAPER_TABLE7, RunData, publish
+from mission.atomicio import atomic_open
+
+from .report_data import CONTROLLER_NAMES, PAPER_TABLE7, RunData
 
 DPI = 110
 FOLLOWER_COLORS = ("tab:blue", "tab:orange", "tab:green", "tab:purple", "tab:brown", "tab:pink",
@@ -30,14 +30,8 @@ _LABEL_BOX = {"boxstyle": "round,pad=0.15", "fc": "white", "ec": "none", "alpha"
 
 def save_figure(fig: Figure, path: Path) -> Path:
     """Save a PNG via a temp file in the same folder and a rename."""
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.stem}.", suffix=".png.tmp")
-    try:
-        with os.fdopen(fd, "wb") as f:
-            fig.savefig(f, format="png", dpi=DPI)
-        publish(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
+    with atomic_open(path, "wb") as f:
+        fig.savefig(f, format="png", dpi=DPI)
     return path
 
 

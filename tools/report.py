@@ -13,10 +13,11 @@ import argparse
 import sys
 from pathlib import Path
 
+from mission.atomicio import write_text_atomic
+
 from . import plots
 from .report_data import (CONTROLLER_NAMES, METRICS, PAPER_OBSTACLE, PAPER_SEPARATION,
-                          PAPER_TABLE7, RECOMPUTED_KEYS, RunData, fmt, load_run, md_table,
-                          write_text_atomic)
+                          PAPER_TABLE7, RECOMPUTED_KEYS, RunData, fmt, load_run, md_table)
 
 AXES = ("dx", "dy", "dh")
 

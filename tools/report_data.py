@@ -11,8 +11,6 @@ beside ours.
 from __future__ import annotations
 
 import json
-import os
-import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -260,27 +258,6 @@ def load_run(run_dir: str | Path, scenario: str | Path | Scenario | None = None)
         with np.load(npz, allow_pickle=False) as d:
             series = {k: d[k] for k in d.files}
     return RunData(run_dir, metrics, series, _find_scenario(run_dir, metrics, scenario))
-
-
-def publish(tmp: str | Path, path: Path) -> None:
-    """Give a finished temp file the usual permissions (mkstemp makes it 0600), rename it."""
-    mask = os.umask(0)
-    os.umask(mask)
-    os.chmod(tmp, 0o666 & ~mask)
-    os.replace(tmp, path)
-
-
-def write_text_atomic(path: Path, text: str) -> Path:
-    """Write a text file via a temp file in the same folder and a rename."""
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as f:
-            f.write(text)
-        publish(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-    return path
 
 
 def fmt(value, digits: int = 2, unit: str = "") -> str:

@@ -36,7 +36,8 @@ from pathlib import Path
 
 from gcs.cli import READY_PREFIX
 from gcs.link import LINK_ID_UPLOADER, UdpLink
-from gcs.runner import GcsError, upload_scenario, wait_for_heartbeats, write_json_atomic
+from gcs.runner import GcsError, upload_scenario, wait_for_heartbeats
+from mission.atomicio import write_json_atomic
 from mission.configio import positive_seconds
 from mission.protocol import MissionProtocolError
 from mission.scenario import load_scenario

@@ -13,8 +13,9 @@ from gcs.config import load_gcs_config
 from gcs.controllers import make_controller
 from gcs.metrics import compute_metrics
 from gcs.recorder import Recorder, truth_series
-from gcs.runner import RunResult, _rounded, metrics_record, write_json_atomic
+from gcs.runner import RunResult, _rounded, metrics_record
 from gcs.tlog import TlogWriter
+from mission.atomicio import write_json_atomic
 from mission.scenario import load_scenario
 
 from .impairment import load_link_profiles

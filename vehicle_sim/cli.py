@@ -3,15 +3,14 @@
 from __future__ import annotations
 
 import argparse
-import json
 import logging
 import math
-import os
 import signal
 import sys
 import time
 
 from mission.configio import ConfigError
+from mission.atomicio import write_json_atomic
 from mission.signing import SigningKeyError, add_signing_args, key_from_args
 
 from .autopilot import Mode
@@ -171,10 +170,7 @@ def write_stats(path: str, vehicle: Vehicle, stats) -> None:
             "failsafe_events": [{"t_s": e.t_s, "state": e.state.value, "action": e.action,
                                  "silent_s": e.silent_s} for e in vehicle.failsafe.history],
             "signing": vehicle.framing.signing_required, **vehicle.rx_counters()}
-    tmp = f"{path}.tmp"
-    with open(tmp, "w") as f:
-        json.dump(data, f)
-    os.replace(tmp, path)
+    write_json_atomic(path, data, indent=None)
 
 
 def main(argv=None) -> int:

@@ -21,8 +21,6 @@ from typing import Literal
 
 import jsbsim
 
-from mission.angles import G0_M_S2
-
 FT = 0.3048  # m per ft
 KTS = 0.514444  # m/s per knot
 
