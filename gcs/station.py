@@ -28,6 +28,7 @@ from mission.flightmech import attitude_from_wind_angles, euler_to_quaternion
 from mission.formation import relative_in_track_frame_1
 from mission.framing import mavlink2
 from mission.geodesy import GeoOrigin
+from mission.modes import Mode, set_mode_command
 
 from .config import GcsConfig
 from .formation_turns import load_envelope, turn_limits
@@ -36,9 +37,6 @@ from .mission_knowledge import MissionKnowledge
 from .state import AircraftState, StateTracker, turn_rate_rad_s
 
 log = logging.getLogger("gcs")
-GUIDED = 15
-CRUISE = 7
-RTL = 11
 TYPE_MASK_IGNORE_RATES = 0b111
 N_ERRORS = 7
 MAX_TRAFFIC = 256  # ADS-B targets tracked
@@ -118,8 +116,8 @@ class GroundStation:
             if st.mode is not None and msg.custom_mode != st.mode:
                 self._event(now_s, f"{sysid}: mode {st.mode} -> {msg.custom_mode}")
                 commanded = self.holding and sysid != self.leader_sysid  # our safe hold
-                if msg.custom_mode in (CRUISE, RTL) and not commanded:
-                    action = "hold_course" if msg.custom_mode == CRUISE else "rtl"
+                if msg.custom_mode in (Mode.CRUISE, Mode.RTL) and not commanded:
+                    action = "hold_course" if msg.custom_mode == Mode.CRUISE else "rtl"
                     self.failsafes.append({"sysid": sysid, "t_s": round(now_s, 3), "action": action})
             st.mode = msg.custom_mode
         elif kind == "VFR_HUD":
@@ -211,12 +209,10 @@ class GroundStation:
             st = self.status[sysid]
             if self.holding and sysid != self.leader_sysid:
                 continue  # followers stay in their safe hold until the leader is back
-            if not st.lost and st.mode is not None and st.mode != GUIDED \
+            if not st.lost and st.mode is not None and st.mode != Mode.GUIDED \
                     and now_s - st.mode_request_s > 1.0:
                 # hold (or re-take after a failsafe) every vehicle in GUIDED
-                link.send(mavlink2.MAVLink_command_long_message(
-                    sysid, 1, mavlink2.MAV_CMD_DO_SET_MODE, 0,
-                    mavlink2.MAV_MODE_FLAG_CUSTOM_MODE_ENABLED, GUIDED, 0, 0, 0, 0, 0))
+                link.send(set_mode_command(sysid, Mode.GUIDED))
                 st.mode_request_s = now_s
                 self._engaged.discard(sysid)
 
@@ -230,9 +226,7 @@ class GroundStation:
             self._event(now_s, "leader lost: followers to safe hold (CRUISE)")
             for sysid in self.follower_ids:
                 if not self.status[sysid].lost:
-                    self.links[sysid].send(mavlink2.MAVLink_command_long_message(
-                        sysid, 1, mavlink2.MAV_CMD_DO_SET_MODE, 0,
-                        mavlink2.MAV_MODE_FLAG_CUSTOM_MODE_ENABLED, CRUISE, 0, 0, 0, 0, 0))
+                    self.links[sysid].send(set_mode_command(sysid, Mode.CRUISE))
                 self._engaged.discard(sysid)
         elif self.holding and not ls.lost:
             self.holding = False

@@ -11,3 +11,10 @@ os.environ.setdefault("MAVLINK20", "1")
 import tempfile  # noqa: E402
 
 os.environ["FORMATION_CACHE_DIR"] = tempfile.mkdtemp(prefix="formation-cache-")
+
+# property tests replay the same examples everywhere: derandomized (per test), and no example
+# database, so a failure found on one machine is not replayed first on it alone
+from hypothesis import settings as _hypothesis_settings  # noqa: E402
+
+_hypothesis_settings.register_profile("repeatable", database=None)
+_hypothesis_settings.load_profile("repeatable")

@@ -5,7 +5,7 @@ import math
 from mission.geodesy import GeoOrigin
 from mission.items import MissionItem
 from tests.lockstep import Lockstep, mission_client
-from vehicle_sim.autopilot import Mode
+from mission.modes import Mode
 
 GLOBAL_REL = 6  # MAV_FRAME_GLOBAL_RELATIVE_ALT_INT
 NAV_WAYPOINT = 16

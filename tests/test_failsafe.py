@@ -1,7 +1,7 @@
 """GCS-link failsafe (docs/vehicle.md): hold course after FS_SHORT_TIMEOUT, RTL after FS_LONG_TIMEOUT."""
 
 from tests.lockstep import Lockstep
-from vehicle_sim.autopilot import Mode
+from mission.modes import Mode
 
 
 def _stream_then_stop(ls: Lockstep, seconds: float):

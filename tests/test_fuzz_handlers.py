@@ -28,7 +28,7 @@ from pymavlink.dialects.v20 import ardupilotmega as mavlink2  # noqa: E402
 from mission.configio import ConfigError, config_path, read_yaml  # noqa: E402
 from mission.scenario import scenario_from_mapping  # noqa: E402
 from tests.lockstep import Lockstep  # noqa: E402
-from vehicle_sim.autopilot import Mode  # noqa: E402
+from mission.modes import Mode  # noqa: E402
 
 SYSID = 1
 FAST = settings(max_examples=120, deadline=None, derandomize=True,
@@ -187,8 +187,14 @@ def check_handler(ls, msg) -> None:
             spec = v.params._specs[name]
             assert math.isfinite(value) and spec.lo <= value <= spec.hi, (name, value)
     if after["mission"] != before["mission"]:
-        assert msg.get_type() in ("MISSION_CLEAR_ALL", "MISSION_COUNT", "MISSION_ITEM_INT",
-                                  "MISSION_ITEM"), msg
+        set_home = msg.get_type() in ("COMMAND_LONG", "COMMAND_INT") and \
+            msg.command == M.MAV_CMD_DO_SET_HOME
+        if set_home:  # home is item 0 of the MISSION list (ArduPilot's convention): only it
+            assert after["mission"][1] == before["mission"][1], msg
+            assert after["mission"][0][1:] == before["mission"][0][1:], msg
+        else:
+            assert msg.get_type() in ("MISSION_CLEAR_ALL", "MISSION_COUNT", "MISSION_ITEM_INT",
+                                      "MISSION_ITEM"), msg
     assert after["signing"] == before["signing"]  # SETUP_SIGNING refused: no --allow-setup
 
 

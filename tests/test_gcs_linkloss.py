@@ -4,7 +4,7 @@ import numpy as np
 
 from gcs.controllers import make_controller
 from tools.sim import build_world
-from vehicle_sim.autopilot import Mode
+from mission.modes import Mode
 
 QUICK = "config/missions/quick_trio.yaml"
 

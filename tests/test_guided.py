@@ -5,7 +5,7 @@ flying to the point, and the priority of formation attitude setpoints."""
 import math
 
 from tests.lockstep import Lockstep, mavlink2 as M
-from vehicle_sim.autopilot import Mode
+from mission.modes import Mode
 
 EAST_M = 30000.0
 

@@ -12,7 +12,7 @@ from gcs.runner import SimClock
 from mission.flightmech import euler_to_quaternion
 from mission.hoststall import MIN_STALL_WALL_S, StallDetector, stall_bound_s
 from tests.lockstep import Client, mavlink2
-from vehicle_sim.autopilot import Mode
+from mission.modes import Mode
 from vehicle_sim.config import load_settings
 from vehicle_sim.udp import STALL_FRACTION_OF_FS, hold_clock, parse_start_line, run_realtime
 from vehicle_sim.vehicle import Vehicle, VehicleSpec

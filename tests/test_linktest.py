@@ -11,7 +11,7 @@ from gcs.controllers import make_controller
 from tools.impairment import DirectionProfile, LinkProfile, LinkProfiles
 from tools.linktest import Combined, Matrix, run_matrix
 from tools.sim import build_world
-from vehicle_sim.autopilot import Mode
+from mission.modes import Mode
 from vehicle_sim.config import load_settings
 
 PAPER = "config/missions/paper_wedge.yaml"

@@ -23,7 +23,7 @@ from mission.signing import (ENV_KEY, SigningKey, SigningKeyError, key_from_args
                              key_from_bytes, key_from_file, key_from_passphrase, wall_timestamp)
 from tests.lockstep import Client  # noqa: E402
 from tests.udp_helpers import ROOT  # noqa: E402
-from vehicle_sim.autopilot import Mode  # noqa: E402
+from mission.modes import Mode  # noqa: E402
 from vehicle_sim.config import load_settings  # noqa: E402
 from vehicle_sim.vehicle import Vehicle, VehicleSpec  # noqa: E402
 

@@ -6,7 +6,7 @@ import numpy as np
 from pymavlink import mavutil
 
 from tests.lockstep import Lockstep, mavlink2
-from vehicle_sim.autopilot import Mode
+from mission.modes import Mode
 
 M = mavlink2
 

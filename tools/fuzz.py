@@ -50,12 +50,12 @@ os.environ.setdefault("MAVLINK20", "1")
 from pymavlink.dialects.v20 import ardupilotmega as mavlink2  # noqa: E402
 
 from mission.framing import Framing  # noqa: E402
+from mission.modes import Mode  # noqa: E402
 
 CHECKED = ("rx_bad_crc", "rx_bad_data", "rx_unknown_id", "rx_truncated", "rx_malformed")
 SPECIALS = (math.nan, math.inf, -math.inf, 3e38, -3e38)
 CATEGORIES = ("random", "truncated", "bad_crc", "wrong_length", "unknown_id", "nonfinite",
               "out_of_range", "wrong_target", "invalid_stateful")
-GUIDED = 15
 
 
 def _cl(target, cmd, *p):
@@ -79,7 +79,7 @@ def stateful_templates(sysid: int, rng: np.random.Generator) -> list:
             0, sysid, 1, 6, 0, 312000000, 1215000000, nan, 0, 0, 0, 0, 0, 0, 0, 0),
         _cl(sysid, mavlink2.MAV_CMD_DO_SET_MODE, 1, float(rng.integers(16, 1000))),
         _cl(sysid, mavlink2.MAV_CMD_DO_SET_MODE, 1, nan),
-        _cl(sysid, mavlink2.MAV_CMD_DO_SET_MODE, 0, 12),  # custom-mode flag missing
+        _cl(sysid, mavlink2.MAV_CMD_DO_SET_MODE, 0, Mode.LOITER),  # custom-mode flag missing
         _cl(sysid, mavlink2.MAV_CMD_COMPONENT_ARM_DISARM, 0, 0),  # disarm without force
         _cl(sysid, mavlink2.MAV_CMD_COMPONENT_ARM_DISARM, nan, 21196),
         _cl(sysid, mavlink2.MAV_CMD_DO_CHANGE_SPEED, 0, nan, nan),
@@ -88,7 +88,7 @@ def stateful_templates(sysid: int, rng: np.random.Generator) -> list:
         _cl(sysid, mavlink2.MAV_CMD_DO_SET_HOME, 0, 0, 0, 0, nan, nan, nan),
         _cl(sysid, int(rng.integers(50000, 60000)), *rng.normal(0, 1e6, 7)),  # unknown cmd
         mavlink2.MAVLink_set_mode_message(sysid, 1, int(rng.integers(1000, 2 ** 31))),
-        mavlink2.MAVLink_set_mode_message(sysid, 0, 12),
+        mavlink2.MAVLink_set_mode_message(sysid, 0, Mode.LOITER),
         mavlink2.MAVLink_param_set_message(sysid, 1, b"WP_RADIUS", nan, 9),
         mavlink2.MAVLink_param_set_message(sysid, 1, b"FS_SHORT_TIMEOUT",
                                            float(rng.uniform(61, 1e30)), 9),
@@ -210,8 +210,8 @@ class Fuzzer:
             valid = [mavlink2.MAVLink_set_attitude_target_message(0, 0, 1, 7, [1, 0, 0, 0], 0,
                                                                   0, 0, 0.5),
                      _cl(0, mavlink2.MAV_CMD_NAV_RETURN_TO_LAUNCH),
-                     _cl(0, mavlink2.MAV_CMD_DO_SET_MODE, 1, 12),
-                     mavlink2.MAVLink_set_mode_message(0, 1, 11),
+                     _cl(0, mavlink2.MAV_CMD_DO_SET_MODE, 1, Mode.LOITER),
+                     mavlink2.MAVLink_set_mode_message(0, 1, Mode.RTL),
                      mavlink2.MAVLink_param_set_message(0, 1, b"WP_RADIUS", 777, 9),
                      mavlink2.MAVLink_mission_clear_all_message(0, 1, 0),
                      mavlink2.MAVLink_mission_count_message(0, 1, 0, 0)]

@@ -2,36 +2,24 @@
 
 GUIDED attitude setpoints enter at the slow loop (fast + slow loops fly them); every other mode
 (AUTO, LOITER, CIRCLE, RTL, CRUISE = hold course, FBWA/MANUAL = wings level) runs all four
-loops. Mode numbers are ArduPlane's, so MAVProxy, pymavlink and QGroundControl name them.
+loops. Mode numbers are ArduPlane's (mission/modes.py), so MAVProxy, pymavlink and
+QGroundControl name them.
 """
 
 from __future__ import annotations
 
-import enum
 import math
 from dataclasses import dataclass
 from typing import NamedTuple
 
 from mission.encoding import RouteWaypoint
+from mission.modes import Mode
 
 from .config import NdiConfig
 from .flight_path import FlightPathCommand, FlightPathLoop, Navigator
 from .ndi import FastLoop, SlowLoop
 from .onboard_model import OnboardModel
 from .plant import PlantState, thrust_to_throttle
-
-
-class Mode(enum.IntEnum):
-    """ArduPlane custom_mode numbers."""
-
-    MANUAL = 0
-    CIRCLE = 1
-    FBWA = 5
-    CRUISE = 7
-    AUTO = 10
-    RTL = 11
-    LOITER = 12
-    GUIDED = 15
 
 
 class AttitudeTarget(NamedTuple):

@@ -11,9 +11,9 @@ import time
 
 from mission.configio import ConfigError
 from mission.atomicio import write_json_atomic
+from mission.modes import Mode
 from mission.signing import SigningKeyError, add_signing_args, key_from_args
 
-from .autopilot import Mode
 from .config import load_settings
 from .plant import Atmosphere
 from .udp import LinkError, StartLine, UdpLink, UdpTransport, hold_clock, run_realtime

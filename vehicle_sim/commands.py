@@ -10,9 +10,9 @@ from __future__ import annotations
 import math
 from typing import TYPE_CHECKING
 
-from .autopilot import Mode
 from .guided import fly_to_point
 from mission.framing import mavlink2
+from mission.modes import Mode
 from .telemetry import ID_AUTOPILOT_VERSION, ID_HOME_POSITION
 
 if TYPE_CHECKING:

@@ -8,8 +8,8 @@ from typing import TYPE_CHECKING
 
 from mission.items import MISSION_TYPE_MISSION
 
-from .autopilot import Mode
 from mission.framing import mavlink2
+from mission.modes import Mode
 from .telemetry import (ID_ADSB_VEHICLE, ID_ATTITUDE, ID_AUTOPILOT_VERSION, ID_EKF_STATUS_REPORT,
                         ID_EXTENDED_SYS_STATE, ID_GLOBAL_POSITION_INT, ID_GPS_RAW_INT,
                         ID_HEARTBEAT, ID_HOME_POSITION, ID_LOCAL_POSITION_NED, ID_MISSION_CURRENT,

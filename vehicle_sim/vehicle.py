@@ -20,12 +20,13 @@ from mission.encoding import MissionDecodeError, route_from_items
 from mission.items import MISSION_TYPE_MISSION, MissionItem
 from mission.protocol import MissionServer
 
-from .autopilot import Autopilot, Mode
+from .autopilot import Autopilot
 from .commands import CommandHandler
 from .config import VehicleSettings
 from .failsafe import FailsafeState, LinkFailsafe
 from .guided import GUIDED_WAYPOINT, guided_waypoint
 from mission.framing import Framing, mavlink2
+from mission.modes import Mode
 from mission.signing import VEHICLE_UNSIGNED_OK, SigningKey, SigningKeyError, SigningPolicy
 from .params import ParamTable
 from .plant import Atmosphere, F15Plant, PlantInit
