@@ -13,6 +13,7 @@ from pathlib import Path
 import numpy as np
 
 from mission.atomicio import write_json_atomic
+from mission.endpoints import BASE_PORT, vehicle_target
 from mission.configio import ConfigError, positive_seconds
 from mission.protocol import MissionProtocolError
 from mission.scenario import load_scenario
@@ -28,7 +29,6 @@ from .station import GroundStation
 from .tlog import TlogWriter
 
 log = logging.getLogger("gcs")
-BASE_PORT = 14560
 # the line the GCS prints once it has the mission and is about to guide: `formation run` starts
 # the vehicles' held clocks on it, so the flight starts where `formation sim`'s does
 # (docs/architecture.md, "Time")
@@ -54,7 +54,7 @@ def add_parser(sub) -> argparse.ArgumentParser:
                     "Writes gcs.tlog, series.npz and metrics.json to --log.")
     p.add_argument("--scenario", required=True, help="scenario YAML (roles, origin, obstacles)")
     p.add_argument("--vehicle", action="append", metavar="SYSID=CONN",
-                   help="link of one vehicle (default udpout:127.0.0.1:14560+SYSID); repeatable")
+                   help=f"link of one vehicle (default udpout:127.0.0.1:{BASE_PORT}+SYSID); repeatable")
     p.add_argument("--controller", choices=("pid", "fc", "affc"),
                    help="follower controller (default: the scenario's)")
     p.add_argument("--apf", choices=("predictive", "lookahead", "paper", "off"),
@@ -118,7 +118,7 @@ def run(args) -> int:
     cfg = load_gcs_config()
     controller_kind = args.controller or scenario.guidance.controller
     apf_mode = args.apf or scenario.guidance.apf_mode
-    conns = {ac.sysid: f"udpout:127.0.0.1:{BASE_PORT + ac.sysid}" for ac in scenario.aircraft}
+    conns = {ac.sysid: vehicle_target(ac.sysid) for ac in scenario.aircraft}
     conns.update(parse_vehicle_args(args.vehicle))
     links = {sysid: UdpLink(sysid, conn, signing_key=key) for sysid, conn in conns.items()}
     out_dir = Path(args.log or f"runs/{scenario.name}-gcs-{time.strftime('%Y%m%d-%H%M%S')}")

@@ -16,9 +16,9 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
+from mission.endpoints import BASE_PORT, vehicle_listen
 from mission.scenario import load_scenario
 from mission.signing import SigningKey, SigningKeyError, add_signing_args, child_env, key_from_args
-from vehicle_sim.cli import default_link
 
 ROOT = Path(__file__).resolve().parent.parent
 GRACE_S = 5.0
@@ -83,7 +83,7 @@ class Fleet:
                "PYTHONPATH": str(ROOT) + os.pathsep + os.environ.get("PYTHONPATH", "")}
         try:
             for ac in self.scenario.aircraft:
-                link = self.links.get(ac.sysid, default_link(ac.sysid))
+                link = self.links.get(ac.sysid, vehicle_listen(ac.sysid))
                 out = subprocess.DEVNULL
                 extra: tuple[str, ...] = ()
                 if self.log_dir is not None:
@@ -149,7 +149,7 @@ def add_parser(sub) -> argparse.ArgumentParser:
     p = sub.add_parser(
         "fleet", help="start one vehicle process per aircraft of a scenario",
         description="Start `formation vehicle` for every aircraft in SCENARIO (each on its "
-                    "default link udpin:127.0.0.1:14560+SYSID), print their sysids and links, and "
+                    f"default link udpin:127.0.0.1:{BASE_PORT}+SYSID), print their sysids and links, and "
                     "keep them running until Ctrl-C or SIGTERM, which stops them all.")
     p.add_argument("scenario", help="scenario YAML (e.g. config/missions/paper_wedge.yaml)")
     p.add_argument("--speedup", type=float, default=1.0, help="simulation speed-up (default 1)")

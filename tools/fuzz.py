@@ -49,6 +49,7 @@ import numpy as np
 os.environ.setdefault("MAVLINK20", "1")
 from pymavlink.dialects.v20 import ardupilotmega as mavlink2  # noqa: E402
 
+from mission.endpoints import EndpointError, UdpEndpoint  # noqa: E402
 from mission.framing import Framing  # noqa: E402
 from mission.modes import Mode  # noqa: E402
 
@@ -289,11 +290,10 @@ class Monitor:
 
 
 def _target(conn: str) -> tuple[str, int]:
-    scheme, _, rest = conn.partition(":")
-    host, _, port = rest.rpartition(":")
-    if scheme not in ("udpin", "udpout", "udp") or not port.isdigit():
-        raise ValueError(f"--target {conn!r}: expected udpin:HOST:PORT (or udpout:/udp:)")
-    return host or "127.0.0.1", int(port)
+    try:
+        return UdpEndpoint.parse(conn).address
+    except EndpointError as exc:
+        raise ValueError(f"--target: {exc}") from None
 
 
 def _read_stats(path: Path | None) -> dict:

@@ -28,6 +28,7 @@ import time
 from typing import Any, TextIO
 
 from mission.configio import ConfigError
+from mission.endpoints import EndpointError, UdpEndpoint
 
 from .impairment import (SETTINGS, LinkImpairment, LinkProfile, SettingError, load_link_profiles,
                          parse_setting)
@@ -41,12 +42,10 @@ RCVBUF = 4 << 20
 
 def parse_udp(text: str, kinds: tuple[str, ...], option: str) -> tuple[str, int]:
     """``udpin:127.0.0.1:14550`` -> ("127.0.0.1", 14550), the prefix being one of ``kinds``."""
-    kind, _, rest = text.partition(":")
-    host, _, port = rest.rpartition(":")
-    if kind not in kinds or not host or not port.isdigit() or not 0 < int(port) < 65536:
-        raise SettingError(f"{option}: expected {' or '.join(k + ':HOST:PORT' for k in kinds)}, "
-                           f"got {text!r}")
-    return host, int(port)
+    try:
+        return UdpEndpoint.parse(text, kinds).address
+    except EndpointError as exc:
+        raise SettingError(f"{option}: {exc}") from None
 
 
 class LinkEmulator:

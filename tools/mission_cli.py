@@ -17,9 +17,10 @@ import sys
 import time
 from pathlib import Path
 
+from mission.endpoints import vehicle_target
 from mission.items import MISSION_TYPE_FENCE, MISSION_TYPE_MISSION, MissionItem
 
-DEFAULT_CONN = "udpout:127.0.0.1:14561"  # vehicle sysid 1 (README: 14560 + sysid)
+DEFAULT_CONN = vehicle_target(1)
 GCS_SYSID = 255
 GCS_COMPID = 190  # MAV_COMP_ID_MISSIONPLANNER
 HEARTBEAT_PERIOD_S = 1.0

@@ -39,10 +39,10 @@ from gcs.link import LINK_ID_UPLOADER, UdpLink
 from gcs.runner import GcsError, upload_scenario, wait_for_heartbeats
 from mission.atomicio import write_json_atomic
 from mission.configio import positive_seconds
+from mission.endpoints import BASE_PORT, vehicle_listen, vehicle_target
 from mission.protocol import MissionProtocolError
 from mission.scenario import load_scenario
 from mission.signing import SigningKeyError, add_signing_args, child_env, key_from_args
-from vehicle_sim.cli import BASE_PORT
 
 from .fleet import ROOT, Fleet, stop_process
 from .impairment import LinkProfile, load_link_profiles
@@ -120,7 +120,7 @@ def run(args) -> int:
     signal.signal(signal.SIGINT, lambda *a: stop.update(flag=True))
     base = args.base_port
     fleet = Fleet(args.scenario, args.speedup, args.seed, log_dir=out, signing_key=key,
-                  links={ac.sysid: f"udpin:127.0.0.1:{base + ac.sysid}" for ac in scenario.aircraft},
+                  links={ac.sysid: vehicle_listen(ac.sysid, base) for ac in scenario.aircraft},
                   hold_clock=True)
     gcs = None
     proxies: list[subprocess.Popen] = []
@@ -133,7 +133,7 @@ def run(args) -> int:
         if args.link_profile:
             epoch = release_clocks(fleet, "before the upload, for the link proxies")
         leader = scenario.leader().sysid
-        link = UdpLink(leader, f"udpout:127.0.0.1:{base + leader}", signing_key=key,
+        link = UdpLink(leader, vehicle_target(leader, base), signing_key=key,
                        link_id=LINK_ID_UPLOADER)
         link.start()
         try:
@@ -145,7 +145,7 @@ def run(args) -> int:
         env = {**child_env(key),  # the key rides in the environment, never in argv (ps)
                "PYTHONPATH": str(ROOT) + os.pathsep + os.environ.get("PYTHONPATH", "")}
         proxies, gcs_links = start_linkems(args, scenario, env, out, epoch)
-        gcs_links = {ac.sysid: f"udpout:127.0.0.1:{base + ac.sysid}" for ac in scenario.aircraft
+        gcs_links = {ac.sysid: vehicle_target(ac.sysid, base) for ac in scenario.aircraft
                      } | gcs_links
         gcs = subprocess.Popen(gcs_command(args, args.scenario, out, kind, gcs_links), cwd=ROOT, env=env,
                                stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
@@ -250,7 +250,7 @@ def start_linkems(args, scenario, env: dict, out: Path,
             continue
         port = LINKEM_BASE_PORT + ac.sysid
         cmd = [sys.executable, "-m", "tools.cli", "linkem", "--listen", f"udpin:127.0.0.1:{port}",
-               "--to", f"udpout:127.0.0.1:{getattr(args, 'base_port', BASE_PORT) + ac.sysid}", "--profile",
+               "--to", vehicle_target(ac.sysid, getattr(args, "base_port", BASE_PORT)), "--profile",
                str(args.link_profile), "--sysid", str(ac.sysid), "--seed", str(args.seed),
                "--speedup", str(args.speedup)]
         if sim_epoch is not None:

@@ -11,22 +11,16 @@ import time
 
 from mission.configio import ConfigError
 from mission.atomicio import write_json_atomic
+from mission.endpoints import BASE_PORT, EndpointError, UdpEndpoint, vehicle_listen
 from mission.modes import Mode
 from mission.signing import SigningKeyError, add_signing_args, key_from_args
 
 from .config import load_settings
 from .plant import Atmosphere
-from .udp import LinkError, StartLine, UdpLink, UdpTransport, hold_clock, run_realtime
+from .udp import StartLine, UdpTransport, hold_clock, run_realtime
 from .vehicle import Traffic, Vehicle, VehicleSpec
 
 log = logging.getLogger("vehicle")
-BASE_PORT = 14560
-
-
-def default_link(sysid: int) -> str:
-    return f"udpin:127.0.0.1:{BASE_PORT + sysid}"
-
-
 def spec_from_scenario(path: str, sysid: int, seed: int) -> VehicleSpec:
     """The VehicleSpec of aircraft ``sysid`` in scenario file ``path``."""
     from mission.scenario import load_scenario
@@ -60,7 +54,7 @@ def add_parser(sub) -> argparse.ArgumentParser:
                     "and armed, in GUIDED holding course unless the scenario says otherwise.",
         epilog="Example: formation vehicle --sysid 1 &  mavproxy.py --master udpout:127.0.0.1:14561")
     p.add_argument("--sysid", type=int, required=True, help="MAVLink system id (1..250)")
-    p.add_argument("--link", help="connection string (default udpin:127.0.0.1:14560+SYSID)")
+    p.add_argument("--link", help=f"connection string (default udpin:127.0.0.1:{BASE_PORT}+SYSID)")
     p.add_argument("--scenario", help="scenario YAML: initial state, origin, wind, traffic")
     p.add_argument("--speedup", type=float, default=1.0,
                    help="simulation time per wall time (default 1 = real time)")
@@ -109,11 +103,11 @@ def run(args) -> int:
         v = settings.vehicle
         spec = VehicleSpec(sysid=args.sysid, h_m=v.initial_alt_m, speed_m_s=v.initial_speed_m_s,
                            heading_rad=math.radians(v.initial_heading_deg), seed=args.seed)
-    conn = args.link or default_link(args.sysid)
+    conn = args.link or vehicle_listen(args.sysid)
     try:
-        link = UdpLink.parse(conn)
-    except LinkError as exc:
-        print(f"formation vehicle: {exc}", file=sys.stderr)
+        link = UdpEndpoint.parse(conn)
+    except EndpointError as exc:
+        print(f"formation vehicle: --link: {exc}", file=sys.stderr)
         return 2
     transport = UdpTransport(link, settings.vehicle.max_peers, settings.vehicle.peer_timeout_s)
     vehicle = Vehicle(spec, settings, lambda frame: transport.send(frame), signing_key=key,

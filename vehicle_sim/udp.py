@@ -32,6 +32,7 @@ from collections import OrderedDict
 from dataclasses import dataclass
 from typing import Callable
 
+from mission.endpoints import UdpEndpoint
 from mission.framing import mavlink2
 from mission.hoststall import StallDetector, stall_bound_s
 
@@ -53,32 +54,6 @@ SO_TIMESTAMPNS = getattr(socket, "SO_TIMESTAMPNS", 35 if sys.platform.startswith
 _TIMESPEC = struct.Struct("@ll")
 
 
-class LinkError(ValueError):
-    """A connection string this transport cannot use."""
-
-
-@dataclass(frozen=True)
-class UdpLink:
-    mode: str  # "in" or "out"
-    host: str
-    port: int
-
-    @classmethod
-    def parse(cls, conn: str) -> "UdpLink":
-        scheme, _, rest = conn.partition(":")
-        if scheme not in ("udpin", "udpout", "udp") or not rest:
-            raise LinkError(f"link {conn!r}: expected udpin:HOST:PORT, udpout:HOST:PORT or "
-                            "udp:HOST:PORT")
-        host, _, port = rest.rpartition(":")
-        try:
-            port_n = int(port)
-        except ValueError:
-            raise LinkError(f"link {conn!r}: port {port!r} is not a number") from None
-        if not 0 < port_n < 65536:
-            raise LinkError(f"link {conn!r}: port {port_n} out of range 1..65535")
-        return cls("out" if scheme == "udpout" else "in", host or "127.0.0.1", port_n)
-
-
 @dataclass
 class RunStats:
     wall_s: float = 0.0
@@ -98,7 +73,7 @@ class RunStats:
 class UdpTransport:
     """The socket and the peer set; ``send`` fans a frame out to every live peer."""
 
-    def __init__(self, link: UdpLink, max_peers: int = 8, peer_timeout_s: float = 10.0):
+    def __init__(self, link: UdpEndpoint, max_peers: int = 8, peer_timeout_s: float = 10.0):
         self.link = link
         self.max_peers = max_peers
         self.peer_timeout_s = peer_timeout_s
