@@ -27,6 +27,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from mission.angles import G0_M_S2 as G0, wrap_pi
+from mission.flightmech import coordinated_bank_rad
 
 from .config import LeaderGuidanceConfig
 from .formation_turns import TurnLimits
@@ -185,7 +186,7 @@ class LeaderGuidance:
         self.cross_track_m = e
         course = chi - chi_int * math.atan(self.cfg.cross_track_gain_1_m * e)
         v = max(s.speed_m_s, 50.0)
-        return course, math.atan(v * float(path.omega_rad_s[k]) / G0)
+        return course, coordinated_bank_rad(v, float(path.omega_rad_s[k]))
 
     def _reference_course(self, s: AircraftState) -> float:
         """The track of the path being flown (rad): the planned turn's at its nearest point,

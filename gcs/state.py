@@ -16,8 +16,8 @@ from __future__ import annotations
 import math
 from typing import NamedTuple
 
-from mission.angles import G0_M_S2 as G0, wrap_pi
-from mission.flightmech import wind_angles
+from mission.angles import wrap_pi
+from mission.flightmech import coordinated_turn_rate_rad_s, wind_angles
 from mission.geodesy import GeoOrigin
 
 
@@ -72,11 +72,11 @@ def turn_rate_rad_s(s: AircraftState) -> float:
     bank (the F-15 model at about -0.1 degree), which the coordinated formula reads as a turn
     (docs/turns.md, "Slot motion").
     """
-    bound = G0 * math.tan(1.3) / max(s.speed_m_s, 50.0)
+    bound = coordinated_turn_rate_rad_s(max(s.speed_m_s, 50.0), 1.3)
     r = s.yaw_rate_rad_s
     if math.isfinite(r):
         return max(-bound, min(bound, r))
-    return G0 * math.tan(max(-1.3, min(1.3, s.mu_rad))) / max(s.speed_m_s, 50.0)
+    return coordinated_turn_rate_rad_s(max(s.speed_m_s, 50.0), max(-1.3, min(1.3, s.mu_rad)))
 
 
 class StateTracker:

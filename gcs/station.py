@@ -23,8 +23,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from mission.angles import G0_M_S2, wrap_pi
-from mission.flightmech import attitude_from_wind_angles, euler_to_quaternion
+from mission.angles import wrap_pi
+from mission.flightmech import (attitude_from_wind_angles, coordinated_bank_rad,
+                                euler_to_quaternion)
 from mission.formation import relative_in_track_frame_1
 from mission.framing import mavlink2
 from mission.geodesy import GeoOrigin
@@ -411,7 +412,7 @@ class GroundStation:
         v_l = max(leader.speed_m_s, 50.0)
         chi_dot = turn_rate_rad_s(leader)
         # the leader's bank beyond its turn's coordinated bank: its trim, which the slots share
-        mu_trim = leader.mu_rad - math.atan(leader.speed_m_s * chi_dot / G0_M_S2)
+        mu_trim = leader.mu_rad - coordinated_bank_rad(leader.speed_m_s, chi_dot)
         alpha_1g = self.alpha_1g_rad if self.alpha_1g_rad is not None else nan
         thrust_trim = self.leader.thrust_trim
         e_rows, r_rows, ff_rows = [], [], []
@@ -427,7 +428,7 @@ class GroundStation:
             u, w = v_l - chi_dot * sy, chi_dot * sx
             k_speed = math.hypot(u, w) / v_l
             v_slot = k_speed * leader.speed_m_s
-            mu_slot = mu_trim + math.atan(v_slot * chi_dot / G0_M_S2)
+            mu_slot = mu_trim + coordinated_bank_rad(v_slot, chi_dot)
             e_chi = wrap_pi(lchi + math.atan2(w, u) - f.chi_rad)
             e_rows.append((ex, ey, ez, v_slot - f.speed_m_s,
                            leader.gamma_rad - f.gamma_rad, e_chi, mu_slot - f.mu_rad))

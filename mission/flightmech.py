@@ -4,6 +4,20 @@ from __future__ import annotations
 
 import math
 
+from mission.angles import G0_M_S2
+
+
+def coordinated_turn_rate_rad_s(speed_m_s: float, bank_rad: float) -> float:
+    """The turn rate (rad/s, positive right) of a coordinated level turn at ``bank_rad`` and
+    true airspeed ``speed_m_s``: g tan(mu) / V."""
+    return G0_M_S2 * math.tan(bank_rad) / speed_m_s
+
+
+def coordinated_bank_rad(speed_m_s: float, turn_rate_rad_s: float) -> float:
+    """The bank (rad) of a coordinated level turn at ``turn_rate_rad_s`` and ``speed_m_s``:
+    atan(V omega / g), the inverse of :func:`coordinated_turn_rate_rad_s`."""
+    return math.atan(speed_m_s * turn_rate_rad_s / G0_M_S2)
+
 
 def quaternion_to_euler(w: float, x: float, y: float, z: float) -> tuple[float, float, float]:
     """Unit quaternion (MAVLink order w, x, y, z) -> (roll, pitch, yaw) rad, ZYX."""

@@ -19,8 +19,11 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from mission.angles import G0_M_S2 as G0, wrap_pi
+from mission.flightmech import coordinated_bank_rad
+
 from .config import SlowestLoopConfig, VerySlowLoopConfig
-from .ndi import G0, _clip, wrap_pi
+from .ndi import _clip
 from .onboard_model import OnboardModel
 from .plant import PlantState
 
@@ -56,7 +59,7 @@ class FlightPathLoop:
         v = max(s.tas_m_s, 50.0)
         chi = s.course_rad
         chi_dot = cfg.k_chi_1_s * wrap_pi(cmd.course_rad - chi)
-        roll_c = _clip(math.atan(v * chi_dot / G0), self.max_bank_rad)
+        roll_c = _clip(coordinated_bank_rad(v, chi_dot), self.max_bank_rad)
 
         gamma = s.gamma_rad
         gamma_c = _clip(cmd.gamma_rad, self.max_gamma_rad)

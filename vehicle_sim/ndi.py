@@ -25,7 +25,8 @@ from __future__ import annotations
 
 import math
 
-from mission.angles import G0_M_S2 as G0, wrap_pi
+from mission.angles import wrap_pi
+from mission.flightmech import coordinated_turn_rate_rad_s
 
 from .config import FastLoopConfig, SlowLoopConfig
 from .onboard_model import OnboardModel
@@ -108,7 +109,7 @@ class SlowLoop:
         phi_dot = _clip(cfg.k_roll_1_s * wrap_pi(roll_c - phi), self._max_p) + ff_p
         theta_dot = _clip(cfg.k_pitch_1_s * (pitch_c - theta), self._max_q) + ff_q
         v = max(s.tas_m_s, 50.0)
-        psi_dot = G0 * math.tan(_clip(phi, 1.4)) / v
+        psi_dot = coordinated_turn_rate_rad_s(v, _clip(phi, 1.4))
         sphi, cphi = math.sin(phi), math.cos(phi)
         sth, cth = math.sin(theta), math.cos(theta)
         p_c = phi_dot - psi_dot * sth
