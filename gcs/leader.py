@@ -9,7 +9,7 @@ leader follows the planned track with its turn rate as bank feed-forward.
 
     straight: chi_c = leg course - chi_int(cross-track e),          mu_ff = 0
     turn:     chi_c = planned track - chi_int(cross-track e to it),  mu_ff = atan(V omega / g)
-    chi_int(e) = max_intercept (2/pi) atan(k_xt e)
+    chi_int(e) = max_intercept (2/pi) atan(k_xt e)          (mission/pathlaw.py)
     mu_c    = mu_ff + atan(V k_chi (chi_c - chi) / g)    limited to the formation's bank
     gamma_c = atan((h_c - h) / (V tau))                  limited
     alpha_c = alpha_1g / cos(mu) + k_gamma (gamma_c - gamma) + integral
@@ -28,6 +28,7 @@ import numpy as np
 
 from mission.angles import G0_M_S2 as G0, wrap_pi
 from mission.flightmech import coordinated_bank_rad
+from mission.pathlaw import Leg, altitude_gamma_rad, cross_track_m, intercept_offset_rad
 
 from .config import LeaderGuidanceConfig
 from .formation_turns import TurnLimits
@@ -171,7 +172,7 @@ class LeaderGuidance:
                                         limits.max_turn_accel_rad_s2)
         return self._plan[1]
 
-    def _follow_turn(self, s: AircraftState, chi_int: float) -> tuple[float, float] | None:
+    def _follow_turn(self, s: AircraftState, max_intercept_rad: float) -> tuple[float, float] | None:
         """(course, bank feed-forward) rad on the turn being flown; None once it is done."""
         path = self.turn
         k0 = self._turn_k
@@ -182,9 +183,9 @@ class LeaderGuidance:
         if k >= path.x_m.size - 1:
             return None
         chi = float(path.chi_rad[k])
-        e = -(s.x_m - path.x_m[k]) * math.sin(chi) + (s.y_m - path.y_m[k]) * math.cos(chi)
+        e = cross_track_m(s.x_m, s.y_m, path.x_m[k], path.y_m[k], chi)
         self.cross_track_m = e
-        course = chi - chi_int * math.atan(self.cfg.cross_track_gain_1_m * e)
+        course = chi - intercept_offset_rad(e, max_intercept_rad, self.cfg.cross_track_gain_1_m)
         v = max(s.speed_m_s, 50.0)
         return course, coordinated_bank_rad(v, float(path.omega_rad_s[k]))
 
@@ -203,39 +204,37 @@ class LeaderGuidance:
         cfg = self.cfg
         if self._leg_start is None:
             self._leg_start = (s.x_m, s.y_m)
-        chi_int = math.radians(cfg.max_intercept_deg) * (2.0 / math.pi)
+        max_intercept_rad = math.radians(cfg.max_intercept_deg)
         v = max(s.speed_m_s, 50.0)
         while self.index < len(self.route):
             wp = self.route[self.index]
             if self.turn is not None:
-                out = self._follow_turn(s, chi_int)
+                out = self._follow_turn(s, max_intercept_rad)
                 if out is not None:
                     return wrap_pi(out[0]), wp.h_m, out[1]
                 self.turn = None  # at the turn's end: on the next leg
             x0, y0 = self._leg_start
-            d = math.hypot(wp.x_m - s.x_m, wp.y_m - s.y_m)
-            along = (s.x_m - x0) * (wp.x_m - x0) + (s.y_m - y0) * (wp.y_m - y0)
-            leg2 = (wp.x_m - x0) ** 2 + (wp.y_m - y0) ** 2
-            track = math.atan2(wp.y_m - y0, wp.x_m - x0)
+            leg = Leg(x0, y0, wp.x_m, wp.y_m)
+            track = leg.track_rad
             nxt = self.route[self.index + 1] if self.index + 1 < len(self.route) else None
-            if nxt is not None and leg2 > 0 and abs(wrap_pi(
+            if nxt is not None and leg.length2_m2 > 0 and abs(wrap_pi(
                     math.atan2(nxt.y_m - wp.y_m, nxt.x_m - wp.x_m) - track)) >= math.radians(MIN_TURN_DEG):
                 plan = self._corner_plan(wp, nxt, track, v, limits)
-                start_along = (plan.x_m[0] - x0) * (wp.x_m - x0) + (plan.y_m[0] - y0) * (wp.y_m - y0)
-                if along >= start_along:
+                if leg.along_m2(s.x_m, s.y_m) >= leg.along_m2(plan.x_m[0], plan.y_m[0]):
                     self.turn, self._turn_k, self._plan = plan, 0, None
                     self.reached.append(self.index)
                     self._leg_start = (wp.x_m, wp.y_m)
                     self.index += 1
                     continue
-            elif d <= wp.acceptance_radius_m or (leg2 > 0 and along >= leg2):
+            elif leg.reached(s.x_m, s.y_m, wp.acceptance_radius_m):
                 self.reached.append(self.index)
                 self._leg_start = (wp.x_m, wp.y_m)
                 self.index += 1
                 continue
-            e = -(s.x_m - x0) * math.sin(track) + (s.y_m - y0) * math.cos(track)
+            e = cross_track_m(s.x_m, s.y_m, x0, y0, track)
             self.cross_track_m = e
-            return wrap_pi(track - chi_int * math.atan(cfg.cross_track_gain_1_m * e)), wp.h_m, 0.0
+            return wrap_pi(track - intercept_offset_rad(e, max_intercept_rad,
+                                                        cfg.cross_track_gain_1_m)), wp.h_m, 0.0
         last = self.route[-1] if self.route else None
         self.cross_track_m = 0.0
         return s.chi_rad, (last.h_m if last else s.h_m), 0.0
@@ -255,7 +254,7 @@ class LeaderGuidance:
         mu_max = min(math.radians(cfg.max_bank_deg), limits.max_bank_rad)
         mu_c = clip(bank_ff + math.atan(v * cfg.k_chi_1_s * wrap_pi(course - s.chi_rad) / G0),
                     mu_max)
-        gamma_c = clip(math.atan2(h_c + h_bias_m - s.h_m, v * cfg.altitude_time_constant_s),
+        gamma_c = clip(altitude_gamma_rad(h_c + h_bias_m - s.h_m, v, cfg.altitude_time_constant_s),
                        math.radians(cfg.max_gamma_deg))
         e_g = gamma_c - s.gamma_rad
         alpha_raw = (self._alpha_1g / max(math.cos(s.mu_rad), 0.3) + cfg.k_gamma * e_g

@@ -14,6 +14,7 @@ from typing import NamedTuple
 
 from mission.encoding import RouteWaypoint
 from mission.modes import Mode
+from mission.pathlaw import Leg
 
 from .config import NdiConfig
 from .flight_path import FlightPathCommand, FlightPathLoop, Navigator
@@ -164,9 +165,7 @@ class Autopilot:
             best = self.wp_min_distance_m.get(wp.seq)
             self.wp_min_distance_m[wp.seq] = d if best is None else min(best, d)
             x0, y0 = self._leg_start
-            along = ((x - x0) * (wp.x_m - x0) + (y - y0) * (wp.y_m - y0))
-            leg2 = (wp.x_m - x0) ** 2 + (wp.y_m - y0) ** 2
-            if d <= wp.acceptance_radius_m or (leg2 > 0 and along >= leg2):
+            if Leg(x0, y0, wp.x_m, wp.y_m).reached(x, y, wp.acceptance_radius_m):
                 self.reached.append(wp.seq)
                 self._leg_start = (wp.x_m, wp.y_m)
                 self.wp_index += 1

@@ -21,6 +21,7 @@ from dataclasses import dataclass
 
 from mission.angles import G0_M_S2 as G0, wrap_pi
 from mission.flightmech import coordinated_bank_rad
+from mission.pathlaw import altitude_gamma_rad, cross_track_m, intercept_offset_rad
 
 from .config import SlowestLoopConfig, VerySlowLoopConfig
 from .ndi import _clip
@@ -97,17 +98,16 @@ class Navigator:
         self._max_intercept = math.radians(cfg.max_intercept_deg)
 
     def gamma_for_altitude(self, h_m: float, h_c_m: float, speed_m_s: float) -> float:
-        tau = self.cfg.altitude_time_constant_s
-        return _clip(math.atan2(h_c_m - h_m, max(speed_m_s, 50.0) * tau), self.max_gamma_rad)
+        return _clip(altitude_gamma_rad(h_c_m - h_m, max(speed_m_s, 50.0),
+                                        self.cfg.altitude_time_constant_s), self.max_gamma_rad)
 
     def course_on_line(self, x: float, y: float, x0: float, y0: float, x1: float,
                        y1: float) -> float:
         """Course to follow the line (x0, y0) -> (x1, y1), intercepting it if off track."""
         track = math.atan2(y1 - y0, x1 - x0)
-        # cross-track error, positive right of the line
-        e = -(x - x0) * math.sin(track) + (y - y0) * math.cos(track)
-        return wrap_pi(track - self._max_intercept * (2.0 / math.pi)
-                       * math.atan(self.cfg.cross_track_gain_1_m * e))
+        e = cross_track_m(x, y, x0, y0, track)
+        return wrap_pi(track - intercept_offset_rad(e, self._max_intercept,
+                                                    self.cfg.cross_track_gain_1_m))
 
     def course_to_point(self, x: float, y: float, xt: float, yt: float) -> float:
         return math.atan2(yt - y, xt - x)
