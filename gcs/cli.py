@@ -5,7 +5,6 @@ from __future__ import annotations
 import argparse
 import logging
 import math
-import signal
 import sys
 import time
 from pathlib import Path
@@ -18,6 +17,7 @@ from mission.configio import ConfigError, positive_seconds
 from mission.protocol import MissionProtocolError
 from mission.scenario import load_scenario
 from mission.signing import SigningKeyError, add_signing_args, key_from_args
+from mission.stopsignal import StopSignal
 
 from .config import load_gcs_config
 from .link import UdpLink
@@ -123,9 +123,7 @@ def run(args) -> int:
     links = {sysid: UdpLink(sysid, conn, signing_key=key) for sysid, conn in conns.items()}
     out_dir = Path(args.log or f"runs/{scenario.name}-gcs-{time.strftime('%Y%m%d-%H%M%S')}")
     out_dir.mkdir(parents=True, exist_ok=True)
-    stop = {"flag": False}
-    signal.signal(signal.SIGTERM, lambda *a: stop.update(flag=True))
-    signal.signal(signal.SIGINT, lambda *a: stop.update(flag=True))
+    stop = StopSignal.install()
     tlog = TlogWriter(out_dir / "gcs.tlog")
     forwarder = None
     n_followers = len([a for a in scenario.aircraft if a.role == "follower"])
@@ -191,7 +189,7 @@ def run(args) -> int:
         if args.duration is not None:
             limit_s = min(limit_s, args.duration)
         result = fly_realtime(station, links, clock, leader, end_condition, limit_s,
-                              lambda: stop["flag"], progress)
+                              stop, progress)
         recorder.save(out_dir / "series.npz")
         record = metrics_record(scenario, controller_kind, "run", args.seed, result,
                                 recorder.arrays(), station)

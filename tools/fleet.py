@@ -19,6 +19,7 @@ from pathlib import Path
 from mission.endpoints import BASE_PORT, vehicle_listen
 from mission.scenario import load_scenario
 from mission.signing import SigningKey, SigningKeyError, add_signing_args, child_env, key_from_args
+from mission.stopsignal import StopSignal
 
 ROOT = Path(__file__).resolve().parent.parent
 GRACE_S = 5.0
@@ -166,13 +167,7 @@ def run(args) -> int:
         print(f"formation fleet: {exc}", file=sys.stderr)
         return 2
     fleet = Fleet(args.scenario, args.speedup, args.seed, signing_key=key)
-    stop = {"flag": False}
-
-    def on_signal(signum, frame):
-        stop["flag"] = True
-
-    signal.signal(signal.SIGTERM, on_signal)
-    signal.signal(signal.SIGINT, on_signal)
+    stop = StopSignal.install()
     try:
         fleet.start()
     except RuntimeError as exc:
@@ -182,7 +177,7 @@ def run(args) -> int:
         print(f"sysid {m.sysid}: {m.link} (pid {m.proc.pid})", flush=True)
     code = 0
     try:
-        while not stop["flag"]:
+        while not stop():
             dead = fleet.dead()
             if dead:
                 for m in dead:

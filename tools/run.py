@@ -43,6 +43,7 @@ from mission.endpoints import BASE_PORT, vehicle_listen, vehicle_target
 from mission.protocol import MissionProtocolError
 from mission.scenario import load_scenario
 from mission.signing import SigningKeyError, add_signing_args, child_env, key_from_args
+from mission.stopsignal import StopSignal
 
 from .fleet import ROOT, Fleet, stop_process
 from .impairment import LinkProfile, load_link_profiles
@@ -115,9 +116,7 @@ def run(args) -> int:
     kind = args.controller or scenario.guidance.controller
     out = Path(args.out or f"runs/{scenario.name}-{kind}-{time.strftime('%Y%m%d-%H%M%S')}")
     out.mkdir(parents=True, exist_ok=True)
-    stop = {"flag": False}
-    signal.signal(signal.SIGTERM, lambda *a: stop.update(flag=True))
-    signal.signal(signal.SIGINT, lambda *a: stop.update(flag=True))
+    stop = StopSignal.install()
     base = args.base_port
     fleet = Fleet(args.scenario, args.speedup, args.seed, log_dir=out, signing_key=key,
                   links={ac.sysid: vehicle_listen(ac.sysid, base) for ac in scenario.aircraft},
@@ -153,9 +152,9 @@ def run(args) -> int:
         os.set_blocking(gcs.stdout.fileno(), False)
         reported_dead: set[int] = set()
         while gcs.poll() is None:
-            if stop["flag"]:
+            if stop():
                 gcs.send_signal(signal.SIGTERM)
-                stop["flag"] = False
+                stop.clear()
             for line in _lines(gcs):
                 print(line, flush=True)
                 if epoch is None and line.startswith(READY_PREFIX):

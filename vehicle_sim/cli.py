@@ -5,7 +5,6 @@ from __future__ import annotations
 import argparse
 import logging
 import math
-import signal
 import sys
 import time
 
@@ -14,6 +13,7 @@ from mission.atomicio import write_json_atomic
 from mission.endpoints import BASE_PORT, EndpointError, UdpEndpoint, vehicle_listen
 from mission.modes import Mode
 from mission.signing import SigningKeyError, add_signing_args, key_from_args
+from mission.stopsignal import StopSignal
 
 from .config import load_settings
 from .plant import Atmosphere
@@ -117,13 +117,7 @@ def run(args) -> int:
     except OSError as exc:
         print(f"formation vehicle: cannot open {conn}: {exc.strerror}", file=sys.stderr)
         return 1
-    stop = {"flag": False}
-
-    def on_signal(signum, frame):
-        stop["flag"] = True
-
-    signal.signal(signal.SIGTERM, on_signal)
-    signal.signal(signal.SIGINT, on_signal)
+    stop = StopSignal.install()
     try:
         vehicle.start()
         log.info("sysid %d on %s, speedup %g, trim thrust %.3f, signing %s", spec.sysid, conn,
@@ -137,11 +131,11 @@ def run(args) -> int:
         if args.hold_clock:
             log.info("simulation clock held at t=%.1f s until a start line on stdin", vehicle.t_s)
             start_s = hold_clock(vehicle, transport, StartLine(sys.stdin.fileno()),
-                                 lambda: stop["flag"])
+                                 stop)
             if start_s is None:
                 return 0
             log.info("simulation clock starts %.3f s from now", start_s - time.monotonic())
-        stats = run_realtime(vehicle, transport, args.speedup, lambda: stop["flag"],
+        stats = run_realtime(vehicle, transport, args.speedup, stop,
                              args.duration, on_tick, start_wall_s=start_s)
         if args.stats_file:
             write_stats(args.stats_file, vehicle, stats)

@@ -1,4 +1,5 @@
-"""Atomic writes (mission/atomicio.py): all or nothing, no temp file left, ordinary permissions."""
+"""Process plumbing in mission/: atomic writes (all or nothing, no temp file left, ordinary
+permissions) and the stop signal."""
 
 import json
 import os
@@ -36,3 +37,22 @@ def test_a_failed_write_leaves_the_old_file_and_no_temp_file(tmp_path):
     with pytest.raises(ValueError):
         with atomic_open(p, "a"):
             pass
+
+
+def test_stop_signal_is_a_flag_polled_by_the_loop():
+    import signal
+
+    from mission.stopsignal import StopSignal
+    old = {s: signal.getsignal(s) for s in (signal.SIGTERM, signal.SIGINT)}
+    try:
+        stop = StopSignal.install()
+        assert not stop()
+        signal.raise_signal(signal.SIGTERM)
+        assert stop()
+        stop.clear()
+        assert not stop()
+        signal.raise_signal(signal.SIGINT)  # no KeyboardInterrupt: the loop decides
+        assert stop()
+    finally:
+        for s, h in old.items():
+            signal.signal(s, h)
