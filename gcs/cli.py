@@ -12,7 +12,8 @@ from pathlib import Path
 import numpy as np
 
 from mission.atomicio import write_json_atomic
-from mission.endpoints import BASE_PORT, vehicle_target
+from mission.endpoints import BASE_PORT, EndpointError, UdpEndpoint, vehicle_target
+from mission.framing import Framing
 from mission.configio import ConfigError, positive_seconds
 from mission.protocol import MissionProtocolError
 from mission.scenario import load_scenario
@@ -20,7 +21,7 @@ from mission.signing import SigningKeyError, add_signing_args, key_from_args
 from mission.stopsignal import StopSignal
 
 from .config import load_gcs_config
-from .link import UdpLink
+from .link import Link, UdpSocket
 from .mission_knowledge import knowledge_from_items
 from .recorder import Recorder
 from .runner import (GcsError, SimClock, download_mission, fly_realtime, metrics_record,
@@ -79,30 +80,28 @@ def add_parser(sub) -> argparse.ArgumentParser:
 
 
 class Forwarder:
-    """Mirror vehicle traffic to an external GCS and route its messages to the vehicles."""
+    """Mirror vehicle traffic to an external GCS (QGroundControl, MAVProxy) and route its
+    messages to the vehicles they are addressed to, frames unchanged."""
 
-    def __init__(self, conn: str, links: dict[int, UdpLink]):
-        from pymavlink import mavutil
-
+    def __init__(self, conn: str, links: dict[int, Link]):
         self.links = links
-        self.conn = mavutil.mavlink_connection(conn, source_system=255, source_component=191,
-                                               dialect="ardupilotmega")
+        self.socket = UdpSocket(conn)
+        self.framing = Framing(255, 191, self.socket.write)  # parses only: nothing of ours
+        self.socket.start()
 
     def outgoing(self, msg) -> None:
-        try:
-            self.conn.write(msg.get_msgbuf())
-        except OSError:
-            pass
+        self.socket.write(bytes(msg.get_msgbuf()))
 
     def pump(self) -> None:
-        for _ in range(200):
-            m = self.conn.recv_msg()
-            if m is None:
-                break
-            target = getattr(m, "target_system", 0)
-            for sysid, link in self.links.items():
-                if target in (0, sysid):
-                    link.conn.write(m.get_msgbuf())
+        for data in self.socket.receive(200):
+            for m in self.framing.parse(data, "forward"):
+                target = getattr(m, "target_system", 0)
+                for sysid, link in self.links.items():
+                    if target in (0, sysid):
+                        link.send_frame(bytes(m.get_msgbuf()))
+
+    def close(self) -> None:
+        self.socket.close()
 
 
 def run(args) -> int:
@@ -120,7 +119,13 @@ def run(args) -> int:
     apf_mode = args.apf or scenario.guidance.apf_mode
     conns = {ac.sysid: vehicle_target(ac.sysid) for ac in scenario.aircraft}
     conns.update(parse_vehicle_args(args.vehicle))
-    links = {sysid: UdpLink(sysid, conn, signing_key=key) for sysid, conn in conns.items()}
+    try:
+        links = {sysid: Link.udp(sysid, conn, signing_key=key) for sysid, conn in conns.items()}
+        if args.forward:
+            UdpEndpoint.parse(args.forward)
+    except EndpointError as exc:
+        print(f"formation gcs: --vehicle/--forward: {exc}", file=sys.stderr)
+        return 2
     out_dir = Path(args.log or f"runs/{scenario.name}-gcs-{time.strftime('%Y%m%d-%H%M%S')}")
     out_dir.mkdir(parents=True, exist_ok=True)
     stop = StopSignal.install()
@@ -204,5 +209,7 @@ def run(args) -> int:
         return 1
     finally:
         tlog.close()
+        if forwarder is not None:
+            forwarder.close()
         for link in links.values():
             link.close()

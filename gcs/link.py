@@ -1,15 +1,19 @@
-"""One MAVLink link per aircraft: transport, framing, and link health.
+"""One MAVLink link per aircraft: framing, link health and signing over a datagram transport.
 
-A link sends pymavlink messages as the GCS (sysid 255, compid 190) and returns what arrived.
-Two transports share the same framing and health code:
+A :class:`Link` sends pymavlink messages as the GCS (sysid 255, compid 190) and returns what
+arrived. It is one class whatever carries its datagrams, so ``formation sim`` exercises the
+code a UDP run uses, minus the socket:
 
-- :class:`UdpLink`: a pymavlink connection string (``udpout:127.0.0.1:14561`` by default, any
-  ``udpin:``/``udpout:``/``tcp:`` that pymavlink takes) for real vehicles over UDP;
-- :class:`BytesLink`: an in-memory pipe of encoded MAVLink 2 bytes for ``formation sim``, so the
-  lockstep runner exercises exactly the same parser.
+- :class:`UdpSocket`: a UDP socket for a connection string (``udpout:HOST:PORT``, the default
+  ``udpout:127.0.0.1:14560+SYSID``, sends to a vehicle and takes its replies; ``udpin:HOST:PORT``
+  binds and answers whoever sent last, as pymavlink's ``udpin`` does);
+- :class:`MemoryPipe`: datagrams handed over in memory (``feed``) for the lockstep runner.
+
+Each datagram is parsed on its own by :class:`mission.framing.Framing` (no half frame carried
+into the next datagram; bad frames counted in ``framing.counters``, never raised).
 
 Health: heartbeat timeout, message counts, loss estimated from sequence-number gaps, and RTT
-from TIMESYNC round trips (issue "Link loss and latency" builds on these).
+and clock offset from TIMESYNC round trips.
 
 Signing (docs/security.md): given a :class:`~mission.signing.SigningKey`, a link signs all it
 sends (link id ``link_id``; distinct per tool so that several sysid-255 clients never share a
@@ -19,18 +23,18 @@ signing stream) and drops what is unsigned or wrongly signed except RADIO / RADI
 
 from __future__ import annotations
 
-import os
+import socket
 from collections import deque
 from dataclasses import dataclass
 from typing import Callable
 
-os.environ.setdefault("MAVLINK20", "1")
-from mission.framing import Framing, mavlink2  # noqa: E402
-from mission.signing import GCS_UNSIGNED_OK, SigningKey, SigningMAVLink, SigningPolicy  # noqa: E402
+from mission.endpoints import UdpEndpoint
+from mission.framing import Framing
+from mission.signing import GCS_UNSIGNED_OK, SigningKey, SigningPolicy
 
 GCS_SYSID = 255
 GCS_COMPID = 190
-MAX_QUEUE = 4096  # incoming messages kept between polls; older ones are dropped (counted)
+MAX_QUEUE = 4096  # datagrams a MemoryPipe keeps between polls; older ones are dropped (counted)
 MAX_TIMESYNC_OPEN = 8  # TIMESYNC requests awaiting their reply, per link
 MAX_POLL = 256  # datagrams parsed per link per poll: a flood cannot stall the 50 Hz guidance loop
 LINK_ID_GCS = 1  # signing link ids: formation gcs
@@ -133,19 +137,144 @@ class LinkHealth:
         return 1000.0 * vals[len(vals) // 2]
 
 
-class _LinkBase:
-    def __init__(self, sysid: int, signing_key: SigningKey | None = None,
-                 link_id: int = LINK_ID_GCS):
+class MemoryPipe:
+    """Datagrams in memory: ``write`` carries ours to the vehicle, :meth:`feed` brings its own
+    (at most ``MAX_QUEUE`` kept between polls; the oldest are dropped and counted)."""
+
+    description = "in-memory"
+
+    def __init__(self, write: Callable[[bytes], None]):
+        self.write = write
+        self._inbox: deque[bytes] = deque()
+        self.dropped_overflow = 0
+
+    def feed(self, frame: bytes) -> None:
+        if len(self._inbox) >= MAX_QUEUE:
+            self._inbox.popleft()
+            self.dropped_overflow += 1
+        self._inbox.append(frame)
+
+    @property
+    def queued(self) -> int:
+        return len(self._inbox)
+
+    def receive(self, limit: int) -> list[bytes]:
+        return [self._inbox.popleft() for _ in range(min(limit, len(self._inbox)))]
+
+    def start(self) -> None:
+        pass
+
+    def close(self) -> None:
+        pass
+
+
+class UdpSocket:
+    """A non-blocking UDP socket for connection string ``conn`` (module doc). Send errors
+    (the vehicle's port closed) are link loss, not a crash: counted in ``send_errors``."""
+
+    def __init__(self, conn: str):
+        self.endpoint = UdpEndpoint.parse(conn)
+        self.description = conn
+        self.sock: socket.socket | None = None
+        self.peer: tuple[str, int] | None = None
+        self.send_errors = 0
+
+    def start(self) -> None:
+        ep = self.endpoint
+        sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+        sock.setsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF, 1 << 20)
+        if ep.mode == "in":
+            sock.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
+            sock.bind(ep.address)
+        else:
+            sock.bind(("0.0.0.0", 0))
+            self.peer = (socket.gethostbyname(ep.host), ep.port)
+        sock.setblocking(False)
+        self.sock = sock
+
+    def close(self) -> None:
+        if self.sock is not None:
+            self.sock.close()
+            self.sock = None
+
+    def fileno(self) -> int:
+        return self.sock.fileno()
+
+    def write(self, frame: bytes) -> None:
+        if self.peer is None:  # udpin before anyone has sent to us
+            return
+        try:
+            self.sock.sendto(frame, self.peer)
+        except OSError:
+            self.send_errors += 1
+
+    def receive(self, limit: int) -> list[bytes]:
+        """Up to ``limit`` datagrams waiting; the rest stays in the (bounded) socket buffer."""
+        out = []
+        while len(out) < limit:
+            try:
+                data, addr = self.sock.recvfrom(65535)
+            except BlockingIOError:
+                break
+            except OSError:  # e.g. ICMP port unreachable after a send: nothing to read
+                continue
+            if self.endpoint.mode == "in":
+                self.peer = addr
+            out.append(data)
+        return out
+
+
+class Link:
+    """One aircraft's link over ``transport`` (a :class:`UdpSocket` or a :class:`MemoryPipe`)."""
+
+    def __init__(self, sysid: int, transport: UdpSocket | MemoryPipe,
+                 signing_key: SigningKey | None = None, link_id: int = LINK_ID_GCS):
         self.sysid = sysid
+        self.transport = transport
         self.health = LinkHealth()
         self._last_seq: int | None = None
-        self.dropped_overflow = 0
         self.signing = (SigningPolicy(signing_key, GCS_UNSIGNED_OK, link_id)
                         if signing_key is not None else None)
+        self.framing = Framing(GCS_SYSID, GCS_COMPID, transport.write, signing=self.signing)
+
+    @classmethod
+    def udp(cls, sysid: int, conn: str, **kw) -> "Link":
+        return cls(sysid, UdpSocket(conn), **kw)
+
+    @classmethod
+    def in_memory(cls, sysid: int, write: Callable[[bytes], None], **kw) -> "Link":
+        return cls(sysid, MemoryPipe(write), **kw)
+
+    @property
+    def description(self) -> str:
+        return self.transport.description
 
     @property
     def signing_counters(self) -> dict[str, int]:
         return {} if self.signing is None else {k: int(v) for k, v in self.signing.counters.items()}
+
+    def start(self) -> None:
+        self.transport.start()
+
+    def close(self) -> None:
+        self.transport.close()
+
+    def fileno(self) -> int:
+        return self.transport.fileno()
+
+    def send(self, msg) -> None:
+        self.framing.send(msg)
+        self.health.sent += 1
+
+    def send_frame(self, frame: bytes) -> None:
+        """Pass a frame on as it is (another client's, forwarded: its own sysid and seq)."""
+        self.transport.write(frame)
+
+    def poll(self, now_s: float) -> list:
+        msgs = []
+        for data in self.transport.receive(MAX_POLL):
+            msgs.extend(self.framing.parse(data, "vehicle"))
+        return self._account(msgs, now_s)
 
     def _account(self, msgs: list, now_s: float) -> list:
         out = []
@@ -164,93 +293,3 @@ class _LinkBase:
                 self.health.last_heartbeat_s = now_s
             out.append(m)
         return out
-
-
-class BytesLink(_LinkBase):
-    """In-memory link: ``write`` carries our frames to the vehicle; ``feed`` brings its frames."""
-
-    def __init__(self, sysid: int, write: Callable[[bytes], None],
-                 signing_key: SigningKey | None = None, link_id: int = LINK_ID_GCS):
-        super().__init__(sysid, signing_key, link_id)
-        self.framing = Framing(GCS_SYSID, GCS_COMPID, write, signing=self.signing)
-        self._inbox: deque = deque()
-
-    def feed(self, frame: bytes) -> None:
-        if len(self._inbox) >= MAX_QUEUE:
-            self._inbox.popleft()
-            self.dropped_overflow += 1
-        self._inbox.append(frame)
-
-    def send(self, msg) -> None:
-        self.framing.send(msg)
-        self.health.sent += 1
-
-    def poll(self, now_s: float) -> list:
-        msgs = []
-        for _ in range(min(MAX_POLL, len(self._inbox))):  # the rest waits (bounded inbox)
-            msgs.extend(self.framing.parse(self._inbox.popleft(), "vehicle"))
-        return self._account(msgs, now_s)
-
-
-class UdpLink(_LinkBase):
-    """A pymavlink connection to one vehicle."""
-
-    def __init__(self, sysid: int, conn: str, signing_key: SigningKey | None = None,
-                 link_id: int = LINK_ID_GCS):
-        super().__init__(sysid, signing_key, link_id)
-        self.conn_str = conn
-        self.conn = None
-        self._sent = 0
-
-    def start(self) -> None:
-        from pymavlink import mavutil
-
-        self.conn = mavutil.mavlink_connection(self.conn_str, source_system=GCS_SYSID,
-                                               source_component=GCS_COMPID,
-                                               dialect="ardupilotmega")
-        self.conn.mav.robust_parsing = True
-        if self.signing is not None:
-            attach_signing(self.conn, self.signing)
-
-    def close(self) -> None:
-        if self.conn is not None:
-            self.conn.close()
-            self.conn = None
-
-    def fileno(self) -> int:
-        return self.conn.port.fileno()
-
-    def send(self, msg) -> None:
-        if self.signing is not None:
-            self._sent += 1
-            if self._sent % 256 == 1:
-                self.signing.refresh()
-        try:
-            self.conn.mav.send(msg)
-            self.health.sent += 1
-        except OSError:  # vehicle port closed: UDP send errors are link loss, not a crash
-            pass
-
-    def poll(self, now_s: float) -> list:
-        msgs = []
-        for _ in range(MAX_POLL):  # the rest stays in the (bounded) kernel socket buffer
-            try:
-                m = self.conn.recv_msg()
-            except (OSError, mavlink2.MAVError):
-                continue
-            if m is None:
-                break
-            if m.get_type() not in ("BAD_DATA", "UNKNOWN"):
-                msgs.append(m)
-        return self._account(msgs, now_s)
-
-
-def attach_signing(conn, policy: SigningPolicy) -> None:
-    """Sign and check a pymavlink connection's traffic with ``policy``.
-
-    The connection's MAVLink object becomes a :class:`~mission.signing.SigningMAVLink` (the same
-    class plus the signature-before-timestamp check order; it adds no state), sharing the
-    policy's pymavlink signing state.
-    """
-    conn.mav.__class__ = SigningMAVLink
-    policy.attach(conn.mav)

@@ -19,7 +19,7 @@ from mission.hoststall import StallDetector, stall_bound_s
 from mission.items import MISSION_TYPE_FENCE, MISSION_TYPE_MISSION
 from mission.protocol import PATIENT_RETRIES, MissionClient
 
-from .link import UdpLink
+from .link import Link
 from .metrics import compute_metrics
 
 log = logging.getLogger("gcs")
@@ -69,7 +69,7 @@ class SimClock:
         return self._last_s
 
 
-def wait_for_heartbeats(links: dict[int, UdpLink], timeout_s: float) -> None:
+def wait_for_heartbeats(links: dict[int, Link], timeout_s: float) -> None:
     """Send GCS heartbeats until every vehicle has answered; GcsError naming the silent ones."""
     from mission.framing import mavlink2
 
@@ -89,10 +89,10 @@ def wait_for_heartbeats(links: dict[int, UdpLink], timeout_s: float) -> None:
     missing = sorted(set(links) - seen)
     if missing:
         raise GcsError("no heartbeat within %.0f s from %s" % (timeout_s, ", ".join(
-            f"sysid {s} on {links[s].conn_str}" for s in missing)))
+            f"sysid {s} on {links[s].description}" for s in missing)))
 
 
-def udp_mission_client(link: UdpLink) -> MissionClient:
+def udp_mission_client(link: Link) -> MissionClient:
     inbox: list = []
 
     def recv(timeout_s: float):
@@ -112,14 +112,14 @@ def udp_mission_client(link: UdpLink) -> MissionClient:
                          retries=PATIENT_RETRIES)
 
 
-def upload_scenario(link: UdpLink, scenario) -> None:
+def upload_scenario(link: Link, scenario) -> None:
     ms = encode_scenario(scenario)
     client = udp_mission_client(link)
     client.upload(ms.mission, MISSION_TYPE_MISSION)
     client.upload(ms.fence, MISSION_TYPE_FENCE)
 
 
-def download_mission(link: UdpLink):
+def download_mission(link: Link):
     client = udp_mission_client(link)
     mission = client.download(MISSION_TYPE_MISSION)
     fence = client.download(MISSION_TYPE_FENCE)
@@ -137,7 +137,7 @@ class RunResult:
     extra: dict = field(default_factory=dict)
 
 
-def fly_realtime(station, links: dict[int, UdpLink], clock: SimClock, leader_sysid: int,
+def fly_realtime(station, links: dict[int, Link], clock: SimClock, leader_sysid: int,
                  end_condition: Callable[[], str | None], time_limit_s: float,
                  should_stop: Callable[[], bool],
                  progress: Callable[[float], None] | None = None) -> RunResult:

@@ -248,3 +248,15 @@ class SigningPolicy:
         self.counters[f"rx_{reason}"] += 1
         self.counters["rx_rejected_signing"] += 1
         return False
+
+
+def attach_signing(conn, policy: SigningPolicy) -> None:
+    """Sign and check a pymavlink ``mavutil`` connection's traffic with ``policy`` (for client
+    tools that take any connection string pymavlink opens, e.g. ``formation mission``).
+
+    The connection's MAVLink object becomes a :class:`SigningMAVLink` (the same class plus the
+    signature-before-timestamp check order; it adds no state), sharing the policy's pymavlink
+    signing state.
+    """
+    conn.mav.__class__ = SigningMAVLink
+    policy.attach(conn.mav)

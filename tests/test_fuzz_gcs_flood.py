@@ -1,6 +1,6 @@
 """A flood at the GCS (docs/security.md): 100,000 datagrams per second into its links while it flies.
 
-The lockstep world (three in-process vehicles, BytesLinks, the real GroundStation): every
+The lockstep world (three in-process vehicles, in-memory links, the real GroundStation): every
 20 ms of simulation time each link gets its share of a 100,000 per (simulated) second flood of
 fuzzed frames (bad CRC, truncated, unknown ids, other systems' messages...) before the station
 polls. Links parse at most MAX_POLL datagrams per poll and the inbox keeps at most MAX_QUEUE
@@ -42,7 +42,7 @@ def test_gcs_keeps_50_hz_and_bounded_memory_under_flood():
     fed = k = 0
     for slot in range(round(DURATION_S / 0.02)):
         for i in range(per_slot):  # this 20 ms slot's share of the flood
-            links[i % len(links)].feed(junk[k % len(junk)])
+            links[i % len(links)].transport.feed(junk[k % len(junk)])
             k += 1
         fed += per_slot
         slot_end_s = t_sim0 + 0.02 * (slot + 1)
@@ -52,7 +52,7 @@ def test_gcs_keeps_50_hz_and_bounded_memory_under_flood():
     rss1 = rss_kb(os.getpid())
     ticks = w.station.ticks - ticks0
     rate = ticks / wall
-    dropped = sum(link.dropped_overflow for link in links)
+    dropped = sum(link.transport.dropped_overflow for link in links)
     print(f"GCS flood: {fed} frames in {wall:.2f} s ({fed / wall:.0f}/s), {ticks} guidance ticks "
           f"= {rate:.1f} Hz of wall time, sim {w.t_s - t_sim0:.2f} s; inbox drops {dropped}; "
           f"RSS {rss0} -> {rss1} kB")
@@ -62,7 +62,7 @@ def test_gcs_keeps_50_hz_and_bounded_memory_under_flood():
     # asserted.
     sim_s = w.t_s - t_sim0
     assert abs(ticks / sim_s - 50.0) <= 2.5
-    assert all(len(link._inbox) <= MAX_QUEUE for link in links)
+    assert all(link.transport.queued <= MAX_QUEUE for link in links)
     assert rss1 - rss0 < 30_000
     import numpy as np
 

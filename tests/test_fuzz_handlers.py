@@ -7,7 +7,7 @@ nothing raises, not even into the vehicle's own handler-error counter (checked o
 example); for another target nothing changes; addressed to it, the mode changes only on a valid mode command, an attitude
 target only to finite values inside the limits, parameters only to finite in-range values, the
 mission only by a clear. Also MAVSDK's "unset" NaNs are accepted.
-GCS: random frames claiming to be the vehicle, through a BytesLink into GroundStation:
+GCS: random frames claiming to be the vehicle, through an in-memory Link into GroundStation:
 never raises, states stay finite. Scenario loader: random mutations of paper_wedge.yaml's
 mapping raise ConfigError and nothing else.
 """
@@ -274,9 +274,9 @@ def test_gcs_on_message_properties(world):
     def prop(sysid, msg, junk):
         link = world.links[sysid]
         frame = bytes(msg.pack(packers[sysid]))
-        link.feed(frame)
-        link.feed(junk)
-        link.feed(frame[: len(frame) // 2])
+        link.transport.feed(frame)
+        link.transport.feed(junk)
+        link.transport.feed(frame[: len(frame) // 2])
         st_.ingest(world.t_s)
         world.step()  # vehicles step, the station ticks on whatever it now believes
         for s, tr in st_.trackers.items():

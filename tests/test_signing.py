@@ -18,7 +18,7 @@ import pytest
 os.environ.setdefault("MAVLINK20", "1")
 from pymavlink.dialects.v20 import ardupilotmega as mavlink2  # noqa: E402
 
-from gcs.link import BytesLink  # noqa: E402
+from gcs.link import Link  # noqa: E402
 from mission.signing import (ENV_KEY, SigningKey, SigningKeyError, key_from_args,  # noqa: E402
                              key_from_bytes, key_from_file, key_from_passphrase, wall_timestamp)
 from tests.lockstep import Client  # noqa: E402
@@ -272,8 +272,8 @@ def test_setup_signing_with_signing_off_needs_allow_setup_signing():
 
 def _pair(vehicle_key, gcs_key):
     holder = {}
-    link = BytesLink(1, lambda frame: holder["v"].receive(frame, "gcs"), signing_key=gcs_key)
-    v = Vehicle(VehicleSpec(sysid=1), load_settings(), link.feed, signing_key=vehicle_key)
+    link = Link.in_memory(1, lambda frame: holder["v"].receive(frame, "gcs"), signing_key=gcs_key)
+    v = Vehicle(VehicleSpec(sysid=1), load_settings(), link.transport.feed, signing_key=vehicle_key)
     holder["v"] = v
     v.start()
     for _ in range(130):

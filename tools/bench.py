@@ -117,7 +117,7 @@ def _synthetic_station(n_followers: int):
     from gcs.config import load_gcs_config
     from gcs.controllers import make_controller
     from gcs.leader import RoutePoint
-    from gcs.link import BytesLink
+    from gcs.link import Link, MemoryPipe
     from gcs.mission_knowledge import MissionKnowledge, SlotOffset, StaticObstacleInfo
     from gcs.station import GroundStation
     from mission.geodesy import GeoOrigin
@@ -130,7 +130,7 @@ def _synthetic_station(n_followers: int):
     knowledge = MissionKnowledge((RoutePoint(70000.0, 0.0, 3000.0, 1000.0),), 200.0, {1: slots},
                                  ((0.0, 1),), (StaticObstacleInfo(35000.0, 250.0, 4000.0, 200.0,
                                                                   30.0),))
-    class SinkLink(BytesLink):
+    class SinkLink(Link):
         """Packs every setpoint like a real link (MAVLink sysids are 8 bit: beyond 255
         followers the target is folded into 1..255, which costs the same to pack)."""
 
@@ -139,7 +139,7 @@ def _synthetic_station(n_followers: int):
                 msg.target_system = 1 + msg.target_system % 255
             super().send(msg)
 
-    links = {s: SinkLink(s, lambda b: None) for s in [1] + ids}
+    links = {s: SinkLink(s, MemoryPipe(lambda b: None)) for s in [1] + ids}
     cfg = load_gcs_config()
     st = GroundStation(cfg, origin, 1, knowledge, links, make_controller("affc", n_followers),
                        make_avoidance("lookahead", knowledge, cfg))

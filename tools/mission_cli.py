@@ -264,8 +264,9 @@ def _with_vehicle(args, work, quiet: bool = False) -> int:
     os.environ["MAVLINK20"] = "1"  # before mavutil picks its dialect module
     from pymavlink import mavutil
 
-    from gcs.link import LINK_ID_MISSION_CLI, attach_signing
-    from mission.signing import GCS_UNSIGNED_OK, SigningKeyError, SigningPolicy, key_from_args
+    from gcs.link import LINK_ID_MISSION_CLI
+    from mission.signing import (GCS_UNSIGNED_OK, SigningKeyError, SigningPolicy, attach_signing,
+                                 key_from_args)
 
     try:
         key = key_from_args(getattr(args, "signing_key", None),

@@ -35,7 +35,7 @@ import time
 from pathlib import Path
 
 from gcs.cli import READY_PREFIX
-from gcs.link import LINK_ID_UPLOADER, UdpLink
+from gcs.link import LINK_ID_UPLOADER, Link
 from gcs.runner import GcsError, upload_scenario, wait_for_heartbeats
 from mission.atomicio import write_json_atomic
 from mission.configio import positive_seconds
@@ -132,7 +132,7 @@ def run(args) -> int:
         if args.link_profile:
             epoch = release_clocks(fleet, "before the upload, for the link proxies")
         leader = scenario.leader().sysid
-        link = UdpLink(leader, vehicle_target(leader, base), signing_key=key,
+        link = Link.udp(leader, vehicle_target(leader, base), signing_key=key,
                        link_id=LINK_ID_UPLOADER)
         link.start()
         try:

@@ -17,7 +17,7 @@ from pathlib import Path
 from typing import Callable
 
 from gcs.config import load_gcs_config
-from gcs.link import BytesLink
+from gcs.link import Link
 from gcs.mission_knowledge import knowledge_from_items
 from gcs.station import GroundStation
 from mission.encoding import encode_scenario
@@ -41,7 +41,7 @@ class World:
 
     scenario: Scenario
     vehicles: dict[int, Vehicle]
-    links: dict[int, BytesLink]
+    links: dict[int, Link]
     station: GroundStation | None = None
     impairments: dict[int, LinkImpairment] = field(default_factory=dict)
     steps: int = 0
@@ -73,7 +73,7 @@ class World:
             for sysid, imp in self.impairments.items():
                 link = self.links[sysid]
                 for frame in imp.down.due(t):
-                    link.feed(frame)
+                    link.transport.feed(frame)
         w1 = time.perf_counter()
         self.vehicles_wall_s += w1 - w0
         if self.station is not None:
@@ -128,7 +128,7 @@ def build_world(scenario_path: str | Path, seed: int = 0, controller_factory: Ca
     scenario = load_scenario(scenario_path)
     settings = settings or load_settings()
     vehicles: dict[int, Vehicle] = {}
-    links: dict[int, BytesLink] = {}
+    links: dict[int, Link] = {}
     impairments: dict[int, LinkImpairment] = {}
     holder: dict = {}
     for ac in scenario.aircraft:
@@ -136,14 +136,14 @@ def build_world(scenario_path: str | Path, seed: int = 0, controller_factory: Ca
         sysid = ac.sysid
         prof = link_profiles.for_sysid(sysid) if link_profiles is not None else None
         if prof is None or prof == LinkProfile():
-            link = BytesLink(sysid, lambda frame, s=sysid: holder[s].receive(frame, "gcs"))
-            v = Vehicle(spec, settings, link.feed)
+            link = Link.in_memory(sysid, lambda frame, s=sysid: holder[s].receive(frame, "gcs"))
+            v = Vehicle(spec, settings, link.transport.feed)
         else:
             imp = impairments[sysid] = LinkImpairment(prof, seed, stream=sysid)
-            link = BytesLink(sysid, lambda frame, i=imp, s=sysid: _carry(
+            link = Link.in_memory(sysid, lambda frame, i=imp, s=sysid: _carry(
                 i.up, frame, holder[s].t_s, lambda f, s=s: holder[s].receive(f, "gcs")))
             v = Vehicle(spec, settings, lambda frame, i=imp, lk=link, s=sysid: _carry(
-                i.down, frame, holder[s].t_s, lk.feed))
+                i.down, frame, holder[s].t_s, lk.transport.feed))
         holder[sysid] = v
         v.start()
         vehicles[sysid], links[sysid] = v, link
