@@ -404,7 +404,7 @@ class GroundStation:
         slot's coordinated bank).
         Plain floats per follower (a few numbers each: one array built at the end is ~5x
         cheaper than numpy on (n,) arrays at this size); the position error is the
-        arithmetic of :func:`mission.formation.slot_error`, to the bit.
+        arithmetic of :func:`mission.formation.slot_error` (its one-aircraft form).
         """
         nan = math.nan
         lx, ly, lh, lchi = leader.x_m, leader.y_m, leader.h_m, leader.chi_rad

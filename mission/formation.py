@@ -20,9 +20,10 @@ def relative_in_track_frame(x_l, y_l, h_l, chi_l, x, y, h):
 
 def relative_in_track_frame_1(x_l: float, y_l: float, h_l: float, chi_l: float, x: float,
                               y: float, h: float) -> tuple[float, float, float]:
-    """:func:`relative_in_track_frame` of one aircraft in plain floats: the same arithmetic
-    to the bit (math.cos/sin equal numpy's here, tests/test_flightmech.py), ~10x cheaper for
-    the GCS's few followers per tick."""
+    """:func:`relative_in_track_frame` of one aircraft in plain floats, ~10x cheaper for the
+    GCS's few followers per tick: the same arithmetic, with libm's cos/sin for numpy's (they
+    may differ in the last bit on some platforms; tests/test_flightmech.py bounds the
+    difference, 1e-9 m at 100 km)."""
     c, s = math.cos(chi_l), math.sin(chi_l)
     dn, de = x - x_l, y - y_l
     return c * dn + s * de, -s * dn + c * de, h - h_l

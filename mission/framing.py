@@ -1,9 +1,12 @@
 """MAVLink 2 framing for a datagram endpoint: one parser per peer, one packer for all.
 
 Each UDP datagram is parsed on its own (whole unsigned MAVLink 2 frames by
-:mod:`mission.fastdecode`, everything else by pymavlink's parser): a truncated or corrupt datagram cannot leave half a
-frame in the parser to swallow the next one (the parser's buffer is dropped after every
-datagram). Bad frames are counted, never raised.
+:mod:`mission.fastdecode`, everything else by pymavlink's parser): a truncated or corrupt
+datagram cannot leave half a frame in the parser to swallow the next one (the parser's buffer
+is dropped after every datagram). Bad frames are counted, never raised. Unsigned frames are
+packed by :mod:`mission.fastencode`. Both fast codecs are used only when the import-time
+self-check finds them giving pymavlink's bytes (:mod:`mission.fastcheck`; environment
+``FORMATION_FAST_CODECS=0`` turns them off): otherwise pymavlink packs and parses everything.
 
 Signing (:mod:`mission.signing`): with a :class:`~mission.signing.SigningPolicy` the packer
 signs every frame and every parser checks signatures against ONE pymavlink signing state shared
@@ -24,6 +27,7 @@ from typing import TYPE_CHECKING, Callable, Hashable
 os.environ.setdefault("MAVLINK20", "1")
 from pymavlink.dialects.v20 import ardupilotmega as mavlink2  # noqa: E402
 
+from .fastcheck import fast_codecs_enabled  # noqa: E402
 from .fastdecode import decode_datagram  # noqa: E402
 from .fastencode import encode, encode_args  # noqa: E402
 from .signing import SigningMAVLink  # noqa: E402
@@ -32,6 +36,8 @@ if TYPE_CHECKING:
     from .signing import SigningPolicy
 
 Peer = Hashable
+# the fast codecs only where they give pymavlink's bytes (checked here, mission/fastcheck.py)
+FAST_CODECS = fast_codecs_enabled()
 
 
 class _Writer:
@@ -79,7 +85,7 @@ class Framing:
     def send_args(self, cls, *args) -> None:
         """Send ``cls(*args)``; on an unsigned link without building the message object
         (the same bytes: :func:`mission.fastencode.encode_args`)."""
-        if self.signing is not None:
+        if self.signing is not None or not FAST_CODECS:
             self.send(cls(*args))
             return
         mav = self.mav
@@ -90,8 +96,10 @@ class Framing:
     def pack(self, msg) -> bytes:
         """Frame ``msg`` with the next sequence number (signed when signing is on)."""
         mav = self.mav
-        if self.signing is None:
+        if self.signing is None and FAST_CODECS:
             buf = encode(msg, mav.seq, mav.srcSystem, mav.srcComponent)  # pymavlink's bytes
+        elif self.signing is None:
+            buf = bytes(msg.pack(mav))
         else:
             self._sent += 1
             if self._sent % 256 == 1:
@@ -115,7 +123,7 @@ class Framing:
 
     def parse(self, data: bytes, peer: Peer) -> list:
         """All valid messages in one datagram; everything else is counted and dropped."""
-        if self.signing is None:
+        if self.signing is None and FAST_CODECS:
             # whole unsigned frames: decoded directly (mission.fastdecode), ~3x faster
             msgs = decode_datagram(data)
             if msgs is not None:

@@ -94,3 +94,29 @@ def test_encode_args_refuses_what_the_constructor_refuses():
         encode_args(mavlink2.MAVLink_attitude_message, args + (5,), 0, 1, 1)
     with pytest.raises(TypeError):  # a required argument missing: struct cannot pack None
         encode_args(mavlink2.MAVLink_attitude_message, args[:3], 0, 1, 1)
+
+
+def test_the_fast_path_is_checked_and_can_be_switched_off(monkeypatch):
+    from mission import fastcheck, framing
+    assert fastcheck.fast_codecs_ok() == (True, "ok")
+    monkeypatch.setenv(fastcheck.ENV_SWITCH, "0")
+    assert fastcheck.fast_codecs_ok() == (False, "FORMATION_FAST_CODECS=0")
+    monkeypatch.delenv(fastcheck.ENV_SWITCH)
+    # a fast encoder that disagreed with pymavlink (as after a pymavlink change) is refused
+    monkeypatch.setattr(fastcheck, "encode", lambda msg, seq, s, c: b"\xfd")
+    ok, reason = fastcheck.fast_codecs_ok()
+    assert not ok and "HEARTBEAT: encoded bytes differ" in reason
+    # with the fast path off, the framing packs and parses with pymavlink: the same bytes
+    msgs = [mavlink2.MAVLink_attitude_message(1000, 0.1, 0.2, 0.3, 0.0, 0.0, 0.0),
+            mavlink2.MAVLink_statustext_message(6, b"hello", 0, 0)]
+    out = {}
+    for fast in (True, False):
+        monkeypatch.setattr(framing, "FAST_CODECS", fast)
+        sent = []
+        f = Framing(1, 1, sent.append)
+        for m in msgs:
+            f.send(m)
+        f.send_args(mavlink2.MAVLink_heartbeat_message, 1, 3, 0, 15, 4, 3)
+        got = [g.to_dict() for d in sent for g in Framing(255, 190, None).parse(d, "p")]
+        out[fast] = (sent, got)
+    assert out[True] == out[False]

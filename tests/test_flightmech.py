@@ -66,7 +66,7 @@ def test_formation_geometry_in_track_frame():
     assert_allclose(ey, [0.0, -500.0])
 
 
-def test_one_aircraft_track_frame_matches_the_vectorised_one_to_the_bit():
+def test_one_aircraft_track_frame_matches_the_vectorised_one():
     r = np.random.default_rng(3)
     pts = r.uniform(-1e5, 1e5, (2000, 6))
     chi = r.uniform(-4.0, 4.0, 2000)
@@ -75,4 +75,5 @@ def test_one_aircraft_track_frame_matches_the_vectorised_one_to_the_bit():
     for k in range(2000):
         got = relative_in_track_frame_1(*(float(v) for v in pts[k, :3]), float(chi[k]),
                                         *(float(v) for v in pts[k, 3:]))
-        assert got == (ref[0][k], ref[1][k], ref[2][k])
+        # the same formula; cos/sin from libm and from numpy may differ in the last bit
+        assert_allclose(got, (ref[0][k], ref[1][k], ref[2][k]), rtol=0, atol=1e-9)
