@@ -3,11 +3,11 @@
 # f = factor_center + factor_spread (f_table - 1) (docs/tuning.md, "AFFC").
 #
 # Tuned by `formation tune --controller affc` (docs/tuning.md, "Protocol"):
-# training set default, budget 40, 33 evaluations, J 243.98 -> 243.45, commit 29dc257bf762.
+# training set default, budget 40, 29 evaluations, J 217.09 -> 216.83, commit a8769b30e7a7.
 # Units of the channel keys: gcs/pid.py (PIDChannelConfig), gcs/controllers.py.
 description: "tuned by formation tune on the training set default"
 fc_config: "fc.yaml"
 factor_table: "../fuzzy/table2_factor.yaml"
 adapt_k_u: True
-factor_center: 34.7375
-factor_spread: 57.665
+factor_center: 49.5312
+factor_spread: 78.1593

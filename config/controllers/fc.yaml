@@ -4,17 +4,17 @@
 # (floored at 0). Units: e_max error units, ec_max error units/s, dk*_max gain units.
 #
 # Tuned by `formation tune --controller fc` (docs/tuning.md, "Protocol"):
-# training set default, budget 40, 40 evaluations, J 278.42 -> 250.60, commit 29dc257bf762.
+# training set default, budget 40, 40 evaluations, J 211.58 -> 199.83, commit a8769b30e7a7.
 # Units of the channel keys: gcs/pid.py (PIDChannelConfig), gcs/controllers.py.
 description: "tuned by formation tune on the training set default"
 pid_config: "pid.yaml"
 gain_table: "../fuzzy/table1_pid_gains.yaml"
 error_sign: "signed"
 channels:
-  x:     {e_max: 443.786, ec_max: 22.2222, dkp_max: 0.0063375, dki_max: 3.33827e-05, dkd_max: 0.015}
-  v:     {e_max: 30.0, ec_max: 5.0, dkp_max: 0.0111111, dki_max: 0.0, dkd_max: 0.0}
-  y:     {e_max: 333.333, ec_max: 40.0, dkp_max: 0.00518267, dki_max: 2.5641e-05, dkd_max: 0.0208}
-  chi:   {e_max: 0.5, ec_max: 0.2, dkp_max: 1.88035, dki_max: 0.0, dkd_max: 0.0}
+  x:     {e_max: 295.857, ec_max: 9.87653, dkp_max: 0.0063375, dki_max: 1.48368e-05, dkd_max: 0.0225}
+  v:     {e_max: 30.0, ec_max: 5.0, dkp_max: 0.0074074, dki_max: 0.0, dkd_max: 0.0}
+  y:     {e_max: 333.333, ec_max: 40.0, dkp_max: 0.00345511, dki_max: 3.84615e-05, dkd_max: 0.0138667}
+  chi:   {e_max: 0.5, ec_max: 0.2, dkp_max: 1.25357, dki_max: 0.0, dkd_max: 0.0}
   mu:    {e_max: 1.0, ec_max: 1.0, dkp_max: 0.05, dki_max: 0.0, dkd_max: 0.0}
-  z:     {e_max: 100.0, ec_max: 20.0, dkp_max: 9.0e-05, dki_max: 6.66667e-06, dkd_max: 0.000975}
+  z:     {e_max: 100.0, ec_max: 20.0, dkp_max: 6.0e-05, dki_max: 4.44445e-06, dkd_max: 0.0014625}
   gamma: {e_max: 0.1, ec_max: 0.1, dkp_max: 0.2, dki_max: 0.0, dkd_max: 0.0}
