@@ -34,3 +34,68 @@ def test_modules_stay_small():
     big = [f"{p.relative_to(ROOT)}: {n}" for pkg in ("mission", "vehicle_sim", "gcs", "tools")
            for p in (ROOT / pkg).rglob("*.py") if (n := len(p.read_text().splitlines())) > 600]
     assert not big, big
+
+
+def _module_graph() -> dict[str, set[str]]:
+    """Project module -> the project modules it imports (anywhere in it, lazily too; not under
+    ``if TYPE_CHECKING``)."""
+    mods = {}
+    for pkg in ("mission", "vehicle_sim", "gcs", "tools"):
+        for p in (ROOT / pkg).rglob("*.py"):
+            parts = p.relative_to(ROOT).with_suffix("").parts
+            mods[".".join(parts[:-1] if parts[-1] == "__init__" else parts)] = p
+    graph = {}
+    for name, path in mods.items():
+        tree = ast.parse(path.read_text())
+        typing_only = {id(k) for n in ast.walk(tree) if isinstance(n, ast.If)
+                       and "TYPE_CHECKING" in ast.unparse(n.test) for k in ast.walk(n)}
+        package = name if path.name == "__init__.py" else name.rpartition(".")[0]
+        deps = set()
+        for node in ast.walk(tree):
+            if id(node) in typing_only or not isinstance(node, (ast.Import, ast.ImportFrom)):
+                continue
+            if isinstance(node, ast.Import):
+                targets = [a.name for a in node.names]
+            else:
+                base = node.module or ""
+                if node.level:
+                    up = package.split(".")[:len(package.split(".")) - node.level + 1]
+                    base = ".".join(up + ([base] if base else []))
+                targets = [f"{base}.{a.name}" if f"{base}.{a.name}" in mods else base
+                           for a in node.names]
+            for t in targets:
+                while t and t not in mods:
+                    t = t.rpartition(".")[0]
+                if t and t != name and "." in t:
+                    deps.add(t)
+        graph[name] = deps
+    return graph
+
+
+def test_no_import_cycles():
+    graph = _module_graph()
+    state: dict[str, int] = {}  # 1 on the current path, 2 done
+    cycles = []
+
+    def visit(v, path):
+        state[v] = 1
+        for w in sorted(graph[v]):
+            if state.get(w) == 1:
+                cycles.append(path[path.index(w):] + [w])
+            elif w not in state:
+                visit(w, path + [w])
+        state[v] = 2
+
+    for v in sorted(graph):
+        if v not in state:
+            visit(v, [v])
+    assert not cycles, [" -> ".join(c) for c in cycles]
+
+
+@pytest.mark.parametrize("package", ["gcs", "vehicle_sim", "tools"])
+def test_packages_run_with_python_m(package):
+    import subprocess
+    import sys
+    r = subprocess.run([sys.executable, "-m", package, "--help"], cwd=ROOT, capture_output=True,
+                       text=True, timeout=120)
+    assert r.returncode == 0 and "usage:" in r.stdout, r.stderr

@@ -77,10 +77,6 @@ def add_parser(sub) -> argparse.ArgumentParser:
     p.add_argument("--dry-run", action="store_true", help="list the runs and exit")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=run)
-    from . import campaign_report
-
-    if "campaign-report" not in sub.choices:
-        campaign_report.add_parser(sub)
     return p
 
 

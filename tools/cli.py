@@ -25,8 +25,10 @@ SUBCOMMAND_MODULES = (
     "tools.envelope",
     "tools.linktest",
     "tools.linkem",
-    "tools.report",  # registers `report` and `compare` (tools.compare)
-    "tools.campaign",  # registers `campaign` and `campaign-report` (tools.campaign_report)
+    "tools.report",
+    "tools.compare",
+    "tools.campaign",
+    "tools.campaign_report",
     "tools.apf_compare",
     "tools.tune",
 )

@@ -42,12 +42,6 @@ def add_parser(sub) -> argparse.ArgumentParser:
                         "RMS difference of the slot-error series, bank-command sign changes per "
                         "minute, formation-change t_r / t_s)")
     p.set_defaults(func=run)
-    # `formation compare` lives in tools.compare; registered here too so that adding
-    # "tools.report" to the CLI is enough.
-    from . import compare
-
-    if "compare" not in sub.choices:
-        compare.add_parser(sub)
     return p
 
 
