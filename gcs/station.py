@@ -3,15 +3,16 @@
 Transport- and clock-agnostic: ``tick(now_s)`` is called with the current simulation-time
 estimate by the UDP runner (:mod:`gcs.runner`) or by the lockstep runner (``formation sim``).
 
-Each guidance tick:
-1. every tracked state is predicted forward to ``now_s``;
-2. the leader's route guidance (+ APF course bias) gives its (alpha_c, mu_c, T_c);
+Each guidance tick (once a second also a heartbeat, TIMESYNC and the link-health policy of
+:mod:`gcs.link_policy`: lost links, the leader-loss safe hold, vehicles held in GUIDED):
+1. every tracked state is predicted forward to ``now_s`` (:mod:`gcs.state`);
+2. the leader's route guidance (:mod:`gcs.leader`, + the avoidance's course bias) gives its
+   (alpha_c, mu_c, T_c);
 3. each follower's slot error (desired - current, in the leader's track frame) and the
-   speed / flight-path / track / bank differences form the error matrix E (docs/model.md),
-   one row per follower, fed to the formation controller in one vectorised call;
-4. every (alpha_c, mu_c) becomes an attitude quaternion from the wind angles and the
-   aircraft's current track (:func:`mission.flightmech.attitude_from_wind_angles`) and is sent
-   as SET_ATTITUDE_TARGET with the thrust.
+   speed / flight-path / track / bank differences form the error matrix E, one row per
+   follower, with its rates and feed-forward (:mod:`gcs.slot_errors`), fed to the formation
+   controller in one vectorised call;
+4. every (alpha_c, mu_c, T_c) is sent as SET_ATTITUDE_TARGET (:mod:`gcs.setpoints`).
 """
 
 from __future__ import annotations
@@ -19,46 +20,30 @@ from __future__ import annotations
 import logging
 import math
 from collections import Counter
-from dataclasses import dataclass
 
 import numpy as np
 
-from mission.angles import wrap_pi
-from mission.flightmech import (attitude_from_wind_angles, coordinated_bank_rad,
-                                euler_to_quaternion)
-from mission.formation import relative_in_track_frame_1
 from mission.framing import mavlink2
 from mission.geodesy import GeoOrigin
-from mission.modes import Mode, set_mode_command
 
 from .config import GcsConfig
 from .formation_turns import load_envelope, turn_limits
 from .leader import LeaderGuidance, WindCommand
+from .link_policy import LinkSupervisor
 from .mission_knowledge import MissionKnowledge
-from .state import AircraftState, StateTracker, turn_rate_rad_s
+from .setpoints import attitude_target
+from .slot_errors import N_ERRORS, error_rows
+from .state import AircraftState, StateTracker
 
 log = logging.getLogger("gcs")
-TYPE_MASK_IGNORE_RATES = 0b111
-N_ERRORS = 7
 MAX_TRAFFIC = 256  # ADS-B targets tracked
-MAX_EVENTS = 2000  # e_x, e_y, e_z, e_V, e_gamma, e_chi, e_mu
+MAX_EVENTS = 2000  # events kept (the oldest half dropped beyond)
 # seconds a tick may fall before a grid instant of simulation time and still count as on it
 # (rounding of the summed plant steps; far below one 1/120 s step)
 GRID_SLACK_S = 1e-6
 # a guidance step stands for at most this many periods (the GCS runner's stall bound,
 # gcs.runner.STALL_TICKS: a longer gap is a host stall, handled there)
 MAX_STEP_PERIODS = 25
-
-
-@dataclass
-class VehicleStatus:
-    sysid: int
-    mode: int | None = None
-    lost: bool = False
-    lost_since_s: float | None = None
-    last_setpoint_s: float | None = None
-    mode_request_s: float = -1e9
-    stream_request_s: float = -1e9
 
 
 class GroundStation:
@@ -75,7 +60,6 @@ class GroundStation:
         self.avoidance = avoidance
         self.recorder = recorder
         self.trackers = {sysid: StateTracker(sysid, origin) for sysid in links}
-        self.status = {sysid: VehicleStatus(sysid) for sysid in links}
         self.leader = LeaderGuidance(cfg.leader, knowledge.route, knowledge.speed_m_s)
         self.period_s = 1.0 / cfg.guidance_rate_hz
         self.next_tick_s: float | None = None
@@ -87,8 +71,6 @@ class GroundStation:
         self._engaged: set[int] = set()
         self.tap = None  # callable(msg, sysid, incoming: bool): tlog, forwarding
         self.counters: Counter[str] = Counter()  # inputs ignored, by reason
-        self.holding = False  # followers in safe hold because the leader is lost
-        self.failsafes: list[dict] = []  # vehicle failsafes seen (mode changes we did not ask)
         self._bias = None  # the avoidance's last output, held between its evaluations
         # the avoidance runs on a fixed grid of simulation time from its first evaluation
         # (docs/architecture.md, "Time"): (grid origin, index of the next evaluation)
@@ -99,6 +81,15 @@ class GroundStation:
         self.reported_thrust: dict[int, float] = {}  # VFR_HUD throttle of each vehicle, 0..1
         self.alpha_1g_rad: float | None = None  # the leader's 1-g alpha, low-passed
         self._fid: int | None = None  # the formation the followers were last guided to
+        self.links_policy = LinkSupervisor(cfg, links, leader_sysid, self.follower_ids,
+                                           self._event, self._engaged.discard)
+        self.status = self.links_policy.status
+        self.failsafes = self.links_policy.failsafes
+
+    @property
+    def holding(self) -> bool:
+        """Followers in safe hold because the leader is lost."""
+        return self.links_policy.holding
 
     # -- input ------------------------------------------------------------------------------
     def ingest(self, now_s: float) -> None:
@@ -113,14 +104,7 @@ class GroundStation:
         if kind in ("GLOBAL_POSITION_INT", "ATTITUDE"):
             self.trackers[sysid].on_message(msg)
         elif kind == "HEARTBEAT":
-            st = self.status[sysid]
-            if st.mode is not None and msg.custom_mode != st.mode:
-                self._event(now_s, f"{sysid}: mode {st.mode} -> {msg.custom_mode}")
-                commanded = self.holding and sysid != self.leader_sysid  # our safe hold
-                if msg.custom_mode in (Mode.CRUISE, Mode.RTL) and not commanded:
-                    action = "hold_course" if msg.custom_mode == Mode.CRUISE else "rtl"
-                    self.failsafes.append({"sysid": sysid, "t_s": round(now_s, 3), "action": action})
-            st.mode = msg.custom_mode
+            self.links_policy.on_mode(sysid, msg.custom_mode, now_s)
         elif kind == "VFR_HUD":
             if 0 <= msg.throttle <= 100:
                 self.reported_thrust[sysid] = msg.throttle / 100.0
@@ -188,51 +172,6 @@ class GroundStation:
             if link.health.last_message_s is not None:
                 link.health.last_message_s = now_s
 
-    def _check_links(self, now_s: float) -> None:
-        for sysid, link in self.links.items():
-            st = self.status[sysid]
-            # heard = a heartbeat or any other message of that vehicle: with 50 Hz telemetry a
-            # lossy link (20 %) is not mistaken for a dead one, as 1 Hz heartbeats alone would be
-            # (three in a row lost: 0.8 % of the seconds)
-            hb = link.health.last_heartbeat_s
-            if hb is not None and link.health.last_message_s is not None:
-                hb = max(hb, link.health.last_message_s)
-            lost = hb is None or now_s - hb > self.cfg.heartbeat_timeout_s
-            if lost and not st.lost and hb is not None:
-                st.lost, st.lost_since_s = True, now_s
-                self._event(now_s, f"link to {sysid} lost")
-                self._engaged.discard(sysid)
-            elif not lost and st.lost:
-                st.lost, st.lost_since_s = False, None
-                self._event(now_s, f"link to {sysid} back")
-        self._leader_loss(now_s)
-        for sysid, link in self.links.items():
-            st = self.status[sysid]
-            if self.holding and sysid != self.leader_sysid:
-                continue  # followers stay in their safe hold until the leader is back
-            if not st.lost and st.mode is not None and st.mode != Mode.GUIDED \
-                    and now_s - st.mode_request_s > 1.0:
-                # hold (or re-take after a failsafe) every vehicle in GUIDED
-                link.send(set_mode_command(sysid, Mode.GUIDED))
-                st.mode_request_s = now_s
-                self._engaged.discard(sysid)
-
-    def _leader_loss(self, now_s: float) -> None:
-        """Leader lost: dead-reckon it for ``leader_dead_reckon_s``, then put every follower in a
-        safe hold (CRUISE: wings level on its current course, altitude and speed, which keeps
-        the formation's geometry); when the leader is back, they are re-taken in GUIDED."""
-        ls = self.status[self.leader_sysid]
-        if ls.lost and not self.holding and now_s - ls.lost_since_s >= self.cfg.leader_dead_reckon_s:
-            self.holding = True
-            self._event(now_s, "leader lost: followers to safe hold (CRUISE)")
-            for sysid in self.follower_ids:
-                if not self.status[sysid].lost:
-                    self.links[sysid].send(set_mode_command(sysid, Mode.CRUISE))
-                self._engaged.discard(sysid)
-        elif self.holding and not ls.lost:
-            self.holding = False
-            self._event(now_s, "leader back: followers rejoin")
-
     # -- guidance -----------------------------------------------------------------------------
     def tick(self, now_s: float) -> bool:
         """Ingest telemetry; run one guidance step if one is due. True if it ran."""
@@ -246,7 +185,7 @@ class GroundStation:
             self.next_tick_s = now_s + self.period_s
         if self.ticks % int(max(1, round(self.cfg.guidance_rate_hz))) == 0:
             self.heartbeat(now_s)
-            self._check_links(now_s)
+            self.links_policy.check(now_s)
         self.ticks += 1
         self._guidance(now_s)
         return True
@@ -296,7 +235,8 @@ class GroundStation:
         self._send(self.leader_sysid, leader, lead_cmd, t)
         if n == 0 or self.holding:
             return
-        E, rates, ff = self._error_rows(leader, fs, dx, dy, dh)
+        E, rates, ff = error_rows(leader, fs, dx, dy, dh, self.alpha_1g_rad,
+                                  self.leader.thrust_trim)
         lost = [i for i, good in enumerate(ok) if not good]
         if lost:
             E[lost] = np.nan  # lost followers: the controller leaves their rows alone
@@ -390,59 +330,6 @@ class GroundStation:
                 leader.h_m)
         return self._limits[1]
 
-    def _error_rows(self, leader: AircraftState, fs: list, dx: list, dy: list, dh: list
-                    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """(E, rates, ff): the error matrix (n, 7), the slot-error rates (n, 7; NaN: the
-        controller differentiates itself) and the feed-forward (n, 3) for followers ``fs``
-        (None: no state yet) and their slots (dx, dy, dh) m.
-
-        The reference of the speed, track and bank errors is the slot's own motion: the track
-        frame turns at the leader's measured turn rate omega, so the slot (dx, dy) moves at
-        (V_L - omega dy, omega dx) in it (docs/turns.md, "Slot motion"). The feed-forward is
-        the alpha trim (the leader's 1-g alpha scaled to the follower's speed and bank), the
-        thrust trim (the leader's) and the slot's bank (the leader's trim bank plus the
-        slot's coordinated bank).
-        Plain floats per follower (a few numbers each: one array built at the end is ~5x
-        cheaper than numpy on (n,) arrays at this size); the position error is the
-        arithmetic of :func:`mission.formation.slot_error` (its one-aircraft form).
-        """
-        nan = math.nan
-        lx, ly, lh, lchi = leader.x_m, leader.y_m, leader.h_m, leader.chi_rad
-        c, sn = math.cos(lchi), math.sin(lchi)  # for the rates below
-        v_l = max(leader.speed_m_s, 50.0)
-        chi_dot = turn_rate_rad_s(leader)
-        # the leader's bank beyond its turn's coordinated bank: its trim, which the slots share
-        mu_trim = leader.mu_rad - coordinated_bank_rad(leader.speed_m_s, chi_dot)
-        alpha_1g = self.alpha_1g_rad if self.alpha_1g_rad is not None else nan
-        thrust_trim = self.leader.thrust_trim
-        e_rows, r_rows, ff_rows = [], [], []
-        for f, sx, sy, sh in zip(fs, dx, dy, dh):
-            if f is None:
-                e_rows.append((0.0,) * N_ERRORS)
-                r_rows.append((nan,) * N_ERRORS)
-                ff_rows.append((nan, nan, nan))
-                continue
-            rx, ry, rh = relative_in_track_frame_1(lx, ly, lh, lchi, f.x_m, f.y_m, f.h_m)
-            ex, ey, ez = sx - rx, sy - ry, sh - rh
-            # the slot's velocity in the turning track frame: its speed, track and bank
-            u, w = v_l - chi_dot * sy, chi_dot * sx
-            k_speed = math.hypot(u, w) / v_l
-            v_slot = k_speed * leader.speed_m_s
-            mu_slot = mu_trim + coordinated_bank_rad(v_slot, chi_dot)
-            e_chi = wrap_pi(lchi + math.atan2(w, u) - f.chi_rad)
-            e_rows.append((ex, ey, ez, v_slot - f.speed_m_s,
-                           leader.gamma_rad - f.gamma_rad, e_chi, mu_slot - f.mu_rad))
-            dvn, dve = f.vn_m_s - leader.vn_m_s, f.ve_m_s - leader.ve_m_s
-            qx, qy = sx - ex, sy - ey  # (rx, ry) again, as the slot minus the error
-            r_rows.append((-(c * dvn + sn * dve + chi_dot * qy),
-                           -(-sn * dvn + c * dve - chi_dot * qx),
-                           -(leader.vd_m_s - f.vd_m_s), nan, nan, nan, nan))
-            # 1-g alpha scales with 1 / dynamic pressure (same air) and with the load factor
-            v_f = max(f.speed_m_s, 50.0)
-            ff_rows.append((alpha_1g * (v_l / v_f) ** 2 / max(math.cos(f.mu_rad), 0.5),
-                            thrust_trim, mu_slot))
-        return np.array(e_rows), np.array(r_rows), np.array(ff_rows)
-
     def _engage(self, i: int, sysid: int, f: AircraftState, errors: np.ndarray,
                 rates: np.ndarray, ff: np.ndarray) -> None:
         """Take over follower ``i`` (at start, or when it rejoins after a link loss).
@@ -470,12 +357,7 @@ class GroundStation:
     def _send(self, sysid: int, s: AircraftState, cmd: WindCommand, t: float) -> None:
         if self.status[sysid].lost:
             return
-        roll, pitch, _ = attitude_from_wind_angles(cmd.alpha_rad, cmd.mu_rad, s.gamma_rad,
-                                                   s.chi_rad)
-        q = euler_to_quaternion(roll, pitch, s.yaw_rad)
-        msg = mavlink2.MAVLink_set_attitude_target_message(
-            int(t * 1000) & 0xFFFFFFFF, sysid, 1, TYPE_MASK_IGNORE_RATES, list(q), 0.0, 0.0, 0.0,
-            min(max(cmd.thrust, 0.0), 1.0))
+        msg = attitude_target(sysid, s, cmd, t)
         self.links[sysid].send(msg)
         if self.tap is not None:
             self.tap(msg, sysid, False)

@@ -1,0 +1,74 @@
+"""The error matrix E of the formation controllers, with its rates and feed-forward
+(docs/model.md for the columns; docs/turns.md, "Slot motion" and "Trims").
+
+One row per follower, columns (e_x, e_y, e_z, e_V, e_gamma, e_chi, e_mu) in m, m, m, m/s, rad,
+rad, rad; position errors are desired minus current in the leader's track frame (x forward,
+y right, z up). The reference of the speed, track and bank errors is the slot's own motion:
+the track frame turns at the leader's measured turn rate omega, so the slot (dx, dy) moves at
+(V_L - omega dy, omega dx) in it. The feed-forward is the alpha trim (the leader's 1-g alpha
+scaled to the follower's speed and bank), the thrust trim (the leader's) and the slot's bank
+(the leader's trim bank plus the slot's coordinated bank).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from mission.angles import wrap_pi
+from mission.flightmech import coordinated_bank_rad
+from mission.formation import relative_in_track_frame_1
+
+from .state import AircraftState, turn_rate_rad_s
+
+N_ERRORS = 7
+
+
+def error_rows(leader: AircraftState, fs: list, dx: list, dy: list, dh: list,
+               alpha_1g_rad: float | None, thrust_trim: float
+               ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(E, rates, ff): the error matrix (n, 7), the slot-error rates (n, 7; NaN: the
+    controller differentiates itself) and the feed-forward (n, 3: alpha rad, thrust 0..1,
+    bank rad) for followers ``fs`` (None: no state yet) and their slots (dx, dy, dh) m, given
+    the formation's low-passed 1-g alpha (rad; None: not known yet) and thrust trim.
+
+    Plain floats per follower (a few numbers each: one array built at the end is ~5x cheaper
+    than numpy on (n,) arrays at this size); the position error is the arithmetic of
+    :func:`mission.formation.slot_error` (its one-aircraft form).
+    """
+    nan = math.nan
+    lx, ly, lh, lchi = leader.x_m, leader.y_m, leader.h_m, leader.chi_rad
+    c, sn = math.cos(lchi), math.sin(lchi)  # for the rates below
+    v_l = max(leader.speed_m_s, 50.0)
+    chi_dot = turn_rate_rad_s(leader)
+    # the leader's bank beyond its turn's coordinated bank: its trim, which the slots share
+    mu_trim = leader.mu_rad - coordinated_bank_rad(leader.speed_m_s, chi_dot)
+    alpha_1g = alpha_1g_rad if alpha_1g_rad is not None else nan
+    e_rows, r_rows, ff_rows = [], [], []
+    for f, sx, sy, sh in zip(fs, dx, dy, dh):
+        if f is None:
+            e_rows.append((0.0,) * N_ERRORS)
+            r_rows.append((nan,) * N_ERRORS)
+            ff_rows.append((nan, nan, nan))
+            continue
+        rx, ry, rh = relative_in_track_frame_1(lx, ly, lh, lchi, f.x_m, f.y_m, f.h_m)
+        ex, ey, ez = sx - rx, sy - ry, sh - rh
+        # the slot's velocity in the turning track frame: its speed, track and bank
+        u, w = v_l - chi_dot * sy, chi_dot * sx
+        k_speed = math.hypot(u, w) / v_l
+        v_slot = k_speed * leader.speed_m_s
+        mu_slot = mu_trim + coordinated_bank_rad(v_slot, chi_dot)
+        e_chi = wrap_pi(lchi + math.atan2(w, u) - f.chi_rad)
+        e_rows.append((ex, ey, ez, v_slot - f.speed_m_s,
+                       leader.gamma_rad - f.gamma_rad, e_chi, mu_slot - f.mu_rad))
+        dvn, dve = f.vn_m_s - leader.vn_m_s, f.ve_m_s - leader.ve_m_s
+        qx, qy = sx - ex, sy - ey  # (rx, ry) again, as the slot minus the error
+        r_rows.append((-(c * dvn + sn * dve + chi_dot * qy),
+                       -(-sn * dvn + c * dve - chi_dot * qx),
+                       -(leader.vd_m_s - f.vd_m_s), nan, nan, nan, nan))
+        # 1-g alpha scales with 1 / dynamic pressure (same air) and with the load factor
+        v_f = max(f.speed_m_s, 50.0)
+        ff_rows.append((alpha_1g * (v_l / v_f) ** 2 / max(math.cos(f.mu_rad), 0.5),
+                        thrust_trim, mu_slot))
+    return np.array(e_rows), np.array(r_rows), np.array(ff_rows)
