@@ -71,3 +71,46 @@ def test_udp_socket_rejects_a_bad_connection_string():
     for bad in ("tcp:127.0.0.1:5760", "udpout:127.0.0.1", "udpout:host:70000"):
         with pytest.raises(EndpointError, match="expected udpin:HOST:PORT"):
             UdpSocket(bad)
+
+
+def test_forwarder_mirrors_vehicle_traffic_and_routes_commands_by_target():
+    from gcs.cli import Forwarder
+    vehicles = {s: socket.socket(socket.AF_INET, socket.SOCK_DGRAM) for s in (2, 3)}
+    qgc = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+    for sock in (*vehicles.values(), qgc):
+        sock.bind(("127.0.0.1", 0))
+        sock.settimeout(5.0)
+    links = {s: Link.udp(s, f"udpout:127.0.0.1:{v.getsockname()[1]}") for s, v in vehicles.items()}
+    for link in links.values():
+        link.start()
+    fwd = Forwarder(f"udpout:127.0.0.1:{qgc.getsockname()[1]}", links)
+    try:
+        hb = mavlink2.MAVLink_heartbeat_message(1, 3, 0, 15, 4, 3)
+        hb.pack(VEHICLE)  # framed as vehicle 2 sent it: the tap hands received frames over
+        fwd.outgoing(hb)
+        data, fwd_addr = qgc.recvfrom(65535)
+        assert data == bytes(hb.get_msgbuf())
+        qgc_mav = mavlink2.MAVLink(None, 255, 190)
+        cmd = mavlink2.MAVLink_command_long_message(3, 1, 520, 0, 0, 0, 0, 0, 0, 0, 0)
+        qgc.sendto(bytes(cmd.pack(qgc_mav)), fwd_addr)
+        for _ in range(50):  # bounded: at most 50 x 0.1 s
+            select.select([fwd.socket.fileno()], [], [], 0.1)
+            fwd.pump()
+            vehicles[3].settimeout(0.05)
+            try:
+                got, _ = vehicles[3].recvfrom(65535)
+                break
+            except socket.timeout:
+                continue
+        else:
+            raise AssertionError("the command never reached vehicle 3")
+        assert got == bytes(cmd.get_msgbuf())  # passed on unchanged
+        vehicles[2].settimeout(0.2)
+        with pytest.raises(socket.timeout):  # addressed to 3 only
+            vehicles[2].recvfrom(65535)
+    finally:
+        fwd.close()
+        for link in links.values():
+            link.close()
+        for sock in (*vehicles.values(), qgc):
+            sock.close()
