@@ -42,6 +42,7 @@ def test_each_datagram_is_parsed_alone_and_bad_bytes_are_counted():
     assert link.health.last_heartbeat_s == 1.0
 
 
+@pytest.mark.udp
 def test_udp_socket_round_trip_on_loopback():
     vehicle = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
     vehicle.bind(("127.0.0.1", 0))
@@ -73,6 +74,7 @@ def test_udp_socket_rejects_a_bad_connection_string():
             UdpSocket(bad)
 
 
+@pytest.mark.udp
 def test_forwarder_mirrors_vehicle_traffic_and_routes_commands_by_target():
     from gcs.cli import Forwarder
     vehicles = {s: socket.socket(socket.AF_INET, socket.SOCK_DGRAM) for s in (2, 3)}
