@@ -4,7 +4,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 
-.PHONY: install test demo clean
+.PHONY: install test test-fast demo clean
 
 $(STAMP): pyproject.toml
 	$(PY) -m venv $(VENV)
@@ -20,6 +20,10 @@ install: $(STAMP)
 
 test: $(STAMP)
 	$(BIN)/python -m pytest -q
+
+# the inner loop: everything but the long flights and the third-party clients (CI runs `test`)
+test-fast: $(STAMP)
+	$(BIN)/python -m pytest -q -m "not slow and not clients"
 
 demo: $(STAMP)
 	$(BIN)/formation run config/missions/paper_wedge.yaml

@@ -14,6 +14,8 @@ import pytest
 from tools.campaign import run_campaign
 from tools.campaign_results import read_rows
 
+pytestmark = pytest.mark.slow  # flights of over ~10 s: left out by `make test-fast`
+
 ROOT = Path(__file__).resolve().parent.parent
 DASK = Path(sys.executable).with_name("dask")
 

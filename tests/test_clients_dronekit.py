@@ -24,7 +24,7 @@ from mission.protocol import MissionClient
 from tests.client_helpers import Observer, plane_mode_number
 from tests.udp_helpers import ROOT, connect, formation_cmd, free_udp_port, vehicle_process
 
-pytestmark = [pytest.mark.clients, pytest.mark.udp, pytest.mark.timeout(120)]
+pytestmark = [pytest.mark.slow, pytest.mark.clients, pytest.mark.udp, pytest.mark.timeout(120)]
 
 NAV_WAYPOINT = 16
 FRAME_GLOBAL_RELATIVE_ALT = 3

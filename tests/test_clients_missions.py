@@ -36,7 +36,7 @@ from tests.client_helpers import (MAVPROXY, MavproxySession, Observer, SniffProx
                                   plane_mode_number)
 from tests.udp_helpers import ROOT, vehicle_process
 
-pytestmark = [pytest.mark.clients, pytest.mark.udp, pytest.mark.timeout(240)]
+pytestmark = [pytest.mark.slow, pytest.mark.clients, pytest.mark.udp, pytest.mark.timeout(240)]
 
 NAV_WAYPOINT = 16
 FRAME_GLOBAL = 0

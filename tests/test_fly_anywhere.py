@@ -12,6 +12,8 @@ import yaml
 
 from tools.sim_cli import simulate
 
+pytestmark = pytest.mark.slow  # flights of over ~10 s: left out by `make test-fast`
+
 # heading 060 at 7000 m / 240 m/s; 60 degrees right onto 120 after 12 km, for 25 km
 C0, C1 = math.radians(60.0), math.radians(120.0)
 CORNER = (12000.0 * math.cos(C0), 12000.0 * math.sin(C0))

@@ -19,7 +19,7 @@ import pytest
 from tests.udp_helpers import connect, vehicle_process, wait_for
 from tools.fuzz import Fuzzer, run_fuzz
 
-pytestmark = [pytest.mark.udp]
+pytestmark = [pytest.mark.slow, pytest.mark.udp]
 
 
 def rss_kb(pid: int) -> int:

@@ -17,7 +17,7 @@ import pytest
 
 from tests.udp_helpers import ROOT, formation_cmd
 
-pytestmark = pytest.mark.udp
+pytestmark = [pytest.mark.slow, pytest.mark.udp]
 ENV = {**os.environ, "PYTHONPATH": str(ROOT)}
 SPEEDUP = 2.0
 STOP_WALL_S = 3.0  # how long the processes are stopped (the stall itself: a wall time)

@@ -129,6 +129,7 @@ def read_json_line(proc: subprocess.Popen, timeout_s: float = 5.0) -> dict:
 
 
 @pytest.mark.udp
+@pytest.mark.slow
 def test_linkem_delay_loss_and_control_measured_from_outside():
     lport, vport, cport = free_udp_port(), free_udp_port(), free_udp_port()
     vehicle = EchoVehicle(vport)

@@ -14,6 +14,8 @@ from tools.sim import build_world
 from mission.modes import Mode
 from vehicle_sim.config import load_settings
 
+pytestmark = pytest.mark.slow  # flights of over ~10 s: left out by `make test-fast`
+
 PAPER = "config/missions/paper_wedge.yaml"
 
 

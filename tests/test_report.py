@@ -131,6 +131,7 @@ def test_cli_registers_report_and_compare():
     assert args.func.__module__ == "tools.compare" and args.seed == 2 and args.duration == 40
 
 
+@pytest.mark.slow
 def test_compare_quick_trio(tmp_path):
     path = compare("config/missions/quick_trio.yaml", tmp_path, duration_s=40.0,
                    show_progress=False)

@@ -11,7 +11,7 @@ import pytest
 
 from tests.udp_helpers import ROOT, connect, formation_cmd, free_udp_port, wait_for
 
-pytestmark = pytest.mark.udp
+pytestmark = [pytest.mark.slow, pytest.mark.udp]
 ENV = {**os.environ, "PYTHONPATH": str(ROOT)}
 
 

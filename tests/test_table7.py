@@ -9,6 +9,8 @@ import pytest
 
 from tools.sim_cli import simulate
 
+pytestmark = pytest.mark.slow  # flights of over ~10 s: left out by `make test-fast`
+
 PAPER = "config/missions/paper_wedge.yaml"
 METRICS = ("rise_time_s", "settling_time_s", "overshoot_pct", "steady_state_error_m")
 
