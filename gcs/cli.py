@@ -12,9 +12,9 @@ from pathlib import Path
 import numpy as np
 
 from mission.atomicio import write_json_atomic
+from mission.configio import ConfigError, positive_seconds
 from mission.endpoints import BASE_PORT, EndpointError, UdpEndpoint, vehicle_target
 from mission.framing import Framing
-from mission.configio import ConfigError, positive_seconds
 from mission.protocol import MissionProtocolError
 from mission.scenario import load_scenario
 from mission.signing import SigningKeyError, add_signing_args, key_from_args

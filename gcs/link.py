@@ -180,17 +180,7 @@ class UdpSocket:
         self.send_errors = 0
 
     def start(self) -> None:
-        ep = self.endpoint
-        sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
-        sock.setsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF, 1 << 20)
-        if ep.mode == "in":
-            sock.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
-            sock.bind(ep.address)
-        else:
-            sock.bind(("0.0.0.0", 0))
-            self.peer = (socket.gethostbyname(ep.host), ep.port)
-        sock.setblocking(False)
-        self.sock = sock
+        self.sock, self.peer = self.endpoint.open_socket()
 
     def close(self) -> None:
         if self.sock is not None:
@@ -211,7 +201,7 @@ class UdpSocket:
     def receive(self, limit: int) -> list[bytes]:
         """Up to ``limit`` datagrams waiting; the rest stays in the (bounded) socket buffer."""
         out = []
-        while len(out) < limit:
+        for _ in range(limit):
             try:
                 data, addr = self.sock.recvfrom(65535)
             except BlockingIOError:

@@ -83,8 +83,16 @@ class GroundStation:
         self._fid: int | None = None  # the formation the followers were last guided to
         self.links_policy = LinkSupervisor(cfg, links, leader_sysid, self.follower_ids,
                                            self._event, self._engaged.discard)
-        self.status = self.links_policy.status
-        self.failsafes = self.links_policy.failsafes
+
+    @property
+    def status(self) -> dict:
+        """Each vehicle's :class:`gcs.link_policy.VehicleStatus`, by sysid."""
+        return self.links_policy.status
+
+    @property
+    def failsafes(self) -> list[dict]:
+        """Vehicle failsafes seen (mode changes the station did not ask for)."""
+        return self.links_policy.failsafes
 
     @property
     def holding(self) -> bool:

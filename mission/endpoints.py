@@ -8,6 +8,7 @@ same port.
 
 from __future__ import annotations
 
+import socket
 from dataclasses import dataclass
 from typing import Literal
 
@@ -43,6 +44,22 @@ class UdpEndpoint:
     @property
     def address(self) -> tuple[str, int]:
         return self.host, self.port
+
+    def open_socket(self, rcvbuf_bytes: int = 1 << 20) -> tuple[socket.socket, tuple | None]:
+        """A non-blocking UDP socket for this endpoint and the fixed peer it sends to: "in"
+        binds ``host:port`` (peer None: whoever sends), "out" binds an ephemeral port and
+        sends to ``host:port``."""
+        sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+        sock.setsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF, rcvbuf_bytes)
+        peer = None
+        if self.mode == "in":
+            sock.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
+            sock.bind(self.address)
+        else:
+            sock.bind(("0.0.0.0", 0))
+            peer = (socket.gethostbyname(self.host), self.port)
+        sock.setblocking(False)
+        return sock, peer
 
 
 def vehicle_listen(sysid: int, base_port: int = BASE_PORT) -> str:

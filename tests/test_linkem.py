@@ -97,7 +97,7 @@ class Client:
         """n one-way datagrams, paced in small batches (n = 10,000 takes ~5 s)."""
         t_next = time.perf_counter()
         for i in range(n):
-            if i % per_batch == 0:
+            if i % per_batch == 0:  # the proxy under test runs on wall time: pace on it too
                 time.sleep(max(0.0, t_next - time.perf_counter()))
                 t_next += batch_s
             self.sock.sendto(PING.pack(b"L", i, 0.0), self.to)

@@ -87,15 +87,7 @@ class UdpTransport:
         self._stamped = False
 
     def start(self) -> None:
-        sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
-        sock.setsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF, 1 << 20)
-        if self.link.mode == "in":
-            sock.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
-            sock.bind((self.link.host, self.link.port))
-        else:
-            sock.bind(("0.0.0.0", 0))
-            self.fixed_peer = (socket.gethostbyname(self.link.host), self.link.port)
-        sock.setblocking(False)
+        sock, self.fixed_peer = self.link.open_socket()
         if SO_TIMESTAMPNS is not None:
             try:
                 sock.setsockopt(socket.SOL_SOCKET, SO_TIMESTAMPNS, 1)
