@@ -5,8 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from tools.against import follower_agreement, sign_changes_per_min
-from tools.report_data import RunData
+from tools.report.against import follower_agreement, sign_changes_per_min
+from tools.report.data import RunData
 
 
 def _run(t, e_x, cmd_mu, formation, metrics=None) -> RunData:

@@ -6,7 +6,7 @@ import json
 import subprocess
 import sys
 
-from tools.apf_compare import PAPER_TABLE8, PAPER_TABLE9, compare
+from tools.dev.apf_compare import PAPER_TABLE8, PAPER_TABLE9, compare
 
 
 def _run(tmp_path, name, sep, obs, viol=()):

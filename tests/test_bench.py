@@ -1,6 +1,6 @@
 """`formation bench` runs end to end on small sizes (its figures are timed: not checked here)."""
 
-from tools import bench
+from tools.bench import suite as bench
 
 
 def test_vehicle_bench_splits_the_step():

@@ -6,11 +6,11 @@ from pathlib import Path
 import pytest
 
 from mission.configio import ConfigError
-from tools.campaign import run_campaign
-from tools.campaign_report import write_campaign_report
-from tools.campaign_results import read_rows
-from tools.campaign_spec import expand, load_campaign
-from tools.campaign_worker import execute_run, per_run_scenario
+from tools.campaign.engine import run_campaign
+from tools.campaign.report import write_campaign_report
+from tools.campaign.results import read_rows
+from tools.campaign.spec import expand, load_campaign
+from tools.campaign.worker import execute_run, per_run_scenario
 
 ROOT = Path(__file__).resolve().parent.parent
 

@@ -11,8 +11,8 @@ from pathlib import Path
 
 import pytest
 
-from tools.campaign import run_campaign
-from tools.campaign_results import read_rows
+from tools.campaign.engine import run_campaign
+from tools.campaign.results import read_rows
 
 pytestmark = pytest.mark.slow  # flights of over ~10 s: left out by `make test-fast`
 

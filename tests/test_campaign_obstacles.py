@@ -1,4 +1,4 @@
-"""Obstacles on a campaign run's path (tools/campaign_obstacles.py) and the obstacles campaign
+"""Obstacles on a campaign run's path (tools/campaign/obstacles.py) and the obstacles campaign
 file: placement geometry, formation start, validation, expansion, report section."""
 
 from __future__ import annotations
@@ -11,10 +11,10 @@ import pytest
 from gcs.config import load_gcs_config
 from mission.configio import ConfigError, from_mapping
 from mission.scenario import load_scenario, scenario_from_mapping
-from tools.campaign_obstacle_report import obstacle_section
-from tools.campaign_obstacles import place_obstacles
-from tools.campaign_spec import RunParams, expand, load_campaign
-from tools.campaign_worker import per_run_scenario
+from tools.campaign.obstacle_report import obstacle_section
+from tools.campaign.obstacles import place_obstacles
+from tools.campaign.spec import RunParams, expand, load_campaign
+from tools.campaign.worker import per_run_scenario
 
 BASE = "config/missions/obstacle_field.yaml"
 

@@ -58,7 +58,7 @@ def fly(ctrl, steps, t_s=150.0):
 
 # Test-local gains for the point-mass plant above (first-principles values of the formation change's
 # physical budget, which suit this plant's 15 m/s^2 idle deceleration). The production gains in
-# config/controllers/ are tuned on the JSBSim f15 (tools/tune.py) and are judged there, not
+# config/controllers/ are tuned on the JSBSim f15 (tools/tuning/tune.py) and are judged there, not
 # on this toy plant; the step test checks the MECHANICS (convergence, limits, anti-windup).
 _TOY_CH = {
     "x": dict(kp=0.005, ki=0.0002, out_min=-5.0, out_max=5.0, i_limit=0.3,

@@ -17,7 +17,7 @@ import pytest
 
 from gcs.link import MAX_QUEUE
 from tests.test_fuzz_live import rss_kb
-from tools.fuzz import Fuzzer
+from tools.dev.fuzz import Fuzzer
 
 FLOOD_PER_S = 100_000
 DURATION_S = 5.0
@@ -28,7 +28,7 @@ def test_gcs_keeps_50_hz_and_bounded_memory_under_flood():
     import os
 
     from gcs.controllers import make_controller
-    from tools.sim import build_world
+    from tools.runtime.world import build_world
 
     w = build_world("config/missions/quick_trio.yaml", 0, lambda n: make_controller("affc", n))
     for _ in range(120):

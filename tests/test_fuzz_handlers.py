@@ -244,7 +244,7 @@ def test_command_long_unset_nans_accepted():
 @pytest.fixture(scope="module")
 def world():
     from gcs.controllers import make_controller
-    from tools.sim import build_world
+    from tools.runtime.world import build_world
 
     w = build_world("config/missions/quick_trio.yaml", 0, lambda n: make_controller("affc", n))
     for _ in range(240):

@@ -1,6 +1,6 @@
 """A live vehicle process under fuzzing and flooding (docs/security.md).
 
-- 100,000 random and mutated datagrams (tools/fuzz.py): no crash, no mode or attitude change,
+- 100,000 random and mutated datagrams (tools/dev/fuzz.py): no crash, no mode or attitude change,
   and the vehicle's framing counters equal what a local parser counts for the same datagrams;
 - a flood of about 100,000 datagrams per second for 5 s: the vehicle's RSS stays bounded (every
   queue has a limit; the kernel socket buffer drops what the vehicle cannot read), and it
@@ -17,7 +17,7 @@ import time
 import pytest
 
 from tests.udp_helpers import connect, vehicle_process, wait_for
-from tools.fuzz import Fuzzer, run_fuzz
+from tools.dev.fuzz import Fuzzer, run_fuzz
 
 pytestmark = [pytest.mark.slow, pytest.mark.udp]
 

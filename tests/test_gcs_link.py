@@ -12,7 +12,7 @@ from pymavlink.dialects.v20 import ardupilotmega as mavlink2  # noqa: E402
 
 from gcs.link import Link, MemoryPipe, UdpSocket  # noqa: E402
 from mission.endpoints import EndpointError  # noqa: E402
-from tools.sim import build_world  # noqa: E402
+from tools.runtime.world import build_world  # noqa: E402
 
 VEHICLE = mavlink2.MAVLink(None, 2, 1)
 

@@ -3,7 +3,7 @@
 import numpy as np
 
 from gcs.controllers import make_controller
-from tools.sim import build_world
+from tools.runtime.world import build_world
 from mission.modes import Mode
 
 QUICK = "config/missions/quick_trio.yaml"

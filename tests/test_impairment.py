@@ -1,4 +1,4 @@
-"""The link-impairment model (tools/impairment.py) on an injected clock, against analytic values."""
+"""The link-impairment model (tools/runtime/impairment.py) on an injected clock, against analytic values."""
 
 from __future__ import annotations
 
@@ -10,7 +10,7 @@ import pytest
 from numpy.testing import assert_allclose
 
 from mission.configio import ConfigError, config_path
-from tools.impairment import (DirectionProfile, GilbertElliott, Impairment, LinkImpairment,
+from tools.runtime.impairment import (DirectionProfile, GilbertElliott, Impairment, LinkImpairment,
                               LinkProfile, SettingError, load_link_profiles, parse_burst,
                               parse_duration_s, parse_fraction, parse_outage, parse_rate_bps,
                               parse_setting)

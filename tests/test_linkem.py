@@ -21,8 +21,8 @@ import numpy as np
 import pytest
 
 from tests.udp_helpers import ROOT, formation_cmd, free_udp_port
-from tools.impairment import LinkImpairment, LinkProfile, SettingError
-from tools.linkem import LinkEmulator, parse_udp
+from tools.runtime.impairment import LinkImpairment, LinkProfile, SettingError
+from tools.links.linkem import LinkEmulator, parse_udp
 
 PING = struct.Struct(">cId")  # kind, seq, client send time
 

@@ -8,9 +8,9 @@ import pytest
 import yaml
 
 from gcs.controllers import make_controller
-from tools.impairment import DirectionProfile, LinkProfile, LinkProfiles
-from tools.linktest import Combined, Matrix, run_matrix
-from tools.sim import build_world
+from tools.runtime.impairment import DirectionProfile, LinkProfile, LinkProfiles
+from tools.links.linktest import Combined, Matrix, run_matrix
+from tools.runtime.world import build_world
 from mission.modes import Mode
 from vehicle_sim.config import load_settings
 
@@ -91,7 +91,7 @@ def test_all_links_cut_30s_in_the_wedge_hold_separate_and_rejoin():
 
 
 def test_a_case_that_cannot_be_flown_is_a_row(tmp_path, monkeypatch):
-    import tools.linktest as lt
+    import tools.links.linktest as lt
 
     def boom(*a, **k):
         raise RuntimeError("mission never got through")

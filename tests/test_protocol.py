@@ -17,9 +17,9 @@ from gcs import controllers as C
 from gcs.recorder import truth_series
 from mission.configio import ConfigError
 from mission.scenario import resolve_scenario_path
-from tools import compare_family as CF
-from tools import tune as T
-from tools.protocol import (ProtocolError, check_disjoint, load_family, load_training_set)
+from tools.report import family as CF
+from tools.tuning import tune as T
+from tools.tuning.protocol import (ProtocolError, check_disjoint, load_family, load_training_set)
 
 
 def test_shipped_training_set_and_family_are_disjoint():

@@ -15,8 +15,8 @@ import yaml
 from gcs.metrics import compute_metrics
 from mission.scenario import load_scenario
 from tools.cli import build_parser
-from tools.compare import compare
-from tools.report import write_report
+from tools.report.compare import compare
+from tools.report.run_report import write_report
 
 SCENARIO = {
     "name": "synthetic_trio",
@@ -125,10 +125,10 @@ def test_report_requires_a_run_folder(tmp_path):
 def test_cli_registers_report_and_compare():
     parser = build_parser()
     args = parser.parse_args(["report", "runs/x", "--recompute"])
-    assert args.func.__module__ == "tools.report" and args.recompute
+    assert args.func.__module__ == "tools.report.run_report" and args.recompute
     args = parser.parse_args(["compare", "quick_trio", "--seed", "2", "--duration", "40",
                               "--apf", "off", "--out", "d"])
-    assert args.func.__module__ == "tools.compare" and args.seed == 2 and args.duration == 40
+    assert args.func.__module__ == "tools.report.compare" and args.seed == 2 and args.duration == 40
 
 
 @pytest.mark.slow

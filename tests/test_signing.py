@@ -441,7 +441,7 @@ def test_mavproxy_signing_setup_commands_the_vehicle(signing_vehicle):
 @pytest.mark.udp
 @pytest.mark.timeout(60)
 def test_fleet_hands_the_key_over_the_environment_not_argv():
-    from tools.fleet import Fleet
+    from tools.runtime.fleet import Fleet
 
     fleet = Fleet("config/missions/quick_trio.yaml", signing_key=KEY)
     try:

@@ -72,7 +72,7 @@ def test_an_impairment_that_does_nothing_flies_exactly_as_clean_links(tmp_path):
     with no delay and no loss (an outage after the end) gives the same flight bit for bit."""
     import numpy as np
 
-    from tools.impairment import DirectionProfile, LinkProfile, LinkProfiles
+    from tools.runtime.impairment import DirectionProfile, LinkProfile, LinkProfiles
 
     idle = DirectionProfile(outages_s=((1000.0, 1.0),))
     profiles = LinkProfiles(default=LinkProfile(up=idle, down=idle))
@@ -89,7 +89,7 @@ def test_a_formation_change_marks_the_slot_channels_that_stepped():
     """The station tells the controller which followers' x / y / z set-points a formation change
     moved (quick_trio: column -> vee at 30 s), once, so their integrators wait out the approach."""
     from gcs.controllers import make_controller
-    from tools.sim import build_world, fly
+    from tools.runtime.world import build_world, fly
 
     calls = []
 

@@ -16,21 +16,21 @@ from mission.configio import ConfigError
 # Subcommand modules, in the order `formation --help` lists them.
 SUBCOMMAND_MODULES = (
     "vehicle_sim.cli",
-    "tools.fleet",
+    "tools.runtime.fleet",
     "tools.mission_cli",
     "gcs.cli",
     "tools.sim_cli",
     "tools.run",
-    "tools.bench",
-    "tools.envelope",
-    "tools.linktest",
-    "tools.linkem",
-    "tools.report",
-    "tools.compare",
-    "tools.campaign",
-    "tools.campaign_report",
-    "tools.apf_compare",
-    "tools.tune",
+    "tools.bench.suite",
+    "tools.dev.envelope",
+    "tools.links.linktest",
+    "tools.links.linkem",
+    "tools.report.run_report",
+    "tools.report.compare",
+    "tools.campaign.engine",
+    "tools.campaign.report",
+    "tools.dev.apf_compare",
+    "tools.tuning.tune",
 )
 
 

@@ -45,9 +45,9 @@ from mission.scenario import load_scenario
 from mission.signing import SigningKeyError, add_signing_args, child_env, key_from_args
 from mission.stopsignal import StopSignal
 
-from .fleet import ROOT, Fleet, stop_process
-from .impairment import LinkProfile, load_link_profiles
-from .report import write_report
+from tools.runtime.fleet import ROOT, Fleet, stop_process
+from tools.runtime.impairment import LinkProfile, load_link_profiles
+from tools.report.run_report import write_report
 
 LINKEM_BASE_PORT = 15560  # linkem for sysid N listens on 15560 + N
 # wall seconds from the release to the instant the vehicles' clocks start: time for each

@@ -18,9 +18,9 @@ from gcs.tlog import TlogWriter
 from mission.atomicio import write_json_atomic
 from mission.scenario import load_scenario
 
-from .impairment import load_link_profiles
-from .report import write_report
-from .sim import build_world, fly
+from tools.runtime.impairment import load_link_profiles
+from tools.report.run_report import write_report
+from tools.runtime.world import build_world, fly
 
 TLOG_EPOCH_S = 1.7e9  # tlog timestamps in sim: a fixed epoch + simulation time (repeatable)
 
@@ -81,7 +81,7 @@ def simulate(scenario_path: str, controller: str | None = None, apf: str | None 
     estimate"). ``controller_path``: the controller's YAML file (default
     config/controllers/<controller>.yaml).
 
-    ``link_profile``: a :class:`tools.impairment.LinkProfiles`, a profile file or name under
+    ``link_profile``: a :class:`tools.runtime.impairment.LinkProfiles`, a profile file or name under
     config/links/, or None (the scenario's ``links``, else clean links). ``settings``: the
     vehicles' :class:`vehicle_sim.config.VehicleSettings` (e.g. NDI model mismatch); default
     the project's config/.

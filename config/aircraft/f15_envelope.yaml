@@ -1,4 +1,4 @@
-# The JSBSim f15's envelope, measured by `formation envelope` (tools/envelope.py):
+# The JSBSim f15's envelope, measured by `formation envelope` (tools/dev/envelope.py):
 # level 1-g trims with alpha <= 10.0 deg; accelerations from 8.0 s at full
 # afterburner / idle with the surfaces held, the last 3.0 s averaged. docs/turns.md, "Envelope".
 aircraft: f15

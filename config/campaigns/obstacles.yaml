@@ -3,7 +3,7 @@
 #   formation campaign config/campaigns/obstacles.yaml --workers 2             # predictive field
 #   formation campaign config/campaigns/obstacles.yaml --workers 2 --apf paper # same draws, Eq. 23 literally
 #   formation campaign-report runs/campaigns/obstacles
-# Placement: tools/campaign_obstacles.py. Schema: docs/campaigns.md.
+# Placement: tools/campaign/obstacles.py. Schema: docs/campaigns.md.
 name: obstacles
 description: static cylinders on a random follower's slot line, pairs with a gap narrower than the formation, movers crossing at 30-100 m/s from random bearings; 5 formations, 2 seeds x 7 draws
 scenario: obstacle_field

@@ -1,7 +1,7 @@
 # Link profile "clean": no impairment at all (the reference for every link test).
 #
 # A link profile file is read by `formation linkem --profile`, `formation run --link-profile` and
-# `formation sim --link-profile` (tools/impairment.py, load_link_profiles). Schema, every key
+# `formation sim --link-profile` (tools/runtime/impairment.py, load_link_profiles). Schema, every key
 # optional, unknown keys rejected:
 #   description: text
 #   default:              # the link of every aircraft not listed under `aircraft`

@@ -1,7 +1,7 @@
 # The random-obstacle campaign's base flight (config/campaigns/obstacles.yaml, docs/avoidance.md):
 # leader + 4 followers at 3000 m / 200 m/s flying north, no obstacles of its own. A campaign run
 # picks one formation (run parameter `formation`: the followers start in its slots and keep it)
-# and places obstacles on the formation's path (tools/campaign_obstacles.py).
+# and places obstacles on the formation's path (tools/campaign/obstacles.py).
 # Local frame: x north, y east, h up (m); slot offsets: dx forward, dy right, dh up (m).
 name: obstacle_field
 

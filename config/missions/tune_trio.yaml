@@ -1,4 +1,4 @@
-# Followers 2 and 4 (sysid 3, 5: the 500 m and 1000 m steps) only. Reduced paper scenario for controller tuning (tools/tune.py, docs/tuning.md): the paper's five
+# Followers 2 and 4 (sysid 3, 5: the 500 m and 1000 m steps) only. Reduced paper scenario for controller tuning (tools/tuning/tune.py, docs/tuning.md): the paper's five
 # aircraft, formations and t = 50 s column -> wedge change (config/missions/paper_wedge.yaml), but
 # no obstacles and a 150 s limit (the formation-change metrics are judged on [50, 150] s, before
 # the first obstacle). Local frame: x north, y east, h up (m); slot offsets dx fwd, dy right, dh up.
@@ -39,4 +39,4 @@ world:
   turbulence: none
   adsb_range_m: 20000
 
-guidance: {controller: affc, apf_mode: predictive}   # no obstacles here; tools.tune flies with --apf off
+guidance: {controller: affc, apf_mode: predictive}   # no obstacles here; tools.tuning.tune flies with --apf off

@@ -1,7 +1,7 @@
 # A vertical pass (docs/avoidance.md, "3-D"): the wedge at 3000 m / 200 m/s meets a cylinder on
 # Follower 4's slot line whose top is 60 m below the formation; the predictive field lifts
 # Follower 4's slot over it (ddh) instead of swerving. The same as the obstacles campaign's
-# slot_line case (tools/campaign_obstacles.py) with formation wedge, pick 0.99, 9 km ahead,
+# slot_line case (tools/campaign/obstacles.py) with formation wedge, pick 0.99, 9 km ahead,
 # offset 0, radius 200 m, top -60 m. `formation sim config/missions/vertical_pass.yaml
 # --duration 70`: report.md, fig07_trajectories_3d.png.
 name: vertical_pass

@@ -9,7 +9,7 @@ What it does (docs/tuning.md, "Protocol", has the method and the results):
   z, dkp_max of v and chi: the channels whose base gains pid searches) over pid.yaml; ``affc`` only its adaptive layer, Table 2's output range (factor_center,
   factor_spread of affc.yaml) over fc.yaml. The rule tables are the paper's and never change.
 - **Where.** Every candidate flies every run of the training set (config/training/, see
-  :mod:`tools.protocol`) in lockstep on the campaign engine (Dask; a LocalCluster of one
+  :mod:`tools.tuning.protocol`) in lockstep on the campaign engine (Dask; a LocalCluster of one
   process per core by default), with the truth of the JSBSim plants scored. A training set
   holding an evaluation scenario is refused before anything flies.
 - **The objective**, the same for every kind and with no term that refers to another
@@ -46,7 +46,7 @@ from gcs.controllers import CONTROLLER_DIR
 from mission.configio import config_path, read_yaml
 from mission.scenario import load_scenario
 
-from .protocol import (DEFAULT_FAMILY, DEFAULT_TRAINING, ProtocolError, TrainingSet, check_disjoint,
+from tools.tuning.protocol import (DEFAULT_FAMILY, DEFAULT_TRAINING, ProtocolError, TrainingSet, check_disjoint,
                        load_family, load_training_set, training_dict)
 
 KINDS = ("pid", "fc", "affc")
@@ -178,10 +178,10 @@ def score(rows: list[dict]) -> float:
 
 # -- evaluation on the campaign engine ---------------------------------------------------------
 def training_specs(training: TrainingSet, kind: str, cfgs: dict) -> list:
-    """One :class:`tools.campaign_spec.RunSpec` per training run, flying candidate ``cfgs``."""
+    """One :class:`tools.campaign.spec.RunSpec` per training run, flying candidate ``cfgs``."""
     import dataclasses
 
-    from .campaign_spec import RunSpec, project_fingerprint
+    from tools.campaign.spec import RunSpec, project_fingerprint
 
     files = controller_files(cfgs)
     fp = project_fingerprint()
@@ -203,7 +203,7 @@ class Evaluator:
         self.client, self.training, self.kind = client, training, kind
 
     def __call__(self, candidates: list[dict]) -> list[tuple[float, list[dict]]]:
-        from .campaign_worker import execute_run
+        from tools.campaign.worker import execute_run
 
         specs = [training_specs(self.training, self.kind, c) for c in candidates]
         futs = [[self.client.submit(execute_run, s, key=f"tune-{s.key}-{n}-{time.time_ns()}",
@@ -262,7 +262,7 @@ def coordinate_search(kind: str, cfgs: dict, evaluate: Callable, budget: int, st
 def commit() -> str:
     """The repository's commit (with ``+dirty`` if it has uncommitted changes), or unknown."""
     try:
-        root = Path(__file__).resolve().parent.parent
+        root = Path(__file__).resolve().parents[2]
         sha = subprocess.run(["git", "rev-parse", "HEAD"], cwd=root, capture_output=True,
                              text=True, check=True).stdout.strip()
         dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"],
@@ -276,7 +276,7 @@ def tune(kind: str, out_dir: Path, *, training_path=DEFAULT_TRAINING, family_pat
          budget: int = 40, step: float = 1.5, min_step: float = 1.05, workers: int | None = None,
          scheduler: str | None = None, log=print) -> dict:
     """Tune ``kind`` (see the module doc); writes the tuning folder, returns tune.json's dict."""
-    from .campaign import dask_client
+    from tools.campaign.engine import dask_client
 
     training = load_training_set(training_path)
     check_disjoint(training, load_family(family_path))

@@ -6,11 +6,11 @@ single-threaded worker process per core is started for the campaign; ``--schedul
 tcp://HOST:8786`` submits to a running cluster (`dask scheduler` / `dask worker`) instead.
 
 Rows are appended to ``OUT/rows.jsonl`` as runs finish and materialised as ``results.parquet``
-and ``results.csv`` (:mod:`tools.campaign_results`). A run that raises or times out is a row with
+and ``results.csv`` (:mod:`tools.campaign.results`). A run that raises or times out is a row with
 status ``failed`` / ``timeout``; a worker that dies has its runs rescheduled by the Dask scheduler
 on the remaining workers (up to ``distributed.scheduler.allowed-failures`` deaths per run, then a
 ``failed`` row naming KilledWorker). Resuming: a run whose key (inputs + project fingerprint, see
-:mod:`tools.campaign_spec`) already has a row in OUT is not flown again (``--retry-failed`` flies
+:mod:`tools.campaign.spec`) already has a row in OUT is not flown again (``--retry-failed`` flies
 the failed and timed-out ones again). Docs: docs/campaigns.md.
 """
 
@@ -27,9 +27,9 @@ from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from .campaign_results import ResultStore, read_rows
-from .campaign_spec import RunSpec, campaign_file, expand, load_campaign
-from .campaign_worker import execute_run
+from tools.campaign.results import ResultStore, read_rows
+from tools.campaign.spec import RunSpec, campaign_file, expand, load_campaign
+from tools.campaign.worker import execute_run
 
 log = logging.getLogger(__name__)
 MATERIALISE_EVERY_S = 5.0
@@ -145,7 +145,7 @@ def warm_up(scenario_data: dict, name: str) -> str:
 
     import yaml
 
-    from .sim_cli import simulate
+    from tools.sim_cli import simulate
 
     with tempfile.TemporaryDirectory(prefix="campaign-warm-") as tmp:
         p = Path(tmp) / f"{name}.yaml"

@@ -16,7 +16,7 @@ import time
 os.environ.setdefault("MAVLINK20", "1")
 from pymavlink import mavutil  # noqa: E402
 
-from .fleet import ROOT  # noqa: E402
+from tools.runtime.fleet import ROOT  # noqa: E402
 
 BASE = 15600
 

@@ -18,7 +18,7 @@ from matplotlib.ticker import MaxNLocator
 
 from mission.atomicio import atomic_open
 
-from .report_data import CONTROLLER_NAMES, PAPER_TABLE7, RunData
+from tools.report.data import CONTROLLER_NAMES, PAPER_TABLE7, RunData
 
 DPI = 110
 FOLLOWER_COLORS = ("tab:blue", "tab:orange", "tab:green", "tab:purple", "tab:brown", "tab:pink",

@@ -1,6 +1,6 @@
 """The obstacle section of `formation campaign-report`: runs with obstacles on the path.
 
-For a campaign whose runs place obstacles (:mod:`tools.campaign_obstacles`), per obstacle case
+For a campaign whose runs place obstacles (:mod:`tools.campaign.obstacles`), per obstacle case
 and formation: the share of runs without a safety violation, the distribution of the minimum
 distance to an obstacle's threat surface and of the largest slot error (``slot_error_max_m``:
 largest 3-D distance of a follower from its nominal slot after the first 30 s, avoidance
@@ -15,7 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .campaign_results import read_rows
+from tools.campaign.results import read_rows
 
 CASES = ("slot_line", "gap_pair", "crossing")
 MATCH_KEYS = ("formation", "obstacle_case", "seed", "obstacle_pick", "obstacle_ahead_m",
@@ -79,7 +79,7 @@ def obstacle_section(rows: list[dict], out_dir: Path, against: Path | None = Non
     matplotlib.use("Agg")
     from matplotlib.figure import Figure
 
-    from .plots import save_figure
+    from tools.report.plots import save_figure
 
     rows = [r for r in rows if (r.get("obstacle_case") or "none") != "none"]
     sets = [(rows, _mode(rows))]

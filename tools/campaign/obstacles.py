@@ -1,7 +1,7 @@
 """Obstacles placed on a campaign run's path, and the formation it flies (`formation campaign`).
 
 A campaign on ``config/missions/obstacle_field.yaml`` (``config/campaigns/obstacles.yaml``) draws
-these run parameters (:class:`tools.campaign_spec.RunParams`) per run; this module turns them into
+these run parameters (:class:`tools.campaign.spec.RunParams`) per run; this module turns them into
 the run's scenario (docs/avoidance.md, "Random obstacles"):
 
 ``formation``

@@ -99,7 +99,7 @@ def run(a) -> int:
         inside = [p["speed_m_s"] for p in row["points"] if p["trim_throttle"] is not None]
         print(f"{row['alt_m']:7.0f} m: trims {min(inside, default=np.nan):.0f}.."
               f"{max(inside, default=np.nan):.0f} m/s")
-    head = (f"# The JSBSim f15's envelope, measured by `formation envelope` (tools/envelope.py):\n"
+    head = (f"# The JSBSim f15's envelope, measured by `formation envelope` (tools/dev/envelope.py):\n"
             f"# level 1-g trims with alpha <= {a.alpha_max_deg} deg; accelerations from "
             f"{a.hold_s} s at full\n# afterburner / idle with the surfaces held, the last "
             f"{a.window_s} s averaged. docs/turns.md, \"Envelope\".\n")

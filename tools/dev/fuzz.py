@@ -1,6 +1,6 @@
 """Fuzz a live MAVLink endpoint with random and mutated datagrams (docs/security.md).
 
-    python -m tools.fuzz --target udpin:127.0.0.1:14561 --count 100000 --seed 1 \
+    python -m tools.dev.fuzz --target udpin:127.0.0.1:14561 --count 100000 --seed 1 \
         [--sysid 1] [--stats vehicle-stats.json] [--mode vehicle|gcs]
 
 ``--target`` names the datagram socket to send to (``udpin:``/``udpout:``/``udp:HOST:PORT``
@@ -411,7 +411,7 @@ def _alive(pid: int) -> bool:
 
 
 def main(argv=None) -> int:
-    p = argparse.ArgumentParser(prog="python -m tools.fuzz", description=__doc__.split("\n")[0])
+    p = argparse.ArgumentParser(prog="python -m tools.dev.fuzz", description=__doc__.split("\n")[0])
     p.add_argument("--target", required=True, help="udpin:HOST:PORT of the vehicle (or GCS)")
     p.add_argument("--count", type=int, default=100000)
     p.add_argument("--seed", type=int, default=0)
@@ -423,13 +423,13 @@ def main(argv=None) -> int:
     p.add_argument("--max-attitude-change-deg", type=float, default=3.0)
     args = p.parse_args(argv)
     if args.count < 1 or args.batch < 1:
-        print("tools.fuzz: --count and --batch must be positive", file=sys.stderr)
+        print("tools.dev.fuzz: --count and --batch must be positive", file=sys.stderr)
         return 2
     try:
         res = run_fuzz(args.target, args.count, args.seed, args.sysid, args.stats, args.batch,
                        args.mode, args.pid, args.max_attitude_change_deg)
     except ValueError as exc:
-        print(f"tools.fuzz: {exc}", file=sys.stderr)
+        print(f"tools.dev.fuzz: {exc}", file=sys.stderr)
         return 2
     for f in res.get("failures", []):
         print(f"FAIL: {f}", file=sys.stderr)

@@ -1,6 +1,6 @@
 """`formation compare --family FILE`: PID, FC and AFFC over a held-out family, with statistics.
 
-Every scenario of the family (:mod:`tools.protocol`) is one campaign (:mod:`tools.campaign`,
+Every scenario of the family (:mod:`tools.tuning.protocol`) is one campaign (:mod:`tools.campaign.engine`,
 Dask) of ``controller x seed`` runs, written to ``DIR/<scenario>/`` (resumable: a finished run
 is not flown again). Per seed every controller meets the same random wind, turbulence and
 initial dispersion, so the comparison is paired.
@@ -34,7 +34,7 @@ from mission.atomicio import write_text_atomic
 from mission.configio import to_mapping
 from mission.scenario import load_scenario, resolve_scenario_path
 
-from .protocol import Family, load_family
+from tools.tuning.protocol import Family, load_family
 
 CONTROLLERS = ("pid", "fc", "affc")
 PAIRS = (("fc", "pid"), ("affc", "fc"), ("affc", "pid"))
@@ -69,7 +69,7 @@ def fly_family(family_path, out_dir: Path, *, seeds: int | None = None, workers=
     """Fly (or resume) every scenario's campaign; scenario name -> its folder."""
     import dataclasses
 
-    from .campaign import run_campaign
+    from tools.campaign.engine import run_campaign
 
     family = load_family(family_path)
     if seeds:
@@ -229,7 +229,7 @@ def _p(p) -> str:
 
 
 def render(stats: list[dict], family_path, seeds: int) -> str:
-    from .report_data import PAPER_TABLE7, md_table
+    from tools.report.data import PAPER_TABLE7, md_table
 
     out = [f"# PID vs FC vs AFFC on the held-out family `{family_path}`",
            f"{seeds} seeds per scenario and controller; per seed the same wind, turbulence and "
@@ -312,7 +312,7 @@ def in_sample(tune_dirs: list[Path]) -> dict:
 
 
 def render_in_sample(ins: dict) -> str:
-    from .report_data import md_table
+    from tools.report.data import md_table
 
     ctrls = [c for c in CONTROLLERS if c in ins]
     rows = [["tuning folder"] + [f"`{ins[c]['folder']}`" for c in ctrls],
@@ -335,7 +335,7 @@ def figure(stats: list[dict], by_scenario_rows: dict[str, list[dict]], path: Pat
     """Box plots per scenario: formation-mean t_s (dx, dy) and the last-50 s slot error."""
     from matplotlib.figure import Figure
 
-    from . import plots
+    from tools.report import plots
 
     panels = (("dx", "settling_time_s", "t_s dx (s)"), ("dy", "settling_time_s", "t_s dy (s)"),
               (None, "slot", "slot error, last 50 s (m)"))
@@ -371,7 +371,7 @@ def compare_family(family_path, out_dir, *, seeds=None, workers=None, scheduler=
                    show_progress=True, log=print, tune_dirs=()) -> Path:
     """Fly the family (resuming) and write compare.md, stats.json and the figure; with
     ``tune_dirs`` (tuning folders) the in-sample figures beside them."""
-    from .campaign_results import read_rows
+    from tools.campaign.results import read_rows
 
     folders = fly_family(family_path, out_dir, seeds=seeds, workers=workers, scheduler=scheduler,
                          show_progress=show_progress, log=log)

@@ -1,4 +1,4 @@
-"""`formation linkem`: a UDP proxy that impairs a MAVLink link (tools/impairment.py's model).
+"""`formation linkem`: a UDP proxy that impairs a MAVLink link (tools/runtime/impairment.py's model).
 
     GCS / MAVProxy  --->  --listen udpin:H:P  [linkem]  socket  --->  --to udpout:H:P  vehicle
                     <---      (down impairment)                (up impairment)    <---
@@ -30,7 +30,7 @@ from typing import Any, TextIO
 from mission.configio import ConfigError
 from mission.endpoints import EndpointError, UdpEndpoint
 
-from .impairment import (SETTINGS, LinkImpairment, LinkProfile, SettingError, load_link_profiles,
+from tools.runtime.impairment import (SETTINGS, LinkImpairment, LinkProfile, SettingError, load_link_profiles,
                          parse_setting)
 
 MAX_DATAGRAM = 65535

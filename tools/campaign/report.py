@@ -1,10 +1,10 @@
 """`formation campaign-report DIR`: a campaign's results as markdown tables and PNG plots.
 
-Reads DIR/rows.jsonl (the journal, :mod:`tools.campaign_results`) and writes DIR/report.md with:
+Reads DIR/rows.jsonl (the journal, :mod:`tools.campaign.results`) and writes DIR/report.md with:
 the headline table (per controller, per latency x loss: success rate and Follower 2's e_ss),
 success rate against latency and loss, metric distributions per controller (box plots) and the
 sensitivity to turbulence and NDI model mismatch, and for runs with obstacles on the path their
-distances and slot errors (:mod:`tools.campaign_obstacle_report`). A run "succeeds" when it finished (status ok)
+distances and slot errors (:mod:`tools.campaign.obstacle_report`). A run "succeeds" when it finished (status ok)
 with no safety violation; failed / timed-out runs count as not successful and are listed.
 Follower 2 is the scenario's second follower by sysid (sysid 3 in paper_wedge and quick_trio).
 """
@@ -20,8 +20,8 @@ import numpy as np
 
 from mission.atomicio import write_text_atomic
 
-from .campaign_obstacle_report import has_obstacles, obstacle_section
-from .campaign_results import read_rows
+from tools.campaign.obstacle_report import has_obstacles, obstacle_section
+from tools.campaign.results import read_rows
 
 CONTROLLERS = ("pid", "fc", "affc")
 BOX_METRICS = (("f2_dx_ess", "F2 dx e_ss (m)"), ("f2_dy_ess", "F2 dy e_ss (m)"),
@@ -124,7 +124,7 @@ def _plots(rows, out: Path) -> list[str]:
     matplotlib.use("Agg")
     from matplotlib.figure import Figure
 
-    from .plots import save_figure
+    from tools.report.plots import save_figure
 
     made = []
     ctrls = _controllers(rows)
@@ -212,7 +212,7 @@ def _sensitivity_table(rows, key, bins) -> list[str]:
 
 def write_campaign_report(out_dir: Path, against: Path | None = None) -> Path:
     """Write out_dir/report.md and its PNGs; returns the markdown path. Runs with obstacles on
-    the path get :func:`tools.campaign_obstacle_report.obstacle_section` (``against``: a
+    the path get :func:`tools.campaign.obstacle_report.obstacle_section` (``against``: a
     second folder drawn beside)."""
     rows = _enrich(read_rows(out_dir))
     if not rows:

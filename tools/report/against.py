@@ -27,7 +27,7 @@ import numpy as np
 
 from mission.atomicio import write_text_atomic
 
-from .report_data import RunData, fmt, load_run, md_table
+from tools.report.data import RunData, fmt, load_run, md_table
 
 AXES = ("e_x", "e_y", "e_z")
 REL = ("r_x", "r_y", "r_z")

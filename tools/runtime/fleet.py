@@ -21,7 +21,7 @@ from mission.scenario import load_scenario
 from mission.signing import SigningKey, SigningKeyError, add_signing_args, child_env, key_from_args
 from mission.stopsignal import StopSignal
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[2]
 GRACE_S = 5.0
 PR_SET_PDEATHSIG = 1
 

@@ -17,9 +17,9 @@ from matplotlib.figure import Figure
 
 from mission.atomicio import write_text_atomic
 
-from . import plots
-from .report import safety_verdict, write_report
-from .report_data import (CONTROLLER_NAMES, METRICS, PAPER_TABLE7, RunData, fmt, load_run,
+from tools.report import plots
+from tools.report.run_report import safety_verdict, write_report
+from tools.report.data import (CONTROLLER_NAMES, METRICS, PAPER_TABLE7, RunData, fmt, load_run,
                           md_table)
 
 CONTROLLERS = ("pid", "fc", "affc")
@@ -63,8 +63,8 @@ def run(args) -> int:
     from mission.scenario import load_scenario
 
     if args.family:
-        from .compare_family import compare_family
-        from .protocol import load_family
+        from tools.report.family import compare_family
+        from tools.tuning.protocol import load_family
 
         fam = load_family(args.family)
         out = Path(args.out or f"runs/compare-{fam.name}-{time.strftime('%Y%m%d-%H%M%S')}")
@@ -91,7 +91,7 @@ def compare(scenario_path: str | Path, out_dir: str | Path, seed: int = 0,
     """Fly every controller, write the run folders, reports and compare.md; return its path."""
     from mission.scenario import load_scenario
 
-    from .sim_cli import simulate
+    from tools.sim_cli import simulate
 
     scenario = load_scenario(scenario_path)
     out_dir = Path(out_dir)

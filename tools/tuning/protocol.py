@@ -9,7 +9,7 @@ A **training set** (``config/training/*.yaml``, read by :func:`load_training_set
       - {scenario: trio_east_3800, seed: 101, wind_north_m_s: 3.0, turbulence: light}
 
 ``scenario`` is a bare name under ``config/training/scenarios/`` or a path; every other key is a
-:class:`tools.campaign_spec.RunParams` field (seed, wind, turbulence, initial dispersion...) but
+:class:`tools.campaign.spec.RunParams` field (seed, wind, turbulence, initial dispersion...) but
 ``controller``, which the tuning sets.
 
 The **held-out family** (``config/evaluation/*.yaml``, :func:`load_family`) is what
@@ -18,7 +18,7 @@ The **held-out family** (``config/evaluation/*.yaml``, :func:`load_family`) is w
     name: heldout
     seeds: 20                     # seeds 0 .. 19, the same draws for every controller
     scenarios: [paper_wedge, high_diamond, ...]     # names under config/missions/ or paths
-    random: {params: {...}}       # as a campaign file's ``random`` (tools.campaign_spec)
+    random: {params: {...}}       # as a campaign file's ``random`` (tools.campaign.spec)
 
 :func:`check_disjoint` refuses a training set that holds an evaluation scenario: the same name,
 or the same flight (aircraft, formations and their changes, route and obstacles equal: a copy
@@ -35,7 +35,7 @@ from typing import Any, Literal
 from mission.configio import CONFIG_DIR, ConfigError, from_mapping, read_yaml, rng, to_mapping
 from mission.scenario import Scenario, load_scenario, resolve_scenario_path
 
-from .campaign_spec import RandomParams, RunParams
+from tools.campaign.spec import RandomParams, RunParams
 
 TRAINING_DIR = CONFIG_DIR / "training"
 FAMILY_DIR = CONFIG_DIR / "evaluation"

@@ -206,7 +206,7 @@ def bench_sim(duration_s: float, runs: int = 2) -> dict:
     (vehicles: plant, NDI, telemetry, setpoint parsing; GCS: telemetry parsing, guidance,
     controllers, APF, setpoints), and the ceiling: the five JSBSim f15s alone, stepped in
     lockstep at 120 Hz with nothing else running."""
-    from tools.sim import fly
+    from tools.runtime.world import fly
     from tools.sim_cli import make_world
     from vehicle_sim.plant import F15Plant
 
@@ -263,7 +263,7 @@ def add_parser(sub) -> argparse.ArgumentParser:
 
 
 def run(args) -> int:
-    from . import bench_udp
+    from tools.bench import udp as bench_udp
 
     res: dict = {}
     res.update(bench_vehicle())

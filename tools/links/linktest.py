@@ -1,7 +1,7 @@
 """`formation linktest SCENARIO [--matrix FILE]`: fly a matrix of link impairments.
 
 Each case is one `formation sim` run (lockstep, seeded) with every link, or one aircraft's,
-impaired by the same model as `formation linkem` (tools/impairment.py).
+impaired by the same model as `formation linkem` (tools/runtime/impairment.py).
 With ``--udp`` each case is a `formation run` instead: real vehicle processes, one
 `formation linkem` proxy per impaired link (its clock on the vehicles' simulation time, so the
 outages fall at the same moments) and the GCS, over UDP. Per case:
@@ -29,7 +29,7 @@ from mission.atomicio import write_text_atomic
 from mission.configio import config_path, load_yaml, rng, to_mapping
 from mission.scenario import load_scenario
 
-from .impairment import DirectionProfile, LinkProfile, LinkProfiles, load_link_profiles
+from tools.runtime.impairment import DirectionProfile, LinkProfile, LinkProfiles, load_link_profiles
 
 REJOIN_M = 10.0
 TRACK_AFTER_CHANGE_S = 60.0
@@ -174,7 +174,7 @@ def write_profile(profiles: LinkProfiles, path: Path) -> Path:
 def fly_case_sim(scenario_path: str, case: Case, run_dir: Path, controller: str, seed: int,
                  duration_s: float | None) -> dict:
     """One case in `formation sim` (lockstep); returns metrics.json's dict."""
-    from .sim_cli import simulate
+    from tools.sim_cli import simulate
 
     write_profile(case.profiles, run_dir / "link_profile.yaml")
     return simulate(scenario_path, controller, None, seed, run_dir, duration_s,
@@ -299,7 +299,7 @@ def _write(out_dir: Path, scenario_path: str, controller: str, seed: int, rows: 
 def _plots(out_dir: Path, rows: list[dict]) -> None:
     from matplotlib.figure import Figure
 
-    from .plots import save_figure
+    from tools.report.plots import save_figure
 
     fig = Figure(figsize=(11, 4))
     for ax, kind, label in ((fig.add_subplot(1, 2, 1), "latency", "one-way latency (ms)"),
@@ -326,7 +326,7 @@ def _timelines(out_dir: Path, cases: list[Case], rows: list[dict]) -> None:
     the failsafe events and the rejoin marked."""
     from matplotlib.figure import Figure
 
-    from .plots import save_figure
+    from tools.report.plots import save_figure
 
     outages = [(k, c) for k, c in enumerate(cases, start=1)
                if c.outage is not None and not rows[k - 1].get("error")]

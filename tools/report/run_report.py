@@ -2,7 +2,7 @@
 
 Reads a run folder (docs/model.md, "metrics.json": series.npz), finds its scenario (``--scenario``,
 ``RUN_DIR/scenario.yaml``, or the scenario name under ``config/missions/``) and writes
-``RUN_DIR/report.md`` and the PNGs of :mod:`tools.plots` (the paper's Figures 7-14). Tables come
+``RUN_DIR/report.md`` and the PNGs of :mod:`tools.report.plots` (the paper's Figures 7-14). Tables come
 from metrics.json (computed by :mod:`gcs.metrics`); a dash marks a null metric. Every file is
 written atomically. ``formation sim``/``run`` call :func:`write_report` at the end of a run.
 """
@@ -15,8 +15,8 @@ from pathlib import Path
 
 from mission.atomicio import write_text_atomic
 
-from . import plots
-from .report_data import (CONTROLLER_NAMES, METRICS, PAPER_OBSTACLE, PAPER_SEPARATION,
+from tools.report import plots
+from tools.report.data import (CONTROLLER_NAMES, METRICS, PAPER_OBSTACLE, PAPER_SEPARATION,
                           PAPER_TABLE7, RECOMPUTED_KEYS, RunData, fmt, load_run, md_table)
 
 AXES = ("dx", "dy", "dh")
@@ -53,7 +53,7 @@ def run(args) -> int:
         return 2
     print(f"report: {path}")
     if args.against:
-        from .against import after_join_s, agreement, write_against
+        from tools.report.against import after_join_s, agreement, write_against
 
         try:
             path = write_against(args.run_dir, args.against, args.scenario)

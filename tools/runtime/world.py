@@ -24,7 +24,7 @@ from mission.encoding import encode_scenario
 from mission.items import MISSION_TYPE_FENCE, MISSION_TYPE_MISSION
 from mission.protocol import PATIENT_RETRIES, MissionClient
 from mission.scenario import Scenario, load_scenario
-from tools.impairment import LinkImpairment, LinkProfile, LinkProfiles
+from tools.runtime.impairment import LinkImpairment, LinkProfile, LinkProfiles
 from vehicle_sim.cli import spec_from_scenario
 from vehicle_sim.config import load_settings
 from vehicle_sim.vehicle import Vehicle
@@ -34,7 +34,7 @@ from vehicle_sim.vehicle import Vehicle
 class World:
     """Vehicles, links and the GCS of one lockstep run.
 
-    ``impairments`` (sysid -> :class:`tools.impairment.LinkImpairment`) sit on the links of
+    ``impairments`` (sysid -> :class:`tools.runtime.impairment.LinkImpairment`) sit on the links of
     the aircraft a link profile names: frames are submitted at simulation time and delivered
     when due, every step, in a fixed order (repeatable for a seed).
     """

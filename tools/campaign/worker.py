@@ -23,9 +23,9 @@ import yaml
 from mission.configio import ConfigError, to_mapping
 from mission.scenario import scenario_from_mapping
 
-from .campaign_obstacles import place_obstacles
-from .campaign_spec import RunSpec, project_fingerprint
-from .impairment import DirectionProfile, LinkProfile, LinkProfiles
+from tools.campaign.obstacles import place_obstacles
+from tools.campaign.spec import RunSpec, project_fingerprint
+from tools.runtime.impairment import DirectionProfile, LinkProfile, LinkProfiles
 
 
 
@@ -71,7 +71,7 @@ def link_profiles(spec: RunSpec):
     """The run's link model: a profile name/file, a built profile, or None (scenario's links)."""
     p = spec.params
     if p.link_profile is not None:
-        from .impairment import load_link_profiles
+        from tools.runtime.impairment import load_link_profiles
 
         return load_link_profiles(p.link_profile)
     if spec.burst is None and not (p.latency_s or p.loss_prob or p.jitter_s):
@@ -153,7 +153,7 @@ def _worker_name() -> str:
 
 def execute_run(spec: RunSpec) -> dict:
     """Fly one run and return its row (inputs + status + metrics); see the module docstring."""
-    from .sim_cli import simulate
+    from tools.sim_cli import simulate
 
     t0 = time.time()
     wall0 = time.perf_counter()

@@ -42,7 +42,7 @@ import numpy as np
 
 from mission.configio import CONFIG_DIR, ConfigError, from_mapping, read_yaml, rng, to_mapping
 from mission.scenario import resolve_scenario_path, scenario_from_mapping
-from tools.impairment import GilbertElliott
+from tools.runtime.impairment import GilbertElliott
 
 Turbulence = Literal["none", "light", "moderate", "severe"]
 ObstacleCase = Literal["none", "slot_line", "gap_pair", "crossing"]
@@ -58,7 +58,7 @@ class RunParams:
     Initial dispersion: every aircraft's start is shifted by normal draws with these standard
     deviations (seeded by ``seed``), keeping the scenario's minimum separation. Model mismatch:
     the onboard NDI model's control effectiveness and lift scales (config/ndi.yaml). Formation
-    and obstacles on the path: ``formation`` and ``obstacle_*`` (:mod:`tools.campaign_obstacles`).
+    and obstacles on the path: ``formation`` and ``obstacle_*`` (:mod:`tools.campaign.obstacles`).
     """
 
     controller: Literal["pid", "fc", "affc"] | None = None
