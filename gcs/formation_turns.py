@@ -17,7 +17,7 @@ i.e. ``V rho / R`` (``V (R + dy) / R`` for a slot abeam on the outside). Two lim
   is ``d(omega)/dt V cos^2(mu) / g``; alone, it is ``max_roll_rate_deg_s`` at wings level.)
 
 The envelope (``config/aircraft/f15_envelope.yaml``) is measured by ``formation envelope``
-(tools/envelope.py).
+(tools/dev/envelope.py).
 """
 
 from __future__ import annotations

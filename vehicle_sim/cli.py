@@ -65,7 +65,7 @@ def add_parser(sub) -> argparse.ArgumentParser:
     p.add_argument("--stats-file", metavar="FILE",
                    help="write the receive counters (dropped / rejected input by reason) and "
                         "the host stalls the clock slipped over to FILE as JSON every second and "
-                        "at exit (used by tools/fuzz.py and `formation run`)")
+                        "at exit (used by tools/dev/fuzz.py and `formation run`)")
     p.add_argument("--hold-clock", action="store_true",
                    help="hold the simulation clock at 0 (the aircraft frozen at its initial state) "
                         "until a line 'start [MONOTONIC_S]' on standard input: the clock starts at "
