@@ -11,7 +11,6 @@ from pathlib import Path
 
 import numpy as np
 
-from mission.atomicio import write_json_atomic
 from mission.configio import ConfigError, positive_seconds
 from mission.endpoints import BASE_PORT, EndpointError, UdpEndpoint, vehicle_target
 from mission.framing import Framing
@@ -24,7 +23,8 @@ from .config import load_gcs_config
 from .link import Link, UdpSocket
 from .mission_knowledge import knowledge_from_items
 from .recorder import Recorder
-from .runner import (GcsError, SimClock, download_mission, fly_realtime, metrics_record,
+from .runfolder import TLOG, ExitStatus, metrics_record, save_run
+from .runner import (GcsError, SimClock, download_mission, fly_realtime,
                      upload_scenario, wait_for_heartbeats)
 from .station import GroundStation
 from .tlog import TlogWriter
@@ -129,7 +129,7 @@ def run(args) -> int:
     out_dir = Path(args.log or f"runs/{scenario.name}-gcs-{time.strftime('%Y%m%d-%H%M%S')}")
     out_dir.mkdir(parents=True, exist_ok=True)
     stop = StopSignal.install()
-    tlog = TlogWriter(out_dir / "gcs.tlog")
+    tlog = TlogWriter(out_dir / TLOG)
     forwarder = None
     n_followers = len([a for a in scenario.aircraft if a.role == "follower"])
     controller = make_controller(controller_kind, n_followers)  # compiles the fuzzy tables
@@ -171,7 +171,7 @@ def run(args) -> int:
             tgt = scenario.route.target
             if st is not None and math.hypot(st.x_m - tgt.x_m, st.y_m - tgt.y_m) \
                     <= scenario.route.target_radius_m:
-                return "target_reached"
+                return ExitStatus.TARGET_REACHED
             return None
 
         shown = {"wall": 0.0}
@@ -195,10 +195,9 @@ def run(args) -> int:
             limit_s = min(limit_s, args.duration)
         result = fly_realtime(station, links, clock, leader, end_condition, limit_s,
                               stop, progress)
-        recorder.save(out_dir / "series.npz")
         record = metrics_record(scenario, controller_kind, "run", args.seed, result,
                                 recorder.arrays(), station)
-        write_json_atomic(out_dir / "metrics.json", record)
+        save_run(out_dir, record, recorder)
         stalls = result.extra["host_stalls"]
         print(f"gcs: {result.end_reason} at t={result.sim_time_s:.1f} s; "
               f"{len(station.failsafes)} vehicle failsafes seen; {stalls['count']} host stalls "

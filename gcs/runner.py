@@ -11,7 +11,7 @@ from __future__ import annotations
 import logging
 import select
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Callable
 
 from mission.encoding import encode_scenario
@@ -20,7 +20,7 @@ from mission.items import MISSION_TYPE_FENCE, MISSION_TYPE_MISSION
 from mission.protocol import PATIENT_RETRIES, MissionClient
 
 from .link import Link
-from .metrics import compute_metrics
+from .runfolder import ExitStatus, RunResult
 
 log = logging.getLogger("gcs")
 # back this many guidance periods later than expected: a host stall (0.5 s of simulation time
@@ -129,16 +129,8 @@ def download_mission(link: Link):
     return mission, fence
 
 
-@dataclass
-class RunResult:
-    end_reason: str
-    sim_time_s: float
-    wall_time_s: float
-    extra: dict = field(default_factory=dict)
-
-
 def fly_realtime(station, links: dict[int, Link], clock: SimClock, leader_sysid: int,
-                 end_condition: Callable[[], str | None], time_limit_s: float,
+                 end_condition: Callable[[], ExitStatus | None], time_limit_s: float,
                  should_stop: Callable[[], bool],
                  progress: Callable[[float], None] | None = None) -> RunResult:
     """Tick the station at its guidance rate (simulation time) until an end condition.
@@ -153,7 +145,7 @@ def fly_realtime(station, links: dict[int, Link], clock: SimClock, leader_sysid:
     leader_tracker = station.trackers[leader_sysid]
     stalls = StallDetector(stall_bound_s(STALL_TICKS * station.period_s, clock.speedup))
     next_progress = wall0
-    reason = "stopped"
+    reason = ExitStatus.STOPPED
     started = False
     while not should_stop():
         wall, cpu = time.monotonic(), time.process_time()
@@ -178,7 +170,7 @@ def fly_realtime(station, links: dict[int, Link], clock: SimClock, leader_sysid:
                 reason = r
                 break
             if now >= time_limit_s:
-                reason = "time_limit"
+                reason = ExitStatus.TIME_LIMIT
                 break
         if progress is not None and wall >= next_progress:
             next_progress = wall + 1.0
@@ -231,33 +223,3 @@ def resume_after_stall(station, clock: SimClock, leader_sysid: int, gap_s: float
         event["t_s"] = round(now, 3)
     station.heartbeat(now)  # with a TIMESYNC request on every link
     log.info("host stall of %.2f s: clock slipped, guidance resumes at t=%.2f s", gap_s, now)
-
-
-def _rounded(obj, digits: int = 4):
-    if isinstance(obj, float):
-        return round(obj, digits)
-    if isinstance(obj, dict):
-        return {k: _rounded(v, digits) for k, v in obj.items()}
-    if isinstance(obj, list):
-        return [_rounded(v, digits) for v in obj]
-    return obj
-
-
-def metrics_record(scenario, controller: str, mode: str, seed: int, result: RunResult,
-                   series: dict, station, failsafes: list[dict] | None = None) -> dict:
-    """metrics.json's content. ``failsafes``: the vehicles' own record where known (sim);
-    by default the failsafes the GCS saw (mode changes to CRUISE/RTL it did not command).
-    ``host_stalls``: the GCS's own (real time only; `formation run` adds the vehicles')."""
-    m = compute_metrics(series, scenario)
-    links = {}
-    for sysid, link in station.links.items():
-        h = link.health
-        links[str(sysid)] = {"sent": h.sent, "received": h.received,
-                             "loss_pct": round(h.loss_pct, 3), "rtt_ms_median": h.rtt_ms_median()}
-    failsafes = station.failsafes if failsafes is None else failsafes
-    return _rounded({"scenario": scenario.name, "controller": controller, "mode": mode,
-                     "seed": seed, "sim_time_s": result.sim_time_s,
-                     "wall_time_s": result.wall_time_s, "end_reason": result.end_reason, **m,
-                     "failsafe_events": failsafes, "links": links,
-                     **({"host_stalls": {"gcs": result.extra["host_stalls"]}}
-                        if "host_stalls" in result.extra else {})})

@@ -302,6 +302,10 @@ class Scenario:
         """The followers, in file order."""
         return tuple(ac for ac in self.aircraft if ac.role == "follower")
 
+    def measured_follower(self) -> int | None:
+        """The sysid of the follower the single-aircraft figures are about (:func:`measured_follower`)."""
+        return measured_follower(a.sysid for a in self.followers())
+
     def aircraft_by_sysid(self, sysid: int) -> AircraftSpec:
         """The aircraft with MAVLink system id ``sysid``; KeyError if there is none."""
         for ac in self.aircraft:
@@ -316,6 +320,14 @@ class Scenario:
             if ch.t_s <= t_s:
                 name = ch.formation
         return self.formations[name]
+
+
+def measured_follower(follower_sysids) -> int | None:
+    """The measured follower, "Follower 2" (docs/model.md, "Follower 2"): the second follower
+    by sysid (sysid 3 in the paper's scenario, the aircraft of its Table 7), the only one if
+    there is one; None without followers."""
+    ids = sorted(int(s) for s in follower_sysids)
+    return ids[1] if len(ids) > 1 else (ids[0] if ids else None)
 
 
 def resolve_scenario_path(path: str | Path) -> Path:

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 import yaml
 
-from tools.sim_cli import simulate
+from tools.runtime.lockstep import simulate
 
 pytestmark = pytest.mark.slow  # flights of over ~10 s: left out by `make test-fast`
 

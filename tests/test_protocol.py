@@ -237,7 +237,7 @@ def test_truth_series_measures_errors_from_the_true_positions():
 
 
 def test_lockstep_metrics_hold_the_truth_beside_the_estimate():
-    from tools.sim_cli import simulate
+    from tools.runtime.lockstep import simulate
 
     m = simulate(str(resolve_scenario_path("quick_trio")), duration_s=6.0)
     assert set(m["truth"]) >= {"formation_change", "slot_error", "min_separation_m",

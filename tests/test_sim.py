@@ -7,7 +7,7 @@ import pytest
 
 from mission.scenario import load_scenario
 from tools.cli import main
-from tools.sim_cli import simulate
+from tools.runtime.lockstep import simulate
 
 QUICK = "config/missions/quick_trio.yaml"
 

@@ -7,7 +7,7 @@ field starts avoiding obstacles 1 and 2 inside the paper's e_ss window (docs/tur
 
 import pytest
 
-from tools.sim_cli import simulate
+from tools.runtime.lockstep import simulate
 
 pytestmark = pytest.mark.slow  # flights of over ~10 s: left out by `make test-fast`
 

@@ -16,7 +16,7 @@ from mission.configio import ConfigError
 # Subcommand modules, in the order `formation --help` lists them.
 SUBCOMMAND_MODULES = (
     "vehicle_sim.cli",
-    "tools.runtime.fleet",
+    "tools.fleet_cli",
     "tools.mission_cli",
     "gcs.cli",
     "tools.sim_cli",

@@ -36,8 +36,8 @@ from pathlib import Path
 
 from gcs.cli import READY_PREFIX
 from gcs.link import LINK_ID_UPLOADER, Link
+from gcs.runfolder import METRICS_JSON, read_metrics, write_metrics
 from gcs.runner import GcsError, upload_scenario, wait_for_heartbeats
-from mission.atomicio import write_json_atomic
 from mission.configio import positive_seconds
 from mission.endpoints import BASE_PORT, vehicle_listen, vehicle_target
 from mission.protocol import MissionProtocolError
@@ -179,18 +179,17 @@ def run(args) -> int:
         for p in proxies:
             stop_process(p)
         fleet.stop()
-    if (out / "metrics.json").exists():
-        print("run: " + stalls_and_failsafes(add_vehicle_stalls(out / "metrics.json", fleet)),
-              flush=True)
+    if (out / METRICS_JSON).exists():
+        print("run: " + stalls_and_failsafes(add_vehicle_stalls(out, fleet)), flush=True)
         report = write_report(out, args.scenario)
         print(f"run: run folder {out}; report {report}", flush=True)
     return code
 
 
-def add_vehicle_stalls(metrics_path: Path, fleet: Fleet) -> dict:
+def add_vehicle_stalls(run_dir: Path, fleet: Fleet) -> dict:
     """Add each vehicle's host stalls (from its stats file) to metrics.json's ``host_stalls``;
     returns the record. A vehicle without a stats file (it died early) is left out."""
-    record = json.loads(metrics_path.read_text())
+    record = read_metrics(run_dir)
     vehicles = {}
     for m in fleet.members:
         path = fleet.stats_path(m.sysid)
@@ -205,7 +204,7 @@ def add_vehicle_stalls(metrics_path: Path, fleet: Fleet) -> dict:
                                   "alone_caught_up": stats.get("lone_stalls", 0),
                                   "alone_wall_s": round(stats.get("lone_stalled_wall_s", 0.0), 4)}
     record.setdefault("host_stalls", {})["vehicles"] = vehicles
-    write_json_atomic(metrics_path, record)
+    write_metrics(run_dir, record)
     return record
 
 

@@ -1,4 +1,5 @@
-"""`formation sim SCENARIO`: fly a scenario in lockstep (one process, virtual clock)."""
+"""`formation sim SCENARIO`: fly a scenario in lockstep (one process, virtual clock); the run
+itself is :func:`tools.runtime.lockstep.simulate`."""
 
 from __future__ import annotations
 
@@ -8,21 +9,9 @@ from pathlib import Path
 
 import numpy as np
 
-from gcs.avoidance import make_avoidance
-from gcs.config import load_gcs_config
-from gcs.controllers import make_controller
-from gcs.metrics import compute_metrics
-from gcs.recorder import Recorder, truth_series
-from gcs.runner import RunResult, _rounded, metrics_record
-from gcs.tlog import TlogWriter
-from mission.atomicio import write_json_atomic
 from mission.scenario import load_scenario
 
-from tools.runtime.impairment import load_link_profiles
-from tools.report.run_report import write_report
-from tools.runtime.world import build_world, fly
-
-TLOG_EPOCH_S = 1.7e9  # tlog timestamps in sim: a fixed epoch + simulation time (repeatable)
+from tools.runtime.lockstep import simulate
 
 
 def add_parser(sub) -> argparse.ArgumentParser:
@@ -50,85 +39,6 @@ def add_parser(sub) -> argparse.ArgumentParser:
     return p
 
 
-def make_world(scenario_path: str, controller: str | None = None, apf: str | None = None,
-               seed: int = 0, link_profile=None, settings=None, controller_path=None):
-    """The lockstep world of a scenario, its GCS flying ``controller`` with the ``apf`` mode
-    (defaults: the scenario's), and the recorder its GCS feeds (with the plants' truth);
-    arguments as :func:`simulate`."""
-    scenario = load_scenario(scenario_path)
-    kind = controller or scenario.guidance.controller
-    mode = apf or scenario.guidance.apf_mode
-    cfg = load_gcs_config()
-    recorder = Recorder(tuple(sorted(a.sysid for a in scenario.aircraft)), scenario.leader().sysid)
-    profiles = link_profile or scenario.links  # a LinkProfiles, a profile file/name, or None
-    if isinstance(profiles, (str, Path)):
-        profiles = load_link_profiles(profiles)
-    world = build_world(scenario_path, seed, lambda n: make_controller(kind, n, controller_path), cfg, recorder,
-                        None, profiles, settings)
-    world.station.avoidance = make_avoidance(mode, world.station.knowledge, cfg)
-    recorder.attach_truth(world.truth)
-    return world, recorder
-
-
-def simulate(scenario_path: str, controller: str | None = None, apf: str | None = None,
-             seed: int = 0, out_dir: Path | None = None, duration_s: float | None = None,
-             progress=None, report: bool = False, link_profile=None, settings=None,
-             controller_path: str | Path | None = None) -> dict:
-    """Fly one lockstep run; write the run folder if ``out_dir``; return metrics.json's dict.
-
-    metrics.json's metrics are the GCS's (from its estimate of every aircraft); its ``truth``
-    holds the same metrics from the JSBSim plants' true states (docs/tuning.md, "Truth and
-    estimate"). ``controller_path``: the controller's YAML file (default
-    config/controllers/<controller>.yaml).
-
-    ``link_profile``: a :class:`tools.runtime.impairment.LinkProfiles`, a profile file or name under
-    config/links/, or None (the scenario's ``links``, else clean links). ``settings``: the
-    vehicles' :class:`vehicle_sim.config.VehicleSettings` (e.g. NDI model mismatch); default
-    the project's config/.
-    """
-    wall0 = time.perf_counter()
-    world, recorder = make_world(scenario_path, controller, apf, seed, link_profile, settings,
-                                 controller_path)
-    scenario = world.scenario
-    kind = controller or scenario.guidance.controller
-    tlog = None
-    if out_dir is not None:
-        out_dir.mkdir(parents=True, exist_ok=True)
-        tlog = TlogWriter(out_dir / "gcs.tlog")
-        tlog.start()
-        world.station.tap = lambda msg, sysid, incoming: tlog.write(msg, TLOG_EPOCH_S + world.t_s)
-    try:
-        reason = fly(world, duration_s, progress)
-    finally:
-        if tlog is not None:
-            tlog.close()
-    result = RunResult(reason, world.t_s, time.perf_counter() - wall0)
-    failsafes = [{"sysid": sysid, "t_s": round(t, 3),
-                  "action": text.rsplit(" ", 1)[-1]}
-                 for sysid, v in world.vehicles.items() for t, text in v.events
-                 if text.startswith("Failsafe")]
-    series = recorder.arrays()
-    record = metrics_record(scenario, kind, "sim", seed, result, series, world.station,
-                            sorted(failsafes, key=lambda e: (e["t_s"], e["sysid"])))
-    record["truth"] = truth_metrics(series, scenario)
-    if out_dir is not None:
-        recorder.save(out_dir / "series.npz")
-        write_json_atomic(out_dir / "metrics.json", record)
-        if report:
-            write_report(out_dir, scenario_path)
-    return record
-
-
-def truth_metrics(series: dict, scenario) -> dict | None:
-    """The formation-change, slot, separation and obstacle metrics of the plants' truth."""
-    truth = truth_series(series)
-    if truth is None:
-        return None
-    m = compute_metrics(truth, scenario)
-    return _rounded({k: m[k] for k in ("formation_change", "slot_error", "min_separation_m",
-                                        "min_obstacle_distance_m", "safety_violations")})
-
-
 def run(args) -> int:
     scenario = load_scenario(args.scenario)
     kind = args.controller or scenario.guidance.controller
@@ -150,7 +60,7 @@ def run(args) -> int:
             worst = float(np.nanmax(np.abs(err))) if np.isfinite(err).any() else 0.0
             bar.update(task, completed=world.t_s, err=f"max offset error {worst:6.1f} m")
     try:
-        record = simulate(args.scenario, args.controller, args.apf, args.seed, out, args.duration,
+        record = simulate(scenario, args.controller, args.apf, args.seed, out, args.duration,
                           progress, report=not args.no_report, link_profile=args.link_profile)
     finally:
         if bar is not None:

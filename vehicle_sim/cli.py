@@ -21,16 +21,18 @@ from .udp import StartLine, UdpTransport, hold_clock, run_realtime
 from .vehicle import Traffic, Vehicle, VehicleSpec
 
 log = logging.getLogger("vehicle")
-def spec_from_scenario(path: str, sysid: int, seed: int) -> VehicleSpec:
-    """The VehicleSpec of aircraft ``sysid`` in scenario file ``path``."""
-    from mission.scenario import load_scenario
+def spec_from_scenario(scenario, sysid: int, seed: int) -> VehicleSpec:
+    """The VehicleSpec of aircraft ``sysid`` in ``scenario`` (a
+    :class:`~mission.scenario.Scenario`, or a scenario file)."""
+    from mission.scenario import Scenario, load_scenario
 
-    sc = load_scenario(path)
+    sc = scenario if isinstance(scenario, Scenario) else load_scenario(scenario)
     try:
         ac = sc.aircraft_by_sysid(sysid)
     except KeyError:
         ids = ", ".join(str(a.sysid) for a in sc.aircraft)
-        raise ConfigError(path, "aircraft", f"an aircraft with sysid {sysid} (have {ids})") from None
+        raise ConfigError(str(scenario) if not isinstance(scenario, Scenario) else sc.name,
+                          "aircraft", f"an aircraft with sysid {sysid} (have {ids})") from None
     i = ac.initial
     w = sc.world
     traffic = tuple(

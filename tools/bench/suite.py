@@ -207,7 +207,7 @@ def bench_sim(duration_s: float, runs: int = 2) -> dict:
     controllers, APF, setpoints), and the ceiling: the five JSBSim f15s alone, stepped in
     lockstep at 120 Hz with nothing else running."""
     from tools.runtime.world import fly
-    from tools.sim_cli import make_world
+    from tools.runtime.lockstep import make_world
     from vehicle_sim.plant import F15Plant
 
     best = None

@@ -1,6 +1,6 @@
 """`formation campaign CAMPAIGN.yaml`: many `formation sim` runs on dask.distributed.
 
-Each run is one :func:`tools.sim_cli.simulate` in a Dask worker *process* (JSBSim and the GIL:
+Each run is one :func:`tools.runtime.lockstep.simulate` in a Dask worker *process* (JSBSim and the GIL:
 threads would not run in parallel). By default a :class:`distributed.LocalCluster` with one
 single-threaded worker process per core is started for the campaign; ``--scheduler
 tcp://HOST:8786`` submits to a running cluster (`dask scheduler` / `dask worker`) instead.
@@ -30,6 +30,7 @@ from pathlib import Path
 from tools.campaign.results import ResultStore, read_rows
 from tools.campaign.spec import RunSpec, campaign_file, expand, load_campaign
 from tools.campaign.worker import execute_run
+from tools.runtime.executor import Backend, Executor
 
 log = logging.getLogger(__name__)
 MATERIALISE_EVERY_S = 5.0
@@ -141,16 +142,11 @@ def failed_row(spec: RunSpec, exc: BaseException) -> dict:
 
 def warm_up(scenario_data: dict, name: str) -> str:
     """Import the simulator and fly one second, so a worker's first timed run is not its first."""
-    import tempfile
+    from mission.scenario import scenario_from_mapping
 
-    import yaml
+    from tools.runtime.lockstep import simulate
 
-    from tools.sim_cli import simulate
-
-    with tempfile.TemporaryDirectory(prefix="campaign-warm-") as tmp:
-        p = Path(tmp) / f"{name}.yaml"
-        p.write_text(yaml.safe_dump(scenario_data, sort_keys=False))
-        simulate(str(p), duration_s=1.0)
+    simulate(scenario_from_mapping(scenario_data, name), duration_s=1.0)
     return "warm"
 
 
@@ -196,8 +192,6 @@ def run_campaign(campaign_path, out_dir: Path, *, scheduler: str | None = None,
 
 
 def _fly(client, name, todo, store, summary, one_worker_first, show_progress, on_row) -> None:
-    from distributed import as_completed
-
     bar = task = None
     if show_progress:
         from rich.progress import (BarColumn, MofNCompleteColumn, Progress, TextColumn,
@@ -211,49 +205,44 @@ def _fly(client, name, todo, store, summary, one_worker_first, show_progress, on
     last = time.monotonic()
     rows: list[dict] = []
 
-    def collect(futures, by_key):
+    def record(_k: int, row: dict) -> None:
         nonlocal last
-        for fut in as_completed(futures):
-            spec = by_key[fut.key]
-            try:
-                row = fut.result()
-            except Exception as exc:  # KilledWorker, CancelledError...: still a row
-                row = failed_row(spec, exc)
-            fut.release()
-            store.append(row)
-            rows.append(row)
-            summary.flown += 1
-            status = row.get("status")
-            if status == "ok":
-                summary.ok += 1
-            elif status == "timeout":
-                summary.timeout += 1
-            else:
-                summary.failed += 1
-            if bar is not None:
-                bar.update(task, advance=1, failed=summary.failed + summary.timeout)
-            if on_row is not None:
-                on_row(row)
-            if time.monotonic() - last > MATERIALISE_EVERY_S:
-                store.materialise()
-                last = time.monotonic()
+        store.append(row)
+        rows.append(row)
+        summary.flown += 1
+        status = row.get("status")
+        if status == "ok":
+            summary.ok += 1
+        elif status == "timeout":
+            summary.timeout += 1
+        else:
+            summary.failed += 1
+        if bar is not None:
+            bar.update(task, advance=1, failed=summary.failed + summary.timeout)
+        if on_row is not None:
+            on_row(row)
+        if time.monotonic() - last > MATERIALISE_EVERY_S:
+            store.materialise()
+            last = time.monotonic()
 
-    def submit(specs, **kw):
-        futs = [client.submit(execute_run, s, key=f"formation-run-{s.key}", pure=False, **kw)
-                for s in specs]
-        return futs, {f.key: s for f, s in zip(futs, specs)}
+    executor = Executor(Backend.DASK, client=client)
+
+    def fly(specs, **submit_options) -> None:
+        # a task that never returned (KilledWorker, CancelledError...) is still a row
+        executor.map(execute_run, specs, on_result=record, on_error=failed_row,
+                     key=lambda s: f"formation-run-{s.key}", **submit_options)
 
     try:
         if one_worker_first:
-            _scaling(client, todo, one_worker_first, summary, submit, collect, rows)
+            _scaling(client, todo, one_worker_first, summary, fly, rows)
         else:
-            collect(*submit(todo))
+            fly(todo)
     finally:
         if bar is not None:
             bar.stop()
 
 
-def _scaling(client, todo, n_first, summary, submit, collect, summary_rows) -> None:
+def _scaling(client, todo, n_first, summary, fly, summary_rows) -> None:
     """Phase 1: the first runs pinned to one worker; phase 2: the rest on every worker.
 
     Every worker flies a one-second warm-up first (imports, JSBSim load, fuzzy tables), so
@@ -270,7 +259,7 @@ def _scaling(client, todo, n_first, summary, submit, collect, summary_rows) -> N
         t = time.perf_counter()
         load0 = os.getloadavg()[0]
         n0 = len(summary_rows)
-        collect(*submit(specs, **kw))
+        fly(specs, **kw)
         dt = time.perf_counter() - t
         cpu = [r.get("cpu_time_s") for r in summary_rows[n0:] if r.get("cpu_time_s")]
         summary.phases.append({"load_avg_1min_start": load0,

@@ -6,7 +6,8 @@ success rate against latency and loss, metric distributions per controller (box 
 sensitivity to turbulence and NDI model mismatch, and for runs with obstacles on the path their
 distances and slot errors (:mod:`tools.campaign.obstacle_report`). A run "succeeds" when it finished (status ok)
 with no safety violation; failed / timed-out runs count as not successful and are listed.
-Follower 2 is the scenario's second follower by sysid (sysid 3 in paper_wedge and quick_trio).
+Follower 2 is each run's measured follower (``measured_follower`` in metrics.json: the second
+follower by sysid, sysid 3 in paper_wedge and quick_trio; docs/model.md, "Follower 2").
 """
 
 from __future__ import annotations
@@ -22,6 +23,7 @@ from mission.atomicio import write_text_atomic
 
 from tools.campaign.obstacle_report import has_obstacles, obstacle_section
 from tools.campaign.results import read_rows
+from tools.runtime.outcome import measured_follower_of
 
 CONTROLLERS = ("pid", "fc", "affc")
 BOX_METRICS = (("f2_dx_ess", "F2 dx e_ss (m)"), ("f2_dy_ess", "F2 dy e_ss (m)"),
@@ -51,15 +53,9 @@ def run(args) -> int:
     return 0
 
 
-def _f2_sysid(rows: list[dict]) -> str | None:
-    ids = sorted({k.split(".")[1] for r in rows for k in r if k.startswith("formation_change.")},
-                 key=int)
-    return ids[1] if len(ids) > 1 else (ids[0] if ids else None)
-
-
 def _enrich(rows: list[dict]) -> list[dict]:
-    f2 = _f2_sysid(rows)
     for r in rows:
+        f2 = measured_follower_of(r)
         r["success"] = r.get("status") == "ok" and bool(r.get("safe"))
         r["controller_name"] = r.get("controller") or r.get("controller_flown") or "?"
         for axis in ("dx", "dy"):

@@ -18,24 +18,27 @@ import traceback
 from pathlib import Path
 
 import numpy as np
-import yaml
 
 from mission.configio import ConfigError, to_mapping
-from mission.scenario import scenario_from_mapping
+from gcs.runfolder import ExitStatus
+from mission.scenario import Scenario, scenario_from_mapping
 
 from tools.campaign.obstacles import place_obstacles
 from tools.campaign.spec import RunSpec, project_fingerprint
 from tools.runtime.impairment import DirectionProfile, LinkProfile, LinkProfiles
+from tools.runtime.lockstep import simulate
+from tools.runtime.outcome import flatten_metrics
 
 
 
-class RunTimeout(Exception):
-    """The run exceeded its wall-clock budget."""
+def run_scenario(spec: RunSpec) -> Scenario:
+    """This run's scenario, validated: :func:`per_run_scenario`'s mapping."""
+    return scenario_from_mapping(per_run_scenario(spec), f"{spec.scenario_name} (run {spec.key})")
 
 
 def per_run_scenario(spec: RunSpec) -> dict:
     """The scenario mapping for this run: formation and obstacles, world overrides and dispersed
-    initial states."""
+    initial states (ConfigError if they do not make a valid scenario)."""
     p = spec.params
     base = place_obstacles(scenario_from_mapping(spec.scenario_data, spec.scenario_name), p)
     world = base.world
@@ -62,9 +65,7 @@ def per_run_scenario(spec: RunSpec) -> dict:
                 break
         else:
             raise ValueError("initial dispersion: no draw kept the minimum separation")
-    out = to_mapping(dataclasses.replace(base, world=world, aircraft=aircraft))
-    scenario_from_mapping(out, f"{spec.scenario_name} (run {spec.key})")  # still valid?
-    return out
+    return to_mapping(dataclasses.replace(base, world=world, aircraft=aircraft))
 
 
 def link_profiles(spec: RunSpec):
@@ -94,53 +95,6 @@ def vehicle_settings(effectiveness_scale: float, lift_scale: float):
     return dataclasses.replace(s, ndi=ndi)
 
 
-def flatten_metrics(m: dict) -> dict:
-    """metrics.json's dict as flat columns (dotted names; lists as counts plus JSON text)."""
-    row = {"sim_time_s": m.get("sim_time_s"), "sim_wall_time_s": m.get("wall_time_s"),
-           "end_reason": m.get("end_reason"), "controller_flown": m.get("controller")}
-    for sysid, axes in (m.get("formation_change") or {}).items():
-        for axis, vals in axes.items():
-            for name, v in vals.items():
-                row[f"formation_change.{sysid}.{axis}.{name}"] = v
-    seps = m.get("min_separation_m") or {}
-    for pair, v in seps.items():
-        row[f"min_separation_m.{pair}"] = v
-    row["min_separation_overall_m"] = min((v for v in seps.values() if v is not None),
-                                          default=None)
-    obs = m.get("min_obstacle_distance_m") or {}
-    flat_obs = []
-    for a, inner in obs.items():
-        for b, v in inner.items():
-            row[f"min_obstacle_distance_m.{a}.{b}"] = v
-            if v is not None:
-                flat_obs.append(v)
-    row["min_obstacle_distance_overall_m"] = min(flat_obs, default=None)
-    slot = m.get("slot_error") or {}
-    for sysid, st in slot.items():
-        for name, v in st.items():
-            row[f"slot_error.{sysid}.{name}"] = v
-    row["slot_error_max_overall_m"] = max((st.get("max_m") for st in slot.values()
-                                           if st.get("max_m") is not None), default=None)
-    for sysid, st in (m.get("links") or {}).items():
-        for name, v in st.items():
-            row[f"links.{sysid}.{name}"] = v
-    viol = m.get("safety_violations") or []
-    fs = m.get("failsafe_events") or []
-    row["n_safety_violations"] = len(viol)
-    row["safety_violations"] = json.dumps(viol)
-    row["n_failsafe_events"] = len(fs)
-    row["failsafe_events"] = json.dumps(fs)
-    row["safe"] = not viol
-    truth = m.get("truth")
-    if truth:  # the same metrics from the plants' true states (lockstep runs)
-        flat = flatten_metrics(truth)
-        for k in ("sim_time_s", "sim_wall_time_s", "end_reason", "controller_flown",
-                  "n_failsafe_events", "failsafe_events"):
-            flat.pop(k, None)
-        row.update({f"truth.{k}": v for k, v in flat.items()})
-    return row
-
-
 def _worker_name() -> str:
     try:
         from distributed import get_worker
@@ -151,10 +105,19 @@ def _worker_name() -> str:
         return f"{socket.gethostname()}:local"
 
 
+def write_controller_files(spec: RunSpec, folder: Path) -> Path | None:
+    """The run's own controller files (a `formation tune` candidate: YAML files that name each
+    other by relative path) written into ``folder``; the flown controller's file, or None
+    (config/controllers/)."""
+    if not spec.controller_files:
+        return None
+    for name, text in spec.controller_files:
+        (folder / name).write_text(text)
+    return folder / f"{spec.params.controller}.yaml"
+
+
 def execute_run(spec: RunSpec) -> dict:
     """Fly one run and return its row (inputs + status + metrics); see the module docstring."""
-    from tools.sim_cli import simulate
-
     t0 = time.time()
     wall0 = time.perf_counter()
     cpu0 = time.process_time()
@@ -166,29 +129,20 @@ def execute_run(spec: RunSpec) -> dict:
     if fp != spec.fingerprint:
         row["worker_fingerprint"] = json.dumps(fp, sort_keys=True)
 
-    def watchdog(world):
-        if time.perf_counter() - wall0 > spec.timeout_s:
-            raise RunTimeout(f"wall time over {spec.timeout_s:g} s at t={world.t_s:.1f} s")
-
     try:
         with tempfile.TemporaryDirectory(prefix="campaign-") as tmp:
-            scen = Path(tmp) / f"{spec.scenario_name}.yaml"
-            scen.write_text(yaml.safe_dump(per_run_scenario(spec), sort_keys=False))
-            ctrl_path = None
-            if spec.controller_files:
-                for name, text in spec.controller_files:
-                    (Path(tmp) / name).write_text(text)
-                ctrl_path = Path(tmp) / f"{spec.params.controller}.yaml"
-            metrics = simulate(str(scen), controller=spec.params.controller, apf=spec.apf,
-                               controller_path=ctrl_path,
+            metrics = simulate(run_scenario(spec), controller=spec.params.controller,
+                               apf=spec.apf, controller_path=write_controller_files(spec, Path(tmp)),
                                seed=spec.params.seed, duration_s=spec.duration_s,
-                               progress=watchdog, link_profile=link_profiles(spec),
+                               wall_budget_s=spec.timeout_s, link_profile=link_profiles(spec),
                                settings=vehicle_settings(spec.params.effectiveness_scale,
                                                          spec.params.lift_scale))
         row.update(flatten_metrics(metrics))
-        row["status"] = "ok"
-    except RunTimeout as exc:
-        row.update(status="timeout", error=str(exc))
+        if metrics["end_reason"] == ExitStatus.TIMEOUT:
+            row.update(status="timeout", error=f"wall time over {spec.timeout_s:g} s at "
+                                               f"t={metrics['sim_time_s']:.1f} s")
+        else:
+            row["status"] = "ok"
     except ConfigError as exc:
         row.update(status="failed", error=f"config error: {exc}")
     except Exception as exc:  # a run's failure is a row, never the end of the campaign

@@ -19,7 +19,6 @@ import json
 import subprocess
 import sys
 import time
-from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -30,6 +29,8 @@ from mission.configio import config_path, load_yaml, rng, to_mapping
 from mission.scenario import load_scenario
 
 from tools.runtime.impairment import DirectionProfile, LinkProfile, LinkProfiles, load_link_profiles
+from tools.runtime.executor import Backend, Executor
+from tools.runtime.outcome import flatten_metrics, measured_follower_of
 
 REJOIN_M = 10.0
 TRACK_AFTER_CHANGE_S = 60.0
@@ -107,7 +108,7 @@ def build_cases(matrix: Matrix, scenario) -> list[Case]:
         cases.append(Case(f"burst ({name})", "burst", prof,
                           value=prof.default.down.burst.mean_loss() if prof.default.down.burst else 0))
     leader = scenario.leader().sysid
-    f2 = 3 if any(a.sysid == 3 for a in scenario.followers()) else scenario.followers()[0].sysid
+    f2 = scenario.measured_follower()
     for who in matrix.outages.who:
         for phase in matrix.outages.phases:
             t0 = phase_time_s(scenario, phase)
@@ -128,7 +129,8 @@ def build_cases(matrix: Matrix, scenario) -> list[Case]:
 
 
 def case_metrics(record: dict, series: dict, scenario, case: Case) -> dict:
-    fc = record["formation_change"].get("3", {})
+    flat = flatten_metrics(record)
+    fc = record["formation_change"].get(measured_follower_of(record), {})
     t = series["t"]
     e = np.sqrt(series["e_x"] ** 2 + series["e_y"] ** 2 + series["e_z"] ** 2)
     t_c = scenario.formation_changes[0].t_s if scenario.formation_changes else 0.0
@@ -143,13 +145,12 @@ def case_metrics(record: dict, series: dict, scenario, case: Case) -> dict:
         "f2_dy_ess_m": fc.get("dy", {}).get("steady_state_error_m"),
         "rms_offset_error_m": float(np.sqrt(np.mean(finite ** 2))) if finite.size else None,
         "max_offset_error_m": float(finite.max()) if finite.size else None,
-        "min_separation_m": min(record["min_separation_m"].values(), default=None),
-        "min_obstacle_distance_m": min((d for per in record["min_obstacle_distance_m"].values()
-                                        for d in per.values()), default=None),
-        "safety_violations": len(record["safety_violations"]),
-        "failsafe_events": len(record["failsafe_events"]),
+        "min_separation_m": flat["min_separation_overall_m"],
+        "min_obstacle_distance_m": flat["min_obstacle_distance_overall_m"],
+        "safety_violations": flat["n_safety_violations"],
+        "failsafe_events": flat["n_failsafe_events"],
         "rejoin_s": None,
-        "end_reason": record["end_reason"],
+        "end_reason": flat["end_reason"],
     }
     if case.outage is not None:
         _, start, dur = case.outage
@@ -174,7 +175,7 @@ def write_profile(profiles: LinkProfiles, path: Path) -> Path:
 def fly_case_sim(scenario_path: str, case: Case, run_dir: Path, controller: str, seed: int,
                  duration_s: float | None) -> dict:
     """One case in `formation sim` (lockstep); returns metrics.json's dict."""
-    from tools.sim_cli import simulate
+    from tools.runtime.lockstep import simulate
 
     write_profile(case.profiles, run_dir / "link_profile.yaml")
     return simulate(scenario_path, controller, None, seed, run_dir, duration_s,
@@ -249,14 +250,9 @@ def run_matrix(scenario_path: str, matrix: Matrix, out_dir: Path, controller: st
             print(f"linktest [{n}/{len(cases)}] {cases[k].name}: {what} "
                   f"({time.monotonic() - t0:.0f} s)", flush=True)
 
-    if jobs > 1 and not udp:
-        with ProcessPoolExecutor(max_workers=jobs) as pool:
-            futures = {pool.submit(_fly_and_measure, w): k for k, w in enumerate(work)}
-            for fut in as_completed(futures):
-                done(futures[fut], fut.result())
-    else:
-        for k, w in enumerate(work):
-            done(k, _fly_and_measure(w))
+    parallel = jobs > 1 and not udp
+    Executor(Backend.PROCESSES if parallel else Backend.SERIAL, workers=jobs).map(
+        _fly_and_measure, work, on_result=done)
     _write(out_dir, scenario_path, controller, seed, rows, "udp" if udp else "sim")
     _timelines(out_dir, cases, rows)
     return rows

@@ -1,6 +1,6 @@
 """`formation compare SCENARIO`: fly PID, FC and AFFC and set Table 7 beside the paper's.
 
-Each controller is flown with :func:`tools.sim_cli.simulate` (lockstep, same seed), one after
+Each controller is flown with :func:`tools.runtime.lockstep.simulate` (lockstep, same seed), one after
 another, into ``DIR/<controller>/`` with its own report; then ``DIR/compare.md`` gets Table 7 for
 Follower 2 (ours for pid/fc/affc beside the paper's, the best of ours per metric marked), the
 other followers' values, safety per controller, and ``DIR/compare_follower2_response.png``
@@ -91,7 +91,8 @@ def compare(scenario_path: str | Path, out_dir: str | Path, seed: int = 0,
     """Fly every controller, write the run folders, reports and compare.md; return its path."""
     from mission.scenario import load_scenario
 
-    from tools.sim_cli import simulate
+    from tools.runtime.executor import Backend, Executor
+    from tools.runtime.lockstep import simulate
 
     scenario = load_scenario(scenario_path)
     out_dir = Path(out_dir)
@@ -108,26 +109,30 @@ def compare(scenario_path: str | Path, out_dir: str | Path, seed: int = 0,
                  for c in controllers}
         bar.start()
     runs: dict[str, RunData] = {}
-    try:
-        for c in controllers:
-            progress = None
-            if bar is not None:
-                task = tasks[c]
-                bar.start_task(task)
-                bar.update(task, note="flying")
 
-                def progress(world, task=task):
-                    bar.update(task, completed=world.t_s)
+    def fly(c: str) -> dict:
+        progress = None
+        if bar is not None:
+            task = tasks[c]
+            bar.start_task(task)
+            bar.update(task, note="flying")
 
-            record = simulate(str(scenario_path), c, apf, seed, out_dir / c, duration_s, progress)
-            if bar is not None:
-                bar.update(tasks[c], note="writing report")
-            write_report(out_dir / c, scenario)
-            runs[c] = load_run(out_dir / c, scenario)
-            if bar is not None:
-                bar.update(tasks[c], total=record["sim_time_s"], completed=record["sim_time_s"],
-                           note=f"{record['end_reason']}, {safety_verdict(record).split()[0]}")
-                bar.stop_task(tasks[c])
+            def progress(world, task=task):
+                bar.update(task, completed=world.t_s)
+
+        record = simulate(scenario, c, apf, seed, out_dir / c, duration_s, progress)
+        if bar is not None:
+            bar.update(tasks[c], note="writing report")
+        write_report(out_dir / c, scenario)
+        runs[c] = load_run(out_dir / c, scenario)
+        if bar is not None:
+            bar.update(tasks[c], total=record["sim_time_s"], completed=record["sim_time_s"],
+                       note=f"{record['end_reason']}, {safety_verdict(record).split()[0]}")
+            bar.stop_task(tasks[c])
+        return record
+
+    try:  # serially: the three flights share the progress display
+        Executor(Backend.SERIAL).map(fly, controllers)
     finally:
         if bar is not None:
             bar.stop()

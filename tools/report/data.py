@@ -18,7 +18,7 @@ import numpy as np
 
 from gcs.metrics import compute_metrics, cylinder_distance
 from mission.configio import ConfigError
-from mission.scenario import Scenario, load_scenario
+from mission.scenario import Scenario, load_scenario, measured_follower
 
 # Table 7 of the paper, Follower 2 (our sysid 3) after the t = 50 s column -> wedge change:
 # controller -> axis -> metric -> value (s, s, %, m).
@@ -38,7 +38,6 @@ PAPER_TABLE7: dict[str, dict[str, dict[str, float]]] = {
 }
 PAPER_SEPARATION = ("3-5", 165.0)  # Table 8's smallest pair: Follower 2 - Follower 4, m
 PAPER_OBSTACLE = ("1", "3", 71.0)  # Table 9's smallest: Leader (sysid 1) - obstacle 3, m
-PAPER_FOCUS_SYSID = 3  # the paper's "Follower 2"
 
 METRICS = (("rise_time_s", "t_r (s)"), ("settling_time_s", "t_s (s)"),
            ("overshoot_pct", "overshoot (%)"), ("steady_state_error_m", "e_ss (m)"))
@@ -117,11 +116,8 @@ class RunData:
         return f"#{sysid}" if short else f"sysid {sysid}"
 
     def focus(self) -> int | None:
-        """The follower Table 7 is about: sysid 3 if present, else the second follower."""
-        order = sorted(self.followers)
-        if PAPER_FOCUS_SYSID in order:
-            return PAPER_FOCUS_SYSID
-        return order[min(1, len(order) - 1)] if order else None
+        """The follower Table 7 is about (:func:`mission.scenario.measured_follower`)."""
+        return measured_follower(self.followers)
 
     def column(self, sysid: int) -> int:
         return self.sysids.index(int(sysid))

@@ -7,7 +7,8 @@ initial dispersion, so the comparison is paired.
 
 Per run and axis (dx, dy, dh) the value of a metric is the mean over the followers whose slot
 steps on that axis (the formation's response), from the JSBSim truth; the paper scenario also
-gets its Follower 2 (sysid 3, the paper's Table 7 aircraft) alone. A t_r or t_s not reached
+gets its measured follower, Follower 2 (sysid 3, the paper's Table 7 aircraft; docs/model.md,
+"Follower 2") alone. A t_r or t_s not reached
 inside the 100 s window counts as 100 s (the window: a rank test needs a value, and "not within
 the window" is worse than any value inside it); how many runs that was is reported. Also the
 slot error: mean over the followers of the mean 3-D slot error over the last 50 s, and the
@@ -34,6 +35,7 @@ from mission.atomicio import write_text_atomic
 from mission.configio import to_mapping
 from mission.scenario import load_scenario, resolve_scenario_path
 
+from tools.runtime.outcome import measured_follower_of
 from tools.tuning.protocol import Family, load_family
 
 CONTROLLERS = ("pid", "fc", "affc")
@@ -41,7 +43,6 @@ PAIRS = (("fc", "pid"), ("affc", "fc"), ("affc", "pid"))
 STEP_METRICS = (("rise_time_s", "t_r (s)"), ("settling_time_s", "t_s (s)"),
                 ("overshoot_pct", "overshoot (%)"), ("steady_state_error_m", "e_ss (m)"))
 WINDOW_S = 100.0           # a t_r / t_s not reached inside the window counts as this
-FOCUS = "3"                # the paper scenario's Follower 2 (Table 7)
 PAPER = "paper_wedge"
 BOOT_RESAMPLES = 2000
 
@@ -192,8 +193,9 @@ def scenario_stats(name: str, rows: list[dict]) -> dict:
         out["success"][c] = {"n": len(rs), "ok": sum(success(r) for r in rs)}
     groups = [(axis, metric, label, None) for axis in ("dx", "dy", "dh")
               for metric, label in STEP_METRICS]
-    if name == PAPER:
-        groups = [(axis, metric, label, FOCUS) for axis in ("dx", "dy")
+    focus = next((measured_follower_of(r) for r in rows if r.get("status") == "ok"), None)
+    if name == PAPER and focus is not None:  # its measured follower, Table 7's aircraft
+        groups = [(axis, metric, label, focus) for axis in ("dx", "dy")
                   for metric, label in STEP_METRICS] + groups
     for axis, metric, label, only in groups:
         per = {c: {s: run_value(r, axis, metric, only=only) for s, r in by[c].items()}

@@ -19,6 +19,7 @@ from typing import Callable
 from gcs.config import load_gcs_config
 from gcs.link import Link
 from gcs.mission_knowledge import knowledge_from_items
+from gcs.runfolder import ExitStatus
 from gcs.station import GroundStation
 from mission.encoding import encode_scenario
 from mission.items import MISSION_TYPE_FENCE, MISSION_TYPE_MISSION
@@ -121,18 +122,22 @@ def _carry(direction, frame: bytes, t_s: float, deliver: Callable[[bytes], None]
         deliver(f)
 
 
-def build_world(scenario_path: str | Path, seed: int = 0, controller_factory: Callable | None = None,
-                gcs_config=None, recorder=None, avoidance=None,
-                link_profiles: LinkProfiles | None = None, settings=None) -> World:
-    """``settings``: the vehicles' VehicleSettings (default: the project's config/)."""
-    scenario = load_scenario(scenario_path)
+def build_world(scenario: Scenario | str | Path, seed: int = 0,
+                controller_factory: Callable | None = None, gcs_config=None, recorder=None,
+                avoidance=None, link_profiles: LinkProfiles | None = None,
+                settings=None) -> World:
+    """The world of ``scenario`` (a :class:`~mission.scenario.Scenario`, or a file or name
+    under config/missions/, parsed once), its mission uploaded to the leader and downloaded
+    by the GCS. ``settings``: the vehicles' VehicleSettings (default: the project's config/)."""
+    if not isinstance(scenario, Scenario):
+        scenario = load_scenario(scenario)
     settings = settings or load_settings()
     vehicles: dict[int, Vehicle] = {}
     links: dict[int, Link] = {}
     impairments: dict[int, LinkImpairment] = {}
     holder: dict = {}
     for ac in scenario.aircraft:
-        spec = spec_from_scenario(str(scenario_path), ac.sysid, seed)
+        spec = spec_from_scenario(scenario, ac.sysid, seed)
         sysid = ac.sysid
         prof = link_profiles.for_sysid(sysid) if link_profiles is not None else None
         if prof is None or prof == LinkProfile():
@@ -175,16 +180,25 @@ def target_reached(world: World) -> bool:
 
 
 def fly(world: World, until_s: float | None = None,
-        progress: Callable[[World], None] | None = None) -> str:
-    """Step until the scenario's end condition; returns the end reason."""
+        progress: Callable[[World], None] | None = None, *, wall_budget_s: float | None = None,
+        wall_clock: Callable[[], float] = time.perf_counter) -> ExitStatus:
+    """Step until the scenario's end condition; returns how the flight ended.
+
+    ``progress(world)`` is called once per simulated second. ``wall_budget_s``: a batch run's
+    budget of wall time (``wall_clock`` seconds, checked once per simulated second): past it
+    the flight ends with :attr:`ExitStatus.TIMEOUT`.
+    """
     limit = until_s if until_s is not None else world.scenario.route.time_limit_s
     every = int(round(1.0 / world.vehicles[world.scenario.leader().sysid].plant.dt_s))
+    deadline = None if wall_budget_s is None else wall_clock() + wall_budget_s
     while True:
         world.step()
         if world.steps % every == 0:
             if progress is not None:
                 progress(world)
             if target_reached(world):
-                return "target_reached"
+                return ExitStatus.TARGET_REACHED
+            if deadline is not None and wall_clock() > deadline:
+                return ExitStatus.TIMEOUT
         if world.t_s >= limit:
-            return "time_limit"
+            return ExitStatus.TIME_LIMIT

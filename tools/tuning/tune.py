@@ -35,6 +35,7 @@ from __future__ import annotations
 import argparse
 import copy
 import hashlib
+import itertools
 import json
 import math
 import subprocess
@@ -204,14 +205,17 @@ class Evaluator:
 
     def __call__(self, candidates: list[dict]) -> list[tuple[float, list[dict]]]:
         from tools.campaign.worker import execute_run
+        from tools.runtime.executor import Backend, Executor
 
-        specs = [training_specs(self.training, self.kind, c) for c in candidates]
-        futs = [[self.client.submit(execute_run, s, key=f"tune-{s.key}-{n}-{time.time_ns()}",
-                                    pure=False) for s in group] for n, group in enumerate(specs)]
-        out = []
-        for group in futs:
-            rows = [f.result() for f in group]
-            out.append((score(rows), rows))
+        groups = [training_specs(self.training, self.kind, c) for c in candidates]
+        serial = itertools.count()  # two candidates may fly the same run: unique task keys
+        rows = Executor(Backend.DASK, client=self.client).map(
+            execute_run, [s for group in groups for s in group],
+            key=lambda s: f"tune-{s.key}-{next(serial)}-{time.time_ns()}")
+        out, k = [], 0
+        for group in groups:
+            flown, k = rows[k:k + len(group)], k + len(group)
+            out.append((score(flown), flown))
         return out
 
 
