@@ -21,3 +21,10 @@ def test_sim_bench_splits_a_simulated_second():
 def test_mavlink_bench_counts_both_codecs():
     r = bench.bench_mavlink()
     assert r["mavlink_msgs_per_s"] > 0 and r["mavlink_msgs_per_s_pymavlink"] > 0
+
+
+def test_sim_command_bench_times_the_whole_command():
+    r = bench.bench_sim_command(duration_s=2.0)
+    cs = r["sim_command_s"]
+    assert r["sim_command_realtime_factor"] > 0
+    assert cs["flight"] > 0 and abs(cs["flight"] + cs["startup_and_report"] - cs["total"]) < 0.02

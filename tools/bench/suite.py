@@ -8,6 +8,8 @@
 - sim_realtime_factor: `formation sim` of the paper scenario, simulated over wall seconds of
   its flight loop, with where each simulated second went (vehicles, GCS) and the ceiling
   (the five JSBSim f15s alone, in lockstep);
+- sim_command_realtime_factor: the whole `formation sim` command of the paper scenario (a new
+  process: start-up, flight, run folder, report and plots), measured in the same run;
 - mavlink_msgs_per_s: SET_ATTITUDE_TARGET + ATTITUDE packed and parsed per second on one core
   by the project's framing (pymavlink's own packer and parser alongside);
 - udp_realtime_max_aircraft: vehicle processes over UDP, ramped until one lags real time by
@@ -245,6 +247,32 @@ def bench_sim(duration_s: float, runs: int = 2) -> dict:
             "sim_jsbsim_alone_factor": round(1e3 / jsbsim_ms, 1)}
 
 
+def bench_sim_command(duration_s: float | None = None) -> dict:
+    """The whole `formation sim config/missions/paper_wedge.yaml --out DIR` command as a user
+    runs it (a new Python process: imports, JSBSim loading and trim, the flight, the run folder,
+    report.md and its plots), simulated seconds over its wall seconds; ``duration_s`` limits the
+    flight (the full scenario when None). ``where``: the command's wall time split into the
+    flight (metrics.json's ``wall_time_s``: the world built, the mission uploaded, the flight)
+    and the rest (the process's start-up, the metrics, the run folder, the report)."""
+    import subprocess
+    import sys
+    import tempfile
+    from pathlib import Path
+
+    from gcs.runfolder import read_metrics
+
+    with tempfile.TemporaryDirectory(prefix="bench-sim-") as tmp:
+        cmd = [sys.executable, "-m", "tools", "sim", "config/missions/paper_wedge.yaml", "--out",
+               tmp, "--quiet"] + ([] if duration_s is None else ["--duration", f"{duration_s:g}"])
+        t0 = time.perf_counter()
+        subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
+        wall = time.perf_counter() - t0
+        m = read_metrics(Path(tmp))
+    return {"sim_command_realtime_factor": round(m["sim_time_s"] / wall, 2),
+            "sim_command_s": {"total": round(wall, 2), "flight": round(m["wall_time_s"], 2),
+                              "startup_and_report": round(wall - m["wall_time_s"], 2)}}
+
+
 def bench_fuzzy() -> dict:
     from gcs.fuzzy import benchmark_fuzzy
 
@@ -271,6 +299,7 @@ def run(args) -> int:
     res.update(bench_gcs((1, 10, 100) if args.quick else (1, 10, 100, 1000)))
     res.update(bench_mavlink())
     res.update(bench_sim(30.0 if args.quick else 120.0))
+    res.update(bench_sim_command(30.0 if args.quick else None))
     res["vehicle_realtime"] = bench_udp.vehicle_cost(1.0, 5.0 if args.quick else 10.0)
     res["vehicle_speedup_20"] = bench_udp.vehicle_cost(20.0, 5.0 if args.quick else 10.0)
     res["udp_realtime_max_aircraft"] = None if args.quick else bench_udp.max_realtime_aircraft()
@@ -290,6 +319,11 @@ def run(args) -> int:
           f" per simulated second {ms['total']} ms = vehicles {ms['vehicles']} + GCS {ms['gcs']};"
           f" the five JSBSim f15s alone: {ms['jsbsim_alone']} ms"
           f" (x{res['sim_jsbsim_alone_factor']}); start-up {res['sim_startup_s']} s")
+    cs = res["sim_command_s"]
+    print(f"`formation sim` whole command: x{res['sim_command_realtime_factor']} real time"
+          f" (target >= 15): {cs['total']} s = flight {cs['flight']} s"
+          f" + start-up, run folder and report {cs['startup_and_report']} s"
+          + (" (--quick: a 30 s flight)" if args.quick else ""))
     vr, vs = res["vehicle_realtime"], res["vehicle_speedup_20"]
     print(f"one vehicle process at real time: {vr['cpu_pct_of_core']} % of a core (target <= 15);"
           f" at --speedup 20: x{vs['sim_per_wall']} sim/wall, {vs['cpu_pct_of_core']} % of a core")
