@@ -99,3 +99,41 @@ def test_packages_run_with_python_m(package):
     r = subprocess.run([sys.executable, "-m", package, "--help"], cwd=ROOT, capture_output=True,
                        text=True, timeout=120)
     assert r.returncode == 0 and "usage:" in r.stdout, r.stderr
+
+
+SUBPACKAGES = ("runtime", "campaign", "tuning", "report", "links", "bench", "dev", "compare")
+
+
+def _group(module: str) -> str:
+    parts = module.split(".")
+    if parts[0] != "tools":
+        return parts[0]
+    return f"tools.{parts[1]}" if len(parts) > 1 and parts[1] in SUBPACKAGES else "tools"
+
+
+def test_architecture_doc_draws_the_import_graph():
+    """docs/architecture.md's import-graph table is the source's graph between the packages and
+    the subpackages of tools/, and that graph has no cycle."""
+    graph: dict[str, set[str]] = {}
+    for a, deps in _module_graph().items():
+        graph.setdefault(_group(a), set()).update(_group(b) for b in deps if _group(b) != _group(a))
+    text = (ROOT / "docs" / "architecture.md").read_text()
+    table = text.split("<!-- import-graph -->")[1].split("<!-- /import-graph -->")[0]
+    drawn = {}
+    for line in table.strip().splitlines()[2:]:
+        src, dst = (c.strip() for c in line.strip("|").split("|"))
+        names = [n.strip("` ") for n in dst.split(",") if n.strip().startswith("`")]
+        drawn[src.split()[0].strip("`")] = set(names)
+    assert set(graph) <= set(drawn)
+    assert drawn == {k: graph.get(k, set()) for k in drawn}
+    seen = set()
+
+    def visit(v, path):
+        assert v not in path, " -> ".join(path + [v])
+        if v not in seen:
+            for w in sorted(graph.get(v, ())):
+                visit(w, path + [v])
+            seen.add(v)
+
+    for v in sorted(graph):
+        visit(v, [])

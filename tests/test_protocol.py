@@ -17,7 +17,7 @@ from gcs import controllers as C
 from gcs.recorder import truth_series
 from mission.configio import ConfigError
 from mission.scenario import resolve_scenario_path
-from tools.report import family as CF
+from tools.compare import family as CF
 from tools.tuning import tune as T
 from tools.tuning.protocol import (ProtocolError, check_disjoint, load_family, load_training_set)
 

@@ -15,7 +15,7 @@ import yaml
 from gcs.metrics import compute_metrics
 from mission.scenario import load_scenario
 from tools.cli import build_parser
-from tools.report.compare import compare
+from tools.compare.scenario import compare
 from tools.report.run_report import write_report
 
 SCENARIO = {
@@ -128,7 +128,7 @@ def test_cli_registers_report_and_compare():
     assert args.func.__module__ == "tools.report.run_report" and args.recompute
     args = parser.parse_args(["compare", "quick_trio", "--seed", "2", "--duration", "40",
                               "--apf", "off", "--out", "d"])
-    assert args.func.__module__ == "tools.report.compare" and args.seed == 2 and args.duration == 40
+    assert args.func.__module__ == "tools.compare.scenario" and args.seed == 2 and args.duration == 40
 
 
 @pytest.mark.slow

@@ -26,7 +26,7 @@ SUBCOMMAND_MODULES = (
     "tools.links.linktest",
     "tools.links.linkem",
     "tools.report.run_report",
-    "tools.report.compare",
+    "tools.compare.scenario",
     "tools.campaign.engine",
     "tools.campaign.report",
     "tools.dev.apf_compare",

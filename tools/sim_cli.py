@@ -11,6 +11,7 @@ import numpy as np
 
 from mission.scenario import load_scenario
 
+from tools.report.run_report import write_report
 from tools.runtime.lockstep import simulate
 
 
@@ -61,10 +62,12 @@ def run(args) -> int:
             bar.update(task, completed=world.t_s, err=f"max offset error {worst:6.1f} m")
     try:
         record = simulate(scenario, args.controller, args.apf, args.seed, out, args.duration,
-                          progress, report=not args.no_report, link_profile=args.link_profile)
+                          progress, link_profile=args.link_profile)
     finally:
         if bar is not None:
             bar.stop()
+    if not args.no_report:
+        write_report(out, scenario)
     rt = record["sim_time_s"] / max(record["wall_time_s"], 1e-9)
     print(f"{record['end_reason']} at t={record['sim_time_s']:.1f} s, {rt:.1f}x real time; "
           f"safety violations: {len(record['safety_violations'])}; run folder {out}")

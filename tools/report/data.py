@@ -1,7 +1,7 @@
 """A run folder (docs/model.md, "metrics.json") loaded for reporting: metrics, series, scenario, names.
 
 Shared by :mod:`tools.report.run_report` (``report.md``), :mod:`tools.report.plots` (the PNGs) and
-:mod:`tools.report.compare`. Everything degrades gracefully: a run folder whose scenario file cannot be
+:mod:`tools.compare.scenario`. Everything degrades gracefully: a run folder whose scenario file cannot be
 found is reported without obstacles and nominal slots; null metrics print as a dash.
 
 Also holds the paper's reference values (docs/model.md, Tables 7-9) that the report sets

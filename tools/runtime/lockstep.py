@@ -53,8 +53,8 @@ def make_world(scenario: Scenario | str | Path, controller: str | None = None, a
 
 def simulate(scenario: Scenario | str | Path, controller: str | None = None,
              apf: str | None = None, seed: int = 0, out_dir: Path | None = None,
-             duration_s: float | None = None, progress=None, report: bool = False,
-             link_profile=None, settings=None, controller_path: str | Path | None = None,
+             duration_s: float | None = None, progress=None, link_profile=None, settings=None,
+             controller_path: str | Path | None = None,
              wall_budget_s: float | None = None) -> dict:
     """Fly one lockstep run; write the run folder if ``out_dir``; return metrics.json's dict.
 
@@ -96,10 +96,6 @@ def simulate(scenario: Scenario | str | Path, controller: str | None = None,
     record["truth"] = truth_metrics(series, scenario)
     if out_dir is not None:
         save_run(out_dir, record, recorder)
-        if report:
-            from tools.report.run_report import write_report
-
-            write_report(out_dir, scenario)
     return record
 
 

@@ -63,7 +63,7 @@ def run(args) -> int:
     from mission.scenario import load_scenario
 
     if args.family:
-        from tools.report.family import compare_family
+        from tools.compare.family import compare_family
         from tools.tuning.protocol import load_family
 
         fam = load_family(args.family)
