@@ -96,6 +96,17 @@ def read_metrics(run_dir: Path) -> dict:
     return json.loads(path.read_text())
 
 
+def read_series(run_dir: Path) -> dict:
+    """series.npz of a run folder as {name: array}; {} if the folder has none."""
+    import numpy as np
+
+    path = Path(run_dir) / SERIES_NPZ
+    if not path.is_file():
+        return {}
+    with np.load(path, allow_pickle=False) as d:
+        return {k: d[k] for k in d.files}
+
+
 def save_run(run_dir: Path, record: dict, recorder) -> None:
     """series.npz from ``recorder``, then metrics.json (last: a folder with metrics.json is
     complete)."""

@@ -1,4 +1,5 @@
-"""`formation run SCENARIO`: the paper's experiment flown by real processes over real UDP.
+"""`formation run SCENARIO`: the paper's experiment flown by real processes over real UDP
+(:mod:`tools.runtime.launcher`), then its report.
 
 1. `formation fleet`-style: one `formation vehicle` process per aircraft (logs in the run
    folder), each with its simulation clock held at 0 (``--hold-clock``: the aircraft frozen at
@@ -25,35 +26,18 @@
 from __future__ import annotations
 
 import argparse
-import json
-import os
-import select
-import signal
-import subprocess
 import sys
 import time
 from pathlib import Path
 
-from gcs.cli import READY_PREFIX
-from gcs.link import LINK_ID_UPLOADER, Link
-from gcs.runfolder import METRICS_JSON, read_metrics, write_metrics
-from gcs.runner import GcsError, upload_scenario, wait_for_heartbeats
+from gcs.runfolder import METRICS_JSON
 from mission.configio import positive_seconds
-from mission.endpoints import BASE_PORT, vehicle_listen, vehicle_target
-from mission.protocol import MissionProtocolError
+from mission.endpoints import BASE_PORT
 from mission.scenario import load_scenario
-from mission.signing import SigningKeyError, add_signing_args, child_env, key_from_args
-from mission.stopsignal import StopSignal
+from mission.signing import SigningKeyError, add_signing_args, key_from_args
 
-from tools.runtime.fleet import ROOT, Fleet, stop_process
-from tools.runtime.impairment import LinkProfile, load_link_profiles
 from tools.report.run_report import write_report
-
-LINKEM_BASE_PORT = 15560  # linkem for sysid N listens on 15560 + N
-# wall seconds from the release to the instant the vehicles' clocks start: time for each
-# vehicle (polling its start line every vehicle_sim.udp.HOLD_POLL_S) to read it beforehand;
-# one that reads it late (descheduled) catches up to the common instant
-START_LEAD_S = 0.25
+from tools.runtime.launcher import LaunchOptions, launch
 
 
 def add_parser(sub) -> argparse.ArgumentParser:
@@ -87,21 +71,6 @@ def add_parser(sub) -> argparse.ArgumentParser:
     return p
 
 
-def gcs_command(args, scenario_path: str, out: Path, kind: str,
-                links: dict[int, str] | None = None) -> list[str]:
-    cmd = [sys.executable, "-m", "tools.cli", "gcs", "--scenario", scenario_path, "--controller",
-           kind, "--speedup", str(args.speedup), "--log", str(out), "--seed", str(args.seed)]
-    for sysid, conn in sorted((links or {}).items()):
-        cmd += ["--vehicle", f"{sysid}={conn}"]
-    if args.apf:
-        cmd += ["--apf", args.apf]
-    if getattr(args, "duration", None):
-        cmd += ["--duration", str(args.duration)]
-    if args.forward:
-        cmd += ["--forward", args.forward]
-    return cmd
-
-
 def run(args) -> int:
     if not 1024 <= args.base_port <= 65535 - 250:
         print(f"formation run: --base-port {args.base_port}: expected 1024..{65535 - 250}",
@@ -115,169 +84,10 @@ def run(args) -> int:
     scenario = load_scenario(args.scenario)
     kind = args.controller or scenario.guidance.controller
     out = Path(args.out or f"runs/{scenario.name}-{kind}-{time.strftime('%Y%m%d-%H%M%S')}")
-    out.mkdir(parents=True, exist_ok=True)
-    stop = StopSignal.install()
-    base = args.base_port
-    fleet = Fleet(args.scenario, args.speedup, args.seed, log_dir=out, signing_key=key,
-                  links={ac.sysid: vehicle_listen(ac.sysid, base) for ac in scenario.aircraft},
-                  hold_clock=True)
-    gcs = None
-    proxies: list[subprocess.Popen] = []
-    code = 0
-    epoch = None  # Unix time of simulation time 0, once the clocks are started
-    try:
-        fleet.start()
-        print(f"run: {len(fleet.members)} vehicles up, clocks held at t=0: "
-              + ", ".join(f"{m.sysid}@{m.link.split(':', 1)[1]}" for m in fleet.members), flush=True)
-        if args.link_profile:
-            epoch = release_clocks(fleet, "before the upload, for the link proxies")
-        leader = scenario.leader().sysid
-        link = Link.udp(leader, vehicle_target(leader, base), signing_key=key,
-                       link_id=LINK_ID_UPLOADER)
-        link.start()
-        try:
-            wait_for_heartbeats({leader: link}, 20.0)
-            upload_scenario(link, scenario)
-        finally:
-            link.close()
-        print(f"run: mission and fence uploaded to the leader (sysid {leader})", flush=True)
-        env = {**child_env(key),  # the key rides in the environment, never in argv (ps)
-               "PYTHONPATH": str(ROOT) + os.pathsep + os.environ.get("PYTHONPATH", "")}
-        proxies, gcs_links = start_linkems(args, scenario, env, out, epoch)
-        gcs_links = {ac.sysid: vehicle_target(ac.sysid, base) for ac in scenario.aircraft
-                     } | gcs_links
-        gcs = subprocess.Popen(gcs_command(args, args.scenario, out, kind, gcs_links), cwd=ROOT, env=env,
-                               stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
-                               bufsize=1, start_new_session=True)
-        os.set_blocking(gcs.stdout.fileno(), False)
-        reported_dead: set[int] = set()
-        while gcs.poll() is None:
-            if stop():
-                gcs.send_signal(signal.SIGTERM)
-                stop.clear()
-            for line in _lines(gcs):
-                print(line, flush=True)
-                if epoch is None and line.startswith(READY_PREFIX):
-                    epoch = release_clocks(fleet, "the GCS is ready")
-            for m in fleet.dead():
-                if m.sysid not in reported_dead:
-                    reported_dead.add(m.sysid)
-                    print(f"run: vehicle {m.sysid} exited (code {m.proc.returncode}); the GCS "
-                          "flies on without it", file=sys.stderr, flush=True)
-            select.select([gcs.stdout], [], [], 0.1)  # a line (the GCS ready) is seen at once
-        for line in _lines(gcs, final=True):
-            print(line, flush=True)
-        if gcs.returncode != 0:
-            print(f"run: the GCS exited with code {gcs.returncode}", file=sys.stderr)
-            code = 1
-    except (GcsError, MissionProtocolError, RuntimeError) as exc:
-        print(f"formation run: {exc}", file=sys.stderr)
-        code = 1
-    finally:
-        if gcs is not None:
-            stop_process(gcs, 10.0)  # lets it write its run folder
-        for p in proxies:
-            stop_process(p)
-        fleet.stop()
+    opts = LaunchOptions(args.scenario, kind, args.apf, args.speedup, args.seed, args.duration,
+                         args.forward, args.link_profile, args.base_port, key)
+    code = launch(opts, scenario, out)
     if (out / METRICS_JSON).exists():
-        print("run: " + stalls_and_failsafes(add_vehicle_stalls(out, fleet)), flush=True)
-        report = write_report(out, args.scenario)
+        report = write_report(out, scenario)
         print(f"run: run folder {out}; report {report}", flush=True)
     return code
-
-
-def add_vehicle_stalls(run_dir: Path, fleet: Fleet) -> dict:
-    """Add each vehicle's host stalls (from its stats file) to metrics.json's ``host_stalls``;
-    returns the record. A vehicle without a stats file (it died early) is left out."""
-    record = read_metrics(run_dir)
-    vehicles = {}
-    for m in fleet.members:
-        path = fleet.stats_path(m.sysid)
-        try:
-            stats = json.loads(path.read_text())
-        except (OSError, ValueError):
-            continue
-        vehicles[str(m.sysid)] = {"count": stats.get("slips", 0),
-                                  "wall_s": round(stats.get("slipped_wall_s", 0.0), 4),
-                                  "sim_s": round(stats.get("slipped_sim_s", 0.0), 4),
-                                  # its own stalls while the GCS ran on: caught up, not slipped
-                                  "alone_caught_up": stats.get("lone_stalls", 0),
-                                  "alone_wall_s": round(stats.get("lone_stalled_wall_s", 0.0), 4)}
-    record.setdefault("host_stalls", {})["vehicles"] = vehicles
-    write_metrics(run_dir, record)
-    return record
-
-
-def stalls_and_failsafes(record: dict) -> str:
-    """One line for the user: failsafes beside host stalls, so the two are told apart."""
-    fs = record.get("failsafe_events") or []
-    stalls = record.get("host_stalls") or {}
-    parts = []
-    if "gcs" in stalls:
-        g = stalls["gcs"]
-        parts.append(f"GCS {g['count']} ({g['wall_s']:.1f} s)")
-    parts += [f"vehicle {s} {v['count']} ({v['wall_s']:.1f} s)"
-              + (f" + {v['alone_caught_up']} alone, caught up ({v['alone_wall_s']:.1f} s)"
-                 if v.get("alone_caught_up") else "")
-              for s, v in sorted((stalls.get("vehicles") or {}).items(), key=lambda kv: int(kv[0]))]
-    return (f"{len(fs)} failsafe events; host stalls slipped over (simulation paused with the "
-            f"host): " + (", ".join(parts) if parts else "none recorded"))
-
-
-def release_clocks(fleet: Fleet, why: str) -> float:
-    """Start every vehicle's held clock at one instant, :data:`START_LEAD_S` from now; returns
-    that instant as Unix time (the epoch of simulation time, for the link proxies)."""
-    start = time.monotonic() + START_LEAD_S
-    fleet.release(start)
-    epoch = time.time() + (start - time.monotonic())
-    print(f"run: vehicle clocks started together: {why}", flush=True)
-    return epoch
-
-
-def start_linkems(args, scenario, env: dict, out: Path,
-                  sim_epoch: float | None) -> tuple[list, dict[int, str]]:
-    """One linkem proxy per aircraft whose profile is not clean; -> (processes, GCS links).
-    With the leader's ``sim_epoch`` each proxy's clock reads simulation time, so the profile's
-    outages fall where `formation sim` puts them."""
-    if not args.link_profile:
-        return [], {}
-    profiles = load_link_profiles(args.link_profile)
-    procs, links = [], {}
-    for ac in scenario.aircraft:
-        if profiles.for_sysid(ac.sysid) == LinkProfile():
-            continue
-        port = LINKEM_BASE_PORT + ac.sysid
-        cmd = [sys.executable, "-m", "tools.cli", "linkem", "--listen", f"udpin:127.0.0.1:{port}",
-               "--to", vehicle_target(ac.sysid, getattr(args, "base_port", BASE_PORT)), "--profile",
-               str(args.link_profile), "--sysid", str(ac.sysid), "--seed", str(args.seed),
-               "--speedup", str(args.speedup)]
-        if sim_epoch is not None:
-            cmd += ["--sim-epoch", f"{sim_epoch:.3f}"]
-        log = open(out / f"linkem{ac.sysid}.log", "w")  # noqa: SIM115 - the child owns it
-        procs.append(subprocess.Popen(cmd, cwd=ROOT, env=env, stdout=log, stderr=log,
-                                      start_new_session=True))
-        links[ac.sysid] = f"udpout:127.0.0.1:{port}"
-    if procs:
-        print(f"run: link impairment ({args.link_profile}) on sysids "
-              + ", ".join(str(s) for s in links), flush=True)
-    return procs, links
-
-
-def _lines(proc: subprocess.Popen, final: bool = False) -> list[str]:
-    """The complete lines the process has written since the last call (a line it is still
-    writing waits for the next call); ``final``: everything up to its end."""
-    if final:
-        os.set_blocking(proc.stdout.fileno(), True)
-        text = getattr(proc, "_partial_line", "") + proc.stdout.read()
-        return [ln.rstrip() for ln in text.splitlines()]
-    out = []
-    while True:
-        ln = proc.stdout.readline()
-        if not ln:
-            return out
-        partial = getattr(proc, "_partial_line", "") + ln
-        if not partial.endswith("\n"):
-            proc._partial_line = partial
-            return out
-        proc._partial_line = ""
-        out.append(partial.rstrip())

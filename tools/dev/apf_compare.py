@@ -15,6 +15,8 @@ import json
 import sys
 from pathlib import Path
 
+from gcs.runfolder import read_metrics
+
 # The paper's Table 8 (inter-UAV minimum separations, m) by sysid pair and Table 9 (minimum
 # UAV-obstacle distances, m) by obstacle number then sysid (Leader 1 = sysid 1, Follower k =
 # sysid k + 1).
@@ -47,12 +49,7 @@ def _who(sysid: str) -> str:
 
 def compare(run_dirs: list[Path]) -> str:
     """The markdown comparison of ``run_dirs`` (module doc)."""
-    runs = []
-    for d in run_dirs:
-        p = Path(d) / "metrics.json"
-        if not p.is_file():
-            raise FileNotFoundError(f"{d}: no metrics.json (not a run folder?)")
-        runs.append(json.loads(p.read_text()))
+    runs = [read_metrics(Path(d)) for d in run_dirs]
     names = [Path(d).name for d in run_dirs]  # metrics.json does not name the APF mode
     paper = all(m.get("scenario") == "paper_wedge" for m in runs)
     heads = names + (["paper's"] if paper else [])

@@ -24,6 +24,7 @@ from pathlib import Path
 
 import numpy as np
 
+from gcs.runfolder import METRICS_JSON, read_metrics, read_series
 from mission.atomicio import write_text_atomic
 from mission.configio import config_path, load_yaml, rng, to_mapping
 from mission.scenario import load_scenario
@@ -193,10 +194,9 @@ def fly_case_udp(scenario_path: str, case: Case, run_dir: Path, controller: str,
         cmd += ["--duration", f"{duration_s:g}"]
     with open(run_dir / "run.log", "w") as log:
         subprocess.run(cmd, stdout=log, stderr=subprocess.STDOUT, check=False)
-    metrics = run_dir / "metrics.json"
-    if not metrics.exists():
+    if not (run_dir / METRICS_JSON).exists():
         raise RuntimeError(f"linktest --udp: {case.name}: no metrics.json, see {run_dir / 'run.log'}")
-    return json.loads(metrics.read_text())
+    return read_metrics(run_dir)
 
 
 METRIC_KEYS = ("f2_dx_settling_s", "f2_dy_settling_s", "f2_dx_ess_m", "f2_dy_ess_m",
@@ -216,7 +216,7 @@ def _fly_and_measure(args: tuple) -> dict:
                                   speedup)
         else:
             record = fly_case_sim(scenario_path, case, run_dir, controller, seed, duration_s)
-        series = dict(np.load(run_dir / "series.npz"))
+        series = read_series(run_dir)
         row = case_metrics(record, series, load_scenario(scenario_path), case)
         row["error"] = ""
         return row
@@ -333,14 +333,14 @@ def _timelines(out_dir: Path, cases: list[Case], rows: list[dict]) -> None:
     fig = Figure(figsize=(5 * cols, 2.8 * nrows))
     for n, (k, case) in enumerate(outages):
         ax = fig.add_subplot(nrows, cols, n + 1)
-        d = np.load(out_dir / f"case{k:02d}" / "series.npz")
+        d = read_series(out_dir / f"case{k:02d}")
         t = d["t"]
         e = np.sqrt(d["e_x"] ** 2 + d["e_y"] ** 2 + d["e_z"] ** 2)
         for j, sysid in enumerate(d["follower_ids"]):
             ax.plot(t, e[:, j], lw=0.9, label=f"sysid {sysid}")
         _, start, dur = case.outage
         ax.axvspan(start, start + dur, color="red", alpha=0.15, label="outage")
-        m = json.loads((out_dir / f"case{k:02d}" / "metrics.json").read_text())
+        m = read_metrics(out_dir / f"case{k:02d}")
         for ev in m["failsafe_events"]:
             ax.axvline(ev["t_s"], color="orange", ls=":", lw=1)
         rejoin = rows[k - 1]["rejoin_s"]

@@ -10,13 +10,13 @@ beside ours.
 
 from __future__ import annotations
 
-import json
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
 from gcs.metrics import compute_metrics, cylinder_distance
+from gcs.runfolder import read_metrics, read_series
 from mission.configio import ConfigError
 from mission.scenario import Scenario, load_scenario, measured_follower
 
@@ -244,15 +244,8 @@ def load_run(run_dir: str | Path, scenario: str | Path | Scenario | None = None)
     ``config/missions/``. FileNotFoundError if the folder has no metrics.json.
     """
     run_dir = Path(run_dir)
-    metrics_path = run_dir / "metrics.json"
-    if not metrics_path.is_file():
-        raise FileNotFoundError(f"{run_dir}: no metrics.json (not a run folder?)")
-    metrics = json.loads(metrics_path.read_text())
-    series: dict = {}
-    npz = run_dir / "series.npz"
-    if npz.is_file():
-        with np.load(npz, allow_pickle=False) as d:
-            series = {k: d[k] for k in d.files}
+    metrics = read_metrics(run_dir)
+    series = read_series(run_dir)
     return RunData(run_dir, metrics, series, _find_scenario(run_dir, metrics, scenario))
 
 
