@@ -184,6 +184,11 @@ def from_mapping(cls: type[T], data: Any, source: str = "<config>", path: str = 
     return obj
 
 
+# libyaml's safe loader where PyYAML was built with it (the same documents, ~10x faster to parse:
+# the f15 envelope table alone took 0.1 s in pure Python, twice per start)
+_SAFE_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+
+
 def read_yaml(path: str | Path) -> Any:
     """Parse a YAML file; syntax errors become :class:`ConfigError` with the file named."""
     p = Path(path)
@@ -192,7 +197,7 @@ def read_yaml(path: str | Path) -> Any:
     except OSError as exc:
         raise ConfigError(str(p), "", "a readable file", exc.strerror) from None
     try:
-        return yaml.safe_load(text)
+        return yaml.load(text, Loader=_SAFE_LOADER)
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         where = f"line {mark.line + 1}" if mark is not None else ""
