@@ -73,8 +73,8 @@ def metrics_record(scenario, controller: str, mode: str, seed: int, result: RunR
                              "loss_pct": round(h.loss_pct, 3), "rtt_ms_median": h.rtt_ms_median()}
     failsafes = station.failsafes if failsafes is None else failsafes
     return rounded({"scenario": scenario.name, "controller": controller, "mode": mode,
-                    "seed": seed, "measured_follower": scenario.measured_follower(), "sim_time_s": result.sim_time_s,
-                    "wall_time_s": result.wall_time_s,
+                    "seed": seed, "measured_follower": scenario.measured_follower(),
+                    "sim_time_s": result.sim_time_s, "wall_time_s": result.wall_time_s,
                     "end_reason": ExitStatus(result.end_reason).value, **m,
                     "failsafe_events": failsafes, "links": links,
                     **({"host_stalls": {"gcs": result.extra["host_stalls"]}}

@@ -31,8 +31,9 @@ def as_scenario(scenario: Scenario | str | Path) -> Scenario:
     return scenario if isinstance(scenario, Scenario) else load_scenario(scenario)
 
 
-def make_world(scenario: Scenario | str | Path, controller: str | None = None, apf: str | None = None,
-               seed: int = 0, link_profile=None, settings=None, controller_path=None):
+def make_world(scenario: Scenario | str | Path, controller: str | None = None,
+               apf: str | None = None, seed: int = 0, link_profile=None, settings=None,
+               controller_path=None):
     """The lockstep world of a scenario, its GCS flying ``controller`` with the ``apf`` mode
     (defaults: the scenario's), and the recorder its GCS feeds (with the plants' truth);
     arguments as :func:`simulate`."""
@@ -44,8 +45,8 @@ def make_world(scenario: Scenario | str | Path, controller: str | None = None, a
     profiles = link_profile or scenario.links  # a LinkProfiles, a profile file/name, or None
     if isinstance(profiles, (str, Path)):
         profiles = load_link_profiles(profiles)
-    world = build_world(scenario, seed, lambda n: make_controller(kind, n, controller_path), cfg, recorder,
-                        None, profiles, settings)
+    world = build_world(scenario, seed, lambda n: make_controller(kind, n, controller_path), cfg,
+                        recorder, None, profiles, settings)
     world.station.avoidance = make_avoidance(mode, world.station.knowledge, cfg)
     recorder.attach_truth(world.truth)
     return world, recorder
@@ -63,8 +64,8 @@ def simulate(scenario: Scenario | str | Path, controller: str | None = None,
     estimate"). ``controller_path``: the controller's YAML file (default
     config/controllers/<controller>.yaml).
 
-    ``link_profile``: a :class:`tools.runtime.impairment.LinkProfiles`, a profile file or name under
-    config/links/, or None (the scenario's ``links``, else clean links). ``settings``: the
+    ``link_profile``: a :class:`tools.runtime.impairment.LinkProfiles`, a profile file or name
+    under config/links/, or None (the scenario's ``links``, else clean links). ``settings``: the
     vehicles' :class:`vehicle_sim.config.VehicleSettings` (e.g. NDI model mismatch); default
     the project's config/. ``wall_budget_s``: a batch run's wall-time budget (the flight
     ends ``timeout``, :class:`gcs.runfolder.ExitStatus`).
