@@ -31,13 +31,14 @@ from __future__ import annotations
 import abc
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Literal
+from typing import Literal, Mapping
 
 import numpy as np
 
 from gcs.fuzzy import FuzzyTable, load_table
 from gcs.pid import PIDBank, PIDChannelConfig, _mask
-from mission.configio import config_path, load_yaml, rng
+from mission.configio import (ConfigError, config_path, from_mapping, load_yaml, parse_yaml,
+                              rng)
 
 CHANNELS = ("x", "y", "z", "v", "gamma", "chi", "mu")   # columns of the error matrix
 COMMANDS = ("alpha_rad", "thrust", "bank_rad")           # columns of the command matrix
@@ -153,15 +154,38 @@ def _resolve(base_file: Path, ref: str) -> Path:
     return p if p.is_absolute() else (base_file.parent / p).resolve()
 
 
-def load_pid_config(path: str | Path | None = None) -> PIDConfig:
-    return load_yaml(PIDConfig, path or CONTROLLER_DIR / "pid.yaml")
+# the folder of in-memory controller files (``make_controller(files=...)``)
+IN_MEMORY_DIR = Path("/<in-memory controller files>")
 
 
-def load_fc_config(path: str | Path | None = None) -> tuple[FCConfig, PIDConfig, FuzzyTable]:
+class _Folder:
+    """Where controller files are read: the disk, or in-memory files (name -> YAML text)
+    standing in for :data:`IN_MEMORY_DIR`; the rule tables named by absolute path stay on
+    disk."""
+
+    def __init__(self, files: Mapping[str, str] | None = None):
+        self.files = dict(files or {})
+
+    def load(self, cls, path: Path):
+        if path.parent == IN_MEMORY_DIR:
+            if path.name not in self.files:
+                raise ConfigError(str(path), "", f"one of the in-memory files {sorted(self.files)}")
+            return from_mapping(cls, parse_yaml(self.files[path.name], str(path)), str(path))
+        return load_yaml(cls, path)
+
+
+def load_pid_config(path: str | Path | None = None, folder: _Folder | None = None) -> PIDConfig:
+    return (folder or _Folder()).load(PIDConfig, Path(path or CONTROLLER_DIR / "pid.yaml"))
+
+
+def load_fc_config(path: str | Path | None = None, folder: _Folder | None = None
+                   ) -> tuple[FCConfig, PIDConfig, FuzzyTable]:
     """FC config with the base PID config and the compiled Table 1 it references."""
+    folder = folder or _Folder()
     p = Path(path or CONTROLLER_DIR / "fc.yaml")
-    fc = load_yaml(FCConfig, p)
-    return fc, load_pid_config(_resolve(p, fc.pid_config)), load_table(_resolve(p, fc.gain_table))
+    fc = folder.load(FCConfig, p)
+    return (fc, load_pid_config(_resolve(p, fc.pid_config), folder),
+            load_table(_resolve(p, fc.gain_table)))
 
 
 def _as_errors(errors: np.ndarray, n: int) -> np.ndarray:
@@ -356,17 +380,26 @@ class AFFCController(FCController):
 
 
 def make_controller(kind: Literal["pid", "fc", "affc"], n_followers: int,
-                    path: str | Path | None = None) -> FormationController:
-    """Build a controller from ``path`` (default config/controllers/<kind>.yaml)."""
+                    path: str | Path | None = None,
+                    files: Mapping[str, str] | None = None) -> FormationController:
+    """Build a controller from ``path`` (default config/controllers/<kind>.yaml).
+
+    ``files`` (name -> YAML text): controller files held in memory, e.g. a `formation tune`
+    candidate's pid.yaml, fc.yaml and affc.yaml naming each other by name (and the rule tables
+    by absolute path); the controller is then ``files``' ``<kind>.yaml`` unless ``path`` names
+    another of them."""
+    folder = _Folder(files)
+    if files and path is None:
+        path = IN_MEMORY_DIR / f"{kind}.yaml"
     if kind == "pid":
-        return PIDController(n_followers, load_pid_config(path))
+        return PIDController(n_followers, load_pid_config(path, folder))
     if kind == "fc":
-        fc, pid, table1 = load_fc_config(path)
+        fc, pid, table1 = load_fc_config(path, folder)
         return FCController(n_followers, pid, fc, table1)
     if kind == "affc":
         p = Path(path or CONTROLLER_DIR / "affc.yaml")
-        affc = load_yaml(AFFCConfig, p)
-        fc, pid, table1 = load_fc_config(_resolve(p, affc.fc_config))
+        affc = folder.load(AFFCConfig, p)
+        fc, pid, table1 = load_fc_config(_resolve(p, affc.fc_config), folder)
         return AFFCController(n_followers, pid, fc, table1, affc,
                               load_table(_resolve(p, affc.factor_table)))
     raise ValueError(f"unknown controller kind {kind!r} (pid, fc, affc)")

@@ -196,12 +196,17 @@ def read_yaml(path: str | Path) -> Any:
         text = p.read_text(encoding="utf-8")
     except OSError as exc:
         raise ConfigError(str(p), "", "a readable file", exc.strerror) from None
+    return parse_yaml(text, str(p))
+
+
+def parse_yaml(text: str, source: str) -> Any:
+    """Parse YAML text; syntax errors become :class:`ConfigError` naming ``source``."""
     try:
         return yaml.load(text, Loader=_SAFE_LOADER)
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         where = f"line {mark.line + 1}" if mark is not None else ""
-        raise ConfigError(str(p), where, "valid YAML", str(getattr(exc, "problem", exc))) from None
+        raise ConfigError(source, where, "valid YAML", str(getattr(exc, "problem", exc))) from None
 
 
 def load_yaml(cls: type[T], path: str | Path) -> T:

@@ -127,6 +127,23 @@ def test_candidate_files_build_every_controller(tmp_path):
     assert affc.affc_config.factor_spread == 0.8 and affc.fc_config.error_sign == "signed"
 
 
+def test_candidate_files_in_memory_are_the_files_on_disk(tmp_path):
+    """A candidate's files held in memory (how campaign workers fly them) build the controller
+    its files written to a folder build; a file it lacks is a ConfigError naming it."""
+    cfgs = T.load_configs()
+    T.set_param(cfgs, "fc:x.dkp_max", 0.7)
+    files = dict(T.controller_files(cfgs))
+    for name, text in files.items():
+        (tmp_path / name).write_text(text)
+    for kind in T.KINDS:
+        mem = C.make_controller(kind, 2, files=files)
+        disk = C.make_controller(kind, 2, tmp_path / f"{kind}.yaml")
+        assert mem.config == disk.config
+        assert getattr(mem, "fc_config", None) == getattr(disk, "fc_config", None)
+    with pytest.raises(ConfigError, match="pid.yaml"):
+        C.make_controller("fc", 2, files={"fc.yaml": files["fc.yaml"]})
+
+
 def test_affc_factor_range_is_an_affine_map_of_table2():
     shipped = C.make_controller("affc", 3)
     base = C.AFFCController(3, shipped.config, shipped.fc_config, shipped.gain_table,
@@ -244,3 +261,19 @@ def test_lockstep_metrics_hold_the_truth_beside_the_estimate():
                                "safety_violations"}
     for pair, d in m["min_separation_m"].items():        # the estimate follows the truth
         assert abs(m["truth"]["min_separation_m"][pair] - d) < 25.0
+
+
+def test_a_candidate_flies_from_memory():
+    """A training run's spec carries its candidate's files; the worker flies them with no file
+    written (tools/campaign/worker.py)."""
+    import dataclasses
+
+    from tools.campaign.worker import execute_run
+
+    cfgs = T.load_configs()
+    T.set_param(cfgs, "pid:x.kp", 1.1 * T.get_param(cfgs, "pid:x.kp"))
+    spec = T.training_specs(load_training_set(T.DEFAULT_TRAINING), "pid", cfgs)[0]
+    assert dict(spec.controller_files)["pid.yaml"]
+    row = execute_run(dataclasses.replace(spec, duration_s=2.0))
+    assert row["status"] == "ok", row["error"]
+    assert row["controller_flown"] == "pid" and row["sim_time_s"] >= 2.0

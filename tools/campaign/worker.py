@@ -12,10 +12,8 @@ import dataclasses
 import json
 import math
 import socket
-import tempfile
 import time
 import traceback
-from pathlib import Path
 
 import numpy as np
 
@@ -105,17 +103,6 @@ def _worker_name() -> str:
         return f"{socket.gethostname()}:local"
 
 
-def write_controller_files(spec: RunSpec, folder: Path) -> Path | None:
-    """The run's own controller files (a `formation tune` candidate: YAML files that name each
-    other by relative path) written into ``folder``; the flown controller's file, or None
-    (config/controllers/)."""
-    if not spec.controller_files:
-        return None
-    for name, text in spec.controller_files:
-        (folder / name).write_text(text)
-    return folder / f"{spec.params.controller}.yaml"
-
-
 def execute_run(spec: RunSpec) -> dict:
     """Fly one run and return its row (inputs + status + metrics); see the module docstring."""
     t0 = time.time()
@@ -130,13 +117,12 @@ def execute_run(spec: RunSpec) -> dict:
         row["worker_fingerprint"] = json.dumps(fp, sort_keys=True)
 
     try:
-        with tempfile.TemporaryDirectory(prefix="campaign-") as tmp:
-            metrics = simulate(run_scenario(spec), controller=spec.params.controller,
-                               apf=spec.apf, controller_path=write_controller_files(spec, Path(tmp)),
-                               seed=spec.params.seed, duration_s=spec.duration_s,
-                               wall_budget_s=spec.timeout_s, link_profile=link_profiles(spec),
-                               settings=vehicle_settings(spec.params.effectiveness_scale,
-                                                         spec.params.lift_scale))
+        metrics = simulate(run_scenario(spec), controller=spec.params.controller, apf=spec.apf,
+                           controller_files=dict(spec.controller_files) or None,
+                           seed=spec.params.seed, duration_s=spec.duration_s,
+                           wall_budget_s=spec.timeout_s, link_profile=link_profiles(spec),
+                           settings=vehicle_settings(spec.params.effectiveness_scale,
+                                                     spec.params.lift_scale))
         row.update(flatten_metrics(metrics))
         if metrics["end_reason"] == ExitStatus.TIMEOUT:
             row.update(status="timeout", error=f"wall time over {spec.timeout_s:g} s at "

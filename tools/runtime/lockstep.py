@@ -33,7 +33,7 @@ def as_scenario(scenario: Scenario | str | Path) -> Scenario:
 
 def make_world(scenario: Scenario | str | Path, controller: str | None = None,
                apf: str | None = None, seed: int = 0, link_profile=None, settings=None,
-               controller_path=None):
+               controller_path=None, controller_files=None):
     """The lockstep world of a scenario, its GCS flying ``controller`` with the ``apf`` mode
     (defaults: the scenario's), and the recorder its GCS feeds (with the plants' truth);
     arguments as :func:`simulate`."""
@@ -45,8 +45,9 @@ def make_world(scenario: Scenario | str | Path, controller: str | None = None,
     profiles = link_profile or scenario.links  # a LinkProfiles, a profile file/name, or None
     if isinstance(profiles, (str, Path)):
         profiles = load_link_profiles(profiles)
-    world = build_world(scenario, seed, lambda n: make_controller(kind, n, controller_path), cfg,
-                        recorder, None, profiles, settings)
+    world = build_world(scenario, seed,
+                        lambda n: make_controller(kind, n, controller_path, controller_files),
+                        cfg, recorder, None, profiles, settings)
     world.station.avoidance = make_avoidance(mode, world.station.knowledge, cfg)
     recorder.attach_truth(world.truth)
     return world, recorder
@@ -55,14 +56,15 @@ def make_world(scenario: Scenario | str | Path, controller: str | None = None,
 def simulate(scenario: Scenario | str | Path, controller: str | None = None,
              apf: str | None = None, seed: int = 0, out_dir: Path | None = None,
              duration_s: float | None = None, progress=None, link_profile=None, settings=None,
-             controller_path: str | Path | None = None,
+             controller_path: str | Path | None = None, controller_files=None,
              wall_budget_s: float | None = None) -> dict:
     """Fly one lockstep run; write the run folder if ``out_dir``; return metrics.json's dict.
 
     metrics.json's metrics are the GCS's (from its estimate of every aircraft); its ``truth``
     holds the same metrics from the JSBSim plants' true states (docs/tuning.md, "Truth and
     estimate"). ``controller_path``: the controller's YAML file (default
-    config/controllers/<controller>.yaml).
+    config/controllers/<controller>.yaml); ``controller_files``: controller files held in
+    memory instead (name -> YAML text, :func:`gcs.controllers.make_controller`).
 
     ``link_profile``: a :class:`tools.runtime.impairment.LinkProfiles`, a profile file or name
     under config/links/, or None (the scenario's ``links``, else clean links). ``settings``: the
@@ -73,7 +75,7 @@ def simulate(scenario: Scenario | str | Path, controller: str | None = None,
     wall0 = time.perf_counter()
     scenario = as_scenario(scenario)
     world, recorder = make_world(scenario, controller, apf, seed, link_profile, settings,
-                                 controller_path)
+                                 controller_path, controller_files)
     kind = controller or scenario.guidance.controller
     tlog = None
     if out_dir is not None:
