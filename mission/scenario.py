@@ -349,6 +349,11 @@ def scenario_from_mapping(data, source: str = "<scenario>") -> Scenario:
         raise
 
 
+def as_scenario(scenario: Scenario | str | Path) -> Scenario:
+    """A Scenario as given, or loaded from a file or a name under config/missions/."""
+    return scenario if isinstance(scenario, Scenario) else load_scenario(scenario)
+
+
 def load_scenario(path: str | Path) -> Scenario:
     """Load and validate a scenario YAML file (or a name under ``config/missions/``).
 

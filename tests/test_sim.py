@@ -20,6 +20,7 @@ def quick_runs(tmp_path_factory):
     return base, a, b
 
 
+@pytest.mark.slow  # two 60 s flights, ~10 s: in `make test`
 def test_same_seed_same_flight(quick_runs):
     base, a, b = quick_runs
     a, b = dict(a), dict(b)
@@ -28,6 +29,7 @@ def test_same_seed_same_flight(quick_runs):
     assert (base / "a" / "gcs.tlog").read_bytes() == (base / "b" / "gcs.tlog").read_bytes()
 
 
+@pytest.mark.slow  # two 60 s flights, ~10 s: in `make test`
 def test_run_folder_and_metrics(quick_runs):
     base, a, _ = quick_runs
     for name in ("metrics.json", "series.npz", "gcs.tlog"):
@@ -47,6 +49,7 @@ def test_run_folder_and_metrics(quick_runs):
         assert link["received"] > 1000 and link["loss_pct"] == 0.0
 
 
+@pytest.mark.slow  # two 60 s flights, ~10 s: in `make test`
 def test_tlog_is_readable_by_pymavlink(quick_runs):
     from pymavlink import mavutil
 

@@ -24,9 +24,9 @@ log = logging.getLogger("vehicle")
 def spec_from_scenario(scenario, sysid: int, seed: int) -> VehicleSpec:
     """The VehicleSpec of aircraft ``sysid`` in ``scenario`` (a
     :class:`~mission.scenario.Scenario`, or a scenario file)."""
-    from mission.scenario import Scenario, load_scenario
+    from mission.scenario import Scenario, as_scenario
 
-    sc = scenario if isinstance(scenario, Scenario) else load_scenario(scenario)
+    sc = as_scenario(scenario)
     try:
         ac = sc.aircraft_by_sysid(sysid)
     except KeyError:

@@ -1,7 +1,7 @@
 """`formation campaign CAMPAIGN.yaml`: many `formation sim` runs on dask.distributed.
 
-Each run is one :func:`tools.runtime.lockstep.simulate` in a Dask worker *process* (JSBSim and the GIL:
-threads would not run in parallel). By default a :class:`distributed.LocalCluster` with one
+Each run is one :func:`tools.runtime.lockstep.simulate` in a Dask worker *process* (JSBSim and
+the GIL: threads would not run in parallel). By default a :class:`distributed.LocalCluster` with one
 single-threaded worker process per core is started for the campaign; ``--scheduler
 tcp://HOST:8786`` submits to a running cluster (`dask scheduler` / `dask worker`) instead.
 

@@ -17,16 +17,16 @@ import traceback
 
 import numpy as np
 
-from mission.configio import ConfigError, to_mapping
 from gcs.runfolder import ExitStatus
+from mission.configio import ConfigError, to_mapping
 from mission.scenario import Scenario, scenario_from_mapping
 
 from tools.campaign.obstacles import place_obstacles
 from tools.campaign.spec import RunSpec, project_fingerprint
-from tools.runtime.impairment import DirectionProfile, LinkProfile, LinkProfiles
+from tools.runtime.impairment import (DirectionProfile, LinkProfile, LinkProfiles,
+                                      load_link_profiles)
 from tools.runtime.lockstep import simulate
 from tools.runtime.outcome import flatten_metrics
-
 
 
 def run_scenario(spec: RunSpec) -> Scenario:
@@ -70,8 +70,6 @@ def link_profiles(spec: RunSpec):
     """The run's link model: a profile name/file, a built profile, or None (scenario's links)."""
     p = spec.params
     if p.link_profile is not None:
-        from tools.runtime.impairment import load_link_profiles
-
         return load_link_profiles(p.link_profile)
     if spec.burst is None and not (p.latency_s or p.loss_prob or p.jitter_s):
         return None

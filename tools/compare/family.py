@@ -193,10 +193,11 @@ def scenario_stats(name: str, rows: list[dict]) -> dict:
         out["success"][c] = {"n": len(rs), "ok": sum(success(r) for r in rs)}
     groups = [(axis, metric, label, None) for axis in ("dx", "dy", "dh")
               for metric, label in STEP_METRICS]
-    focus = next((measured_follower_of(r) for r in rows if r.get("status") == "ok"), None)
-    if name == PAPER and focus is not None:  # its measured follower, Table 7's aircraft
-        groups = [(axis, metric, label, focus) for axis in ("dx", "dy")
-                  for metric, label in STEP_METRICS] + groups
+    if name == PAPER:  # its measured follower alone too: Table 7's aircraft
+        focus = next((measured_follower_of(r) for r in rows if r.get("status") == "ok"), None)
+        if focus is not None:
+            groups = [(axis, metric, label, focus) for axis in ("dx", "dy")
+                      for metric, label in STEP_METRICS] + groups
     for axis, metric, label, only in groups:
         per = {c: {s: run_value(r, axis, metric, only=only) for s, r in by[c].items()}
                for c in ctrls}

@@ -18,17 +18,12 @@ from gcs.metrics import compute_metrics
 from gcs.recorder import Recorder, truth_series
 from gcs.runfolder import TLOG, RunResult, metrics_record, rounded, save_run
 from gcs.tlog import TlogWriter
-from mission.scenario import Scenario, load_scenario
+from mission.scenario import Scenario, as_scenario
 
 from tools.runtime.impairment import load_link_profiles
 from tools.runtime.world import build_world, fly
 
 TLOG_EPOCH_S = 1.7e9  # tlog timestamps in sim: a fixed epoch + simulation time (repeatable)
-
-
-def as_scenario(scenario: Scenario | str | Path) -> Scenario:
-    """A Scenario as given, or loaded from a file or a name under config/missions/."""
-    return scenario if isinstance(scenario, Scenario) else load_scenario(scenario)
 
 
 def make_world(scenario: Scenario | str | Path, controller: str | None = None,

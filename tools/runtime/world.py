@@ -24,7 +24,7 @@ from gcs.station import GroundStation
 from mission.encoding import encode_scenario
 from mission.items import MISSION_TYPE_FENCE, MISSION_TYPE_MISSION
 from mission.protocol import PATIENT_RETRIES, MissionClient
-from mission.scenario import Scenario, load_scenario
+from mission.scenario import Scenario, as_scenario
 from tools.runtime.impairment import LinkImpairment, LinkProfile, LinkProfiles
 from vehicle_sim.cli import spec_from_scenario
 from vehicle_sim.config import load_settings
@@ -129,8 +129,7 @@ def build_world(scenario: Scenario | str | Path, seed: int = 0,
     """The world of ``scenario`` (a :class:`~mission.scenario.Scenario`, or a file or name
     under config/missions/, parsed once), its mission uploaded to the leader and downloaded
     by the GCS. ``settings``: the vehicles' VehicleSettings (default: the project's config/)."""
-    if not isinstance(scenario, Scenario):
-        scenario = load_scenario(scenario)
+    scenario = as_scenario(scenario)
     settings = settings or load_settings()
     vehicles: dict[int, Vehicle] = {}
     links: dict[int, Link] = {}
