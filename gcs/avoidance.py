@@ -20,6 +20,7 @@ from .apf_field import Reach, reach
 from .config import load_gcs_config
 from .formation_turns import Envelope, load_envelope
 from .obstacles import KIND_AIRCRAFT, ObstacleSet, moving_obstacles, static_obstacles, track_axes
+from .snapshot import FormationSnapshot
 from .state import turn_rate_rad_s
 
 
@@ -56,12 +57,16 @@ class StationAvoidance:
 
     def __init__(self, apf: Apf, knowledge, mode: str, leader_cfg=None,
                  traffic_radius_m: float = 150.0, traffic_safe_m: float = 30.0,
-                 envelope: Envelope | None = None, stale_s: float | None = None):
+                 envelope: Envelope | None = None, stale_s: float | None = None,
+                 lost_obstacle_s: float | None = None):
         self.apf, self.knowledge, self.mode = apf, knowledge, mode
         gcs_cfg = load_gcs_config() if leader_cfg is None or stale_s is None else None
         self.leader_cfg = gcs_cfg.leader if leader_cfg is None else leader_cfg
         # a state predicted further than the link's heartbeat timeout is no longer guided
         self.stale_s = gcs_cfg.heartbeat_timeout_s if stale_s is None else stale_s
+        # a lost aircraft stays an obstacle at its dead-reckoned position this long (s)
+        self.lost_obstacle_s = (load_gcs_config().lost_obstacle_s if lost_obstacle_s is None
+                                else lost_obstacle_s)
         self.envelope = load_envelope() if envelope is None else envelope
         self._shift: dict[int, np.ndarray] = {}  # sysid -> last (along, lateral, up) shift, m
         self.static = ObstacleSet.concat(*(
@@ -69,7 +74,7 @@ class StationAvoidance:
                              ident=[k + 1]) for k, o in enumerate(knowledge.static_obstacles)))
         self.traffic_radius_m, self.traffic_safe_m = traffic_radius_m, traffic_safe_m
 
-    def _evaluate(self, leader, states: dict, ids, slots, traffic: dict, t: float,
+    def _evaluate(self, leader, states: dict, ids, slots, traffic: tuple, t: float,
                   leader_course_rad: float | None, cross_track_m: float = 0.0,
                   leader_h_ref_m: float | None = None):
         sys_ids = [leader.sysid] + [s for s in ids if states.get(s) is not None]
@@ -111,11 +116,11 @@ class StationAvoidance:
             pvel[1:, :2] = pvel[0, :2]
         course = np.r_[chi_l, np.full(len(st) - 1, leader.chi_rad)]
         hint = np.r_[0.0, np.sign(dy[k])]
-        movers = [v for v in traffic.values()]
+        movers = traffic
         mov = ObstacleSet.empty() if not movers else moving_obstacles(
-            [m[1] + m[4] * (t - m[0]) for m in movers], [m[2] + m[5] * (t - m[0]) for m in movers],
-            [m[4] for m in movers], [m[5] for m in movers], self.traffic_radius_m,
-            [m[3] for m in movers], self.traffic_safe_m, ident=np.arange(100, 100 + len(movers)))
+            [m.position_at(t)[0] for m in movers], [m.position_at(t)[1] for m in movers],
+            [m.vn_m_s for m in movers], [m.ve_m_s for m in movers], self.traffic_radius_m,
+            [m.h_m for m in movers], self.traffic_safe_m, ident=np.arange(100, 100 + len(movers)))
         goal = self.knowledge.route[-1] if self.knowledge.route else None
         goal_m = None if goal is None else np.array([goal.x_m, goal.y_m, goal.h_m])
         obstacles = ObstacleSet.concat(self.static, mov)
@@ -182,15 +187,18 @@ class StationAvoidance:
         return reach(v, math.radians(lc.max_bank_deg), gamma, min(a_up, -a_down) if a_down < 0
                      else 0.0, shift, cfg.predictive.manoeuvre_margin)
 
-    def update(self, leader, states: dict, ids, slots, traffic: dict, t: float,
-               leader_course_rad: float | None = None, cross_track_m: float = 0.0,
-               leader_h_ref_m: float | None = None) -> AvoidanceBias:
-        """One evaluation per guidance tick, for the leader and every follower;
-        ``leader_course_rad``: the leader's reference course (None: towards the next route
-        point); ``cross_track_m`` (m, right) and ``leader_h_ref_m`` (m): where the leader is
-        from its route line and the route's altitude (the predictive mode shifts that line)."""
-        cmd, index, comp = self._evaluate(leader, states, ids, slots, traffic, t, leader_course_rad,
-                                    cross_track_m, leader_h_ref_m)
+    def update(self, snap: FormationSnapshot) -> AvoidanceBias:
+        """One evaluation for the leader and every follower of the tick ``snap``: the leader's
+        reference course (None: towards the next route point), its cross-track error from the
+        route line (m, right) and the route's altitude (m; the predictive mode shifts that
+        line)."""
+        # a lost aircraft stays an obstacle at its dead-reckoned position for a while
+        seen = snap.seen(self.lost_obstacle_s)
+        ref = snap.reference
+        slots = (snap.slots.dx_m, snap.slots.dy_m, snap.slots.dh_m)
+        ids = snap.follower_ids
+        cmd, index, comp = self._evaluate(snap.leader, seen, ids, slots, snap.traffic, snap.t_s,
+                                          ref.course_rad, ref.cross_track_m, ref.h_m)
         lat = float(cmd.lateral_m[0])
         lc = self.leader_cfg
         # inverse of the leader's cross-track law: it settles on the displaced line
@@ -215,4 +223,5 @@ def make_avoidance(mode: str, knowledge, gcs_cfg=None) -> StationAvoidance | Non
         return StationAvoidance(Apf(), knowledge, mode)
     return StationAvoidance(Apf(), knowledge, mode, gcs_cfg.leader, gcs_cfg.adsb_obstacle_radius_m,
                             gcs_cfg.adsb_obstacle_safe_distance_m,
-                            stale_s=gcs_cfg.heartbeat_timeout_s)
+                            stale_s=gcs_cfg.heartbeat_timeout_s,
+                            lost_obstacle_s=gcs_cfg.lost_obstacle_s)

@@ -33,6 +33,7 @@ from .link_policy import LinkSupervisor
 from .mission_knowledge import MissionKnowledge
 from .setpoints import attitude_target
 from .slot_errors import N_ERRORS, error_rows
+from .snapshot import FormationSnapshot, LeaderReference, SlotArrays, Traffic
 from .state import AircraftState, StateTracker
 
 log = logging.getLogger("gcs")
@@ -64,7 +65,7 @@ class GroundStation:
         self.period_s = 1.0 / cfg.guidance_rate_hz
         self.next_tick_s: float | None = None
         self.ticks = 0
-        self.traffic: dict[int, tuple] = {}  # ICAO -> (t_s, x, y, h, vn, ve)
+        self.traffic: dict[int, Traffic] = {}  # by ICAO address
         self.last_errors = np.zeros((len(self.follower_ids), N_ERRORS))
         self.last_commands: dict[int, WindCommand] = {}
         self.events: list[tuple[float, str]] = []
@@ -139,9 +140,10 @@ class GroundStation:
         # (docs/architecture.md, "Time")
         sender = self.trackers[sysid].state
         t = sender.t_s if sender is not None else 0.0
-        self.traffic[msg.ICAO_address] = (t, x, y, h, v * math.cos(hdg), v * math.sin(hdg))
+        self.traffic[msg.ICAO_address] = Traffic(msg.ICAO_address, t, x, y, h, v * math.cos(hdg),
+                                                 v * math.sin(hdg))
         if len(self.traffic) > MAX_TRAFFIC:  # a flood of ICAO addresses: keep the freshest
-            for icao, _ in sorted(self.traffic.items(), key=lambda kv: kv[1][0])[:-MAX_TRAFFIC]:
+            for icao, _ in sorted(self.traffic.items(), key=lambda kv: kv[1].t_s)[:-MAX_TRAFFIC]:
                 del self.traffic[icao]
 
     def _event(self, t_s: float, text: str) -> None:
@@ -198,40 +200,44 @@ class GroundStation:
         self._guidance(now_s)
         return True
 
-    def _guidance(self, t: float) -> None:
+    def _snapshot(self, t: float) -> FormationSnapshot | None:
+        """Every state predicted to ``t`` (s), the formation in force, the leader's reference
+        and the traffic; None until the leader has been heard."""
         lt = self.trackers[self.leader_sysid]
         lt.clock_offset_s = self.links[self.leader_sysid].health.clock_offset_s
         leader = lt.predict(t)
         if leader is None:
-            return
+            return None
         for sid, link in self.links.items():  # each vehicle's clock, mapped onto ours
             self.trackers[sid].clock_offset_s = link.health.clock_offset_s
         states = {sid: (leader if sid == self.leader_sysid else self.trackers[sid].predict(t))
                   for sid in self.links}
         fid = self.knowledge.formation_at(t)
-        slots = self.knowledge.formations[fid]
         ids = self.follower_ids
+        fs = tuple(states[s] for s in ids)
+        guided = tuple(f is not None and not self.status[s].lost for s, f in zip(ids, fs))
+        lg = self.leader
+        return FormationSnapshot(
+            t, leader, states, ids, fs, guided, fid,
+            SlotArrays.of(self.knowledge.formations[fid], ids),
+            LeaderReference(lg.reference_course_rad, lg.cross_track_m, lg.reference_h_m),
+            tuple(self.traffic.values()))
+
+    def _guidance(self, t: float) -> None:
+        snap = self._snapshot(t)
+        if snap is None:
+            return
+        leader, states, ids, fs, ok, fid = (snap.leader, snap.states, snap.follower_ids,
+                                            snap.followers, snap.guided, snap.formation_id)
         n = len(ids)
-        fs = [states[s] for s in ids]
-        ok = [f is not None and not self.status[s].lost for s, f in zip(ids, fs)]
-        dx = [slots[s].dx_m for s in ids]
-        dy = [slots[s].dy_m for s in ids]
-        dh = [slots[s].dh_m for s in ids]
+        dx, dy, dh = snap.slots.dx_m, snap.slots.dy_m, snap.slots.dh_m
         course_bias = h_bias = 0.0
         if self.avoidance is not None:
             if self._avoidance_due(t):
-                # a lost aircraft stays an obstacle at its dead-reckoned position for a while
-                seen = {k: v for k, v in states.items()
-                        if v is not None and v.age_s <= self.cfg.lost_obstacle_s}
-                self._bias = self.avoidance.update(leader, seen, ids, tuple(
-                    np.array(d) for d in (dx, dy, dh)), self.traffic, t,
-                    self.leader.reference_course_rad, self.leader.cross_track_m,
-                    self.leader.reference_h_m)
+                self._bias = self.avoidance.update(snap)
             b = self._bias
             course_bias, h_bias = b.leader_course_rad, b.leader_h_m
-            dx = [a + d for a, d in zip(dx, b.ddx_m.tolist())]
-            dy = [a + d for a, d in zip(dy, b.ddy_m.tolist())]
-            dh = [a + d for a, d in zip(dh, b.ddh_m.tolist())]
+            dx, dy, dh = dx + b.ddx_m, dy + b.ddy_m, dh + b.ddh_m
         if not self.leader.engaged:
             if self.leader_sysid not in self.reported_thrust:
                 return  # its throttle not heard yet: it holds its course until then
