@@ -6,12 +6,13 @@ STAMP := $(VENV)/.installed
 
 .PHONY: install test test-fast demo clean
 
+# MAVProxy headless (for the client tests): its full install pulls ~1 GB of GUI libraries it
+# does not need here, so install what its console mode uses, then it without deps. (A comment
+# stands outside the recipe: inside, make would echo it as a command.)
 $(STAMP): pyproject.toml
 	$(PY) -m venv $(VENV)
 	$(BIN)/pip install -q --upgrade pip
 	$(BIN)/pip install -q -e '.[dev,clients]'
-	# MAVProxy headless (for the client tests): its full install pulls ~1 GB of GUI libraries
-	# it does not need here, so install what its console mode uses, then it without deps.
 	$(BIN)/pip install -q pyserial defusedxml pynmeagps lxml fastcrc pillow
 	$(BIN)/pip install -q --no-deps mavproxy
 	touch $(STAMP)
