@@ -47,6 +47,8 @@ def parse_vehicle_args(items: list[str]) -> dict[int, str]:
 
 
 def add_parser(sub) -> argparse.ArgumentParser:
+    from mission.cliargs import add_flight_args  # here: this hunk stays inside add_parser
+
     p = sub.add_parser(
         "gcs", help="run the formation ground station (leader-follower guidance + APF)",
         description="Connect to every aircraft of the scenario, download the formation mission and "
@@ -56,24 +58,12 @@ def add_parser(sub) -> argparse.ArgumentParser:
     p.add_argument("--scenario", required=True, help="scenario YAML (roles, origin, obstacles)")
     p.add_argument("--vehicle", action="append", metavar="SYSID=CONN",
                    help=f"link of one vehicle (default udpout:127.0.0.1:{BASE_PORT}+SYSID); repeatable")
-    p.add_argument("--controller", choices=("pid", "fc", "affc"),
-                   help="follower controller (default: the scenario's)")
-    p.add_argument("--apf", choices=("predictive", "lookahead", "paper", "off"),
-                   help="obstacle avoidance mode (default: the scenario's)")
-    p.add_argument("--forward", metavar="CONN",
-                   help="mirror all traffic to a GCS such as QGroundControl or MAVProxy, e.g. "
-                        "udpout:127.0.0.1:14550; its commands are routed to the vehicles")
+    add_flight_args(p, "controller", "apf", "forward", "speedup", "seed", "duration")
     p.add_argument("--log", metavar="DIR", help="run folder (default runs/<scenario>-gcs-<time>)")
-    p.add_argument("--speedup", type=float, default=1.0,
-                   help="the vehicles' speed-up, used to estimate simulation time (default 1)")
     p.add_argument("--upload", action="store_true",
                    help="upload the scenario's mission and fence to the leader first")
     p.add_argument("--timeout", type=float, default=20.0,
                    help="seconds to wait for every vehicle's heartbeat (default 20)")
-    p.add_argument("--seed", type=int, default=0, help="recorded in metrics.json")
-    p.add_argument("--duration", type=positive_seconds, metavar="S",
-                   help="stop after this much simulation time (default: the scenario's end "
-                        "condition or time limit)")
     add_signing_args(p, "the GCS")
     p.set_defaults(func=run)
     return p

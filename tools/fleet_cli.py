@@ -12,6 +12,7 @@ import sys
 import time
 
 from mission.endpoints import BASE_PORT
+from mission.cliargs import add_flight_args
 from mission.signing import SigningKeyError, add_signing_args, key_from_args
 from mission.stopsignal import StopSignal
 
@@ -25,8 +26,7 @@ def add_parser(sub) -> argparse.ArgumentParser:
                     f"default link udpin:127.0.0.1:{BASE_PORT}+SYSID), print their sysids and links, and "
                     "keep them running until Ctrl-C or SIGTERM, which stops them all.")
     p.add_argument("scenario", help="scenario YAML (e.g. config/missions/paper_wedge.yaml)")
-    p.add_argument("--speedup", type=float, default=1.0, help="simulation speed-up (default 1)")
-    p.add_argument("--seed", type=int, default=0, help="base seed (vehicle seed = seed + sysid)")
+    add_flight_args(p, "speedup", "seed")
     add_signing_args(p, "every vehicle")
     p.set_defaults(func=run)
     return p

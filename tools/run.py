@@ -31,7 +31,7 @@ import time
 from pathlib import Path
 
 from gcs.runfolder import METRICS_JSON
-from mission.configio import positive_seconds
+from mission.cliargs import add_flight_args
 from mission.endpoints import BASE_PORT
 from mission.scenario import load_scenario
 from mission.signing import SigningKeyError, add_signing_args, key_from_args
@@ -46,23 +46,12 @@ def add_parser(sub) -> argparse.ArgumentParser:
         description="Start one vehicle process per aircraft, upload the scenario's mission over "
                     "MAVLink, start the GCS process, fly until the scenario's end condition, stop "
                     "every process and write the run folder (metrics.json, series.npz, gcs.tlog, "
-                    "vehicle logs, report).")
+                    "vehicle logs, report). With --link-profile, one `formation linkem` proxy "
+                    "stands between each impaired aircraft and the GCS.")
     p.add_argument("scenario", help="scenario YAML (e.g. config/missions/paper_wedge.yaml)")
-    p.add_argument("--controller", choices=("pid", "fc", "affc"),
-                   help="follower controller (default: the scenario's)")
-    p.add_argument("--apf", choices=("lookahead", "paper", "off"), help="avoidance mode")
-    p.add_argument("--speedup", type=float, default=1.0,
-                   help="simulation time per wall time for every process (default 1)")
-    p.add_argument("--seed", type=int, default=0, help="base seed (default 0)")
+    add_flight_args(p, "controller", "apf", "speedup", "seed", "duration", "forward",
+                    "link_profile")
     p.add_argument("--out", metavar="DIR", help="run folder (default runs/<scenario>-<controller>-<time>)")
-    p.add_argument("--duration", type=positive_seconds, metavar="S",
-                   help="stop after this much simulation time (default: the scenario's end)")
-    p.add_argument("--forward", metavar="CONN",
-                   help="let QGroundControl/MAVProxy watch live, e.g. udpout:127.0.0.1:14550")
-    p.add_argument("--link-profile", metavar="FILE",
-                   help="link impairment profile (config/links/*.yaml or a name): one "
-                        "`formation linkem` proxy per impaired aircraft between it and the GCS; "
-                        "its delays and outages are in simulation time, as in `formation sim`")
     p.add_argument("--base-port", type=int, default=BASE_PORT, metavar="PORT",
                    help=f"vehicle N listens on udpin:127.0.0.1:PORT+N (default {BASE_PORT}); "
                         "another base lets two runs share a machine, as SITL's --instance does")

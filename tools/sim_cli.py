@@ -9,6 +9,7 @@ from pathlib import Path
 
 import numpy as np
 
+from mission.cliargs import add_flight_args
 from mission.scenario import load_scenario
 
 from tools.report.run_report import write_report
@@ -23,17 +24,9 @@ def add_parser(sub) -> argparse.ArgumentParser:
                     "bytes. Deterministic for a seed; as fast as the CPU allows. Writes "
                     "metrics.json, series.npz and gcs.tlog to the run folder.")
     p.add_argument("scenario", help="scenario YAML (e.g. config/missions/paper_wedge.yaml)")
-    p.add_argument("--controller", choices=("pid", "fc", "affc"),
-                   help="follower controller (default: the scenario's)")
-    p.add_argument("--apf", choices=("predictive", "lookahead", "paper", "off"),
-                   help="obstacle avoidance (default: the scenario's)")
-    p.add_argument("--seed", type=int, default=0, help="seed for turbulence and links (default 0)")
-    p.add_argument("--link-profile", metavar="FILE",
-                   help="link impairment profile (config/links/*.yaml or a bare name such as "
-                        "latency_100ms_loss_5); default: the scenario's, else clean links")
+    add_flight_args(p, "controller", "apf", "seed", "link_profile", "duration")
     p.add_argument("--out", metavar="DIR",
                    help="run folder (default runs/<scenario>-<controller>-<time>)")
-    p.add_argument("--duration", type=float, help="stop after this much simulation time (s)")
     p.add_argument("--quiet", action="store_true", help="no progress display")
     p.add_argument("--no-report", action="store_true", help="skip report.md and the plots")
     p.set_defaults(func=run)

@@ -8,6 +8,7 @@ import math
 import sys
 import time
 
+from mission.cliargs import add_flight_args
 from mission.configio import ConfigError
 from mission.atomicio import write_json_atomic
 from mission.endpoints import BASE_PORT, EndpointError, UdpEndpoint, vehicle_listen
@@ -58,12 +59,9 @@ def add_parser(sub) -> argparse.ArgumentParser:
     p.add_argument("--sysid", type=int, required=True, help="MAVLink system id (1..250)")
     p.add_argument("--link", help=f"connection string (default udpin:127.0.0.1:{BASE_PORT}+SYSID)")
     p.add_argument("--scenario", help="scenario YAML: initial state, origin, wind, traffic")
-    p.add_argument("--speedup", type=float, default=1.0,
-                   help="simulation time per wall time (default 1 = real time)")
-    p.add_argument("--seed", type=int, default=0, help="seed for turbulence (default 0)")
+    add_flight_args(p, "speedup", "seed", "duration")
     p.add_argument("--config-dir", help="directory with vehicle.yaml, ndi.yaml, failsafe.yaml "
                                         "(default: the project's config/)")
-    p.add_argument("--duration", type=float, help="stop after this much simulation time (s)")
     p.add_argument("--stats-file", metavar="FILE",
                    help="write the receive counters (dropped / rejected input by reason) and "
                         "the host stalls the clock slipped over to FILE as JSON every second and "

@@ -27,6 +27,8 @@ from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from mission.cliargs import add_flight_args
+
 from tools.campaign.results import ResultStore, read_rows
 from tools.campaign.spec import RunSpec, campaign_file, expand, load_campaign
 from tools.campaign.worker import execute_run
@@ -57,7 +59,9 @@ def add_parser(sub) -> argparse.ArgumentParser:
         description="Expand CAMPAIGN.yaml (scenario, controllers, parameter grids, random "
                     "distributions, seeds) into runs and fly each as one lockstep sim in a Dask "
                     "worker process. Rows go to OUT/rows.jsonl, results.parquet and results.csv "
-                    "as runs finish; runs already in OUT are not flown again.")
+                    "as runs finish; runs already in OUT are not flown again. --apf sets the "
+                    "avoidance mode of every run instead of the file's `apf`, with the same "
+                    "draws (a paired comparison; default folder runs/campaigns/<name>-<apf>).")
     p.add_argument("campaign", help="campaign YAML (e.g. config/campaigns/small.yaml) or a bare "
                                     "name under config/campaigns/")
     p.add_argument("--scheduler", metavar="ADDR",
@@ -72,9 +76,7 @@ def add_parser(sub) -> argparse.ArgumentParser:
     p.add_argument("--one-worker-first", type=int, metavar="N",
                    help="scaling check: fly the first N pending runs on one worker only, then the "
                         "rest on all workers; writes OUT/throughput.json (runs/s of each phase)")
-    p.add_argument("--apf", choices=("predictive", "lookahead", "paper", "off"),
-                   help="avoidance mode of every run instead of the file's `apf` (same draws: "
-                        "a paired comparison; default folder runs/campaigns/<name>-<apf>)")
+    add_flight_args(p, "apf")
     p.add_argument("--dry-run", action="store_true", help="list the runs and exit")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=run)

@@ -20,12 +20,12 @@ from pathlib import Path
 import numpy as np
 
 from mission.atomicio import write_text_atomic
+from mission.cliargs import CONTROLLERS
 
 from tools.campaign.obstacle_report import has_obstacles, obstacle_section
 from tools.campaign.results import read_rows
 from tools.runtime.outcome import measured_follower_of
 
-CONTROLLERS = ("pid", "fc", "affc")
 BOX_METRICS = (("f2_dx_ess", "F2 dx e_ss (m)"), ("f2_dy_ess", "F2 dy e_ss (m)"),
                ("f2_dx_rise", "F2 dx rise time (s)"), ("f2_dy_rise", "F2 dy rise time (s)"),
                ("min_separation_overall_m", "min separation (m)"),

@@ -32,13 +32,13 @@ import numpy as np
 import yaml
 
 from mission.atomicio import write_text_atomic
+from mission.cliargs import CONTROLLERS
 from mission.configio import to_mapping
 from mission.scenario import load_scenario, resolve_scenario_path
 
 from tools.runtime.outcome import measured_follower_of
 from tools.tuning.protocol import Family, load_family
 
-CONTROLLERS = ("pid", "fc", "affc")
 PAIRS = (("fc", "pid"), ("affc", "fc"), ("affc", "pid"))
 STEP_METRICS = (("rise_time_s", "t_r (s)"), ("settling_time_s", "t_s (s)"),
                 ("overshoot_pct", "overshoot (%)"), ("steady_state_error_m", "e_ss (m)"))

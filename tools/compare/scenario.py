@@ -16,13 +16,13 @@ from pathlib import Path
 from matplotlib.figure import Figure
 
 from mission.atomicio import write_text_atomic
+from mission.cliargs import CONTROLLERS, add_flight_args
 
 from tools.report import plots
 from tools.report.run_report import safety_verdict, write_report
 from tools.report.data import (CONTROLLER_NAMES, METRICS, PAPER_TABLE7, RunData, fmt, load_run,
                           md_table)
 
-CONTROLLERS = ("pid", "fc", "affc")
 WINNER = "🏆"
 
 
@@ -48,12 +48,9 @@ def add_parser(sub) -> argparse.ArgumentParser:
     p.add_argument("--tuning", nargs="+", metavar="DIR",
                    help="with --family: tuning folders (formation tune) whose training-set "
                         "figures go beside the held-out ones")
-    p.add_argument("--seed", type=int, default=0, help="seed for all three runs (default 0)")
+    add_flight_args(p, "seed", "duration", "apf")
     p.add_argument("--out", metavar="DIR",
                    help="output folder (default runs/compare-<scenario>-<time>)")
-    p.add_argument("--duration", type=float, help="stop each run after this simulation time (s)")
-    p.add_argument("--apf", choices=("predictive", "lookahead", "paper", "off"),
-                   help="obstacle avoidance (default: the scenario's)")
     p.add_argument("--quiet", action="store_true", help="no progress display")
     p.set_defaults(func=run)
     return p

@@ -27,6 +27,7 @@ import sys
 import time
 from typing import Any, TextIO
 
+from mission.cliargs import add_flight_args
 from mission.configio import ConfigError
 from mission.endpoints import EndpointError, UdpEndpoint
 
@@ -285,11 +286,8 @@ control socket (--control udpin:127.0.0.1:PORT), one text command per datagram, 
     p.add_argument("--profile", metavar="FILE",
                    help="link profile YAML (config/links/NAME.yaml or a name such as burst)")
     p.add_argument("--sysid", type=int, help="use the profile's entry for this aircraft")
-    p.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
     p.add_argument("--control", metavar="CONN", help="control socket: udpin:HOST:PORT")
-    p.add_argument("--speedup", type=float, default=1.0,
-                   help="the vehicles' speed-up: delays and outages are then in simulation "
-                        "time (default 1: wall time)")
+    add_flight_args(p, "seed", "speedup")  # delays and outages in simulation time
     p.add_argument("--sim-epoch", type=float, metavar="UNIX_S",
                    help="the wall time (Unix seconds) at which the vehicles' simulation time was "
                         "0: the proxy's clock then reads simulation time (`formation run` passes "

@@ -26,6 +26,7 @@ import numpy as np
 
 from gcs.runfolder import METRICS_JSON, read_metrics, read_series
 from mission.atomicio import write_text_atomic
+from mission.cliargs import add_flight_args
 from mission.configio import config_path, load_yaml, rng, to_mapping
 from mission.scenario import load_scenario
 
@@ -365,9 +366,7 @@ def add_parser(sub) -> argparse.ArgumentParser:
     p.add_argument("scenario", help="scenario YAML")
     p.add_argument("--matrix", default="matrix",
                    help="matrix file or name under config/linktest/ (default: matrix; quick: small)")
-    p.add_argument("--controller", choices=("pid", "fc", "affc"), default="affc")
-    p.add_argument("--seed", type=int, default=0)
-    p.add_argument("--duration", type=float, help="simulation time per case (s)")
+    add_flight_args(p, "controller", "seed", "duration", "speedup", defaults={"controller": "affc"})
     p.add_argument("--out", metavar="DIR", default=None, help="output folder (default runs/linktest-<scenario>)")
     p.add_argument("--jobs", type=int, default=1,
                    help="lockstep cases flown at once, one process each (default 1; at most "
@@ -376,8 +375,6 @@ def add_parser(sub) -> argparse.ArgumentParser:
                    help="fly each case with `formation run`: vehicle processes, one linkem "
                         "proxy per impaired link and the GCS over UDP (real time unless "
                         "--speedup; one case at a time)")
-    p.add_argument("--speedup", type=float, default=1.0,
-                   help="with --udp: the vehicles' speed-up (default 1)")
     p.set_defaults(func=run)
     return p
 

@@ -44,13 +44,14 @@ from pathlib import Path
 from typing import Callable
 
 from gcs.controllers import CONTROLLER_DIR
+from mission.cliargs import CONTROLLERS, add_flight_args
 from mission.configio import config_path, read_yaml
 from mission.scenario import load_scenario
 
 from tools.tuning.protocol import (DEFAULT_FAMILY, DEFAULT_TRAINING, ProtocolError, TrainingSet, check_disjoint,
                        load_family, load_training_set, training_dict)
 
-KINDS = ("pid", "fc", "affc")
+KINDS = CONTROLLERS
 FILES = {"pid": "pid.yaml", "fc": "fc.yaml", "affc": "affc.yaml"}
 PARAMS = {
     "pid": ("pid:x.kp", "pid:x.ki", "pid:x.kd", "pid:x.lim", "pid:v.kp",
@@ -356,7 +357,7 @@ def add_parser(sub) -> argparse.ArgumentParser:
                     "training set (config/training/), never on an evaluation scenario, with the "
                     "same objective, search and budget for every controller. Writes a tuning "
                     "folder; --write installs the result into config/controllers/.")
-    p.add_argument("--controller", choices=KINDS, required=True)
+    add_flight_args(p, "controller", required=("controller",))
     p.add_argument("--budget", type=int, default=40, help="evaluations (candidates flown over "
                    "the whole training set; default 40)")
     p.add_argument("--training", default=str(DEFAULT_TRAINING), metavar="FILE",
