@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import argparse
 import logging
-import math
 import sys
 import time
 from pathlib import Path
@@ -21,12 +20,10 @@ from mission.stopsignal import StopSignal
 
 from .config import load_gcs_config
 from .link import Link, UdpSocket
-from .mission_knowledge import knowledge_from_items
 from .recorder import Recorder
 from .runfolder import TLOG, ExitStatus, metrics_record, save_run
 from .runner import (GcsError, SimClock, download_mission, fly_realtime,
                      upload_scenario, wait_for_heartbeats)
-from .station import GroundStation
 from .tlog import TlogWriter
 
 log = logging.getLogger("gcs")
@@ -95,8 +92,8 @@ class Forwarder:
 
 
 def run(args) -> int:
+    from .build import build_station
     from .controllers import make_controller
-    from .avoidance import make_avoidance
 
     try:
         key = key_from_args(args.signing_key, args.signing_passphrase)
@@ -121,8 +118,8 @@ def run(args) -> int:
     stop = StopSignal.install()
     tlog = TlogWriter(out_dir / TLOG)
     forwarder = None
-    n_followers = len([a for a in scenario.aircraft if a.role == "follower"])
-    controller = make_controller(controller_kind, n_followers)  # compiles the fuzzy tables
+    # built before the vehicles are waited for: it compiles the fuzzy tables
+    controller = make_controller(controller_kind, len(scenario.followers()))
     try:
         for link in links.values():
             link.start()
@@ -132,35 +129,27 @@ def run(args) -> int:
             upload_scenario(links[leader], scenario)
             print(f"gcs: uploaded {scenario.name} to sysid {leader}", flush=True)
         mission, fence = download_mission(links[leader])
-        knowledge = knowledge_from_items(mission, fence, scenario.origin, scenario.route.speed_m_s)
-        if len(knowledge.followers) != n_followers:
-            raise GcsError(f"the leader's mission has slots for {len(knowledge.followers)} "
-                           f"followers, the scenario has {n_followers}")
-        recorder = Recorder(tuple(sorted(links)), leader)
-        station = GroundStation(cfg, scenario.origin, leader, knowledge, links,
-                                controller,
-                                make_avoidance(apf_mode, knowledge, cfg), recorder)
-        tlog.start()
         if args.forward:
             forwarder = Forwarder(args.forward, links)
 
-        def tap(msg, sysid, incoming):
+        def tap(msg, sysid, incoming, t_s):
             tlog.write(msg, time.time())
             if forwarder is not None and incoming:
                 forwarder.outgoing(msg)
 
-        station.tap = tap
+        recorder = Recorder(tuple(sorted(links)), leader)
+        station = build_station(scenario, controller, apf_mode, cfg, links=links,
+                                mission=mission, fence=fence, recorder=recorder, tap=tap)
+        tlog.start()
         station.request_streams(0.0)
         print(f"{READY_PREFIX}{scenario.name} with {controller_kind}, apf {apf_mode}, "
-              f"{len(knowledge.followers)} followers, signing {'on' if key else 'off'}",
+              f"{len(station.follower_ids)} followers, signing {'on' if key else 'off'}",
               flush=True)
         clock = SimClock(args.speedup)
 
         def end_condition():
             st = station.trackers[leader].state
-            tgt = scenario.route.target
-            if st is not None and math.hypot(st.x_m - tgt.x_m, st.y_m - tgt.y_m) \
-                    <= scenario.route.target_radius_m:
+            if st is not None and scenario.route.reached(st.x_m, st.y_m):
                 return ExitStatus.TARGET_REACHED
             return None
 

@@ -175,3 +175,31 @@ def turn_limits(cfg: FormationTurnConfig, envelope: Envelope, aircraft_max_bank_
     if not (a > 0.0 and r_far > 0.0):
         return TurnLimits(bank, alone)
     return TurnLimits(bank, min(a / r_far, alone))
+
+
+class FormationTurnLimits:
+    """:func:`turn_limits` of the formation in force, re-derived when the formation, the
+    leader's altitude (per 100 m) or its speed (per m/s) changes.
+
+    ``formations``: formation id -> follower sysid -> slot (with ``dx_m``, ``dy_m``);
+    ``follower_ids``: the followers the station flies, whose slots count.
+    """
+
+    def __init__(self, cfg: FormationTurnConfig, envelope: Envelope,
+                 aircraft_max_bank_rad: float, formations: dict, follower_ids: tuple[int, ...]):
+        self.cfg = cfg
+        self.envelope = envelope
+        self.aircraft_max_bank_rad = aircraft_max_bank_rad
+        self.formations = formations
+        self.follower_ids = follower_ids
+        self._limits: tuple[tuple, TurnLimits] | None = None  # (key, limits) in force
+
+    def at(self, fid: int, speed_m_s: float, alt_m: float) -> TurnLimits:
+        """The limits of formation ``fid`` at the leader's ``speed_m_s`` and ``alt_m``."""
+        key = (fid, round(alt_m / 100.0), round(speed_m_s))
+        if self._limits is None or self._limits[0] != key:
+            slots = self.formations[fid]
+            self._limits = key, turn_limits(
+                self.cfg, self.envelope, self.aircraft_max_bank_rad,
+                [(slots[s].dx_m, slots[s].dy_m) for s in self.follower_ids], speed_m_s, alt_m)
+        return self._limits[1]

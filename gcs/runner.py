@@ -200,26 +200,11 @@ def resume_after_stall(station, clock: SimClock, leader_sysid: int, gap_s: float
     setpoints), a link heard in that backlog is not counted lost for our own silence, and the
     TIMESYNC round trips that spanned the stall are dropped and measured again at once.
     """
-    last_tick_s = (station.next_tick_s - station.period_s if station.next_tick_s is not None
-                   else 0.0)
-    clock.slip(gap_s, last_tick_s)
-    heard_before = {sid: link.health.received for sid, link in station.links.items()}
-    seen_failsafes = len(station.failsafes)
-    for link in station.links.values():
-        link.health.host_stalled()
-    for _ in range(MAX_DRAIN_POLLS):
-        counts = {sid: link.health.received for sid, link in station.links.items()}
-        station.ingest(clock.now(wall_s))
-        if all(link.health.received == counts[sid] for sid, link in station.links.items()):
-            break
+    clock.slip(gap_s, station.last_tick_s())
+    backlog = station.read_backlog(clock.now(wall_s), MAX_DRAIN_POLLS)
     st = station.trackers[leader_sysid].state
     if st is not None:
         clock.observe(st.t_s, wall_s)
     now = clock.now(wall_s)
-    for sid, link in station.links.items():
-        if link.health.received != heard_before[sid]:
-            link.health.last_message_s = now
-    for event in station.failsafes[seen_failsafes:]:  # seen in the backlog: stamped now
-        event["t_s"] = round(now, 3)
-    station.heartbeat(now)  # with a TIMESYNC request on every link
+    station.resume(now, backlog)
     log.info("host stall of %.2f s: clock slipped, guidance resumes at t=%.2f s", gap_s, now)

@@ -72,3 +72,22 @@ def error_rows(leader: AircraftState, fs: list, dx: list, dy: list, dh: list,
         ff_rows.append((alpha_1g * (v_l / v_f) ** 2 / max(math.cos(f.mu_rad), 0.5),
                         thrust_trim, mu_slot))
     return np.array(e_rows), np.array(r_rows), np.array(ff_rows)
+
+
+class AlphaTrim:
+    """The formation's alpha trim at its flight condition: the leader's 1-g alpha (its
+    measured alpha times cos(bank), rad) low-passed with time constant ``filter_s`` (s)
+    (docs/turns.md, "Trims"). ``alpha_1g_rad`` is None until the first update."""
+
+    def __init__(self, filter_s: float):
+        self.filter_s = filter_s
+        self.alpha_1g_rad: float | None = None
+
+    def update(self, leader: AircraftState, step_s: float) -> float:
+        """Filter in the leader's state over the time step ``step_s`` (s); the trim (rad)."""
+        a1g = leader.alpha_rad * math.cos(leader.mu_rad)
+        if self.alpha_1g_rad is None:
+            self.alpha_1g_rad = a1g
+        else:
+            self.alpha_1g_rad += (a1g - self.alpha_1g_rad) * min(1.0, step_s / self.filter_s)
+        return self.alpha_1g_rad

@@ -20,6 +20,7 @@ from __future__ import annotations
 import logging
 import math
 from collections import Counter
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -27,30 +28,45 @@ from mission.framing import mavlink2
 from mission.geodesy import GeoOrigin
 
 from .config import GcsConfig
-from .formation_turns import load_envelope, turn_limits
+from .engagement import Engagement
+from .formation_turns import FormationTurnLimits, load_envelope
 from .leader import LeaderGuidance, WindCommand
 from .link_policy import LinkSupervisor
 from .mission_knowledge import MissionKnowledge
 from .setpoints import attitude_target
-from .slot_errors import N_ERRORS, error_rows
+from .slot_errors import N_ERRORS, AlphaTrim, error_rows
 from .snapshot import FormationSnapshot, LeaderReference, SlotArrays, Traffic
 from .state import AircraftState, StateTracker
+from .timing import FixedGrid, StepTimer
 
 log = logging.getLogger("gcs")
 MAX_TRAFFIC = 256  # ADS-B targets tracked
 MAX_EVENTS = 2000  # events kept (the oldest half dropped beyond)
-# seconds a tick may fall before a grid instant of simulation time and still count as on it
-# (rounding of the summed plant steps; far below one 1/120 s step)
-GRID_SLACK_S = 1e-6
-# a guidance step stands for at most this many periods (the GCS runner's stall bound,
-# gcs.runner.STALL_TICKS: a longer gap is a host stall, handled there)
-MAX_STEP_PERIODS = 25
+
+
+@dataclass(frozen=True)
+class Backlog:
+    """What a host stall's backlog held: the vehicles ``heard`` in it and the number of
+    failsafes seen before it (``failsafes_seen``)."""
+
+    heard: frozenset[int]
+    failsafes_seen: int
 
 
 class GroundStation:
+    """The formation's ground station (module doc); built by :func:`gcs.build.build_station`.
+
+    ``links``: sysid -> :class:`gcs.link.Link`; ``controller``: the formation controller
+    (:mod:`gcs.controllers`); ``avoidance``: None or an object whose ``update(snapshot)``
+    returns the leader's course and altitude bias and the slot shifts
+    (:mod:`gcs.avoidance`); ``recorder``: None or a :class:`gcs.recorder.Recorder`; ``tap``:
+    None or callable(msg, sysid, incoming, t_s) given every message read or sent (the tlog,
+    the forwarder to an external GCS).
+    """
+
     def __init__(self, cfg: GcsConfig, origin: GeoOrigin, leader_sysid: int,
                  knowledge: MissionKnowledge, links: dict, controller, avoidance=None,
-                 recorder=None):
+                 recorder=None, *, tap=None):
         self.cfg = cfg
         self.origin = origin
         self.leader_sysid = leader_sysid
@@ -60,6 +76,7 @@ class GroundStation:
         self.controller = controller
         self.avoidance = avoidance
         self.recorder = recorder
+        self.tap = tap
         self.trackers = {sysid: StateTracker(sysid, origin) for sysid in links}
         self.leader = LeaderGuidance(cfg.leader, knowledge.route, knowledge.speed_m_s)
         self.period_s = 1.0 / cfg.guidance_rate_hz
@@ -69,21 +86,19 @@ class GroundStation:
         self.last_errors = np.zeros((len(self.follower_ids), N_ERRORS))
         self.last_commands: dict[int, WindCommand] = {}
         self.events: list[tuple[float, str]] = []
-        self._engaged: set[int] = set()
-        self.tap = None  # callable(msg, sysid, incoming: bool): tlog, forwarding
         self.counters: Counter[str] = Counter()  # inputs ignored, by reason
         self._bias = None  # the avoidance's last output, held between its evaluations
-        # the avoidance runs on a fixed grid of simulation time from its first evaluation
-        # (docs/architecture.md, "Time"): (grid origin, index of the next evaluation)
-        self._avoidance_grid: tuple[float, int] | None = None
-        self._last_step_s: float | None = None  # time of the last guidance step that commanded
-        self.envelope = load_envelope()
-        self._limits = None  # (key, TurnLimits) of the formation in force
+        self.avoidance_grid = FixedGrid(1.0 / cfg.avoidance_rate_hz)
+        self.steps = StepTimer(self.period_s)
+        self.trim = AlphaTrim(cfg.trim_filter_s)
+        self.turns = FormationTurnLimits(cfg.formation_turns, load_envelope(),
+                                         math.radians(cfg.leader.max_bank_deg),
+                                         knowledge.formations, self.follower_ids)
+        self.engagement = Engagement(controller, self.follower_ids, knowledge.formations,
+                                     cfg.bumpless_max_error_m)
         self.reported_thrust: dict[int, float] = {}  # VFR_HUD throttle of each vehicle, 0..1
-        self.alpha_1g_rad: float | None = None  # the leader's 1-g alpha, low-passed
-        self._fid: int | None = None  # the formation the followers were last guided to
         self.links_policy = LinkSupervisor(cfg, links, leader_sysid, self.follower_ids,
-                                           self._event, self._engaged.discard)
+                                           self._event, self.engagement.release)
 
     @property
     def status(self) -> dict:
@@ -105,7 +120,7 @@ class GroundStation:
         for sysid, link in self.links.items():
             for msg in link.poll(now_s):
                 if self.tap is not None:
-                    self.tap(msg, sysid, True)
+                    self.tap(msg, sysid, True, now_s)
                 self._on_message(sysid, msg, now_s)
 
     def _on_message(self, sysid: int, msg, now_s: float) -> None:
@@ -182,6 +197,38 @@ class GroundStation:
             if link.health.last_message_s is not None:
                 link.health.last_message_s = now_s
 
+    # -- host stalls (gcs.runner.resume_after_stall) -----------------------------------------
+    def last_tick_s(self) -> float:
+        """The simulation time (s) of the last guidance tick (0 before the first)."""
+        return self.next_tick_s - self.period_s if self.next_tick_s is not None else 0.0
+
+    def read_backlog(self, now_s: float, max_polls: int) -> Backlog:
+        """After a host stall of this process: drop the TIMESYNC round trips that spanned it
+        and read the telemetry that queued meanwhile (at most ``max_polls`` polls of every
+        link, stamped ``now_s``), before the next guidance step."""
+        received = {sid: link.health.received for sid, link in self.links.items()}
+        seen = len(self.failsafes)
+        for link in self.links.values():
+            link.health.host_stalled()
+        for _ in range(max_polls):
+            counts = {sid: link.health.received for sid, link in self.links.items()}
+            self.ingest(now_s)
+            if all(link.health.received == counts[sid] for sid, link in self.links.items()):
+                break
+        heard = frozenset(sid for sid, link in self.links.items()
+                          if link.health.received != received[sid])
+        return Backlog(heard, seen)
+
+    def resume(self, now_s: float, backlog: Backlog) -> None:
+        """Guidance resumes at ``now_s`` (s) after the stall whose ``backlog`` was read: a link
+        heard in it is not lost for our own silence, a failsafe seen in it is stamped now, and
+        TIMESYNC is measured again at once."""
+        for sid in backlog.heard:
+            self.links[sid].health.last_message_s = now_s
+        for event in self.failsafes[backlog.failsafes_seen:]:
+            event["t_s"] = round(now_s, 3)
+        self.heartbeat(now_s)  # with a TIMESYNC request on every link
+
     # -- guidance -----------------------------------------------------------------------------
     def tick(self, now_s: float) -> bool:
         """Ingest telemetry; run one guidance step if one is due. True if it ran."""
@@ -224,16 +271,16 @@ class GroundStation:
             tuple(self.traffic.values()))
 
     def _guidance(self, t: float) -> None:
+        """One guidance step at ``t`` (s): snapshot, leader, avoidance, slots, controller,
+        setpoints, record."""
         snap = self._snapshot(t)
         if snap is None:
             return
-        leader, states, ids, fs, ok, fid = (snap.leader, snap.states, snap.follower_ids,
-                                            snap.followers, snap.guided, snap.formation_id)
-        n = len(ids)
+        leader, fs, ok = snap.leader, snap.followers, snap.guided
         dx, dy, dh = snap.slots.dx_m, snap.slots.dy_m, snap.slots.dh_m
         course_bias = h_bias = 0.0
         if self.avoidance is not None:
-            if self._avoidance_due(t):
+            if self.avoidance_grid.due(t):
                 self._bias = self.avoidance.update(snap)
             b = self._bias
             course_bias, h_bias = b.leader_course_rad, b.leader_h_m
@@ -242,131 +289,36 @@ class GroundStation:
             if self.leader_sysid not in self.reported_thrust:
                 return  # its throttle not heard yet: it holds its course until then
             self.leader.handover(leader, self.reported_thrust[self.leader_sysid])
-        step_s = self._step_s(t)
-        self._trim_update(leader, step_s)
-        lead_cmd = self.leader.update(leader, step_s, self._turn_limits(fid, leader),
-                                      course_bias, h_bias)
+        step_s = self.steps.step_s(t)
+        alpha_1g = self.trim.update(leader, step_s)
+        limits = self.turns.at(snap.formation_id, self.leader.speed_m_s, leader.h_m)
+        lead_cmd = self.leader.update(leader, step_s, limits, course_bias, h_bias)
         self._send(self.leader_sysid, leader, lead_cmd, t)
-        if n == 0 or self.holding:
+        if not snap.follower_ids or self.holding:
             return
-        E, rates, ff = error_rows(leader, fs, dx, dy, dh, self.alpha_1g_rad,
-                                  self.leader.thrust_trim)
+        E, rates, ff = error_rows(leader, fs, dx, dy, dh, alpha_1g, self.leader.thrust_trim)
         lost = [i for i, good in enumerate(ok) if not good]
         if lost:
             E[lost] = np.nan  # lost followers: the controller leaves their rows alone
-        for i, s in enumerate(ids):
-            if ok[i] and s not in self._engaged:
-                self._engage(i, s, fs[i], E, rates, ff)
-        self._note_formation(fid)
-        out = self.controller.update(E, step_s, error_rates=rates,
-                                     feedforward=ff).tolist()
+        for i, s in enumerate(snap.follower_ids):
+            if ok[i] and s not in self.engagement.engaged:
+                self.engagement.engage(i, s, fs[i], E, rates, ff, self._thrust_flown)
+        self.engagement.note_formation(snap.formation_id)
+        out = self.controller.update(E, step_s, error_rates=rates, feedforward=ff).tolist()
         self.last_errors = E
-        for i, s in enumerate(ids):
-            if not ok[i]:
-                continue
-            alpha, thrust, bank = out[i]
-            self._send(s, fs[i], WindCommand(alpha, bank, thrust), t)
+        for i, s in enumerate(snap.follower_ids):
+            if ok[i]:
+                alpha, thrust, bank = out[i]
+                self._send(s, fs[i], WindCommand(alpha, bank, thrust), t)
         if self.recorder is not None:
-            self.recorder.record(t, states, E, ids, self.last_commands, fid)
+            self.recorder.record(t, snap.states, E, snap.follower_ids, self.last_commands,
+                                 snap.formation_id)
 
-    def _note_formation(self, fid: int) -> None:
-        """At a formation change, tell the controller which followers' slot set-points stepped
-        (x, y, z channels of the error matrix) so that their integrators wait out the approach
-        (gcs/pid.py, "Set-point steps")."""
-        if fid == self._fid:
-            return
-        old, self._fid = self._fid, fid
-        if old is None:
-            return
-        a, b = self.knowledge.formations[old], self.knowledge.formations[fid]
-        stepped = np.zeros((len(self.follower_ids), N_ERRORS), dtype=bool)
-        for i, s in enumerate(self.follower_ids):
-            if s in a and s in b:
-                stepped[i, :3] = (a[s].dx_m != b[s].dx_m, a[s].dy_m != b[s].dy_m,
-                                  a[s].dh_m != b[s].dh_m)
-        if stepped.any():
-            self.controller.begin_approach(stepped)
-
-    def _avoidance_due(self, t: float) -> bool:
-        """Whether the avoidance is evaluated at guidance time ``t`` (s): at the first tick on
-        or after each instant origin + k / avoidance_rate_hz, the origin being its first
-        evaluation. The grid is fixed, not re-anchored on the tick that ran: over UDP the ticks
-        come a few ms late, and an interval counted from each late tick drifts the
-        evaluations off lockstep's (to 17-59 ms after 200 s of flight), where the held output
-        (and a jump of a slot shift, at a side change of the field) then falls ticks apart
-        from ``formation sim``'s. In lockstep the ticks land on the grid: the same instants as
-        an interval counted from each tick."""
-        period = 1.0 / self.cfg.avoidance_rate_hz
-        if self._avoidance_grid is None:
-            self._avoidance_grid = (t, 1)
-            return True
-        origin, k = self._avoidance_grid
-        if t < origin + k * period - GRID_SLACK_S:
-            return False
-        # the next grid instant after t (after a stall of ours: no burst of evaluations)
-        k = max(k + 1, int(math.floor((t - origin + GRID_SLACK_S) / period)) + 1)
-        self._avoidance_grid = (origin, k)
-        return True
-
-    def _step_s(self, t: float) -> float:
-        """The time step (s) of the guidance step at ``t``: the whole number of guidance periods
-        since the previous one (at least 1, at most :data:`MAX_STEP_PERIODS`). In lockstep the
-        ticks fall on plant steps 1/60 or 1/40 s apart, one period each; over UDP a GCS
-        descheduled for 80 ms (a loaded host) ticks once for 5 periods, and the controllers'
-        derivatives, filters and integrators must see the 0.1 s that passed, not 0.02 s: a
-        difference over 0.1 s divided by 0.02 s saturated a bank command (docs/realtime.md)."""
-        periods = 1
-        if self._last_step_s is not None:
-            periods = int(round((t - self._last_step_s) / self.period_s))
-            periods = min(max(periods, 1), MAX_STEP_PERIODS)
-        self._last_step_s = t
-        return periods * self.period_s
-
-    def _trim_update(self, leader: AircraftState, step_s: float) -> None:
-        """Low-pass the leader's 1-g alpha (its measured alpha times cos(bank)): the formation's
-        alpha trim at its flight condition (docs/turns.md, "Trims"); ``step_s``: the time step."""
-        a1g = leader.alpha_rad * math.cos(leader.mu_rad)
-        if self.alpha_1g_rad is None:
-            self.alpha_1g_rad = a1g
-        else:
-            self.alpha_1g_rad += (a1g - self.alpha_1g_rad) * min(
-                1.0, step_s / self.cfg.trim_filter_s)
-
-    def _turn_limits(self, fid: int, leader: AircraftState):
-        """Bank and turn-rate acceleration the formation ``fid`` allows the leader, at its
-        altitude (re-derived per formation and 100 m of altitude)."""
-        key = (fid, round(leader.h_m / 100.0), round(self.leader.speed_m_s))
-        if self._limits is None or self._limits[0] != key:
-            slots = self.knowledge.formations[fid]
-            self._limits = key, turn_limits(
-                self.cfg.formation_turns, self.envelope, math.radians(self.cfg.leader.max_bank_deg),
-                [(slots[s].dx_m, slots[s].dy_m) for s in self.follower_ids], self.leader.speed_m_s,
-                leader.h_m)
-        return self._limits[1]
-
-    def _engage(self, i: int, sysid: int, f: AircraftState, errors: np.ndarray,
-                rates: np.ndarray, ff: np.ndarray) -> None:
-        """Take over follower ``i`` (at start, or when it rejoins after a link loss).
-
-        Near its slot the take-over is bumpless (integrators set so the first command equals
-        the alpha/thrust/bank it flies now). Far from it (a rejoin), bumpless would park the
-        whole proportional action in integrators that, outside their zone, never unwind: the
-        controller restarts from zero integrators instead and the vehicle's attitude loop
-        smooths the step.
-        """
-        mask = np.zeros(len(self.follower_ids), dtype=bool)
-        mask[i] = True
-        if np.nanmax(np.abs(errors[i, :3])) > self.cfg.bumpless_max_error_m:
-            self.controller.reset(mask)
-            self._engaged.add(sysid)
-            return
+    def _thrust_flown(self, sysid: int) -> float:
+        """The thrust (0..1) vehicle ``sysid`` flies now: our last command, else its VFR_HUD
+        throttle, else the leader's trim."""
         last = self.last_commands.get(sysid)
-        thrust = last.thrust if last else self.reported_thrust.get(sysid, self.leader.thrust_trim)
-        current = np.array([f.alpha_rad, thrust, f.mu_rad])
-        mask = np.zeros(len(self.follower_ids), dtype=bool)
-        mask[i] = True
-        self.controller.handover(current, mask, errors=errors, error_rates=rates, feedforward=ff)
-        self._engaged.add(sysid)
+        return last.thrust if last else self.reported_thrust.get(sysid, self.leader.thrust_trim)
 
     def _send(self, sysid: int, s: AircraftState, cmd: WindCommand, t: float) -> None:
         if self.status[sysid].lost:
@@ -374,6 +326,6 @@ class GroundStation:
         msg = attitude_target(sysid, s, cmd, t)
         self.links[sysid].send(msg)
         if self.tap is not None:
-            self.tap(msg, sysid, False)
+            self.tap(msg, sysid, False, t)
         self.last_commands[sysid] = cmd
         self.status[sysid].last_setpoint_s = t

@@ -146,6 +146,12 @@ class Route:
         """The last waypoint (the run's target)."""
         return self.waypoints[-1]
 
+    def reached(self, x_m: float, y_m: float) -> bool:
+        """Whether a leader at (``x_m`` north, ``y_m`` east) has reached the target: within
+        ``target_radius_m`` of it, horizontally."""
+        tgt = self.target
+        return (x_m - tgt.x_m) ** 2 + (y_m - tgt.y_m) ** 2 <= self.target_radius_m ** 2
+
 
 @dataclass(frozen=True)
 class StaticObstacle:

@@ -291,12 +291,9 @@ def test_a_late_guidance_tick_steps_the_controllers_by_the_periods_that_passed()
     """A GCS descheduled for 80 ms ticks once for 5 periods: its controllers step 0.1 s, not
     0.02 s; lockstep's ticks (plant steps 1/60 or 1/40 s apart) are one period each; a gap
     past the runner's stall bound counts as that bound."""
-    from types import SimpleNamespace
+    from gcs.timing import MAX_STEP_PERIODS, StepTimer
 
-    from gcs.station import MAX_STEP_PERIODS, GroundStation
-
-    st = SimpleNamespace(period_s=0.02, _last_step_s=None)
-    step = lambda t: GroundStation._step_s(st, t)  # noqa: E731
+    step = StepTimer(0.02).step_s
     assert step(10.0) == pytest.approx(0.02)
     assert step(10.0 + 1 / 60) == pytest.approx(0.02)
     assert step(10.0 + 1 / 60 + 1 / 40) == pytest.approx(0.02)

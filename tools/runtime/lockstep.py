@@ -11,7 +11,6 @@ from __future__ import annotations
 import time
 from pathlib import Path
 
-from gcs.avoidance import make_avoidance
 from gcs.config import load_gcs_config
 from gcs.controllers import make_controller
 from gcs.metrics import compute_metrics
@@ -27,29 +26,28 @@ TLOG_EPOCH_S = 1.7e9  # tlog timestamps in sim: a fixed epoch + simulation time 
 
 
 def make_world(scenario: Scenario | str | Path, controller: str | None = None,
-               apf: str | None = None, seed: int = 0, link_profile=None, settings=None,
-               controller_path=None, controller_files=None):
-    """The lockstep world of a scenario, its GCS flying ``controller`` with the ``apf`` mode
-    (defaults: the scenario's), and the recorder its GCS feeds (with the plants' truth);
-    arguments as :func:`simulate`."""
+               apf=None, seed: int = 0, link_profile=None, settings=None,
+               controller_path=None, controller_files=None, tap=None):
+    """The lockstep world of a scenario, its GCS flying ``controller`` with the ``apf``
+    avoidance (a mode name or an avoider object; defaults: the scenario's), and the recorder
+    its GCS feeds (with the plants' truth); arguments as :func:`simulate`, ``tap`` as
+    :func:`tools.runtime.world.build_world`'s."""
     scenario = as_scenario(scenario)
     kind = controller or scenario.guidance.controller
-    mode = apf or scenario.guidance.apf_mode
-    cfg = load_gcs_config()
     recorder = Recorder(tuple(sorted(a.sysid for a in scenario.aircraft)), scenario.leader().sysid)
     profiles = link_profile or scenario.links  # a LinkProfiles, a profile file/name, or None
     if isinstance(profiles, (str, Path)):
         profiles = load_link_profiles(profiles)
     world = build_world(scenario, seed,
                         lambda n: make_controller(kind, n, controller_path, controller_files),
-                        cfg, recorder, None, profiles, settings)
-    world.station.avoidance = make_avoidance(mode, world.station.knowledge, cfg)
+                        load_gcs_config(), recorder, apf or scenario.guidance.apf_mode, profiles,
+                        settings, tap)
     recorder.attach_truth(world.truth)
     return world, recorder
 
 
 def simulate(scenario: Scenario | str | Path, controller: str | None = None,
-             apf: str | None = None, seed: int = 0, out_dir: Path | None = None,
+             apf=None, seed: int = 0, out_dir: Path | None = None,
              duration_s: float | None = None, progress=None, link_profile=None, settings=None,
              controller_path: str | Path | None = None, controller_files=None,
              wall_budget_s: float | None = None) -> dict:
@@ -57,9 +55,11 @@ def simulate(scenario: Scenario | str | Path, controller: str | None = None,
 
     metrics.json's metrics are the GCS's (from its estimate of every aircraft); its ``truth``
     holds the same metrics from the JSBSim plants' true states (docs/tuning.md, "Truth and
-    estimate"). ``controller_path``: the controller's YAML file (default
-    config/controllers/<controller>.yaml); ``controller_files``: controller files held in
-    memory instead (name -> YAML text, :func:`gcs.controllers.make_controller`).
+    estimate"). ``apf``: an avoidance mode name (:func:`gcs.avoidance.make_avoidance`) or an
+    object with its ``update(snapshot)``; default the scenario's. ``controller_path``: the
+    controller's YAML file (default config/controllers/<controller>.yaml);
+    ``controller_files``: controller files held in memory instead (name -> YAML text,
+    :func:`gcs.controllers.make_controller`).
 
     ``link_profile``: a :class:`tools.runtime.impairment.LinkProfiles`, a profile file or name
     under config/links/, or None (the scenario's ``links``, else clean links). ``settings``: the
@@ -69,16 +69,16 @@ def simulate(scenario: Scenario | str | Path, controller: str | None = None,
     """
     wall0 = time.perf_counter()
     scenario = as_scenario(scenario)
-    world, recorder = make_world(scenario, controller, apf, seed, link_profile, settings,
-                                 controller_path, controller_files)
     kind = controller or scenario.guidance.controller
-    tlog = None
+    tlog = tap = None
     if out_dir is not None:
         out_dir.mkdir(parents=True, exist_ok=True)
         tlog = TlogWriter(out_dir / TLOG)
         tlog.start()
-        world.station.tap = lambda msg, sysid, incoming: tlog.write(msg, TLOG_EPOCH_S + world.t_s)
+        tap = lambda msg, sysid, incoming, t_s: tlog.write(msg, TLOG_EPOCH_S + t_s)  # noqa: E731
     try:
+        world, recorder = make_world(scenario, controller, apf, seed, link_profile, settings,
+                                     controller_path, controller_files, tap)
         reason = fly(world, duration_s, progress, wall_budget_s=wall_budget_s)
     finally:
         if tlog is not None:

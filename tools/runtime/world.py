@@ -16,9 +16,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Callable
 
-from gcs.config import load_gcs_config
+from gcs.build import build_station
 from gcs.link import Link
-from gcs.mission_knowledge import knowledge_from_items
 from gcs.runfolder import ExitStatus
 from gcs.station import GroundStation
 from mission.encoding import encode_scenario
@@ -122,13 +121,17 @@ def _carry(direction, frame: bytes, t_s: float, deliver: Callable[[bytes], None]
         deliver(f)
 
 
-def build_world(scenario: Scenario | str | Path, seed: int = 0,
-                controller_factory: Callable | None = None, gcs_config=None, recorder=None,
-                avoidance=None, link_profiles: LinkProfiles | None = None,
-                settings=None) -> World:
+def build_world(scenario: Scenario | str | Path, seed: int = 0, controller=None,
+                gcs_config=None, recorder=None, avoider="off",
+                link_profiles: LinkProfiles | None = None, settings=None, tap=None) -> World:
     """The world of ``scenario`` (a :class:`~mission.scenario.Scenario`, or a file or name
     under config/missions/, parsed once), its mission uploaded to the leader and downloaded
-    by the GCS. ``settings``: the vehicles' VehicleSettings (default: the project's config/)."""
+    by the GCS, whose station :func:`gcs.build.build_station` builds.
+
+    ``controller``: a controller name, or a factory (number of followers -> controller);
+    default the scenario's. ``avoider``: an avoidance mode name or object (default ``off``).
+    ``tap``: the station's tap (:data:`gcs.build.Tap`). ``settings``: the vehicles'
+    VehicleSettings (default: the project's config/)."""
     scenario = as_scenario(scenario)
     settings = settings or load_settings()
     vehicles: dict[int, Vehicle] = {}
@@ -160,22 +163,20 @@ def build_world(scenario: Scenario | str | Path, seed: int = 0,
         client.upload(ms.fence, MISSION_TYPE_FENCE)
     mission = client.download(MISSION_TYPE_MISSION)
     fence = client.download(MISSION_TYPE_FENCE)
-    knowledge = knowledge_from_items(mission, fence, scenario.origin, scenario.route.speed_m_s)
-    cfg = gcs_config or load_gcs_config()
-    controller = controller_factory(len(knowledge.followers)) if controller_factory else None
-    world.station = GroundStation(cfg, scenario.origin, leader, knowledge, links, controller,
-                                  avoidance, recorder)
+    controller = controller or scenario.guidance.controller
+    if callable(controller):
+        controller = controller(len(scenario.followers()))
+    world.station = build_station(scenario, controller, avoider, gcs_config, links=links,
+                                  mission=mission, fence=fence, recorder=recorder, tap=tap)
     world.station.request_streams(world.t_s)
     return world
 
 
 def target_reached(world: World) -> bool:
+    """The GCS's estimate of the leader has reached the route's target."""
     sc = world.scenario
     st = world.station.trackers[sc.leader().sysid].state
-    if st is None:
-        return False
-    tgt = sc.route.target
-    return (st.x_m - tgt.x_m) ** 2 + (st.y_m - tgt.y_m) ** 2 <= sc.route.target_radius_m ** 2
+    return st is not None and sc.route.reached(st.x_m, st.y_m)
 
 
 def fly(world: World, until_s: float | None = None,

@@ -1,0 +1,67 @@
+"""Which followers the formation controller flies, how it takes one over, and what it is told
+when the formation changes."""
+
+from __future__ import annotations
+
+from typing import Callable
+
+import numpy as np
+
+from .slot_errors import N_ERRORS
+from .state import AircraftState
+
+
+class Engagement:
+    """The followers ``follower_ids`` (row order of the error matrix) and the ``controller``
+    that flies them; ``formations``: formation id -> follower sysid -> slot."""
+
+    def __init__(self, controller, follower_ids: tuple[int, ...], formations: dict,
+                 bumpless_max_error_m: float):
+        self.controller = controller
+        self.follower_ids = follower_ids
+        self.formations = formations
+        self.bumpless_max_error_m = bumpless_max_error_m
+        self.engaged: set[int] = set()
+        self._fid: int | None = None  # the formation the followers were last guided to
+
+    def release(self, sysid: int) -> None:
+        """``sysid`` is no longer flown (its link was lost): the next take-over engages it."""
+        self.engaged.discard(sysid)
+
+    def engage(self, i: int, sysid: int, f: AircraftState, errors: np.ndarray,
+               rates: np.ndarray, ff: np.ndarray, thrust: Callable[[int], float]) -> None:
+        """Take over follower ``i`` (at start, or when it rejoins after a link loss) from the
+        state ``f`` it flies; ``thrust(sysid)``: the thrust (0..1) it flies now.
+
+        Near its slot the take-over is bumpless (integrators set so the first command equals
+        the alpha/thrust/bank it flies now). Far from it (a rejoin), bumpless would park the
+        whole proportional action in integrators that, outside their zone, never unwind: the
+        controller restarts from zero integrators instead and the vehicle's attitude loop
+        smooths the step.
+        """
+        mask = np.zeros(len(self.follower_ids), dtype=bool)
+        mask[i] = True
+        self.engaged.add(sysid)
+        if np.nanmax(np.abs(errors[i, :3])) > self.bumpless_max_error_m:
+            self.controller.reset(mask)
+            return
+        current = np.array([f.alpha_rad, thrust(sysid), f.mu_rad])
+        self.controller.handover(current, mask, errors=errors, error_rates=rates, feedforward=ff)
+
+    def note_formation(self, fid: int) -> None:
+        """At a formation change, tell the controller which followers' slot set-points stepped
+        (x, y, z channels of the error matrix) so that their integrators wait out the approach
+        (gcs/pid.py, "Set-point steps")."""
+        if fid == self._fid:
+            return
+        old, self._fid = self._fid, fid
+        if old is None:
+            return
+        a, b = self.formations[old], self.formations[fid]
+        stepped = np.zeros((len(self.follower_ids), N_ERRORS), dtype=bool)
+        for i, s in enumerate(self.follower_ids):
+            if s in a and s in b:
+                stepped[i, :3] = (a[s].dx_m != b[s].dx_m, a[s].dy_m != b[s].dy_m,
+                                  a[s].dh_m != b[s].dh_m)
+        if stepped.any():
+            self.controller.begin_approach(stepped)
