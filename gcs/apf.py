@@ -44,7 +44,7 @@ import numpy as np
 
 from gcs.apf_field import FieldConfig, Reach, solve_field
 from gcs.apf_lookahead import drop_self, nan_as, side_sign, threats
-from gcs.arrayops import clip
+from mission.clipping import clip_array as clip
 from gcs.obstacles import (ObstacleSet, aircraft_obstacles, angle_from, moving_obstacles,
                            pairs_within, static_obstacles, surface_distance, track_axes)
 from mission.configio import config_path, load_yaml, rng

@@ -30,6 +30,7 @@ import numpy as np
 
 from mission.angles import G0_M_S2
 from mission.configio import ConfigError, config_path, load_yaml, rng
+from mission.flightmech import bank_for_radius_rad
 
 
 
@@ -168,7 +169,7 @@ def turn_limits(cfg: FormationTurnConfig, envelope: Envelope, aircraft_max_bank_
         return TurnLimits(0.0, alone)
     r_min = min_turn_radius_m(slots, k_min, k_max)
     bank = aircraft_max_bank_rad if r_min <= 0.0 else min(
-        aircraft_max_bank_rad, math.atan(v * v / (G0_M_S2 * r_min)))
+        aircraft_max_bank_rad, bank_for_radius_rad(v, r_min))
     acc, dec = envelope.accelerations(alt_m, v)
     a = cfg.accel_share * min(acc, -dec)
     r_far = max(math.hypot(dx, dy) for dx, dy in slots)

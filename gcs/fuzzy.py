@@ -33,9 +33,9 @@ from typing import Any, Literal
 import numpy as np
 import skfuzzy
 
+from mission.clipping import clip_array
 from mission.configio import config_path, load_yaml, rng
 
-from .arrayops import clip
 from .table_cache import cached_values
 
 TABLE1_PATH = config_path("fuzzy", "table1_pid_gains.yaml")
@@ -208,8 +208,8 @@ class FuzzyTable:
             ec = np.where(bad, 0.0, ec)
         e0, e1 = self.e_range
         c0, c1 = self.ec_range
-        fe = (clip(e, e0, e1) - e0) * self._inv_he
-        fc = (clip(ec, c0, c1) - c0) * self._inv_hec
+        fe = (clip_array(e, e0, e1) - e0) * self._inv_he
+        fc = (clip_array(ec, c0, c1) - c0) * self._inv_hec
         i = np.minimum(fe.astype(np.intp), self._ge - 2)
         j = np.minimum(fc.astype(np.intp), self._gec - 2)
         te = (fe - i)[..., None]

@@ -27,8 +27,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from mission.angles import G0_M_S2 as G0, wrap_pi
-from mission.flightmech import coordinated_bank_rad
+from mission.clipping import clip
+from mission.flightmech import coordinated_bank_rad, turn_rate_of_tan_rad_s
 from mission.pathlaw import Leg, altitude_gamma_rad, cross_track_m, intercept_offset_rad
+from mission.scenario import Waypoint
 
 from .config import LeaderGuidanceConfig
 from .formation_turns import TurnLimits
@@ -37,20 +39,6 @@ from .state import AircraftState
 MIN_TURN_DEG = 1.0  # smaller course changes are flown as a plain leg switch
 PLAN_DT_S = 0.1     # spacing of a planned turn's points (s of flight)
 MAX_PLAN_POINTS = 36_000  # an hour of turn: a formation that may barely bank plans no longer
-
-
-def clip(x: float, lim: float) -> float:
-    return lim if x > lim else (-lim if x < -lim else x)
-
-
-@dataclass(frozen=True)
-class RoutePoint:
-    """A route waypoint in the local frame (m)."""
-
-    x_m: float
-    y_m: float
-    h_m: float
-    acceptance_radius_m: float
 
 
 @dataclass(frozen=True)
@@ -113,7 +101,7 @@ def plan_turn(corner_x_m: float, corner_y_m: float, c0_rad: float, c1_rad: float
 
 
 class LeaderGuidance:
-    def __init__(self, cfg: LeaderGuidanceConfig, route: tuple[RoutePoint, ...],
+    def __init__(self, cfg: LeaderGuidanceConfig, route: tuple[Waypoint, ...],
                  speed_m_s: float | None):
         """``speed_m_s``: the route's speed (m/s); None keeps the aircraft's at the take-over."""
         self.cfg = cfg
@@ -160,9 +148,9 @@ class LeaderGuidance:
         """Turn rate (rad/s) of planned turns: the bank allowed, less the share
         ``turn_bank_reserve`` of its tan kept for path corrections."""
         tan_mu = math.tan(limits.max_bank_rad) * (1.0 - self.cfg.turn_bank_reserve)
-        return G0 * max(tan_mu, 1e-3) / speed_m_s
+        return turn_rate_of_tan_rad_s(speed_m_s, max(tan_mu, 1e-3))
 
-    def _corner_plan(self, wp: RoutePoint, nxt: RoutePoint, c0: float, speed_m_s: float,
+    def _corner_plan(self, wp: Waypoint, nxt: Waypoint, c0: float, speed_m_s: float,
                      limits: TurnLimits) -> TurnPath:
         key = (self.index, limits, round(speed_m_s))
         if self._plan is None or self._plan[0] != key:

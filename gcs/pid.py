@@ -45,9 +45,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from mission.clipping import clip_array
 from mission.configio import rng
-
-from .arrayops import clip
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -176,7 +175,7 @@ class PIDBank:
         if not dt_s > 0.0:
             raise ValueError("dt_s must be > 0")
         self._constants(dt_s)
-        raw = clip((e - self.e_prev) / dt_s, self._neg_rate_limit, self.rate_limit)
+        raw = clip_array((e - self.e_prev) / dt_s, self._neg_rate_limit, self.rate_limit)
         if self.primed.all():  # the usual case: no row restarts
             self.ec_filt = self.ec_filt + self._alpha * (raw - self.ec_filt)
         else:
@@ -188,7 +187,7 @@ class PIDBank:
         ec = self.ec_filt
         if error_rates is not None:
             r = np.asarray(error_rates, dtype=np.float64)
-            ec = np.where(np.isfinite(r), clip(r, self._neg_rate_limit, self.rate_limit), ec)
+            ec = np.where(np.isfinite(r), clip_array(r, self._neg_rate_limit, self.rate_limit), ec)
         return ec
 
     def _constants(self, dt_s: float) -> None:
@@ -216,9 +215,9 @@ class PIDBank:
         """Outputs (n, k) for errors ``e`` and rates ``ec``; then integrate (anti-windup)."""
         self._constants(dt_s)
         ch_raw = self.channel_raw(e, ec, kp, kd)
-        ch = clip(ch_raw, self.ch_min, self.ch_max)
+        ch = clip_array(ch_raw, self.ch_min, self.ch_max)
         out_raw = bias + ch @ self._sum
-        out = clip(out_raw, self.out_min, self.out_max)
+        out = clip_array(out_raw, self.out_min, self.out_max)
         d_i = ki * e * dt_s
         hi = (ch_raw >= self.ch_max) | (out_raw >= self.out_max)[:, self.out_index]
         lo = (ch_raw <= self.ch_min) | (out_raw <= self.out_min)[:, self.out_index]

@@ -80,14 +80,11 @@ class MissionSet:
 
 
 @dataclass(frozen=True)
-class RouteWaypoint:
-    """A route waypoint as a vehicle flying AUTO needs it: item ``seq``, local metres."""
+class RouteWaypoint(Waypoint):
+    """A route :class:`~mission.scenario.Waypoint` as a vehicle flying AUTO needs it: with the
+    ``seq`` of its mission item."""
 
-    seq: int
-    x_m: float
-    y_m: float
-    h_m: float
-    acceptance_radius_m: float
+    seq: int = field(kw_only=True)
 
 
 @dataclass(frozen=True)
@@ -231,7 +228,7 @@ def route_from_items(items: Iterable[MissionItem], origin: GeoOrigin,
             r = default_acceptance_radius_m
         elif not math.isfinite(r):
             raise MissionDecodeError(it.seq, it.mission_type, "acceptance radius must be finite")
-        out.append(RouteWaypoint(it.seq, x, y, h, r))
+        out.append(RouteWaypoint(x, y, h, r, seq=it.seq))
     return tuple(out)
 
 

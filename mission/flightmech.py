@@ -10,13 +10,30 @@ from mission.angles import G0_M_S2
 def coordinated_turn_rate_rad_s(speed_m_s: float, bank_rad: float) -> float:
     """The turn rate (rad/s, positive right) of a coordinated level turn at ``bank_rad`` and
     true airspeed ``speed_m_s``: g tan(mu) / V."""
-    return G0_M_S2 * math.tan(bank_rad) / speed_m_s
+    return turn_rate_of_tan_rad_s(speed_m_s, math.tan(bank_rad))
+
+
+def turn_rate_of_tan_rad_s(speed_m_s: float, tan_bank: float) -> float:
+    """:func:`coordinated_turn_rate_rad_s` of a bank given by its tangent ``tan_bank``."""
+    return G0_M_S2 * tan_bank / speed_m_s
 
 
 def coordinated_bank_rad(speed_m_s: float, turn_rate_rad_s: float) -> float:
     """The bank (rad) of a coordinated level turn at ``turn_rate_rad_s`` and ``speed_m_s``:
     atan(V omega / g), the inverse of :func:`coordinated_turn_rate_rad_s`."""
     return math.atan(speed_m_s * turn_rate_rad_s / G0_M_S2)
+
+
+def turn_radius_m(speed_m_s: float, bank_rad: float) -> float:
+    """The radius (m) of a coordinated level turn at ``bank_rad`` and ``speed_m_s``:
+    V^2 / (g tan(mu)) (V / omega)."""
+    return speed_m_s * speed_m_s / (G0_M_S2 * math.tan(bank_rad))
+
+
+def bank_for_radius_rad(speed_m_s: float, radius_m: float) -> float:
+    """The bank (rad) of a coordinated level turn of ``radius_m`` at ``speed_m_s``:
+    atan(V^2 / (g R)), the inverse of :func:`turn_radius_m`."""
+    return math.atan(speed_m_s * speed_m_s / (G0_M_S2 * radius_m))
 
 
 def quaternion_to_euler(w: float, x: float, y: float, z: float) -> tuple[float, float, float]:

@@ -321,11 +321,18 @@ class Scenario:
 
     def formation_at(self, t_s: float) -> Formation:
         """The formation in force at simulation time ``t_s`` (s)."""
-        name = self.initial_formation
-        for ch in self.formation_changes:
-            if ch.t_s <= t_s:
-                name = ch.formation
-        return self.formations[name]
+        changes = ((ch.t_s, ch.formation) for ch in self.formation_changes)
+        return self.formations[in_force(self.initial_formation, changes, t_s)]
+
+
+def in_force(initial, changes, t_s: float):
+    """What is in force at ``t_s`` (s): ``initial``, or the value of the last of ``changes``
+    ((t_s, value) pairs in time order) due by then."""
+    current = initial
+    for t, value in changes:
+        if t <= t_s:
+            current = value
+    return current
 
 
 def measured_follower(follower_sysids) -> int | None:

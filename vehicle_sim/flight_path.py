@@ -20,11 +20,11 @@ import math
 from dataclasses import dataclass
 
 from mission.angles import G0_M_S2 as G0, wrap_pi
+from mission.clipping import clip
 from mission.flightmech import coordinated_bank_rad
 from mission.pathlaw import altitude_gamma_rad, cross_track_m, intercept_offset_rad
 
 from .config import SlowestLoopConfig, VerySlowLoopConfig
-from .ndi import _clip
 from .onboard_model import OnboardModel
 from .plant import PlantState
 
@@ -60,24 +60,24 @@ class FlightPathLoop:
         v = max(s.tas_m_s, 50.0)
         chi = s.course_rad
         chi_dot = cfg.k_chi_1_s * wrap_pi(cmd.course_rad - chi)
-        roll_c = _clip(coordinated_bank_rad(v, chi_dot), self.max_bank_rad)
+        roll_c = clip(coordinated_bank_rad(v, chi_dot), self.max_bank_rad)
 
         gamma = s.gamma_rad
-        gamma_c = _clip(cmd.gamma_rad, self.max_gamma_rad)
+        gamma_c = clip(cmd.gamma_rad, self.max_gamma_rad)
         e_g = gamma_c - gamma
         gamma_dot = cfg.k_gamma_1_s * e_g + self._i_gamma
         croll = max(math.cos(s.roll_rad), 0.3)
         n_z = (v * gamma_dot + G0 * math.cos(gamma)) / (G0 * croll)
-        n_z_lim = _clip(n_z, 4.0)
+        n_z_lim = clip(n_z, 4.0)
         if n_z == n_z_lim:
             self._i_gamma += cfg.ki_gamma_1_s2 * e_g * dt_s
-            self._i_gamma = _clip(self._i_gamma, 0.2)
+            self._i_gamma = clip(self._i_gamma, 0.2)
         mass_kg = self.model.data.empty_mass_kg + s.fuel_kg
         qbar = max(s.qbar_pa, 1000.0)
         cl = n_z_lim * mass_kg * G0 / (qbar * self.model.data.wing_area_m2)
         if self._alpha_bias is None:  # bumpless entry: start from the alpha actually flown
             cl_now = s.nz_g * mass_kg * G0 / (qbar * self.model.data.wing_area_m2)
-            self._alpha_bias = _clip(s.alpha_rad - self.model.alpha_for_lift(cl_now, s.mach), 0.05)
+            self._alpha_bias = clip(s.alpha_rad - self.model.alpha_for_lift(cl_now, s.mach), 0.05)
         alpha_c = self.model.alpha_for_lift(cl, s.mach) + self._alpha_bias
         pitch_c = gamma + alpha_c * math.cos(s.roll_rad)
 
@@ -98,7 +98,7 @@ class Navigator:
         self._max_intercept = math.radians(cfg.max_intercept_deg)
 
     def gamma_for_altitude(self, h_m: float, h_c_m: float, speed_m_s: float) -> float:
-        return _clip(altitude_gamma_rad(h_c_m - h_m, max(speed_m_s, 50.0),
+        return clip(altitude_gamma_rad(h_c_m - h_m, max(speed_m_s, 50.0),
                                         self.cfg.altitude_time_constant_s), self.max_gamma_rad)
 
     def course_on_line(self, x: float, y: float, x0: float, y0: float, x1: float,

@@ -26,15 +26,12 @@ from __future__ import annotations
 import math
 
 from mission.angles import wrap_pi
+from mission.clipping import clip
 from mission.flightmech import coordinated_turn_rate_rad_s
 
 from .config import FastLoopConfig, SlowLoopConfig
 from .onboard_model import OnboardModel
 from .plant import PlantState
-
-def _clip(x: float, lim: float) -> float:
-    return lim if x > lim else (-lim if x < -lim else x)
-
 
 class FastLoop:
     """INDI rate loop: (p_c, q_c, r_c) rad/s -> (aileron, elevator, rudder) normalised -1..1."""
@@ -103,13 +100,13 @@ class SlowLoop:
     def update(self, s: PlantState, roll_c: float, pitch_c: float,
                ff_p: float = 0.0, ff_q: float = 0.0) -> tuple[float, float, float]:
         cfg = self.cfg
-        roll_c = _clip(roll_c, self.max_roll_rad)
-        pitch_c = _clip(pitch_c, self.max_pitch_rad)
+        roll_c = clip(roll_c, self.max_roll_rad)
+        pitch_c = clip(pitch_c, self.max_pitch_rad)
         phi, theta = s.roll_rad, s.pitch_rad
-        phi_dot = _clip(cfg.k_roll_1_s * wrap_pi(roll_c - phi), self._max_p) + ff_p
-        theta_dot = _clip(cfg.k_pitch_1_s * (pitch_c - theta), self._max_q) + ff_q
+        phi_dot = clip(cfg.k_roll_1_s * wrap_pi(roll_c - phi), self._max_p) + ff_p
+        theta_dot = clip(cfg.k_pitch_1_s * (pitch_c - theta), self._max_q) + ff_q
         v = max(s.tas_m_s, 50.0)
-        psi_dot = coordinated_turn_rate_rad_s(v, _clip(phi, 1.4))
+        psi_dot = coordinated_turn_rate_rad_s(v, clip(phi, 1.4))
         sphi, cphi = math.sin(phi), math.cos(phi)
         sth, cth = math.sin(theta), math.cos(theta)
         p_c = phi_dot - psi_dot * sth
@@ -119,4 +116,4 @@ class SlowLoop:
         q_alpha_max = cfg.k_alpha_limit_1_s * (self._max_alpha - s.alpha_rad) + psi_dot * sphi * cth
         if q_c > q_alpha_max:
             q_c = q_alpha_max
-        return _clip(p_c, self._max_p * 1.2), _clip(q_c, self._max_q * 2.0), _clip(r_c, self._max_r)
+        return clip(p_c, self._max_p * 1.2), clip(q_c, self._max_q * 2.0), clip(r_c, self._max_r)

@@ -118,20 +118,20 @@ def _synthetic_station(n_followers: int):
     from gcs.avoidance import make_avoidance
     from gcs.config import load_gcs_config
     from gcs.controllers import make_controller
-    from gcs.leader import RoutePoint
     from gcs.link import Link, MemoryPipe
-    from gcs.mission_knowledge import MissionKnowledge, SlotOffset, StaticObstacleInfo
+    from gcs.mission_knowledge import MissionKnowledge
     from gcs.station import GroundStation
     from mission.geodesy import GeoOrigin
+    from mission.scenario import Slot, StaticObstacle, Waypoint
 
     origin = GeoOrigin()
     ids = list(range(2, 2 + n_followers))
     cols = max(1, int(math.ceil(math.sqrt(n_followers))))
-    slots = {s: SlotOffset(-500.0 * (1 + k // cols), 500.0 * (k % cols - cols // 2), 0.0)
+    slots = {s: Slot(-500.0 * (1 + k // cols), 500.0 * (k % cols - cols // 2), 0.0)
              for k, s in enumerate(ids)}
-    knowledge = MissionKnowledge((RoutePoint(70000.0, 0.0, 3000.0, 1000.0),), 200.0, {1: slots},
-                                 ((0.0, 1),), (StaticObstacleInfo(35000.0, 250.0, 4000.0, 200.0,
-                                                                  30.0),))
+    knowledge = MissionKnowledge((Waypoint(70000.0, 0.0, 3000.0, 1000.0),), 200.0, {1: slots},
+                                 ((0.0, 1),), (StaticObstacle(35000.0, 250.0, 4000.0, 200.0,
+                                                              30.0),))
     class SinkLink(Link):
         """Packs every setpoint like a real link (MAVLink sysids are 8 bit: beyond 255
         followers the target is folded into 1..255, which costs the same to pack)."""
