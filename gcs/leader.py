@@ -34,6 +34,7 @@ from mission.scenario import Waypoint
 
 from .config import LeaderGuidanceConfig
 from .formation_turns import TurnLimits
+from .snapshot import LeaderReference
 from .state import AircraftState
 
 MIN_TURN_DEG = 1.0  # smaller course changes are flown as a plain leg switch
@@ -48,6 +49,17 @@ class WindCommand:
     alpha_rad: float
     mu_rad: float
     thrust: float
+
+
+@dataclass(frozen=True)
+class RouteCommand:
+    """What the route asks of the leader now: course (rad), altitude (m) and the bank
+    feed-forward of a planned turn (rad), and the ``reference`` line it flies."""
+
+    course_rad: float
+    h_m: float
+    bank_ff_rad: float
+    reference: LeaderReference
 
 
 @dataclass(frozen=True)
@@ -116,10 +128,7 @@ class LeaderGuidance:
         self._i_speed = 0.0
         self._alpha_1g: float | None = None
         self._thrust_0 = 0.0
-        self.course_cmd_rad = 0.0
-        self.reference_course_rad: float | None = None  # route leg / planned turn track, rad
         self.cross_track_m = 0.0  # right of the leg / planned turn being flown, m
-        self.reference_h_m: float | None = None  # the route's altitude being flown, m
         self.reached: list[int] = []
 
     @property
@@ -227,17 +236,22 @@ class LeaderGuidance:
         self.cross_track_m = 0.0
         return s.chi_rad, (last.h_m if last else s.h_m), 0.0
 
-    def update(self, s: AircraftState, dt_s: float, limits: TurnLimits,
-               course_bias_rad: float = 0.0, h_bias_m: float = 0.0) -> WindCommand:
-        """Commands for the leader at state ``s``; call :meth:`handover` first. The planned
-        turns respect the formation's turn-rate acceleration; the path corrections on top of
-        them are not rate-limited (they are small while the plan is flown)."""
-        cfg = self.cfg
+    def follow_route(self, s: AircraftState, limits: TurnLimits) -> RouteCommand:
+        """What the route asks of the leader at state ``s`` (legs reached and turns begun or
+        ended on the way), with the line it flies."""
         course, h_c, bank_ff = self.route_course(s, limits)
-        self.reference_course_rad = self._reference_course(s)
-        self.reference_h_m = h_c
-        course = wrap_pi(course + course_bias_rad)
-        self.course_cmd_rad = course
+        return RouteCommand(course, h_c, bank_ff,
+                            LeaderReference(self._reference_course(s), self.cross_track_m, h_c))
+
+    def update(self, s: AircraftState, dt_s: float, limits: TurnLimits, route: RouteCommand,
+               course_bias_rad: float = 0.0, h_bias_m: float = 0.0) -> WindCommand:
+        """Commands for the leader at state ``s`` flying ``route`` (:meth:`follow_route` of
+        this step) plus the avoidance's biases; call :meth:`handover` first. The planned turns
+        respect the formation's turn-rate acceleration; the path corrections on top of them
+        are not rate-limited (they are small while the plan is flown)."""
+        cfg = self.cfg
+        h_c, bank_ff = route.h_m, route.bank_ff_rad
+        course = wrap_pi(route.course_rad + course_bias_rad)
         v = max(s.speed_m_s, 50.0)
         mu_max = min(math.radians(cfg.max_bank_deg), limits.max_bank_rad)
         mu_c = clip(bank_ff + math.atan(v * cfg.k_chi_1_s * wrap_pi(course - s.chi_rad) / G0),

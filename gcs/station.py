@@ -88,6 +88,7 @@ class GroundStation:
         self.events: list[tuple[float, str]] = []
         self.counters: Counter[str] = Counter()  # inputs ignored, by reason
         self._bias = None  # the avoidance's last output, held between its evaluations
+        self.reference = LeaderReference()  # the line the leader flew at its last step
         self.avoidance_grid = FixedGrid(1.0 / cfg.avoidance_rate_hz)
         self.steps = StepTimer(self.period_s)
         self.trim = AlphaTrim(cfg.trim_filter_s)
@@ -263,11 +264,9 @@ class GroundStation:
         ids = self.follower_ids
         fs = tuple(states[s] for s in ids)
         guided = tuple(f is not None and not self.status[s].lost for s, f in zip(ids, fs))
-        lg = self.leader
         return FormationSnapshot(
             t, leader, states, ids, fs, guided, fid,
-            SlotArrays.of(self.knowledge.formations[fid], ids),
-            LeaderReference(lg.reference_course_rad, lg.cross_track_m, lg.reference_h_m),
+            SlotArrays.of(self.knowledge.formations[fid], ids), self.reference,
             tuple(self.traffic.values()))
 
     def _guidance(self, t: float) -> None:
@@ -292,7 +291,9 @@ class GroundStation:
         step_s = self.steps.step_s(t)
         alpha_1g = self.trim.update(leader, step_s)
         limits = self.turns.at(snap.formation_id, self.leader.speed_m_s, leader.h_m)
-        lead_cmd = self.leader.update(leader, step_s, limits, course_bias, h_bias)
+        route = self.leader.follow_route(leader, limits)
+        self.reference = route.reference
+        lead_cmd = self.leader.update(leader, step_s, limits, route, course_bias, h_bias)
         self._send(self.leader_sysid, leader, lead_cmd, t)
         if not snap.follower_ids or self.holding:
             return

@@ -102,7 +102,7 @@ def test_a_formation_change_marks_the_slot_channels_that_stepped():
         ctrl.begin_approach = lambda stepped: (calls.append(np.array(stepped)), inner(stepped))
         return ctrl
 
-    world = build_world(QUICK, controller_factory=factory)
+    world = build_world(QUICK, controller=factory)
     fly(world, until_s=34.0)
     assert len(calls) == 1
     # follower 2: dx -500 -> -500, dy 0 -> -500; follower 3: dx -1000 -> -500, dy 0 -> +500
