@@ -1,6 +1,7 @@
 """The predictive improved potential field: Eq. 23 along predicted paths, minimised over a 3-D shift.
 
-Mode ``predictive`` of :mod:`gcs.apf` (docs/avoidance.md has the derivation and the numbers).
+The field of mode ``predictive`` (:mod:`gcs.apf_predictive`; docs/avoidance.md has the
+derivation and the numbers).
 
 Each aircraft ``i`` has a reference path ``p_i(t) = path_pos_i + path_vel_i t`` (its slot moving
 with the leader; the leader's own position moving along its reference course) and looks for the
@@ -68,14 +69,19 @@ from __future__ import annotations
 import dataclasses
 import math
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
 
-from mission.angles import G0_M_S2
 from mission.configio import rng
+from mission.flightmech import turn_radius_m
 
+from .apf_kernel import eq23, not_self, time_weight, worst_per_aircraft
 from .obstacles import (KIND_AIRCRAFT, ObstacleSet, aircraft_obstacles, closest_approach,
                         candidate_pairs, surface_distance, track_axes)
+
+if TYPE_CHECKING:
+    from .apf import ApfConfig
 
 
 @dataclass(frozen=True)
@@ -154,7 +160,7 @@ def reach(speed_m_s: float, bank_rad: float, gamma_rad: float, accel_m_s2: float
     """:class:`Reach` of an aircraft at ``speed_m_s`` with its bank, climb-angle and along-track
     acceleration limits (rad, rad, m/s^2), for a sideways shift ``shift_m`` (m)."""
     v = max(speed_m_s, 1.0)
-    radius = v * v / (G0_M_S2 * math.tan(bank_rad))
+    radius = turn_radius_m(v, bank_rad)
     t_m = s_turn_time_s(shift_m, v, radius)
     t_full = margin * t_m
     return Reach(t_m, t_full, t_full + t_m, t_m, 0.25 * accel_m_s2 * t_full ** 2,
@@ -183,18 +189,13 @@ class _Pairs:
     valid: np.ndarray      # (P, S) samples inside the pair's window
 
 
-def _time_weight(t_star: np.ndarray, r: Reach) -> np.ndarray:
-    w_in = np.clip((r.horizon_s - t_star) / (r.horizon_s - r.t_full_s), 0.0, 1.0)
-    w_out = np.clip(1.0 + t_star / r.hold_s, 0.0, 1.0)
-    return w_in * w_out
-
-
-def _pairs(cfg, fc: FieldConfig, r: Reach, path_pos, path_vel, obs: ObstacleSet, goal) -> _Pairs:
+def _pairs(cfg: ApfConfig, fc: FieldConfig, r: Reach, path_pos, path_vel, obs: ObstacleSet,
+           goal) -> _Pairs:
     t_lo, t_hi = -r.hold_s, r.horizon_s
     d0_all = cfg.d0_by_kind()[obs.kind]
     ext = obs.radius_m + d0_all + r.lateral_m
     i, j = candidate_pairs(path_pos[:, :2], path_vel[:, :2], obs, ext, t_lo, t_hi)
-    keep = ~((obs.kind[j] == KIND_AIRCRAFT) & (obs.ident[j] == i))
+    keep = not_self(obs.kind[j], obs.ident[j], i)
     i, j = i[keep], j[keep]
     rel0 = path_pos[i, :2] - obs.xy_m[j]
     vrel = path_vel[i, :2] - obs.vxy_m_s[j]
@@ -203,7 +204,7 @@ def _pairs(cfg, fc: FieldConfig, r: Reach, path_pos, path_vel, obs: ObstacleSet,
     lo = np.where(ac, 0.0, t_lo)
     hi = np.where(ac, r.t_manoeuvre_s, t_hi)
     t_star, b, _ = closest_approach(rel0, vrel, lo, hi, np.zeros((i.size, 2)))
-    w = np.where(ac, 1.0, _time_weight(t_star, r))
+    w = np.where(ac, 1.0, time_weight(t_star, r.horizon_s, r.t_full_s, r.hold_s))
     near = (w > 0) & (np.hypot(b[:, 0], b[:, 1]) < ext[j])
     i, j, t_star, w, rel0, vrel, lo, hi = (x[near] for x in (i, j, t_star, w, rel0, vrel, lo, hi))
     # the grid plus the closest approach of the unshifted paths (a grid alone can straddle it)
@@ -219,15 +220,13 @@ def _pairs(cfg, fc: FieldConfig, r: Reach, path_pos, path_vel, obs: ObstacleSet,
                   ax - goal[0], ay - goal[1], h - goal[2], obs.radius_m[j], d0_all[j], w, t_star,
                   (t >= lo[:, None] - 1e-9) & (t <= hi[:, None] + 1e-9))
 
-def _rep(cfg, rho: np.ndarray, d0: np.ndarray, floor_m: np.ndarray):
+
+def _rep(cfg: ApfConfig, rho: np.ndarray, d0: np.ndarray, floor_m: np.ndarray):
     """Eq. 23 in units of d0 without the goal factor, and its derivative d/d rho (1/m); C1 below
     the floor ``floor_m`` (= floor x d0, m; linear extension), 0 from d0 on."""
     g = cfg.gains
-    q = np.maximum(rho, floor_m) / d0
-    u = 1.0 / q - 1.0
-    ex = np.exp(-g.zeta * q)
-    e = 0.5 * g.k_rep * u * u * ex
-    de = 0.5 * g.k_rep * ex * (-2.0 * u / (q * q) - g.zeta * u * u) / d0
+    e, de_q, _ = eq23(np.maximum(rho, floor_m) / d0, 1.0, g.k_rep, g.zeta, 1.0)
+    de = de_q / d0
     below = rho < floor_m
     e = np.where(below, e + de * (rho - floor_m), e)
     act = rho < d0
@@ -281,7 +280,8 @@ def _repeat_samples(sm: _Samples, n_ac: int, k: int) -> _Samples:
                     rep(sm.row, sm.i.size), rep(sm.geo), rep(sm.const), rep(sm.valid))
 
 
-def _pair_energy(cfg, sm: _Samples, d: np.ndarray, reach_m: float, with_grad: bool = True):
+def _pair_energy(cfg: ApfConfig, sm: _Samples, d: np.ndarray, reach_m: float,
+                 with_grad: bool = True):
     """Per pair: w max_t E_rep at the shift ``d`` (P, 3; track frame), its gradient (three (P,)
     columns: along, lateral, up; None without ``with_grad``) and rho (m) at the worst sample."""
     tx, ty, nx, ny = sm.axes
@@ -318,14 +318,15 @@ def _pair_energy(cfg, sm: _Samples, d: np.ndarray, reach_m: float, with_grad: bo
     return energy, grad, rho[sel]
 
 
-def field_energy(cfg, fc: FieldConfig, pr: _Pairs, t_hat, n_hat, d: np.ndarray, r: Reach,
-                 n_ac: int, with_grad: bool = True):
+def field_energy(cfg: ApfConfig, fc: FieldConfig, pr: _Pairs, t_hat, n_hat, d: np.ndarray,
+                 r: Reach, n_ac: int, with_grad: bool = True):
     """E_i(d_i) of (1) for every aircraft (``d``: (N, 3) shifts, track frame) and dE/dd (N, 3)."""
     return _field_energy(cfg, _samples(fc, pr, t_hat, n_hat) if pr.i.size else None, d, r, n_ac,
                          with_grad)
 
 
-def _field_energy(cfg, sm: _Samples, d: np.ndarray, r: Reach, n_ac: int, with_grad: bool = True):
+def _field_energy(cfg: ApfConfig, sm: _Samples, d: np.ndarray, r: Reach, n_ac: int,
+                  with_grad: bool = True):
     """:func:`field_energy` of the pairs' :func:`_samples` (None: no pairs)."""
     lengths = r.lengths_m
     k_att = cfg.gains.k_att
@@ -340,7 +341,7 @@ def _field_energy(cfg, sm: _Samples, d: np.ndarray, r: Reach, n_ac: int, with_gr
     return e, grad
 
 
-def _descend(cfg, fc, sm: _Samples, d, r: Reach, box_lo, box_hi):
+def _descend(cfg: ApfConfig, fc, sm: _Samples, d, r: Reach, box_lo, box_hi):
     """Projected, preconditioned gradient descent with per-row backtracking from shifts ``d``."""
     n = d.shape[0]
     precond = r.lengths_m ** 2 / max(cfg.gains.k_att, 1e-9)
@@ -379,9 +380,9 @@ class FieldResult:
     rho_m: np.ndarray
 
 
-def solve_field(cfg, fc: FieldConfig, r: Reach, pos_m, vel_m_s, obstacles: ObstacleSet, *,
-                path_pos_m, path_vel_m_s, ref_course_rad, goal_m, side_n, warm_m=None,
-                neighbour_shift_m=None, max_m=None, guided=None,
+def solve_field(cfg: ApfConfig, fc: FieldConfig, r: Reach, pos_m, vel_m_s,
+                obstacles: ObstacleSet, *, path_pos_m, path_vel_m_s, ref_course_rad, goal_m,
+                side_n, warm_m=None, neighbour_shift_m=None, max_m=None, guided=None,
                 design_sep_m=None, gives_way=None) -> FieldResult:
     """Minimise (1) for N aircraft (module doc). ``side_n`` (N,): preferred side, +1 right / -1
     left. ``warm_m`` (N, 3): the previous shifts (track frame). ``neighbour_shift_m`` (N, 3): the
@@ -477,16 +478,14 @@ def _choose(d: np.ndarray, e: np.ndarray, side_n: np.ndarray, tie: float) -> np.
     return order[0]
 
 
-def _result(cfg, pr, sm, shift, energy, r, threats, n_ac) -> FieldResult:
+def _result(cfg: ApfConfig, pr, sm, shift, energy, r, threats, n_ac) -> FieldResult:
     kind = np.full(n_ac, -1, dtype=np.int8)
     ident = np.full(n_ac, -1, dtype=np.int64)
     t_star = np.full(n_ac, np.nan)
     rho_m = np.full(n_ac, np.nan)
     if pr.i.size:
         ep, _, rho = _pair_energy(cfg, sm, shift[pr.i], r.reaction_m, False)
-        order = np.lexsort((ep, pr.i))
-        last = np.r_[pr.i[order][1:] != pr.i[order][:-1], True]
-        sel = order[last]
+        sel = worst_per_aircraft(pr.i, ep)
         sel = sel[ep[sel] > 0]
         a = pr.i[sel]
         kind[a] = threats.kind[pr.j[sel]]

@@ -30,21 +30,52 @@ with the leader for followers, route line for the leader), so the command -- a d
 that reference -- does not chase the aircraft's own avoidance manoeuvre (evaluated from the
 actual state, the miss would grow as the aircraft turns away and the command would shrink).
 Other aircraft are obstacles at their *actual* positions and velocities.
+
+Here: the mode's section of ``config/apf.yaml`` (:class:`LookaheadConfig`), the evaluation
+(:func:`threats`, :func:`lookahead_commands`) and the station's avoider (:class:`LookaheadAvoider`).
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Literal
 
 import numpy as np
 
-from gcs.obstacles import (KIND_AIRCRAFT, KIND_MOVING, ObstacleSet, candidate_pairs,
-                           closest_approach, surface_distance)
+from mission.clipping import clip_array as clip
+from mission.configio import rng
+
+from .apf_kernel import (AvoidanceCommand, eq23, nan_as, not_self, reference_paths, side_sign,
+                         time_weight, worst_per_aircraft)
+from .avoider import AvoidanceBias, StationScene
+from .obstacles import (KIND_AIRCRAFT, KIND_MOVING, ObstacleSet, aircraft_obstacles,
+                        candidate_pairs, closest_approach, surface_distance, track_axes)
+from .snapshot import FormationSnapshot
+
+if TYPE_CHECKING:
+    from .apf import ApfConfig
 
 
-def drop_self(kind_j: np.ndarray, ident_j: np.ndarray, i: np.ndarray) -> np.ndarray:
-    """Mask of pairs whose threat is not the aircraft itself."""
-    return ~((kind_j == KIND_AIRCRAFT) & (ident_j == i))
+@dataclass(frozen=True)
+class LookaheadConfig:
+    """``config/apf.yaml`` ``lookahead``: horizon and ramps (s), samples, clearances (m), side
+    rule, sharing."""
+
+    horizon_s: float = field(default=30.0, metadata=rng(1.0, 600.0))
+    full_weight_s: float = field(default=20.0, metadata=rng(0.0, 600.0))
+    hold_after_s: float = field(default=10.0, metadata=rng(0.0, 600.0, lo_open=True))
+    samples: int = field(default=41, metadata=rng(2, 2000))
+    clearance_static_m: float = field(default=120.0, metadata=rng(0.0, None))
+    clearance_dynamic_m: float = field(default=120.0, metadata=rng(0.0, None))
+    on_axis_band_m: float = field(default=100.0, metadata=rng(0.0, None))
+    default_side: Literal["left", "right"] = "left"
+    behind_speed_m_s: float = field(default=5.0, metadata=rng(0.0, None))
+    along_track_weight: float = field(default=0.25, metadata=rng(0.0, 100.0))
+    min_time_to_go_s: float = field(default=5.0, metadata=rng(0.0, None, lo_open=True))
+
+    def __post_init__(self):
+        if self.full_weight_s >= self.horizon_s:
+            raise ValueError("full_weight_s < horizon_s")
 
 
 @dataclass(frozen=True, eq=False)
@@ -58,38 +89,40 @@ class _Best:
     kind: np.ndarray
     ident: np.ndarray
 
+    @staticmethod
+    def of(n_ac: int, sel=(), ac=(), **pairs) -> "_Best":
+        """Of ``n_ac`` aircraft, the aircraft ``ac`` given the pairs ``sel`` of the (P,)
+        arrays ``pairs`` (the fields' names); zeros / NaN / -1 for the others."""
+        fill = {"lateral_m": 0.0, "along_m": 0.0, "t_star_s": np.nan, "rho_m": np.nan,
+                "kind": -1, "ident": -1}
+        types = {"kind": np.int8, "ident": np.int64}
+        out = {}
+        for f, v in fill.items():
+            a = np.full(n_ac, v, dtype=types.get(f, float))
+            if f in pairs:
+                a[ac] = pairs[f][sel]
+            out[f] = a
+        return _Best(**out)
 
-def nan_as(x: np.ndarray, value: float) -> np.ndarray:
-    """``x`` with NaN replaced by ``value`` (np.nan_to_num for finite-or-NaN input, without its
-    Python-level overhead)."""
-    return np.where(np.isnan(x), value, x)
 
-
-def side_sign(side: str) -> float:
-    """+1 for ``right``, -1 for ``left``."""
-    return 1.0 if side == "right" else -1.0
-
-
-def threats(cfg, path_pos: np.ndarray, path_vel: np.ndarray, t_hat: np.ndarray,
+def threats(cfg: ApfConfig, path_pos: np.ndarray, path_vel: np.ndarray, t_hat: np.ndarray,
             n_hat: np.ndarray, side_n: np.ndarray, obs: ObstacleSet, same: bool) -> _Best:
-    """Look-ahead evaluation of N predicted paths against ``obs`` (module doc; ``cfg`` a
-    :class:`gcs.apf.ApfConfig`); the best pair of each aircraft."""
+    """Look-ahead evaluation of N predicted paths against ``obs`` (module doc); the best pair
+    of each aircraft."""
     la = cfg.lookahead
     n_ac = path_pos.shape[0]
-    best = _Best(np.zeros(n_ac), np.zeros(n_ac), np.full(n_ac, np.nan), np.full(n_ac, np.nan),
-                 np.full(n_ac, -1, dtype=np.int8), np.full(n_ac, -1, dtype=np.int64))
     if n_ac == 0 or len(obs) == 0:
-        return best
+        return _Best.of(n_ac)
     t_lo, t_hi = -la.hold_after_s, la.horizon_s
     d0_all = cfg.d0_by_kind()[obs.kind]
     ext = obs.radius_m + d0_all
     ovel = obs.vxy_m_s
     i, j = candidate_pairs(path_pos[:, :2], path_vel[:, :2], obs, ext, t_lo, t_hi, same=same)
     if not same:
-        keep = drop_self(obs.kind[j], obs.ident[j], i)
+        keep = not_self(obs.kind[j], obs.ident[j], i)
         i, j = i[keep], j[keep]
     if i.size == 0:
-        return best
+        return _Best.of(n_ac)
     t_star, b, p_hat = closest_approach(path_pos[i, :2] - obs.xy_m[j], path_vel[i, :2] - ovel[j],
                                         t_lo, t_hi, n_hat[i])
     bn = np.hypot(b[:, 0], b[:, 1])
@@ -99,7 +132,7 @@ def threats(cfg, path_pos: np.ndarray, path_vel: np.ndarray, t_hat: np.ndarray,
     d0 = d0_all[j]
     near = bn - obs.radius_m[j] < d0
     if not near.any():
-        return best
+        return _Best.of(n_ac)
     i, j, t_star, b, p_hat, m, d0 = (x[near] for x in (i, j, t_star, b, p_hat, m, d0))
     # the field's distance sampled along the predicted paths (3-D), plus t*
     grid = np.broadcast_to(np.linspace(t_lo, t_hi, la.samples), (i.size, la.samples))
@@ -132,24 +165,65 @@ def threats(cfg, path_pos: np.ndarray, path_vel: np.ndarray, t_hat: np.ndarray,
     d_lat = g * dm / den
     d_al = wa * a * dm / den
     # time weight: ramp in over [horizon, full_weight], out over hold_after after closest approach
-    w_in = np.clip((t_hi - t_star) / (t_hi - la.full_weight_s), 0.0, 1.0)
-    w_out = np.clip(1.0 + t_star / la.hold_after_s, 0.0, 1.0)
-    w = w_in * w_out * (rho_min < d0)
-    rr = np.maximum(rho_min, cfg.min_rho_m)
-    shape = (1.0 / rr - 1.0 / d0) ** 2 * np.exp(-cfg.gains.zeta * rr / d0)
+    w = time_weight(t_star, t_hi, la.full_weight_s, la.hold_after_s) * (rho_min < d0)
+    # the rank: Eq. 23's shape (0.5 K_rep = 1, no goal factor, L = d0) times the weight
+    shape, _, _ = eq23(np.maximum(rho_min, cfg.min_rho_m), d0, 2.0, cfg.gains.zeta, d0,
+                       with_grad=False)
     score = shape * w
     act = score > 0
     if not act.any():
-        return best
+        return _Best.of(n_ac)
     idx = np.flatnonzero(act)
-    order = idx[np.lexsort((score[idx], i[idx]))]      # by aircraft, then score ascending
-    last = np.r_[i[order][1:] != i[order][:-1], True]
-    sel = order[last]
-    ac = i[sel]
-    best.lateral_m[ac] = d_lat[sel] * w[sel]
-    best.along_m[ac] = d_al[sel] * w[sel]
-    best.t_star_s[ac] = t_star[sel]
-    best.rho_m[ac] = rho_min[sel]
-    best.kind[ac] = kind[sel]
-    best.ident[ac] = obs.ident[j[sel]]
-    return best
+    sel = idx[worst_per_aircraft(i[idx], score[idx])]
+    return _Best.of(n_ac, sel, i[sel], lateral_m=d_lat * w, along_m=d_al * w, t_star_s=t_star,
+                    rho_m=rho_min, kind=kind, ident=obs.ident[j])
+
+
+def lookahead_commands(cfg: ApfConfig, pos_m, vel_m_s, obstacles: ObstacleSet, *,
+                       path_pos_m=None, path_vel_m_s=None, ref_course_rad=None, side_hint=None,
+                       include_aircraft: bool = True) -> AvoidanceCommand:
+    """Look-ahead mode (module doc) for N aircraft.
+
+    ``pos_m``, ``vel_m_s``: (N, 3) actual states (x, y, h in m; m/s): the other aircraft, as
+    obstacles, are always there. ``path_pos_m``, ``path_vel_m_s``: (N, 3) the predicted paths of the
+    aircraft themselves, evaluated against ``obstacles`` and the other aircraft (default: the
+    actual states). ``ref_course_rad`` (N,): track frame of the output
+    (default: the path velocity's track). ``side_hint`` (N,): preferred side on axis, +1 right,
+    -1 left, 0 -> ``default_side``.
+    """
+    la, lim = cfg.lookahead, cfg.limits
+    p = reference_paths(pos_m, vel_m_s, path_pos_m, path_vel_m_s, ref_course_rad, side_hint,
+                        la.default_side)
+    pos, vel, path_pos, path_vel = p.pos_m, p.vel_m_s, p.path_pos_m, p.path_vel_m_s
+    n_ac = pos.shape[0]
+    t_hat, n_hat = track_axes(p.course_rad)
+    obs_best = threats(cfg, path_pos, path_vel, t_hat, n_hat, p.side_n, obstacles, same=False)
+    lateral, along = obs_best.lateral_m.copy(), obs_best.along_m.copy()
+    tgo_min = la.min_time_to_go_s
+    speed = obs_best.along_m / np.maximum(nan_as(obs_best.t_star_s, tgo_min), tgo_min)
+    if include_aircraft and n_ac > 1:
+        ac_obs = aircraft_obstacles(pos, vel, cfg.aircraft.min_separation_m, ident=np.arange(n_ac))
+        ac_best = threats(cfg, path_pos, path_vel, t_hat, n_hat, p.side_n, ac_obs,
+                          same=path_pos_m is None and path_vel_m_s is None)
+        lateral += ac_best.lateral_m
+        along += ac_best.along_m
+        speed += ac_best.along_m / np.maximum(nan_as(ac_best.t_star_s, tgo_min), tgo_min)
+    return AvoidanceCommand(clip(lateral, -lim.max_lateral_m, lim.max_lateral_m),
+                            clip(along, -lim.max_along_m, lim.max_along_m),
+                            clip(speed, -lim.max_speed_bias_m_s, lim.max_speed_bias_m_s),
+                            obs_best.kind, obs_best.ident, obs_best.t_star_s, obs_best.rho_m)
+
+
+class LookaheadAvoider:
+    """The look-ahead mode as the station's :class:`gcs.avoider.Avoider`: every aircraft's
+    reference path of ``scene`` against the obstacles and the other aircraft."""
+
+    def __init__(self, cfg: ApfConfig, scene: StationScene):
+        self.cfg, self.scene = cfg, scene
+
+    def update(self, snap: FormationSnapshot) -> AvoidanceBias:
+        sc = self.scene.scene(snap)
+        cmd = lookahead_commands(self.cfg, sc.pos_m, sc.vel_m_s, sc.obstacles,
+                                 path_pos_m=sc.path_pos_m, path_vel_m_s=sc.path_vel_m_s,
+                                 ref_course_rad=sc.course_rad, side_hint=sc.side_hint)
+        return self.scene.bias(snap, sc, cmd)

@@ -28,11 +28,11 @@ def build_station(scenario: Scenario, controller, avoider, config: GcsConfig | N
 
     ``controller``: a controller name (``pid`` | ``fc`` | ``affc``, built from
     config/controllers/) or a controller object; ``avoider``: an avoidance mode name
-    (:func:`gcs.avoidance.make_avoidance`) or an object with its ``update(snapshot)``;
+    (:func:`gcs.avoidance.make_avoider`) or an object with its ``update(snapshot)``;
     ``config``: the GCS configuration (default config/gcs.yaml). :class:`GcsError` when the
     mission's slots are not for the scenario's followers.
     """
-    from .avoidance import make_avoidance
+    from .avoidance import make_avoider
     from .controllers import make_controller
 
     cfg = config or load_gcs_config()
@@ -44,6 +44,6 @@ def build_station(scenario: Scenario, controller, avoider, config: GcsConfig | N
     if isinstance(controller, str):
         controller = make_controller(controller, n_followers)
     if isinstance(avoider, str):
-        avoider = make_avoidance(avoider, knowledge, cfg)
+        avoider = make_avoider(avoider, knowledge, cfg)
     return GroundStation(cfg, scenario.origin, scenario.leader().sysid, knowledge, links,
                          controller, avoider, recorder, tap=tap)

@@ -10,12 +10,14 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
-from gcs.apf import (Apf, ApfConfig, benchmark_apf, leader_course, load_apf_config, paper_field,
-                     slot_reference)
+from gcs.apf import ApfConfig, leader_course, load_apf_config, slot_reference
+from gcs.apf_lookahead import lookahead_commands
+from gcs.apf_paper import paper_commands, paper_field
 from gcs.obstacles import (ObstacleSet, aircraft_obstacles, min_surface_distance,
                            moving_from_specs, moving_obstacles, static_from_specs,
                            static_obstacles, surface_distance)
 from mission.scenario import load_scenario
+from tools.bench.apf import benchmark_apf
 
 G_M_S2 = 9.80665
 SPEED_M_S = 200.0
@@ -145,6 +147,17 @@ def test_fact_a_literal_exponent_vanishes(cfg):
 
 # --------------------------------------------------------------------------- kinematic simulation
 
+# the two modes flown here, as functions of (cfg, pos, vel, obstacles, goal, side hint, reference
+# path position and velocity, reference course)
+MODES = {
+    "lookahead": lambda cfg, pos, vel, obs, goal, hint, ppos, pvel, chi: lookahead_commands(
+        cfg, pos, vel, obs, path_pos_m=ppos, path_vel_m_s=pvel, ref_course_rad=chi,
+        side_hint=hint),
+    "paper": lambda cfg, pos, vel, obs, goal, hint, ppos, pvel, chi: paper_commands(
+        cfg, pos, vel, obs, goal, ref_course_rad=chi),
+}
+
+
 def fly(cfg: ApfConfig, mode: str, start_xy, courses_rad, obstacles_at, t0_s: float, t_end_s: float,
         *, goal=None, side_hint=None, dt_s: float = 0.1, l1_m: float = 1500.0, k_chi: float = 1.0):
     """Point-mass aircraft at constant 200 m/s, turn rate limited by a 45 deg bank.
@@ -158,7 +171,7 @@ def fly(cfg: ApfConfig, mode: str, start_xy, courses_rad, obstacles_at, t0_s: fl
     ref_chi = np.broadcast_to(np.asarray(courses_rad, dtype=float), (n,)).copy()
     chi = ref_chi.copy()
     line_pt = np.column_stack([xy, np.full(n, ALT_M)])
-    apf = Apf(cfg)
+    commands = MODES[mode]
     t_ref = np.column_stack([np.cos(ref_chi), np.sin(ref_chi)])
     min_obs = None
     min_sep = np.inf
@@ -176,10 +189,9 @@ def fly(cfg: ApfConfig, mode: str, start_xy, courses_rad, obstacles_at, t0_s: fl
         # reference point abeam on the undisplaced line, moving along it at the aircraft's speed
         along = np.einsum("ij,ij->i", xy - line_pt[:, :2], t_ref)
         ref = line_pt[:, :2] + t_ref * along[:, None]
-        cmd = apf.commands(pos, vel, obs, goal_m=goal, mode=mode, side_hint=side_hint,
-                           path_pos_m=np.column_stack([ref, np.full(n, ALT_M)]),
-                           path_vel_m_s=np.column_stack([SPEED_M_S * t_ref, np.zeros(n)]),
-                           ref_course_rad=ref_chi)
+        cmd = commands(cfg, pos, vel, obs, goal, side_hint,
+                       np.column_stack([ref, np.full(n, ALT_M)]),
+                       np.column_stack([SPEED_M_S * t_ref, np.zeros(n)]), ref_chi)
         chi_c, _ = leader_course(pos, line_pt, ref_chi, cmd, l1_m)
         err = (chi_c - chi + np.pi) % (2 * np.pi) - np.pi
         chi = chi + np.clip(k_chi * err, -TURN_RATE_MAX_RAD_S, TURN_RATE_MAX_RAD_S) * dt_s
@@ -258,8 +270,8 @@ def test_commands_in_the_wedge_pick_sides_away_from_the_formation(cfg, scenario)
     slots = np.array([[0, 0], [-500, 500], [-500, -500], [-1000, 1000], [-1000, -1000]], float)
     ref = np.column_stack([34500.0 + slots[:, 0], slots[:, 1], np.full(5, ALT_M)])
     vel = np.tile([SPEED_M_S, 0.0, 0.0], (5, 1))
-    cmd = Apf(cfg).commands(ref, vel, static_from_specs(scenario.static_obstacles),
-                            side_hint=np.sign(slots[:, 1]), ref_course_rad=0.0, mode="lookahead")
+    cmd = lookahead_commands(cfg, ref, vel, static_from_specs(scenario.static_obstacles),
+                             side_hint=np.sign(slots[:, 1]), ref_course_rad=0.0)
     lat = cmd.lateral_m
     # F4 pushed well sideways (the full paper run passes obstacle 2 ~46 m outside its threat
     # surface), everyone else untouched

@@ -4,15 +4,19 @@ component, aircraft repelling each other, and the station wiring (ddh, leader al
 
 from __future__ import annotations
 
-import dataclasses
 import math
+from types import SimpleNamespace
 
 import numpy as np
 import pytest
 
-from gcs.apf import Apf, load_apf_config
+from gcs.apf import load_apf_config
 from gcs.apf_field import (_pairs, field_energy, reach, s_turn_shift_m, s_turn_time_s)
+from gcs.apf_predictive import predictive_commands
+from gcs.avoidance import make_avoider
 from gcs.obstacles import ObstacleSet, moving_obstacles, static_obstacles, track_axes
+from gcs.snapshot import FormationSnapshot, LeaderReference, SlotArrays
+from mission.scenario import StaticObstacle
 
 V_M_S = 200.0
 BANK_RAD = math.radians(45.0)
@@ -31,8 +35,35 @@ def rch():
 
 
 def _cmd(cfg, rch, pos, vel, obs, hint=None, goal=(70000.0, 0.0, ALT_M), **kw):
-    return Apf(cfg).commands(np.asarray(pos, float), np.asarray(vel, float), obs, goal_m=goal,
-                             mode="predictive", reach=rch, side_hint=hint, **kw)
+    return predictive_commands(cfg, rch, np.asarray(pos, float), np.asarray(vel, float), obs,
+                               goal_m=goal, side_hint=hint, **kw)
+
+
+def _state(sysid, x, y, h=ALT_M):
+    """An aircraft flying north at V_M_S, level, wings level, its state fresh."""
+    return SimpleNamespace(sysid=sysid, x_m=x, y_m=y, h_m=h, vn_m_s=V_M_S, ve_m_s=0.0,
+                           vd_m_s=0.0, mu_rad=0.0, yaw_rate_rad_s=0.0, speed_m_s=V_M_S,
+                           chi_rad=0.0, age_s=0.0)
+
+
+def _snap(leader, followers=(), slots=((), (), ()), course_rad=None, cross_track_m=0.0,
+          h_m=None):
+    """The tick at t = 0 of ``leader`` and ``followers`` (states) in ``slots`` (dx, dy, dh per
+    follower, m), the leader's reference course (rad), cross-track error (m) and altitude (m)."""
+    ids = tuple(f.sysid for f in followers)
+    return FormationSnapshot(
+        0.0, leader, {leader.sysid: leader, **{f.sysid: f for f in followers}}, ids,
+        tuple(followers), tuple(True for _ in ids), 1,
+        SlotArrays(*(np.asarray(a, dtype=float) for a in slots)),
+        LeaderReference(course_rad, cross_track_m, h_m), ())
+
+
+def _avoider(cfg, obstacles, wp):
+    return make_avoider("predictive", SimpleNamespace(static_obstacles=obstacles, route=[wp]),
+                        apf_cfg=cfg)
+
+
+WP = SimpleNamespace(x_m=70000.0, y_m=0.0, h_m=ALT_M, acceptance_radius_m=1000.0)
 
 
 def test_s_turn_time_and_shift_are_inverse():
@@ -164,27 +195,12 @@ def test_crossing_mover_passes_with_clearance(cfg, rch):
 
 
 def test_station_outputs_ddh_and_leader_altitude_bias(cfg):
-    """StationAvoidance in predictive mode turns the field's dh into the follower's ddh and the
-    leader's altitude bias."""
-    from types import SimpleNamespace
-
-    from gcs.avoidance import StationAvoidance
-    from mission.scenario import StaticObstacle
-
+    """The predictive avoider turns the field's dh into the follower's ddh and the leader's
+    altitude bias."""
     low = StaticObstacle(x_m=6000.0, y_m=-500.0, height_m=ALT_M - 60.0, threat_radius_m=200.0)
-    wp = SimpleNamespace(x_m=70000.0, y_m=0.0, h_m=ALT_M, acceptance_radius_m=1000.0)
-    knowledge = SimpleNamespace(static_obstacles=[low], route=[wp])
-    av = StationAvoidance(Apf(dataclasses.replace(cfg, mode="predictive")), knowledge,
-                          "predictive")
-
-    def state(x, y, h):
-        return SimpleNamespace(sysid=0, x_m=x, y_m=y, h_m=h, vn_m_s=V_M_S, ve_m_s=0.0, vd_m_s=0.0,
-                               mu_rad=0.0, yaw_rate_rad_s=0.0, speed_m_s=V_M_S, chi_rad=0.0)
-
-    leader = state(0.0, 0.0, ALT_M)
-    follower = state(-500.0, -500.0, ALT_M)
-    b = av.update(leader, {1: leader, 2: follower}, [2], (np.array([-500.0]), np.array([-500.0]),
-                                                          np.array([0.0])), {}, 0.0, 0.0)
+    av = _avoider(cfg, [low], WP)
+    b = av.update(_snap(_state(1, 0.0, 0.0), [_state(2, -500.0, -500.0)],
+                        ([-500.0], [-500.0], [0.0]), course_rad=0.0))
     assert b.ddh_m[0] > 60.0 and abs(b.ddy_m[0]) < 1.0
     assert b.leader_h_m == pytest.approx(0.0, abs=1.0)
 
@@ -193,26 +209,11 @@ def test_leader_shift_is_of_its_route_line(cfg):
     """The leader's reference is its route line: flying off it by e (cross_track_m), it gets
     the same displacement of the line, so the cross-track law settles on the displaced line
     (the station's inverse of that law turns the same shift into the same course bias)."""
-    from types import SimpleNamespace
-
-    from gcs.avoidance import StationAvoidance
-    from mission.scenario import StaticObstacle
-
     tall = StaticObstacle(x_m=6000.0, y_m=0.0, height_m=ALT_M + 1000.0, threat_radius_m=200.0)
-    wp = SimpleNamespace(x_m=70000.0, y_m=0.0, h_m=ALT_M, acceptance_radius_m=1000.0)
-    knowledge = SimpleNamespace(static_obstacles=[tall], route=[wp])
-
-    def leader_at(y):
-        return SimpleNamespace(sysid=1, x_m=0.0, y_m=y, h_m=ALT_M, vn_m_s=V_M_S, ve_m_s=0.0,
-                               vd_m_s=0.0, mu_rad=0.0, yaw_rate_rad_s=0.0, speed_m_s=V_M_S,
-                               chi_rad=0.0)
-
     courses = []
     for e in (0.0, -150.0):
-        av = StationAvoidance(Apf(cfg), knowledge, "predictive")
-        lead = leader_at(e)
-        b = av.update(lead, {1: lead}, [], (np.zeros(0), np.zeros(0), np.zeros(0)), {}, 0.0,
-                      0.0, e, ALT_M)
+        b = _avoider(cfg, [tall], WP).update(_snap(_state(1, 0.0, e), course_rad=0.0,
+                                                   cross_track_m=e, h_m=ALT_M))
         courses.append(b.leader_course_rad)
     assert courses[0] == pytest.approx(courses[1], abs=1e-3)
     assert courses[0] != 0.0
@@ -281,34 +282,17 @@ def test_within_is_the_manoeuvre_in_the_time_to_go(rch):
 def test_station_moves_the_slots_by_the_leaders_unflown_shift(cfg):
     """The part of the leader's planned shift it has not flown yet moves every follower's slot
     command at once; flown, it is in the slot through the leader; no shift, no move."""
-    from types import SimpleNamespace
-
-    from gcs.avoidance import StationAvoidance
-    from mission.scenario import StaticObstacle
-
     tall = StaticObstacle(x_m=6000.0, y_m=0.0, height_m=ALT_M + 1000.0, threat_radius_m=200.0)
-    wp = SimpleNamespace(x_m=70000.0, y_m=0.0, h_m=ALT_M, acceptance_radius_m=1000.0)
-
-    def state(sysid, x, y):
-        return SimpleNamespace(sysid=sysid, x_m=x, y_m=y, h_m=ALT_M, vn_m_s=V_M_S, ve_m_s=0.0,
-                               vd_m_s=0.0, mu_rad=0.0, yaw_rate_rad_s=0.0, speed_m_s=V_M_S,
-                               chi_rad=0.0)
-
-    slots = (np.array([-500.0]), np.array([-500.0]), np.array([0.0]))
+    slots = ([-500.0], [-500.0], [0.0])
     plan = None
     for frac in (0.0, 0.5, 1.0):
-        av = StationAvoidance(Apf(cfg), SimpleNamespace(static_obstacles=[tall], route=[wp]),
-                              "predictive")
+        av = _avoider(cfg, [tall], WP)
         e = 0.0 if plan is None else frac * plan
-        lead = state(1, 0.0, e)
-        b = av.update(lead, {1: lead, 2: state(2, -500.0, e - 500.0)}, [2], slots, {}, 0.0,
-                      0.0, e, ALT_M)
+        b = av.update(_snap(_state(1, 0.0, e), [_state(2, -500.0, e - 500.0)], slots,
+                            course_rad=0.0, cross_track_m=e, h_m=ALT_M))
         plan = av._shift[1][1] if plan is None else plan
         assert abs(plan) > 200.0
         assert b.ddy_m[0] == pytest.approx((1.0 - frac) * plan, abs=2.0)
-    free = StationAvoidance(Apf(cfg), SimpleNamespace(static_obstacles=[], route=[wp]),
-                            "predictive")
-    lead = state(1, 0.0, 0.0)
-    b = free.update(lead, {1: lead, 2: state(2, -500.0, -500.0)}, [2], slots, {}, 0.0, 0.0,
-                    0.0, ALT_M)
+    b = _avoider(cfg, [], WP).update(_snap(_state(1, 0.0, 0.0), [_state(2, -500.0, -500.0)],
+                                           slots, course_rad=0.0, h_m=ALT_M))
     assert b.ddy_m[0] == 0.0 and b.leader_course_rad == 0.0

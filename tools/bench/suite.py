@@ -115,7 +115,7 @@ def bench_vehicle(steps: int = 2400, batches: int = 3) -> dict:
 
 
 def _synthetic_station(n_followers: int):
-    from gcs.avoidance import make_avoidance
+    from gcs.avoidance import make_avoider
     from gcs.config import load_gcs_config
     from gcs.controllers import make_controller
     from gcs.link import Link, MemoryPipe
@@ -144,7 +144,7 @@ def _synthetic_station(n_followers: int):
     links = {s: SinkLink(s, MemoryPipe(lambda b: None)) for s in [1] + ids}
     cfg = load_gcs_config()
     st = GroundStation(cfg, origin, 1, knowledge, links, make_controller("affc", n_followers),
-                       make_avoidance("lookahead", knowledge, cfg))
+                       make_avoider("lookahead", knowledge, cfg))
     for s in [1] + ids:  # telemetry straight into the trackers (sysids beyond MAVLink's 255)
         x, y = (0.0, 0.0) if s == 1 else (slots[s].dx_m + 20.0, slots[s].dy_m - 10.0)
         lat, lon, alt = origin.to_geodetic(x, y, 3000.0)

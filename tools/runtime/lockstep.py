@@ -55,7 +55,7 @@ def simulate(scenario: Scenario | str | Path, controller: str | None = None,
 
     metrics.json's metrics are the GCS's (from its estimate of every aircraft); its ``truth``
     holds the same metrics from the JSBSim plants' true states (docs/tuning.md, "Truth and
-    estimate"). ``apf``: an avoidance mode name (:func:`gcs.avoidance.make_avoidance`) or an
+    estimate"). ``apf``: an avoidance mode name (:func:`gcs.avoidance.make_avoider`) or an
     object with its ``update(snapshot)``; default the scenario's. ``controller_path``: the
     controller's YAML file (default config/controllers/<controller>.yaml);
     ``controller_files``: controller files held in memory instead (name -> YAML text,

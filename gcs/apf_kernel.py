@@ -1,0 +1,146 @@
+"""What every APF mode shares, written once: Eq. 23, the time weight, self exclusion, the worst
+threat per aircraft, and the command type (docs/avoidance.md).
+
+Eq. 23 (:func:`eq23`), the repulsive potential of a threat at distance ``rho`` from its surface::
+
+    E_rep = 0.5 K_rep (1/rho - 1/d0)^2 G exp(-zeta rho / L)        rho < d0, else 0
+
+with ``G`` the goal factor and ``L`` the exponent's length. The paper mode evaluates it in
+metres (:mod:`gcs.apf_paper`); the predictive field in units of d0 (``rho / d0``, ``d0 = 1``,
+``L = 1``; :mod:`gcs.apf_field`); the look-ahead mode ranks its threats by its shape alone
+(``0.5 K_rep = 1``, ``G = 1``; :mod:`gcs.apf_lookahead`).
+
+Arrays: N aircraft, P (aircraft, threat) pairs; x north, y east, h up (m).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .obstacles import KIND_AIRCRAFT
+
+
+def eq23(rho, d0, k_rep: float, zeta: float, length, goal_factor=1.0, with_grad: bool = True):
+    """Eq. 23 at ``rho`` (> 0: floored by the caller; same unit as ``d0`` and ``length``).
+
+    Returns ``(E_rep, dE_rep/drho, dE_rep/dG)``; the derivative in rho is None without
+    ``with_grad``. Inside d0 only: the caller masks ``rho >= d0``.
+    """
+    u = 1.0 / rho - 1.0 / d0
+    ex = np.exp(-zeta * rho / length)
+    half_u2 = 0.5 * k_rep * u * u
+    energy = half_u2 * goal_factor * ex
+    per_goal = half_u2 * ex
+    if not with_grad:
+        return energy, None, per_goal
+    d_rho = 0.5 * k_rep * goal_factor * ex * (-2.0 * u / (rho * rho) - zeta / length * u * u)
+    return energy, d_rho, per_goal
+
+
+def time_weight(t_star_s, horizon_s: float, full_s: float, hold_s: float):
+    """A threat's weight by its time to go ``t_star_s`` (s) to the closest approach: 0 at
+    ``horizon_s``, ramped in to 1 at ``full_s``, 1 down to 0 s, ramped out to 0 at ``-hold_s``."""
+    w_in = np.clip((horizon_s - t_star_s) / (horizon_s - full_s), 0.0, 1.0)
+    w_out = np.clip(1.0 + t_star_s / hold_s, 0.0, 1.0)
+    return w_in * w_out
+
+
+def not_self(kind_j: np.ndarray, ident_j: np.ndarray, i: np.ndarray) -> np.ndarray:
+    """Mask of pairs (aircraft ``i``, threat ``j``) whose threat is not the aircraft itself (an
+    aircraft as a threat carries its index as ``ident``)."""
+    return ~((kind_j == KIND_AIRCRAFT) & (ident_j == i))
+
+
+def worst_per_aircraft(i: np.ndarray, score: np.ndarray) -> np.ndarray:
+    """Index of the pair with the largest ``score`` of each aircraft in ``i`` (P,), by aircraft
+    (ties: the later pair). ``i`` must not be empty."""
+    order = np.lexsort((score, i))
+    last = np.r_[i[order][1:] != i[order][:-1], True]
+    return order[last]
+
+
+def nan_as(x: np.ndarray, value: float) -> np.ndarray:
+    """``x`` with NaN replaced by ``value`` (np.nan_to_num for finite-or-NaN input, without its
+    Python-level overhead)."""
+    return np.where(np.isnan(x), value, x)
+
+
+def side_sign(side: str) -> float:
+    """+1 for ``right``, -1 for ``left``."""
+    return 1.0 if side == "right" else -1.0
+
+
+def as3(a, n: int | None = None) -> np.ndarray:
+    """``a`` as (N, 3) floats; a single row broadcast to ``n`` rows."""
+    arr = np.asarray(a, dtype=float)
+    arr = arr.reshape(-1, 3) if arr.ndim <= 2 else arr
+    if n is not None and arr.shape[0] == 1 and n != 1:
+        arr = np.broadcast_to(arr, (n, 3))
+    return arr
+
+
+@dataclass(frozen=True, eq=False)
+class Paths:
+    """N aircraft: actual states ``pos_m`` (m), ``vel_m_s`` (m/s), the reference paths
+    evaluated (``path_pos_m``, ``path_vel_m_s``), the output's track frame ``course_rad`` and the
+    preferred side on axis ``side_n`` (+1 right, -1 left)."""
+
+    pos_m: np.ndarray
+    vel_m_s: np.ndarray
+    path_pos_m: np.ndarray
+    path_vel_m_s: np.ndarray
+    course_rad: np.ndarray
+    side_n: np.ndarray
+
+
+def reference_paths(pos_m, vel_m_s, path_pos_m, path_vel_m_s, ref_course_rad, side_hint,
+                    default_side: str) -> Paths:
+    """The mode functions' common inputs: paths default to the actual states, the track frame
+    to the path velocity's track, a side hint of 0 (or none) to ``default_side``."""
+    pos = as3(pos_m)
+    n_ac = pos.shape[0]
+    vel = as3(vel_m_s, n_ac)
+    path_pos = pos if path_pos_m is None else as3(path_pos_m, n_ac)
+    path_vel = vel if path_vel_m_s is None else as3(path_vel_m_s, n_ac)
+    chi = (np.arctan2(path_vel[:, 1], path_vel[:, 0]) if ref_course_rad is None
+           else np.broadcast_to(np.asarray(ref_course_rad, dtype=float), (n_ac,)))
+    hint = (np.zeros(n_ac) if side_hint is None
+            else np.broadcast_to(np.sign(np.asarray(side_hint, dtype=float)), (n_ac,)))
+    return Paths(pos, vel, path_pos, path_vel, chi,
+                 np.where(hint == 0, side_sign(default_side), hint))
+
+
+@dataclass(frozen=True, eq=False)
+class AvoidanceCommand:
+    """Per aircraft (arrays of N): displacement of its reference in its track frame and speed bias.
+
+    ``lateral_m`` (right of track positive), ``along_m`` (forward), ``speed_bias_m_s``;
+    diagnostics: ``threat_kind`` (-1 none, else obstacle kind), ``threat_ident``,
+    ``time_to_go_s`` and ``predicted_rho_m`` of the acting obstacle threat (NaN if none), and in
+    paper mode the total APF ``force`` (N, 3); in predictive mode ``up_m`` (N,), the vertical
+    displacement (m, up).
+    """
+
+    lateral_m: np.ndarray
+    along_m: np.ndarray
+    speed_bias_m_s: np.ndarray
+    threat_kind: np.ndarray
+    threat_ident: np.ndarray
+    time_to_go_s: np.ndarray
+    predicted_rho_m: np.ndarray
+    force: np.ndarray | None = None
+    up_m: np.ndarray | None = None
+
+    def with_first_row(self, first: "AvoidanceCommand") -> "AvoidanceCommand":
+        """A new command: this one with its first row (all but ``force``) from ``first``'s."""
+        def row0(a, b):
+            if a is None:
+                return None
+            out = a.copy()
+            out[0] = b[0]
+            return out
+        return AvoidanceCommand(*(row0(getattr(self, f), getattr(first, f)) for f in (
+            "lateral_m", "along_m", "speed_bias_m_s", "threat_kind", "threat_ident",
+            "time_to_go_s", "predicted_rho_m")), self.force, row0(self.up_m, first.up_m))
