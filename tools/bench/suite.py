@@ -19,6 +19,7 @@
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import math
 import time
@@ -142,7 +143,9 @@ def _synthetic_station(n_followers: int):
             super().send(msg)
 
     links = {s: SinkLink(s, MemoryPipe(lambda b: None)) for s in [1] + ids}
+    # the avoidance evaluated at every guidance tick (the worst case)
     cfg = load_gcs_config()
+    cfg = dataclasses.replace(cfg, avoidance_rate_hz=cfg.guidance_rate_hz)
     st = GroundStation(cfg, origin, 1, knowledge, links, make_controller("affc", n_followers),
                        make_avoider("lookahead", knowledge, cfg))
     for s in [1] + ids:  # telemetry straight into the trackers (sysids beyond MAVLink's 255)
@@ -165,7 +168,6 @@ def bench_gcs(ns=(1, 10, 100, 1000)) -> dict:
         def tick():
             t[0] += 0.02
             st.status[1].lost = False
-            st._next_avoidance_s = 0.0  # evaluate the APF every tick here (worst case)
             st._guidance(t[0])
 
         out[str(n)] = round(_timeit(tick, 0.5 if n < 1000 else 1.0) * 1e3, 4)
