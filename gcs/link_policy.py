@@ -10,8 +10,10 @@ Once a second of simulation time :meth:`LinkSupervisor.check`:
 - holds every other vehicle it hears in **GUIDED**, asking again at most once a second (a
   vehicle whose GCS-link failsafe fired is re-taken that way).
 
-Each HEARTBEAT's mode goes through :meth:`LinkSupervisor.on_mode`: a change to CRUISE or RTL the
-station did not ask for is a vehicle failsafe, recorded in ``failsafes``.
+Each HEARTBEAT's mode goes through :meth:`LinkSupervisor.on_mode` (a change is logged; a vehicle
+out of GUIDED is re-taken by :meth:`check`). Each STATUSTEXT goes through
+:meth:`LinkSupervisor.on_statustext`: a vehicle's failsafe report becomes its
+:class:`mission.failsafe_event.FailsafeEvent` in ``failsafes`` (a repeated report counted once).
 """
 
 from __future__ import annotations
@@ -19,6 +21,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Callable
 
+from mission.failsafe_event import MAX_EVENTS, FailsafeEvent, from_statustext
 from mission.modes import Mode, set_mode_command
 
 from .config import GcsConfig
@@ -50,7 +53,8 @@ class LinkSupervisor:
         self.follower_ids = follower_ids
         self.status = {sysid: VehicleStatus(sysid) for sysid in links}
         self.holding = False  # followers in safe hold because the leader is lost
-        self.failsafes: list[dict] = []  # vehicle failsafes seen (mode changes we did not ask)
+        # the vehicles' failsafes as they report them, in the order heard (the latest MAX_EVENTS)
+        self._failsafes: dict[FailsafeEvent, None] = {}
         self._event = event
         self._disengage = disengage
 
@@ -59,11 +63,23 @@ class LinkSupervisor:
         st = self.status[sysid]
         if st.mode is not None and custom_mode != st.mode:
             self._event(now_s, f"{sysid}: mode {st.mode} -> {custom_mode}")
-            commanded = self.holding and sysid != self.leader_sysid  # our safe hold
-            if custom_mode in (Mode.CRUISE, Mode.RTL) and not commanded:
-                action = "hold_course" if custom_mode == Mode.CRUISE else "rtl"
-                self.failsafes.append({"sysid": sysid, "t_s": round(now_s, 3), "action": action})
         st.mode = custom_mode
+
+    @property
+    def failsafes(self) -> list[FailsafeEvent]:
+        """The vehicles' failsafes decoded from their STATUSTEXTs, each once, in the order
+        heard."""
+        return list(self._failsafes)
+
+    def on_statustext(self, sysid: int, text: str | bytes) -> None:
+        """A STATUSTEXT of ``sysid``: kept in ``failsafes`` if it reports a failsafe not
+        already reported."""
+        event = from_statustext(sysid, text)
+        if event is None or event in self._failsafes:
+            return
+        self._failsafes[event] = None
+        if len(self._failsafes) > MAX_EVENTS:
+            del self._failsafes[next(iter(self._failsafes))]
 
     def check(self, now_s: float) -> None:
         for sysid, link in self.links.items():

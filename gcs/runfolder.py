@@ -18,6 +18,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from mission.atomicio import write_json_atomic
+from mission.failsafe_event import FailsafeEvent, failsafe_records
 
 from .metrics import compute_metrics
 
@@ -61,9 +62,10 @@ def rounded(obj, digits: int = 4):
 
 
 def metrics_record(scenario, controller: str, mode: str, seed: int, result: RunResult,
-                   series: dict, station, failsafes: list[dict] | None = None) -> dict:
-    """metrics.json's content. ``failsafes``: the vehicles' own record where known (sim);
-    by default the failsafes the GCS saw (mode changes to CRUISE/RTL it did not command).
+                   series: dict, station, failsafes: list[FailsafeEvent] | None = None) -> dict:
+    """metrics.json's content. ``failsafes``: the vehicles' own records where the vehicles are
+    at hand (sim); by default those the GCS decoded from the vehicles' STATUSTEXTs (the same
+    records: :mod:`mission.failsafe_event`).
     ``host_stalls``: the GCS's own (real time only; `formation run` adds the vehicles')."""
     m = compute_metrics(series, scenario)
     links = {}
@@ -71,7 +73,7 @@ def metrics_record(scenario, controller: str, mode: str, seed: int, result: RunR
         h = link.health
         links[str(sysid)] = {"sent": h.sent, "received": h.received,
                              "loss_pct": round(h.loss_pct, 3), "rtt_ms_median": h.rtt_ms_median()}
-    failsafes = station.failsafes if failsafes is None else failsafes
+    failsafes = failsafe_records(station.failsafes if failsafes is None else failsafes)
     return rounded({"scenario": scenario.name, "controller": controller, "mode": mode,
                     "seed": seed, "measured_follower": scenario.measured_follower(),
                     "sim_time_s": result.sim_time_s, "wall_time_s": result.wall_time_s,

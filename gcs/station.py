@@ -24,6 +24,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from mission.failsafe_event import FailsafeEvent
 from mission.framing import mavlink2
 from mission.geodesy import GeoOrigin
 
@@ -46,11 +47,9 @@ MAX_EVENTS = 2000  # events kept (the oldest half dropped beyond)
 
 @dataclass(frozen=True)
 class Backlog:
-    """What a host stall's backlog held: the vehicles ``heard`` in it and the number of
-    failsafes seen before it (``failsafes_seen``)."""
+    """What a host stall's backlog held: the vehicles ``heard`` in it."""
 
     heard: frozenset[int]
-    failsafes_seen: int
 
 
 class GroundStation:
@@ -107,8 +106,8 @@ class GroundStation:
         return self.links_policy.status
 
     @property
-    def failsafes(self) -> list[dict]:
-        """Vehicle failsafes seen (mode changes the station did not ask for)."""
+    def failsafes(self) -> list[FailsafeEvent]:
+        """The vehicles' failsafes, decoded from the STATUSTEXTs they sent."""
         return self.links_policy.failsafes
 
     @property
@@ -139,6 +138,7 @@ class GroundStation:
             self._on_adsb(msg, sysid)
         elif kind == "STATUSTEXT":
             self._event(now_s, f"{sysid}: {msg.text}")
+            self.links_policy.on_statustext(sysid, msg.text)
         elif kind == "TIMESYNC" and msg.tc1 != 0:
             # only a reply to one of our own open requests counts (not another GCS's, nor one
             # sent before our clock started: its round trip would span the clock's jump)
@@ -208,7 +208,6 @@ class GroundStation:
         and read the telemetry that queued meanwhile (at most ``max_polls`` polls of every
         link, stamped ``now_s``), before the next guidance step."""
         received = {sid: link.health.received for sid, link in self.links.items()}
-        seen = len(self.failsafes)
         for link in self.links.values():
             link.health.host_stalled()
         for _ in range(max_polls):
@@ -218,16 +217,14 @@ class GroundStation:
                 break
         heard = frozenset(sid for sid, link in self.links.items()
                           if link.health.received != received[sid])
-        return Backlog(heard, seen)
+        return Backlog(heard)
 
     def resume(self, now_s: float, backlog: Backlog) -> None:
         """Guidance resumes at ``now_s`` (s) after the stall whose ``backlog`` was read: a link
-        heard in it is not lost for our own silence, a failsafe seen in it is stamped now, and
-        TIMESYNC is measured again at once."""
+        heard in it is not lost for our own silence (a failsafe reported in it carries the
+        vehicle's own time), and TIMESYNC is measured again at once."""
         for sid in backlog.heard:
             self.links[sid].health.last_message_s = now_s
-        for event in self.failsafes[backlog.failsafes_seen:]:
-            event["t_s"] = round(now_s, 3)
         self.heartbeat(now_s)  # with a TIMESYNC request on every link
 
     # -- guidance -----------------------------------------------------------------------------

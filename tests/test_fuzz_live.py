@@ -107,4 +107,4 @@ def test_oversize_mission_gets_no_space():
     ls.send(mavlink2.MAVLink_mission_count_message(1, 1, 65535, 1))  # fence, largest count
     assert ls.client.of_type("MISSION_ACK")[-1].type == mavlink2.MAV_MISSION_NO_SPACE
     v = ls.vehicle  # nothing stored: home alone at seq 0 (docs/vehicle.md, "Missions")
-    assert v.mission.items(0) == (v.home_item(),) and not v.mission.upload_in_progress
+    assert v.mission.items(0) == (v.home.item(),) and not v.mission.upload_in_progress

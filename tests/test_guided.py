@@ -35,7 +35,7 @@ def test_guided_waypoint_turns_towards_the_point_and_loiters_there():
     lat, lon = _east_point(ls)
     ls.send(guided_item_int(ls, lat, lon, 3000.0))  # 3000 m above home, legacy DroneKit frame
     assert mission_acks(ls) == [M.MAV_MISSION_ACCEPTED]
-    assert v.mission.items() == (v.home_item(),)  # a fly-to is not a mission upload
+    assert v.mission.items() == (v.home.item(),)  # a fly-to is not a mission upload
     ls.run(10.0)
     assert 10.0 < course_deg(ls) < 100.0  # north at the start: turning east within 10 s
     nav = ls.client.of_type("NAV_CONTROLLER_OUTPUT")[-1]
@@ -100,7 +100,7 @@ def test_do_reposition_with_change_mode_and_do_change_speed():
     def reposition(flags):
         ls.send(M.MAVLink_command_int_message(
             1, 1, M.MAV_FRAME_GLOBAL_INT, M.MAV_CMD_DO_REPOSITION, 0, 0, -1, flags, 0, 0,
-            round(lat * 1e7), round(lon * 1e7), v.home[2] + 3200.0))
+            round(lat * 1e7), round(lon * 1e7), v.home.alt_m + 3200.0))
         return [a for a in ls.client.of_type("COMMAND_ACK")
                 if a.command == M.MAV_CMD_DO_REPOSITION][-1].result
 

@@ -18,6 +18,7 @@ from mission.pathlaw import Leg
 
 from .config import NdiConfig
 from .flight_path import FlightPathCommand, FlightPathLoop, Navigator
+from .home import Home
 from .ndi import FastLoop, SlowLoop
 from .onboard_model import OnboardModel
 from .plant import PlantState, thrust_to_throttle
@@ -49,7 +50,7 @@ class _Hold:
 class Autopilot:
     """Runs the mode logic and the NDI cascade, one plant step at a time."""
 
-    def __init__(self, ndi: NdiConfig, trim_thrust: float, cruise_speed_m_s: float):
+    def __init__(self, ndi: NdiConfig, trim_thrust: float, cruise_speed_m_s: float, home: Home):
         model = OnboardModel(ndi.fast.effectiveness_scale, ndi.very_slow.lift_scale)
         self.fast = FastLoop(ndi.fast, model)
         self.slow = SlowLoop(ndi.slow)
@@ -63,7 +64,7 @@ class Autopilot:
         self.guided_point: tuple[float, float, float] | None = None  # (x, y, h)
         self.waypoints: tuple[RouteWaypoint, ...] = ()
         self.wp_index = 0
-        self.home_xyh = (0.0, 0.0, 0.0)
+        self.home = home  # RTL flies to where it is when RTL is entered
         self.rtl_alt_m = 3000.0
         # RTL climbs (or descends) to its altitude on the entry course, wings level, before it
         # turns home, when it starts further than this from it (ArduPlane's RTL_CLIMB_MIN taken
@@ -97,11 +98,22 @@ class Autopilot:
         elif mode == Mode.AUTO:
             self._leg_start = (x, y)
         elif mode == Mode.RTL:
-            self.hold.xc_m, self.hold.yc_m = self.home_xyh[0], self.home_xyh[1]
+            self.hold.xc_m, self.hold.yc_m, _ = self.home.xyh()
             self.hold.h_m = self.rtl_alt_m
             self.hold.speed_m_s = self.cruise_speed_m_s
             self.hold.level_first = (self.rtl_level_until_m is not None
                                      and abs(h - self.rtl_alt_m) > self.rtl_level_until_m)
+
+    def set_cruise_speed(self, speed_m_s: float) -> None:
+        """Fly ``speed_m_s`` (m/s TAS) in the modes that hold a speed, from now on."""
+        self.cruise_speed_m_s = speed_m_s
+        self.hold.speed_m_s = speed_m_s
+
+    def fly_to(self, xyh: tuple[float, float, float]) -> None:
+        """GUIDED: fly to the local point (m) and loiter there, at the cruise speed."""
+        self.attitude_target = None
+        self.guided_point = xyh
+        self.hold.speed_m_s = self.cruise_speed_m_s
 
     def set_waypoints(self, wps: tuple[RouteWaypoint, ...], s: PlantState,
                       xyh: tuple[float, float, float]) -> None:

@@ -19,7 +19,8 @@ from mission.stopsignal import StopSignal
 from .config import load_settings
 from .plant import Atmosphere
 from .udp import StartLine, UdpTransport, hold_clock, run_realtime
-from .vehicle import Traffic, Vehicle, VehicleSpec
+from .adsb import Traffic
+from .vehicle import Vehicle, VehicleSpec
 
 log = logging.getLogger("vehicle")
 def spec_from_scenario(scenario, sysid: int, seed: int) -> VehicleSpec:

@@ -8,15 +8,19 @@ throttle, DO_REPOSITION yaw).
 from __future__ import annotations
 
 import math
-from typing import TYPE_CHECKING
+from collections import Counter
+from typing import Callable, Protocol
 
-from .guided import fly_to_point
 from mission.framing import mavlink2
 from mission.modes import Mode
-from .telemetry import ID_AUTOPILOT_VERSION, ID_HOME_POSITION
+from mission.protocol import MissionServer
 
-if TYPE_CHECKING:
-    from .vehicle import Vehicle
+from .autopilot import Autopilot
+from .guided import fly_to_point
+from .home import Home
+from .plant import F15Plant
+from .telemetry import ID_AUTOPILOT_VERSION, ID_HOME_POSITION, StreamScheduler
+from .telemetry_msgs import TelemetryBuilder
 
 ACCEPTED = mavlink2.MAV_RESULT_ACCEPTED
 DENIED = mavlink2.MAV_RESULT_DENIED
@@ -40,13 +44,45 @@ def _msg_id(value: float) -> int | None:
     return int(value)
 
 
+class CommandedVehicle(Protocol):
+    """What a command asks of the vehicle as a whole (a mode change ends a failsafe and may
+    load the mission; a fly-to yields to fresh attitude setpoints)."""
+
+    armed: bool
+
+    @property
+    def mode(self) -> Mode: ...
+
+    def set_mode(self, mode: Mode) -> None: ...
+
+    def fly_to(self, lat_deg: float, lon_deg: float, alt_m: float) -> bool: ...
+
+    def setpoints_have_priority(self) -> bool: ...
+
+    def statustext(self, severity: int, text: str) -> None: ...
+
+
 class CommandHandler:
-    def __init__(self, vehicle: "Vehicle"):
+    """Commands to ``vehicle``, answered through ``send``; each outcome counted in
+    ``counters``. The other collaborators are what the commands read or change: the telemetry
+    ``streams`` and ``messages`` (intervals, requested messages), the ``mission`` server, the
+    ``home``, the ``plant``'s state (home here), the ``autopilot``'s cruise speed."""
+
+    def __init__(self, vehicle: CommandedVehicle, send: Callable[[object], None],
+                 counters: Counter, streams: StreamScheduler, messages: TelemetryBuilder,
+                 mission: MissionServer, home: Home, plant: F15Plant, autopilot: Autopilot):
         self.v = vehicle
+        self.send = send
+        self.counters = counters
+        self.streams = streams
+        self.messages = messages
+        self.mission = mission
+        self.home = home
+        self.plant = plant
+        self.autopilot = autopilot
         self.frame = COMMAND_LONG_FRAME  # MAV_FRAME of the position of the command being handled
 
     def handle(self, msg) -> None:
-        v = self.v
         kind = msg.get_type()
         if kind == "SET_MODE":
             result = self._set_mode(msg.custom_mode, msg.base_mode)
@@ -64,15 +100,15 @@ class CommandHandler:
             self.frame = COMMAND_LONG_FRAME
         handler = _HANDLERS.get(cmd)
         if handler is None:
-            v.counters["command_unsupported"] += 1
+            self.counters["command_unsupported"] += 1
             result = UNSUPPORTED
         else:
             result = handler(self, p, pos, pos_ok)
-        v.counters[f"command_result_{result}"] += 1
+        self.counters[f"command_result_{result}"] += 1
         self._ack(cmd, result, msg)
 
     def _ack(self, command: int, result: int, msg) -> None:
-        self.v.framing.send(mavlink2.MAVLink_command_ack_message(
+        self.send(mavlink2.MAVLink_command_ack_message(
             command, result, 0, 0, msg.get_srcSystem(), msg.get_srcComponent()))
 
     # -- individual commands ------------------------------------------------------------------
@@ -105,55 +141,52 @@ class CommandHandler:
         mid = _msg_id(p[0])
         if mid is None or not _finite(p[1]):
             return DENIED
-        return ACCEPTED if self.v.streams.set_interval_us(mid, p[1]) else UNSUPPORTED
+        return ACCEPTED if self.streams.set_interval_us(mid, p[1]) else UNSUPPORTED
 
     def get_message_interval(self, p, pos, pos_ok) -> int:
         mid = _msg_id(p[0])
         if mid is None:
             return DENIED
-        self.v.framing.send(mavlink2.MAVLink_message_interval_message(
-            mid, self.v.streams.interval_us(mid) if self.v.streams.supports(mid) else 0))
+        self.send(mavlink2.MAVLink_message_interval_message(
+            mid, self.streams.interval_us(mid) if self.streams.supports(mid) else 0))
         return ACCEPTED
 
     def request_message(self, p, pos, pos_ok) -> int:
         mid = _msg_id(p[0])
         if mid is None:
             return DENIED
-        msg = self.v.telemetry.build(mid)
+        msg = self.messages.build(mid)
         if msg is None:
             return UNSUPPORTED
-        self.v.framing.send(msg)
+        self.send(msg)
         return ACCEPTED
 
     def request_autopilot_version(self, p, pos, pos_ok) -> int:
-        self.v.framing.send(self.v.telemetry.build(ID_AUTOPILOT_VERSION))
+        self.send(self.messages.build(ID_AUTOPILOT_VERSION))
         return ACCEPTED
 
     def get_home_position(self, p, pos, pos_ok) -> int:
-        self.v.framing.send(self.v.telemetry.build(ID_HOME_POSITION))
+        self.send(self.messages.build(ID_HOME_POSITION))
         return ACCEPTED
 
     def mission_start(self, p, pos, pos_ok) -> int:
-        v = self.v
-        if len(v.mission.items(0)) <= 1:  # home alone (seq 0): nothing to fly
+        if len(self.mission.items(0)) <= 1:  # home alone (seq 0): nothing to fly
             return DENIED
         if _finite(p[0]) and p[0] > 0:
-            v.mission.set_current(int(p[0]))
-        v.set_mode(Mode.AUTO)
+            self.mission.set_current(int(p[0]))
+        self.v.set_mode(Mode.AUTO)
         return ACCEPTED
 
     def set_home(self, p, pos, pos_ok) -> int:
-        v = self.v
         if _finite(p[0]) and p[0] == 1.0:
-            s = v.plant.state
-            v.home = (s.lat_deg, s.lon_deg, v.origin.alt_m)
+            s = self.plant.state
+            self.home.move(s.lat_deg, s.lon_deg, self.home.origin.alt_m)
         else:
             lat, lon, alt = pos
             if not pos_ok or not (-90 <= lat <= 90 and -180 <= lon <= 180) or (lat == 0 and lon == 0):
                 return DENIED
-            v.home = (lat, lon, alt)
-        v.autopilot.home_xyh = v.origin.to_local(*v.home)
-        v.framing.send(v.telemetry.build(ID_HOME_POSITION))
+            self.home.move(lat, lon, alt)
+        self.send(self.messages.build(ID_HOME_POSITION))
         return ACCEPTED
 
     def return_to_launch(self, p, pos, pos_ok) -> int:
@@ -170,16 +203,16 @@ class CommandHandler:
         ground speed (param1), loiter radius and direction (params 3, 4) are not used: the
         cruise speed and the configured loiter radius fly it."""
         v = self.v
-        point = fly_to_point(self.frame, pos[0], pos[1], pos[2], v.home[2])
+        point = fly_to_point(self.frame, pos[0], pos[1], pos[2], self.home.alt_m)
         if isinstance(point, str):
-            v.counters[f"fly_to_rejected:{point}"] += 1
-            v.counters["fly_to_rejected"] += 1
+            self.counters[f"fly_to_rejected:{point}"] += 1
+            self.counters["fly_to_rejected"] += 1
             return DENIED
         change_mode = _finite(p[1]) and int(p[1]) & mavlink2.MAV_DO_REPOSITION_FLAGS_CHANGE_MODE
         if v.mode != Mode.GUIDED and not change_mode:
             return FAILED
         if v.setpoints_have_priority():
-            v.counters["fly_to_behind_setpoints"] += 1
+            self.counters["fly_to_behind_setpoints"] += 1
             return TEMPORARILY_REJECTED
         if v.mode != Mode.GUIDED:
             v.set_mode(Mode.GUIDED)
@@ -190,9 +223,7 @@ class CommandHandler:
         speed = p[1]
         if not _finite(speed) or not 80.0 <= speed <= 450.0:  # speed is required; throttle may be NaN
             return DENIED
-        ap = self.v.autopilot
-        ap.cruise_speed_m_s = speed
-        ap.hold.speed_m_s = speed
+        self.autopilot.set_cruise_speed(speed)
         return ACCEPTED
 
 

@@ -3,6 +3,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Literal
@@ -131,6 +132,18 @@ class VehicleSettings:
     vehicle: VehicleConfig
     ndi: NdiConfig
     failsafe: FailsafeConfig
+
+
+class Configured:
+    """An object that owns a frozen config ``cfg`` and takes new values of its fields (the
+    vehicle's parameters change them this way: :mod:`vehicle_sim.vehicle_params`)."""
+
+    cfg: object
+
+    def configure(self, **changes) -> None:
+        """New values of fields of ``cfg`` (e.g. ``short_timeout_s=2.5``); ValueError, with
+        nothing changed, if they break a rule of the config."""
+        self.cfg = dataclasses.replace(self.cfg, **changes)
 
 
 def load_settings(config_dir: str | Path | None = None) -> VehicleSettings:

@@ -24,7 +24,7 @@ from mission.clipping import clip
 from mission.flightmech import coordinated_bank_rad
 from mission.pathlaw import altitude_gamma_rad, cross_track_m, intercept_offset_rad
 
-from .config import SlowestLoopConfig, VerySlowLoopConfig
+from .config import Configured, SlowestLoopConfig, VerySlowLoopConfig
 from .onboard_model import OnboardModel
 from .plant import PlantState
 
@@ -38,7 +38,7 @@ class FlightPathCommand:
     course_rad: float
 
 
-class FlightPathLoop:
+class FlightPathLoop(Configured):
     """(V_c, gamma_c, chi_c) -> (roll_c rad, pitch_c rad, thrust 0..1)."""
 
     def __init__(self, cfg: VerySlowLoopConfig, model: OnboardModel, trim_thrust: float):

@@ -29,11 +29,12 @@ from mission.angles import wrap_pi
 from mission.clipping import clip
 from mission.flightmech import coordinated_turn_rate_rad_s
 
-from .config import FastLoopConfig, SlowLoopConfig
+from .config import Configured, FastLoopConfig, SlowLoopConfig
 from .onboard_model import OnboardModel
 from .plant import PlantState
 
-class FastLoop:
+
+class FastLoop(Configured):
     """INDI rate loop: (p_c, q_c, r_c) rad/s -> (aileron, elevator, rudder) normalised -1..1."""
 
     def __init__(self, cfg: FastLoopConfig, model: OnboardModel):
@@ -85,7 +86,7 @@ class FastLoop:
         return ail, ele, rud
 
 
-class SlowLoop:
+class SlowLoop(Configured):
     """Attitude loop: (roll_c, pitch_c) rad [+ body-rate feed-forward] -> (p_c, q_c, r_c)."""
 
     def __init__(self, cfg: SlowLoopConfig):

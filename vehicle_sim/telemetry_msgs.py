@@ -3,20 +3,24 @@
 from __future__ import annotations
 
 import math
-import struct
-from typing import TYPE_CHECKING
-
-from mission.items import MISSION_TYPE_MISSION
+from collections import Counter
+from typing import Callable, Protocol
 
 from mission.framing import mavlink2
+from mission.items import MISSION_TYPE_MISSION
 from mission.modes import Mode
+from mission.protocol import MissionServer
+
+from .adsb import AdsbReceiver
+from .autopilot import Autopilot
+from .failsafe import LinkFailsafe
+from .home import Home
+from .msgfields import i16, i32, time_boot_ms
+from .plant import F15Plant
 from .telemetry import (ID_ADSB_VEHICLE, ID_ATTITUDE, ID_AUTOPILOT_VERSION, ID_EKF_STATUS_REPORT,
                         ID_EXTENDED_SYS_STATE, ID_GLOBAL_POSITION_INT, ID_GPS_RAW_INT,
                         ID_HEARTBEAT, ID_HOME_POSITION, ID_LOCAL_POSITION_NED, ID_MISSION_CURRENT,
                         ID_NAV_CONTROLLER_OUTPUT, ID_SERVO_OUTPUT_RAW, ID_SYS_STATUS, ID_VFR_HUD)
-
-if TYPE_CHECKING:
-    from .vehicle import Vehicle
 
 FLIGHT_SW_VERSION = (0 << 24) | (1 << 16) | (0 << 8) | 255  # 0.1.0 official
 CAPABILITIES = (mavlink2.MAV_PROTOCOL_CAPABILITY_MISSION_INT
@@ -36,8 +40,6 @@ _MODE_FLAGS = {
 }
 _DEFAULT_FLAGS = mavlink2.MAV_MODE_FLAG_STABILIZE_ENABLED | mavlink2.MAV_MODE_FLAG_AUTO_ENABLED \
     | mavlink2.MAV_MODE_FLAG_GUIDED_ENABLED
-FTP_NAK = 129
-FTP_ERR_UNKNOWN_COMMAND = 7
 SENSORS = (mavlink2.MAV_SYS_STATUS_SENSOR_3D_GYRO | mavlink2.MAV_SYS_STATUS_SENSOR_3D_ACCEL
            | mavlink2.MAV_SYS_STATUS_SENSOR_ABSOLUTE_PRESSURE
            | mavlink2.MAV_SYS_STATUS_SENSOR_DIFFERENTIAL_PRESSURE | mavlink2.MAV_SYS_STATUS_SENSOR_GPS
@@ -61,17 +63,34 @@ EKF_FLAGS = (mavlink2.EKF_ATTITUDE | mavlink2.EKF_VELOCITY_HORIZ | mavlink2.EKF_
 PWM_MID_US, PWM_HALF_US, PWM_MIN_US = 1500, 500, 1000
 
 
-def _i32(v: float) -> int:
-    return max(-2147483648, min(2147483647, round(v)))  # round(float) is an int
+class Actuation(Protocol):
+    """Whether the vehicle is armed, and the controls it last commanded (aileron, elevator,
+    rudder -1..1, throttle 0..2)."""
 
-
-def _i16(v: float) -> int:
-    return max(-32768, min(32767, round(v)))
+    armed: bool
+    controls: tuple[float, float, float, float]
 
 
 class TelemetryBuilder:
-    def __init__(self, vehicle: "Vehicle"):
-        self.v = vehicle
+    """The vehicle's outgoing messages, each built from the collaborators that hold its
+    fields: the ``plant``'s state, the local ``position()`` (m), the ``autopilot`` (mode, outer
+    loops' commands), ``home``, the ``mission`` server, the ``actuation``, the ``failsafe``, the
+    receive ``rx_counters`` (SYS_STATUS), the ``adsb`` traffic; ``sysid`` for
+    AUTOPILOT_VERSION."""
+
+    def __init__(self, sysid: int, plant: F15Plant, position: Callable[[], tuple[float, float, float]],
+                 autopilot: Autopilot, home: Home, mission: MissionServer, actuation: Actuation,
+                 failsafe: LinkFailsafe, rx_counters: Counter, adsb: AdsbReceiver):
+        self.sysid = sysid
+        self.plant = plant
+        self.position = position
+        self.autopilot = autopilot
+        self.home = home
+        self.mission = mission
+        self.actuation = actuation
+        self.failsafe = failsafe
+        self.rx_counters = rx_counters
+        self.adsb = adsb
         self._builders = {
             ID_HEARTBEAT: self.heartbeat, ID_SYS_STATUS: self.sys_status,
             ID_ATTITUDE: self.attitude, ID_GLOBAL_POSITION_INT: self.global_position_int,
@@ -97,18 +116,16 @@ class TelemetryBuilder:
         """Every (class, arguments) a periodic stream of ``msg_id`` sends now (ADS-B: one per
         target)."""
         if msg_id == ID_ADSB_VEHICLE:
-            return self.adsb_vehicles()
+            return self.adsb.messages(self.plant.state.t_s, self.position())
         b = self._builders.get(msg_id)
         return [b()] if b is not None else []
 
     def heartbeat(self):
-        v = self.v
-        mode = v.mode
+        mode = self.autopilot.mode
         base = mavlink2.MAV_MODE_FLAG_CUSTOM_MODE_ENABLED | _MODE_FLAGS.get(mode, _DEFAULT_FLAGS)
-        if v.armed:
+        if self.actuation.armed:
             base |= mavlink2.MAV_MODE_FLAG_SAFETY_ARMED
-        status = (mavlink2.MAV_STATE_CRITICAL if v.failsafe.state.value != "ok"
-                  else mavlink2.MAV_STATE_ACTIVE)
+        status = mavlink2.MAV_STATE_CRITICAL if self.failsafe.active else mavlink2.MAV_STATE_ACTIVE
         return mavlink2.MAVLink_heartbeat_message, (
             mavlink2.MAV_TYPE_FIXED_WING, mavlink2.MAV_AUTOPILOT_ARDUPILOTMEGA, base, int(mode),
             status, 3)
@@ -118,7 +135,7 @@ class TelemetryBuilder:
             mavlink2.MAV_VTOL_STATE_FW, mavlink2.MAV_LANDED_STATE_IN_AIR)
 
     def sys_status(self):
-        c = self.v.framing.counters
+        c = self.rx_counters
         errors = c["rx_bad_crc"] + c["rx_bad_data"] + c["rx_malformed"]
         ok = c["rx_ok"]
         drop = int(10000 * errors / max(ok + errors, 1))
@@ -127,51 +144,45 @@ class TelemetryBuilder:
             0, 0, 0, 0)
 
     def attitude(self):
-        v = self.v
-        s = v.plant.state
-        return mavlink2.MAVLink_attitude_message, (v.time_boot_ms, s.roll_rad, s.pitch_rad,
+        s = self.plant.state
+        return mavlink2.MAVLink_attitude_message, (time_boot_ms(s.t_s), s.roll_rad, s.pitch_rad,
                                                  s.yaw_rad, s.p_rad_s, s.q_rad_s, s.r_rad_s)
 
     def global_position_int(self):
-        v = self.v
-        s = v.plant.state
+        s = self.plant.state
         hdg = math.degrees(s.yaw_rad) % 360.0
         return mavlink2.MAVLink_global_position_int_message, (
-            v.time_boot_ms, _i32(s.lat_deg * 1e7), _i32(s.lon_deg * 1e7), _i32(s.alt_m * 1000),
-            _i32((s.alt_m - v.home[2]) * 1000), _i16(s.vn_m_s * 100), _i16(s.ve_m_s * 100),
-            _i16(s.vd_m_s * 100), int(hdg * 100) % 36000)
+            time_boot_ms(s.t_s), i32(s.lat_deg * 1e7), i32(s.lon_deg * 1e7), i32(s.alt_m * 1000),
+            i32((s.alt_m - self.home.alt_m) * 1000), i16(s.vn_m_s * 100), i16(s.ve_m_s * 100),
+            i16(s.vd_m_s * 100), int(hdg * 100) % 36000)
 
     def local_position_ned(self):
-        v = self.v
-        s = v.plant.state
-        x, y, h = v.xyh()
-        return mavlink2.MAVLink_local_position_ned_message, (v.time_boot_ms, x, y, -h, s.vn_m_s,
-                                                           s.ve_m_s, s.vd_m_s)
+        s = self.plant.state
+        x, y, h = self.position()
+        return mavlink2.MAVLink_local_position_ned_message, (time_boot_ms(s.t_s), x, y, -h,
+                                                           s.vn_m_s, s.ve_m_s, s.vd_m_s)
 
     def vfr_hud(self):
-        v = self.v
-        s = v.plant.state
+        s = self.plant.state
         return mavlink2.MAVLink_vfr_hud_message, (
             s.cas_m_s, s.ground_speed_m_s, int(math.degrees(s.yaw_rad) % 360.0),
-            int(round(100 * v.autopilot.last_thrust)), s.alt_m, -s.vd_m_s)
+            int(round(100 * self.autopilot.last_thrust)), s.alt_m, -s.vd_m_s)
 
     def gps_raw_int(self):
-        v = self.v
-        s = v.plant.state
+        s = self.plant.state
         cog = int(round(math.degrees(s.course_rad) * 100)) % 36000
-        alt_mm = _i32(s.alt_m * 1000)
+        alt_mm = i32(s.alt_m * 1000)
         return mavlink2.MAVLink_gps_raw_int_message, (
-            int(v.t_s * 1e6), mavlink2.GPS_FIX_TYPE_3D_FIX, _i32(s.lat_deg * 1e7),
-            _i32(s.lon_deg * 1e7), alt_mm, GPS_DOP_CM, GPS_DOP_CM,
+            int(s.t_s * 1e6), mavlink2.GPS_FIX_TYPE_3D_FIX, i32(s.lat_deg * 1e7),
+            i32(s.lon_deg * 1e7), alt_mm, GPS_DOP_CM, GPS_DOP_CM,
             min(int(round(s.ground_speed_m_s * 100)), 65534), cog, GPS_SATELLITES,
             alt_mm, 0, 0, 0, 0, 0)  # no geoid model: ellipsoid alt = AMSL; accuracies unknown
 
     def nav_controller_output(self):
         """What the outer loops command (deg), the bearing and distance to the point flown to
         or around, altitude / airspeed errors (m, m/s) and the AUTO leg's cross-track (m)."""
-        v = self.v
-        ap, s = v.autopilot, v.plant.state
-        x, y, h = v.xyh()
+        ap, s = self.autopilot, self.plant.state
+        x, y, h = self.position()
         cmd = ap.last_command
         nav_bearing = math.degrees(cmd.course_rad if cmd is not None else s.course_rad)
         target = ap.target_xyh()
@@ -188,72 +199,34 @@ class TelemetryBuilder:
         aspd_err = (cmd.speed_m_s - s.tas_m_s) if cmd is not None else 0.0
         return mavlink2.MAVLink_nav_controller_output_message, (
             math.degrees(ap.nav_roll_rad), math.degrees(ap.nav_pitch_rad),
-            _i16(nav_bearing % 360.0), _i16(bearing % 360.0), min(int(round(dist)), 65535),
+            i16(nav_bearing % 360.0), i16(bearing % 360.0), min(int(round(dist)), 65535),
             alt_err, aspd_err, xtrack)
 
     def servo_output_raw(self):
-        v = self.v
-        ail, ele, rud, thr = v.controls
+        ail, ele, rud, thr = self.actuation.controls
 
         def surface(u: float) -> int:
             return PWM_MID_US + int(round(PWM_HALF_US * max(-1.0, min(1.0, u))))
         throttle = PWM_MIN_US + int(round(PWM_HALF_US * max(0.0, min(2.0, thr))))
         return mavlink2.MAVLink_servo_output_raw_message, (
-            int(v.t_s * 1e6) & 0xFFFFFFFF, 0, surface(ail), surface(ele), throttle, surface(rud),
-            0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0)
+            int(self.plant.state.t_s * 1e6) & 0xFFFFFFFF, 0, surface(ail), surface(ele), throttle,
+            surface(rud), 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0)
 
     def ekf_status_report(self):
         return mavlink2.MAVLink_ekf_status_report_message, (EKF_FLAGS, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
 
     def mission_current(self):
-        v = self.v
-        total = len(v.mission.items(MISSION_TYPE_MISSION))
-        return mavlink2.MAVLink_mission_current_message, (v.mission.current_seq, total, 0, 0)
+        total = len(self.mission.items(MISSION_TYPE_MISSION))
+        return mavlink2.MAVLink_mission_current_message, (self.mission.current_seq, total, 0, 0)
 
     def home_position(self):
-        v = self.v
-        lat, lon, alt = v.home
-        hx, hy, hh = v.origin.to_local(lat, lon, alt)
+        lat, lon, alt = self.home.position
+        hx, hy, hh = self.home.xyh()
         return mavlink2.MAVLink_home_position_message, (
-            _i32(lat * 1e7), _i32(lon * 1e7), _i32(alt * 1000), hx, hy, -hh, [1.0, 0.0, 0.0, 0.0],
-            0.0, 0.0, 0.0, int(v.t_s * 1e6))
+            i32(lat * 1e7), i32(lon * 1e7), i32(alt * 1000), hx, hy, -hh, [1.0, 0.0, 0.0, 0.0],
+            0.0, 0.0, 0.0, int(self.plant.state.t_s * 1e6))
 
     def autopilot_version(self):
-        v = self.v
         return mavlink2.MAVLink_autopilot_version_message, (
             CAPABILITIES, FLIGHT_SW_VERSION, 0, 0, 0, b"\x00" * 8, b"\x00" * 8,
-            b"\x00" * 8, 0x1209, 0x5741, v.sysid, b"\x00" * 18)
-
-    def adsb_vehicles(self) -> list:
-        v = self.v
-        x, y, _h = v.xyh()
-        rng = v.settings.vehicle.adsb_range_m
-        out = []
-        t = v.t_s
-        for tr in v.spec.traffic:
-            tx, ty = tr.x_m + tr.vx_m_s * t, tr.y_m + tr.vy_m_s * t
-            if math.hypot(tx - x, ty - y) > rng:
-                continue
-            lat, lon, alt = v.origin.to_geodetic(tx, ty, tr.h_m)
-            heading = math.degrees(math.atan2(tr.vy_m_s, tr.vx_m_s)) % 360.0
-            flags = (mavlink2.ADSB_FLAGS_VALID_COORDS | mavlink2.ADSB_FLAGS_VALID_ALTITUDE
-                     | mavlink2.ADSB_FLAGS_VALID_HEADING | mavlink2.ADSB_FLAGS_VALID_VELOCITY
-                     | mavlink2.ADSB_FLAGS_VALID_CALLSIGN)
-            out.append((mavlink2.MAVLink_adsb_vehicle_message, (
-                tr.icao, _i32(lat * 1e7), _i32(lon * 1e7), mavlink2.ADSB_ALTITUDE_TYPE_GEOMETRIC,
-                _i32(alt * 1000), int(heading * 100) % 36000,
-                min(int(math.hypot(tr.vx_m_s, tr.vy_m_s) * 100), 65535), 0,
-                tr.callsign.encode()[:8], mavlink2.ADSB_EMITTER_TYPE_POINT_OBSTACLE, 1, flags, 0)))
-        return out
-
-    def ftp_nak(self, msg):
-        """Answer any MAVFTP request with NAK (UnknownCommand): clients fall back at once."""
-        payload = bytes(msg.payload)
-        seq = struct.unpack_from("<H", payload, 0)[0] if len(payload) >= 2 else 0
-        session = payload[2] if len(payload) > 2 else 0
-        req_opcode = payload[3] if len(payload) > 3 else 0
-        body = struct.pack("<HBBBBBBI", (seq + 1) & 0xFFFF, session, FTP_NAK, 1, req_opcode, 0, 0, 0)
-        body += bytes([FTP_ERR_UNKNOWN_COMMAND])
-        body = body.ljust(251, b"\x00")
-        return mavlink2.MAVLink_file_transfer_protocol_message(
-            0, msg.get_srcSystem(), msg.get_srcComponent(), list(body))
+            b"\x00" * 8, 0x1209, 0x5741, self.sysid, b"\x00" * 18)

@@ -15,19 +15,24 @@ from collections import Counter
 from dataclasses import dataclass, field
 from typing import Callable
 
-from mission.geodesy import GeoOrigin
 from mission.encoding import MissionDecodeError, route_from_items
-from mission.items import MISSION_TYPE_MISSION, MissionItem
+from mission.failsafe_event import FailsafeEvent, keep_latest, severity, to_statustext
+from mission.framing import Framing, mavlink2
+from mission.geodesy import GeoOrigin
+from mission.items import MISSION_TYPE_MISSION
+from mission.modes import Mode
 from mission.protocol import MissionServer
+from mission.signing import VEHICLE_UNSIGNED_OK, SigningKey, SigningKeyError, SigningPolicy
 
+from .adsb import AdsbReceiver, Traffic
 from .autopilot import Autopilot
 from .commands import CommandHandler
-from .config import VehicleSettings
-from .failsafe import FailsafeState, LinkFailsafe
+from .config import Configured, VehicleConfig, VehicleSettings
+from .failsafe import Escalation, FailsafeState, LinkFailsafe
+from .ftp import ftp_nak
 from .guided import GUIDED_WAYPOINT, guided_waypoint
-from mission.framing import Framing, mavlink2
-from mission.modes import Mode
-from mission.signing import VEHICLE_UNSIGNED_OK, SigningKey, SigningKeyError, SigningPolicy
+from .home import Home
+from .msgfields import time_boot_ms
 from .params import ParamTable
 from .plant import Atmosphere, F15Plant, PlantInit
 from .setpoints import attitude_target, position_target
@@ -36,18 +41,6 @@ from .telemetry_msgs import TelemetryBuilder
 from .vehicle_params import build_params
 
 log = logging.getLogger("vehicle")
-
-@dataclass(frozen=True)
-class Traffic:
-    """A moving obstacle broadcasting ADS-B: local start (m), velocity (m/s), top height (m)."""
-
-    icao: int
-    callsign: str
-    x_m: float
-    y_m: float
-    h_m: float
-    vx_m_s: float
-    vy_m_s: float
 
 
 @dataclass(frozen=True)
@@ -69,12 +62,17 @@ class VehicleSpec:
     extra: dict = field(default_factory=dict)
 
 
-class Vehicle:
+class Vehicle(Configured):
+    """One aircraft; it owns its :class:`VehicleConfig` (``cfg``: WP_RADIUS changes it through
+    :meth:`configure`); the failsafe owns the FailsafeConfig, the autopilot's loops their NDI
+    configs."""
+
     def __init__(self, spec: VehicleSpec, settings: VehicleSettings,
                  send_bytes: Callable[[bytes], None], signing_key: SigningKey | None = None,
                  allow_setup_signing: bool = False, signing_clock: Callable[[], float] | None = None):
         self.spec = spec
-        self.settings = settings
+        self.cfg: VehicleConfig = settings.vehicle
+        self._ndi = settings.ndi
         self.sysid = spec.sysid
         # the simulation clock between plant steps (s): set by a real-time runner
         # (vehicle_sim.udp.run_realtime); None in lockstep, where time is the last step's
@@ -94,15 +92,19 @@ class Vehicle:
         self.plant = F15Plant(PlantInit(lat, lon, spec.h_m + spec.origin.alt_m, spec.speed_m_s,
                                         spec.heading_rad), spec.atmosphere, spec.seed)
         self.plant.dt_s = 1.0 / settings.vehicle.rate_hz
-        self.home = (lat, lon, spec.origin.alt_m)  # ground level below the start point
+        self.home = Home(spec.origin, lat, lon, spec.origin.alt_m)  # ground below the start
         self.armed = True
         self.failsafe = LinkFailsafe(settings.failsafe)
+        # the failsafes that fired (the latest failsafe_event.MAX_EVENTS), and those of the
+        # failsafe in force, sent again when it ends
+        self.failsafe_events: list[FailsafeEvent] = []
+        self._failsafe_in_force: list[FailsafeEvent] = []
         self.streams = StreamScheduler(settings.vehicle.streams)
         self.autopilot: Autopilot | None = None
         self.mission: MissionServer | None = None
         self.params: ParamTable | None = None
-        self.commands = CommandHandler(self)
-        self.telemetry = TelemetryBuilder(self)
+        self.commands: CommandHandler | None = None
+        self.telemetry: TelemetryBuilder | None = None
         self.controls = (0.0, 0.0, 0.0, 0.0)  # last aileron, elevator, rudder (-1..1), throttle (0..2)
         self._xyh_cache_t = -1.0
         self._xyh = (spec.x_m, spec.y_m, spec.h_m)
@@ -112,21 +114,33 @@ class Vehicle:
     def start(self) -> None:
         trim = self.plant.start()
         self.trim = trim
-        self.autopilot = Autopilot(self.settings.ndi, trim.thrust, self.spec.speed_m_s)
+        self.autopilot = Autopilot(self._ndi, trim.thrust, self.spec.speed_m_s, self.home)
         ap = self.autopilot
-        ap.home_xyh = self.origin.to_local(*self.home)
         ap.rtl_alt_m = self.rtl_alt_m()
-        level = self.settings.failsafe.rtl_level_until_m
+        level = self.failsafe.cfg.rtl_level_until_m
         ap.rtl_level_until_m = level if level > 0.0 else None
         self.mission = MissionServer(self.framing.send, lambda: self.t_s, own_sysid=self.sysid,
                                      own_compid=self.spec.compid,
-                                     max_items=self.settings.vehicle.max_mission_items,
+                                     max_items=self.cfg.max_mission_items,
                                      on_change=self._on_mission_change,
-                                     home_item=self.home_item)
-        self.params = build_params(self)
+                                     home_item=self.home.item)
+        self.telemetry = TelemetryBuilder(
+            self.sysid, self.plant, self.xyh, ap, self.home, self.mission, self, self.failsafe,
+            self.framing.counters,
+            AdsbReceiver(self.spec.traffic, self.cfg.adsb_range_m, self.origin))
+        self.commands = CommandHandler(self, self.framing.send, self.counters, self.streams,
+                                       self.telemetry, self.mission, self.home, self.plant, ap)
+        self.params = build_params(self.sysid, self.failsafe, self, ap, self.streams,
+                                   trim.thrust, self.rx_counters, self.framing.send)
         ap.set_mode(self.spec.mode, self.plant.state, self.xyh())
         self.statustext(mavlink2.MAV_SEVERITY_INFO,
                         f"F-15 SITL sysid {self.sysid} ready, trim thrust {trim.thrust:.3f}")
+
+    @property
+    def settings(self) -> VehicleSettings:
+        """The settings in force: those the vehicle started with, as the parameters changed
+        them (the vehicle's and the failsafe's config; the NDI gains live in the loops)."""
+        return VehicleSettings(vehicle=self.cfg, ndi=self._ndi, failsafe=self.failsafe.cfg)
 
     @property
     def t_s(self) -> float:
@@ -134,14 +148,14 @@ class Vehicle:
 
     @property
     def time_boot_ms(self) -> int:
-        return int(self.plant.state.t_s * 1000.0) & 0xFFFFFFFF
+        return time_boot_ms(self.plant.state.t_s)
 
     @property
     def mode(self) -> Mode:
         return self.autopilot.mode
 
     def rtl_alt_m(self) -> float:
-        fs = self.settings.failsafe
+        fs = self.failsafe.cfg
         return fs.rtl_alt_m + self.sysid * fs.rtl_alt_stack_m
 
     def xyh(self) -> tuple[float, float, float]:
@@ -182,25 +196,26 @@ class Vehicle:
             for cls, args in self.telemetry.stream(mid):
                 self.framing.send_args(cls, *args)
 
-    def _apply_failsafe(self, ev) -> None:
+    def _apply_failsafe(self, ev: Escalation) -> None:
+        """Take the escalation's action, keep its record and send it (STATUSTEXT)."""
         ap = self.autopilot
         s, xyh = self.plant.state, self.xyh()
         if ev.state == FailsafeState.SHORT:
             if ev.action == "hold_course":
                 ap.set_mode(Mode.CRUISE, s, xyh)
-            self.statustext(mavlink2.MAV_SEVERITY_WARNING,
-                            f"Failsafe: no GCS setpoint for {self.failsafe.cfg.short_timeout_s:g}s,"
-                            f" {ev.action}")
-        else:
-            if ev.action == "rtl":
-                ap.rtl_alt_m = self.rtl_alt_m()
-                ap.set_mode(Mode.RTL, s, xyh)
-            elif ev.action == "loiter":
-                ap.set_mode(Mode.LOITER, s, xyh)
-            self.statustext(mavlink2.MAV_SEVERITY_CRITICAL,
-                            f"Failsafe long: no GCS setpoint for {self.failsafe.cfg.long_timeout_s:g}s,"
-                            f" {ev.action}")
+        elif ev.action == "rtl":
+            ap.rtl_alt_m = self.rtl_alt_m()
+            ap.set_mode(Mode.RTL, s, xyh)
+        elif ev.action == "loiter":
+            ap.set_mode(Mode.LOITER, s, xyh)
+        record = FailsafeEvent(ev.t_s, self.sysid, ev.trigger, ev.action)
+        keep_latest(self.failsafe_events, record)
+        self._failsafe_in_force.append(record)
+        self._send_failsafe(record)
         self.counters[f"failsafe_{ev.state.value}"] += 1
+
+    def _send_failsafe(self, record: FailsafeEvent) -> None:
+        self.statustext(severity(record), to_statustext(record))
 
     # -- incoming -----------------------------------------------------------------------------
     def receive(self, data: bytes, peer, on_peer: Callable[[object], None] | None = None) -> bool:
@@ -263,7 +278,7 @@ class Vehicle:
             return
         if kind == "FILE_TRANSFER_PROTOCOL":
             if self._for_us(msg):
-                self.framing.send(self.telemetry.ftp_nak(msg))
+                self.framing.send(ftp_nak(msg))
             return
         if kind == "SETUP_SIGNING":
             if self._for_us(msg):
@@ -332,7 +347,7 @@ class Vehicle:
         if kind == "SET_ATTITUDE_TARGET":
             result = attitude_target(msg, ap.last_thrust)
         else:
-            result = position_target(msg, self.home[2])
+            result = position_target(msg, self.home.alt_m)
         if isinstance(result, str):
             self.counters[f"setpoint_rejected:{result}"] += 1
             self.counters["setpoint_rejected"] += 1
@@ -353,7 +368,7 @@ class Vehicle:
     def _guided_waypoint(self, msg) -> None:
         """ArduPlane's guided waypoint: accepted in GUIDED only, answered with MISSION_ACK
         (DENIED while attitude setpoints have priority, ERROR for a bad one)."""
-        result = guided_waypoint(msg, self.home[2])
+        result = guided_waypoint(msg, self.home.alt_m)
         if not isinstance(result, str) and self.mode != Mode.GUIDED:
             result = "not_guided"
         if isinstance(result, str):
@@ -371,7 +386,7 @@ class Vehicle:
         last one within the short failsafe timeout)."""
         ap = self.autopilot
         return (ap.mode == Mode.GUIDED and ap.attitude_target is not None
-                and self.t_s - self.failsafe.last_setpoint_s < self.settings.failsafe.short_timeout_s)
+                and self.t_s - self.failsafe.last_setpoint_s < self.failsafe.cfg.short_timeout_s)
 
     def fly_to(self, lat_deg: float, lon_deg: float, alt_m: float) -> bool:
         """GUIDED: fly to the point (alt m AMSL) and loiter there at the cruise speed. False
@@ -379,18 +394,19 @@ class Vehicle:
         if self.setpoints_have_priority():
             self.counters["fly_to_behind_setpoints"] += 1
             return False
-        ap = self.autopilot
-        ap.attitude_target = None
-        ap.guided_point = self.origin.to_local(lat_deg, lon_deg, alt_m)
-        ap.hold.speed_m_s = ap.cruise_speed_m_s
+        self.autopilot.fly_to(self.origin.to_local(lat_deg, lon_deg, alt_m))
         self.failsafe.on_standing_order(self.t_s)
         self.counters["fly_to"] += 1
         return True
 
     # -- mode and mission ---------------------------------------------------------------------
     def set_mode(self, mode: Mode) -> None:
-        """An explicit mode change (command or SET_MODE): ends any failsafe."""
+        """An explicit mode change (command or SET_MODE): ends any failsafe, whose records
+        are sent again (for a GCS that was cut off when they were first sent)."""
         self.failsafe.on_mode_command(self.t_s)
+        ended, self._failsafe_in_force = self._failsafe_in_force, []
+        for record in ended:
+            self._send_failsafe(record)
         ap = self.autopilot
         if mode == Mode.RTL:
             ap.rtl_alt_m = self.rtl_alt_m()
@@ -398,13 +414,6 @@ class Vehicle:
         if mode == Mode.AUTO:
             self._load_waypoints()
         self.statustext(mavlink2.MAV_SEVERITY_INFO, f"Mode {mode.name}")
-
-    def home_item(self) -> MissionItem:
-        """Home as mission item 0 (NAV_WAYPOINT, GLOBAL_INT, alt m AMSL), as ArduPilot lists it."""
-        lat, lon, alt = self.home
-        return MissionItem(seq=0, frame=mavlink2.MAV_FRAME_GLOBAL_INT,
-                           command=mavlink2.MAV_CMD_NAV_WAYPOINT, autocontinue=1,
-                           x=round(lat * 1e7), y=round(lon * 1e7), z=float(alt))
 
     def _on_mission_change(self, mission_type: int) -> None:
         if mission_type == MISSION_TYPE_MISSION:
@@ -415,7 +424,7 @@ class Vehicle:
     def _load_waypoints(self) -> None:
         items = self.mission.items(MISSION_TYPE_MISSION)
         try:
-            wps = route_from_items(items, self.origin, self.settings.vehicle.wp_acceptance_radius_m)
+            wps = route_from_items(items, self.origin, self.cfg.wp_acceptance_radius_m)
         except MissionDecodeError as exc:
             self.statustext(mavlink2.MAV_SEVERITY_ERROR, f"Mission not flyable: {exc}"[:50])
             wps = ()

@@ -84,13 +84,9 @@ def simulate(scenario: Scenario | str | Path, controller: str | None = None,
         if tlog is not None:
             tlog.close()
     result = RunResult(reason, world.t_s, time.perf_counter() - wall0)
-    failsafes = [{"sysid": sysid, "t_s": round(t, 3),
-                  "action": text.rsplit(" ", 1)[-1]}
-                 for sysid, v in world.vehicles.items() for t, text in v.events
-                 if text.startswith("Failsafe")]
+    failsafes = [e for v in world.vehicles.values() for e in v.failsafe_events]
     series = recorder.arrays()
-    record = metrics_record(scenario, kind, "sim", seed, result, series, world.station,
-                            sorted(failsafes, key=lambda e: (e["t_s"], e["sysid"])))
+    record = metrics_record(scenario, kind, "sim", seed, result, series, world.station, failsafes)
     record["truth"] = truth_metrics(series, scenario)
     if out_dir is not None:
         save_run(out_dir, record, recorder)
