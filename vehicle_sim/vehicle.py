@@ -125,13 +125,17 @@ class Vehicle(Configured):
                                      on_change=self._on_mission_change,
                                      home_item=self.home.item)
         self.telemetry = TelemetryBuilder(
-            self.sysid, self.plant, self.xyh, ap, self.home, self.mission, self, self.failsafe,
-            self.framing.counters,
-            AdsbReceiver(self.spec.traffic, self.cfg.adsb_range_m, self.origin))
-        self.commands = CommandHandler(self, self.framing.send, self.counters, self.streams,
-                                       self.telemetry, self.mission, self.home, self.plant, ap)
-        self.params = build_params(self.sysid, self.failsafe, self, ap, self.streams,
-                                   trim.thrust, self.rx_counters, self.framing.send)
+            self.sysid, plant=self.plant, position=self.xyh, autopilot=ap, home=self.home,
+            mission=self.mission, actuation=self, failsafe=self.failsafe,
+            rx_counters=self.framing.counters,
+            adsb=AdsbReceiver(self.spec.traffic, self.cfg.adsb_range_m, self.origin))
+        self.commands = CommandHandler(
+            self, send=self.framing.send, counters=self.counters, streams=self.streams,
+            messages=self.telemetry, mission=self.mission, home=self.home, plant=self.plant,
+            autopilot=ap)
+        self.params = build_params(
+            self.sysid, failsafe=self.failsafe, vehicle=self, autopilot=ap, streams=self.streams,
+            trim_thrust=trim.thrust, rx_counters=self.rx_counters, send=self.framing.send)
         ap.set_mode(self.spec.mode, self.plant.state, self.xyh())
         self.statustext(mavlink2.MAV_SEVERITY_INFO,
                         f"F-15 SITL sysid {self.sysid} ready, trim thrust {trim.thrust:.3f}")
