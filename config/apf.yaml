@@ -25,7 +25,7 @@ lookahead:
   full_weight_s: 20.0      # a threat's command ramps in from 0 at horizon_s to full at 20 s to go
   hold_after_s: 10.0       # ...and ramps out over 10 s after the closest approach
   samples: 41              # field samples along [-hold_after_s, horizon_s]
-  clearance_static_m: 45.0    # aim the predicted closest approach this far from the surface (1.5x the 30 m safe distance; 60 made the leader swerve for obstacle 1, which it passes ~50 m clear anyway, see docs/tuning.md)
+  clearance_static_m: 45.0    # aim the predicted closest approach this far from the surface (1.5x the 30 m safe distance; the leader passes obstacle 1 ~50 m clear without avoiding, docs/model.md)
   clearance_dynamic_m: 120.0
   on_axis_band_m: 100.0    # |predicted lateral miss| below this -> preferred-side rule
   default_side: left       # on-axis side when nothing else decides (the leader): left | right

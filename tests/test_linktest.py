@@ -1,5 +1,5 @@
-"""Issue "Link loss and latency", in `formation sim` (lockstep, seeded): a subset of the link
-test matrix through `formation linktest`'s own code, and the 30 s cut of every link."""
+"""The link test matrix (docs/linktest.md), in `formation sim` (lockstep, seeded): a subset of the
+matrix through `formation linktest`'s own code, and the 30 s cut of every link."""
 
 import itertools
 import math
@@ -23,7 +23,7 @@ PAPER = "config/missions/paper_wedge.yaml"
 def subset(tmp_path_factory):
     out = tmp_path_factory.mktemp("linktest")
     # the look-ahead avoidance: the predictive field starts avoiding obstacles 1 and 2 inside
-    # the e_ss window these bounds are about (docs/turns.md, "Results")
+    # the e_ss window these bounds are about (docs/linktest.md, "What the tests check")
     data = yaml.safe_load(open(PAPER))
     data["guidance"]["apf_mode"] = "lookahead"
     paper = out / "paper_wedge.yaml"

@@ -141,7 +141,7 @@ def assert_same(got, want) -> None:
         assert a.same_content(b), (a, b)
 
 
-# --- the "must show" -----------------------------------------------------------------
+# --- missions through lossy links and a silent connection ------------------------------------
 
 @pytest.mark.parametrize("seed", [0, 1, 2])
 def test_200_items_through_20_percent_loss_both_ways(seed):

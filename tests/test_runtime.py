@@ -1,4 +1,4 @@
-"""The runtime layer on objects (docs/architecture.md, "The runtime"): a Scenario in, an
+"""The runtime layer on objects (docs/architecture.md, "tools/ by role"): a Scenario in, an
 ExitStatus out, one executor, one flattening, one measured follower."""
 
 import dataclasses

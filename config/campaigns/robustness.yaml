@@ -6,7 +6,7 @@
 #   dask scheduler & dask worker tcp://HOST:8786 --nthreads 1 --nworkers auto   (on each node)
 #   formation campaign config/campaigns/robustness.yaml --scheduler tcp://HOST:8786
 #   formation campaign-report runs/campaigns/robustness
-# The headline table (docs/campaigns.md) reads success rate and Follower 2's e_ss from it.
+# campaign-report's headline table (docs/campaigns.md, "The report") reads success rate and Follower 2's e_ss from it.
 name: robustness
 description: PID / FC / AFFC x one-way latency x loss on paper_wedge, 5 seeds, light turbulence
 scenario: paper_wedge

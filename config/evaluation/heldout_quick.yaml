@@ -1,4 +1,4 @@
-# A quicker held-out evaluation for a small machine (docs/tuning.md, "Results"): heldout.yaml's
+# A quicker held-out evaluation for a small machine (docs/tuning.md, "Protocol"): heldout.yaml's
 # scenarios but echelon_turn (seven aircraft: the costliest), 10 seeds instead of 20, and every
 # run stopped at 185 s: the formation change and its 100 s window, high_diamond's and
 # low_slow's last 50 s, trio_turn's step and the start of its turn, the paper scenario's

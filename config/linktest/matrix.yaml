@@ -1,4 +1,4 @@
-# The link test matrix of issue "Link loss and latency" (formation linktest).
+# The link test matrix of `formation linktest` (docs/linktest.md).
 # Each case changes one thing from clean links; impairments apply to both directions.
 #   latency: one-way delay (s) on every link
 #   loss:    Bernoulli loss probability on every link
@@ -13,6 +13,6 @@ outages:
   durations_s: [2.0, 10.0, 30.0]
   who: [follower2, leader, all]
   phases: [formation_change, obstacles]
-combined:   # the issue's "100 ms latency + 5 % loss" and "500 ms + 20 %" cases
+combined:   # "100 ms latency + 5 % loss" and "500 ms + 20 % loss"
   - {latency_s: 0.1, loss: 0.05}
   - {latency_s: 0.5, loss: 0.2}
