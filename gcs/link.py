@@ -91,7 +91,7 @@ class LinkHealth:
             # a round trip far longer than the link's usual one (the vehicle, or we, were
             # descheduled in between) dates the vehicle's clock only to half of it: a leader
             # that answered 150 ms late moved the median offset 75 ms, its track 15-30 m
-            # (docs/realtime.md); the round trip still counts, the offset does not
+            # (docs/architecture.md, "Time"); the round trip still counts, the offset does not
             return True
         if self.clock_offsets_s and rtt < CLOCK_STEP_S and (
                 self._stalled or abs(offset - self.clock_offset_s) > CLOCK_STEP_S):
