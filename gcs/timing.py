@@ -46,7 +46,8 @@ class StepTimer:
 
     In lockstep the ticks fall on plant steps 1/60 or 1/40 s apart, one period each; over UDP a
     GCS descheduled for 80 ms ticks once for 5 periods, and the controllers' derivatives,
-    filters and integrators must see the 0.1 s that passed, not 0.02 s (docs/architecture.md, "Time").
+    filters and integrators must see the 0.1 s that passed, not 0.02 s (docs/architecture.md,
+    "Time").
     """
 
     def __init__(self, period_s: float):
