@@ -5,14 +5,22 @@ estimate by the UDP runner (:mod:`gcs.runner`) or by the lockstep runner (``form
 
 Each guidance tick (once a second also a heartbeat, TIMESYNC and the link-health policy of
 :mod:`gcs.link_policy`: lost links, the leader-loss safe hold, vehicles held in GUIDED):
-1. every tracked state is predicted forward to ``now_s`` (:mod:`gcs.state`);
-2. the leader's route guidance (:mod:`gcs.leader`, + the avoidance's course bias) gives its
-   (alpha_c, mu_c, T_c);
-3. each follower's slot error (desired - current, in the leader's track frame) and the
+1. ingest: every link's messages into the state trackers (:mod:`gcs.state`), the link policy
+   and the traffic;
+2. the leader's route (:meth:`gcs.leader.LeaderGuidance.follow_route`): legs and planned turns
+   advanced to the leader's predicted state, the line it flies this step;
+3. snapshot: every state predicted to the tick, the formation in force, that line, the
+   traffic (:class:`gcs.snapshot.FormationSnapshot`);
+4. avoidance, on its grid of simulation time (:class:`gcs.timing.FixedGrid`): the leader's
+   course and altitude bias and the slot shifts (:mod:`gcs.avoider`);
+5. the leader's loops (:meth:`gcs.leader.LeaderGuidance.update`) give its (alpha_c, mu_c, T_c);
+6. slots: each follower's slot error (desired - current, in the leader's track frame) and the
    speed / flight-path / track / bank differences form the error matrix E, one row per
-   follower, with its rates and feed-forward (:mod:`gcs.slot_errors`), fed to the formation
-   controller in one vectorised call;
-4. every (alpha_c, mu_c, T_c) is sent as SET_ATTITUDE_TARGET (:mod:`gcs.setpoints`).
+   follower, with its rates and feed-forward (:mod:`gcs.slot_errors`); followers (re)joining
+   are taken over (:mod:`gcs.engagement`);
+7. controller: one vectorised call for every follower (:mod:`gcs.controllers`);
+8. setpoints: every (alpha_c, mu_c, T_c) as SET_ATTITUDE_TARGET (:mod:`gcs.setpoints`);
+9. record (:mod:`gcs.recorder`).
 """
 
 from __future__ import annotations
@@ -87,7 +95,6 @@ class GroundStation:
         self.events: list[tuple[float, str]] = []
         self.counters: Counter[str] = Counter()  # inputs ignored, by reason
         self._bias = None  # the avoidance's last output, held between its evaluations
-        self.reference = LeaderReference()  # the line the leader flew at its last step
         self.avoidance_grid = FixedGrid(1.0 / cfg.avoidance_rate_hz)
         self.steps = StepTimer(self.period_s)
         self.trim = AlphaTrim(cfg.trim_filter_s)
@@ -245,34 +252,43 @@ class GroundStation:
         self._guidance(now_s)
         return True
 
-    def _snapshot(self, t: float) -> FormationSnapshot | None:
-        """Every state predicted to ``t`` (s), the formation in force, the leader's reference
-        and the traffic; None until the leader has been heard."""
+    def _predict_leader(self, t: float) -> AircraftState | None:
+        """The leader's state predicted to ``t`` (s); None until it has been heard."""
         lt = self.trackers[self.leader_sysid]
         lt.clock_offset_s = self.links[self.leader_sysid].health.clock_offset_s
-        leader = lt.predict(t)
-        if leader is None:
-            return None
+        return lt.predict(t)
+
+    def _snapshot(self, t: float, leader: AircraftState, fid: int,
+                  reference: LeaderReference) -> FormationSnapshot:
+        """Every state predicted to ``t`` (s) beside the ``leader``'s, the formation ``fid``
+        in force, the line the leader flies this step (``reference``) and the traffic."""
         for sid, link in self.links.items():  # each vehicle's clock, mapped onto ours
             self.trackers[sid].clock_offset_s = link.health.clock_offset_s
         states = {sid: (leader if sid == self.leader_sysid else self.trackers[sid].predict(t))
                   for sid in self.links}
-        fid = self.knowledge.formation_at(t)
         ids = self.follower_ids
         fs = tuple(states[s] for s in ids)
         guided = tuple(f is not None and not self.status[s].lost for s, f in zip(ids, fs))
         return FormationSnapshot(
             t, leader, states, ids, fs, guided, fid,
-            SlotArrays.of(self.knowledge.formations[fid], ids), self.reference,
+            SlotArrays.of(self.knowledge.formations[fid], ids), reference,
             tuple(self.traffic.values()))
 
     def _guidance(self, t: float) -> None:
-        """One guidance step at ``t`` (s): snapshot, leader, avoidance, slots, controller,
-        setpoints, record."""
-        snap = self._snapshot(t)
-        if snap is None:
+        """One guidance step at ``t`` (s): the leader's route, the snapshot, avoidance, slots,
+        controller, setpoints, record."""
+        leader = self._predict_leader(t)
+        if leader is None:
             return
-        leader, fs, ok = snap.leader, snap.followers, snap.guided
+        if not self.leader.engaged:
+            if self.leader_sysid not in self.reported_thrust:
+                return  # its throttle not heard yet: it holds its course until then
+            self.leader.handover(leader, self.reported_thrust[self.leader_sysid])
+        fid = self.knowledge.formation_at(t)
+        limits = self.turns.at(fid, self.leader.speed_m_s, leader.h_m)
+        route = self.leader.follow_route(leader, limits)
+        snap = self._snapshot(t, leader, fid, route.reference)
+        fs, ok = snap.followers, snap.guided
         dx, dy, dh = snap.slots.dx_m, snap.slots.dy_m, snap.slots.dh_m
         course_bias = h_bias = 0.0
         if self.avoidance is not None:
@@ -281,15 +297,8 @@ class GroundStation:
             b = self._bias
             course_bias, h_bias = b.leader_course_rad, b.leader_h_m
             dx, dy, dh = dx + b.ddx_m, dy + b.ddy_m, dh + b.ddh_m
-        if not self.leader.engaged:
-            if self.leader_sysid not in self.reported_thrust:
-                return  # its throttle not heard yet: it holds its course until then
-            self.leader.handover(leader, self.reported_thrust[self.leader_sysid])
         step_s = self.steps.step_s(t)
         alpha_1g = self.trim.update(leader, step_s)
-        limits = self.turns.at(snap.formation_id, self.leader.speed_m_s, leader.h_m)
-        route = self.leader.follow_route(leader, limits)
-        self.reference = route.reference
         lead_cmd = self.leader.update(leader, step_s, limits, route, course_bias, h_bias)
         self._send(self.leader_sysid, leader, lead_cmd, t)
         if not snap.follower_ids or self.holding:
