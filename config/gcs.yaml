@@ -24,6 +24,9 @@ leader:
   ki_speed: 0.005
   turn_bank_reserve: 0.2      # route turns fly at 80 % of tan(allowed bank): room to correct
   max_alpha_deg: 12.0
+  min_alpha_deg: -3.0         # the alpha the leader may be commanded down to
+  alpha_i_limit_deg: 6.0      # the flight-path loop's integral (alpha trim error) at most +-6 deg
+  thrust_i_limit: 0.5         # the speed loop's integral (thrust trim error) at most +-0.5
 formation_turns:              # leader bank and roll rate the formation allows (docs/turns.md)
   speed_margin: 0.1           # each slot's speed stays 10 % inside the measured envelope
   accel_share: 0.5            # a roll-in may use half a follower's acceleration / deceleration

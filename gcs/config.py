@@ -26,6 +26,9 @@ class LeaderGuidanceConfig:
     ki_speed: float = field(metadata=rng(0.0, 1.0))
     turn_bank_reserve: float = field(metadata=rng(0.0, 0.9))  # share of tan(bank) kept in turns
     max_alpha_deg: float = field(metadata=rng(1.0, 25.0))
+    min_alpha_deg: float = field(metadata=rng(-10.0, 0.0))
+    alpha_i_limit_deg: float = field(metadata=rng(0.0, 25.0))  # |flight-path integral|, deg alpha
+    thrust_i_limit: float = field(metadata=rng(0.0, 1.0))  # |speed integral|, thrust
 
 
 @dataclass(frozen=True)

@@ -26,7 +26,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from mission.angles import G0_M_S2 as G0, wrap_pi
+from mission.angles import wrap_pi
 from mission.clipping import clip
 from mission.flightmech import coordinated_bank_rad, turn_rate_of_tan_rad_s
 from mission.pathlaw import Leg, altitude_gamma_rad, cross_track_m, intercept_offset_rad
@@ -34,6 +34,7 @@ from mission.scenario import Waypoint
 
 from .config import LeaderGuidanceConfig
 from .formation_turns import TurnLimits
+from .pid import PIDBank, PIDChannelConfig
 from .snapshot import LeaderReference
 from .state import AircraftState
 
@@ -112,6 +113,25 @@ def plan_turn(corner_x_m: float, corner_y_m: float, c0_rad: float, c1_rad: float
     return TurnPath(x0 + px, y0 + py, chi, w, c1_rad)
 
 
+GAMMA, SPEED = 0, 1  # the loops' channels, and their outputs (alpha rad, thrust 0..1)
+
+
+def leader_loops(cfg: LeaderGuidanceConfig) -> PIDBank:
+    """The leader's flight-path-angle loop (gamma error rad -> alpha rad) and speed loop (m/s
+    -> thrust 0..1): one row of PI channels, each output its own channel plus a bias (the 1-g
+    alpha, the take-over thrust). No derivative action: the error rate only holds the
+    integrators while the error moves (gcs/pid.py)."""
+    a_min, a_max = math.radians(cfg.min_alpha_deg), math.radians(cfg.max_alpha_deg)
+    channels = [
+        PIDChannelConfig(kp=cfg.k_gamma, ki=cfg.ki_gamma_1_s, out_min=a_min - a_max,
+                         out_max=a_max - a_min, i_limit=math.radians(cfg.alpha_i_limit_deg),
+                         rate_limit=math.inf),
+        PIDChannelConfig(kp=cfg.k_speed_1_m_s, ki=cfg.ki_speed, out_min=-1.0, out_max=1.0,
+                         i_limit=cfg.thrust_i_limit, rate_limit=math.inf),
+    ]
+    return PIDBank(1, channels, (GAMMA, SPEED), (a_min, 0.0), (a_max, 1.0), ((GAMMA,), (SPEED,)))
+
+
 class LeaderGuidance:
     def __init__(self, cfg: LeaderGuidanceConfig, route: tuple[Waypoint, ...],
                  speed_m_s: float | None):
@@ -124,8 +144,8 @@ class LeaderGuidance:
         self.turn: TurnPath | None = None       # the turn being flown
         self._turn_k = 0                         # its point nearest the aircraft
         self._plan: tuple[tuple, TurnPath] | None = None  # the next corner's plan and its key
-        self._i_gamma = 0.0
-        self._i_speed = 0.0
+        self.loops = leader_loops(cfg)
+        self._cos_bank_min = math.cos(math.radians(cfg.max_bank_deg))
         self._alpha_1g: float | None = None
         self._thrust_0 = 0.0
         self.cross_track_m = 0.0  # right of the leg / planned turn being flown, m
@@ -142,16 +162,15 @@ class LeaderGuidance:
     @property
     def thrust_trim(self) -> float:
         """The leader's thrust trim estimate (0..1): take-over thrust plus the speed integral."""
-        return self._thrust_0 + self._i_speed
+        return self._thrust_0 + float(self.loops.integ[0, SPEED])
 
     def handover(self, s: AircraftState, thrust: float) -> None:
         """Bumpless start from the aircraft's current alpha, bank and ``thrust`` (0..1)."""
         if self.speed_m_s is None:
             self.speed_m_s = s.speed_m_s
         self._alpha_1g = s.alpha_rad * math.cos(s.mu_rad)
-        self._i_gamma = 0.0
         self._thrust_0 = thrust
-        self._i_speed = 0.0
+        self.loops.reset()
 
     def _omega_max(self, speed_m_s: float, limits: TurnLimits) -> float:
         """Turn rate (rad/s) of planned turns: the bank allowed, less the share
@@ -254,20 +273,15 @@ class LeaderGuidance:
         course = wrap_pi(route.course_rad + course_bias_rad)
         v = max(s.speed_m_s, 50.0)
         mu_max = min(math.radians(cfg.max_bank_deg), limits.max_bank_rad)
-        mu_c = clip(bank_ff + math.atan(v * cfg.k_chi_1_s * wrap_pi(course - s.chi_rad) / G0),
-                    mu_max)
+        turn_rate_c = cfg.k_chi_1_s * wrap_pi(course - s.chi_rad)
+        mu_c = clip(bank_ff + coordinated_bank_rad(v, turn_rate_c), mu_max)
         gamma_c = clip(altitude_gamma_rad(h_c + h_bias_m - s.h_m, v, cfg.altitude_time_constant_s),
                        math.radians(cfg.max_gamma_deg))
-        e_g = gamma_c - s.gamma_rad
-        alpha_raw = (self._alpha_1g / max(math.cos(s.mu_rad), 0.3) + cfg.k_gamma * e_g
-                     + self._i_gamma)
-        a_max = math.radians(cfg.max_alpha_deg)
-        alpha_c = min(max(alpha_raw, -0.05), a_max)
-        if alpha_c == alpha_raw:
-            self._i_gamma = clip(self._i_gamma + cfg.ki_gamma_1_s * e_g * dt_s, 0.1)
-        e_v = self.speed_m_s - s.speed_m_s
-        raw = self._thrust_0 + cfg.k_speed_1_m_s * e_v + self._i_speed
-        thrust = min(max(raw, 0.0), 1.0)
-        if thrust == raw:
-            self._i_speed = clip(self._i_speed + cfg.ki_speed * e_v * dt_s, 0.5)
+        e = np.array([[gamma_c - s.gamma_rad, self.speed_m_s - s.speed_m_s]])
+        # the 1-g alpha at this bank (its load factor), and the take-over thrust
+        bias = np.array([[self._alpha_1g / max(math.cos(s.mu_rad), self._cos_bank_min),
+                          self._thrust_0]])
+        ec = self.loops.update_rate(e, dt_s)
+        alpha_c, thrust = self.loops.compute(e, ec, self.loops.kp0, self.loops.ki0,
+                                             self.loops.kd0, bias, dt_s)[0].tolist()
         return WindCommand(alpha_c, mu_c, thrust)
