@@ -64,9 +64,8 @@ class GroundStation:
     """The formation's ground station (module doc); built by :func:`gcs.build.build_station`.
 
     ``links``: sysid -> :class:`gcs.link.Link`; ``controller``: the formation controller
-    (:mod:`gcs.controllers`); ``avoidance``: None or an object whose ``update(snapshot)``
-    returns the leader's course and altitude bias and the slot shifts
-    (:mod:`gcs.avoidance`); ``recorder``: None or a :class:`gcs.recorder.Recorder`; ``tap``:
+    (:mod:`gcs.controllers`); ``avoidance``: None or an :class:`gcs.avoider.Avoider`, whose
+    ``update(snapshot)`` returns the leader's course and altitude bias and the slot shifts; ``recorder``: None or a :class:`gcs.recorder.Recorder`; ``tap``:
     None or callable(msg, sysid, incoming, t_s) given every message read or sent (the tlog,
     the forwarder to an external GCS).
     """
