@@ -139,8 +139,10 @@ def test_gcs_alone_stopped_3_s_vehicles_hold_course_then_rejoin(tmp_path):
         assert [e["action"] for e in events] == ["hold_course"], (sysid, events)
         assert SHORT_TIMEOUT_S <= events[0]["silent_s"] <= SHORT_TIMEOUT_S + MARGIN_S
         assert during[sysid]["mode"] == "CRUISE", (sysid, during[sysid])
-        # ... and the GCS took it back: GUIDED again, flying its setpoints
-        assert after[sysid]["mode"] == "GUIDED", (sysid, after[sysid])
+        # ... and the GCS took it back: GUIDED again, flying its setpoints (unless, the GCS
+        # gone at DURATION_S, the vehicle held course again before the launcher stopped it)
+        held_after_end = any(e["t_s"] > DURATION_S for e in after[sysid]["failsafe_events"])
+        assert after[sysid]["mode"] == "GUIDED" or held_after_end, (sysid, after[sysid])
         assert after[sysid]["setpoint_ok"] > during[sysid]["setpoint_ok"] + 100
     # the GCS saw the vehicles' failsafes (genuine ones), and its own stall as a stall
     assert sorted(e["sysid"] for e in m["failsafe_events"]) == [1, 2, 3]
