@@ -156,6 +156,8 @@ def _synthetic_station(n_followers: int):
                   mavlink2.MAVLink_attitude_message(1000, 0.0, 0.03, 0.0, 0.0, 0.0, 0.0)):
             st.trackers[s].on_message(m)
         links[s].health.last_heartbeat_s = 1.0
+    # the leader's throttle heard (VFR_HUD): its guidance engages, so a tick runs every stage
+    st._on_message(1, mavlink2.MAVLink_vfr_hud_message(200.0, 200.0, 0, 60, 3000.0, 0.0), 1.0)
     return st
 
 
