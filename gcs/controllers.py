@@ -35,8 +35,9 @@ from typing import Literal, Mapping
 
 import numpy as np
 
-from gcs.fuzzy import FuzzyTable, load_table
+from gcs.fuzzy import FuzzyTable, load_table, lookup_point
 from gcs.pid import PIDBank, PIDChannelConfig, _mask
+from mission.jit import kernel
 from mission.configio import (ConfigError, config_path, from_mapping, load_yaml, parse_yaml,
                               rng)
 
@@ -207,16 +208,15 @@ class FormationController(abc.ABC):
         self.zero_ff = np.zeros(len(lim))
         self.bank = PIDBank(self.n_followers, pid.channels.as_tuple(), CHANNEL_COMMAND,
                             [c.min for c in lim], [c.max for c in lim], HANDOVER_ORDER)
-        shape = (self.n_followers, len(CHANNELS))
-        self.last_gains = tuple(np.broadcast_to(k, shape)
-                                for k in (self.bank.kp0, self.bank.ki0, self.bank.kd0))
+        self.last_gains = (self.bank.kp0[None, :], self.bank.ki0[None, :], self.bank.kd0[None, :])
         self.last_outputs = np.zeros((self.n_followers, len(lim)))
         self._pending = np.zeros(self.n_followers, dtype=bool)        # deferred hand-overs
         self._pending_target = np.zeros((self.n_followers, 3))
 
     @abc.abstractmethod
     def gains(self, e: np.ndarray, ec: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """(kp, ki, kd), each (n, 7), scheduled at errors ``e`` and rates ``ec``."""
+        """(kp, ki, kd), each (n, 7), or (1, 7) for every follower, scheduled at errors ``e``
+        and rates ``ec``."""
 
     def _bias(self, feedforward: np.ndarray | None) -> np.ndarray:
         if feedforward is None:
@@ -304,10 +304,8 @@ class PIDController(FormationController):
     kind = "pid"
 
     def gains(self, e, ec):
-        shape = (self.n_followers, len(CHANNELS))
-        b = self.bank
-        return (np.broadcast_to(b.kp0, shape), np.broadcast_to(b.ki0, shape),
-                np.broadcast_to(b.kd0, shape))
+        b = self.bank  # one row of base gains for every follower
+        return b.kp0[None, :], b.ki0[None, :], b.kd0[None, :]
 
 
 class FCController(FormationController):
@@ -326,23 +324,21 @@ class FCController(FormationController):
         self.k_e0 = self.levels / np.array([c.e_max for c in ch])
         self.k_ec0 = self.levels / np.array([c.ec_max for c in ch])
         self.k_u0 = np.array([[c.dkp_max, c.dki_max, c.dkd_max] for c in ch]) / self.levels
+        self._k_e0_row, self._k_ec0_row = self.k_e0[None, :], self.k_ec0[None, :]
+        self._k_u0_row = self.k_u0[None, :, :]
 
     def scales(self, e: np.ndarray, ec: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """(k_e (n, 7), k_ec (n, 7), k_u (n, 7, 3)) at (e, ec): fixed for FC."""
-        shape = e.shape
-        return (np.broadcast_to(self.k_e0, shape), np.broadcast_to(self.k_ec0, shape),
-                np.broadcast_to(self.k_u0, shape + (3,)))
+        """(k_e, k_ec, k_u) at (e, ec), (n, 7), (n, 7) and (n, 7, 3), or one row (1, 7) and
+        (1, 7, 3) for every follower: fixed for FC."""
+        return self._k_e0_row, self._k_ec0_row, self._k_u0_row
 
     def gains(self, e, ec):
         k_e, k_ec, k_u = self.scales(e, ec)
-        es, ecs = k_e * e, k_ec * ec
-        if self.fc_config.error_sign == "magnitude":
-            flip = np.where(es > 0.0, -1.0, 1.0)
-            es, ecs = es * flip, ecs * flip
-        d = self.gain_table.evaluate(es, ecs) * k_u                       # (n, 7, 3)
         b = self.bank
-        return (np.maximum(b.kp0 + d[..., 0], 0.0), np.maximum(b.ki0 + d[..., 1], 0.0),
-                np.maximum(b.kd0 + d[..., 2], 0.0))
+        kp, ki, kd = np.empty(e.shape), np.empty(e.shape), np.empty(e.shape)
+        scheduled_gains(e, ec, k_e, k_ec, k_u, self.fc_config.error_sign == "magnitude",
+                        *self.gain_table.kernel_args, b.kp0, b.ki0, b.kd0, kp, ki, kd)
+        return kp, ki, kd
 
 
 class AFFCController(FCController):
@@ -367,16 +363,99 @@ class AFFCController(FCController):
 
     def factor(self, e: np.ndarray, ec: np.ndarray) -> np.ndarray:
         """Table 2 factor (n, 7) from the nominally quantised (e, ec), in the configured range."""
-        f = self.factor_table.evaluate(self.k_e0 * e, self.k_ec0 * ec)[..., 0]
-        c, s = self.affc_config.factor_center, self.affc_config.factor_spread
-        return f if (c, s) == (1.0, 1.0) else c + s * (f - 1.0)
+        return self._scales(e, ec)[0]
+
+    def _scales(self, e: np.ndarray, ec: np.ndarray) -> tuple[np.ndarray, ...]:
+        """(f, k_e, k_ec, k_u) at (e, ec) (:func:`adapted_scales`)."""
+        e = np.asarray(e, dtype=np.float64)
+        ec = np.asarray(ec, dtype=np.float64)
+        shape = e.shape
+        if ec.shape != shape:  # (a broadcast view only where needed: slow to pass to a kernel)
+            shape = np.broadcast_shapes(e.shape, ec.shape)
+            e, ec = np.broadcast_to(e, shape), np.broadcast_to(ec, shape)
+        e2, ec2 = e.reshape(-1, len(CHANNELS)), ec.reshape(-1, len(CHANNELS))
+        n = e2.shape[0]
+        f, k_e, k_ec = np.empty((n, len(CHANNELS))), np.empty((n, len(CHANNELS))), \
+            np.empty((n, len(CHANNELS)))
+        k_u = np.empty((n, len(CHANNELS), 3))
+        a = self.affc_config
+        adapted_scales(e2, ec2, self.k_e0, self.k_ec0, self.k_u0, *self.factor_table.kernel_args,
+                       a.factor_center, a.factor_spread, a.adapt_k_u, f, k_e, k_ec, k_u)
+        return (f.reshape(shape), k_e.reshape(shape), k_ec.reshape(shape),
+                k_u.reshape(shape + (3,)))
 
     def scales(self, e, ec):
-        f = self.factor(e, ec)
+        f, k_e, k_ec, k_u = self._scales(e, ec)
         self.last_factor = f
-        k_u = self.k_u0 / f[..., None] if self.affc_config.adapt_k_u else \
-            np.broadcast_to(self.k_u0, f.shape + (3,))
-        return self.k_e0 * f, self.k_ec0 * f, k_u
+        return k_e, k_ec, k_u
+
+
+def _example_scales():
+    n, m = 2, 7
+    from gcs.fuzzy import _example_lookup
+    t = _example_lookup()
+    t = (t[0][:, :, :1], *t[1:8])
+    z = np.zeros((n, m))
+    return (z, z, np.ones(m), np.ones(m), np.ones((m, 3)), *t, 1.0, 1.0, True,
+            np.empty((n, m)), np.empty((n, m)), np.empty((n, m)), np.empty((n, m, 3)))
+
+
+@kernel(_example_scales)
+def adapted_scales(e, ec, k_e0, k_ec0, k_u0, cells, gec, e0, e1, c0, c1, inv_he, inv_hec,
+                   center, spread, adapt_k_u, f, k_e, k_ec, k_u):
+    """AFFC's scales (module doc) into ``f``, ``k_e``, ``k_ec`` (n, 7) and ``k_u`` (n, 7, 3):
+    the factor f = center + spread (Table 2(k_e0 e, k_ec0 ec) - 1) (the table ``cells`` ...
+    ``inv_hec``), k_e = k_e0 f, k_ec = k_ec0 f, k_u = k_u0 / f (k_u0 when not ``adapt_k_u``)."""
+    n, m = e.shape
+    unity = center == 1.0 and spread == 1.0
+    for i in range(n):
+        for j in range(m):
+            lookup_point(cells, gec, e0, e1, c0, c1, inv_he, inv_hec, k_e0[j] * e[i, j],
+                         k_ec0[j] * ec[i, j], f[i:i + 1, j:j + 1], 0)
+            fij = f[i, j] if unity else center + spread * (f[i, j] - 1.0)
+            f[i, j] = fij
+            k_e[i, j] = k_e0[j] * fij
+            k_ec[i, j] = k_ec0[j] * fij
+            for o in range(3):
+                k_u[i, j, o] = k_u0[j, o] / fij if adapt_k_u else k_u0[j, o]
+
+
+def _example_gains():
+    n, m = 2, 7
+    z = np.zeros((n, m))
+    from gcs.fuzzy import _example_lookup
+    t = _example_lookup()[:8]
+    return (z, z, np.ones((1, m)), np.ones((1, m)), np.ones((1, m, 3)), True, *t,
+            np.ones(m), np.ones(m), np.ones(m), np.empty((n, m)), np.empty((n, m)),
+            np.empty((n, m)))
+
+
+@kernel(_example_gains)
+def scheduled_gains(e, ec, k_e, k_ec, k_u, magnitude, cells, gec, e0, e1, c0, c1, inv_he,
+                    inv_hec, kp0, ki0, kd0, kp, ki, kd):
+    """FC's gain schedule (module doc) into ``kp``, ``ki``, ``kd`` (n, 7): Table 1 (the
+    compiled table ``cells`` ... ``inv_hec``) at (k_e e, k_ec ec), its (dKp, dKi, dKd) times
+    ``k_u`` added to the base gains ``kp0``/``ki0``/``kd0`` (7,) and floored at 0.
+    ``k_e``, ``k_ec`` (n, 7) or (1, 7), ``k_u`` (n, 7, 3) or (1, 7, 3); ``magnitude``: Table 1
+    read with the error's sign folded out (``error_sign: magnitude``)."""
+    n, m = e.shape
+    d = np.empty((1, 3))
+    for i in range(n):
+        ik = i if k_e.shape[0] > 1 else 0
+        iu = i if k_u.shape[0] > 1 else 0
+        for j in range(m):
+            es = k_e[ik, j] * e[i, j]
+            ecs = k_ec[ik, j] * ec[i, j]
+            if magnitude:
+                flip = -1.0 if es > 0.0 else 1.0
+                es, ecs = es * flip, ecs * flip
+            lookup_point(cells, gec, e0, e1, c0, c1, inv_he, inv_hec, es, ecs, d, 0)
+            v = kp0[j] + d[0, 0] * k_u[iu, j, 0]
+            kp[i, j] = 0.0 if v < 0.0 else v
+            v = ki0[j] + d[0, 1] * k_u[iu, j, 1]
+            ki[i, j] = 0.0 if v < 0.0 else v
+            v = kd0[j] + d[0, 2] * k_u[iu, j, 2]
+            kd[i, j] = 0.0 if v < 0.0 else v
 
 
 def make_controller(kind: Literal["pid", "fc", "affc"], n_followers: int,

@@ -12,7 +12,7 @@ vectorised and spot-checked against ``skfuzzy.defuzz`` at compile time; other me
 rounding; between nodes the table interpolates bilinearly. Output sets must be unimodal
 (trimf, trapmf, gaussmf, gbellmf are).
 ``FuzzyTable.evaluate(e, ec)`` then answers any array of inputs by bilinear interpolation in one
-numpy call (all followers and channels at once).
+compiled kernel call (all followers and channels at once; :func:`bilinear_lookup`).
 
 The reference implementation (``skfuzzy.control.ControlSystemSimulation``, about 22 ms per
 inference) is built by :func:`build_control_system` from the same config; the test suite and
@@ -33,8 +33,8 @@ from typing import Any, Literal
 import numpy as np
 import skfuzzy
 
-from mission.clipping import clip_array
 from mission.configio import config_path, load_yaml, rng
+from mission.jit import kernel
 
 from .table_cache import cached_values
 
@@ -165,7 +165,7 @@ class FuzzyTable:
     """
 
     __slots__ = ("name", "output_names", "output_ranges", "e_range", "ec_range", "values",
-                 "_cells", "_ge", "_gec", "_inv_he", "_inv_hec")
+                 "_cells", "_gec", "_inv_he", "_inv_hec")
 
     def __init__(self, name: str, output_names: tuple[str, ...],
                  output_ranges: tuple[tuple[float, float], ...], e_range: tuple[float, float],
@@ -177,19 +177,26 @@ class FuzzyTable:
         self.ec_range = (float(ec_range[0]), float(ec_range[1]))
         self.values = np.ascontiguousarray(values, dtype=np.float64)
         self.values.setflags(write=False)
-        self._ge, self._gec = values.shape[0], values.shape[1]
-        self._inv_he = (self._ge - 1) / (self.e_range[1] - self.e_range[0])
+        ge, self._gec = values.shape[0], values.shape[1]
+        self._inv_he = (ge - 1) / (self.e_range[1] - self.e_range[0])
         self._inv_hec = (self._gec - 1) / (self.ec_range[1] - self.ec_range[0])
         # per grid cell (i, j) with i < ge - 1, j < gec - 1, flattened as i * gec + j: the two
         # lower corners and their differences along e, (v[i, j], v[i+1, j] - v[i, j],
         # v[i, j+1], v[i+1, j+1] - v[i, j+1]), so one gather serves a lookup
         v = self.values
-        cells = np.zeros((self._ge, self._gec, 4, v.shape[2]))
+        cells = np.zeros((ge, self._gec, 4, v.shape[2]))
         cells[:-1, :-1, 0] = v[:-1, :-1]
         cells[:-1, :-1, 1] = v[1:, :-1] - v[:-1, :-1]
         cells[:-1, :-1, 2] = v[:-1, 1:]
         cells[:-1, :-1, 3] = v[1:, 1:] - v[:-1, 1:]
-        self._cells = cells.reshape(self._ge * self._gec, 4, v.shape[2])
+        self._cells = cells.reshape(ge * self._gec, 4, v.shape[2])
+
+    @property
+    def kernel_args(self) -> tuple:
+        """The table as :func:`lookup_point` takes it: (cells, gec, e0, e1, c0, c1, inv_he,
+        inv_hec)."""
+        return (self._cells, self._gec, self.e_range[0], self.e_range[1], self.ec_range[0],
+                self.ec_range[1], self._inv_he, self._inv_hec)
 
     @property
     def n_outputs(self) -> int:
@@ -200,31 +207,56 @@ class FuzzyTable:
         e = np.asarray(e, dtype=np.float64)
         ec = np.asarray(ec, dtype=np.float64)
         if e.shape != ec.shape:
-            e, ec = np.broadcast_arrays(e, ec)
-        bad = np.isnan(e) | np.isnan(ec)
-        has_bad = bool(bad.any())
-        if has_bad:
-            e = np.where(bad, 0.0, e)
-            ec = np.where(bad, 0.0, ec)
-        e0, e1 = self.e_range
-        c0, c1 = self.ec_range
-        fe = (clip_array(e, e0, e1) - e0) * self._inv_he
-        fc = (clip_array(ec, c0, c1) - c0) * self._inv_hec
-        i = np.minimum(fe.astype(np.intp), self._ge - 2)
-        j = np.minimum(fc.astype(np.intp), self._gec - 2)
-        te = (fe - i)[..., None]
-        tc = (fc - j)[..., None]
-        cell = self._cells[i * self._gec + j]             # (..., 4, n_outputs)
-        lo = cell[..., 0, :] + cell[..., 1, :] * te
-        hi = cell[..., 2, :] + cell[..., 3, :] * te
-        out = lo + (hi - lo) * tc
-        if has_bad:
-            out[bad] = np.nan
-        return out
+            shape = np.broadcast_shapes(e.shape, ec.shape)
+            e, ec = np.broadcast_to(e, shape), np.broadcast_to(ec, shape)
+        shape = e.shape
+        out = np.empty((e.size, self.values.shape[2]))
+        bilinear_lookup(*self.kernel_args, e.reshape(-1), ec.reshape(-1), out)
+        return out.reshape(shape + (self.values.shape[2],))
 
     def evaluate_output(self, e: Any, ec: Any, name: str) -> np.ndarray:
         """One named output at (e, ec), shape ``broadcast(e, ec).shape``."""
         return self.evaluate(e, ec)[..., self.output_names.index(name)]
+
+
+def _example_lookup():
+    cells = np.zeros((9, 4, 3))
+    return (cells, 3, -3.0, 3.0, -3.0, 3.0, 1 / 3, 1 / 3, np.zeros(2), np.zeros(2),
+            np.zeros((2, 3)))
+
+
+@kernel()
+def lookup_point(cells, gec, e0, e1, c0, c1, inv_he, inv_hec, x, y, out, p):
+    """A compiled table's bilinear lookup at one point (``x``, ``y``) into ``out[p, :]``: the
+    inputs clipped to the universes [e0, e1] x [c0, c1], the cell found on the regular grid
+    (``inv_he``, ``inv_hec``: cells per input unit; ``gec`` nodes along ec), its two lower
+    corners and their differences along e (``cells``, :class:`FuzzyTable`) blended. NaN
+    inputs give NaN."""
+    if np.isnan(x) or np.isnan(y):
+        for o in range(out.shape[1]):
+            out[p, o] = np.nan
+        return
+    ge = cells.shape[0] // gec
+    x = e0 if x < e0 else (e1 if x > e1 else x)
+    y = c0 if y < c0 else (c1 if y > c1 else y)
+    fe = (x - e0) * inv_he
+    fc = (y - c0) * inv_hec
+    i = min(int(fe), ge - 2)
+    j = min(int(fc), gec - 2)
+    te = fe - i
+    tc = fc - j
+    c = i * gec + j
+    for o in range(out.shape[1]):
+        lo = cells[c, 0, o] + cells[c, 1, o] * te
+        hi = cells[c, 2, o] + cells[c, 3, o] * te
+        out[p, o] = lo + (hi - lo) * tc
+
+
+@kernel(_example_lookup)
+def bilinear_lookup(cells, gec, e0, e1, c0, c1, inv_he, inv_hec, e, ec, out):
+    """:func:`lookup_point` at every point of (``e``, ``ec``) (P,) into ``out`` (P, n_outputs)."""
+    for p in range(e.shape[0]):
+        lookup_point(cells, gec, e0, e1, c0, c1, inv_he, inv_hec, e[p], ec[p], out, p)
 
 
 def centroid_rows(x: np.ndarray, mf: np.ndarray) -> np.ndarray:

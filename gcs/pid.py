@@ -45,8 +45,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from mission.clipping import clip_array
 from mission.configio import rng
+from mission.jit import kernel
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -110,14 +110,12 @@ class PIDBank:
                                  for c in channels])
         self.has_decay = np.isfinite(self.decay_s)
         self._any_decay = bool(self.has_decay.any())
-        self._neg_i_bound = -self.i_bound
-        self._neg_rate_limit = -self.rate_limit
         self._dt_s = None  # the step the per-step constants below were computed for
         self._alpha = self._decay = None
         self.out_min = np.asarray(out_min, dtype=np.float64)
         self.out_max = np.asarray(out_max, dtype=np.float64)
         self.handover_order = tuple(tuple(int(j) for j in o) for o in handover_order)
-        self._sum = np.zeros((self.m, self.k))
+        self._sum = np.zeros((self.m, self.k))  # channel -> output summation (hand-over)
         self._sum[np.arange(self.m), self.out_index] = 1.0
         self.integ = np.zeros((self.n, self.m))
         self.xfer = np.zeros((self.n, self.m))        # decaying hand-over offsets
@@ -175,19 +173,11 @@ class PIDBank:
         if not dt_s > 0.0:
             raise ValueError("dt_s must be > 0")
         self._constants(dt_s)
-        raw = clip_array((e - self.e_prev) / dt_s, self._neg_rate_limit, self.rate_limit)
-        if self.primed.all():  # the usual case: no row restarts
-            self.ec_filt = self.ec_filt + self._alpha * (raw - self.ec_filt)
-        else:
-            raw[~self.primed] = 0.0
-            self.ec_filt = np.where(self.primed[:, None],
-                                    self.ec_filt + self._alpha * (raw - self.ec_filt), 0.0)
-            self.primed[:] = True
-        self.e_prev = e.copy()
-        ec = self.ec_filt
-        if error_rates is not None:
-            r = np.asarray(error_rates, dtype=np.float64)
-            ec = np.where(np.isfinite(r), clip_array(r, self._neg_rate_limit, self.rate_limit), ec)
+        rates = _NO_RATES if error_rates is None else _rows(
+            np.asarray(error_rates, dtype=np.float64))
+        ec = np.empty((self.n, self.m))
+        rate_step(_rows(np.asarray(e, dtype=np.float64)), self.e_prev, self.ec_filt,
+                  self.primed, self._alpha, self.rate_limit, dt_s, rates, ec)
         return ec
 
     def _constants(self, dt_s: float) -> None:
@@ -212,37 +202,16 @@ class PIDBank:
 
     def compute(self, e: np.ndarray, ec: np.ndarray, kp: np.ndarray, ki: np.ndarray,
                 kd: np.ndarray, bias: np.ndarray, dt_s: float) -> np.ndarray:
-        """Outputs (n, k) for errors ``e`` and rates ``ec``; then integrate (anti-windup)."""
+        """Outputs (n, k) for errors ``e`` and rates ``ec``; then integrate (anti-windup).
+        Gains are (n, m) or (m,) (one row for all), ``bias`` (n, k) or (k,)."""
         self._constants(dt_s)
-        ch_raw = self.channel_raw(e, ec, kp, kd)
-        ch = clip_array(ch_raw, self.ch_min, self.ch_max)
-        out_raw = bias + ch @ self._sum
-        out = clip_array(out_raw, self.out_min, self.out_max)
-        d_i = ki * e * dt_s
-        hi = (ch_raw >= self.ch_max) | (out_raw >= self.out_max)[:, self.out_index]
-        lo = (ch_raw <= self.ch_min) | (out_raw <= self.out_min)[:, self.out_index]
-        new = self.integ + d_i
-        # moving faster than the integral's time scale: |ec| T_i > |e| with T_i = kp/ki,
-        # i.e. ki |e| < kp |ec| (ki = 0 never integrates anyway)
-        moving = kp * np.abs(ec) > ki * np.abs(e)
-        blocked = ((d_i > 0) & (hi | (new > self.i_bound))) | (
-            (d_i < 0) & (lo | (new < self._neg_i_bound))) | moving
-        if self.approach.any():
-            self._advance_approach(e, ec, moving, dt_s)
-            blocked |= self.approach
-        self.integ = np.where(blocked, self.integ, new)
-        if self._any_decay:
-            self.xfer = self.xfer * self._decay
+        out = np.empty((self.n, self.k))
+        pid_step(_rows(e), _rows(ec), _rows(kp), _rows(ki), _rows(kd), _rows(bias), dt_s,
+                 self.ch_min, self.ch_max, self.out_index, self.out_min, self.out_max,
+                 self.i_bound, self.approach_max_s, self._decay, self._any_decay,
+                 self.integ, self.xfer, self.approach, self.approach_closed,
+                 self.approach_age_s, out)
         return out
-
-    def _advance_approach(self, e: np.ndarray, ec: np.ndarray, moving: np.ndarray,
-                          dt_s: float) -> None:
-        """End the approaches that have closed and stopped, or outlived one integral time."""
-        a = self.approach
-        self.approach_closed |= a & moving & (e * ec < 0.0)
-        self.approach_age_s = np.where(a, self.approach_age_s + dt_s, 0.0)
-        done = (self.approach_closed & ~moving) | (self.approach_age_s > self.approach_max_s)
-        self.approach = a & ~done
 
     def handover(self, target: np.ndarray, e: np.ndarray, ec: np.ndarray, kp: np.ndarray,
                  kd: np.ndarray, bias: np.ndarray, rows: np.ndarray) -> None:
@@ -269,3 +238,129 @@ class PIDBank:
         integ = np.where(self.has_decay, self.integ, held)
         self.integ[rows] = integ[rows]
         self.xfer[rows] = xfer[rows]
+
+
+def _rows(a: np.ndarray) -> np.ndarray:
+    """``a`` as rows: a (m,) vector (one row for every follower) becomes (1, m)."""
+    return a if a.ndim == 2 else a.reshape(1, -1)
+
+
+_NO_RATES = np.empty((0, 0))  # ``error_rates`` not given
+
+
+def _example_rate():
+    n, m = 2, 3
+    return (np.zeros((n, m)), np.zeros((n, m)), np.zeros((n, m)), np.zeros(n, dtype=np.bool_),
+            np.full(m, 0.1), np.ones(m), 0.02, _NO_RATES, np.zeros((n, m)))
+
+
+@kernel(_example_rate)
+def rate_step(e, e_prev, ec_filt, primed, alpha, rate_limit, dt_s, rates, ec):
+    """The derivative estimate, one step (module doc, "Derivative"), in place.
+
+    ``e`` (n, m) errors; ``e_prev``, ``ec_filt`` (n, m) and ``primed`` (n,) the bank's state,
+    updated; ``alpha`` (m,) the filter weight ``dt / (tau + dt)``; ``rate_limit`` (m,) error
+    units/s; ``rates`` (n, m) or (1, m) supplied rates (NaN: not known) or (0, 0) for none;
+    ``ec`` (n, m) receives the rates used. The first sample of an unprimed row gives 0."""
+    n, m = e_prev.shape
+    er = e.shape[0] > 1
+    rr = rates.shape[0] > 1
+    for i in range(n):
+        p = primed[i]
+        for j in range(m):
+            lim = rate_limit[j]
+            ei = e[i if er else 0, j]
+            raw = (ei - e_prev[i, j]) / dt_s
+            if raw < -lim:
+                raw = -lim
+            if raw > lim:
+                raw = lim
+            f = ec_filt[i, j] + alpha[j] * (raw - ec_filt[i, j]) if p else 0.0
+            ec_filt[i, j] = f
+            e_prev[i, j] = ei
+            if rates.shape[0] > 0:
+                r = rates[i if rr else 0, j]
+                if np.isfinite(r):
+                    f = -lim if r < -lim else (lim if r > lim else r)
+            ec[i, j] = f
+        primed[i] = True
+
+
+def _example_pid():
+    n, m, k = 2, 3, 2
+    z = np.zeros((n, m))
+    return (z, z, z, z, z, np.zeros((1, k)), 0.02, -np.ones(m), np.ones(m),
+            np.array([0, 1, 1], dtype=np.intp), -np.ones(k), np.ones(k), np.ones(m),
+            np.full(m, np.inf), np.ones(m), False, np.zeros((n, m)), np.zeros((n, m)),
+            np.zeros((n, m), dtype=np.bool_), np.zeros((n, m), dtype=np.bool_),
+            np.zeros((n, m)), np.zeros((n, k)))
+
+
+@kernel(_example_pid)
+def pid_step(e, ec, kp, ki, kd, bias, dt_s, ch_min, ch_max, out_index, out_min, out_max,
+             i_bound, approach_max_s, decay, any_decay, integ, xfer, approach, approach_closed,
+             approach_age_s, out):
+    """One step of the bank (module doc): outputs into ``out`` (n, k), then the integration
+    with its anti-windup, the set-point-step approaches and the hand-over decay, in place.
+
+    ``e``, ``ec``, the gains ``kp``/``ki``/``kd`` (n, m) or (1, m) for every row, ``bias``
+    (n, k) or (1, k); the channel limits (m,), ``out_index`` (m,) the output of each channel,
+    the output limits (k,), ``i_bound`` (m,) |I| bounds, ``approach_max_s`` (m,) one base
+    integral time (s), ``decay`` (m,) the hand-over offsets' factor for one step; the state
+    ``integ``, ``xfer``, ``approach``, ``approach_closed``, ``approach_age_s`` (n, m)."""
+    n, m = integ.shape
+    k = out.shape[1]
+    ch_raw = np.empty(m)
+    out_raw = np.empty(k)
+    for i in range(n):
+        ie = i if e.shape[0] > 1 else 0
+        iec = i if ec.shape[0] > 1 else 0
+        ip = i if kp.shape[0] > 1 else 0
+        ii = i if ki.shape[0] > 1 else 0
+        idd = i if kd.shape[0] > 1 else 0
+        ib = i if bias.shape[0] > 1 else 0
+        for o in range(k):
+            out_raw[o] = 0.0
+        for j in range(m):
+            r = kp[ip, j] * e[ie, j] + integ[i, j] + xfer[i, j] + kd[idd, j] * ec[iec, j]
+            ch_raw[j] = r
+            c = r
+            if c < ch_min[j]:
+                c = ch_min[j]
+            if c > ch_max[j]:
+                c = ch_max[j]
+            out_raw[out_index[j]] += c
+        for o in range(k):
+            v = bias[ib, o] + out_raw[o]
+            out_raw[o] = v
+            if v < out_min[o]:
+                v = out_min[o]
+            if v > out_max[o]:
+                v = out_max[o]
+            out[i, o] = v
+        for j in range(m):
+            ej, ecj = e[ie, j], ec[iec, j]
+            d_i = ki[ii, j] * ej * dt_s
+            o = out_index[j]
+            hi = ch_raw[j] >= ch_max[j] or out_raw[o] >= out_max[o]
+            lo = ch_raw[j] <= ch_min[j] or out_raw[o] <= out_min[o]
+            new = integ[i, j] + d_i
+            # moving faster than the integral's time scale: |ec| T_i > |e|, T_i = kp / ki
+            moving = kp[ip, j] * abs(ecj) > ki[ii, j] * abs(ej)
+            blocked = ((d_i > 0 and (hi or new > i_bound[j]))
+                       or (d_i < 0 and (lo or new < -i_bound[j])) or moving)
+            if approach[i, j]:  # a set-point step: hold until the first approach ends
+                if moving and ej * ecj < 0.0:
+                    approach_closed[i, j] = True
+                approach_age_s[i, j] += dt_s
+                if ((approach_closed[i, j] and not moving)
+                        or approach_age_s[i, j] > approach_max_s[j]):
+                    approach[i, j] = False
+                else:
+                    blocked = True
+            else:
+                approach_age_s[i, j] = 0.0
+            if not blocked:
+                integ[i, j] = new
+            if any_decay:
+                xfer[i, j] *= decay[j]
