@@ -1,10 +1,14 @@
-"""Flight-mechanics conversions shared by the vehicle and the GCS (angles in rad)."""
+"""Flight-mechanics conversions shared by the vehicle and the GCS (angles in rad).
+
+The conversions run for every aircraft at every tick are kernels (:mod:`mission.jit`); the
+small closed forms stay plain Python (a kernel call costs more than they do)."""
 
 from __future__ import annotations
 
 import math
 
 from mission.angles import G0_M_S2
+from mission.jit import kernel
 
 
 def coordinated_turn_rate_rad_s(speed_m_s: float, bank_rad: float) -> float:
@@ -36,6 +40,7 @@ def bank_for_radius_rad(speed_m_s: float, radius_m: float) -> float:
     return math.atan(speed_m_s * speed_m_s / (G0_M_S2 * radius_m))
 
 
+@kernel(lambda: (1.0, 0.0, 0.0, 0.0))
 def quaternion_to_euler(w: float, x: float, y: float, z: float) -> tuple[float, float, float]:
     """Unit quaternion (MAVLink order w, x, y, z) -> (roll, pitch, yaw) rad, ZYX."""
     roll = math.atan2(2.0 * (w * x + y * z), 1.0 - 2.0 * (x * x + y * y))
@@ -45,6 +50,7 @@ def quaternion_to_euler(w: float, x: float, y: float, z: float) -> tuple[float, 
     return roll, pitch, yaw
 
 
+@kernel(lambda: (0.1, 0.05, 0.2))
 def euler_to_quaternion(roll: float, pitch: float, yaw: float) -> tuple[float, float, float, float]:
     cr, sr = math.cos(roll / 2), math.sin(roll / 2)
     cp, sp = math.cos(pitch / 2), math.sin(pitch / 2)
@@ -53,6 +59,7 @@ def euler_to_quaternion(roll: float, pitch: float, yaw: float) -> tuple[float, f
             cr * sp * cy + sr * cp * sy, cr * cp * sy - sr * sp * cy)
 
 
+@kernel()
 def _dcm_ned_to_body(roll: float, pitch: float, yaw: float):
     """Rows: body x, y, z axes expressed in NED (ZYX Euler)."""
     cr, sr = math.cos(roll), math.sin(roll)
@@ -63,6 +70,18 @@ def _dcm_ned_to_body(roll: float, pitch: float, yaw: float):
             (cr * sp * cy + sr * sy, cr * sp * sy - sr * cy, cr * cp))
 
 
+@kernel()
+def _perpendicular(a0, a1, a2, t):
+    """The unit component of (a0, a1, a2) perpendicular to the unit vector ``t``."""
+    d = a0 * t[0] + a1 * t[1] + a2 * t[2]
+    p = (a0 - d * t[0], a1 - d * t[1], a2 - d * t[2])
+    n = math.sqrt(p[0] ** 2 + p[1] ** 2 + p[2] ** 2)
+    if n == 0.0:
+        n = 1.0
+    return (p[0] / n, p[1] / n, p[2] / n)
+
+
+@kernel(lambda: (0.1, 0.05, 0.2, 200.0, 3.0, 1.0))
 def wind_angles(roll: float, pitch: float, yaw: float, vn: float, ve: float, vd: float
                 ) -> tuple[float, float, float, float, float, float]:
     """Attitude (rad) + velocity (m/s NED) -> (V m/s, gamma, chi, alpha, beta, mu) rad.
@@ -84,13 +103,8 @@ def wind_angles(roll: float, pitch: float, yaw: float, vn: float, ve: float, vd:
     beta = math.asin(max(-1.0, min(1.0, vb / v)))
     t = (vn / v, ve / v, vd / v)
     # "up" references perpendicular to the velocity: body -z, and world up (-D)
-    def perp(a):
-        d = a[0] * t[0] + a[1] * t[1] + a[2] * t[2]
-        p = (a[0] - d * t[0], a[1] - d * t[1], a[2] - d * t[2])
-        n = math.sqrt(p[0] ** 2 + p[1] ** 2 + p[2] ** 2) or 1.0
-        return (p[0] / n, p[1] / n, p[2] / n)
-    lift = perp((-bz[0], -bz[1], -bz[2]))
-    up = perp((0.0, 0.0, -1.0))
+    lift = _perpendicular(-bz[0], -bz[1], -bz[2], t)
+    up = _perpendicular(0.0, 0.0, -1.0, t)
     cross = (up[1] * lift[2] - up[2] * lift[1], up[2] * lift[0] - up[0] * lift[2],
              up[0] * lift[1] - up[1] * lift[0])
     sin_mu = cross[0] * t[0] + cross[1] * t[1] + cross[2] * t[2]
@@ -98,6 +112,7 @@ def wind_angles(roll: float, pitch: float, yaw: float, vn: float, ve: float, vd:
     return v, gamma, chi, alpha, beta, math.atan2(sin_mu, cos_mu)
 
 
+@kernel(lambda: (0.05, 0.1, 0.0, 0.2, 0.0))
 def attitude_from_wind_angles(alpha: float, mu: float, gamma: float, chi: float,
                               beta: float = 0.0) -> tuple[float, float, float]:
     """(alpha, mu, gamma, chi[, beta]) rad -> Euler (roll, pitch, yaw) rad.
