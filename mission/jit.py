@@ -41,10 +41,11 @@ def jit_enabled() -> bool:
     return not numba.config.DISABLE_JIT
 
 
-def warm_up(stream=sys.stderr, *, quiet: bool = False) -> dict:
+def warm_up(stream=None, *, quiet: bool = False) -> dict:
     """Compile or load every registered kernel (import the modules that declare them first).
     Returns ``{"kernels": n, "compiled": k, "seconds": s}``; prints one line to ``stream`` when
     ``k > 0`` unless ``quiet``."""
+    stream = stream or sys.stderr
     t0 = time.perf_counter()
     compiled = 0
     if not jit_enabled():

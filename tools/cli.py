@@ -13,6 +13,9 @@ import sys
 
 from mission.configio import ConfigError
 
+# Subcommands that fly nothing: they start without loading the numeric kernels.
+NO_FLIGHT = frozenset({"mission", "linkem", "report", "campaign-report"})
+
 # Subcommand modules, in the order `formation --help` lists them.
 SUBCOMMAND_MODULES = (
     "vehicle_sim.cli",
@@ -62,6 +65,10 @@ def main(argv: list[str] | None = None) -> int:
     if not getattr(args, "func", None):
         parser.print_help()
         return 2
+    if args.command not in NO_FLIGHT:
+        from mission.jit import warm_up
+
+        warm_up()  # a fresh clone's first run compiles them here, with a progress line
     try:
         return int(args.func(args) or 0)
     except ConfigError as exc:

@@ -9,7 +9,10 @@
   its flight loop, with where each simulated second went (vehicles, GCS) and the ceiling
   (the five JSBSim f15s alone, in lockstep);
 - sim_command_realtime_factor: the whole `formation sim` command of the paper scenario (a new
-  process: start-up, flight, run folder, report and plots), measured in the same run;
+  process: start-up, flight, run folder, report and plots), measured in the same run, its
+  kernels cached; beside it the cold first run, which compiles them;
+- lockstep_scaling: wedges of 5, 10, 20 and 50 aircraft in lockstep, the wall time per aircraft
+  per simulated second against JSBSim's own;
 - mavlink_msgs_per_s: SET_ATTITUDE_TARGET + ATTITUDE packed and parsed per second on one core
   by the project's framing (pymavlink's own packer and parser alongside);
 - udp_realtime_max_aircraft: vehicle processes over UDP, ramped until one lags real time by
@@ -257,7 +260,10 @@ def bench_sim_command(duration_s: float | None = None) -> dict:
     report.md and its plots), simulated seconds over its wall seconds; ``duration_s`` limits the
     flight (the full scenario when None). ``where``: the command's wall time split into the
     flight (metrics.json's ``wall_time_s``: the world built, the mission uploaded, the flight)
-    and the rest (the process's start-up, the metrics, the run folder, the report)."""
+    and the rest (the process's start-up, the metrics, the run folder, the report).
+    ``cold_total``: the same command with an empty kernel cache of its own, as a fresh clone's
+    first run compiles every kernel."""
+    import os
     import subprocess
     import sys
     import tempfile
@@ -265,16 +271,82 @@ def bench_sim_command(duration_s: float | None = None) -> dict:
 
     from gcs.runfolder import read_metrics
 
-    with tempfile.TemporaryDirectory(prefix="bench-sim-") as tmp:
+    def fly(out: str, env: dict) -> tuple[float, dict]:
         cmd = [sys.executable, "-m", "tools", "sim", "config/missions/paper_wedge.yaml", "--out",
-               tmp, "--quiet"] + ([] if duration_s is None else ["--duration", f"{duration_s:g}"])
+               out, "--quiet"] + ([] if duration_s is None else ["--duration", f"{duration_s:g}"])
         t0 = time.perf_counter()
-        subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
-        wall = time.perf_counter() - t0
-        m = read_metrics(Path(tmp))
+        subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                       env=env)
+        return time.perf_counter() - t0, read_metrics(Path(out))
+
+    with tempfile.TemporaryDirectory(prefix="bench-sim-") as tmp:
+        # the cold first run: an empty kernel cache of its own (a fresh clone's first run)
+        cold_env = {**os.environ, "NUMBA_CACHE_DIR": str(Path(tmp) / "numba-cache")}
+        cold, _ = fly(str(Path(tmp) / "cold"), cold_env)
+        wall, m = fly(str(Path(tmp) / "warm"), dict(os.environ))
     return {"sim_command_realtime_factor": round(m["sim_time_s"] / wall, 2),
             "sim_command_s": {"total": round(wall, 2), "flight": round(m["wall_time_s"], 2),
-                              "startup_and_report": round(wall - m["wall_time_s"], 2)}}
+                              "startup_and_report": round(wall - m["wall_time_s"], 2),
+                              "cold_total": round(cold, 2)}}
+
+
+def wedge_scenario(n_aircraft: int, spacing_m: float = 400.0, h_m: float = 3000.0,
+                   speed_m_s: float = 200.0) -> dict:
+    """A scenario (YAML data) of ``n_aircraft`` in a wedge, ``spacing_m`` between ranks along
+    and across the track, flying north in a straight line for the scaling figure: AFFC and
+    the predictive field, no obstacles (the pair terms between aircraft still run)."""
+    aircraft, slots = [], {}
+    for k in range(n_aircraft):
+        rank, side = (k + 1) // 2, (1 if k % 2 else -1)
+        dx, dy = -spacing_m * rank, side * spacing_m * rank
+        role = "leader" if k == 0 else "follower"
+        aircraft.append({"sysid": k + 1, "role": role, "initial": {
+            "x_m": dx, "y_m": dy, "h_m": h_m, "speed_m_s": speed_m_s, "heading_deg": 0}})
+        if k:
+            slots[k + 1] = {"dx_m": dx, "dy_m": dy}
+    return {"name": f"wedge_{n_aircraft}", "origin": {"lat_deg": 31.2, "lon_deg": 121.5},
+            "aircraft": aircraft, "formations": {"wedge": {"slots": slots}},
+            "initial_formation": "wedge",
+            "route": {"waypoints": [{"x_m": 200000.0, "y_m": 0.0, "h_m": h_m}],
+                      "speed_m_s": speed_m_s, "time_limit_s": 3600.0},
+            "guidance": {"controller": "affc", "apf_mode": "predictive"}}
+
+
+def bench_scaling(ns=(5, 10, 20, 50), duration_s: float = 20.0) -> dict:
+    """Lockstep wall time per aircraft per simulated second for wedges of ``ns`` aircraft
+    (:func:`wedge_scenario`), beside the same JSBSim f15s stepped alone at 120 Hz: what the
+    vehicles, their links and the GCS add per aircraft as the formation grows. Each flight
+    flies ``duration_s`` after its start-up (trim, mission upload)."""
+    from mission.scenario import scenario_from_mapping
+    from tools.runtime.lockstep import make_world
+    from tools.runtime.world import fly
+    from vehicle_sim.plant import F15Plant
+
+    rows = {}
+    for n in ns:
+        w, _rec = make_world(scenario_from_mapping(wedge_scenario(n), f"wedge_{n}"))
+        sim0, t0 = w.t_s, time.perf_counter()
+        veh0, gcs0 = w.vehicles_wall_s, w.gcs_wall_s
+        fly(w, sim0 + duration_s)
+        wall, sim = time.perf_counter() - t0, w.t_s - sim0
+        fdms = []
+        for v in w.vehicles.values():
+            p = F15Plant(v.plant.init, v.plant.atmosphere, v.plant.seed)
+            p.start()
+            fdms.append(p._fdm)
+        steps = int(round(min(sim, 5.0) * F15Plant.RATE_HZ))
+        t1 = time.perf_counter()
+        for _ in range(steps):
+            for fdm in fdms:
+                fdm.run()
+        jsb = (time.perf_counter() - t1) / (steps / F15Plant.RATE_HZ)
+        per = 1e3 / (sim * n)  # wall s -> wall ms per aircraft per simulated second
+        rows[n] = {"realtime_factor": round(sim / wall, 2),
+                   "ms_per_aircraft_sim_s": round(wall * per, 2),
+                   "vehicles_ms": round((w.vehicles_wall_s - veh0) * per, 2),
+                   "gcs_ms": round((w.gcs_wall_s - gcs0) * per, 2),
+                   "jsbsim_alone_ms": round(jsb * 1e3 / n, 2)}
+    return {"lockstep_scaling": rows}
 
 
 def bench_fuzzy() -> dict:
@@ -290,48 +362,83 @@ def add_parser(sub) -> argparse.ArgumentParser:
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.add_argument("--quick", action="store_true",
                    help="shorter sim, fewer GCS sizes, no UDP ramp (about a minute)")
+    p.add_argument("--only", choices=("vehicle", "gcs", "sim", "command", "scaling"),
+                   action="append", help="measure only these figures (repeatable)")
     p.set_defaults(func=run)
     return p
 
 
 def run(args) -> int:
+    from mission.jit import warm_up
     from tools.bench import udp as bench_udp
 
-    res: dict = {}
-    res.update(bench_vehicle())
-    res.update(bench_fuzzy())
-    res.update(bench_gcs((1, 10, 100) if args.quick else (1, 10, 100, 1000)))
-    res.update(bench_mavlink())
-    res.update(bench_sim(30.0 if args.quick else 120.0))
-    res.update(bench_sim_command(30.0 if args.quick else None))
-    res["vehicle_realtime"] = bench_udp.vehicle_cost(1.0, 5.0 if args.quick else 10.0)
-    res["vehicle_speedup_20"] = bench_udp.vehicle_cost(20.0, 5.0 if args.quick else 10.0)
-    res["udp_realtime_max_aircraft"] = None if args.quick else bench_udp.max_realtime_aircraft()
+    only = set(args.only or ("vehicle", "gcs", "sim", "command", "scaling", "udp"))
+    res: dict = {"kernels": warm_up()}
+    if "vehicle" in only:
+        res.update(bench_vehicle())
+    if "gcs" in only:
+        res.update(bench_fuzzy())
+        res.update(bench_gcs((1, 10, 100) if args.quick else (1, 10, 100, 1000)))
+        res.update(bench_mavlink())
+    if "sim" in only:
+        res.update(bench_sim(30.0 if args.quick else 120.0))
+    if "command" in only:
+        res.update(bench_sim_command(30.0 if args.quick else None))
+    if "scaling" in only:
+        res.update(bench_scaling((5, 10) if args.quick else (5, 10, 20, 50),
+                                 10.0 if args.quick else 20.0))
+    if "udp" in only:
+        res["vehicle_realtime"] = bench_udp.vehicle_cost(1.0, 5.0 if args.quick else 10.0)
+        res["vehicle_speedup_20"] = bench_udp.vehicle_cost(20.0, 5.0 if args.quick else 10.0)
+        res["udp_realtime_max_aircraft"] = (None if args.quick
+                                            else bench_udp.max_realtime_aircraft())
     if args.json:
         print(json.dumps(res))
         return 0
-    print(f"vehicle step {res['vehicle_step_us']} us vs bare JSBSim {res['bare_jsbsim_step_us']} us"
-          f": overhead x{res['vehicle_overhead']} (target <= 4); in the step: JSBSim"
-          f" {res['jsbsim_step_in_vehicle_us']} us, Python {res['vehicle_python_us']} us")
-    print(f"fuzzy engine vs ControlSystemSimulation: x{res['fuzzy_speedup']} (target >= 1000)")
-    print("GCS tick (ms) by followers: " + ", ".join(f"{k}: {v}" for k, v in res["gcs_tick_ms"].items())
-          + f"; growth exponent {res['gcs_growth_exponent']} (target <= 1.2)")
-    print(f"MAVLink pack+parse: {res['mavlink_msgs_per_s']} msgs/s per core"
-          f" (pymavlink's own: {res['mavlink_msgs_per_s_pymavlink']})")
-    ms = res["sim_ms_per_sim_s"]
-    print(f"formation sim, paper scenario: x{res['sim_realtime_factor']} real time (target >= 50);"
-          f" per simulated second {ms['total']} ms = vehicles {ms['vehicles']} + GCS {ms['gcs']};"
-          f" the five JSBSim f15s alone: {ms['jsbsim_alone']} ms"
-          f" (x{res['sim_jsbsim_alone_factor']}); start-up {res['sim_startup_s']} s")
-    cs = res["sim_command_s"]
-    print(f"`formation sim` whole command: x{res['sim_command_realtime_factor']} real time"
-          f" (target >= 15): {cs['total']} s = flight {cs['flight']} s"
-          f" + start-up, run folder and report {cs['startup_and_report']} s"
-          + (" (--quick: a 30 s flight)" if args.quick else ""))
-    vr, vs = res["vehicle_realtime"], res["vehicle_speedup_20"]
-    print(f"one vehicle process at real time: {vr['cpu_pct_of_core']} % of a core (target <= 15);"
-          f" at --speedup 20: x{vs['sim_per_wall']} sim/wall, {vs['cpu_pct_of_core']} % of a core")
-    udp = res["udp_realtime_max_aircraft"]
-    print(f"UDP: most aircraft in real time: {'skipped (--quick)' if udp is None else udp}"
-          " (target >= 20)")
+    _print(res, args.quick)
     return 0
+
+
+def _print(res: dict, quick: bool) -> None:
+    """The figures measured, one line each, with their targets."""
+    k = res["kernels"]
+    print(f"numeric kernels: {k['kernels']} ({k['compiled']} compiled now, {k['seconds']} s)")
+    if "vehicle_step_us" in res:
+        print(f"vehicle step {res['vehicle_step_us']} us vs bare JSBSim"
+              f" {res['bare_jsbsim_step_us']} us: overhead x{res['vehicle_overhead']}"
+              f" (target <= 3); in the step: JSBSim {res['jsbsim_step_in_vehicle_us']} us,"
+              f" Python {res['vehicle_python_us']} us")
+    if "fuzzy_speedup" in res:
+        print(f"fuzzy engine vs ControlSystemSimulation: x{res['fuzzy_speedup']} (target >= 1000)")
+        print("GCS tick (ms) by followers: "
+              + ", ".join(f"{n}: {v}" for n, v in res["gcs_tick_ms"].items())
+              + f"; growth exponent {res['gcs_growth_exponent']} (target <= 1.2)")
+        print(f"MAVLink pack+parse: {res['mavlink_msgs_per_s']} msgs/s per core"
+              f" (pymavlink's own: {res['mavlink_msgs_per_s_pymavlink']})")
+    if "sim_realtime_factor" in res:
+        ms = res["sim_ms_per_sim_s"]
+        print(f"formation sim, paper scenario: x{res['sim_realtime_factor']} real time (target"
+              f" >= 50; the JSBSim ceiling x{res['sim_jsbsim_alone_factor']}); per simulated"
+              f" second {ms['total']} ms = vehicles {ms['vehicles']} + GCS {ms['gcs']}; the"
+              f" five JSBSim f15s alone: {ms['jsbsim_alone']} ms; start-up"
+              f" {res['sim_startup_s']} s")
+    if "sim_command_realtime_factor" in res:
+        cs = res["sim_command_s"]
+        print(f"`formation sim` whole command: x{res['sim_command_realtime_factor']} real time"
+              f" (target >= 25): {cs['total']} s = flight {cs['flight']} s + start-up, run"
+              f" folder and report {cs['startup_and_report']} s; the cold first run (kernels"
+              f" compiled) {cs['cold_total']} s" + (" (--quick: a 30 s flight)" if quick else ""))
+    if "lockstep_scaling" in res:
+        for n, r in res["lockstep_scaling"].items():
+            print(f"lockstep, {n} aircraft: x{r['realtime_factor']} real time; per aircraft per"
+                  f" simulated second {r['ms_per_aircraft_sim_s']} ms (vehicles"
+                  f" {r['vehicles_ms']}, GCS {r['gcs_ms']}) against JSBSim alone"
+                  f" {r['jsbsim_alone_ms']} ms" + (" (target >= 10x)" if n == 20 else ""))
+    if "vehicle_realtime" in res:
+        vr, vs = res["vehicle_realtime"], res["vehicle_speedup_20"]
+        print(f"one vehicle process at real time: {vr['cpu_pct_of_core']} % of a core (target"
+              f" <= 15); at --speedup 20: x{vs['sim_per_wall']} sim/wall,"
+              f" {vs['cpu_pct_of_core']} % of a core")
+        udp = res["udp_realtime_max_aircraft"]
+        print(f"UDP: most aircraft in real time: {'skipped (--quick)' if udp is None else udp}"
+              " (target >= 20)")
