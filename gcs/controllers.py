@@ -394,7 +394,7 @@ def _example_scales():
     n, m = 2, 7
     from gcs.fuzzy import _example_lookup
     t = _example_lookup()
-    t = (t[0][:, :, :1], *t[1:8])
+    t = (np.ones_like(t[0][:, :, :1]), *t[1:8])
     z = np.zeros((n, m))
     return (z, z, np.ones(m), np.ones(m), np.ones((m, 3)), *t, 1.0, 1.0, True,
             np.empty((n, m)), np.empty((n, m)), np.empty((n, m)), np.empty((n, m, 3)))

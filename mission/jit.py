@@ -10,7 +10,8 @@ debugger or a coverage run); there is no second copy of any law.
 flight starts, with one progress line when something actually had to be compiled (a fresh
 clone's first run), so the first simulated seconds are not charged with compilation.
 No ``fastmath``: the kernels keep IEEE semantics, so they agree with the numpy they replaced to
-the last bit or a few ulps (docs/performance.md, "Kernels").
+the last bit or a few ulps (docs/performance.md, "Kernels"); numpy's error model, so a float
+division by zero gives inf or NaN as numpy does instead of raising.
 """
 from __future__ import annotations
 
@@ -29,7 +30,7 @@ def kernel(examples: Callable[[], tuple] | None = None):
     """Decorate a law as a cached numba kernel. ``examples`` returns arguments of the types
     the callers pass, used by :func:`warm_up` to compile it ahead of the flight."""
     def wrap(fn):
-        disp = numba.njit(cache=True)(fn)
+        disp = numba.njit(cache=True, error_model="numpy")(fn)
         if examples is not None:
             _REGISTRY.append((disp, examples))
         return disp
