@@ -19,7 +19,7 @@ from mission.pathlaw import Leg
 from .config import NdiConfig
 from .flight_path import FlightPathCommand, FlightPathLoop, Navigator
 from .home import Home
-from .ndi import FastLoop, SlowLoop
+from .ndi import FastLoop, SlowLoop, cascade
 from .onboard_model import OnboardModel
 from .plant import PlantState, thrust_to_throttle
 
@@ -143,8 +143,11 @@ class Autopilot:
             self.last_command = cmd
         self.nav_roll_rad, self.nav_pitch_rad = roll_c, pitch_c
         self.last_thrust = thrust
-        p_c, q_c, r_c = self.slow.update(s, roll_c, pitch_c, ff_p, ff_q)
-        ail, ele, rud = self.fast.update(s, p_c, q_c, r_c, dt_s)
+        fast = self.fast
+        ail, ele, rud = cascade(roll_c, pitch_c, ff_p, ff_q, s.roll_rad, s.pitch_rad, s.tas_m_s,
+                                s.alpha_rad, s.beta_rad, s.qbar_pa, s.p_rad_s, s.q_rad_s,
+                                s.r_rad_s, s.aileron_norm, s.elevator_norm, s.rudder_norm, dt_s,
+                                self.slow.gains, fast.gains, fast.model.vector, fast.state)
         return ail, ele, rud, thrust_to_throttle(thrust)
 
     def target_xyh(self) -> tuple[float, float, float] | None:

@@ -16,6 +16,10 @@ The model here is read once from ``aircraft/f15/f15.xml`` of the jsbsim package 
 inertia, the control-derivative coefficients and tables, surface travel) and then lives apart
 from the plant: scaling it with ``effectiveness_scale`` makes the mismatch real.
 All outputs are SI: angular acceleration (rad/s^2) per radian of surface deflection.
+
+The per-step laws (table lookup, surface travel, effectiveness) are numba kernels
+(:mod:`mission.jit`) over one float64 vector, :attr:`OnboardModel.vector`, laid out by the
+``M_*`` indices below; the dataclasses keep the model readable and build that vector once.
 """
 
 from __future__ import annotations
@@ -23,15 +27,38 @@ from __future__ import annotations
 import bisect
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass
-from functools import lru_cache
+from functools import cached_property, lru_cache
 from pathlib import Path
 from typing import NamedTuple
 
 import jsbsim
+import numpy as np
+
+from mission.jit import kernel
 
 FT = 0.3048
 SLUGFT2_TO_KGM2 = 1.3558179483
 PSF_TO_PA = 47.880258
+
+
+def _table_example() -> tuple:
+    return (np.array([2.0, 0.0, 1.0, 0.0, 1.0]), 0.5)
+
+
+@kernel(_table_example)
+def table_lookup(t, x):
+    """A packed piecewise-linear table ``[n, xs (n, increasing), ys (n)]`` at ``x``, clamped at
+    its ends (the units are the table's)."""
+    n = int(t[0])
+    if x <= t[1]:
+        return t[1 + n]
+    if x >= t[n]:
+        return t[2 * n]
+    i = 1  # the last breakpoint at or below x (bisect_right - 1), xs[0] < x < xs[-1]
+    while t[i + 1] <= x:
+        i += 1
+    w = (x - t[i]) / (t[i + 1] - t[i])
+    return t[i + n] + w * (t[i + n + 1] - t[i + n])
 
 
 @dataclass(frozen=True)
@@ -41,15 +68,13 @@ class Table1D:
     xs: tuple[float, ...]
     ys: tuple[float, ...]
 
+    @cached_property
+    def packed(self) -> np.ndarray:
+        """``[n, xs, ys]`` as float64, what :func:`table_lookup` reads."""
+        return np.array([float(len(self.xs)), *self.xs, *self.ys], dtype=np.float64)
+
     def __call__(self, x: float) -> float:
-        xs, ys = self.xs, self.ys
-        if x <= xs[0]:
-            return ys[0]
-        if x >= xs[-1]:
-            return ys[-1]
-        i = bisect.bisect_right(xs, x) - 1
-        w = (x - xs[i]) / (xs[i + 1] - xs[i])
-        return ys[i] + w * (ys[i + 1] - ys[i])
+        return table_lookup(self.packed, x)
 
 
 @dataclass(frozen=True)
@@ -71,6 +96,20 @@ class Table2D:
         return (1.0 - w) * self.rows[j](x) + w * self.rows[j + 1](x)
 
 
+@kernel(lambda: (0.5, 0.3, 0.4))
+def norm_to_rad(norm, pos_rad, neg_rad):
+    """Surface deflection (rad) of the normalised position ``norm`` (-1..1), with the travel
+    ``pos_rad`` at +1 and ``neg_rad`` (a magnitude) at -1."""
+    return norm * (pos_rad if norm >= 0.0 else neg_rad)
+
+
+@kernel(lambda: (0.1, 0.3, 0.4))
+def rad_to_norm(rad, pos_rad, neg_rad):
+    """Normalised position (-1..1, clipped to the travel) of the deflection ``rad`` (rad)."""
+    n = rad / (pos_rad if rad >= 0.0 else neg_rad)
+    return -1.0 if n < -1.0 else (1.0 if n > 1.0 else n)  # NaN passes
+
+
 @dataclass(frozen=True)
 class SurfaceTravel:
     """Deflection (rad) at normalised +1 and -1 (JSBSim aerosurface_scale, zero-centred)."""
@@ -79,11 +118,10 @@ class SurfaceTravel:
     neg_rad: float  # magnitude of the deflection at -1
 
     def to_rad(self, norm: float) -> float:
-        return norm * (self.pos_rad if norm >= 0.0 else self.neg_rad)
+        return norm_to_rad(norm, self.pos_rad, self.neg_rad)
 
     def to_norm(self, rad: float) -> float:
-        n = rad / (self.pos_rad if rad >= 0.0 else self.neg_rad)
-        return -1.0 if n < -1.0 else (1.0 if n > 1.0 else n)  # min(max()), cheaper
+        return rad_to_norm(rad, self.pos_rad, self.neg_rad)
 
 
 @dataclass(frozen=True)
@@ -181,6 +219,49 @@ class Effectiveness(NamedTuple):
     r_r: float
 
 
+# The model vector's layout: scalars, then the packed cl_da table, then the packed cn_dr table
+# (each [n, xs, ys]; cn_dr starts at M_TABLES + 1 + 2 n of cl_da).
+M_SCALE = 0  # effectiveness_scale, -
+M_AREA = 1  # wing area, m^2
+M_SPAN = 2  # span, m
+M_CHORD = 3  # mean chord, m
+M_CL_DR = 4  # roll moment coefficient per rad rudder
+M_CN_DA = 5  # yaw moment coefficient per rad aileron
+M_CM_DE = 6  # pitch moment coefficient per rad elevator
+M_I11 = 7  # inverse lateral inertia [[i11, i13], [i13, i33]], 1/(kg m^2)
+M_I13 = 8
+M_I33 = 9
+M_IYY = 10  # pitch inertia, kg m^2
+M_AIL_POS = 11  # surface travel (rad) at +1 and at -1 (magnitude): aileron, elevator, rudder
+M_AIL_NEG = 12
+M_ELE_POS = 13
+M_ELE_NEG = 14
+M_RUD_POS = 15
+M_RUD_NEG = 16
+M_TABLES = 17  # cl_da (roll per rad aileron vs alpha rad), then cn_dr (yaw per rad rudder)
+
+
+def _model_example() -> tuple:
+    return (0.05, 30000.0, OnboardModel().vector)
+
+
+@kernel(_model_example)
+def effectiveness_of(alpha_rad, qbar_pa, m):
+    """Angular acceleration (rad/s^2) per rad of deflection at ``alpha_rad`` (rad) and dynamic
+    pressure ``qbar_pa`` (Pa), from the model vector ``m``: (p_a, p_r, q_e, r_a, r_r)."""
+    cl_da = m[M_TABLES:]
+    cn_dr = m[M_TABLES + 1 + 2 * int(m[M_TABLES]):]
+    k = m[M_SCALE] * qbar_pa * m[M_AREA]
+    l_a = k * m[M_SPAN] * table_lookup(cl_da, alpha_rad)
+    l_r = k * m[M_SPAN] * m[M_CL_DR]
+    n_a = k * m[M_SPAN] * m[M_CN_DA]
+    n_r = k * m[M_SPAN] * table_lookup(cn_dr, alpha_rad)
+    m_e = k * m[M_CHORD] * m[M_CM_DE]
+    i11, i13, i33 = m[M_I11], m[M_I13], m[M_I33]
+    return (i11 * l_a + i13 * n_a, i11 * l_r + i13 * n_r, m_e / m[M_IYY],
+            i13 * l_a + i33 * n_a, i13 * l_r + i33 * n_r)
+
+
 class OnboardModel:
     """Control effectiveness of the f15 at a flight condition, scaled by the mismatch knob."""
 
@@ -192,25 +273,16 @@ class OnboardModel:
         d = self.data
         det = d.ixx_kgm2 * d.izz_kgm2 - d.ixz_kgm2 ** 2
         # Inverse of the lateral inertia block [[Ixx, -Ixz], [-Ixz, Izz]] (JSBSim's convention).
-        self._i11 = d.izz_kgm2 / det
-        self._i13 = d.ixz_kgm2 / det
-        self._i33 = d.ixx_kgm2 / det
+        i11, i13, i33 = d.izz_kgm2 / det, d.ixz_kgm2 / det, d.ixx_kgm2 / det
+        #: everything the kernels read, laid out by the ``M_*`` indices (float64)
+        self.vector = np.array(
+            [self.scale, d.wing_area_m2, d.span_m, d.chord_m, d.cl_dr, d.cn_da, d.cm_de,
+             i11, i13, i33, d.iyy_kgm2, d.aileron.pos_rad, d.aileron.neg_rad,
+             d.elevator.pos_rad, d.elevator.neg_rad, d.rudder.pos_rad, d.rudder.neg_rad,
+             *d.cl_da.packed, *d.cn_dr.packed], dtype=np.float64)
 
     def effectiveness(self, alpha_rad: float, qbar_pa: float) -> Effectiveness:
-        d = self.data
-        k = self.scale * qbar_pa * d.wing_area_m2
-        l_a = k * d.span_m * d.cl_da(alpha_rad)
-        l_r = k * d.span_m * d.cl_dr
-        n_a = k * d.span_m * d.cn_da
-        n_r = k * d.span_m * d.cn_dr(alpha_rad)
-        m_e = k * d.chord_m * d.cm_de
-        return Effectiveness(
-            p_a=self._i11 * l_a + self._i13 * n_a,
-            p_r=self._i11 * l_r + self._i13 * n_r,
-            q_e=m_e / d.iyy_kgm2,
-            r_a=self._i13 * l_a + self._i33 * n_a,
-            r_r=self._i13 * l_r + self._i33 * n_r,
-        )
+        return Effectiveness(*effectiveness_of(alpha_rad, qbar_pa, self.vector))
 
     def alpha_for_lift(self, cl: float, mach: float) -> float:
         """Angle of attack (rad) giving lift coefficient ``cl`` at ``mach``.
