@@ -23,6 +23,8 @@ from .ndi import FastLoop, SlowLoop, cascade
 from .onboard_model import OnboardModel
 from .plant import PlantState, thrust_to_throttle
 
+_GUIDED = Mode.GUIDED  # a module global: cheaper than the enum class attribute every step
+
 
 class AttitudeTarget(NamedTuple):
     """A validated GUIDED setpoint: roll/pitch (rad), thrust 0..1, optional rate feed-forward.
@@ -129,8 +131,7 @@ class Autopilot:
     def step(self, s: PlantState, xyh: tuple[float, float, float], dt_s: float
              ) -> tuple[float, float, float, float]:
         """-> (aileron, elevator, rudder normalised, throttle 0..2)."""
-        mode = self.mode
-        if mode == Mode.GUIDED and self.attitude_target is not None:
+        if self.mode == _GUIDED and self.attitude_target is not None:
             t = self.attitude_target
             roll_c, pitch_c, thrust = t.roll_rad, t.pitch_rad, t.thrust
             ff_p, ff_q = t.roll_rate_rad_s, t.pitch_rate_rad_s

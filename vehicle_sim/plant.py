@@ -16,6 +16,7 @@ net thrust is slightly negative at 200 m/s.
 from __future__ import annotations
 
 import math
+import operator
 from dataclasses import dataclass
 from typing import Literal
 
@@ -270,7 +271,7 @@ class F15Plant:
 
     def _read(self) -> None:
         (t, lat, lon, alt_ft, vn, ve, vd, phi, theta, psi, p, q, r, vt, vc, mach, alpha, beta,
-         qbar, nz, ail, ele, rud, thr, fuel0, fuel1) = [g() for g in self._in]
+         qbar, nz, ail, ele, rud, thr, fuel0, fuel1) = map(operator.call, self._in)
         s = self.state
         s.t_s = t
         s.lat_deg = lat

@@ -41,6 +41,7 @@ from .telemetry_msgs import TelemetryBuilder
 from .vehicle_params import build_params
 
 log = logging.getLogger("vehicle")
+_GUIDED = Mode.GUIDED  # a module global: cheaper than the enum class attribute every step
 
 
 @dataclass(frozen=True)
@@ -172,19 +173,20 @@ class Vehicle(Configured):
 
     # -- stepping -----------------------------------------------------------------------------
     def step(self) -> None:
-        s = self.plant.state
+        plant = self.plant
+        s = plant.state  # the plant's one state sample, updated in place by plant.step()
         ap = self.autopilot
-        needs_pos = not (ap.mode == Mode.GUIDED and ap.attitude_target is not None)
-        xyh = self.xyh() if needs_pos else self._xyh
-        ail, ele, rud, thr = ap.step(s, xyh, self.plant.dt_s)
+        guided = ap.mode == _GUIDED
+        xyh = self._xyh if guided and ap.attitude_target is not None else self.xyh()
+        ail, ele, rud, thr = ap.step(s, xyh, plant.dt_s)
         if not self.armed:
             thr = 0.0
         self.controls = (ail, ele, rud, thr)  # SERVO_OUTPUT_RAW
-        self.plant.set_controls(ail, ele, rud, thr)
-        self.plant.step()
+        plant.set_controls(ail, ele, rud, thr)
+        plant.step()
         self._steps += 1
-        t = self.t_s
-        ev = self.failsafe.check(t, ap.mode == Mode.GUIDED)
+        t = s.t_s
+        ev = self.failsafe.check(t, guided)  # Autopilot.step never changes the mode
         if ev is not None:
             self._apply_failsafe(ev)
         if ap.reached:
