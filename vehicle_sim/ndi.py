@@ -49,6 +49,7 @@ _turn_rate_of_tan = kernel()(turn_rate_of_tan_rad_s)
 S_K_ROLL, S_K_PITCH, S_K_BETA, S_K_ALPHA_LIMIT = 0, 1, 2, 3
 S_MAX_P, S_MAX_Q, S_MAX_R = 4, 5, 6
 S_MAX_ROLL, S_MAX_PITCH, S_MAX_ALPHA = 7, 8, 9
+S_SIZE = 10
 # FastLoop.gains: rate-error bandwidths (1/s) and the sync filter's corner (Hz)
 F_K_P, F_K_Q, F_K_R, F_SYNC_HZ = 0, 1, 2, 3
 # FastLoop.state: previous (p, q, r) rad/s, filtered angular accelerations rad/s^2, filtered
@@ -189,7 +190,7 @@ class SlowLoop(Configured):
 
     @staticmethod
     def _gains(cfg: SlowLoopConfig) -> np.ndarray:
-        g = np.zeros(10, dtype=np.float64)
+        g = np.zeros(S_SIZE, dtype=np.float64)
         g[S_K_ROLL], g[S_K_PITCH], g[S_K_BETA] = cfg.k_roll_1_s, cfg.k_pitch_1_s, cfg.k_beta_1_s
         g[S_K_ALPHA_LIMIT] = cfg.k_alpha_limit_1_s
         g[S_MAX_P] = math.radians(cfg.max_roll_rate_deg_s)
