@@ -168,6 +168,9 @@ def main(argv=None) -> int:
     logging.basicConfig(level=logging.INFO,
                         format="%(asctime)s %(name)s %(levelname)s: %(message)s")
     args = parser.parse_args(["vehicle", *(argv if argv is not None else sys.argv[1:])])
+    from mission.jit import warm_up
+
+    warm_up()  # the kernels compiled or loaded before the plant starts
     try:
         return args.func(args)
     except ConfigError as exc:
