@@ -25,6 +25,7 @@ import numpy as np
 from mission.configio import rng
 from mission.framing import mavlink2
 from mission.geodesy import GeoOrigin
+from mission.jit import kernel
 
 from .sensors.gnss import GnssFix
 from .sensors.settings import SensorParams
@@ -249,25 +250,12 @@ class NavFilter:
         self.alt_m -= vm[2] * dt
         phi = math.exp(-dt / cfg.gnss_wander_tau_s)
         self.wander *= phi
-        F = np.eye(N_STATES)
-        F[0, 3] = F[1, 4] = F[2, 5] = dt
-        F[_P, _BA] = -0.5 * dt * dt * c_bn
-        F[_V, _BA] = -dt * c_bn
-        F[9, 9] = F[10, 10] = F[11, 11] = phi
-        P = F @ self.P @ F.T
-        qa = cfg.acc_noise_m_s2 ** 2 * dt * dt + cfg.vel_psd_m2_s3 * dt  # velocity, per axis
-        for i in range(3):
-            P[i, i] += 0.25 * qa * dt * dt
-            P[i, 3 + i] += 0.5 * qa * dt
-            P[3 + i, i] += 0.5 * qa * dt
-            P[3 + i, 3 + i] += qa
-            P[6 + i, 6 + i] += cfg.acc_bias_walk_m_s2_rt_s ** 2 * dt
-        gw = (1.0 - phi * phi)
-        P[9, 9] += gw * cfg.gnss_wander_h_m ** 2
-        P[10, 10] += gw * cfg.gnss_wander_h_m ** 2
-        P[11, 11] += gw * cfg.gnss_wander_v_m ** 2
-        P[_BB, _BB] += cfg.baro_bias_walk_m_rt_s ** 2 * dt
-        self.P = P
+        propagate_covariance(self.P, c_bn, dt, phi,
+                             cfg.acc_noise_m_s2 ** 2 * dt * dt + cfg.vel_psd_m2_s3 * dt,
+                             cfg.acc_bias_walk_m_s2_rt_s ** 2 * dt,
+                             (1.0 - phi * phi) * cfg.gnss_wander_h_m ** 2,
+                             (1.0 - phi * phi) * cfg.gnss_wander_v_m ** 2,
+                             cfg.baro_bias_walk_m_rt_s ** 2 * dt)
 
     def _remember(self) -> None:
         h = self._history
@@ -405,12 +393,7 @@ class NavFilter:
                 self.counters["baro_resets"] += 1
             return
         self._baro_reject_since_s = math.nan
-        # scalar update, H = e_D + e_BB
-        ph = P[:, 2] + P[:, _BB]
-        k = ph / s
-        dx = k * y
-        self.P = P - np.outer(k, ph)
-        self.P = 0.5 * (self.P + self.P.T)
+        dx = height_update(P, y, s)
         self.alt_m -= dx[2]
         self.vel += dx[_V]
         self.acc_bias += dx[_BA]
@@ -460,3 +443,72 @@ class NavFilter:
             float(self.pos_test_ratio), float(self.hgt_test_ratio), self.flags(),
             self.gnss_glitching, self.t_s - self._last_pos_s if self.initialised else math.inf,
             tuple(float(b) for b in self.acc_bias))
+
+
+def _example_propagate():
+    return (np.eye(N_STATES), np.eye(3), 1.0 / 120.0, 0.999, 1e-6, 1e-9, 1e-4, 1e-4, 1e-6)
+
+
+@kernel(_example_propagate)
+def propagate_covariance(P, c_bn, dt, phi, q_vel, q_bias, q_wander_h, q_wander_v, q_baro):
+    """``P <- F P F' + Q`` in place for one step ``dt`` (s): position integrates velocity,
+    velocity the bias-corrected specific force rotated by ``c_bn`` (body -> NED), the wander
+    decays by ``phi``; ``Q``: the velocity noise ``q_vel`` ((m/s)^2, with its position terms as
+    white acceleration over the step), the bias walk ``q_bias`` ((m/s/s)^2), the wander's
+    ``q_wander_h/v`` (m^2) and the baro bias walk ``q_baro`` (m^2)."""
+    n = P.shape[0]
+    F = np.eye(n)
+    for i in range(3):
+        F[i, 3 + i] = dt
+        F[9 + i, 9 + i] = phi
+        for j in range(3):
+            F[i, 6 + j] = -0.5 * dt * dt * c_bn[i, j]
+            F[3 + i, 6 + j] = -dt * c_bn[i, j]
+    FP = np.zeros((n, n))
+    for i in range(n):
+        for k in range(n):
+            f = F[i, k]
+            if f != 0.0:
+                for j in range(n):
+                    FP[i, j] += f * P[k, j]
+    for i in range(n):
+        for j in range(n):
+            acc = 0.0
+            for k in range(n):
+                f = F[j, k]
+                if f != 0.0:
+                    acc += FP[i, k] * f
+            P[i, j] = acc
+    for i in range(3):
+        P[i, i] += 0.25 * q_vel * dt * dt
+        P[i, 3 + i] += 0.5 * q_vel * dt
+        P[3 + i, i] += 0.5 * q_vel * dt
+        P[3 + i, 3 + i] += q_vel
+        P[6 + i, 6 + i] += q_bias
+    P[9, 9] += q_wander_h
+    P[10, 10] += q_wander_h
+    P[11, 11] += q_wander_v
+    P[12, 12] += q_baro
+
+
+@kernel(lambda: (np.eye(N_STATES), 0.1, 1.0))
+def height_update(P, y, s):
+    """Scalar Kalman update of ``P`` in place for the baro height (H picks the down position
+    and the baro bias), innovation ``y`` (m) of variance ``s`` (m^2); returns the state
+    correction."""
+    n = P.shape[0]
+    ph = np.empty(n)
+    for i in range(n):
+        ph[i] = P[i, 2] + P[i, 12]
+    dx = np.empty(n)
+    for i in range(n):
+        dx[i] = ph[i] / s * y
+    for i in range(n):
+        for j in range(n):
+            P[i, j] -= ph[i] * ph[j] / s
+    for i in range(n):
+        for j in range(i + 1, n):
+            m = 0.5 * (P[i, j] + P[j, i])
+            P[i, j] = m
+            P[j, i] = m
+    return dx
