@@ -30,7 +30,7 @@ from mission.jit import kernel
 from .sensors.gnss import GnssFix
 from .sensors.settings import SensorParams
 from .sensors.suite import SensorReadings
-from .sensors.truth import GRAVITY_M_S2, body_to_ned, radii_m
+from .sensors.truth import GRAVITY_M_S2, WGS84_A_M, WGS84_E2, body_to_ned, radii_m
 
 EKF_ATTITUDE = mavlink2.EKF_ATTITUDE
 EKF_VELOCITY_HORIZ = mavlink2.EKF_VELOCITY_HORIZ
@@ -151,11 +151,10 @@ class NavFilter:
         self.origin = origin
         self.initialised = False
         self.t_s = 0.0
-        self.lat_deg = self.lon_deg = self.alt_m = math.nan
-        self.vel = np.zeros(3)
-        self.acc_bias = np.zeros(3)
-        self.wander = np.zeros(3)
-        self.baro_bias_m = 0.0  # down: baro altitude = alt - baro_bias_m
+        # the nominal state: lat (deg), lon (deg), alt (m), velocity NED (m/s), accelerometer
+        # bias (m/s/s, body), GNSS wander NED (m), baro bias (m; baro alt = alt - bias)
+        self.x = np.zeros(N_STATES)
+        self.x[0:3] = math.nan
         self._baro_ready = False
         self.P = np.zeros((N_STATES, N_STATES))
         self._history: deque[tuple] = deque()
@@ -170,6 +169,18 @@ class NavFilter:
                          "gnss_vel_rejected": 0, "baro_fused": 0, "baro_rejected": 0,
                          "gnss_resets": 0, "baro_resets": 0}
 
+    # -- the nominal state's parts (views of ``x``) ------------------------------------------
+    lat_deg = property(lambda self: self.x[0], lambda self, v: self.x.__setitem__(0, v))
+    lon_deg = property(lambda self: self.x[1], lambda self, v: self.x.__setitem__(1, v))
+    alt_m = property(lambda self: self.x[2], lambda self, v: self.x.__setitem__(2, v))
+    vel = property(lambda self: self.x[3:6],
+                   lambda self, v: self.x.__setitem__(slice(3, 6), v))
+    acc_bias = property(lambda self: self.x[6:9],
+                        lambda self, v: self.x.__setitem__(slice(6, 9), v))
+    wander = property(lambda self: self.x[9:12],
+                      lambda self, v: self.x.__setitem__(slice(9, 12), v))
+    baro_bias_m = property(lambda self: self.x[12], lambda self, v: self.x.__setitem__(12, v))
+
     # -- the step ---------------------------------------------------------------------------
     def step(self, r: SensorReadings) -> None:
         """Propagate to ``r.t_s`` with the IMU, then fuse the fix and the baro sample in ``r``."""
@@ -182,7 +193,7 @@ class NavFilter:
             return
         dt = r.t_s - self.t_s
         if dt > 0.0:
-            self._predict(dt, r.accel_m_s2, body_to_ned(r.roll_rad, r.pitch_rad, r.yaw_rad))
+            self._predict(dt, r)
         self.t_s = r.t_s
         self._remember()
         if r.gnss is not None and r.gnss.has_position:
@@ -236,31 +247,17 @@ class NavFilter:
         self._baro_ready = True
 
     # -- prediction -------------------------------------------------------------------------
-    def _predict(self, dt: float, accel_m_s2, c_bn: np.ndarray) -> None:
+    def _predict(self, dt: float, r: SensorReadings) -> None:
         cfg = self.cfg
-        f = np.asarray(accel_m_s2, dtype=float) - self.acc_bias
-        a = c_bn @ f
-        a[2] += GRAVITY_M_S2
-        v0 = self.vel
-        vm = v0 + 0.5 * dt * a
-        self.vel = v0 + dt * a
-        rm, re = radii_m(self.lat_deg, self.alt_m)
-        self.lat_deg += math.degrees(vm[0] * dt / rm)
-        self.lon_deg += math.degrees(vm[1] * dt / re)
-        self.alt_m -= vm[2] * dt
         phi = math.exp(-dt / cfg.gnss_wander_tau_s)
-        self.wander *= phi
-        propagate_covariance(self.P, c_bn, dt, phi,
-                             cfg.acc_noise_m_s2 ** 2 * dt * dt + cfg.vel_psd_m2_s3 * dt,
-                             cfg.acc_bias_walk_m_s2_rt_s ** 2 * dt,
-                             (1.0 - phi * phi) * cfg.gnss_wander_h_m ** 2,
-                             (1.0 - phi * phi) * cfg.gnss_wander_v_m ** 2,
-                             cfg.baro_bias_walk_m_rt_s ** 2 * dt)
+        predict(self.x, self.P, r.accel_m_s2, r.roll_rad, r.pitch_rad, r.yaw_rad, dt, phi,
+                cfg.acc_noise_m_s2 ** 2 * dt * dt + cfg.vel_psd_m2_s3 * dt,
+                cfg.acc_bias_walk_m_s2_rt_s ** 2 * dt, (1.0 - phi * phi) * cfg.gnss_wander_h_m ** 2,
+                (1.0 - phi * phi) * cfg.gnss_wander_v_m ** 2, cfg.baro_bias_walk_m_rt_s ** 2 * dt)
 
     def _remember(self) -> None:
         h = self._history
-        h.append((self.t_s, self.lat_deg, self.lon_deg, self.alt_m, self.vel[0], self.vel[1],
-                  self.vel[2]))
+        h.append((self.t_s, *self.x[:6].tolist()))
         while len(h) > 2 and h[1][0] < self.t_s - _HISTORY_S:
             h.popleft()
 
@@ -378,11 +375,8 @@ class NavFilter:
 
     def _fuse_baro(self, baro_alt_m: float) -> None:
         c = self.cfg
-        P = self.P
-        y = (self.alt_m - baro_alt_m) - self.baro_bias_m
-        r = c.baro_noise_m ** 2
-        s = P[2, 2] + 2 * P[2, _BB] + P[_BB, _BB] + r
-        self.hgt_test_ratio = y * y / (c.gate_sigma ** 2 * s)
+        self.hgt_test_ratio = height_update(self.x, self.P, baro_alt_m, c.baro_noise_m ** 2,
+                                            c.gate_sigma ** 2)
         if self.hgt_test_ratio > 1.0:
             self.counters["baro_rejected"] += 1
             if math.isnan(self._baro_reject_since_s):
@@ -393,15 +387,6 @@ class NavFilter:
                 self.counters["baro_resets"] += 1
             return
         self._baro_reject_since_s = math.nan
-        dx = height_update(P, y, s)
-        self.alt_m -= dx[2]
-        self.vel += dx[_V]
-        self.acc_bias += dx[_BA]
-        self.wander += dx[_GW]
-        self.baro_bias_m += dx[_BB]
-        rm, re = radii_m(self.lat_deg, self.alt_m)
-        self.lat_deg += math.degrees(dx[0] / rm)
-        self.lon_deg += math.degrees(dx[1] / re)
         self._last_hgt_s = self.t_s
         self.counters["baro_fused"] += 1
 
@@ -491,18 +476,69 @@ def propagate_covariance(P, c_bn, dt, phi, q_vel, q_bias, q_wander_h, q_wander_v
     P[12, 12] += q_baro
 
 
-@kernel(lambda: (np.eye(N_STATES), 0.1, 1.0))
-def height_update(P, y, s):
-    """Scalar Kalman update of ``P`` in place for the baro height (H picks the down position
-    and the baro bias), innovation ``y`` (m) of variance ``s`` (m^2); returns the state
-    correction."""
+def _example_predict():
+    x = np.zeros(N_STATES)
+    x[0], x[1], x[2] = 31.2, 121.5, 3000.0
+    return (x, np.eye(N_STATES), np.zeros(3), 0.0, 0.0, 0.0, 1.0 / 120.0, 0.999, 1e-6, 1e-9,
+            1e-4, 1e-4, 1e-6)
+
+
+@kernel(_example_predict)
+def predict(x, P, f_body, roll, pitch, yaw, dt, phi, q_vel, q_bias, q_wander_h, q_wander_v,
+            q_baro):
+    """One step ``dt`` (s) of the nominal state ``x`` (in place): the specific force
+    ``f_body`` (m/s/s) less the bias estimate, rotated to NED by the attitude (rad), plus
+    gravity, integrated into the velocity and (at mid-step velocity) the geodetic position;
+    the wander decays by ``phi``. Then :func:`propagate_covariance` of ``P``."""
+    sr, cr = math.sin(roll), math.cos(roll)
+    sp, cp = math.sin(pitch), math.cos(pitch)
+    sy, cy = math.sin(yaw), math.cos(yaw)
+    c = np.empty((3, 3))
+    c[0, 0], c[0, 1], c[0, 2] = cp * cy, sr * sp * cy - cr * sy, cr * sp * cy + sr * sy
+    c[1, 0], c[1, 1], c[1, 2] = cp * sy, sr * sp * sy + cr * cy, cr * sp * sy - sr * cy
+    c[2, 0], c[2, 1], c[2, 2] = -sp, sr * cp, cr * cp
+    f0, f1, f2 = f_body[0] - x[6], f_body[1] - x[7], f_body[2] - x[8]
+    a = np.empty(3)
+    for i in range(3):
+        a[i] = c[i, 0] * f0 + c[i, 1] * f1 + c[i, 2] * f2
+    a[2] += GRAVITY_M_S2
+    vm_n = x[3] + 0.5 * dt * a[0]
+    vm_e = x[4] + 0.5 * dt * a[1]
+    vm_d = x[5] + 0.5 * dt * a[2]
+    for i in range(3):
+        x[3 + i] += dt * a[i]
+    s = math.sin(math.radians(x[0]))
+    w = 1.0 - WGS84_E2 * s * s
+    rm = WGS84_A_M * (1.0 - WGS84_E2) / (w * math.sqrt(w)) + x[2]
+    re = (WGS84_A_M / math.sqrt(w) + x[2]) * math.cos(math.radians(x[0]))
+    x[0] += math.degrees(vm_n * dt / rm)
+    x[1] += math.degrees(vm_e * dt / re)
+    x[2] -= vm_d * dt
+    for i in range(3):
+        x[9 + i] *= phi
+    propagate_covariance(P, c, dt, phi, q_vel, q_bias, q_wander_h, q_wander_v, q_baro)
+
+
+def _example_height():
+    x = np.zeros(N_STATES)
+    x[0], x[1], x[2] = 31.2, 121.5, 3000.0
+    return x, np.eye(N_STATES), 3000.0, 0.04, 25.0
+
+
+@kernel(_example_height)
+def height_update(x, P, baro_alt_m, r, gate2):
+    """The baro altitude ``baro_alt_m`` (m) with noise variance ``r`` (m^2): its innovation
+    test ratio against the gate ``gate2`` (sigma^2), returned; below 1, the scalar Kalman
+    update of ``x`` and ``P`` in place (H picks the down position and the baro bias)."""
     n = P.shape[0]
+    y = (x[2] - baro_alt_m) - x[12]
+    s = P[2, 2] + 2.0 * P[2, 12] + P[12, 12] + r
+    ratio = y * y / (gate2 * s)
+    if ratio > 1.0:
+        return ratio
     ph = np.empty(n)
     for i in range(n):
         ph[i] = P[i, 2] + P[i, 12]
-    dx = np.empty(n)
-    for i in range(n):
-        dx[i] = ph[i] / s * y
     for i in range(n):
         for j in range(n):
             P[i, j] -= ph[i] * ph[j] / s
@@ -511,4 +547,14 @@ def height_update(P, y, s):
             m = 0.5 * (P[i, j] + P[j, i])
             P[i, j] = m
             P[j, i] = m
-    return dx
+    k = y / s
+    sl = math.sin(math.radians(x[0]))
+    w = 1.0 - WGS84_E2 * sl * sl
+    rm = WGS84_A_M * (1.0 - WGS84_E2) / (w * math.sqrt(w)) + x[2]
+    re = (WGS84_A_M / math.sqrt(w) + x[2]) * math.cos(math.radians(x[0]))
+    x[0] += math.degrees(k * ph[0] / rm)
+    x[1] += math.degrees(k * ph[1] / re)
+    x[2] -= k * ph[2]
+    for i in range(3, n):
+        x[i] += k * ph[i]
+    return ratio
