@@ -17,7 +17,8 @@ from vehicle_sim.navfilter import (EKF_ATTITUDE, EKF_GPS_GLITCHING, EKF_POS_HORI
                                    EKF_POS_VERT_ABS, EKF_PRED_POS_HORIZ_ABS, EKF_UNINITIALIZED,
                                    EKF_VELOCITY_HORIZ, NavFilter, NavFilterConfig,
                                    ekf_status_report_fields)
-from vehicle_sim.sensors import DEFAULT, IDEAL, SensorSettings, SensorSuite
+from vehicle_sim.plant import F15Plant, PlantInit
+from vehicle_sim.sensors import DEFAULT, IDEAL, SensorSettings, SensorSuite, TruthTracker
 
 TURN = math.radians(3.0)  # rate 1 turn at 200 m/s: bank 47 deg
 
@@ -188,3 +189,24 @@ def test_ekf_status_report_fields_are_test_ratio_roots():
     assert est.flags & (EKF_ATTITUDE | EKF_VELOCITY_HORIZ | EKF_POS_HORIZ_ABS) == (
         EKF_ATTITUDE | EKF_VELOCITY_HORIZ | EKF_POS_HORIZ_ABS)
     assert est.pos_horiz_var_m2 == pytest.approx(nav.P[0, 0] + nav.P[1, 1])
+
+
+def test_plant_truth_through_the_tracker_is_dead_reckoned_exactly():
+    """The JSBSim plant's states through TruthTracker and ideal sensors: the filter follows
+    the plant to a millimetre while it rolls into a turn (the specific force derived from the
+    plant's velocity steps integrates back to them)."""
+    plant = F15Plant(PlantInit(31.2, 121.5, 3000.0, 200.0, 0.5), seed=3)
+    trim = plant.start()
+    tracker, suite = TruthTracker(), SensorSuite(SensorSettings(IDEAL), 3)
+    nav = NavFilter(NavFilterConfig.matched(IDEAL))
+    worst = 0.0
+    for k in range(120 * 8):
+        plant.set_controls(0.05 if k < 240 else 0.0, trim.elevator_norm, 0.0,
+                           trim.throttle_norm)
+        tr = tracker.sample(plant.step())
+        nav.step(suite.step(tr))
+        if nav.initialised:
+            worst = max(worst, max(map(abs, ned_error_m(nav.lat_deg, nav.lon_deg, nav.alt_m,
+                                                        tr))))
+    assert abs(math.degrees(tr.roll_rad)) > 3.0
+    assert worst < 1e-3

@@ -77,7 +77,9 @@ def test_ideal_preset_reports_the_truth_exactly():
 @pytest.mark.parametrize("hz", [5, 7, 10])
 def test_gnss_fix_rate(hz):
     model = GnssModel(settings(gps1_hz=hz), gen())
-    times = [f.received_s for f in fixes_at_rest(model, 120 * 60, 1 / 120)]
+    fixes = fixes_at_rest(model, 120 * 60, 1 / 120)
+    assert model.last_fix is fixes[-1]
+    times = [f.received_s for f in fixes]
     assert abs(len(times) - 60 * hz) <= 1
     gaps = np.diff(times)
     assert abs(gaps.mean() - 1 / hz) < 1e-3

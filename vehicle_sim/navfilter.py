@@ -44,7 +44,7 @@ EKF_UNINITIALIZED = mavlink2.EKF_UNINITIALIZED
 EKF_GPS_GLITCHING = mavlink2.EKF_GPS_GLITCHING
 
 N_STATES = 13
-_P, _V, _BA, _GW, _BB = slice(0, 3), slice(3, 6), slice(6, 9), slice(9, 12), 12
+_V, _BA, _GW, _BB = slice(3, 6), slice(6, 9), slice(9, 12), 12
 _HISTORY_S = 1.2  # nominal states kept for fixes delivered late (lag <= 1 s)
 
 

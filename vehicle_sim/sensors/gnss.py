@@ -85,6 +85,7 @@ class GnssModel:
         self._wander_t_s: float | None = None
         self._vglitch_ofs = [0.0, 0.0, 0.0]  # NED position offset integrated from GLTV (m)
         self._vglitch_t_s: float | None = None
+        self.last_fix: GnssFix | None = None  # held between fixes (GPS_RAW_INT repeats it)
 
     def step(self, truth: TruthSample) -> GnssFix | None:
         """Record ``truth``; return the fix due at ``truth.t_s``, or None between fixes."""
@@ -102,7 +103,8 @@ class GnssModel:
             return None
         nxt = (self._next_fix_s if self._next_fix_s is not None else t) + period
         self._next_fix_s = nxt if nxt > t + 1e-9 else t + period
-        return self._fix(t, p)
+        self.last_fix = self._fix(t, p)
+        return self.last_fix
 
     def _delayed(self, t_meas: float) -> tuple:
         """The truth at ``t_meas`` (lat, lon, alt, vn, ve, vd), interpolated; the oldest kept
