@@ -340,7 +340,7 @@ class NavFilter:
             if not self.gnss_glitching:
                 self.gnss_glitching = True
                 self._glitch_since_s = self.t_s
-        if vert_ratio <= 1.0 and pos_ok:
+        if vert_ratio <= 1.0 and pos_ok and fix.fix_type >= 3:  # a 2-D fix has no height
             h = np.zeros(N_STATES)
             h[2] = h[11] = 1.0
             rows.append(h)
