@@ -76,9 +76,10 @@ import numpy as np
 from mission.configio import rng
 from mission.flightmech import turn_radius_m
 
-from .apf_kernel import eq23, not_self, time_weight, worst_per_aircraft
+from . import apf_descent
+from .apf_kernel import not_self, time_weight, worst_per_aircraft
 from .obstacles import (KIND_AIRCRAFT, ObstacleSet, aircraft_obstacles, closest_approach,
-                        candidate_pairs, surface_distance, track_axes)
+                        candidate_pairs, track_axes)
 
 if TYPE_CHECKING:
     from .apf import ApfConfig
@@ -221,150 +222,28 @@ def _pairs(cfg: ApfConfig, fc: FieldConfig, r: Reach, path_pos, path_vel, obs: O
                   (t >= lo[:, None] - 1e-9) & (t <= hi[:, None] + 1e-9))
 
 
-def _rep(cfg: ApfConfig, rho: np.ndarray, d0: np.ndarray, floor_m: np.ndarray):
-    """Eq. 23 in units of d0 without the goal factor, and its derivative d/d rho (1/m); C1 below
-    the floor ``floor_m`` (= floor x d0, m; linear extension), 0 from d0 on."""
-    g = cfg.gains
-    e, de_q, _ = eq23(np.maximum(rho, floor_m) / d0, 1.0, g.k_rep, g.zeta, 1.0)
-    de = de_q / d0
-    below = rho < floor_m
-    e = np.where(below, e + de * (rho - floor_m), e)
-    act = rho < d0
-    return np.where(act, e, 0.0), np.where(act, de, 0.0)
-
-
-@dataclass(frozen=True, eq=False)
-class _Samples:
-    """The pairs' samples that can set a pair's term, flattened, with what stays fixed while the
-    shift changes (one per :func:`_descend`; only ``d`` moves).
-
-    A pair's term is its largest sample inside its window (outside it the term is 0): the kept
-    samples are those and the first of each row (argmax's pick for a row whose terms are all 0).
-    """
-
-    i: np.ndarray          # (P,) aircraft index
-    w: np.ndarray          # (P,) time weight
-    axes: np.ndarray       # (4, P) the aircraft's track axes: forward (x, y), right (x, y)
-    start: np.ndarray      # (P,) flat index of the pair's first sample in (P, S)
-    keep: np.ndarray       # (P, S) the kept samples
-    pos: np.ndarray        # (P * S,) index of a kept sample in the (n,) arrays
-    row: np.ndarray        # (n,) pair of each kept sample
-    geo: np.ndarray        # (8, n) rx, ry, h, bottom, top, gx, gy, gh of _Pairs (m)
-    const: np.ndarray      # (3, n) the pair's radius, d0 and floor x d0 (m)
-    valid: np.ndarray      # (n,) inside the pair's window
-
-
-def _samples(fc: FieldConfig, pr: _Pairs, t_hat, n_hat) -> _Samples:
-    p, s = pr.valid.shape
-    keep = pr.valid.copy()
-    keep[:, 0] = True
-    flat = np.flatnonzero(keep)
-    pos = np.full(p * s, -1, dtype=np.intp)
-    pos[flat] = np.arange(flat.size)
-    row = flat // s
+def _packed(fc: FieldConfig, pr: _Pairs, t_hat, n_hat) -> tuple:
+    """The pairs as :mod:`gcs.apf_descent`'s kernels take them: ``pair_i, axes, geo, valid,
+    const`` (that module's doc)."""
     th, nh = t_hat[pr.i], n_hat[pr.i]
-    d0 = pr.d0[row]
-    geo = np.stack([getattr(pr, f).ravel()[flat]
-                    for f in ("rx", "ry", "h", "bottom", "top", "gx", "gy", "gh")])
-    return _Samples(pr.i, pr.w, np.stack([th[:, 0], th[:, 1], nh[:, 0], nh[:, 1]]),
-                    np.arange(p) * s, keep, pos, row, geo,
-                    np.stack([pr.radius[row], d0, fc.floor * d0]), pr.valid.ravel()[flat])
+    return (pr.i.astype(np.intp), np.stack([th[:, 0], th[:, 1], nh[:, 0], nh[:, 1]]),
+            np.stack([pr.rx, pr.ry, pr.h, pr.bottom, pr.top, pr.gx, pr.gy, pr.gh]),
+            np.ascontiguousarray(pr.valid), np.stack([pr.radius, pr.d0, fc.floor * pr.d0, pr.w]))
 
 
-def _repeat_samples(sm: _Samples, n_ac: int, k: int) -> _Samples:
-    """The samples once per start: aircraft index ``i + s n_ac`` for start ``s``."""
-    def rep(a, offset=0):
-        return np.concatenate([a + s * offset for s in range(k)] if offset else [a] * k, axis=-1)
-    return _Samples(rep(sm.i, n_ac), rep(sm.w), rep(sm.axes), rep(sm.start, sm.keep.size),
-                    np.concatenate([sm.keep] * k), rep(sm.pos, sm.row.size),
-                    rep(sm.row, sm.i.size), rep(sm.geo), rep(sm.const), rep(sm.valid))
-
-
-def _pair_energy(cfg: ApfConfig, sm: _Samples, d: np.ndarray, reach_m: float,
-                 with_grad: bool = True):
-    """Per pair: w max_t E_rep at the shift ``d`` (P, 3; track frame), its gradient (three (P,)
-    columns: along, lateral, up; None without ``with_grad``) and rho (m) at the worst sample."""
-    tx, ty, nx, ny = sm.axes
-    rx, ry, h, bottom, top, gx0, gy0, gh0 = sm.geo
-    radius, d0, floor_m = sm.const
-    sx = tx * d[:, 0] + nx * d[:, 1]
-    sy = ty * d[:, 0] + ny * d[:, 1]
-    sx, sy, su = sx[sm.row], sy[sm.row], d[:, 2][sm.row]
-    ph = h + su
-    rho, (drx, dry, drh) = surface_distance(rx + sx, ry + sy, ph, 0.0, 0.0, radius, bottom, top,
-                                            with_grad=True)
-    e_r, de_r = _rep(cfg, rho, d0, floor_m)
-    gx, gy, gh = gx0 + sx, gy0 + sy, gh0 + su
-    rho_g = np.sqrt(gx * gx + gy * gy + gh * gh)
-    n = cfg.gains.n
-    ratio = np.minimum(rho_g / reach_m, 1.0)
-    big_g = ratio ** n
-    e = np.where(sm.valid, e_r * big_g, 0.0)
-    e_ps = np.zeros(sm.keep.shape)
-    e_ps[sm.keep] = e
-    sel = sm.pos[sm.start + np.argmax(e_ps, axis=1)]
-    w = sm.w
-    energy = w * e[sel]
-    if not with_grad:
-        return energy, None, rho[sel]
-    ratio_s, de_s, bg_s, e_s = ratio[sel], de_r[sel], big_g[sel], e_r[sel]
-    # d big_g / d p = n ratio^(n-1) / reach * (p - goal) / rho_g, inside the reach
-    dg = np.where(ratio_s < 1.0, n * ratio_s ** (n - 1.0) / reach_m
-                  / np.maximum(rho_g[sel], 1e-9), 0.0)
-    wx = de_s * bg_s * drx[sel] + e_s * dg * gx[sel]
-    wy = de_s * bg_s * dry[sel] + e_s * dg * gy[sel]
-    wh = de_s * bg_s * drh[sel] + e_s * dg * gh[sel]
-    grad = (w * (wx * tx + wy * ty), w * (wx * nx + wy * ny), w * wh)
-    return energy, grad, rho[sel]
+def _law(cfg: ApfConfig) -> tuple:
+    """Eq. 23's constants as the kernels take them: K_rep, zeta, n."""
+    g = cfg.gains
+    return float(g.k_rep), float(g.zeta), float(g.n)
 
 
 def field_energy(cfg: ApfConfig, fc: FieldConfig, pr: _Pairs, t_hat, n_hat, d: np.ndarray,
-                 r: Reach, n_ac: int, with_grad: bool = True):
-    """E_i(d_i) of (1) for every aircraft (``d``: (N, 3) shifts, track frame) and dE/dd (N, 3)."""
-    return _field_energy(cfg, _samples(fc, pr, t_hat, n_hat) if pr.i.size else None, d, r, n_ac,
-                         with_grad)
-
-
-def _field_energy(cfg: ApfConfig, sm: _Samples, d: np.ndarray, r: Reach, n_ac: int,
-                  with_grad: bool = True):
-    """:func:`field_energy` of the pairs' :func:`_samples` (None: no pairs)."""
-    lengths = r.lengths_m
-    k_att = cfg.gains.k_att
-    e = 0.5 * k_att * np.sum((d / lengths) ** 2, axis=1)
-    grad = k_att * d / lengths ** 2
-    if sm is not None:
-        ep, gp, _ = _pair_energy(cfg, sm, d[sm.i], r.reaction_m, with_grad)
-        e = e + np.bincount(sm.i, weights=ep, minlength=n_ac)
-        if with_grad:
-            for c in range(3):
-                grad[:, c] += np.bincount(sm.i, weights=gp[c], minlength=n_ac)
-    return e, grad
-
-
-def _descend(cfg: ApfConfig, fc, sm: _Samples, d, r: Reach, box_lo, box_hi):
-    """Projected, preconditioned gradient descent with per-row backtracking from shifts ``d``."""
-    n = d.shape[0]
-    precond = r.lengths_m ** 2 / max(cfg.gains.k_att, 1e-9)
-    # no step longer than half the smallest influence radius: a step must not jump over a
-    # threat (another aircraft is a point: one long step could cross it to the far side)
-    max_step = 0.5 * float(np.min(cfg.d0_by_kind()))
-    step = np.ones(n)
-    e, g = _field_energy(cfg, sm, d, r, n)
-    for _ in range(fc.iterations):
-        delta = step[:, None] * precond * g
-        norm = np.linalg.norm(delta, axis=1)
-        delta *= np.minimum(1.0, max_step / np.maximum(norm, 1e-12))[:, None]
-        trial = np.clip(d - delta, box_lo, box_hi)
-        moved = np.abs(trial - d).max(axis=1)
-        if moved.max() < fc.tolerance_m:
-            break  # every row has converged (or is pinned to the box)
-        e_t, g_t = _field_energy(cfg, sm, trial, r, n)
-        ok = e_t < e
-        d = np.where(ok[:, None], trial, d)
-        e = np.where(ok, e_t, e)
-        g = np.where(ok[:, None], g_t, g)
-        step = np.where(ok, np.minimum(step * 2.0, 1.0), step * 0.25)
-    return d, e
+                 r: Reach, n_ac: int):
+    """E_i(d_i) of (1) for every aircraft (``d``: (N, 3) shifts, track frame; m) and dE/dd
+    (N, 3; 1/m)."""
+    return apf_descent.field_energy(np.asarray(d, dtype=float), n_ac,
+                                    *_packed(fc, pr, t_hat, n_hat), r.lengths_m,
+                                    float(cfg.gains.k_att), *_law(cfg), float(r.reaction_m))
 
 
 @dataclass(frozen=True, eq=False)
@@ -456,14 +335,19 @@ def solve_field(cfg: ApfConfig, fc: FieldConfig, r: Reach, pos_m, vel_m_s,
               np.stack([np.zeros(n_ac), -side_n * lat, np.zeros(n_ac)], axis=1),
               np.stack([np.zeros(n_ac), np.zeros(n_ac), up], axis=1)]
     k = len(starts)
-    sm = _samples(fc, pr, t_hat, n_hat) if pr.i.size else None
+    packed = _packed(fc, pr, t_hat, n_hat)
     lo_k, hi_k = np.tile(box_lo, (k, 1)), np.tile(box_hi, (k, 1))
-    d, e = _descend(cfg, fc, None if sm is None else _repeat_samples(sm, n_ac, k),
-                    np.clip(np.concatenate(starts), lo_k, hi_k), r, lo_k, hi_k)
+    # no step longer than half the smallest influence radius: a step must not jump over a
+    # threat (another aircraft is a point: one long step could cross it to the far side)
+    d, e = apf_descent.descend(np.clip(np.concatenate(starts), lo_k, hi_k), n_ac, *packed,
+                               r.lengths_m, float(cfg.gains.k_att), *_law(cfg),
+                               float(r.reaction_m), lo_k, hi_k,
+                               0.5 * float(np.min(cfg.d0_by_kind())), int(fc.iterations),
+                               float(fc.tolerance_m))
     d, e = d.reshape(k, n_ac, 3), e.reshape(k, n_ac)
     best = _choose(d, e, side_n, fc.tie_fraction)
     shift = d[best, np.arange(n_ac)]
-    return _result(cfg, pr, sm, shift, e[best, np.arange(n_ac)], r, threats, n_ac)
+    return _result(cfg, pr, packed, shift, e[best, np.arange(n_ac)], r, threats, n_ac)
 
 
 def _choose(d: np.ndarray, e: np.ndarray, side_n: np.ndarray, tie: float) -> np.ndarray:
@@ -478,13 +362,13 @@ def _choose(d: np.ndarray, e: np.ndarray, side_n: np.ndarray, tie: float) -> np.
     return order[0]
 
 
-def _result(cfg: ApfConfig, pr, sm, shift, energy, r, threats, n_ac) -> FieldResult:
+def _result(cfg: ApfConfig, pr, packed, shift, energy, r, threats, n_ac) -> FieldResult:
     kind = np.full(n_ac, -1, dtype=np.int8)
     ident = np.full(n_ac, -1, dtype=np.int64)
     t_star = np.full(n_ac, np.nan)
     rho_m = np.full(n_ac, np.nan)
     if pr.i.size:
-        ep, _, rho = _pair_energy(cfg, sm, shift[pr.i], r.reaction_m, False)
+        ep, rho = apf_descent.pair_terms(shift, *packed, *_law(cfg), float(r.reaction_m))
         sel = worst_per_aircraft(pr.i, ep)
         sel = sel[ep[sel] > 0]
         a = pr.i[sel]

@@ -8,35 +8,67 @@ Eq. 23 (:func:`eq23`), the repulsive potential of a threat at distance ``rho`` f
 with ``G`` the goal factor and ``L`` the exponent's length. The paper mode evaluates it in
 metres (:mod:`gcs.apf_paper`); the predictive field in units of d0 (``rho / d0``, ``d0 = 1``,
 ``L = 1``; :mod:`gcs.apf_field`); the look-ahead mode ranks its threats by its shape alone
-(``0.5 K_rep = 1``, ``G = 1``; :mod:`gcs.apf_lookahead`).
+(``0.5 K_rep = 1``, ``G = 1``; :mod:`gcs.apf_lookahead`). The law is the numba kernel
+:func:`eq23_point` (one ``rho``; :mod:`mission.jit`), which the field's kernels call directly;
+:func:`eq23` applies it to arrays.
 
 Arrays: N aircraft, P (aircraft, threat) pairs; x north, y east, h up (m).
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
 
+from mission.jit import kernel
+
 from .obstacles import KIND_AIRCRAFT
 
 
+@kernel()
+def eq23_point(rho, d0, k_rep, zeta, length, goal_factor):
+    """Eq. 23 at one ``rho`` (> 0: floored by the caller; same unit as ``d0`` and ``length``):
+    ``(E_rep, dE_rep/drho, dE_rep/dG)``. Inside d0 only: the caller masks ``rho >= d0``."""
+    u = 1.0 / rho - 1.0 / d0
+    ex = math.exp(-zeta * rho / length)
+    half_u2 = 0.5 * k_rep * u * u
+    energy = half_u2 * goal_factor * ex
+    per_goal = half_u2 * ex
+    d_rho = 0.5 * k_rep * goal_factor * ex * (-2.0 * u / (rho * rho) - zeta / length * u * u)
+    return energy, d_rho, per_goal
+
+
+def _eq23_examples():
+    a = np.array([0.5, 0.7])
+    return a, a, a, a, 1.2, 0.4
+
+
+@kernel(_eq23_examples)
+def _eq23_many(rho, d0, length, goal_factor, k_rep, zeta):
+    """:func:`eq23_point` over (n,) arrays."""
+    n = rho.shape[0]
+    energy, d_rho, per_goal = np.empty(n), np.empty(n), np.empty(n)
+    for k in range(n):
+        energy[k], d_rho[k], per_goal[k] = eq23_point(rho[k], d0[k], k_rep, zeta, length[k],
+                                                      goal_factor[k])
+    return energy, d_rho, per_goal
+
+
 def eq23(rho, d0, k_rep: float, zeta: float, length, goal_factor=1.0, with_grad: bool = True):
-    """Eq. 23 at ``rho`` (> 0: floored by the caller; same unit as ``d0`` and ``length``).
+    """Eq. 23 (:func:`eq23_point`) at ``rho``, broadcast with ``d0``, ``length`` and
+    ``goal_factor`` (arrays or scalars; rho > 0, same unit as ``d0`` and ``length``).
 
     Returns ``(E_rep, dE_rep/drho, dE_rep/dG)``; the derivative in rho is None without
     ``with_grad``. Inside d0 only: the caller masks ``rho >= d0``.
     """
-    u = 1.0 / rho - 1.0 / d0
-    ex = np.exp(-zeta * rho / length)
-    half_u2 = 0.5 * k_rep * u * u
-    energy = half_u2 * goal_factor * ex
-    per_goal = half_u2 * ex
-    if not with_grad:
-        return energy, None, per_goal
-    d_rho = 0.5 * k_rep * goal_factor * ex * (-2.0 * u / (rho * rho) - zeta / length * u * u)
-    return energy, d_rho, per_goal
+    args = np.broadcast_arrays(*(np.asarray(a, dtype=float) for a in (rho, d0, length,
+                                                                       goal_factor)))
+    shape = args[0].shape
+    energy, d_rho, per_goal = _eq23_many(*(a.ravel() for a in args), float(k_rep), float(zeta))
+    energy, per_goal = energy.reshape(shape)[()], per_goal.reshape(shape)[()]
+    return energy, (d_rho.reshape(shape)[()] if with_grad else None), per_goal
 
 
 def time_weight(t_star_s, horizon_s: float, full_s: float, hold_s: float):

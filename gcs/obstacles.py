@@ -23,16 +23,21 @@ cylinder (negative inside it)::
                                                            to its rim edge when r > R)
 
 ``rho`` is continuous everywhere; its gradient is continuous except on the rim edge and on the
-axis. Pairs within a cutoff are found with :class:`scipy.spatial.cKDTree` (never all pairs).
+axis. :func:`surface_point` (one point; a numba kernel, :mod:`mission.jit`) is the law, which
+the predictive field's kernels call directly; :func:`surface_distance` applies it to arrays.
+Pairs within a cutoff are found with :class:`scipy.spatial.cKDTree` (never all pairs).
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import Iterable
 
 import numpy as np
 from scipy.spatial import cKDTree
+
+from mission.jit import kernel
 
 KIND_STATIC = 0
 KIND_MOVING = 1
@@ -173,32 +178,61 @@ def aircraft_obstacles(pos_m: np.ndarray, vel_m_s: np.ndarray, safe_m: float = 1
                  safe_m=safe_m, ident=ident)
 
 
+@kernel()
+def surface_point(px, py, ph, ox, oy, radius, bottom, top):
+    """Distance (m) from the point (px, py, ph) to a cylinder's threat surface (module doc) and
+    its gradient with respect to the point, ``(rho, d rho/dx, d rho/dy, d rho/dh)``
+    (dimensionless, unit length away from the surface; on the axis the horizontal part is 0)."""
+    dx = px - ox
+    dy = py - oy
+    r = math.hypot(dx, dy)
+    dz = max(max(bottom - ph, ph - top), 0.0)
+    dr = r - radius
+    beside = dz <= 0.0
+    drp = max(dr, 0.0)
+    outside = math.hypot(drp, dz)
+    rho = dr if beside else outside
+    r_safe = max(r, _EPS_M)
+    ux = dx / r_safe if r > _EPS_M else 0.0
+    uy = dy / r_safe if r > _EPS_M else 0.0
+    o_safe = max(outside, _EPS_M)
+    k_h = 1.0 if beside else drp / o_safe               # d rho / d r
+    s_v = 1.0 if ph > top else -1.0                     # dz grows upwards above, downwards below
+    g_h = 0.0 if beside else s_v * dz / o_safe          # d rho / d h
+    return rho, k_h * ux, k_h * uy, g_h
+
+
+def _surface_examples():
+    a = np.array([1.0, 2.0])
+    return a, a, a, a, a, a, a, a
+
+
+@kernel(_surface_examples)
+def _surface_many(px, py, ph, ox, oy, radius, bottom, top):
+    """:func:`surface_point` over (n,) arrays: rho and its gradient, four (n,) arrays."""
+    n = px.shape[0]
+    rho, gx, gy, gh = np.empty(n), np.empty(n), np.empty(n), np.empty(n)
+    for k in range(n):
+        rho[k], gx[k], gy[k], gh[k] = surface_point(px[k], py[k], ph[k], ox[k], oy[k],
+                                                    radius[k], bottom[k], top[k])
+    return rho, gx, gy, gh
+
+
 def surface_distance(px, py, ph, ox, oy, radius, bottom, top, *, with_grad: bool = False):
-    """Distance (m) from points (px, py, ph) to cylinders' threat surfaces (module doc), broadcast.
+    """Distance (m) from points (px, py, ph) to cylinders' threat surfaces (:func:`surface_point`),
+    broadcast.
 
     With ``with_grad`` also returns the gradient (d rho/dx, d rho/dy, d rho/dh) with respect to the
     *point* (dimensionless, unit length away from the surface; on the axis the horizontal part is
     taken as 0).
     """
-    dx = px - ox
-    dy = py - oy
-    r = np.hypot(dx, dy)
-    dz = np.maximum(np.maximum(bottom - ph, ph - top), 0.0)
-    dr = r - radius
-    beside = dz <= 0.0
-    drp = np.maximum(dr, 0.0)
-    outside = np.hypot(drp, dz)
-    rho = np.where(beside, dr, outside)
+    args = np.broadcast_arrays(*(np.asarray(a, dtype=float)
+                                 for a in (px, py, ph, ox, oy, radius, bottom, top)))
+    shape = args[0].shape
+    rho, gx, gy, gh = (x.reshape(shape)[()] for x in _surface_many(*(a.ravel() for a in args)))
     if not with_grad:
         return rho
-    r_safe = np.maximum(r, _EPS_M)
-    ux = np.where(r > _EPS_M, dx / r_safe, 0.0)
-    uy = np.where(r > _EPS_M, dy / r_safe, 0.0)
-    o_safe = np.maximum(outside, _EPS_M)
-    k_h = np.where(beside, 1.0, drp / o_safe)           # d rho / d r
-    s_v = np.where(ph > top, 1.0, -1.0)                 # dz grows upwards above, downwards below
-    g_h = np.where(beside, 0.0, s_v * dz / o_safe)      # d rho / d h
-    return rho, (k_h * ux, k_h * uy, g_h)
+    return rho, (gx, gy, gh)
 
 
 def pairs_within(a_xy_m: np.ndarray, b_xy_m: np.ndarray, radius_m: float,

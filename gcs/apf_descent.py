@@ -1,0 +1,184 @@
+"""The predictive field's numeric core as numba kernels (:mod:`mission.jit`): a pair's term of
+(1) in :mod:`gcs.apf_field`, the field energy of many shifts, and the projected descent.
+
+Arrays (built once per solve by :mod:`gcs.apf_field`): P pairs of S samples each.
+
+- ``pair_i`` (P,) int: the pair's aircraft;
+- ``axes`` (4, P): the aircraft's track axes, forward (x, y) and right (x, y);
+- ``geo`` (8, P, S): the unshifted samples' rx, ry (aircraft minus threat axis, m), h (aircraft
+  altitude, m), bottom, top (threat extent, m) and gx, gy, gh (aircraft minus goal, m);
+- ``valid`` (P, S) bool: the samples inside the pair's window;
+- ``const`` (4, P): radius, d0, floor x d0 (m) and the time weight.
+
+A shift ``d`` is (along, lateral, up; m) in the aircraft's track frame; a row of ``d`` is one
+(start, aircraft): row ``s n_ac + i`` is aircraft ``i`` from start ``s``. Every operation keeps the
+order of the numpy it replaced (sums in pair order, the attraction's three terms left to right).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from mission.jit import kernel
+
+from .apf_kernel import eq23_point
+from .obstacles import surface_point
+
+
+@kernel()
+def rep_point(rho, d0, floor_m, k_rep, zeta):
+    """Eq. 23 in units of d0 without the goal factor at ``rho`` (m), and d/d rho (1/m); C1 below
+    the floor ``floor_m`` (= floor x d0, m; linear extension), 0 from d0 on."""
+    e, de_q, _ = eq23_point(max(rho, floor_m) / d0, 1.0, k_rep, zeta, 1.0, 1.0)
+    de = de_q / d0
+    if rho < floor_m:
+        e = e + de * (rho - floor_m)
+    if rho < d0:
+        return e, de
+    return 0.0, 0.0
+
+
+@kernel()
+def _sample(p, s, sx, sy, su, geo, radius, d0, floor_m, k_rep, zeta, n, reach_m):
+    """Sample ``s`` of pair ``p`` shifted by (sx, sy, su) (world frame, m): rho (m) and its
+    gradient, E_rep and dE_rep/drho, the goal offset (m), rho_g, G / reach and G."""
+    ph = geo[2, p, s] + su
+    rho, drx, dry, drh = surface_point(geo[0, p, s] + sx, geo[1, p, s] + sy, ph, 0.0, 0.0,
+                                       radius, geo[3, p, s], geo[4, p, s])
+    e_r, de_r = rep_point(rho, d0, floor_m, k_rep, zeta)
+    gx, gy, gh = geo[5, p, s] + sx, geo[6, p, s] + sy, geo[7, p, s] + su
+    rho_g = math.sqrt(gx * gx + gy * gy + gh * gh)
+    ratio = min(rho_g / reach_m, 1.0)
+    return rho, drx, dry, drh, e_r, de_r, gx, gy, gh, rho_g, ratio, ratio ** n
+
+
+@kernel()
+def pair_term(p, a, l, u, axes, geo, valid, const, k_rep, zeta, n, reach_m):
+    """Pair ``p``'s term w max_t E_rep G at the shift (a, l, u) (m, track frame), its gradient
+    (along, lateral, up) and rho (m) at the worst sample (the first of the largest; a row whose
+    terms are all 0 takes its first sample)."""
+    tx, ty, nx, ny = axes[0, p], axes[1, p], axes[2, p], axes[3, p]
+    radius, d0, floor_m, w = const[0, p], const[1, p], const[2, p], const[3, p]
+    sx = tx * a + nx * l
+    sy = ty * a + ny * l
+    sel = 0
+    best = 0.0
+    for s in range(geo.shape[2]):
+        smp = _sample(p, s, sx, sy, u, geo, radius, d0, floor_m, k_rep, zeta, n, reach_m)
+        e = smp[4] * smp[11] if valid[p, s] else 0.0
+        if s == 0 or e > best:
+            sel, best = s, e
+    (rho, drx, dry, drh, e_s, de_s, gx, gy, gh, rho_g, ratio_s,
+     bg_s) = _sample(p, sel, sx, sy, u, geo, radius, d0, floor_m, k_rep, zeta, n, reach_m)
+    # d G / d p = n ratio^(n-1) / reach * (p - goal) / rho_g, inside the reach
+    dg = n * ratio_s ** (n - 1.0) / reach_m / max(rho_g, 1e-9) if ratio_s < 1.0 else 0.0
+    wx = de_s * bg_s * drx + e_s * dg * gx
+    wy = de_s * bg_s * dry + e_s * dg * gy
+    wh = de_s * bg_s * drh + e_s * dg * gh
+    return w * best, w * (wx * tx + wy * ty), w * (wx * nx + wy * ny), w * wh, rho
+
+
+def _examples(rows: int = 2):
+    """One set of arguments of the types :mod:`gcs.apf_field` passes (one pair, three samples)."""
+    geo = np.zeros((8, 1, 3))
+    geo[0] = 500.0
+    geo[3] = -np.inf
+    geo[4] = 4000.0
+    geo[5:] = -1e5
+    const = np.array([[200.0], [800.0], [40.0], [1.0]])
+    axes = np.array([[1.0], [0.0], [0.0], [1.0]])
+    return (np.zeros((rows, 3)), 1, np.zeros(1, dtype=np.intp), axes, geo,
+            np.ones((1, 3), dtype=np.bool_), const, np.array([100.0, 400.0, 200.0]), 0.8, 1.2,
+            0.4, 1.6, 3e4)
+
+
+@kernel(_examples)
+def field_energy(d, n_ac, pair_i, axes, geo, valid, const, lengths, k_att, k_rep, zeta, n,
+                 reach_m):
+    """E of (1) and dE/dd (rows, 3) at the shifts ``d`` (rows, 3; rows = starts x ``n_ac``)."""
+    rows = d.shape[0]
+    n_pairs = pair_i.shape[0]
+    acc_e = np.zeros(rows)
+    acc_g = np.zeros((rows, 3))
+    for start in range(rows // n_ac):
+        for p in range(n_pairs):
+            row = start * n_ac + pair_i[p]
+            e, ga, gl, gu, _ = pair_term(p, d[row, 0], d[row, 1], d[row, 2], axes, geo, valid,
+                                         const, k_rep, zeta, n, reach_m)
+            acc_e[row] += e
+            acc_g[row, 0] += ga
+            acc_g[row, 1] += gl
+            acc_g[row, 2] += gu
+    energy = np.empty(rows)
+    grad = np.empty((rows, 3))
+    for row in range(rows):
+        q0, q1, q2 = d[row, 0] / lengths[0], d[row, 1] / lengths[1], d[row, 2] / lengths[2]
+        energy[row] = 0.5 * k_att * (q0 * q0 + q1 * q1 + q2 * q2)
+        for c in range(3):
+            grad[row, c] = k_att * d[row, c] / (lengths[c] * lengths[c])
+        if n_pairs:
+            energy[row] = energy[row] + acc_e[row]
+            for c in range(3):
+                grad[row, c] += acc_g[row, c]
+    return energy, grad
+
+
+@kernel(lambda: (np.zeros((1, 3)), np.zeros(1, dtype=np.intp)) + _examples()[3:7]
+        + _examples()[9:])
+def pair_terms(d, pair_i, axes, geo, valid, const, k_rep, zeta, n, reach_m):
+    """Per pair: its term at its aircraft's shift ``d`` (N, 3) and rho (m) at the worst sample."""
+    n_pairs = pair_i.shape[0]
+    energy = np.empty(n_pairs)
+    rho = np.empty(n_pairs)
+    for p in range(n_pairs):
+        a = pair_i[p]
+        energy[p], _, _, _, rho[p] = pair_term(p, d[a, 0], d[a, 1], d[a, 2], axes, geo, valid,
+                                               const, k_rep, zeta, n, reach_m)
+    return energy, rho
+
+
+@kernel(lambda: _examples(8) + (np.full((8, 3), -100.0), np.full((8, 3), 100.0), 100.0, 25,
+                                1.0))
+def descend(d, n_ac, pair_i, axes, geo, valid, const, lengths, k_att, k_rep, zeta, n, reach_m,
+            box_lo, box_hi, max_step, iterations, tolerance_m):
+    """Projected, preconditioned gradient descent with per-row backtracking from the shifts
+    ``d`` (rows, 3; m) in the box ``box_lo .. box_hi`` (rows, 3; m): step ``L^2 / K_att`` times
+    the gradient, no step longer than ``max_step`` (m), until no row moves by ``tolerance_m``
+    (m) or after ``iterations``. Returns the shifts and their energies."""
+    rows = d.shape[0]
+    d = d.copy()
+    precond = np.empty(3)
+    for c in range(3):
+        precond[c] = lengths[c] * lengths[c] / max(k_att, 1e-9)
+    step = np.ones(rows)
+    e, g = field_energy(d, n_ac, pair_i, axes, geo, valid, const, lengths, k_att, k_rep, zeta,
+                        n, reach_m)
+    trial = np.empty((rows, 3))
+    for _ in range(iterations):
+        moved_max = 0.0
+        for row in range(rows):
+            s0 = step[row] * precond[0] * g[row, 0]
+            s1 = step[row] * precond[1] * g[row, 1]
+            s2 = step[row] * precond[2] * g[row, 2]
+            norm = math.sqrt(s0 * s0 + s1 * s1 + s2 * s2)
+            f = min(1.0, max_step / max(norm, 1e-12))
+            delta = (s0 * f, s1 * f, s2 * f)
+            for c in range(3):
+                x = d[row, c] - delta[c]
+                trial[row, c] = min(max(x, box_lo[row, c]), box_hi[row, c])
+                moved_max = max(moved_max, abs(trial[row, c] - d[row, c]))
+        if moved_max < tolerance_m:
+            break  # every row has converged (or is pinned to the box)
+        e_t, g_t = field_energy(trial, n_ac, pair_i, axes, geo, valid, const, lengths, k_att,
+                                k_rep, zeta, n, reach_m)
+        for row in range(rows):
+            if e_t[row] < e[row]:
+                d[row] = trial[row]
+                e[row] = e_t[row]
+                g[row] = g_t[row]
+                step[row] = min(step[row] * 2.0, 1.0)
+            else:
+                step[row] = step[row] * 0.25
+    return d, e
