@@ -66,8 +66,16 @@ def pair_term(p, a, l, u, axes, geo, valid, const, k_rep, zeta, n, reach_m):
     sel = 0
     best = 0.0
     for s in range(geo.shape[2]):
+        # a sample outside the window, or at d0 or more from the surface, has the term 0 (what
+        # the first sample starts with): only the others are evaluated in full
+        if not valid[p, s]:
+            continue
+        rho = surface_point(geo[0, p, s] + sx, geo[1, p, s] + sy, geo[2, p, s] + u, 0.0, 0.0,
+                            radius, geo[3, p, s], geo[4, p, s])[0]
+        if rho >= d0:
+            continue
         smp = _sample(p, s, sx, sy, u, geo, radius, d0, floor_m, k_rep, zeta, n, reach_m)
-        e = smp[4] * smp[11] if valid[p, s] else 0.0
+        e = smp[4] * smp[11]
         if s == 0 or e > best:
             sel, best = s, e
     (rho, drx, dry, drh, e_s, de_s, gx, gy, gh, rho_g, ratio_s,
@@ -182,3 +190,40 @@ def descend(d, n_ac, pair_i, axes, geo, valid, const, lengths, k_att, k_rep, zet
             else:
                 step[row] = step[row] * 0.25
     return d, e
+
+
+def _sample_examples():
+    one = np.zeros(1)
+    return (np.zeros(1, dtype=np.intp), np.zeros(1, dtype=np.intp), np.linspace(-10.0, 30.0, 3),
+            one, one, np.ones(1), np.zeros((1, 3)), np.ones((1, 3)), np.zeros((1, 2)),
+            np.ones((1, 2)), one, one, one, np.zeros(3))
+
+
+@kernel(_sample_examples)
+def pair_samples(pair_i, pair_j, t_grid, t_star, t_lo, t_hi, path_pos, path_vel, rel0, vrel,
+                 vh, bottom, top, goal):
+    """The pairs' unshifted samples at the times ``t_grid`` (S,) and each pair's ``t_star`` (s):
+    ``geo`` (8, P, S + 1) (module doc) and ``valid`` (P, S + 1), the samples within the pair's
+    window ``t_lo .. t_hi`` (s). ``path_pos``, ``path_vel`` (N, 3): the aircraft's paths (m,
+    m/s); ``rel0``, ``vrel`` (P, 2): aircraft minus threat, position and velocity (m, m/s);
+    ``vh``, ``bottom``, ``top`` (M,): the threats' climb rate and extent (m/s, m); ``goal`` (m)."""
+    n_pairs = pair_i.shape[0]
+    n_s = t_grid.shape[0] + 1
+    geo = np.empty((8, n_pairs, n_s))
+    valid = np.empty((n_pairs, n_s), dtype=np.bool_)
+    for p in range(n_pairs):
+        i, j = pair_i[p], pair_j[p]
+        for s in range(n_s):
+            t = t_grid[s] if s < n_s - 1 else t_star[p]
+            vh_t = vh[j] * t
+            h = path_pos[i, 2] + path_vel[i, 2] * t
+            geo[0, p, s] = rel0[p, 0] + vrel[p, 0] * t
+            geo[1, p, s] = rel0[p, 1] + vrel[p, 1] * t
+            geo[2, p, s] = h
+            geo[3, p, s] = bottom[j] + vh_t
+            geo[4, p, s] = top[j] + vh_t
+            geo[5, p, s] = path_pos[i, 0] + path_vel[i, 0] * t - goal[0]
+            geo[6, p, s] = path_pos[i, 1] + path_vel[i, 1] * t - goal[1]
+            geo[7, p, s] = h - goal[2]
+            valid[p, s] = (t >= t_lo[p] - 1e-9) and (t <= t_hi[p] + 1e-9)
+    return geo, valid

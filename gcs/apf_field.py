@@ -175,19 +175,27 @@ class _Pairs:
 
     i: np.ndarray          # aircraft index (P,)
     j: np.ndarray          # threat index (P,)
-    rx: np.ndarray         # (P, S) horizontal offsets aircraft - threat axis (m), unshifted
-    ry: np.ndarray
-    h: np.ndarray          # (P, S) aircraft altitude (m), unshifted
-    bottom: np.ndarray     # (P, S) threat extent (m)
-    top: np.ndarray
-    gx: np.ndarray         # (P, S) aircraft - goal, unshifted (m)
-    gy: np.ndarray
-    gh: np.ndarray
+    geo: np.ndarray        # (8, P, S) unshifted samples (gcs.apf_descent's doc; m)
+    valid: np.ndarray      # (P, S) samples inside the pair's window
     radius: np.ndarray     # (P,)
     d0: np.ndarray
     w: np.ndarray          # time weight
     t_star: np.ndarray
-    valid: np.ndarray      # (P, S) samples inside the pair's window
+
+    @property
+    def h(self) -> np.ndarray:
+        """(P, S) aircraft altitude (m), unshifted."""
+        return self.geo[2]
+
+    @property
+    def top(self) -> np.ndarray:
+        """(P, S) threat top (m)."""
+        return self.geo[4]
+
+    def subset(self, keep: np.ndarray) -> "_Pairs":
+        """The pairs selected by the (P,) mask ``keep``."""
+        return _Pairs(self.i[keep], self.j[keep], self.geo[:, keep], self.valid[keep],
+                      self.radius[keep], self.d0[keep], self.w[keep], self.t_star[keep])
 
 
 def _pairs(cfg: ApfConfig, fc: FieldConfig, r: Reach, path_pos, path_vel, obs: ObstacleSet,
@@ -209,17 +217,11 @@ def _pairs(cfg: ApfConfig, fc: FieldConfig, r: Reach, path_pos, path_vel, obs: O
     near = (w > 0) & (np.hypot(b[:, 0], b[:, 1]) < ext[j])
     i, j, t_star, w, rel0, vrel, lo, hi = (x[near] for x in (i, j, t_star, w, rel0, vrel, lo, hi))
     # the grid plus the closest approach of the unshifted paths (a grid alone can straddle it)
-    t = np.concatenate([np.broadcast_to(np.linspace(t_lo, t_hi, fc.samples), (i.size, fc.samples)),
-                        t_star[:, None]], axis=1)
-    vh = obs.vh_m_s[j, None] * t
-    h = path_pos[i, 2, None] + path_vel[i, 2, None] * t
-    ax = path_pos[i, 0, None] + path_vel[i, 0, None] * t
-    ay = path_pos[i, 1, None] + path_vel[i, 1, None] * t
-    return _Pairs(i, j, rel0[:, 0, None] + vrel[:, 0, None] * t,
-                  rel0[:, 1, None] + vrel[:, 1, None] * t, h,
-                  obs.bottom_m[j, None] + vh, obs.top_m[j, None] + vh,
-                  ax - goal[0], ay - goal[1], h - goal[2], obs.radius_m[j], d0_all[j], w, t_star,
-                  (t >= lo[:, None] - 1e-9) & (t <= hi[:, None] + 1e-9))
+    geo, valid = apf_descent.pair_samples(
+        i.astype(np.intp), j.astype(np.intp), np.linspace(t_lo, t_hi, fc.samples), t_star, lo,
+        hi, path_pos, path_vel, rel0, vrel, obs.vh_m_s, obs.bottom_m, obs.top_m,
+        np.asarray(goal, dtype=float))
+    return _Pairs(i, j, geo, valid, obs.radius_m[j], d0_all[j], w, t_star)
 
 
 def _packed(fc: FieldConfig, pr: _Pairs, t_hat, n_hat) -> tuple:
@@ -227,8 +229,8 @@ def _packed(fc: FieldConfig, pr: _Pairs, t_hat, n_hat) -> tuple:
     const`` (that module's doc)."""
     th, nh = t_hat[pr.i], n_hat[pr.i]
     return (pr.i.astype(np.intp), np.stack([th[:, 0], th[:, 1], nh[:, 0], nh[:, 1]]),
-            np.stack([pr.rx, pr.ry, pr.h, pr.bottom, pr.top, pr.gx, pr.gy, pr.gh]),
-            np.ascontiguousarray(pr.valid), np.stack([pr.radius, pr.d0, fc.floor * pr.d0, pr.w]))
+            np.ascontiguousarray(pr.geo), np.ascontiguousarray(pr.valid),
+            np.stack([pr.radius, pr.d0, fc.floor * pr.d0, pr.w]))
 
 
 def _law(cfg: ApfConfig) -> tuple:
@@ -296,7 +298,7 @@ def solve_field(cfg: ApfConfig, fc: FieldConfig, r: Reach, pos_m, vel_m_s,
     pr = _pairs(cfg, fc, r, path_pos, path_vel, threats, goal)
     if gives_way is not None and pr.i.size:
         yields = np.asarray(gives_way, dtype=bool)[pr.i] | (threats.kind[pr.j] != KIND_AIRCRAFT)
-        pr = _Pairs(**{f: getattr(pr, f)[yields] for f in _Pairs.__dataclass_fields__})
+        pr = pr.subset(yields)
     if design_sep_m is not None and pr.i.size:
         # two aircraft designed closer than d0 (their references' separation) do not repel at
         # that designed separation: the pair's influence radius is the smaller of the two
