@@ -23,8 +23,8 @@ import numpy as np
 
 from mission.jit import kernel
 
-from .apf_kernel import eq23_point
-from .obstacles import surface_point
+from .apf_kernel import eq23_point, time_weight_point
+from .obstacles import KIND_AIRCRAFT, closest_point, surface_point
 
 
 @kernel()
@@ -227,3 +227,52 @@ def pair_samples(pair_i, pair_j, t_grid, t_star, t_lo, t_hi, path_pos, path_vel,
             geo[7, p, s] = h - goal[2]
             valid[p, s] = (t >= t_lo[p] - 1e-9) and (t <= t_hi[p] + 1e-9)
     return geo, valid
+
+
+def _geometry_examples():
+    m = np.zeros(2)
+    return (np.zeros(1, dtype=np.intp), np.zeros(1, dtype=np.intp), np.zeros((1, 3)),
+            np.ones((1, 3)), np.zeros(2, dtype=np.int8), m, m, m, m, m, m, m, m, np.ones(2),
+            np.ones(2), np.linspace(-10.0, 30.0, 3), -10.0, 30.0, 10.0, 30.0, 20.0, 10.0,
+            np.zeros(3))
+
+
+@kernel(_geometry_examples)
+def pair_geometry(pair_i, pair_j, path_pos, path_vel, kind, ox, oy, ovx, ovy, ovh, bottom, top,
+                  radius, d0, ext, t_grid, t_lo, t_hi, t_manoeuvre, horizon, full, hold, goal):
+    """The pairs (aircraft ``pair_i``, threat ``pair_j``) that can act: weighted by the time to
+    go to the closest approach of the unshifted paths (another aircraft at full weight over
+    its next ``t_manoeuvre`` s only) and passing within ``ext`` (M,; m) of the threat's axis.
+
+    ``path_pos``, ``path_vel`` (N, 3): the aircraft's paths (m, m/s); threats (M,): ``kind``,
+    axis ``ox, oy`` (m), velocity ``ovx, ovy, ovh`` (m/s), ``bottom, top, radius, d0`` (m);
+    the window ``t_lo .. t_hi`` (s) sampled at ``t_grid`` (s), the weight's ``horizon, full,
+    hold`` (s; :func:`gcs.apf_kernel.time_weight_point`), ``goal`` (3,; m).
+
+    Returns the kept pairs' ``i, j``, :func:`pair_samples`' ``geo`` and ``valid``, and their
+    radius, d0, weight and time to go (s)."""
+    n_pairs = pair_i.shape[0]
+    t_star = np.empty(n_pairs)
+    w = np.empty(n_pairs)
+    lo = np.empty(n_pairs)
+    hi = np.empty(n_pairs)
+    rel = np.empty((n_pairs, 4))
+    near = np.zeros(n_pairs, dtype=np.bool_)
+    for p in range(n_pairs):
+        i, j = pair_i[p], pair_j[p]
+        rel[p, 0] = path_pos[i, 0] - ox[j]
+        rel[p, 1] = path_pos[i, 1] - oy[j]
+        rel[p, 2] = path_vel[i, 0] - ovx[j]
+        rel[p, 3] = path_vel[i, 1] - ovy[j]
+        ac = kind[j] == KIND_AIRCRAFT
+        lo[p] = 0.0 if ac else t_lo
+        hi[p] = t_manoeuvre if ac else t_hi
+        t_star[p], bx, by, _ = closest_point(rel[p, 0], rel[p, 1], rel[p, 2], rel[p, 3], lo[p],
+                                             hi[p])
+        w[p] = 1.0 if ac else time_weight_point(t_star[p], horizon, full, hold)
+        near[p] = w[p] > 0 and math.hypot(bx, by) < ext[j]
+    k = np.flatnonzero(near)
+    i_k, j_k = pair_i[k], pair_j[k]
+    geo, valid = pair_samples(i_k, j_k, t_grid, t_star[k], lo[k], hi[k], path_pos, path_vel,
+                              rel[k, :2], rel[k, 2:], ovh, bottom, top, goal)
+    return i_k, j_k, geo, valid, radius[j_k], d0[j_k], w[k], t_star[k]

@@ -77,9 +77,9 @@ from mission.configio import rng
 from mission.flightmech import turn_radius_m
 
 from . import apf_descent
-from .apf_kernel import not_self, time_weight, worst_per_aircraft
-from .obstacles import (KIND_AIRCRAFT, ObstacleSet, aircraft_obstacles, closest_approach,
-                        candidate_pairs, track_axes)
+from .apf_kernel import not_self, worst_per_aircraft
+from .obstacles import (KIND_AIRCRAFT, ObstacleSet, aircraft_obstacles, candidate_pairs,
+                        track_axes)
 
 if TYPE_CHECKING:
     from .apf import ApfConfig
@@ -206,22 +206,11 @@ def _pairs(cfg: ApfConfig, fc: FieldConfig, r: Reach, path_pos, path_vel, obs: O
     i, j = candidate_pairs(path_pos[:, :2], path_vel[:, :2], obs, ext, t_lo, t_hi)
     keep = not_self(obs.kind[j], obs.ident[j], i)
     i, j = i[keep], j[keep]
-    rel0 = path_pos[i, :2] - obs.xy_m[j]
-    vrel = path_vel[i, :2] - obs.vxy_m_s[j]
-    # another aircraft: only its next t_manoeuvre (module doc), at full weight
-    ac = obs.kind[j] == KIND_AIRCRAFT
-    lo = np.where(ac, 0.0, t_lo)
-    hi = np.where(ac, r.t_manoeuvre_s, t_hi)
-    t_star, b, _ = closest_approach(rel0, vrel, lo, hi, np.zeros((i.size, 2)))
-    w = np.where(ac, 1.0, time_weight(t_star, r.horizon_s, r.t_full_s, r.hold_s))
-    near = (w > 0) & (np.hypot(b[:, 0], b[:, 1]) < ext[j])
-    i, j, t_star, w, rel0, vrel, lo, hi = (x[near] for x in (i, j, t_star, w, rel0, vrel, lo, hi))
-    # the grid plus the closest approach of the unshifted paths (a grid alone can straddle it)
-    geo, valid = apf_descent.pair_samples(
-        i.astype(np.intp), j.astype(np.intp), np.linspace(t_lo, t_hi, fc.samples), t_star, lo,
-        hi, path_pos, path_vel, rel0, vrel, obs.vh_m_s, obs.bottom_m, obs.top_m,
-        np.asarray(goal, dtype=float))
-    return _Pairs(i, j, geo, valid, obs.radius_m[j], d0_all[j], w, t_star)
+    return _Pairs(*apf_descent.pair_geometry(
+        i.astype(np.intp), j.astype(np.intp), path_pos, path_vel, obs.kind, obs.x_m, obs.y_m,
+        obs.vx_m_s, obs.vy_m_s, obs.vh_m_s, obs.bottom_m, obs.top_m, obs.radius_m, d0_all, ext,
+        np.linspace(t_lo, t_hi, fc.samples), float(t_lo), float(t_hi), float(r.t_manoeuvre_s),
+        float(r.horizon_s), float(r.t_full_s), float(r.hold_s), np.asarray(goal, dtype=float)))
 
 
 def _packed(fc: FieldConfig, pr: _Pairs, t_hat, n_hat) -> tuple:

@@ -8,9 +8,9 @@ Eq. 23 (:func:`eq23`), the repulsive potential of a threat at distance ``rho`` f
 with ``G`` the goal factor and ``L`` the exponent's length. The paper mode evaluates it in
 metres (:mod:`gcs.apf_paper`); the predictive field in units of d0 (``rho / d0``, ``d0 = 1``,
 ``L = 1``; :mod:`gcs.apf_field`); the look-ahead mode ranks its threats by its shape alone
-(``0.5 K_rep = 1``, ``G = 1``; :mod:`gcs.apf_lookahead`). The law is the numba kernel
-:func:`eq23_point` (one ``rho``; :mod:`mission.jit`), which the field's kernels call directly;
-:func:`eq23` applies it to arrays.
+(``0.5 K_rep = 1``, ``G = 1``; :mod:`gcs.apf_lookahead`). The laws are numba kernels of one
+value (:func:`eq23_point`, :func:`time_weight_point`; :mod:`mission.jit`), which the field's
+kernels call directly; :func:`eq23` and :func:`time_weight` apply them to arrays.
 
 Arrays: N aircraft, P (aircraft, threat) pairs; x north, y east, h up (m).
 """
@@ -71,12 +71,29 @@ def eq23(rho, d0, k_rep: float, zeta: float, length, goal_factor=1.0, with_grad:
     return energy, (d_rho.reshape(shape)[()] if with_grad else None), per_goal
 
 
-def time_weight(t_star_s, horizon_s: float, full_s: float, hold_s: float):
+@kernel()
+def time_weight_point(t_star_s, horizon_s, full_s, hold_s):
     """A threat's weight by its time to go ``t_star_s`` (s) to the closest approach: 0 at
     ``horizon_s``, ramped in to 1 at ``full_s``, 1 down to 0 s, ramped out to 0 at ``-hold_s``."""
-    w_in = np.clip((horizon_s - t_star_s) / (horizon_s - full_s), 0.0, 1.0)
-    w_out = np.clip(1.0 + t_star_s / hold_s, 0.0, 1.0)
+    w_in = min(max((horizon_s - t_star_s) / (horizon_s - full_s), 0.0), 1.0)
+    w_out = min(max(1.0 + t_star_s / hold_s, 0.0), 1.0)
     return w_in * w_out
+
+
+@kernel(lambda: (np.zeros(2), 30.0, 20.0, 10.0))
+def _time_weight_many(t_star_s, horizon_s, full_s, hold_s):
+    """:func:`time_weight_point` over an (n,) array."""
+    out = np.empty(t_star_s.shape[0])
+    for k in range(t_star_s.shape[0]):
+        out[k] = time_weight_point(t_star_s[k], horizon_s, full_s, hold_s)
+    return out
+
+
+def time_weight(t_star_s, horizon_s: float, full_s: float, hold_s: float):
+    """:func:`time_weight_point` of an array of times to go ``t_star_s`` (s)."""
+    t = np.asarray(t_star_s, dtype=float)
+    return _time_weight_many(t.ravel(), float(horizon_s), float(full_s),
+                             float(hold_s)).reshape(t.shape)
 
 
 def not_self(kind_j: np.ndarray, ident_j: np.ndarray, i: np.ndarray) -> np.ndarray:

@@ -263,6 +263,50 @@ def pairs_within(a_xy_m: np.ndarray, b_xy_m: np.ndarray, radius_m: float,
     return i, j
 
 
+def _mids_examples():
+    a = np.zeros((2, 3))[:, :2]
+    m = np.zeros(2)
+    return a, a, m, m, m, m, m, 10.0, 20.0
+
+
+@kernel(_mids_examples)
+def _candidate_mids(a_xy, a_vxy, ox, oy, ovx, ovy, ext, t_mid, half):
+    """:func:`candidate_pairs`' mid-window positions of the paths and obstacles (N, 2), (M, 2)
+    (m) and its query radius (m)."""
+    n, m = a_xy.shape[0], ox.shape[0]
+    mid_a = np.empty((n, 2))
+    mid_o = np.empty((m, 2))
+    v0 = v1 = 0.0
+    for k in range(n):
+        mid_a[k, 0] = a_xy[k, 0] + a_vxy[k, 0] * t_mid
+        mid_a[k, 1] = a_xy[k, 1] + a_vxy[k, 1] * t_mid
+        v0 += a_vxy[k, 0]
+        v1 += a_vxy[k, 1]
+    v0, v1 = v0 / n, v1 / n
+    dev_a = dev_o = -np.inf
+    for k in range(n):
+        dev_a = max(dev_a, math.hypot(a_vxy[k, 0] - v0, a_vxy[k, 1] - v1))
+    ext_max = -np.inf
+    for k in range(m):
+        mid_o[k, 0] = ox[k] + ovx[k] * t_mid
+        mid_o[k, 1] = oy[k] + ovy[k] * t_mid
+        dev_o = max(dev_o, math.hypot(ovx[k] - v0, ovy[k] - v1))
+        ext_max = max(ext_max, ext[k])
+    return mid_a, mid_o, (dev_a + dev_o) * half + ext_max
+
+
+@kernel(lambda: (np.zeros(1, dtype=np.intp), np.zeros(1, dtype=np.intp), np.zeros((2, 3))[:, :2],
+                 np.zeros(2), np.zeros(2), np.zeros((2, 2)), np.zeros((2, 2)), np.zeros(2), 20.0))
+def _candidate_keep(i, j, a_vxy, ovx, ovy, mid_a, mid_o, ext, half):
+    """:func:`candidate_pairs`' filter of the query's pairs (P,) by their relative motion."""
+    keep = np.empty(i.shape[0], dtype=np.bool_)
+    for p in range(i.shape[0]):
+        a, o = i[p], j[p]
+        rel_len = math.hypot(a_vxy[a, 0] - ovx[o], a_vxy[a, 1] - ovy[o]) * half
+        keep[p] = math.hypot(mid_a[a, 0] - mid_o[o, 0], mid_a[a, 1] - mid_o[o, 1]) <= rel_len + ext[o]
+    return keep
+
+
 def candidate_pairs(a_xy_m: np.ndarray, a_vxy_m_s: np.ndarray, obs: ObstacleSet,
                     ext_m: np.ndarray, t_lo_s: float, t_hi_s: float,
                     same: bool = False) -> tuple[np.ndarray, np.ndarray]:
@@ -279,16 +323,13 @@ def candidate_pairs(a_xy_m: np.ndarray, a_vxy_m_s: np.ndarray, obs: ObstacleSet,
     if len(obs) == 0 or a_xy_m.shape[0] == 0:
         return np.zeros(0, dtype=np.intp), np.zeros(0, dtype=np.intp)
     t_mid, half = 0.5 * (t_hi_s + t_lo_s), 0.5 * (t_hi_s - t_lo_s)
-    mid_a = a_xy_m + a_vxy_m_s * t_mid
-    ovel = obs.vxy_m_s
-    mid_o = obs.xy_m + ovel * t_mid
-    v_ref = a_vxy_m_s.mean(axis=0)
-    dev_a = np.hypot(*(a_vxy_m_s - v_ref).T)
-    dev_o = np.hypot(*(ovel - v_ref).T)
-    cutoff = float((dev_a.max() + dev_o.max()) * half + np.max(ext_m))
+    a_xy = np.asarray(a_xy_m, dtype=float)
+    a_vxy = np.asarray(a_vxy_m_s, dtype=float)
+    ext = np.asarray(ext_m, dtype=float)
+    mid_a, mid_o, cutoff = _candidate_mids(a_xy, a_vxy, obs.x_m, obs.y_m, obs.vx_m_s,
+                                           obs.vy_m_s, ext, float(t_mid), float(half))
     i, j = pairs_within(mid_a, mid_o, cutoff, same=same)
-    rel_len = np.hypot(*(a_vxy_m_s[i] - ovel[j]).T) * half
-    keep = np.hypot(*(mid_a[i] - mid_o[j]).T) <= rel_len + ext_m[j]
+    keep = _candidate_keep(i, j, a_vxy, obs.vx_m_s, obs.vy_m_s, mid_a, mid_o, ext, float(half))
     return i[keep], j[keep]
 
 
@@ -306,22 +347,48 @@ def angle_from(a_xy: np.ndarray, b_xy: np.ndarray) -> np.ndarray:
     return np.arctan2(cross, dot)
 
 
-def closest_approach(r0_m: np.ndarray, vrel_m_s: np.ndarray, t_lo_s: float, t_hi_s: float,
+@kernel()
+def closest_point(r0x, r0y, vx, vy, t_lo, t_hi):
+    """Horizontal closest approach of ``r0 + v t`` (m, m/s), t in [t_lo, t_hi] (s): the time
+    ``t*`` (0 with no relative motion), the miss vector at t* (m) and |v|^2 (m^2/s^2)."""
+    vv = vx * vx + vy * vy
+    t = min(max(-(r0x * vx + r0y * vy) / vv, t_lo), t_hi) if vv > 1e-6 else 0.0
+    return t, r0x + vx * t, r0y + vy * t, vv
+
+
+@kernel(lambda: (np.zeros((2, 2)), np.ones((2, 2)), np.zeros(2), np.ones(2)))
+def _closest_many(r0, vrel, t_lo, t_hi):
+    """:func:`closest_point` of (P, 2) arrays: t* (P,), the miss vectors (P, 2), |v|^2 (P,)."""
+    n = r0.shape[0]
+    t_star, b, vv = np.empty(n), np.empty((n, 2)), np.empty(n)
+    for p in range(n):
+        t_star[p], b[p, 0], b[p, 1], vv[p] = closest_point(r0[p, 0], r0[p, 1], vrel[p, 0],
+                                                           vrel[p, 1], t_lo[p], t_hi[p])
+    return t_star, b, vv
+
+
+def _per_pair(x, n: int) -> np.ndarray:
+    """A scalar or (n,) bound as (n,) floats."""
+    return np.full(n, float(x)) if np.ndim(x) == 0 else np.asarray(x, dtype=float).reshape(n)
+
+
+def closest_approach(r0_m: np.ndarray, vrel_m_s: np.ndarray, t_lo_s, t_hi_s,
                      fallback: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Horizontal closest approach of straight relative motion ``r0 + vrel t``, t in [t_lo, t_hi].
+    """Horizontal closest approach of straight relative motion ``r0 + vrel t``, t in [t_lo, t_hi]
+    (:func:`closest_point`; bounds scalars or (P,)).
 
     Returns per pair the time ``t*`` (s), the miss vector ``b`` (m, at t*) and the unit normal
     ``p`` to the relative velocity (rotated 90 deg to the right of it); with no relative motion
     t* = 0 and ``p`` is the direction of ``b`` (``fallback`` if b = 0). ``|b|`` is the minimum
     horizontal distance over the window (|r(t)| is convex).
     """
-    vv = np.einsum("ij,ij->i", vrel_m_s, vrel_m_s)
+    r0 = np.asarray(r0_m, dtype=float).reshape(-1, 2)
+    vrel = np.asarray(vrel_m_s, dtype=float).reshape(-1, 2)
+    n = r0.shape[0]
+    t_star, b, vv = _closest_many(r0, vrel, _per_pair(t_lo_s, n), _per_pair(t_hi_s, n))
     moving = vv > 1e-6
-    t_star = np.where(moving, np.clip(-np.einsum("ij,ij->i", r0_m, vrel_m_s)
-                                      / np.where(moving, vv, 1.0), t_lo_s, t_hi_s), 0.0)
-    b = r0_m + vrel_m_s * t_star[:, None]
     vn = np.sqrt(np.where(moving, vv, 1.0))
-    p_rel = np.stack([-vrel_m_s[:, 1] / vn, vrel_m_s[:, 0] / vn], axis=1)
+    p_rel = np.stack([-vrel[:, 1] / vn, vrel[:, 0] / vn], axis=1)
     bn = np.hypot(b[:, 0], b[:, 1])
     p_still = np.where((bn > 1e-9)[:, None], b / np.maximum(bn, 1e-9)[:, None], fallback)
     return t_star, b, np.where(moving[:, None], p_rel, p_still)
