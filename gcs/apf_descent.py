@@ -276,3 +276,57 @@ def pair_geometry(pair_i, pair_j, path_pos, path_vel, kind, ox, oy, ovx, ovy, ov
     geo, valid = pair_samples(i_k, j_k, t_grid, t_star[k], lo[k], hi[k], path_pos, path_vel,
                               rel[k, :2], rel[k, 2:], ovh, bottom, top, goal)
     return i_k, j_k, geo, valid, radius[j_k], d0[j_k], w[k], t_star[k]
+
+
+@kernel(lambda: (2, np.zeros(1, dtype=np.intp), np.zeros(1, dtype=np.intp),
+                 np.zeros(2, dtype=np.int8), np.zeros(1), np.ones(1), np.ones(1), np.ones(1),
+                 np.zeros(1), 200.0, 900.0, 400.0))
+def start_bounds(n_ac, pair_i, pair_j, kind, t_star, radius, d0, top0, h0, speed, lat_max,
+                 up_max):
+    """Per aircraft: the time to go (s) to its next obstacle encounter (inf: none; an obstacle
+    counts until passed by its extent plus d0 at ``speed`` m/s), and the lateral and climb
+    starts (m): the largest ``radius + d0`` in range (at most ``lat_max``), and d0 above the
+    highest top in range (``top0``, ``h0``: the threat's top and the aircraft's altitude at the
+    first sample, m; 0 when none is finite or it exceeds ``up_max``)."""
+    t_go = np.full(n_ac, np.inf)
+    lat = np.zeros(n_ac)
+    up = np.full(n_ac, np.nan)
+    for p in range(pair_i.shape[0]):
+        i = pair_i[p]
+        passed = t_star[p] < -(radius[p] + d0[p]) / speed
+        if kind[pair_j[p]] != KIND_AIRCRAFT and not passed:
+            t_go[i] = min(t_go[i], max(t_star[p], 0.0))
+        lat[i] = max(lat[i], radius[p] + d0[p])
+        top_gap = top0[p] - h0[p] + d0[p]
+        if not math.isfinite(top_gap):
+            top_gap = np.inf
+        v = max(top_gap, d0[p])
+        up[i] = v if math.isnan(up[i]) else max(up[i], v)
+    for i in range(n_ac):
+        if not (math.isfinite(up[i]) and up[i] <= up_max):
+            up[i] = 0.0
+        lat[i] = min(lat[i], lat_max)
+    return t_go, lat, up
+
+
+@kernel(lambda: (np.zeros((4, 2, 3)), np.zeros((4, 2)), np.ones(2), 0.05))
+def tie_break(d, e, side_n, tie):
+    """Index of the start (of ``d`` (K, N, 3), energies ``e`` (K, N)) whose minimum is kept, per
+    aircraft: among those within ``tie`` (fraction) of the lowest energy the previous shift
+    (start 0) first, then one on the preferred side ``side_n`` (N,; +1 right, -1 left), then
+    the lower energy, then the earlier start."""
+    k, n_ac = e.shape
+    best = np.zeros(n_ac, dtype=np.intp)
+    for a in range(n_ac):
+        e_min = e[0, a]
+        for s in range(1, k):
+            e_min = min(e_min, e[s, a])
+        best_rank, best_e = np.inf, np.inf
+        for s in range(k):
+            tied = e[s, a] <= e_min * (1.0 + tie) + 1e-12
+            rank = (0.0 if tied else 2.0) + (0.0 if np.sign(d[s, a, 1]) == side_n[a] else 1.0)
+            if s == 0 and tied:
+                rank = -1.0
+            if rank < best_rank or (rank == best_rank and e[s, a] < best_e):
+                best[a], best_rank, best_e = s, rank, e[s, a]
+    return best

@@ -301,26 +301,14 @@ def solve_field(cfg: ApfConfig, fc: FieldConfig, r: Reach, pos_m, vel_m_s,
     # what the aircraft can still do before its next obstacle encounter: a shift can move from
     # the previous one only by what is flyable in the time to go (a side chosen 5 s before the
     # obstacle cannot be swapped for the other, 900 m away: the S-turn moves 50 m in 5 s)
-    t_go = np.full(n_ac, np.inf)
-    if pr.i.size:
-        # an obstacle counts until the aircraft has passed it (its extent plus d0 behind)
-        passed = pr.t_star < -(pr.radius + pr.d0) / min(r.speed_m_s, 1e9)
-        obstacle_pair = (threats.kind[pr.j] != KIND_AIRCRAFT) & ~passed
-        np.minimum.at(t_go, pr.i[obstacle_pair], np.maximum(pr.t_star[obstacle_pair], 0.0))
+    t_go, lat, up = apf_descent.start_bounds(
+        n_ac, pr.i, pr.j, threats.kind, pr.t_star, pr.radius, pr.d0,
+        np.ascontiguousarray(pr.top[:, 0]), np.ascontiguousarray(pr.h[:, 0]),
+        min(float(r.speed_m_s), 1e9), float(hi[1]), float(hi[2]))
     slack = np.where(np.isfinite(t_go)[:, None], r.within_m(np.where(np.isfinite(t_go), t_go,
                                                                        0.0)), np.inf)
     box_lo = np.maximum(-hi, np.where(warm_m is None, -np.inf, warm - slack))
     box_hi = np.minimum(hi, np.where(warm_m is None, np.inf, warm + slack))
-    lat = np.zeros(n_ac)
-    up = np.full(n_ac, np.nan)
-    if pr.i.size:
-        ext = pr.radius + pr.d0
-        np.maximum.at(lat, pr.i, ext)
-        top_gap = pr.top[np.arange(pr.i.size), 0] - pr.h[:, 0] + pr.d0
-        top_gap = np.where(np.isfinite(top_gap), top_gap, np.inf)
-        np.fmax.at(up, pr.i, np.maximum(top_gap, pr.d0))
-    up = np.where(np.isfinite(up) & (up <= hi[2]), up, 0.0)
-    lat = np.minimum(lat, hi[1])
     starts = [warm,
               np.stack([np.zeros(n_ac), side_n * lat, np.zeros(n_ac)], axis=1),
               np.stack([np.zeros(n_ac), -side_n * lat, np.zeros(n_ac)], axis=1),
@@ -336,21 +324,9 @@ def solve_field(cfg: ApfConfig, fc: FieldConfig, r: Reach, pos_m, vel_m_s,
                                0.5 * float(np.min(cfg.d0_by_kind())), int(fc.iterations),
                                float(fc.tolerance_m))
     d, e = d.reshape(k, n_ac, 3), e.reshape(k, n_ac)
-    best = _choose(d, e, side_n, fc.tie_fraction)
+    best = apf_descent.tie_break(d, e, np.asarray(side_n, dtype=float), float(fc.tie_fraction))
     shift = d[best, np.arange(n_ac)]
     return _result(cfg, pr, packed, shift, e[best, np.arange(n_ac)], r, threats, n_ac)
-
-
-def _choose(d: np.ndarray, e: np.ndarray, side_n: np.ndarray, tie: float) -> np.ndarray:
-    """Index of the start whose minimum is kept, per aircraft (module doc: ties)."""
-    e_min = e.min(axis=0)
-    tied = e <= e_min * (1.0 + tie) + 1e-12
-    # rank: previous shift first, then the preferred side, then energy
-    pref = np.sign(d[:, :, 1]) == side_n[None, :]
-    rank = np.where(tied, 0.0, 2.0) + np.where(pref, 0.0, 1.0)
-    rank[0] = np.where(tied[0], -1.0, rank[0])
-    order = np.lexsort((e, rank), axis=0)
-    return order[0]
 
 
 def _result(cfg: ApfConfig, pr, packed, shift, energy, r, threats, n_ac) -> FieldResult:
