@@ -102,12 +102,23 @@ def not_self(kind_j: np.ndarray, ident_j: np.ndarray, i: np.ndarray) -> np.ndarr
     return ~((kind_j == KIND_AIRCRAFT) & (ident_j == i))
 
 
+@kernel(lambda: (np.zeros(2, dtype=np.intp), np.zeros(2)))
+def _worst(i, score):
+    """:func:`worst_per_aircraft` of (P,) aircraft indices and scores."""
+    best = np.full(i.max() + 1, -1, dtype=np.intp)
+    for p in range(i.shape[0]):
+        cur = best[i[p]]
+        # NaN counts as the largest score
+        if cur < 0 or math.isnan(score[p]) or (not math.isnan(score[cur])
+                                               and score[p] >= score[cur]):
+            best[i[p]] = p
+    return best[best >= 0]
+
+
 def worst_per_aircraft(i: np.ndarray, score: np.ndarray) -> np.ndarray:
     """Index of the pair with the largest ``score`` of each aircraft in ``i`` (P,), by aircraft
     (ties: the later pair). ``i`` must not be empty."""
-    order = np.lexsort((score, i))
-    last = np.r_[i[order][1:] != i[order][:-1], True]
-    return order[last]
+    return _worst(np.asarray(i, dtype=np.intp), np.asarray(score, dtype=float))
 
 
 def nan_as(x: np.ndarray, value: float) -> np.ndarray:
