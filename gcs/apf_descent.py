@@ -1,5 +1,6 @@
-"""The predictive field's numeric core as numba kernels (:mod:`mission.jit`): a pair's term of
-(1) in :mod:`gcs.apf_field`, the field energy of many shifts, and the projected descent.
+"""The predictive field's numeric core as numba kernels (:mod:`mission.jit`): the pairs that can
+act and their sampled geometry, a pair's term of (1) in :mod:`gcs.apf_field`, the field energy of
+many shifts, the projected descent, the starts' bounds and the tie rule.
 
 Arrays (built once per solve by :mod:`gcs.apf_field`): P pairs of S samples each.
 
@@ -11,8 +12,10 @@ Arrays (built once per solve by :mod:`gcs.apf_field`): P pairs of S samples each
 - ``const`` (4, P): radius, d0, floor x d0 (m) and the time weight.
 
 A shift ``d`` is (along, lateral, up; m) in the aircraft's track frame; a row of ``d`` is one
-(start, aircraft): row ``s n_ac + i`` is aircraft ``i`` from start ``s``. Every operation keeps the
-order of the numpy it replaced (sums in pair order, the attraction's three terms left to right).
+(start, aircraft): row ``s n_ac + i`` is aircraft ``i`` from start ``s``. Sums run in pair order
+and the attraction's three terms left to right, the order of numpy's reductions over such
+arrays, so that the result does not depend on ``NUMBA_DISABLE_JIT``. A sample outside its
+window or at d0 or more from the surface costs one surface distance.
 """
 
 from __future__ import annotations

@@ -1,7 +1,9 @@
 """The predictive improved potential field: Eq. 23 along predicted paths, minimised over a 3-D shift.
 
 The field of mode ``predictive`` (:mod:`gcs.apf_predictive`; docs/avoidance.md has the
-derivation and the numbers).
+derivation and the numbers). This module sets the problem up and picks the answer; the numeric
+core (the sampled pairs, a pair's term, the energy, the descent, the starts' bounds, the tie
+rule) is :mod:`gcs.apf_descent`'s numba kernels.
 
 Each aircraft ``i`` has a reference path ``p_i(t) = path_pos_i + path_vel_i t`` (its slot moving
 with the leader; the leader's own position moving along its reference course) and looks for the
@@ -324,7 +326,8 @@ def solve_field(cfg: ApfConfig, fc: FieldConfig, r: Reach, pos_m, vel_m_s,
                                0.5 * float(np.min(cfg.d0_by_kind())), int(fc.iterations),
                                float(fc.tolerance_m))
     d, e = d.reshape(k, n_ac, 3), e.reshape(k, n_ac)
-    best = apf_descent.tie_break(d, e, np.asarray(side_n, dtype=float), float(fc.tie_fraction))
+    best = apf_descent.tie_break(d, e, np.asarray(side_n, dtype=float),
+                                 float(fc.tie_fraction))
     shift = d[best, np.arange(n_ac)]
     return _result(cfg, pr, packed, shift, e[best, np.arange(n_ac)], r, threats, n_ac)
 

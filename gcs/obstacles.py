@@ -303,7 +303,8 @@ def _candidate_keep(i, j, a_vxy, ovx, ovy, mid_a, mid_o, ext, half):
     for p in range(i.shape[0]):
         a, o = i[p], j[p]
         rel_len = math.hypot(a_vxy[a, 0] - ovx[o], a_vxy[a, 1] - ovy[o]) * half
-        keep[p] = math.hypot(mid_a[a, 0] - mid_o[o, 0], mid_a[a, 1] - mid_o[o, 1]) <= rel_len + ext[o]
+        mid_gap = math.hypot(mid_a[a, 0] - mid_o[o, 0], mid_a[a, 1] - mid_o[o, 1])
+        keep[p] = mid_gap <= rel_len + ext[o]
     return keep
 
 
