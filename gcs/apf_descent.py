@@ -13,8 +13,8 @@ Arrays (built once per solve by :mod:`gcs.apf_field`): P pairs of S samples each
 
 A shift ``d`` is (along, lateral, up; m) in the aircraft's track frame; a row of ``d`` is one
 (start, aircraft): row ``s n_ac + i`` is aircraft ``i`` from start ``s``. Sums run in pair order
-and the attraction's three terms left to right, the order of numpy's reductions over such
-arrays, so that the result does not depend on ``NUMBA_DISABLE_JIT``. A sample outside its
+and the attraction's three terms left to right, the order numpy's reductions take over such
+arrays, so that the kernels agree with the array form of (1) to the last bit. A sample outside its
 window or at d0 or more from the surface costs one surface distance.
 """
 
