@@ -333,3 +333,47 @@ def tie_break(d, e, side_n, tie):
             if rank < best_rank or (rank == best_rank and e[s, a] < best_e):
                 best[a], best_rank, best_e = s, rank, e[s, a]
     return best
+
+
+@kernel(lambda: (np.zeros(1, dtype=np.intp), np.ones((1, 2)), np.ones((1, 2)), np.ones(1),
+                 np.ones(1), np.ones(1), 0.05))
+def pack(pair_i, t_hat, n_hat, radius, d0, w, floor):
+    """The pairs' ``axes`` and ``const`` (module doc) from the aircraft's track axes ``t_hat``,
+    ``n_hat`` (N, 2), the pairs' radius, d0 (m) and weight, and the floor (fraction of d0)."""
+    n_pairs = pair_i.shape[0]
+    axes = np.empty((4, n_pairs))
+    const = np.empty((4, n_pairs))
+    for p in range(n_pairs):
+        i = pair_i[p]
+        axes[0, p], axes[1, p] = t_hat[i, 0], t_hat[i, 1]
+        axes[2, p], axes[3, p] = n_hat[i, 0], n_hat[i, 1]
+        const[0, p], const[1, p], const[2, p], const[3, p] = radius[p], d0[p], floor * d0[p], w[p]
+    return axes, const
+
+
+@kernel(lambda: (np.zeros((2, 3)), np.ones((2, 3)), np.ones(3), True, np.ones(2), np.ones(2),
+                 np.ones(2)))
+def start_shifts(warm, slack, hi, has_warm, side_n, lat, up):
+    """The descent's starts (4 N, 3) and their box (two (4 N, 3); m), start by start: the
+    previous shift ``warm`` (N, 3), ``lat`` (N,) to the preferred side ``side_n`` and to the
+    other, a climb by ``up`` (N,); the box within ``hi`` (3,) and, with ``has_warm``, within
+    ``slack`` (N, 3) of ``warm``; every start inside it."""
+    n_ac = warm.shape[0]
+    box_lo = np.empty((4 * n_ac, 3))
+    box_hi = np.empty((4 * n_ac, 3))
+    d = np.zeros((4 * n_ac, 3))
+    for a in range(n_ac):
+        for c in range(3):
+            lo = max(-hi[c], warm[a, c] - slack[a, c] if has_warm else -np.inf)
+            top = min(hi[c], warm[a, c] + slack[a, c] if has_warm else np.inf)
+            for s in range(4):
+                box_lo[s * n_ac + a, c] = lo
+                box_hi[s * n_ac + a, c] = top
+        d[a] = warm[a]
+        d[n_ac + a, 1] = side_n[a] * lat[a]
+        d[2 * n_ac + a, 1] = -side_n[a] * lat[a]
+        d[3 * n_ac + a, 2] = up[a]
+    for row in range(4 * n_ac):
+        for c in range(3):
+            d[row, c] = min(max(d[row, c], box_lo[row, c]), box_hi[row, c])
+    return d, box_lo, box_hi

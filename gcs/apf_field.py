@@ -77,6 +77,7 @@ import numpy as np
 
 from mission.configio import rng
 from mission.flightmech import turn_radius_m
+from mission.jit import kernel
 
 from . import apf_descent
 from .apf_kernel import not_self, worst_per_aircraft
@@ -137,9 +138,8 @@ class Reach:
         t = np.maximum(np.asarray(t_s, dtype=float), 0.0)
         if not math.isfinite(self.speed_m_s):
             return np.broadcast_to(self.lengths_m, (t.size, 3)).copy()
-        lat = np.array([s_turn_shift_m(float(x), self.speed_m_s, self.turn_radius_m) for x in t])
-        out = np.column_stack([0.25 * self.accel_m_s2 * t * t, lat, self.climb_m_s * t])
-        return np.minimum(out, self.lengths_m)
+        return _within(t.ravel(), float(self.speed_m_s), float(self.turn_radius_m),
+                       float(self.accel_m_s2), float(self.climb_m_s), self.lengths_m)
 
 
 def s_turn_time_s(shift_m: float, speed_m_s: float, radius_m: float) -> float:
@@ -150,12 +150,25 @@ def s_turn_time_s(shift_m: float, speed_m_s: float, radius_m: float) -> float:
     return (math.pi * radius_m + shift_m - 2.0 * radius_m) / speed_m_s
 
 
+@kernel(lambda: (10.0, 200.0, 3000.0))
 def s_turn_shift_m(t_s: float, speed_m_s: float, radius_m: float) -> float:
     """Sideways displacement (m) an S-turn of ``t_s`` at ``radius_m`` makes (inverse of the above)."""
     theta = speed_m_s * t_s / (2.0 * radius_m)
     if theta <= math.pi / 2:
         return 2.0 * radius_m * (1.0 - math.cos(theta))
     return 2.0 * radius_m + speed_m_s * t_s - math.pi * radius_m
+
+
+@kernel(lambda: (np.zeros(2), 200.0, 3000.0, 2.0, 20.0, np.ones(3)))
+def _within(t_s, speed_m_s, radius_m, accel_m_s2, climb_m_s, lengths_m):
+    """:meth:`Reach.within_m` of (n,) times to go ``t_s`` (s, >= 0)."""
+    out = np.empty((t_s.shape[0], 3))
+    for k in range(t_s.shape[0]):
+        t = t_s[k]
+        out[k, 0] = min(0.25 * accel_m_s2 * t * t, lengths_m[0])
+        out[k, 1] = min(s_turn_shift_m(t, speed_m_s, radius_m), lengths_m[1])
+        out[k, 2] = min(climb_m_s * t, lengths_m[2])
+    return out
 
 
 def reach(speed_m_s: float, bank_rad: float, gamma_rad: float, accel_m_s2: float,
@@ -218,10 +231,9 @@ def _pairs(cfg: ApfConfig, fc: FieldConfig, r: Reach, path_pos, path_vel, obs: O
 def _packed(fc: FieldConfig, pr: _Pairs, t_hat, n_hat) -> tuple:
     """The pairs as :mod:`gcs.apf_descent`'s kernels take them: ``pair_i, axes, geo, valid,
     const`` (that module's doc)."""
-    th, nh = t_hat[pr.i], n_hat[pr.i]
-    return (pr.i.astype(np.intp), np.stack([th[:, 0], th[:, 1], nh[:, 0], nh[:, 1]]),
-            np.ascontiguousarray(pr.geo), np.ascontiguousarray(pr.valid),
-            np.stack([pr.radius, pr.d0, fc.floor * pr.d0, pr.w]))
+    pair_i = pr.i.astype(np.intp)
+    axes, const = apf_descent.pack(pair_i, t_hat, n_hat, pr.radius, pr.d0, pr.w, float(fc.floor))
+    return pair_i, axes, np.ascontiguousarray(pr.geo), np.ascontiguousarray(pr.valid), const
 
 
 def _law(cfg: ApfConfig) -> tuple:
@@ -309,18 +321,13 @@ def solve_field(cfg: ApfConfig, fc: FieldConfig, r: Reach, pos_m, vel_m_s,
         min(float(r.speed_m_s), 1e9), float(hi[1]), float(hi[2]))
     slack = np.where(np.isfinite(t_go)[:, None], r.within_m(np.where(np.isfinite(t_go), t_go,
                                                                        0.0)), np.inf)
-    box_lo = np.maximum(-hi, np.where(warm_m is None, -np.inf, warm - slack))
-    box_hi = np.minimum(hi, np.where(warm_m is None, np.inf, warm + slack))
-    starts = [warm,
-              np.stack([np.zeros(n_ac), side_n * lat, np.zeros(n_ac)], axis=1),
-              np.stack([np.zeros(n_ac), -side_n * lat, np.zeros(n_ac)], axis=1),
-              np.stack([np.zeros(n_ac), np.zeros(n_ac), up], axis=1)]
-    k = len(starts)
+    start, lo_k, hi_k = apf_descent.start_shifts(
+        warm, slack, hi, warm_m is not None, np.asarray(side_n, dtype=float), lat, up)
+    k = 4
     packed = _packed(fc, pr, t_hat, n_hat)
-    lo_k, hi_k = np.tile(box_lo, (k, 1)), np.tile(box_hi, (k, 1))
     # no step longer than half the smallest influence radius: a step must not jump over a
     # threat (another aircraft is a point: one long step could cross it to the far side)
-    d, e = apf_descent.descend(np.clip(np.concatenate(starts), lo_k, hi_k), n_ac, *packed,
+    d, e = apf_descent.descend(start, n_ac, *packed,
                                r.lengths_m, float(cfg.gains.k_att), *_law(cfg),
                                float(r.reaction_m), lo_k, hi_k,
                                0.5 * float(np.min(cfg.d0_by_kind())), int(fc.iterations),
