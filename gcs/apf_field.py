@@ -1,7 +1,9 @@
 """The predictive improved potential field: Eq. 23 along predicted paths, minimised over a 3-D shift.
 
 The field of mode ``predictive`` (:mod:`gcs.apf_predictive`; docs/avoidance.md has the
-derivation and the numbers).
+derivation and the numbers). This module sets the problem up and picks the answer; the numeric
+core (the sampled pairs, a pair's term, the energy, the descent, the starts' bounds, the tie
+rule) is :mod:`gcs.apf_descent`'s numba kernels.
 
 Each aircraft ``i`` has a reference path ``p_i(t) = path_pos_i + path_vel_i t`` (its slot moving
 with the leader; the leader's own position moving along its reference course) and looks for the
@@ -75,10 +77,12 @@ import numpy as np
 
 from mission.configio import rng
 from mission.flightmech import turn_radius_m
+from mission.jit import kernel
 
-from .apf_kernel import eq23, not_self, time_weight, worst_per_aircraft
-from .obstacles import (KIND_AIRCRAFT, ObstacleSet, aircraft_obstacles, closest_approach,
-                        candidate_pairs, surface_distance, track_axes)
+from . import apf_descent
+from .apf_kernel import not_self, worst_per_aircraft
+from .obstacles import (KIND_AIRCRAFT, ObstacleSet, aircraft_obstacles, candidate_pairs,
+                        track_axes)
 
 if TYPE_CHECKING:
     from .apf import ApfConfig
@@ -134,9 +138,8 @@ class Reach:
         t = np.maximum(np.asarray(t_s, dtype=float), 0.0)
         if not math.isfinite(self.speed_m_s):
             return np.broadcast_to(self.lengths_m, (t.size, 3)).copy()
-        lat = np.array([s_turn_shift_m(float(x), self.speed_m_s, self.turn_radius_m) for x in t])
-        out = np.column_stack([0.25 * self.accel_m_s2 * t * t, lat, self.climb_m_s * t])
-        return np.minimum(out, self.lengths_m)
+        return _within(t.ravel(), float(self.speed_m_s), float(self.turn_radius_m),
+                       float(self.accel_m_s2), float(self.climb_m_s), self.lengths_m)
 
 
 def s_turn_time_s(shift_m: float, speed_m_s: float, radius_m: float) -> float:
@@ -147,12 +150,25 @@ def s_turn_time_s(shift_m: float, speed_m_s: float, radius_m: float) -> float:
     return (math.pi * radius_m + shift_m - 2.0 * radius_m) / speed_m_s
 
 
+@kernel(lambda: (10.0, 200.0, 3000.0))
 def s_turn_shift_m(t_s: float, speed_m_s: float, radius_m: float) -> float:
     """Sideways displacement (m) an S-turn of ``t_s`` at ``radius_m`` makes (inverse of the above)."""
     theta = speed_m_s * t_s / (2.0 * radius_m)
     if theta <= math.pi / 2:
         return 2.0 * radius_m * (1.0 - math.cos(theta))
     return 2.0 * radius_m + speed_m_s * t_s - math.pi * radius_m
+
+
+@kernel(lambda: (np.zeros(2), 200.0, 3000.0, 2.0, 20.0, np.ones(3)))
+def _within(t_s, speed_m_s, radius_m, accel_m_s2, climb_m_s, lengths_m):
+    """:meth:`Reach.within_m` of (n,) times to go ``t_s`` (s, >= 0)."""
+    out = np.empty((t_s.shape[0], 3))
+    for k in range(t_s.shape[0]):
+        t = t_s[k]
+        out[k, 0] = min(0.25 * accel_m_s2 * t * t, lengths_m[0])
+        out[k, 1] = min(s_turn_shift_m(t, speed_m_s, radius_m), lengths_m[1])
+        out[k, 2] = min(climb_m_s * t, lengths_m[2])
+    return out
 
 
 def reach(speed_m_s: float, bank_rad: float, gamma_rad: float, accel_m_s2: float,
@@ -174,19 +190,27 @@ class _Pairs:
 
     i: np.ndarray          # aircraft index (P,)
     j: np.ndarray          # threat index (P,)
-    rx: np.ndarray         # (P, S) horizontal offsets aircraft - threat axis (m), unshifted
-    ry: np.ndarray
-    h: np.ndarray          # (P, S) aircraft altitude (m), unshifted
-    bottom: np.ndarray     # (P, S) threat extent (m)
-    top: np.ndarray
-    gx: np.ndarray         # (P, S) aircraft - goal, unshifted (m)
-    gy: np.ndarray
-    gh: np.ndarray
+    geo: np.ndarray        # (8, P, S) unshifted samples (gcs.apf_descent's doc; m)
+    valid: np.ndarray      # (P, S) samples inside the pair's window
     radius: np.ndarray     # (P,)
     d0: np.ndarray
     w: np.ndarray          # time weight
     t_star: np.ndarray
-    valid: np.ndarray      # (P, S) samples inside the pair's window
+
+    @property
+    def h(self) -> np.ndarray:
+        """(P, S) aircraft altitude (m), unshifted."""
+        return self.geo[2]
+
+    @property
+    def top(self) -> np.ndarray:
+        """(P, S) threat top (m)."""
+        return self.geo[4]
+
+    def subset(self, keep: np.ndarray) -> "_Pairs":
+        """The pairs selected by the (P,) mask ``keep``."""
+        return _Pairs(self.i[keep], self.j[keep], self.geo[:, keep], self.valid[keep],
+                      self.radius[keep], self.d0[keep], self.w[keep], self.t_star[keep])
 
 
 def _pairs(cfg: ApfConfig, fc: FieldConfig, r: Reach, path_pos, path_vel, obs: ObstacleSet,
@@ -197,174 +221,34 @@ def _pairs(cfg: ApfConfig, fc: FieldConfig, r: Reach, path_pos, path_vel, obs: O
     i, j = candidate_pairs(path_pos[:, :2], path_vel[:, :2], obs, ext, t_lo, t_hi)
     keep = not_self(obs.kind[j], obs.ident[j], i)
     i, j = i[keep], j[keep]
-    rel0 = path_pos[i, :2] - obs.xy_m[j]
-    vrel = path_vel[i, :2] - obs.vxy_m_s[j]
-    # another aircraft: only its next t_manoeuvre (module doc), at full weight
-    ac = obs.kind[j] == KIND_AIRCRAFT
-    lo = np.where(ac, 0.0, t_lo)
-    hi = np.where(ac, r.t_manoeuvre_s, t_hi)
-    t_star, b, _ = closest_approach(rel0, vrel, lo, hi, np.zeros((i.size, 2)))
-    w = np.where(ac, 1.0, time_weight(t_star, r.horizon_s, r.t_full_s, r.hold_s))
-    near = (w > 0) & (np.hypot(b[:, 0], b[:, 1]) < ext[j])
-    i, j, t_star, w, rel0, vrel, lo, hi = (x[near] for x in (i, j, t_star, w, rel0, vrel, lo, hi))
-    # the grid plus the closest approach of the unshifted paths (a grid alone can straddle it)
-    t = np.concatenate([np.broadcast_to(np.linspace(t_lo, t_hi, fc.samples), (i.size, fc.samples)),
-                        t_star[:, None]], axis=1)
-    vh = obs.vh_m_s[j, None] * t
-    h = path_pos[i, 2, None] + path_vel[i, 2, None] * t
-    ax = path_pos[i, 0, None] + path_vel[i, 0, None] * t
-    ay = path_pos[i, 1, None] + path_vel[i, 1, None] * t
-    return _Pairs(i, j, rel0[:, 0, None] + vrel[:, 0, None] * t,
-                  rel0[:, 1, None] + vrel[:, 1, None] * t, h,
-                  obs.bottom_m[j, None] + vh, obs.top_m[j, None] + vh,
-                  ax - goal[0], ay - goal[1], h - goal[2], obs.radius_m[j], d0_all[j], w, t_star,
-                  (t >= lo[:, None] - 1e-9) & (t <= hi[:, None] + 1e-9))
+    return _Pairs(*apf_descent.pair_geometry(
+        i.astype(np.intp), j.astype(np.intp), path_pos, path_vel, obs.kind, obs.x_m, obs.y_m,
+        obs.vx_m_s, obs.vy_m_s, obs.vh_m_s, obs.bottom_m, obs.top_m, obs.radius_m, d0_all, ext,
+        np.linspace(t_lo, t_hi, fc.samples), float(t_lo), float(t_hi), float(r.t_manoeuvre_s),
+        float(r.horizon_s), float(r.t_full_s), float(r.hold_s), np.asarray(goal, dtype=float)))
 
 
-def _rep(cfg: ApfConfig, rho: np.ndarray, d0: np.ndarray, floor_m: np.ndarray):
-    """Eq. 23 in units of d0 without the goal factor, and its derivative d/d rho (1/m); C1 below
-    the floor ``floor_m`` (= floor x d0, m; linear extension), 0 from d0 on."""
+def _packed(fc: FieldConfig, pr: _Pairs, t_hat, n_hat) -> tuple:
+    """The pairs as :mod:`gcs.apf_descent`'s kernels take them: ``pair_i, axes, geo, valid,
+    const`` (that module's doc)."""
+    pair_i = pr.i.astype(np.intp)
+    axes, const = apf_descent.pack(pair_i, t_hat, n_hat, pr.radius, pr.d0, pr.w, float(fc.floor))
+    return pair_i, axes, np.ascontiguousarray(pr.geo), np.ascontiguousarray(pr.valid), const
+
+
+def _law(cfg: ApfConfig) -> tuple:
+    """Eq. 23's constants as the kernels take them: K_rep, zeta, n."""
     g = cfg.gains
-    e, de_q, _ = eq23(np.maximum(rho, floor_m) / d0, 1.0, g.k_rep, g.zeta, 1.0)
-    de = de_q / d0
-    below = rho < floor_m
-    e = np.where(below, e + de * (rho - floor_m), e)
-    act = rho < d0
-    return np.where(act, e, 0.0), np.where(act, de, 0.0)
-
-
-@dataclass(frozen=True, eq=False)
-class _Samples:
-    """The pairs' samples that can set a pair's term, flattened, with what stays fixed while the
-    shift changes (one per :func:`_descend`; only ``d`` moves).
-
-    A pair's term is its largest sample inside its window (outside it the term is 0): the kept
-    samples are those and the first of each row (argmax's pick for a row whose terms are all 0).
-    """
-
-    i: np.ndarray          # (P,) aircraft index
-    w: np.ndarray          # (P,) time weight
-    axes: np.ndarray       # (4, P) the aircraft's track axes: forward (x, y), right (x, y)
-    start: np.ndarray      # (P,) flat index of the pair's first sample in (P, S)
-    keep: np.ndarray       # (P, S) the kept samples
-    pos: np.ndarray        # (P * S,) index of a kept sample in the (n,) arrays
-    row: np.ndarray        # (n,) pair of each kept sample
-    geo: np.ndarray        # (8, n) rx, ry, h, bottom, top, gx, gy, gh of _Pairs (m)
-    const: np.ndarray      # (3, n) the pair's radius, d0 and floor x d0 (m)
-    valid: np.ndarray      # (n,) inside the pair's window
-
-
-def _samples(fc: FieldConfig, pr: _Pairs, t_hat, n_hat) -> _Samples:
-    p, s = pr.valid.shape
-    keep = pr.valid.copy()
-    keep[:, 0] = True
-    flat = np.flatnonzero(keep)
-    pos = np.full(p * s, -1, dtype=np.intp)
-    pos[flat] = np.arange(flat.size)
-    row = flat // s
-    th, nh = t_hat[pr.i], n_hat[pr.i]
-    d0 = pr.d0[row]
-    geo = np.stack([getattr(pr, f).ravel()[flat]
-                    for f in ("rx", "ry", "h", "bottom", "top", "gx", "gy", "gh")])
-    return _Samples(pr.i, pr.w, np.stack([th[:, 0], th[:, 1], nh[:, 0], nh[:, 1]]),
-                    np.arange(p) * s, keep, pos, row, geo,
-                    np.stack([pr.radius[row], d0, fc.floor * d0]), pr.valid.ravel()[flat])
-
-
-def _repeat_samples(sm: _Samples, n_ac: int, k: int) -> _Samples:
-    """The samples once per start: aircraft index ``i + s n_ac`` for start ``s``."""
-    def rep(a, offset=0):
-        return np.concatenate([a + s * offset for s in range(k)] if offset else [a] * k, axis=-1)
-    return _Samples(rep(sm.i, n_ac), rep(sm.w), rep(sm.axes), rep(sm.start, sm.keep.size),
-                    np.concatenate([sm.keep] * k), rep(sm.pos, sm.row.size),
-                    rep(sm.row, sm.i.size), rep(sm.geo), rep(sm.const), rep(sm.valid))
-
-
-def _pair_energy(cfg: ApfConfig, sm: _Samples, d: np.ndarray, reach_m: float,
-                 with_grad: bool = True):
-    """Per pair: w max_t E_rep at the shift ``d`` (P, 3; track frame), its gradient (three (P,)
-    columns: along, lateral, up; None without ``with_grad``) and rho (m) at the worst sample."""
-    tx, ty, nx, ny = sm.axes
-    rx, ry, h, bottom, top, gx0, gy0, gh0 = sm.geo
-    radius, d0, floor_m = sm.const
-    sx = tx * d[:, 0] + nx * d[:, 1]
-    sy = ty * d[:, 0] + ny * d[:, 1]
-    sx, sy, su = sx[sm.row], sy[sm.row], d[:, 2][sm.row]
-    ph = h + su
-    rho, (drx, dry, drh) = surface_distance(rx + sx, ry + sy, ph, 0.0, 0.0, radius, bottom, top,
-                                            with_grad=True)
-    e_r, de_r = _rep(cfg, rho, d0, floor_m)
-    gx, gy, gh = gx0 + sx, gy0 + sy, gh0 + su
-    rho_g = np.sqrt(gx * gx + gy * gy + gh * gh)
-    n = cfg.gains.n
-    ratio = np.minimum(rho_g / reach_m, 1.0)
-    big_g = ratio ** n
-    e = np.where(sm.valid, e_r * big_g, 0.0)
-    e_ps = np.zeros(sm.keep.shape)
-    e_ps[sm.keep] = e
-    sel = sm.pos[sm.start + np.argmax(e_ps, axis=1)]
-    w = sm.w
-    energy = w * e[sel]
-    if not with_grad:
-        return energy, None, rho[sel]
-    ratio_s, de_s, bg_s, e_s = ratio[sel], de_r[sel], big_g[sel], e_r[sel]
-    # d big_g / d p = n ratio^(n-1) / reach * (p - goal) / rho_g, inside the reach
-    dg = np.where(ratio_s < 1.0, n * ratio_s ** (n - 1.0) / reach_m
-                  / np.maximum(rho_g[sel], 1e-9), 0.0)
-    wx = de_s * bg_s * drx[sel] + e_s * dg * gx[sel]
-    wy = de_s * bg_s * dry[sel] + e_s * dg * gy[sel]
-    wh = de_s * bg_s * drh[sel] + e_s * dg * gh[sel]
-    grad = (w * (wx * tx + wy * ty), w * (wx * nx + wy * ny), w * wh)
-    return energy, grad, rho[sel]
+    return float(g.k_rep), float(g.zeta), float(g.n)
 
 
 def field_energy(cfg: ApfConfig, fc: FieldConfig, pr: _Pairs, t_hat, n_hat, d: np.ndarray,
-                 r: Reach, n_ac: int, with_grad: bool = True):
-    """E_i(d_i) of (1) for every aircraft (``d``: (N, 3) shifts, track frame) and dE/dd (N, 3)."""
-    return _field_energy(cfg, _samples(fc, pr, t_hat, n_hat) if pr.i.size else None, d, r, n_ac,
-                         with_grad)
-
-
-def _field_energy(cfg: ApfConfig, sm: _Samples, d: np.ndarray, r: Reach, n_ac: int,
-                  with_grad: bool = True):
-    """:func:`field_energy` of the pairs' :func:`_samples` (None: no pairs)."""
-    lengths = r.lengths_m
-    k_att = cfg.gains.k_att
-    e = 0.5 * k_att * np.sum((d / lengths) ** 2, axis=1)
-    grad = k_att * d / lengths ** 2
-    if sm is not None:
-        ep, gp, _ = _pair_energy(cfg, sm, d[sm.i], r.reaction_m, with_grad)
-        e = e + np.bincount(sm.i, weights=ep, minlength=n_ac)
-        if with_grad:
-            for c in range(3):
-                grad[:, c] += np.bincount(sm.i, weights=gp[c], minlength=n_ac)
-    return e, grad
-
-
-def _descend(cfg: ApfConfig, fc, sm: _Samples, d, r: Reach, box_lo, box_hi):
-    """Projected, preconditioned gradient descent with per-row backtracking from shifts ``d``."""
-    n = d.shape[0]
-    precond = r.lengths_m ** 2 / max(cfg.gains.k_att, 1e-9)
-    # no step longer than half the smallest influence radius: a step must not jump over a
-    # threat (another aircraft is a point: one long step could cross it to the far side)
-    max_step = 0.5 * float(np.min(cfg.d0_by_kind()))
-    step = np.ones(n)
-    e, g = _field_energy(cfg, sm, d, r, n)
-    for _ in range(fc.iterations):
-        delta = step[:, None] * precond * g
-        norm = np.linalg.norm(delta, axis=1)
-        delta *= np.minimum(1.0, max_step / np.maximum(norm, 1e-12))[:, None]
-        trial = np.clip(d - delta, box_lo, box_hi)
-        moved = np.abs(trial - d).max(axis=1)
-        if moved.max() < fc.tolerance_m:
-            break  # every row has converged (or is pinned to the box)
-        e_t, g_t = _field_energy(cfg, sm, trial, r, n)
-        ok = e_t < e
-        d = np.where(ok[:, None], trial, d)
-        e = np.where(ok, e_t, e)
-        g = np.where(ok[:, None], g_t, g)
-        step = np.where(ok, np.minimum(step * 2.0, 1.0), step * 0.25)
-    return d, e
+                 r: Reach, n_ac: int):
+    """E_i(d_i) of (1) for every aircraft (``d``: (N, 3) shifts, track frame; m) and dE/dd
+    (N, 3; 1/m)."""
+    return apf_descent.field_energy(np.asarray(d, dtype=float), n_ac,
+                                    *_packed(fc, pr, t_hat, n_hat), r.lengths_m,
+                                    float(cfg.gains.k_att), *_law(cfg), float(r.reaction_m))
 
 
 @dataclass(frozen=True, eq=False)
@@ -417,7 +301,7 @@ def solve_field(cfg: ApfConfig, fc: FieldConfig, r: Reach, pos_m, vel_m_s,
     pr = _pairs(cfg, fc, r, path_pos, path_vel, threats, goal)
     if gives_way is not None and pr.i.size:
         yields = np.asarray(gives_way, dtype=bool)[pr.i] | (threats.kind[pr.j] != KIND_AIRCRAFT)
-        pr = _Pairs(**{f: getattr(pr, f)[yields] for f in _Pairs.__dataclass_fields__})
+        pr = pr.subset(yields)
     if design_sep_m is not None and pr.i.size:
         # two aircraft designed closer than d0 (their references' separation) do not repel at
         # that designed separation: the pair's influence radius is the smaller of the two
@@ -431,60 +315,37 @@ def solve_field(cfg: ApfConfig, fc: FieldConfig, r: Reach, pos_m, vel_m_s,
     # what the aircraft can still do before its next obstacle encounter: a shift can move from
     # the previous one only by what is flyable in the time to go (a side chosen 5 s before the
     # obstacle cannot be swapped for the other, 900 m away: the S-turn moves 50 m in 5 s)
-    t_go = np.full(n_ac, np.inf)
-    if pr.i.size:
-        # an obstacle counts until the aircraft has passed it (its extent plus d0 behind)
-        passed = pr.t_star < -(pr.radius + pr.d0) / min(r.speed_m_s, 1e9)
-        obstacle_pair = (threats.kind[pr.j] != KIND_AIRCRAFT) & ~passed
-        np.minimum.at(t_go, pr.i[obstacle_pair], np.maximum(pr.t_star[obstacle_pair], 0.0))
+    t_go, lat, up = apf_descent.start_bounds(
+        n_ac, pr.i, pr.j, threats.kind, pr.t_star, pr.radius, pr.d0,
+        np.ascontiguousarray(pr.top[:, 0]), np.ascontiguousarray(pr.h[:, 0]),
+        min(float(r.speed_m_s), 1e9), float(hi[1]), float(hi[2]))
     slack = np.where(np.isfinite(t_go)[:, None], r.within_m(np.where(np.isfinite(t_go), t_go,
                                                                        0.0)), np.inf)
-    box_lo = np.maximum(-hi, np.where(warm_m is None, -np.inf, warm - slack))
-    box_hi = np.minimum(hi, np.where(warm_m is None, np.inf, warm + slack))
-    lat = np.zeros(n_ac)
-    up = np.full(n_ac, np.nan)
-    if pr.i.size:
-        ext = pr.radius + pr.d0
-        np.maximum.at(lat, pr.i, ext)
-        top_gap = pr.top[np.arange(pr.i.size), 0] - pr.h[:, 0] + pr.d0
-        top_gap = np.where(np.isfinite(top_gap), top_gap, np.inf)
-        np.fmax.at(up, pr.i, np.maximum(top_gap, pr.d0))
-    up = np.where(np.isfinite(up) & (up <= hi[2]), up, 0.0)
-    lat = np.minimum(lat, hi[1])
-    starts = [warm,
-              np.stack([np.zeros(n_ac), side_n * lat, np.zeros(n_ac)], axis=1),
-              np.stack([np.zeros(n_ac), -side_n * lat, np.zeros(n_ac)], axis=1),
-              np.stack([np.zeros(n_ac), np.zeros(n_ac), up], axis=1)]
-    k = len(starts)
-    sm = _samples(fc, pr, t_hat, n_hat) if pr.i.size else None
-    lo_k, hi_k = np.tile(box_lo, (k, 1)), np.tile(box_hi, (k, 1))
-    d, e = _descend(cfg, fc, None if sm is None else _repeat_samples(sm, n_ac, k),
-                    np.clip(np.concatenate(starts), lo_k, hi_k), r, lo_k, hi_k)
+    start, lo_k, hi_k = apf_descent.start_shifts(
+        warm, slack, hi, warm_m is not None, np.asarray(side_n, dtype=float), lat, up)
+    k = 4
+    packed = _packed(fc, pr, t_hat, n_hat)
+    # no step longer than half the smallest influence radius: a step must not jump over a
+    # threat (another aircraft is a point: one long step could cross it to the far side)
+    d, e = apf_descent.descend(start, n_ac, *packed,
+                               r.lengths_m, float(cfg.gains.k_att), *_law(cfg),
+                               float(r.reaction_m), lo_k, hi_k,
+                               0.5 * float(np.min(cfg.d0_by_kind())), int(fc.iterations),
+                               float(fc.tolerance_m))
     d, e = d.reshape(k, n_ac, 3), e.reshape(k, n_ac)
-    best = _choose(d, e, side_n, fc.tie_fraction)
+    best = apf_descent.tie_break(d, e, np.asarray(side_n, dtype=float),
+                                 float(fc.tie_fraction))
     shift = d[best, np.arange(n_ac)]
-    return _result(cfg, pr, sm, shift, e[best, np.arange(n_ac)], r, threats, n_ac)
+    return _result(cfg, pr, packed, shift, e[best, np.arange(n_ac)], r, threats, n_ac)
 
 
-def _choose(d: np.ndarray, e: np.ndarray, side_n: np.ndarray, tie: float) -> np.ndarray:
-    """Index of the start whose minimum is kept, per aircraft (module doc: ties)."""
-    e_min = e.min(axis=0)
-    tied = e <= e_min * (1.0 + tie) + 1e-12
-    # rank: previous shift first, then the preferred side, then energy
-    pref = np.sign(d[:, :, 1]) == side_n[None, :]
-    rank = np.where(tied, 0.0, 2.0) + np.where(pref, 0.0, 1.0)
-    rank[0] = np.where(tied[0], -1.0, rank[0])
-    order = np.lexsort((e, rank), axis=0)
-    return order[0]
-
-
-def _result(cfg: ApfConfig, pr, sm, shift, energy, r, threats, n_ac) -> FieldResult:
+def _result(cfg: ApfConfig, pr, packed, shift, energy, r, threats, n_ac) -> FieldResult:
     kind = np.full(n_ac, -1, dtype=np.int8)
     ident = np.full(n_ac, -1, dtype=np.int64)
     t_star = np.full(n_ac, np.nan)
     rho_m = np.full(n_ac, np.nan)
     if pr.i.size:
-        ep, _, rho = _pair_energy(cfg, sm, shift[pr.i], r.reaction_m, False)
+        ep, rho = apf_descent.pair_terms(shift, *packed, *_law(cfg), float(r.reaction_m))
         sel = worst_per_aircraft(pr.i, ep)
         sel = sel[ep[sel] > 0]
         a = pr.i[sel]

@@ -8,43 +8,92 @@ Eq. 23 (:func:`eq23`), the repulsive potential of a threat at distance ``rho`` f
 with ``G`` the goal factor and ``L`` the exponent's length. The paper mode evaluates it in
 metres (:mod:`gcs.apf_paper`); the predictive field in units of d0 (``rho / d0``, ``d0 = 1``,
 ``L = 1``; :mod:`gcs.apf_field`); the look-ahead mode ranks its threats by its shape alone
-(``0.5 K_rep = 1``, ``G = 1``; :mod:`gcs.apf_lookahead`).
+(``0.5 K_rep = 1``, ``G = 1``; :mod:`gcs.apf_lookahead`). The laws are numba kernels of one
+value (:func:`eq23_point`, :func:`time_weight_point`; :mod:`mission.jit`), which the field's
+kernels call directly; :func:`eq23` and :func:`time_weight` apply them to arrays.
 
 Arrays: N aircraft, P (aircraft, threat) pairs; x north, y east, h up (m).
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
 
+from mission.jit import kernel
+
 from .obstacles import KIND_AIRCRAFT
 
 
-def eq23(rho, d0, k_rep: float, zeta: float, length, goal_factor=1.0, with_grad: bool = True):
-    """Eq. 23 at ``rho`` (> 0: floored by the caller; same unit as ``d0`` and ``length``).
-
-    Returns ``(E_rep, dE_rep/drho, dE_rep/dG)``; the derivative in rho is None without
-    ``with_grad``. Inside d0 only: the caller masks ``rho >= d0``.
-    """
+@kernel()
+def eq23_point(rho, d0, k_rep, zeta, length, goal_factor):
+    """Eq. 23 at one ``rho`` (> 0: floored by the caller; same unit as ``d0`` and ``length``):
+    ``(E_rep, dE_rep/drho, dE_rep/dG)``. Inside d0 only: the caller masks ``rho >= d0``."""
     u = 1.0 / rho - 1.0 / d0
-    ex = np.exp(-zeta * rho / length)
+    ex = math.exp(-zeta * rho / length)
     half_u2 = 0.5 * k_rep * u * u
     energy = half_u2 * goal_factor * ex
     per_goal = half_u2 * ex
-    if not with_grad:
-        return energy, None, per_goal
     d_rho = 0.5 * k_rep * goal_factor * ex * (-2.0 * u / (rho * rho) - zeta / length * u * u)
     return energy, d_rho, per_goal
 
 
-def time_weight(t_star_s, horizon_s: float, full_s: float, hold_s: float):
+def _eq23_examples():
+    a = np.array([0.5, 0.7])
+    return a, a, a, a, 1.2, 0.4
+
+
+@kernel(_eq23_examples)
+def _eq23_many(rho, d0, length, goal_factor, k_rep, zeta):
+    """:func:`eq23_point` over (n,) arrays."""
+    n = rho.shape[0]
+    energy, d_rho, per_goal = np.empty(n), np.empty(n), np.empty(n)
+    for k in range(n):
+        energy[k], d_rho[k], per_goal[k] = eq23_point(rho[k], d0[k], k_rep, zeta, length[k],
+                                                      goal_factor[k])
+    return energy, d_rho, per_goal
+
+
+def eq23(rho, d0, k_rep: float, zeta: float, length, goal_factor=1.0, with_grad: bool = True):
+    """Eq. 23 (:func:`eq23_point`) at ``rho``, broadcast with ``d0``, ``length`` and
+    ``goal_factor`` (arrays or scalars; rho > 0, same unit as ``d0`` and ``length``).
+
+    Returns ``(E_rep, dE_rep/drho, dE_rep/dG)``; the derivative in rho is None without
+    ``with_grad``. Inside d0 only: the caller masks ``rho >= d0``.
+    """
+    args = np.broadcast_arrays(*(np.asarray(a, dtype=float) for a in (rho, d0, length,
+                                                                       goal_factor)))
+    shape = args[0].shape
+    energy, d_rho, per_goal = _eq23_many(*(a.ravel() for a in args), float(k_rep), float(zeta))
+    energy, per_goal = energy.reshape(shape)[()], per_goal.reshape(shape)[()]
+    return energy, (d_rho.reshape(shape)[()] if with_grad else None), per_goal
+
+
+@kernel()
+def time_weight_point(t_star_s, horizon_s, full_s, hold_s):
     """A threat's weight by its time to go ``t_star_s`` (s) to the closest approach: 0 at
     ``horizon_s``, ramped in to 1 at ``full_s``, 1 down to 0 s, ramped out to 0 at ``-hold_s``."""
-    w_in = np.clip((horizon_s - t_star_s) / (horizon_s - full_s), 0.0, 1.0)
-    w_out = np.clip(1.0 + t_star_s / hold_s, 0.0, 1.0)
+    w_in = min(max((horizon_s - t_star_s) / (horizon_s - full_s), 0.0), 1.0)
+    w_out = min(max(1.0 + t_star_s / hold_s, 0.0), 1.0)
     return w_in * w_out
+
+
+@kernel(lambda: (np.zeros(2), 30.0, 20.0, 10.0))
+def _time_weight_many(t_star_s, horizon_s, full_s, hold_s):
+    """:func:`time_weight_point` over an (n,) array."""
+    out = np.empty(t_star_s.shape[0])
+    for k in range(t_star_s.shape[0]):
+        out[k] = time_weight_point(t_star_s[k], horizon_s, full_s, hold_s)
+    return out
+
+
+def time_weight(t_star_s, horizon_s: float, full_s: float, hold_s: float):
+    """:func:`time_weight_point` of an array of times to go ``t_star_s`` (s)."""
+    t = np.asarray(t_star_s, dtype=float)
+    return _time_weight_many(t.ravel(), float(horizon_s), float(full_s),
+                             float(hold_s)).reshape(t.shape)
 
 
 def not_self(kind_j: np.ndarray, ident_j: np.ndarray, i: np.ndarray) -> np.ndarray:
@@ -53,12 +102,23 @@ def not_self(kind_j: np.ndarray, ident_j: np.ndarray, i: np.ndarray) -> np.ndarr
     return ~((kind_j == KIND_AIRCRAFT) & (ident_j == i))
 
 
+@kernel(lambda: (np.zeros(2, dtype=np.intp), np.zeros(2)))
+def _worst(i, score):
+    """:func:`worst_per_aircraft` of (P,) aircraft indices and scores."""
+    best = np.full(i.max() + 1, -1, dtype=np.intp)
+    for p in range(i.shape[0]):
+        cur = best[i[p]]
+        # NaN counts as the largest score
+        if cur < 0 or math.isnan(score[p]) or (not math.isnan(score[cur])
+                                               and score[p] >= score[cur]):
+            best[i[p]] = p
+    return best[best >= 0]
+
+
 def worst_per_aircraft(i: np.ndarray, score: np.ndarray) -> np.ndarray:
     """Index of the pair with the largest ``score`` of each aircraft in ``i`` (P,), by aircraft
     (ties: the later pair). ``i`` must not be empty."""
-    order = np.lexsort((score, i))
-    last = np.r_[i[order][1:] != i[order][:-1], True]
-    return order[last]
+    return _worst(np.asarray(i, dtype=np.intp), np.asarray(score, dtype=float))
 
 
 def nan_as(x: np.ndarray, value: float) -> np.ndarray:

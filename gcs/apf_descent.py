@@ -1,0 +1,379 @@
+"""The predictive field's numeric core as numba kernels (:mod:`mission.jit`): the pairs that can
+act and their sampled geometry, a pair's term of (1) in :mod:`gcs.apf_field`, the field energy of
+many shifts, the projected descent, the starts' bounds and the tie rule.
+
+Arrays (built once per solve by :mod:`gcs.apf_field`): P pairs of S samples each.
+
+- ``pair_i`` (P,) int: the pair's aircraft;
+- ``axes`` (4, P): the aircraft's track axes, forward (x, y) and right (x, y);
+- ``geo`` (8, P, S): the unshifted samples' rx, ry (aircraft minus threat axis, m), h (aircraft
+  altitude, m), bottom, top (threat extent, m) and gx, gy, gh (aircraft minus goal, m);
+- ``valid`` (P, S) bool: the samples inside the pair's window;
+- ``const`` (4, P): radius, d0, floor x d0 (m) and the time weight.
+
+A shift ``d`` is (along, lateral, up; m) in the aircraft's track frame; a row of ``d`` is one
+(start, aircraft): row ``s n_ac + i`` is aircraft ``i`` from start ``s``. Sums run in pair order
+and the attraction's three terms left to right, the order numpy's reductions take over such
+arrays, so that the kernels agree with the array form of (1) to the last bit. A sample outside its
+window or at d0 or more from the surface costs one surface distance.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from mission.jit import kernel
+
+from .apf_kernel import eq23_point, time_weight_point
+from .obstacles import KIND_AIRCRAFT, closest_point, surface_point
+
+
+@kernel()
+def rep_point(rho, d0, floor_m, k_rep, zeta):
+    """Eq. 23 in units of d0 without the goal factor at ``rho`` (m), and d/d rho (1/m); C1 below
+    the floor ``floor_m`` (= floor x d0, m; linear extension), 0 from d0 on."""
+    e, de_q, _ = eq23_point(max(rho, floor_m) / d0, 1.0, k_rep, zeta, 1.0, 1.0)
+    de = de_q / d0
+    if rho < floor_m:
+        e = e + de * (rho - floor_m)
+    if rho < d0:
+        return e, de
+    return 0.0, 0.0
+
+
+@kernel()
+def _sample(p, s, sx, sy, su, geo, radius, d0, floor_m, k_rep, zeta, n, reach_m):
+    """Sample ``s`` of pair ``p`` shifted by (sx, sy, su) (world frame, m): rho (m) and its
+    gradient, E_rep and dE_rep/drho, the goal offset (m), rho_g, G / reach and G."""
+    ph = geo[2, p, s] + su
+    rho, drx, dry, drh = surface_point(geo[0, p, s] + sx, geo[1, p, s] + sy, ph, 0.0, 0.0,
+                                       radius, geo[3, p, s], geo[4, p, s])
+    e_r, de_r = rep_point(rho, d0, floor_m, k_rep, zeta)
+    gx, gy, gh = geo[5, p, s] + sx, geo[6, p, s] + sy, geo[7, p, s] + su
+    rho_g = math.sqrt(gx * gx + gy * gy + gh * gh)
+    ratio = min(rho_g / reach_m, 1.0)
+    return rho, drx, dry, drh, e_r, de_r, gx, gy, gh, rho_g, ratio, ratio ** n
+
+
+@kernel()
+def pair_term(p, a, l, u, axes, geo, valid, const, k_rep, zeta, n, reach_m):
+    """Pair ``p``'s term w max_t E_rep G at the shift (a, l, u) (m, track frame), its gradient
+    (along, lateral, up) and rho (m) at the worst sample (the first of the largest; a row whose
+    terms are all 0 takes its first sample)."""
+    tx, ty, nx, ny = axes[0, p], axes[1, p], axes[2, p], axes[3, p]
+    radius, d0, floor_m, w = const[0, p], const[1, p], const[2, p], const[3, p]
+    sx = tx * a + nx * l
+    sy = ty * a + ny * l
+    sel = 0
+    best = 0.0
+    for s in range(geo.shape[2]):
+        # a sample outside the window, or at d0 or more from the surface, has the term 0 (what
+        # the first sample starts with): only the others are evaluated in full
+        if not valid[p, s]:
+            continue
+        rho = surface_point(geo[0, p, s] + sx, geo[1, p, s] + sy, geo[2, p, s] + u, 0.0, 0.0,
+                            radius, geo[3, p, s], geo[4, p, s])[0]
+        if rho >= d0:
+            continue
+        smp = _sample(p, s, sx, sy, u, geo, radius, d0, floor_m, k_rep, zeta, n, reach_m)
+        e = smp[4] * smp[11]
+        if s == 0 or e > best:
+            sel, best = s, e
+    (rho, drx, dry, drh, e_s, de_s, gx, gy, gh, rho_g, ratio_s,
+     bg_s) = _sample(p, sel, sx, sy, u, geo, radius, d0, floor_m, k_rep, zeta, n, reach_m)
+    # d G / d p = n ratio^(n-1) / reach * (p - goal) / rho_g, inside the reach
+    dg = n * ratio_s ** (n - 1.0) / reach_m / max(rho_g, 1e-9) if ratio_s < 1.0 else 0.0
+    wx = de_s * bg_s * drx + e_s * dg * gx
+    wy = de_s * bg_s * dry + e_s * dg * gy
+    wh = de_s * bg_s * drh + e_s * dg * gh
+    return w * best, w * (wx * tx + wy * ty), w * (wx * nx + wy * ny), w * wh, rho
+
+
+def _examples(rows: int = 2):
+    """One set of arguments of the types :mod:`gcs.apf_field` passes (one pair, three samples)."""
+    geo = np.zeros((8, 1, 3))
+    geo[0] = 500.0
+    geo[3] = -np.inf
+    geo[4] = 4000.0
+    geo[5:] = -1e5
+    const = np.array([[200.0], [800.0], [40.0], [1.0]])
+    axes = np.array([[1.0], [0.0], [0.0], [1.0]])
+    return (np.zeros((rows, 3)), 1, np.zeros(1, dtype=np.intp), axes, geo,
+            np.ones((1, 3), dtype=np.bool_), const, np.array([100.0, 400.0, 200.0]), 0.8, 1.2,
+            0.4, 1.6, 3e4)
+
+
+@kernel(_examples)
+def field_energy(d, n_ac, pair_i, axes, geo, valid, const, lengths, k_att, k_rep, zeta, n,
+                 reach_m):
+    """E of (1) and dE/dd (rows, 3) at the shifts ``d`` (rows, 3; rows = starts x ``n_ac``)."""
+    rows = d.shape[0]
+    n_pairs = pair_i.shape[0]
+    acc_e = np.zeros(rows)
+    acc_g = np.zeros((rows, 3))
+    for start in range(rows // n_ac):
+        for p in range(n_pairs):
+            row = start * n_ac + pair_i[p]
+            e, ga, gl, gu, _ = pair_term(p, d[row, 0], d[row, 1], d[row, 2], axes, geo, valid,
+                                         const, k_rep, zeta, n, reach_m)
+            acc_e[row] += e
+            acc_g[row, 0] += ga
+            acc_g[row, 1] += gl
+            acc_g[row, 2] += gu
+    energy = np.empty(rows)
+    grad = np.empty((rows, 3))
+    for row in range(rows):
+        q0, q1, q2 = d[row, 0] / lengths[0], d[row, 1] / lengths[1], d[row, 2] / lengths[2]
+        energy[row] = 0.5 * k_att * (q0 * q0 + q1 * q1 + q2 * q2)
+        for c in range(3):
+            grad[row, c] = k_att * d[row, c] / (lengths[c] * lengths[c])
+        if n_pairs:
+            energy[row] = energy[row] + acc_e[row]
+            for c in range(3):
+                grad[row, c] += acc_g[row, c]
+    return energy, grad
+
+
+@kernel(lambda: (np.zeros((1, 3)), np.zeros(1, dtype=np.intp)) + _examples()[3:7]
+        + _examples()[9:])
+def pair_terms(d, pair_i, axes, geo, valid, const, k_rep, zeta, n, reach_m):
+    """Per pair: its term at its aircraft's shift ``d`` (N, 3) and rho (m) at the worst sample."""
+    n_pairs = pair_i.shape[0]
+    energy = np.empty(n_pairs)
+    rho = np.empty(n_pairs)
+    for p in range(n_pairs):
+        a = pair_i[p]
+        energy[p], _, _, _, rho[p] = pair_term(p, d[a, 0], d[a, 1], d[a, 2], axes, geo, valid,
+                                               const, k_rep, zeta, n, reach_m)
+    return energy, rho
+
+
+@kernel(lambda: _examples(8) + (np.full((8, 3), -100.0), np.full((8, 3), 100.0), 100.0, 25,
+                                1.0))
+def descend(d, n_ac, pair_i, axes, geo, valid, const, lengths, k_att, k_rep, zeta, n, reach_m,
+            box_lo, box_hi, max_step, iterations, tolerance_m):
+    """Projected, preconditioned gradient descent with per-row backtracking from the shifts
+    ``d`` (rows, 3; m) in the box ``box_lo .. box_hi`` (rows, 3; m): step ``L^2 / K_att`` times
+    the gradient, no step longer than ``max_step`` (m), until no row moves by ``tolerance_m``
+    (m) or after ``iterations``. Returns the shifts and their energies."""
+    rows = d.shape[0]
+    d = d.copy()
+    precond = np.empty(3)
+    for c in range(3):
+        precond[c] = lengths[c] * lengths[c] / max(k_att, 1e-9)
+    step = np.ones(rows)
+    e, g = field_energy(d, n_ac, pair_i, axes, geo, valid, const, lengths, k_att, k_rep, zeta,
+                        n, reach_m)
+    trial = np.empty((rows, 3))
+    for _ in range(iterations):
+        moved_max = 0.0
+        for row in range(rows):
+            s0 = step[row] * precond[0] * g[row, 0]
+            s1 = step[row] * precond[1] * g[row, 1]
+            s2 = step[row] * precond[2] * g[row, 2]
+            norm = math.sqrt(s0 * s0 + s1 * s1 + s2 * s2)
+            f = min(1.0, max_step / max(norm, 1e-12))
+            delta = (s0 * f, s1 * f, s2 * f)
+            for c in range(3):
+                x = d[row, c] - delta[c]
+                trial[row, c] = min(max(x, box_lo[row, c]), box_hi[row, c])
+                moved_max = max(moved_max, abs(trial[row, c] - d[row, c]))
+        if moved_max < tolerance_m:
+            break  # every row has converged (or is pinned to the box)
+        e_t, g_t = field_energy(trial, n_ac, pair_i, axes, geo, valid, const, lengths, k_att,
+                                k_rep, zeta, n, reach_m)
+        for row in range(rows):
+            if e_t[row] < e[row]:
+                d[row] = trial[row]
+                e[row] = e_t[row]
+                g[row] = g_t[row]
+                step[row] = min(step[row] * 2.0, 1.0)
+            else:
+                step[row] = step[row] * 0.25
+    return d, e
+
+
+def _sample_examples():
+    one = np.zeros(1)
+    return (np.zeros(1, dtype=np.intp), np.zeros(1, dtype=np.intp), np.linspace(-10.0, 30.0, 3),
+            one, one, np.ones(1), np.zeros((1, 3)), np.ones((1, 3)), np.zeros((1, 2)),
+            np.ones((1, 2)), one, one, one, np.zeros(3))
+
+
+@kernel(_sample_examples)
+def pair_samples(pair_i, pair_j, t_grid, t_star, t_lo, t_hi, path_pos, path_vel, rel0, vrel,
+                 vh, bottom, top, goal):
+    """The pairs' unshifted samples at the times ``t_grid`` (S,) and each pair's ``t_star`` (s):
+    ``geo`` (8, P, S + 1) (module doc) and ``valid`` (P, S + 1), the samples within the pair's
+    window ``t_lo .. t_hi`` (s). ``path_pos``, ``path_vel`` (N, 3): the aircraft's paths (m,
+    m/s); ``rel0``, ``vrel`` (P, 2): aircraft minus threat, position and velocity (m, m/s);
+    ``vh``, ``bottom``, ``top`` (M,): the threats' climb rate and extent (m/s, m); ``goal`` (m)."""
+    n_pairs = pair_i.shape[0]
+    n_s = t_grid.shape[0] + 1
+    geo = np.empty((8, n_pairs, n_s))
+    valid = np.empty((n_pairs, n_s), dtype=np.bool_)
+    for p in range(n_pairs):
+        i, j = pair_i[p], pair_j[p]
+        for s in range(n_s):
+            t = t_grid[s] if s < n_s - 1 else t_star[p]
+            vh_t = vh[j] * t
+            h = path_pos[i, 2] + path_vel[i, 2] * t
+            geo[0, p, s] = rel0[p, 0] + vrel[p, 0] * t
+            geo[1, p, s] = rel0[p, 1] + vrel[p, 1] * t
+            geo[2, p, s] = h
+            geo[3, p, s] = bottom[j] + vh_t
+            geo[4, p, s] = top[j] + vh_t
+            geo[5, p, s] = path_pos[i, 0] + path_vel[i, 0] * t - goal[0]
+            geo[6, p, s] = path_pos[i, 1] + path_vel[i, 1] * t - goal[1]
+            geo[7, p, s] = h - goal[2]
+            valid[p, s] = (t >= t_lo[p] - 1e-9) and (t <= t_hi[p] + 1e-9)
+    return geo, valid
+
+
+def _geometry_examples():
+    m = np.zeros(2)
+    return (np.zeros(1, dtype=np.intp), np.zeros(1, dtype=np.intp), np.zeros((1, 3)),
+            np.ones((1, 3)), np.zeros(2, dtype=np.int8), m, m, m, m, m, m, m, m, np.ones(2),
+            np.ones(2), np.linspace(-10.0, 30.0, 3), -10.0, 30.0, 10.0, 30.0, 20.0, 10.0,
+            np.zeros(3))
+
+
+@kernel(_geometry_examples)
+def pair_geometry(pair_i, pair_j, path_pos, path_vel, kind, ox, oy, ovx, ovy, ovh, bottom, top,
+                  radius, d0, ext, t_grid, t_lo, t_hi, t_manoeuvre, horizon, full, hold, goal):
+    """The pairs (aircraft ``pair_i``, threat ``pair_j``) that can act: weighted by the time to
+    go to the closest approach of the unshifted paths (another aircraft at full weight over
+    its next ``t_manoeuvre`` s only) and passing within ``ext`` (M,; m) of the threat's axis.
+
+    ``path_pos``, ``path_vel`` (N, 3): the aircraft's paths (m, m/s); threats (M,): ``kind``,
+    axis ``ox, oy`` (m), velocity ``ovx, ovy, ovh`` (m/s), ``bottom, top, radius, d0`` (m);
+    the window ``t_lo .. t_hi`` (s) sampled at ``t_grid`` (s), the weight's ``horizon, full,
+    hold`` (s; :func:`gcs.apf_kernel.time_weight_point`), ``goal`` (3,; m).
+
+    Returns the kept pairs' ``i, j``, :func:`pair_samples`' ``geo`` and ``valid``, and their
+    radius, d0, weight and time to go (s)."""
+    n_pairs = pair_i.shape[0]
+    t_star = np.empty(n_pairs)
+    w = np.empty(n_pairs)
+    lo = np.empty(n_pairs)
+    hi = np.empty(n_pairs)
+    rel = np.empty((n_pairs, 4))
+    near = np.zeros(n_pairs, dtype=np.bool_)
+    for p in range(n_pairs):
+        i, j = pair_i[p], pair_j[p]
+        rel[p, 0] = path_pos[i, 0] - ox[j]
+        rel[p, 1] = path_pos[i, 1] - oy[j]
+        rel[p, 2] = path_vel[i, 0] - ovx[j]
+        rel[p, 3] = path_vel[i, 1] - ovy[j]
+        ac = kind[j] == KIND_AIRCRAFT
+        lo[p] = 0.0 if ac else t_lo
+        hi[p] = t_manoeuvre if ac else t_hi
+        t_star[p], bx, by, _ = closest_point(rel[p, 0], rel[p, 1], rel[p, 2], rel[p, 3], lo[p],
+                                             hi[p])
+        w[p] = 1.0 if ac else time_weight_point(t_star[p], horizon, full, hold)
+        near[p] = w[p] > 0 and math.hypot(bx, by) < ext[j]
+    k = np.flatnonzero(near)
+    i_k, j_k = pair_i[k], pair_j[k]
+    geo, valid = pair_samples(i_k, j_k, t_grid, t_star[k], lo[k], hi[k], path_pos, path_vel,
+                              rel[k, :2], rel[k, 2:], ovh, bottom, top, goal)
+    return i_k, j_k, geo, valid, radius[j_k], d0[j_k], w[k], t_star[k]
+
+
+@kernel(lambda: (2, np.zeros(1, dtype=np.intp), np.zeros(1, dtype=np.intp),
+                 np.zeros(2, dtype=np.int8), np.zeros(1), np.ones(1), np.ones(1), np.ones(1),
+                 np.zeros(1), 200.0, 900.0, 400.0))
+def start_bounds(n_ac, pair_i, pair_j, kind, t_star, radius, d0, top0, h0, speed, lat_max,
+                 up_max):
+    """Per aircraft: the time to go (s) to its next obstacle encounter (inf: none; an obstacle
+    counts until passed by its extent plus d0 at ``speed`` m/s), and the lateral and climb
+    starts (m): the largest ``radius + d0`` in range (at most ``lat_max``), and d0 above the
+    highest top in range (``top0``, ``h0``: the threat's top and the aircraft's altitude at the
+    first sample, m; 0 when none is finite or it exceeds ``up_max``)."""
+    t_go = np.full(n_ac, np.inf)
+    lat = np.zeros(n_ac)
+    up = np.full(n_ac, np.nan)
+    for p in range(pair_i.shape[0]):
+        i = pair_i[p]
+        passed = t_star[p] < -(radius[p] + d0[p]) / speed
+        if kind[pair_j[p]] != KIND_AIRCRAFT and not passed:
+            t_go[i] = min(t_go[i], max(t_star[p], 0.0))
+        lat[i] = max(lat[i], radius[p] + d0[p])
+        top_gap = top0[p] - h0[p] + d0[p]
+        if not math.isfinite(top_gap):
+            top_gap = np.inf
+        v = max(top_gap, d0[p])
+        up[i] = v if math.isnan(up[i]) else max(up[i], v)
+    for i in range(n_ac):
+        if not (math.isfinite(up[i]) and up[i] <= up_max):
+            up[i] = 0.0
+        lat[i] = min(lat[i], lat_max)
+    return t_go, lat, up
+
+
+@kernel(lambda: (np.zeros((4, 2, 3)), np.zeros((4, 2)), np.ones(2), 0.05))
+def tie_break(d, e, side_n, tie):
+    """Index of the start (of ``d`` (K, N, 3), energies ``e`` (K, N)) whose minimum is kept, per
+    aircraft: among those within ``tie`` (fraction) of the lowest energy the previous shift
+    (start 0) first, then one on the preferred side ``side_n`` (N,; +1 right, -1 left), then
+    the lower energy, then the earlier start."""
+    k, n_ac = e.shape
+    best = np.zeros(n_ac, dtype=np.intp)
+    for a in range(n_ac):
+        e_min = e[0, a]
+        for s in range(1, k):
+            e_min = min(e_min, e[s, a])
+        best_rank, best_e = np.inf, np.inf
+        for s in range(k):
+            tied = e[s, a] <= e_min * (1.0 + tie) + 1e-12
+            rank = (0.0 if tied else 2.0) + (0.0 if np.sign(d[s, a, 1]) == side_n[a] else 1.0)
+            if s == 0 and tied:
+                rank = -1.0
+            if rank < best_rank or (rank == best_rank and e[s, a] < best_e):
+                best[a], best_rank, best_e = s, rank, e[s, a]
+    return best
+
+
+@kernel(lambda: (np.zeros(1, dtype=np.intp), np.ones((1, 2)), np.ones((1, 2)), np.ones(1),
+                 np.ones(1), np.ones(1), 0.05))
+def pack(pair_i, t_hat, n_hat, radius, d0, w, floor):
+    """The pairs' ``axes`` and ``const`` (module doc) from the aircraft's track axes ``t_hat``,
+    ``n_hat`` (N, 2), the pairs' radius, d0 (m) and weight, and the floor (fraction of d0)."""
+    n_pairs = pair_i.shape[0]
+    axes = np.empty((4, n_pairs))
+    const = np.empty((4, n_pairs))
+    for p in range(n_pairs):
+        i = pair_i[p]
+        axes[0, p], axes[1, p] = t_hat[i, 0], t_hat[i, 1]
+        axes[2, p], axes[3, p] = n_hat[i, 0], n_hat[i, 1]
+        const[0, p], const[1, p], const[2, p], const[3, p] = radius[p], d0[p], floor * d0[p], w[p]
+    return axes, const
+
+
+@kernel(lambda: (np.zeros((2, 3)), np.ones((2, 3)), np.ones(3), True, np.ones(2), np.ones(2),
+                 np.ones(2)))
+def start_shifts(warm, slack, hi, has_warm, side_n, lat, up):
+    """The descent's starts (4 N, 3) and their box (two (4 N, 3); m), start by start: the
+    previous shift ``warm`` (N, 3), ``lat`` (N,) to the preferred side ``side_n`` and to the
+    other, a climb by ``up`` (N,); the box within ``hi`` (3,) and, with ``has_warm``, within
+    ``slack`` (N, 3) of ``warm``; every start inside it."""
+    n_ac = warm.shape[0]
+    box_lo = np.empty((4 * n_ac, 3))
+    box_hi = np.empty((4 * n_ac, 3))
+    d = np.zeros((4 * n_ac, 3))
+    for a in range(n_ac):
+        for c in range(3):
+            lo = max(-hi[c], warm[a, c] - slack[a, c] if has_warm else -np.inf)
+            top = min(hi[c], warm[a, c] + slack[a, c] if has_warm else np.inf)
+            for s in range(4):
+                box_lo[s * n_ac + a, c] = lo
+                box_hi[s * n_ac + a, c] = top
+        d[a] = warm[a]
+        d[n_ac + a, 1] = side_n[a] * lat[a]
+        d[2 * n_ac + a, 1] = -side_n[a] * lat[a]
+        d[3 * n_ac + a, 2] = up[a]
+    for row in range(4 * n_ac):
+        for c in range(3):
+            d[row, c] = min(max(d[row, c], box_lo[row, c]), box_hi[row, c])
+    return d, box_lo, box_hi
