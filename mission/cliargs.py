@@ -18,6 +18,7 @@ import argparse
 from dataclasses import dataclass, field
 
 from mission.configio import positive_seconds
+from mission.sensorsel import sensors_choice
 
 # The follower controllers (config/controllers/<name>.yaml; docs/model.md).
 CONTROLLERS = ("pid", "fc", "affc")
@@ -25,6 +26,15 @@ CONTROLLERS = ("pid", "fc", "affc")
 APF_MODES = ("predictive", "lookahead", "paper")
 # ... and what --apf (or a campaign's `apf`) takes: one of them, or no avoidance at all.
 APF_CHOICES = APF_MODES + ("off",)
+
+def _sensors_arg(value: str) -> str:
+    """``--sensors``: a preset or a sensors file that exists (mission.sensorsel)."""
+    try:
+        sensors_choice(value)
+    except ValueError as exc:
+        raise argparse.ArgumentTypeError(str(exc)) from None
+    return value
+
 
 # The argument group the shared flags stand in (``--help`` lists them under it).
 GROUP_TITLE = "flight"
@@ -63,6 +73,12 @@ FLIGHT_FLAGS: dict[str, FlightFlag] = {
                           "as latency_100ms_loss_5; its delays and outages are in simulation "
                           "time", "the scenario's, else clean links",
         dict(metavar="FILE")),
+    "sensors": FlightFlag(
+        "--sensors", "every aircraft's sensor models: ideal (the plant's truth), default "
+                     "(config/sensors.yaml: a u-blox M8-class GNSS at 5 Hz, MEMS IMU, baro, "
+                     "pitot; docs/vehicle.md) or a sensors YAML file of SIM_* parameters",
+        "the scenario's `sensors`, else default",
+        dict(metavar="ideal|default|FILE", type=_sensors_arg)),
     "forward": FlightFlag(
         "--forward", "mirror all traffic to a GCS such as QGroundControl or MAVProxy, e.g. "
                      "udpout:127.0.0.1:14550; its commands are routed to the vehicles", "none",

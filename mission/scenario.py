@@ -21,6 +21,7 @@ from typing import Literal
 
 from mission.configio import ConfigError, config_path, from_mapping, read_yaml, rng
 from mission.geodesy import GeoOrigin
+from mission.sensorsel import DEFAULT_SENSORS, sensors_choice
 
 _POS_M = rng(-2_000_000.0, 2_000_000.0)  # local horizontal positions: within 2000 km
 _ALT_M = rng(-1_000.0, 25_000.0)  # local heights relative to the origin altitude
@@ -35,6 +36,14 @@ class ScenarioValueError(ValueError):
         self.key_path = key_path
         self.expected = expected
         super().__init__(f"{key_path}: expected {expected}" if key_path else f"expected {expected}")
+
+
+def _check_sensors(value: str | None, key: str) -> None:
+    if value is not None:
+        try:
+            sensors_choice(value)
+        except ValueError as exc:
+            raise ScenarioValueError(key, str(exc)) from None
 
 
 def _join(base: str, sub: str) -> str:
@@ -78,12 +87,15 @@ class AircraftSpec:
     role: Literal["leader", "follower"]
     initial: InitialState
     name: str = ""
+    # its sensor models (mission.sensorsel), overriding the scenario's ``sensors``
+    sensors: str | None = None
 
     def __post_init__(self):
         if not self.name:
             object.__setattr__(self, "name", f"uav{self.sysid}")
         elif not self.name.strip():
             raise ScenarioValueError("name", "a non-blank name")
+        _check_sensors(self.sensors, "sensors")
 
 
 @dataclass(frozen=True)
@@ -231,8 +243,11 @@ class Scenario:
     guidance: GuidanceSelection = field(default_factory=GuidanceSelection)
     links: str | None = None
     min_separation_m: float = field(default=100.0, metadata=rng(0.0, 10_000.0, lo_open=True))
+    # every aircraft's sensor models (mission.sensorsel); None: config/sensors.yaml's
+    sensors: str | None = None
 
     def __post_init__(self):
+        _check_sensors(self.sensors, "sensors")
         if not self.name.strip():
             raise ScenarioValueError("name", "a non-blank scenario name")
         if isinstance(self.origin, GeoOrigin) and not isinstance(self.origin, Origin):
@@ -374,3 +389,20 @@ def load_scenario(path: str | Path) -> Scenario:
     """
     p = resolve_scenario_path(path)
     return scenario_from_mapping(read_yaml(p), str(p))
+
+
+def sensors_of(scenario: Scenario, sysid: int) -> str:
+    """The sensor models aircraft ``sysid`` flies (mission.sensorsel): its own, else the
+    scenario's, else the default."""
+    own = scenario.aircraft_by_sysid(sysid).sensors
+    return own or scenario.sensors or DEFAULT_SENSORS
+
+
+def with_sensors(scenario: Scenario, sensors: str | None) -> Scenario:
+    """``scenario`` with every aircraft on ``sensors`` (a ``--sensors`` choice); as it is for
+    None."""
+    if sensors is None:
+        return scenario
+    sensors_choice(sensors)
+    return replace(scenario, sensors=sensors,
+                   aircraft=tuple(replace(a, sensors=None) for a in scenario.aircraft))

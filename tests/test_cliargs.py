@@ -13,11 +13,12 @@ from tools.cli import build_parser
 OPTIONS = {flag.option: name for name, flag in FLIGHT_FLAGS.items()}
 # What each command offers: a command that drops or gains one of these flags says so here.
 EXPECTED = {
-    "vehicle": {"speedup", "seed", "duration"},
-    "fleet": {"speedup", "seed"},
+    "vehicle": {"speedup", "seed", "duration", "sensors"},
+    "fleet": {"speedup", "seed", "sensors"},
     "gcs": {"controller", "apf", "forward", "speedup", "seed", "duration"},
-    "sim": {"controller", "apf", "seed", "link_profile", "duration"},
-    "run": {"controller", "apf", "speedup", "seed", "duration", "forward", "link_profile"},
+    "sim": {"controller", "apf", "seed", "link_profile", "duration", "sensors"},
+    "run": {"controller", "apf", "speedup", "seed", "duration", "sensors", "forward",
+            "link_profile"},
     "linktest": {"controller", "seed", "duration", "speedup"},
     "compare": {"seed", "duration", "apf"},
     "campaign": {"apf"},

@@ -26,7 +26,7 @@ def add_parser(sub) -> argparse.ArgumentParser:
                     f"default link udpin:127.0.0.1:{BASE_PORT}+SYSID), print their sysids and links, and "
                     "keep them running until Ctrl-C or SIGTERM, which stops them all.")
     p.add_argument("scenario", help="scenario YAML (e.g. config/missions/paper_wedge.yaml)")
-    add_flight_args(p, "speedup", "seed")
+    add_flight_args(p, "speedup", "seed", "sensors")
     add_signing_args(p, "every vehicle")
     p.set_defaults(func=run)
     return p
@@ -38,7 +38,7 @@ def run(args) -> int:
     except SigningKeyError as exc:
         print(f"formation fleet: {exc}", file=sys.stderr)
         return 2
-    fleet = Fleet(args.scenario, args.speedup, args.seed, signing_key=key)
+    fleet = Fleet(args.scenario, args.speedup, args.seed, signing_key=key, sensors=args.sensors)
     stop = StopSignal.install()
     try:
         fleet.start()

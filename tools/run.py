@@ -49,7 +49,7 @@ def add_parser(sub) -> argparse.ArgumentParser:
                     "vehicle logs, report). With --link-profile, one `formation linkem` proxy "
                     "stands between each impaired aircraft and the GCS.")
     p.add_argument("scenario", help="scenario YAML (e.g. config/missions/paper_wedge.yaml)")
-    add_flight_args(p, "controller", "apf", "speedup", "seed", "duration", "forward",
+    add_flight_args(p, "controller", "apf", "speedup", "seed", "duration", "sensors", "forward",
                     "link_profile")
     p.add_argument("--out", metavar="DIR", help="run folder (default runs/<scenario>-<controller>-<time>)")
     p.add_argument("--base-port", type=int, default=BASE_PORT, metavar="PORT",
@@ -74,7 +74,7 @@ def run(args) -> int:
     kind = args.controller or scenario.guidance.controller
     out = Path(args.out or f"runs/{scenario.name}-{kind}-{time.strftime('%Y%m%d-%H%M%S')}")
     opts = LaunchOptions(args.scenario, kind, args.apf, args.speedup, args.seed, args.duration,
-                         args.forward, args.link_profile, args.base_port, key)
+                         args.forward, args.link_profile, args.base_port, key, args.sensors)
     code = launch(opts, scenario, out)
     if (out / METRICS_JSON).exists():
         report = write_report(out, scenario)

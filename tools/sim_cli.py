@@ -10,7 +10,7 @@ from pathlib import Path
 import numpy as np
 
 from mission.cliargs import add_flight_args
-from mission.scenario import load_scenario
+from mission.scenario import load_scenario, with_sensors
 
 from tools.report.run_report import write_report
 from tools.runtime.lockstep import simulate
@@ -24,7 +24,7 @@ def add_parser(sub) -> argparse.ArgumentParser:
                     "bytes. Deterministic for a seed; as fast as the CPU allows. Writes "
                     "metrics.json, series.npz and gcs.tlog to the run folder.")
     p.add_argument("scenario", help="scenario YAML (e.g. config/missions/paper_wedge.yaml)")
-    add_flight_args(p, "controller", "apf", "seed", "link_profile", "duration")
+    add_flight_args(p, "controller", "apf", "seed", "link_profile", "duration", "sensors")
     p.add_argument("--out", metavar="DIR",
                    help="run folder (default runs/<scenario>-<controller>-<time>)")
     p.add_argument("--quiet", action="store_true", help="no progress display")
@@ -34,7 +34,7 @@ def add_parser(sub) -> argparse.ArgumentParser:
 
 
 def run(args) -> int:
-    scenario = load_scenario(args.scenario)
+    scenario = with_sensors(load_scenario(args.scenario), args.sensors)
     kind = args.controller or scenario.guidance.controller
     out = Path(args.out or f"runs/{scenario.name}-{kind}-{time.strftime('%Y%m%d-%H%M%S')}")
     limit = args.duration or scenario.route.time_limit_s

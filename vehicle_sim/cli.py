@@ -13,20 +13,23 @@ from mission.configio import ConfigError
 from mission.atomicio import write_json_atomic
 from mission.endpoints import BASE_PORT, EndpointError, UdpEndpoint, vehicle_listen
 from mission.modes import Mode
+from mission.sensorsel import DEFAULT_SENSORS
 from mission.signing import SigningKeyError, add_signing_args, key_from_args
 from mission.stopsignal import StopSignal
 
 from .config import load_settings
 from .plant import Atmosphere
+from .sensors import load_sensors
 from .udp import StartLine, UdpTransport, hold_clock, run_realtime
 from .adsb import Traffic
 from .vehicle import Vehicle, VehicleSpec
 
 log = logging.getLogger("vehicle")
-def spec_from_scenario(scenario, sysid: int, seed: int) -> VehicleSpec:
+def spec_from_scenario(scenario, sysid: int, seed: int, sensors: str | None = None
+                       ) -> VehicleSpec:
     """The VehicleSpec of aircraft ``sysid`` in ``scenario`` (a
     :class:`~mission.scenario.Scenario`, or a scenario file)."""
-    from mission.scenario import Scenario, as_scenario
+    from mission.scenario import Scenario, as_scenario, sensors_of
 
     sc = as_scenario(scenario)
     try:
@@ -46,7 +49,8 @@ def spec_from_scenario(scenario, sysid: int, seed: int) -> VehicleSpec:
         sysid=sysid, x_m=i.x_m, y_m=i.y_m, h_m=i.h_m, speed_m_s=i.speed_m_s,
         heading_rad=math.radians(i.heading_deg), mode=Mode[i.mode], origin=origin,
         atmosphere=Atmosphere(w.wind_north_m_s, w.wind_east_m_s, w.wind_down_m_s, w.turbulence),
-        traffic=traffic, seed=seed + sysid)
+        traffic=traffic, seed=seed + sysid, flight_seed=seed,
+        sensors=load_sensors(sensors or sensors_of(sc, sysid)))
 
 
 def add_parser(sub) -> argparse.ArgumentParser:
@@ -60,7 +64,7 @@ def add_parser(sub) -> argparse.ArgumentParser:
     p.add_argument("--sysid", type=int, required=True, help="MAVLink system id (1..250)")
     p.add_argument("--link", help=f"connection string (default udpin:127.0.0.1:{BASE_PORT}+SYSID)")
     p.add_argument("--scenario", help="scenario YAML: initial state, origin, wind, traffic")
-    add_flight_args(p, "speedup", "seed", "duration")
+    add_flight_args(p, "speedup", "seed", "duration", "sensors")
     p.add_argument("--config-dir", help="directory with vehicle.yaml, ndi.yaml, failsafe.yaml "
                                         "(default: the project's config/)")
     p.add_argument("--stats-file", metavar="FILE",
@@ -98,12 +102,18 @@ def run(args) -> int:
         print(f"formation vehicle: {exc}", file=sys.stderr)
         return 2
     settings = load_settings(args.config_dir)
-    if args.scenario:
-        spec = spec_from_scenario(args.scenario, args.sysid, args.seed)
-    else:
-        v = settings.vehicle
-        spec = VehicleSpec(sysid=args.sysid, h_m=v.initial_alt_m, speed_m_s=v.initial_speed_m_s,
-                           heading_rad=math.radians(v.initial_heading_deg), seed=args.seed)
+    try:
+        if args.scenario:
+            spec = spec_from_scenario(args.scenario, args.sysid, args.seed, args.sensors)
+        else:
+            v = settings.vehicle
+            spec = VehicleSpec(sysid=args.sysid, h_m=v.initial_alt_m,
+                               speed_m_s=v.initial_speed_m_s,
+                               heading_rad=math.radians(v.initial_heading_deg), seed=args.seed,
+                               sensors=load_sensors(args.sensors or DEFAULT_SENSORS))
+    except ValueError as exc:  # a --sensors that names no preset and no file
+        print(f"formation vehicle: --sensors: {exc}", file=sys.stderr)
+        return 2
     conn = args.link or vehicle_listen(args.sysid)
     try:
         link = UdpEndpoint.parse(conn)

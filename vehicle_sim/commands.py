@@ -18,7 +18,7 @@ from mission.protocol import MissionServer
 from .autopilot import Autopilot
 from .guided import fly_to_point
 from .home import Home
-from .plant import F15Plant
+from .navigation import Navigation
 from .telemetry import ID_AUTOPILOT_VERSION, ID_HOME_POSITION, StreamScheduler
 from .telemetry_msgs import TelemetryBuilder
 
@@ -66,11 +66,11 @@ class CommandHandler:
     """Commands to ``vehicle``, answered through ``send``; each outcome counted in
     ``counters``. The other collaborators are what the commands read or change: the telemetry
     ``streams`` and ``messages`` (intervals, requested messages), the ``mission`` server, the
-    ``home``, the ``plant``'s state (home here), the ``autopilot``'s cruise speed."""
+    ``home``, the ``nav`` state (home here), the ``autopilot``'s cruise speed."""
 
     def __init__(self, vehicle: CommandedVehicle, send: Callable[[object], None],
                  counters: Counter, streams: StreamScheduler, messages: TelemetryBuilder,
-                 mission: MissionServer, home: Home, plant: F15Plant, autopilot: Autopilot):
+                 mission: MissionServer, home: Home, nav: Navigation, autopilot: Autopilot):
         self.v = vehicle
         self.send = send
         self.counters = counters
@@ -78,7 +78,7 @@ class CommandHandler:
         self.messages = messages
         self.mission = mission
         self.home = home
-        self.plant = plant
+        self.nav = nav
         self.autopilot = autopilot
         self.frame = COMMAND_LONG_FRAME  # MAV_FRAME of the position of the command being handled
 
@@ -179,7 +179,7 @@ class CommandHandler:
 
     def set_home(self, p, pos, pos_ok) -> int:
         if _finite(p[0]) and p[0] == 1.0:
-            s = self.plant.state
+            s = self.nav.state  # where the aircraft believes it is, as ArduPlane
             self.home.move(s.lat_deg, s.lon_deg, self.home.origin.alt_m)
         else:
             lat, lon, alt = pos

@@ -1,4 +1,6 @@
-"""Builders for the vehicle's outgoing messages, from the plant state (SI -> MAVLink units)."""
+"""Builders for the vehicle's outgoing messages, from what the aircraft knows of itself (the
+plant's truth with ideal sensors, else its sensors and navigation estimate:
+:mod:`vehicle_sim.navigation`), SI -> MAVLink units."""
 
 from __future__ import annotations
 
@@ -16,7 +18,9 @@ from .autopilot import Autopilot
 from .failsafe import LinkFailsafe
 from .home import Home
 from .msgfields import i16, i32, time_boot_ms
-from .plant import F15Plant
+from .navfilter import ekf_status_report_fields
+from .navigation import Navigation
+from .sensors import gps_raw_int_fields
 from .telemetry import (ID_ADSB_VEHICLE, ID_ATTITUDE, ID_AUTOPILOT_VERSION, ID_EKF_STATUS_REPORT,
                         ID_EXTENDED_SYS_STATE, ID_GLOBAL_POSITION_INT, ID_GPS_RAW_INT,
                         ID_HEARTBEAT, ID_HOME_POSITION, ID_LOCAL_POSITION_NED, ID_MISSION_CURRENT,
@@ -51,10 +55,10 @@ SENSORS = (mavlink2.MAV_SYS_STATUS_SENSOR_3D_GYRO | mavlink2.MAV_SYS_STATUS_SENS
            | mavlink2.MAV_SYS_STATUS_AHRS
            | mavlink2.MAV_SYS_STATUS_PREARM_CHECK
            | mavlink2.MAV_SYS_STATUS_GEOFENCE)  # healthy fence: MAVProxy warns "breach" otherwise
-# GPS_RAW_INT from the plant's (exact) position: a 3-D fix, what a good receiver reports
+# GPS_RAW_INT with ideal sensors, from the plant's (exact) position: a 3-D fix
 GPS_SATELLITES = 12
 GPS_DOP_CM = 100  # HDOP/VDOP 1.0, in the message's units (x100)
-# EKF_STATUS_REPORT: the estimate is the plant's state, every solution is good
+# EKF_STATUS_REPORT with ideal sensors: the estimate is the plant's state, every solution good
 EKF_FLAGS = (mavlink2.EKF_ATTITUDE | mavlink2.EKF_VELOCITY_HORIZ | mavlink2.EKF_VELOCITY_VERT
              | mavlink2.EKF_POS_HORIZ_REL | mavlink2.EKF_POS_HORIZ_ABS | mavlink2.EKF_POS_VERT_ABS
              | mavlink2.EKF_PRED_POS_HORIZ_REL | mavlink2.EKF_PRED_POS_HORIZ_ABS)
@@ -73,16 +77,16 @@ class Actuation(Protocol):
 
 class TelemetryBuilder:
     """The vehicle's outgoing messages, each built from the collaborators that hold its
-    fields: the ``plant``'s state, the local ``position()`` (m), the ``autopilot`` (mode, outer
+    fields: the ``nav`` state and sensors, the local ``position()`` (m), the ``autopilot`` (mode, outer
     loops' commands), ``home``, the ``mission`` server, the ``actuation``, the ``failsafe``, the
     receive ``rx_counters`` (SYS_STATUS), the ``adsb`` traffic; ``sysid`` for
     AUTOPILOT_VERSION."""
 
-    def __init__(self, sysid: int, plant: F15Plant, position: Callable[[], tuple[float, float, float]],
+    def __init__(self, sysid: int, nav: Navigation, position: Callable[[], tuple[float, float, float]],
                  autopilot: Autopilot, home: Home, mission: MissionServer, actuation: Actuation,
                  failsafe: LinkFailsafe, rx_counters: Counter, adsb: AdsbReceiver):
         self.sysid = sysid
-        self.plant = plant
+        self.nav = nav
         self.position = position
         self.autopilot = autopilot
         self.home = home
@@ -116,7 +120,7 @@ class TelemetryBuilder:
         """Every (class, arguments) a periodic stream of ``msg_id`` sends now (ADS-B: one per
         target)."""
         if msg_id == ID_ADSB_VEHICLE:
-            return self.adsb.messages(self.plant.state.t_s, self.position())
+            return self.adsb.messages(self.nav.state.t_s, self.position())
         b = self._builders.get(msg_id)
         return [b()] if b is not None else []
 
@@ -144,12 +148,12 @@ class TelemetryBuilder:
             0, 0, 0, 0)
 
     def attitude(self):
-        s = self.plant.state
+        s = self.nav.state
         return mavlink2.MAVLink_attitude_message, (time_boot_ms(s.t_s), s.roll_rad, s.pitch_rad,
                                                  s.yaw_rad, s.p_rad_s, s.q_rad_s, s.r_rad_s)
 
     def global_position_int(self):
-        s = self.plant.state
+        s = self.nav.state
         hdg = math.degrees(s.yaw_rad) % 360.0
         return mavlink2.MAVLink_global_position_int_message, (
             time_boot_ms(s.t_s), i32(s.lat_deg * 1e7), i32(s.lon_deg * 1e7), i32(s.alt_m * 1000),
@@ -157,31 +161,38 @@ class TelemetryBuilder:
             i16(s.vd_m_s * 100), int(hdg * 100) % 36000)
 
     def local_position_ned(self):
-        s = self.plant.state
+        s = self.nav.state
         x, y, h = self.position()
         return mavlink2.MAVLink_local_position_ned_message, (time_boot_ms(s.t_s), x, y, -h,
                                                            s.vn_m_s, s.ve_m_s, s.vd_m_s)
 
     def vfr_hud(self):
-        s = self.plant.state
+        s = self.nav.state
         return mavlink2.MAVLink_vfr_hud_message, (
             s.cas_m_s, s.ground_speed_m_s, int(math.degrees(s.yaw_rad) % 360.0),
             int(round(100 * self.autopilot.last_thrust)), s.alt_m, -s.vd_m_s)
 
     def gps_raw_int(self):
-        s = self.plant.state
+        fix = self.nav.last_fix
+        if fix is not None:  # the receiver model's latest fix
+            g = gps_raw_int_fields(fix)
+            return mavlink2.MAVLink_gps_raw_int_message, (
+                g["time_usec"], g["fix_type"], g["lat"], g["lon"], g["alt"], g["eph"], g["epv"],
+                g["vel"], g["cog"], g["satellites_visible"], g["alt"], g["h_acc"], g["v_acc"],
+                g["vel_acc"], 0, 0)
+        s = self.nav.state
         cog = int(round(math.degrees(s.course_rad) * 100)) % 36000
         alt_mm = i32(s.alt_m * 1000)
         return mavlink2.MAVLink_gps_raw_int_message, (
             int(s.t_s * 1e6), mavlink2.GPS_FIX_TYPE_3D_FIX, i32(s.lat_deg * 1e7),
             i32(s.lon_deg * 1e7), alt_mm, GPS_DOP_CM, GPS_DOP_CM,
             min(int(round(s.ground_speed_m_s * 100)), 65534), cog, GPS_SATELLITES,
-            alt_mm, 0, 0, 0, 0, 0)  # no geoid model: ellipsoid alt = AMSL; accuracies unknown
+            alt_mm, 0, 0, 0, 0, 0)  # no geoid model: ellipsoid alt = AMSL; ideal: exact
 
     def nav_controller_output(self):
         """What the outer loops command (deg), the bearing and distance to the point flown to
         or around, altitude / airspeed errors (m, m/s) and the AUTO leg's cross-track (m)."""
-        ap, s = self.autopilot, self.plant.state
+        ap, s = self.autopilot, self.nav.state
         x, y, h = self.position()
         cmd = ap.last_command
         nav_bearing = math.degrees(cmd.course_rad if cmd is not None else s.course_rad)
@@ -209,11 +220,18 @@ class TelemetryBuilder:
             return PWM_MID_US + int(round(PWM_HALF_US * max(-1.0, min(1.0, u))))
         throttle = PWM_MIN_US + int(round(PWM_HALF_US * max(0.0, min(2.0, thr))))
         return mavlink2.MAVLink_servo_output_raw_message, (
-            int(self.plant.state.t_s * 1e6) & 0xFFFFFFFF, 0, surface(ail), surface(ele), throttle,
+            int(self.nav.state.t_s * 1e6) & 0xFFFFFFFF, 0, surface(ail), surface(ele), throttle,
             surface(rud), 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0)
 
     def ekf_status_report(self):
-        return mavlink2.MAVLink_ekf_status_report_message, (EKF_FLAGS, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+        est = self.nav.estimate
+        if est is None:  # ideal sensors: the truth, every solution good
+            return mavlink2.MAVLink_ekf_status_report_message, (EKF_FLAGS, 0.0, 0.0, 0.0, 0.0,
+                                                                0.0, 0.0)
+        e = ekf_status_report_fields(est)
+        return mavlink2.MAVLink_ekf_status_report_message, (
+            e["flags"], e["velocity_variance"], e["pos_horiz_variance"], e["pos_vert_variance"],
+            e["compass_variance"], e["terrain_alt_variance"], e["airspeed_variance"])
 
     def mission_current(self):
         total = len(self.mission.items(MISSION_TYPE_MISSION))
@@ -224,7 +242,7 @@ class TelemetryBuilder:
         hx, hy, hh = self.home.xyh()
         return mavlink2.MAVLink_home_position_message, (
             i32(lat * 1e7), i32(lon * 1e7), i32(alt * 1000), hx, hy, -hh, [1.0, 0.0, 0.0, 0.0],
-            0.0, 0.0, 0.0, int(self.plant.state.t_s * 1e6))
+            0.0, 0.0, 0.0, int(self.nav.state.t_s * 1e6))
 
     def autopilot_version(self):
         return mavlink2.MAVLink_autopilot_version_message, (

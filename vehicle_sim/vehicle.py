@@ -33,8 +33,10 @@ from .ftp import ftp_nak
 from .guided import GUIDED_WAYPOINT, guided_waypoint
 from .home import Home
 from .msgfields import time_boot_ms
+from .navigation import Navigation
 from .params import ParamTable
 from .plant import Atmosphere, F15Plant, PlantInit
+from .sensors import IDEAL, SensorParams
 from .setpoints import attitude_target, position_target
 from .telemetry import StreamScheduler
 from .telemetry_msgs import TelemetryBuilder
@@ -61,6 +63,8 @@ class VehicleSpec:
     seed: int = 0
     compid: int = 1
     extra: dict = field(default_factory=dict)
+    sensors: SensorParams = IDEAL  # the SIM_* sensor parameters it starts with
+    flight_seed: int | None = None  # the flight's base seed (the GNSS sky it shares)
 
 
 class Vehicle(Configured):
@@ -93,6 +97,9 @@ class Vehicle(Configured):
         self.plant = F15Plant(PlantInit(lat, lon, spec.h_m + spec.origin.alt_m, spec.speed_m_s,
                                         spec.heading_rad), spec.atmosphere, spec.seed)
         self.plant.dt_s = 1.0 / settings.vehicle.rate_hz
+        # what the autopilot and the telemetry know: the truth, or the sensors' estimate
+        self.nav = Navigation(self.plant, spec.sensors, spec.seed, spec.origin,
+                              spec.flight_seed)
         self.home = Home(spec.origin, lat, lon, spec.origin.alt_m)  # ground below the start
         self.armed = True
         self.failsafe = LinkFailsafe(settings.failsafe)
@@ -126,18 +133,19 @@ class Vehicle(Configured):
                                      on_change=self._on_mission_change,
                                      home_item=self.home.item)
         self.telemetry = TelemetryBuilder(
-            self.sysid, plant=self.plant, position=self.xyh, autopilot=ap, home=self.home,
+            self.sysid, nav=self.nav, position=self.xyh, autopilot=ap, home=self.home,
             mission=self.mission, actuation=self, failsafe=self.failsafe,
             rx_counters=self.framing.counters,
             adsb=AdsbReceiver(self.spec.traffic, self.cfg.adsb_range_m, self.origin))
         self.commands = CommandHandler(
             self, send=self.framing.send, counters=self.counters, streams=self.streams,
-            messages=self.telemetry, mission=self.mission, home=self.home, plant=self.plant,
+            messages=self.telemetry, mission=self.mission, home=self.home, nav=self.nav,
             autopilot=ap)
         self.params = build_params(
             self.sysid, failsafe=self.failsafe, vehicle=self, autopilot=ap, streams=self.streams,
-            trim_thrust=trim.thrust, rx_counters=self.rx_counters, send=self.framing.send)
-        ap.set_mode(self.spec.mode, self.plant.state, self.xyh())
+            trim_thrust=trim.thrust, rx_counters=self.rx_counters, send=self.framing.send,
+            sensors=self.nav.settings)
+        ap.set_mode(self.spec.mode, self.nav.state, self.xyh())
         self.statustext(mavlink2.MAV_SEVERITY_INFO,
                         f"F-15 SITL sysid {self.sysid} ready, trim thrust {trim.thrust:.3f}")
 
@@ -164,8 +172,8 @@ class Vehicle(Configured):
         return fs.rtl_alt_m + self.sysid * fs.rtl_alt_stack_m
 
     def xyh(self) -> tuple[float, float, float]:
-        """Local position (m), computed at most once per step."""
-        s = self.plant.state
+        """Local position (m) as the aircraft knows it, computed at most once per step."""
+        s = self.nav.state
         if s.t_s != self._xyh_cache_t:
             self._xyh = self.origin.to_local(s.lat_deg, s.lon_deg, s.alt_m)
             self._xyh_cache_t = s.t_s
@@ -173,8 +181,8 @@ class Vehicle(Configured):
 
     # -- stepping -----------------------------------------------------------------------------
     def step(self) -> None:
-        plant = self.plant
-        s = plant.state  # the plant's one state sample, updated in place by plant.step()
+        plant, nav = self.plant, self.nav
+        s = nav.state  # the truth (updated in place by plant.step()), or the estimate
         ap = self.autopilot
         guided = ap.mode == _GUIDED
         xyh = self._xyh if guided and ap.attitude_target is not None else self.xyh()
@@ -182,8 +190,9 @@ class Vehicle(Configured):
         if not self.armed:
             thr = 0.0
         self.controls = (ail, ele, rud, thr)  # SERVO_OUTPUT_RAW
-        plant.set_controls(ail, ele, rud, thr)
+        plant.set_controls(*nav.controls(ail, ele, rud, thr))
         plant.step()
+        nav.update()
         self._steps += 1
         t = s.t_s
         ev = self.failsafe.check(t, guided)  # Autopilot.step never changes the mode
@@ -198,6 +207,8 @@ class Vehicle(Configured):
         if self._steps % 4 == 0:
             self.mission.tick()
             self.params.pump()
+            for severity_, text in nav.news():
+                self.statustext(severity_, text)
         for mid in self.streams.due(t):
             for cls, args in self.telemetry.stream(mid):
                 self.framing.send_args(cls, *args)
@@ -205,7 +216,7 @@ class Vehicle(Configured):
     def _apply_failsafe(self, ev: Escalation) -> None:
         """Take the escalation's action, keep its record and send it (STATUSTEXT)."""
         ap = self.autopilot
-        s, xyh = self.plant.state, self.xyh()
+        s, xyh = self.nav.state, self.xyh()
         if ev.state == FailsafeState.SHORT:
             if ev.action == "hold_course":
                 ap.set_mode(Mode.CRUISE, s, xyh)
@@ -416,7 +427,7 @@ class Vehicle(Configured):
         ap = self.autopilot
         if mode == Mode.RTL:
             ap.rtl_alt_m = self.rtl_alt_m()
-        ap.set_mode(mode, self.plant.state, self.xyh())
+        ap.set_mode(mode, self.nav.state, self.xyh())
         if mode == Mode.AUTO:
             self._load_waypoints()
         self.statustext(mavlink2.MAV_SEVERITY_INFO, f"Mode {mode.name}")
@@ -434,7 +445,7 @@ class Vehicle(Configured):
         except MissionDecodeError as exc:
             self.statustext(mavlink2.MAV_SEVERITY_ERROR, f"Mission not flyable: {exc}"[:50])
             wps = ()
-        self.autopilot.set_waypoints(wps, self.plant.state, self.xyh())
+        self.autopilot.set_waypoints(wps, self.nav.state, self.xyh())
         self._sync_autopilot_to_current()
 
     def _sync_autopilot_to_current(self) -> None:

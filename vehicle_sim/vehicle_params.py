@@ -12,6 +12,7 @@ from typing import Callable
 from .autopilot import Autopilot
 from .config import Configured
 from .params import INT32, ParamSpec, ParamTable
+from .sensors import SensorSettings, sensor_param_specs
 from .telemetry import (ID_ATTITUDE, ID_GLOBAL_POSITION_INT, ID_LOCAL_POSITION_NED, ID_SYS_STATUS,
                         ID_VFR_HUD, StreamScheduler)
 
@@ -21,13 +22,14 @@ LONG_ACTIONS = ("none", "rtl", "loiter")
 
 def build_params(sysid: int, failsafe: Configured, vehicle: Configured, autopilot: Autopilot,
                  streams: StreamScheduler, trim_thrust: float,
-                 rx_counters: Callable[[], dict[str, int]], send: Callable[[object], None]
-                 ) -> ParamTable:
+                 rx_counters: Callable[[], dict[str, int]], send: Callable[[object], None],
+                 sensors: SensorSettings | None = None) -> ParamTable:
     """The parameters of vehicle ``sysid``: views onto the live settings of their owners, each
     changed through its owner's ``configure``: the ``failsafe``'s FailsafeConfig (FS_*, RTL_*),
     the ``vehicle``'s VehicleConfig (WP_RADIUS), the ``autopilot``'s NDI loops (NDI_*) and
     loiter radius; the telemetry ``streams``' rates (SR_*); read-only: the trim thrust (0..1)
-    and the receive counters (``rx_counters()``). PARAM_VALUEs go out through ``send``."""
+    and the receive counters (``rx_counters()``); the ``sensors``' models (SIM_*, as ArduPilot
+    SITL's). PARAM_VALUEs go out through ``send``."""
     ap = autopilot
 
     def config_field(owner: Configured, name: str, cast=float):
@@ -89,4 +91,6 @@ def build_params(sysid: int, failsafe: Configured, vehicle: Configured, autopilo
                        ("SR_SYS_STATUS_HZ", ID_SYS_STATUS)):
         get, setter = stream(mid)
         specs.append(ParamSpec(pname, get, setter, 0.0, 120.0, doc="Hz"))
+    if sensors is not None:
+        specs += sensor_param_specs(sensors)
     return ParamTable(specs, send)

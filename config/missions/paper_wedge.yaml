@@ -3,6 +3,9 @@
 # Formation offsets: dx forward along the leader's ground track, dy right, dh up (m).
 name: paper_wedge
 
+# The paper's experiment: every aircraft reports its true state (no sensor models).
+sensors: ideal
+
 origin: {lat_deg: 31.2, lon_deg: 121.5, alt_m: 0.0}   # 31.2 N, 121.5 E, 0 m (WGS-84)
 
 # Table 3, initial states: all at 200 m/s, heading 0 (north), level, trimmed.

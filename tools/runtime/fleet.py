@@ -64,7 +64,8 @@ class Fleet:
 
     def __init__(self, scenario_path: str, speedup: float = 1.0, seed: int = 0,
                  links: dict[int, str] | None = None, log_dir: Path | None = None,
-                 signing_key: SigningKey | None = None, hold_clock: bool = False):
+                 signing_key: SigningKey | None = None, hold_clock: bool = False,
+                 sensors: str | None = None):
         # hold_clock: every vehicle's simulation clock is held at 0 until release() (standard
         # input is then a pipe from us; docs/architecture.md, "Time")
         self.hold_clock = hold_clock
@@ -73,6 +74,7 @@ class Fleet:
         self.scenario = load_scenario(scenario_path)
         self.speedup = speedup
         self.seed = seed
+        self.sensors = sensors  # every vehicle's --sensors (None: the scenario's)
         self.links = links or {}
         self.log_dir = log_dir
         self.members: list[Member] = []
@@ -91,6 +93,8 @@ class Fleet:
                     extra = ("--stats-file", str(self.stats_path(ac.sysid)))
                 if self.hold_clock:
                     extra += ("--hold-clock",)
+                if self.sensors is not None:
+                    extra += ("--sensors", self.sensors)
                 proc = subprocess.Popen(
                     vehicle_command(self.scenario_path, ac.sysid, link, self.speedup, self.seed,
                                     extra),

@@ -73,6 +73,7 @@ class LaunchOptions:
     link_profile: str | None = None
     base_port: int = BASE_PORT
     signing_key: SigningKey | None = None
+    sensors: str | None = None  # every vehicle's sensor models (None: the scenario's)
 
 
 def gcs_command(opts: LaunchOptions, out: Path, links: dict[int, str] | None = None) -> list[str]:
@@ -98,6 +99,7 @@ def launch(opts: LaunchOptions, scenario: Scenario, out: Path) -> int:
     stop = StopSignal.install()
     base, key = opts.base_port, opts.signing_key
     fleet = Fleet(opts.scenario_path, opts.speedup, opts.seed, log_dir=out, signing_key=key,
+                  sensors=opts.sensors,
                   links={ac.sysid: vehicle_listen(ac.sysid, base) for ac in scenario.aircraft},
                   hold_clock=True)
     gcs = None

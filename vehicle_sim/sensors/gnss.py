@@ -8,8 +8,13 @@
   is a first-order Gauss-Markov process per axis with correlation time ``SIM_GPS1_TAU_S``,
   horizontal RMS radius ``SIM_GPS1_HNSE`` (sigma ``HNSE / sqrt 2`` per axis) and vertical sigma
   ``SIM_GPS1_NOISE`` (ArduPilot draws the same amplitudes as a deterministic 12.6 s circle and
-  sine; a random process of that size is what a receiver's error looks like and what a filter
-  can be tested against); white noise ``SIM_GPS1_WHT_H`` / ``_WHT_V`` per fix; the altitude
+  sine, the same for every vehicle; a random process of that size is what a receiver's error
+  looks like and what a filter can be tested against). That wander is the sky's: satellite
+  orbits and clocks and the atmosphere's delays, common to receivers a few kilometres apart,
+  so it is drawn from the flight's ``sky`` generator, the same for every aircraft of a flight
+  (as long as they share their fix rate); each receiver adds its own wander (multipath,
+  tracking noise) of RMS radius ``SIM_GPS1_OWN_H`` and vertical sigma ``SIM_GPS1_OWN_V`` from
+  its own generator, with the same correlation time; white noise ``SIM_GPS1_WHT_H`` / ``_WHT_V`` per fix; the altitude
   sine ``SIM_GPS1_DRFTALT`` (0.02 rad/s) and offset ``SIM_GPS1_ALT_OFS``; the glitch
   ``SIM_GPS1_GLTCH_X/Y/Z`` (deg of latitude, deg of longitude, m) added after the lag, as
   ArduPilot does;
@@ -76,12 +81,17 @@ class GnssModel:
     """One receiver, sampling the truth at every plant step. ``settings`` is read at each step
     (live parameters); ``rng`` is this receiver's own generator."""
 
-    def __init__(self, settings: SensorSettings, rng: np.random.Generator):
+    def __init__(self, settings: SensorSettings, rng: np.random.Generator,
+                 sky: np.random.Generator | None = None):
+        """``sky``: the flight's common generator of the sky's wander (None: ``rng``, a
+        receiver alone)."""
         self.settings = settings
         self._rng = rng
+        self._sky = sky
         self._history: deque[tuple] = deque()
         self._next_fix_s: float | None = None
-        self._wander = [0.0, 0.0, 0.0]  # NED wander (m)
+        self._wander = [0.0, 0.0, 0.0]  # NED wander (m): the sky's
+        self._own = [0.0, 0.0, 0.0]  # and this receiver's own
         self._wander_t_s: float | None = None
         self._vglitch_ofs = [0.0, 0.0, 0.0]  # NED position offset integrated from GLTV (m)
         self._vglitch_t_s: float | None = None
@@ -121,17 +131,21 @@ class GnssModel:
 
     def _fix(self, t: float, p) -> GnssFix:
         # every fix draws the same numbers, so a parameter change never shifts the stream
+        zs = (self._sky or self._rng).standard_normal(3).tolist()
         z = self._rng.standard_normal(6).tolist()
         u = self._rng.uniform(-1.0, 1.0, 3).tolist()
         t_meas = t - p.gps1_lag_ms * 1e-3
-        sig_h = p.gps1_hnoise_m / math.sqrt(2.0)
-        sig = (sig_h, sig_h, p.gps1_noise_m)
+        r2 = math.sqrt(2.0)
+        sig = (p.gps1_hnoise_m / r2, p.gps1_hnoise_m / r2, p.gps1_noise_m)
+        own = (p.gps1_own_h_m / r2, p.gps1_own_h_m / r2, p.gps1_own_v_m)
         if self._wander_t_s is None:
-            self._wander = [s * zi for s, zi in zip(sig, z)]
+            self._wander = [s * zi for s, zi in zip(sig, zs)]
+            self._own = [s * zi for s, zi in zip(own, z)]
         else:
             phi = math.exp(-max(t_meas - self._wander_t_s, 0.0) / p.gps1_wander_tau_s)
             k = math.sqrt(1.0 - phi * phi)
-            self._wander = [phi * w + k * s * zi for w, s, zi in zip(self._wander, sig, z)]
+            self._wander = [phi * w + k * s * zi for w, s, zi in zip(self._wander, sig, zs)]
+            self._own = [phi * w + k * s * zi for w, s, zi in zip(self._own, own, z)]
         self._wander_t_s = t_meas
         vg = (p.gps1_vglitch_n_m_s, p.gps1_vglitch_e_m_s, p.gps1_vglitch_d_m_s)
         if not any(vg):
@@ -146,9 +160,9 @@ class GnssModel:
             return GnssFix(t_meas, t, nan, nan, nan, nan, nan, nan, GPS_FIX_TYPE_NO_FIX,
                            min(sats, 3), NO_FIX_DOP, NO_FIX_DOP, nan, nan, nan)
         lat, lon, alt, vn, ve, vd = self._delayed(t_meas)
-        err_n = self._wander[0] + p.gps1_white_h_m * z[3] + self._vglitch_ofs[0]
-        err_e = self._wander[1] + p.gps1_white_h_m * z[4] + self._vglitch_ofs[1]
-        err_d = self._wander[2] + p.gps1_white_v_m * z[5] + self._vglitch_ofs[2]
+        err_n = self._wander[0] + self._own[0] + p.gps1_white_h_m * z[3] + self._vglitch_ofs[0]
+        err_e = self._wander[1] + self._own[1] + p.gps1_white_h_m * z[4] + self._vglitch_ofs[1]
+        err_d = self._wander[2] + self._own[2] + p.gps1_white_v_m * z[5] + self._vglitch_ofs[2]
         if err_n != 0.0 or err_e != 0.0:
             dlat, dlon = offset_deg(lat, alt, err_n, err_e)
             lat, lon = lat + dlat, lon + dlon
@@ -162,8 +176,10 @@ class GnssModel:
         ve += p.gps1_verr_e_m_s * u[1] + vg[1]
         vd += p.gps1_verr_d_m_s * u[2] + vg[2]
         acc2 = p.gps1_acc_m ** 2
-        h_acc = math.sqrt(acc2 + p.gps1_hnoise_m ** 2 + 2.0 * p.gps1_white_h_m ** 2)
-        v_acc = math.sqrt(acc2 + p.gps1_noise_m ** 2 + p.gps1_white_v_m ** 2)
+        h_acc = math.sqrt(acc2 + p.gps1_hnoise_m ** 2 + p.gps1_own_h_m ** 2
+                          + 2.0 * p.gps1_white_h_m ** 2)
+        v_acc = math.sqrt(acc2 + p.gps1_noise_m ** 2 + p.gps1_own_v_m ** 2
+                          + p.gps1_white_v_m ** 2)
         vel_acc = math.sqrt((p.gps1_verr_n_m_s ** 2 + p.gps1_verr_e_m_s ** 2
                              + p.gps1_verr_d_m_s ** 2) / 3.0)
         return GnssFix(t_meas, t, lat, lon, alt, vn, ve, vd, p.gps1_fix_type, sats,

@@ -18,6 +18,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from mission.configio import ConfigError, config_path, from_mapping, read_yaml, rng
+from mission.sensorsel import sensors_choice
 
 from ..config import Configured
 from ..params import INT32, REAL32, ParamSpec
@@ -44,6 +45,8 @@ class SensorParams:
     gps1_alt_ofs_m: float = field(default=0.0, metadata=rng(-1000.0, 1000.0))  # SIM_GPS1_ALT_OFS
     gps1_noise_m: float = field(default=0.0, metadata=rng(0.0, 100.0))  # SIM_GPS1_NOISE
     gps1_hnoise_m: float = field(default=0.0, metadata=rng(0.0, 100.0))  # SIM_GPS1_HNSE
+    gps1_own_h_m: float = field(default=0.0, metadata=rng(0.0, 100.0))  # ours
+    gps1_own_v_m: float = field(default=0.0, metadata=rng(0.0, 100.0))  # ours
     gps1_wander_tau_s: float = field(default=60.0, metadata=rng(0.1, 10000.0))  # ours
     gps1_white_h_m: float = field(default=0.0, metadata=rng(0.0, 100.0))  # ours
     gps1_white_v_m: float = field(default=0.0, metadata=rng(0.0, 100.0))  # ours
@@ -86,7 +89,8 @@ IDEAL = SensorParams()
 #: MS5611-class barometer, a pitot-static airspeed sensor (docs/vehicle.md gives the basis)
 DEFAULT = SensorParams(
     gps1_lag_ms=120, gps1_hz=5, gps1_numsats=16, gps1_fix_type=3,
-    gps1_noise_m=2.0, gps1_hnoise_m=1.5, gps1_wander_tau_s=120.0,
+    gps1_noise_m=2.0, gps1_hnoise_m=1.4, gps1_own_h_m=0.5, gps1_own_v_m=0.7,
+    gps1_wander_tau_s=120.0,
     gps1_white_h_m=0.3, gps1_white_v_m=0.5,
     gps1_verr_n_m_s=0.1, gps1_verr_e_m_s=0.1, gps1_verr_d_m_s=0.15, gps1_acc_m=0.3,
     baro_rnd_m=0.3, baro_drift_m_s=0.001,
@@ -125,6 +129,15 @@ def load_sensor_params(path: str | Path | None = None, base: str = "default") ->
     return from_mapping(SensorParams, merged, str(p))
 
 
+def load_sensors(choice: str | Path) -> SensorParams:
+    """The parameters of a sensors choice (:func:`mission.sensorsel.sensors_choice`): ``ideal``
+    the preset, ``default`` ``config/sensors.yaml``, a path that file."""
+    resolved = sensors_choice(str(choice))
+    if resolved == "ideal":
+        return IDEAL
+    return load_sensor_params(None if resolved == "default" else resolved)
+
+
 class SensorSettings(Configured):
     """The live sensor parameters of one aircraft (``cfg``, changed through ``configure``)."""
 
@@ -148,8 +161,10 @@ PARAM_NAMES: dict[str, tuple[str, str]] = {
     "gps1_vglitch_d_m_s": ("SIM_GPS1_GLTV_Z", "m/s, velocity glitch down (position follows)"),
     "gps1_drift_alt_m": ("SIM_GPS1_DRFTALT", "m, amplitude of a slow (0.02 rad/s) altitude sine"),
     "gps1_alt_ofs_m": ("SIM_GPS1_ALT_OFS", "m, altitude offset"),
-    "gps1_noise_m": ("SIM_GPS1_NOISE", "m, 1-sigma vertical wander (Gauss-Markov)"),
-    "gps1_hnoise_m": ("SIM_GPS1_HNSE", "m, RMS radius of the horizontal wander (Gauss-Markov)"),
+    "gps1_noise_m": ("SIM_GPS1_NOISE", "m, 1-sigma vertical wander of the sky (Gauss-Markov)"),
+    "gps1_hnoise_m": ("SIM_GPS1_HNSE", "m, RMS radius of the sky's horizontal wander"),
+    "gps1_own_h_m": ("SIM_GPS1_OWN_H", "m, RMS radius of this receiver's own wander (ours)"),
+    "gps1_own_v_m": ("SIM_GPS1_OWN_V", "m, 1-sigma vertical own wander (ours)"),
     "gps1_wander_tau_s": ("SIM_GPS1_TAU_S", "s, wander correlation time (ours)"),
     "gps1_white_h_m": ("SIM_GPS1_WHT_H", "m, 1-sigma white noise per horizontal axis (ours)"),
     "gps1_white_v_m": ("SIM_GPS1_WHT_V", "m, 1-sigma white noise vertical (ours)"),

@@ -13,6 +13,7 @@ from .truth import TruthSample
 
 # the order of the models' child streams: adding a model appends, never reorders
 _STREAMS = ("gnss", "baro", "airspeed", "imu", "controls")
+_SKY_STREAM = 0x5C1  # the flight's common GNSS wander: its own child of the flight's seed
 
 
 @dataclass(frozen=True, slots=True)
@@ -36,13 +37,16 @@ class SensorReadings:
 class SensorSuite:
     """The sensors of one aircraft. ``seed``: the aircraft's seed (scenario seed + sysid, as the
     plant's turbulence); each model draws from its own child of ``SeedSequence(seed)``, so a
-    parameter of one model never changes another's noise."""
+    parameter of one model never changes another's noise. ``sky_seed``: the flight's base
+    seed, the same for every aircraft: the GNSS wander they share (None: their own)."""
 
-    def __init__(self, settings: SensorSettings, seed: int):
+    def __init__(self, settings: SensorSettings, seed: int, sky_seed: int | None = None):
         self.settings = settings
         children = np.random.SeedSequence(seed).spawn(len(_STREAMS))
         gens = {name: np.random.default_rng(ss) for name, ss in zip(_STREAMS, children)}
-        self.gnss = GnssModel(settings, gens["gnss"])
+        sky = None if sky_seed is None else np.random.default_rng(
+            np.random.SeedSequence(sky_seed, spawn_key=(_SKY_STREAM,)))
+        self.gnss = GnssModel(settings, gens["gnss"], sky)
         self.baro = BaroModel(settings, gens["baro"])
         self.airspeed = AirspeedModel(settings, gens["airspeed"])
         self.imu = ImuModel(settings, gens["imu"])
