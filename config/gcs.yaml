@@ -2,6 +2,7 @@
 guidance_rate_hz: 50.0        # guidance loop, in simulation time
 avoidance_rate_hz: 10.0       # APF re-evaluated (30 s look-ahead); its output held in between
 telemetry_rate_hz: 50.0       # ATTITUDE and GLOBAL_POSITION_INT requested from every vehicle
+nav_report_rate_hz: 5.0       # GPS_RAW_INT and EKF_STATUS_REPORT requested from every vehicle
 unused_streams: [LOCAL_POSITION_NED]  # turned off on every vehicle (the GCS does not use them)
 heartbeat_timeout_s: 3.0      # no heartbeat this long (simulation time) -> link lost
 leader_dead_reckon_s: 10.0    # leader lost: dead-reckon it this long, then command a safe hold
@@ -31,3 +32,13 @@ formation_turns:              # leader bank and roll rate the formation allows (
   speed_margin: 0.1           # each slot's speed stays 10 % inside the measured envelope
   accel_share: 0.5            # a roll-in may use half a follower's acceleration / deceleration
   max_roll_rate_deg_s: 20.0   # the leader alone (no followers)
+nav:                          # navigation health and the tracker's filter (docs/architecture.md)
+  recovery_s: 3.0             # a degraded vehicle is healthy again after this long with no fault
+  report_timeout_s: 3.0       # no GPS_RAW_INT / EKF_STATUS_REPORT this long (link alive): degraded
+  jump_gate_m: 20.0           # a position this far from the tracker's prediction is a jump, at least;
+  jump_gate_sigmas: 5.0       #   plus this many reported 1-sigma accuracies (GPS_RAW_INT h_acc / v_acc)
+  jump_accel_m_s2: 100.0      #   plus a 10-g manoeuvre over the gap since the last sample (a dt^2 / 2)
+  degraded_margin_m: 150.0    # a degraded follower's threat radius in the avoidance (m)
+  accuracy_margin_sigmas: 3.0 # any aircraft's threat radius: this many reported h_acc (0 when ideal)
+  accel_noise_m_s2: 3.0       # tracker filter: 1-sigma unmodelled acceleration (process noise)
+  manoeuvre_noise: 0.5        #   plus this share of the aircraft's turn acceleration (V x turn rate)

@@ -383,7 +383,7 @@ class FieldResult:
 def solve_field(cfg: ApfConfig, fc: FieldConfig, r: Reach, pos_m, vel_m_s,
                 obstacles: ObstacleSet, *, path_pos_m, path_vel_m_s, ref_course_rad, goal_m,
                 side_n, warm_m=None, neighbour_shift_m=None, max_m=None, guided=None,
-                design_sep_m=None, gives_way=None) -> FieldResult:
+                design_sep_m=None, gives_way=None, aircraft_radius_m=None) -> FieldResult:
     """Minimise (1) for N aircraft (module doc). ``side_n`` (N,): preferred side, +1 right / -1
     left. ``warm_m`` (N, 3): the previous shifts (track frame). ``neighbour_shift_m`` (N, 3): the
     world-frame displacement (x, y, h; m) each aircraft plans: as a threat to the others it flies
@@ -392,6 +392,7 @@ def solve_field(cfg: ApfConfig, fc: FieldConfig, r: Reach, pos_m, vel_m_s,
     designed separation of the aircraft's references (m; the formation's slots), which caps a
     pair's influence radius. ``gives_way`` (N,) bool: the
     aircraft that avoid other aircraft (default all; the leader's followers give way to it).
+    ``aircraft_radius_m`` (N,): each aircraft's threat radius as an obstacle (m; None: points).
     ``max_m`` (3,): command limits (along, lateral, up; m)."""
     pos = np.asarray(pos_m, dtype=float).reshape(-1, 3)
     n_ac = pos.shape[0]
@@ -410,7 +411,8 @@ def solve_field(cfg: ApfConfig, fc: FieldConfig, r: Reach, pos_m, vel_m_s,
     aim = (path_pos + shift_ac - pos) / max(r.t_manoeuvre_s, 1e-6)
     vel_ac = np.where(guided_ac[:, None], path_vel + aim, vel)
     threats = (ObstacleSet.concat(obstacles, aircraft_obstacles(
-        pos, vel_ac, cfg.aircraft.min_separation_m, ident=np.arange(n_ac)))
+        pos, vel_ac, cfg.aircraft.min_separation_m, ident=np.arange(n_ac),
+        radius_m=aircraft_radius_m))
                if n_ac > 1 else obstacles)
     # no goal known: far away, the goal factor is 1
     goal = path_pos.mean(axis=0) + 1e12 if goal_m is None else np.asarray(goal_m, dtype=float)

@@ -181,7 +181,7 @@ def threats(cfg: ApfConfig, path_pos: np.ndarray, path_vel: np.ndarray, t_hat: n
 
 def lookahead_commands(cfg: ApfConfig, pos_m, vel_m_s, obstacles: ObstacleSet, *,
                        path_pos_m=None, path_vel_m_s=None, ref_course_rad=None, side_hint=None,
-                       include_aircraft: bool = True) -> AvoidanceCommand:
+                       include_aircraft: bool = True, aircraft_radius_m=None) -> AvoidanceCommand:
     """Look-ahead mode (module doc) for N aircraft.
 
     ``pos_m``, ``vel_m_s``: (N, 3) actual states (x, y, h in m; m/s): the other aircraft, as
@@ -202,7 +202,8 @@ def lookahead_commands(cfg: ApfConfig, pos_m, vel_m_s, obstacles: ObstacleSet, *
     tgo_min = la.min_time_to_go_s
     speed = obs_best.along_m / np.maximum(nan_as(obs_best.t_star_s, tgo_min), tgo_min)
     if include_aircraft and n_ac > 1:
-        ac_obs = aircraft_obstacles(pos, vel, cfg.aircraft.min_separation_m, ident=np.arange(n_ac))
+        ac_obs = aircraft_obstacles(pos, vel, cfg.aircraft.min_separation_m, ident=np.arange(n_ac),
+                                    radius_m=aircraft_radius_m)
         ac_best = threats(cfg, path_pos, path_vel, t_hat, n_hat, p.side_n, ac_obs,
                           same=path_pos_m is None and path_vel_m_s is None)
         lateral += ac_best.lateral_m
@@ -225,5 +226,6 @@ class LookaheadAvoider:
         sc = self.scene.scene(snap)
         cmd = lookahead_commands(self.cfg, sc.pos_m, sc.vel_m_s, sc.obstacles,
                                  path_pos_m=sc.path_pos_m, path_vel_m_s=sc.path_vel_m_s,
-                                 ref_course_rad=sc.course_rad, side_hint=sc.side_hint)
+                                 ref_course_rad=sc.course_rad, side_hint=sc.side_hint,
+                                 aircraft_radius_m=sc.aircraft_radius_m)
         return self.scene.bias(snap, sc, cmd)

@@ -90,7 +90,7 @@ def paper_field(cfg: ApfConfig, pos_m, goal_m, obstacles: ObstacleSet) -> PaperF
 
 
 def paper_commands(cfg: ApfConfig, pos_m, vel_m_s, obstacles: ObstacleSet, goal_m, *,
-                   ref_course_rad=None) -> AvoidanceCommand:
+                   ref_course_rad=None, aircraft_radius_m=None) -> AvoidanceCommand:
     """Paper mode as guidance for N aircraft at ``pos_m`` (N, 3; m) with ``vel_m_s`` (m/s):
     the other aircraft (at their current positions) join ``obstacles``; the deflection of F
     from the attraction direction becomes a lateral displacement.
@@ -104,7 +104,7 @@ def paper_commands(cfg: ApfConfig, pos_m, vel_m_s, obstacles: ObstacleSet, goal_
     p = as3(pos_m)
     n_pts = p.shape[0]
     ac = aircraft_obstacles(p, as3(vel_m_s, n_pts), cfg.aircraft.min_separation_m,
-                            ident=np.arange(n_pts))
+                            ident=np.arange(n_pts), radius_m=aircraft_radius_m)
     fld = paper_field(cfg, p, goal_m, ObstacleSet.concat(obstacles, ac))
     ref = fld.force_att[:, :2].copy()
     if ref_course_rad is not None:
@@ -134,5 +134,6 @@ class PaperAvoider:
         if sc.goal_m is None:
             raise ValueError("paper mode needs a goal: the mission has no route")
         cmd = paper_commands(self.cfg, sc.pos_m, sc.vel_m_s, sc.obstacles, sc.goal_m,
-                             ref_course_rad=sc.course_rad)
+                             ref_course_rad=sc.course_rad,
+                             aircraft_radius_m=sc.aircraft_radius_m)
         return self.scene.bias(snap, sc, cmd)

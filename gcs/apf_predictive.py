@@ -43,7 +43,8 @@ if TYPE_CHECKING:
 def predictive_commands(cfg: ApfConfig, rch: Reach, pos_m, vel_m_s, obstacles: ObstacleSet, *,
                         goal_m=None, path_pos_m=None, path_vel_m_s=None, ref_course_rad=None,
                         side_hint=None, warm_m=None, neighbour_shift_m=None, guided=None,
-                        design_sep_m=None, gives_way=None) -> AvoidanceCommand:
+                        design_sep_m=None, gives_way=None,
+                        aircraft_radius_m=None) -> AvoidanceCommand:
     """The field (:func:`gcs.apf_field.solve_field`) for N aircraft with reach ``rch``,
     arguments as :func:`gcs.apf_lookahead.lookahead_commands`; ``warm_m`` (N, 3) the previous
     shifts (along, lateral, up; m), ``neighbour_shift_m`` (N, 3) each aircraft's planned
@@ -59,7 +60,7 @@ def predictive_commands(cfg: ApfConfig, rch: Reach, pos_m, vel_m_s, obstacles: O
                       ref_course_rad=p.course_rad, goal_m=goal_m, side_n=p.side_n,
                       warm_m=warm_m, neighbour_shift_m=neighbour_shift_m, guided=guided,
                       design_sep_m=design_sep_m, gives_way=gives_way,
-                      max_m=np.array([lim.max_along_m, lim.max_lateral_m, np.inf]))
+                      aircraft_radius_m=aircraft_radius_m, max_m=np.array([lim.max_along_m, lim.max_lateral_m, np.inf]))
     tgo = np.maximum(nan_as(res.t_star_s, cfg.predictive.min_time_to_go_s),
                      cfg.predictive.min_time_to_go_s)
     speed = clip(res.shift_m[:, 0] / tgo, -lim.max_speed_bias_m_s, lim.max_speed_bias_m_s)
@@ -100,6 +101,7 @@ class PredictiveAvoider:
         pos, vel, path, pvel = sc.pos_m, sc.vel_m_s, sc.path_pos_m, sc.path_vel_m_s
         course, hint, obstacles, goal_m = sc.course_rad, sc.side_hint, sc.obstacles, sc.goal_m
         rch = self.reach(snap.leader, obstacles)
+        held = getattr(snap, "nav_held", frozenset())
         warm = np.array([self._shift.get(s, np.zeros(3)) for s in sc.sys_ids])
         # 1. the leader, on its own: its followers give way to it
         lead = predictive_commands(self.cfg, rch, pos[:1], vel[:1], obstacles, goal_m=goal_m,
@@ -128,7 +130,9 @@ class PredictiveAvoider:
             path_vel_m_s=pvel, ref_course_rad=course, side_hint=hint, warm_m=warm,
             neighbour_shift_m=planned, design_sep_m=design,
             gives_way=np.r_[False, np.ones(len(sc.sys_ids) - 1, dtype=bool)],
-            guided=np.array([getattr(s, "age_s", 0.0) <= self.stale_s for s in sc.states]))
+            guided=np.array([getattr(s, "age_s", 0.0) <= self.stale_s
+                             and getattr(s, "sysid", None) not in held for s in sc.states]),
+            aircraft_radius_m=sc.aircraft_radius_m)
         cmd = cmd.with_first_row(lead)  # the leader's row is stage 1's
         self._shift = {s: np.array([cmd.along_m[n], cmd.lateral_m[n], cmd.up_m[n]])
                        for n, s in enumerate(sc.sys_ids)}

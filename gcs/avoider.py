@@ -12,6 +12,8 @@ One class per mode implements it (:class:`gcs.apf_paper.PaperAvoider`,
 - the followers' paths are their slot references moving with the leader; the leader's path is
   its position moving along its reference course (the route leg or planned turn it flies, from
   the leader guidance; else the course to the next route point);
+- an aircraft whose navigation is inaccurate or degraded is a wider threat: a disc of its
+  ``nav_margin_m`` (:mod:`gcs.nav_health`) instead of a point;
 - the other aircraft, as obstacles, move with their velocities relative to the leader's turning
   track frame (``v - omega x r``, omega the leader's turn rate, r from the leader): a formation
   turning as a rigid body keeps its geometry in the straight-line prediction, so a turn is no
@@ -67,7 +69,8 @@ class Scene:
     frame; ``side_hint`` (N,): away from the formation's centre (0 for the leader);
     ``leader_course_rad``: the leader's reference course; ``slot_m`` (N - 1, 3): the followers'
     designed slots (forward, right, up); ``obstacles``: static and traffic; ``goal_m``: the
-    last route point (None: no route).
+    last route point (None: no route); ``aircraft_radius_m`` (N,): each aircraft's threat
+    radius as an obstacle to the others (m; None: all points, the ideal-sensor case).
     """
 
     states: tuple[AircraftState, ...]
@@ -82,6 +85,7 @@ class Scene:
     slot_m: np.ndarray
     obstacles: ObstacleSet
     goal_m: np.ndarray | None
+    aircraft_radius_m: np.ndarray | None = None
 
 
 class StationScene:
@@ -145,8 +149,11 @@ class StationScene:
             self.traffic_safe_m, ident=np.arange(100, 100 + len(movers)))
         goal = self.route[-1] if self.route else None
         goal_m = None if goal is None else np.array([goal.x_m, goal.y_m, goal.h_m])
+        margin = getattr(snap, "nav_margin_m", None)
+        radius = (np.array([margin.get(s, 0.0) for s in sys_ids]) if margin else None)
         return Scene(st, sys_ids, pos, vel, path, pvel, course, hint, chi_l,
-                     np.column_stack([dx, dy, dh]), ObstacleSet.concat(self.static, mov), goal_m)
+                     np.column_stack([dx, dy, dh]), ObstacleSet.concat(self.static, mov), goal_m,
+                     radius)
 
     def bias(self, snap: FormationSnapshot, sc: Scene, cmd: AvoidanceCommand,
              slot_shift_m=(0.0, 0.0, 0.0)) -> AvoidanceBias:

@@ -32,6 +32,22 @@ class LeaderGuidanceConfig:
 
 
 @dataclass(frozen=True)
+class NavConfig:
+    """How the GCS judges and uses each vehicle's navigation estimate (:mod:`gcs.nav_health`,
+    the tracker's filter in :mod:`gcs.state`); defaults are config/gcs.yaml's."""
+
+    recovery_s: float = field(default=3.0, metadata=rng(0.0, 600.0))
+    report_timeout_s: float = field(default=3.0, metadata=rng(0.2, 600.0))
+    jump_gate_m: float = field(default=20.0, metadata=rng(0.1, 100000.0))
+    jump_gate_sigmas: float = field(default=5.0, metadata=rng(0.0, 100.0))
+    jump_accel_m_s2: float = field(default=100.0, metadata=rng(0.0, 1000.0))
+    degraded_margin_m: float = field(default=150.0, metadata=rng(0.0, 10000.0))
+    accuracy_margin_sigmas: float = field(default=3.0, metadata=rng(0.0, 100.0))
+    accel_noise_m_s2: float = field(default=3.0, metadata=rng(0.01, 1000.0))
+    manoeuvre_noise: float = field(default=0.5, metadata=rng(0.0, 10.0))
+
+
+@dataclass(frozen=True)
 class GcsConfig:
     guidance_rate_hz: float = field(metadata=rng(1.0, 200.0))
     avoidance_rate_hz: float = field(metadata=rng(0.5, 200.0))
@@ -47,6 +63,9 @@ class GcsConfig:
     leader: LeaderGuidanceConfig
     formation_turns: FormationTurnConfig
     unused_streams: tuple[str, ...] = ()  # MAVLink message names turned off on every vehicle
+    # GPS_RAW_INT and EKF_STATUS_REPORT requested from every vehicle (the navigation health)
+    nav_report_rate_hz: float = field(default=5.0, metadata=rng(0.5, 50.0))
+    nav: NavConfig = field(default_factory=NavConfig)
 
     def __post_init__(self):
         from mission.framing import mavlink2

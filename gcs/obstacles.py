@@ -164,13 +164,17 @@ def moving_from_specs(specs: Iterable, t_s: float, first_ident: int = 1) -> Obst
 
 
 def aircraft_obstacles(pos_m: np.ndarray, vel_m_s: np.ndarray, safe_m: float = 100.0,
-                       ident=None) -> ObstacleSet:
-    """Aircraft as moving points: (N, 3) positions (x, y, h; m) and velocities (m/s)."""
+                       ident=None, radius_m=None) -> ObstacleSet:
+    """Aircraft as moving points: (N, 3) positions (x, y, h; m) and velocities (m/s).
+
+    ``radius_m`` (N,) or None: a threat radius widening each (m; the GCS's margin for an
+    aircraft whose navigation is inaccurate or degraded, :mod:`gcs.nav_health`): a disc of that
+    radius at its altitude instead of a point."""
     pos = np.asarray(pos_m, dtype=float).reshape(-1, 3)
     vel = np.asarray(vel_m_s, dtype=float).reshape(-1, 3)
     return _make(pos[:, 0], pos[:, 1], kind=KIND_AIRCRAFT, vx_m_s=vel[:, 0], vy_m_s=vel[:, 1],
-                 vh_m_s=vel[:, 2], bottom_m=pos[:, 2], top_m=pos[:, 2], radius_m=0.0,
-                 safe_m=safe_m, ident=ident)
+                 vh_m_s=vel[:, 2], bottom_m=pos[:, 2], top_m=pos[:, 2],
+                 radius_m=0.0 if radius_m is None else radius_m, safe_m=safe_m, ident=ident)
 
 
 def surface_distance(px, py, ph, ox, oy, radius, bottom, top, *, with_grad: bool = False):

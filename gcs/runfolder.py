@@ -3,7 +3,8 @@
 `formation gcs` (over UDP), `formation sim` (lockstep) and `formation run` (which starts the
 GCS and adds the vehicles' figures) write the same folder (docs/model.md, "metrics.json"):
 
-- ``metrics.json``: :func:`metrics_record` (the GCS's metrics, links, failsafes, end);
+- ``metrics.json``: :func:`metrics_record` (the GCS's metrics, links, failsafes, the vehicles'
+  degraded-navigation intervals as the GCS judged them, end);
 - ``series.npz``: the GCS recorder's arrays (:class:`gcs.recorder.Recorder`);
 - ``gcs.tlog``: every MAVLink message the GCS sent or received, MAVProxy's tlog format.
 
@@ -66,7 +67,10 @@ def metrics_record(scenario, controller: str, mode: str, seed: int, result: RunR
     """metrics.json's content. ``failsafes``: the vehicles' own records where the vehicles are
     at hand (sim); by default those the GCS decoded from the vehicles' STATUSTEXTs (the same
     records: :mod:`mission.failsafe_event`).
-    ``host_stalls``: the GCS's own (real time only; `formation run` adds the vehicles')."""
+    ``host_stalls``: the GCS's own (real time only; `formation run` adds the vehicles').
+    ``nav_events``: sysid -> the intervals its navigation was degraded ({"start_s", "end_s"
+    (null: still degraded at the end), "reasons"}: :mod:`gcs.nav_health`); only vehicles that
+    had one, so {} on ideal sensors."""
     m = compute_metrics(series, scenario)
     links = {}
     for sysid, link in station.links.items():
@@ -74,11 +78,13 @@ def metrics_record(scenario, controller: str, mode: str, seed: int, result: RunR
         links[str(sysid)] = {"sent": h.sent, "received": h.received,
                              "loss_pct": round(h.loss_pct, 3), "rtt_ms_median": h.rtt_ms_median()}
     failsafes = failsafe_records(station.failsafes if failsafes is None else failsafes)
+    nav = getattr(station, "nav", None)
     return rounded({"scenario": scenario.name, "controller": controller, "mode": mode,
                     "seed": seed, "measured_follower": scenario.measured_follower(),
                     "sim_time_s": result.sim_time_s, "wall_time_s": result.wall_time_s,
                     "end_reason": ExitStatus(result.end_reason).value, **m,
                     "failsafe_events": failsafes, "links": links,
+                    "nav_events": nav.records() if nav is not None else {},
                     **({"host_stalls": {"gcs": result.extra["host_stalls"]}}
                        if "host_stalls" in result.extra else {})})
 

@@ -9,7 +9,7 @@ error and altitude); traffic is every ADS-B target as last reported, with named 
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Mapping
 
 import numpy as np
@@ -71,9 +71,11 @@ class FormationSnapshot:
 
     ``states``: every vehicle's state predicted to ``t_s`` (None: never heard), the leader's
     included; ``followers``: the predicted follower states in ``follower_ids`` order;
-    ``guided``: whether each follower has a state and a live link (the others' rows are left
-    alone by the controller); ``formation_id`` and ``slots``: the formation in force and its
-    designed slots.
+    ``guided``: whether each follower has a state, a live link and a sound navigation (the
+    others' rows are left alone by the controller); ``formation_id`` and ``slots``: the
+    formation in force and its designed slots; ``nav_margin_m``: sysid -> threat radius
+    widening in the avoidance (m; only nonzero ones: empty with ideal sensors); ``nav_held``:
+    the followers held on a safe course for a degraded navigation (:mod:`gcs.nav_health`).
     """
 
     t_s: float
@@ -86,6 +88,8 @@ class FormationSnapshot:
     slots: SlotArrays
     reference: LeaderReference
     traffic: tuple[Traffic, ...]
+    nav_margin_m: Mapping[int, float] = field(default_factory=dict)
+    nav_held: frozenset[int] = frozenset()
 
     def seen(self, max_age_s: float) -> dict[int, AircraftState]:
         """The states predicted no further than ``max_age_s`` (s) from their last sample."""

@@ -5,8 +5,9 @@ estimate by the UDP runner (:mod:`gcs.runner`) or by the lockstep runner (``form
 
 Each guidance tick (once a second also a heartbeat, TIMESYNC and the link-health policy of
 :mod:`gcs.link_policy`: lost links, the leader-loss safe hold, vehicles held in GUIDED):
-1. ingest: every link's messages into the state trackers (:mod:`gcs.state`), the link policy
-   and the traffic;
+1. ingest: every link's messages into the state trackers (:mod:`gcs.state`), the navigation
+   health (:mod:`gcs.nav_health`: GPS_RAW_INT, EKF_STATUS_REPORT, the trackers' position
+   jumps), the link policy and the traffic;
 2. the leader's route (:meth:`gcs.leader.LeaderGuidance.follow_route`): legs and planned turns
    advanced to the leader's predicted state, the line it flies this step;
 3. snapshot: every state predicted to the tick, the formation in force, that line, the
@@ -19,7 +20,11 @@ Each guidance tick (once a second also a heartbeat, TIMESYNC and the link-health
    follower, with its rates and feed-forward (:mod:`gcs.slot_errors`); followers (re)joining
    are taken over (:mod:`gcs.engagement`);
 7. controller: one vectorised call for every follower (:mod:`gcs.controllers`);
-8. setpoints: every (alpha_c, mu_c, T_c) as SET_ATTITUDE_TARGET (:mod:`gcs.setpoints`);
+8. setpoints: every (alpha_c, mu_c, T_c) as SET_ATTITUDE_TARGET (:mod:`gcs.setpoints`); a
+   follower whose navigation is degraded is held on a safe course instead (wings level at the
+   altitude and thrust it had, along its track: :func:`gcs.nav_health.safe_course_command`),
+   a wider threat in the avoidance, and is taken over again (:mod:`gcs.engagement`) once its
+   navigation has recovered;
 9. record (:mod:`gcs.recorder`).
 """
 
@@ -42,6 +47,7 @@ from .formation_turns import FormationTurnLimits, load_envelope
 from .leader import LeaderGuidance, WindCommand
 from .link_policy import LinkSupervisor
 from .mission_knowledge import MissionKnowledge
+from .nav_health import NavMonitor, SafeHold, noise_of, safe_course_command
 from .setpoints import attitude_target
 from .slot_errors import N_ERRORS, AlphaTrim, error_rows
 from .snapshot import FormationSnapshot, LeaderReference, SlotArrays, Traffic
@@ -83,7 +89,7 @@ class GroundStation:
         self.avoidance = avoidance
         self.recorder = recorder
         self.tap = tap
-        self.trackers = {sysid: StateTracker(sysid, origin) for sysid in links}
+        self.trackers = {sysid: StateTracker(sysid, origin, cfg.nav) for sysid in links}
         self.leader = LeaderGuidance(cfg.leader, knowledge.route, knowledge.speed_m_s)
         self.period_s = 1.0 / cfg.guidance_rate_hz
         self.next_tick_s: float | None = None
@@ -105,6 +111,9 @@ class GroundStation:
         self.reported_thrust: dict[int, float] = {}  # VFR_HUD throttle of each vehicle, 0..1
         self.links_policy = LinkSupervisor(cfg, links, leader_sysid, self.follower_ids,
                                            self._event, self.engagement.release)
+        self.nav = NavMonitor(links, cfg.nav, self._event)
+        self.nav_holds: dict[int, SafeHold] = {}  # followers held on a safe course, by sysid
+        self._leader_nav_degraded = False
 
     @property
     def status(self) -> dict:
@@ -131,8 +140,19 @@ class GroundStation:
 
     def _on_message(self, sysid: int, msg, now_s: float) -> None:
         kind = msg.get_type()
-        if kind in ("GLOBAL_POSITION_INT", "ATTITUDE"):
+        if kind == "GLOBAL_POSITION_INT":
+            tr = self.trackers[sysid]
+            jumps = tr.jumps
+            tr.on_message(msg)
+            if tr.jumps != jumps:
+                self.nav.vehicles[sysid].on_jump(tr.last_jump, now_s)
+        elif kind == "ATTITUDE":
             self.trackers[sysid].on_message(msg)
+        elif kind == "GPS_RAW_INT":
+            self.nav.vehicles[sysid].on_gps_raw(msg, now_s)
+            self.trackers[sysid].noise = noise_of(msg)
+        elif kind == "EKF_STATUS_REPORT":
+            self.nav.vehicles[sysid].on_ekf_status(msg, now_s)
         elif kind == "HEARTBEAT":
             self.links_policy.on_mode(sysid, msg.custom_mode, now_s)
         elif kind == "VFR_HUD":
@@ -181,6 +201,11 @@ class GroundStation:
                 link.send(mavlink2.MAVLink_command_long_message(
                     sysid, 1, mavlink2.MAV_CMD_SET_MESSAGE_INTERVAL, 0, mid, interval_us, 0, 0, 0,
                     0, 0))
+            for mid in (mavlink2.MAVLINK_MSG_ID_GPS_RAW_INT,
+                        mavlink2.MAVLINK_MSG_ID_EKF_STATUS_REPORT):  # the navigation health
+                link.send(mavlink2.MAVLink_command_long_message(
+                    sysid, 1, mavlink2.MAV_CMD_SET_MESSAGE_INTERVAL, 0, mid,
+                    1e6 / self.cfg.nav_report_rate_hz, 0, 0, 0, 0, 0))
             for name in self.cfg.unused_streams:
                 link.send(mavlink2.MAVLink_command_long_message(
                     sysid, 1, mavlink2.MAV_CMD_SET_MESSAGE_INTERVAL, 0,
@@ -248,8 +273,34 @@ class GroundStation:
             self.heartbeat(now_s)
             self.links_policy.check(now_s)
         self.ticks += 1
+        self._nav_update(now_s)
         self._guidance(now_s)
         return True
+
+    def _nav_update(self, now_s: float) -> None:
+        """Every vehicle's navigation health at ``now_s``; followers held on a safe course
+        while theirs is degraded (taken over afresh when it recovers)."""
+        for sid, h in self.nav.vehicles.items():
+            last = self.links[sid].health.last_message_s
+            h.update(now_s, last is not None and now_s - last <= 1.0)
+        for sid in self.follower_ids:
+            degraded = self.nav.degraded(sid)
+            if degraded and sid not in self.nav_holds:
+                s = self.trackers[sid].predict(now_s)
+                if s is None:
+                    continue
+                self.nav_holds[sid] = SafeHold(s.h_m, self._thrust_flown(sid))
+                self.engagement.release(sid)
+                self._event(now_s, f"{sid}: held on a safe course (navigation degraded)")
+            elif not degraded and sid in self.nav_holds:
+                del self.nav_holds[sid]
+                self._event(now_s, f"{sid}: rejoins its slot (navigation recovered)")
+        lh = self.nav.vehicles[self.leader_sysid]
+        if lh.degraded != self._leader_nav_degraded:
+            self._leader_nav_degraded = lh.degraded
+            self._event(now_s, f"leader {self.leader_sysid}: navigation "
+                        + ("degraded: followers keep formation on its estimate" if lh.degraded
+                           else "recovered"))
 
     def _predict_leader(self, t: float) -> AircraftState | None:
         """The leader's state predicted to ``t`` (s); None until it has been heard."""
@@ -267,11 +318,18 @@ class GroundStation:
                   for sid in self.links}
         ids = self.follower_ids
         fs = tuple(states[s] for s in ids)
-        guided = tuple(f is not None and not self.status[s].lost for s, f in zip(ids, fs))
+        held = self.nav_holds
+        guided = tuple(f is not None and not self.status[s].lost and s not in held
+                       for s, f in zip(ids, fs))
+        margins = {}
+        for sid in self.links:
+            m = self.nav.margin_m(sid)
+            if m > 0.0:
+                margins[sid] = m
         return FormationSnapshot(
             t, leader, states, ids, fs, guided, fid,
             SlotArrays.of(self.knowledge.formations[fid], ids), reference,
-            tuple(self.traffic.values()))
+            tuple(self.traffic.values()), margins, frozenset(held))
 
     def _guidance(self, t: float) -> None:
         """One guidance step at ``t`` (s): the leader's route, the snapshot, avoidance, slots,
@@ -316,6 +374,9 @@ class GroundStation:
             if ok[i]:
                 alpha, thrust, bank = out[i]
                 self._send(s, fs[i], WindCommand(alpha, bank, thrust), t)
+            elif s in self.nav_holds and fs[i] is not None:
+                self._send(s, fs[i], safe_course_command(
+                    fs[i], self.nav_holds[s], alpha_1g, leader.speed_m_s, self.cfg.leader), t)
         if self.recorder is not None:
             self.recorder.record(t, snap.states, E, snap.follower_ids, self.last_commands,
                                  snap.formation_id)
