@@ -388,3 +388,32 @@ def test_a_degraded_follower_is_a_wider_threat_in_the_avoidance():
     d_point = min_surface_distance(pos[:1], point)[0, 1]
     d_wide = min_surface_distance(pos[:1], wide)[0, 1]
     assert d_point == pytest.approx(400.0) and d_wide == pytest.approx(250.0)
+
+
+def test_the_filter_follows_a_steady_turn_without_lag():
+    """In a 3 deg/s turn the filter's mean is carried along the turn (the measured yaw rate),
+    so its error stays the noise's, not a lag behind the turn."""
+    rng = np.random.default_rng(11)
+    w, v, bank = math.radians(3.0), 200.0, math.atan(200.0 * math.radians(3.0) / 9.80665)
+    tr = StateTracker(2, ORIGIN)
+    tr.noise = MeasurementNoise(1.5, 2.0, 0.1, 1.5 * math.sqrt(2), 2.0)
+    r = v / w
+    raw_err, filt_err = [], []
+    for k in range(1500):
+        t = k * 0.02
+        chi = w * t
+        truth = np.array([r * math.sin(chi), r * (1.0 - math.cos(chi)), 3000.0])
+        e = rng.normal(0.0, [1.5, 1.5, 2.0])
+        ev = rng.normal(0.0, 0.1, 2)
+        tr.on_message(_gpi(k * 20, *(truth + e), v * math.cos(chi) + ev[0],
+                           v * math.sin(chi) + ev[1], 0.0))
+        q, rr = math.sin(bank) * w, math.cos(bank) * w  # body rates of the level turn
+        tr.on_message(mavlink2.MAVLink_attitude_message(k * 20, bank, ALPHA, chi, 0.0, q, rr))
+        s = tr.state
+        if k >= 250:
+            raw_err.append(e[:2])
+            filt_err.append((s.x_m - truth[0], s.y_m - truth[1]))
+    filt_err = np.array(filt_err)
+    assert tr.jumps == 0
+    assert np.sqrt(np.mean(filt_err ** 2)) < 0.5 * np.sqrt(np.mean(np.square(raw_err)))
+    assert np.all(np.abs(filt_err.mean(axis=0)) < 0.3)  # no lag towards the turn's outside
