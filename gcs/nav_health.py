@@ -164,8 +164,10 @@ class NavHealth:
 class NavMonitor:
     """Every vehicle's :class:`NavHealth`, fed by the station; its records for metrics.json."""
 
-    def __init__(self, sysids, cfg: NavConfig, event: Callable[[float, str], None]):
+    def __init__(self, sysids, cfg: NavConfig, event: Callable[[float, str], None],
+                 leader_sysid: int | None = None):
         self.cfg = cfg
+        self.leader_sysid = leader_sysid
         self.vehicles = {s: NavHealth(s, cfg, event) for s in sysids}
 
     def degraded(self, sysid: int) -> bool:
@@ -173,10 +175,12 @@ class NavMonitor:
 
     def margin_m(self, sysid: int) -> float:
         """The vehicle's threat radius widening in the avoidance (m): ``accuracy_margin_sigmas``
-        reported h_acc, plus ``degraded_margin_m`` while degraded (0 with ideal sensors)."""
+        reported h_acc, plus ``degraded_margin_m`` while a follower is degraded (not the
+        leader, on whose estimate the formation keeps flying); 0 with ideal sensors."""
         v = self.vehicles[sysid]
+        held = v.degraded and sysid != self.leader_sysid
         return (self.cfg.accuracy_margin_sigmas * v.h_acc_m
-                + (self.cfg.degraded_margin_m if v.degraded else 0.0))
+                + (self.cfg.degraded_margin_m if held else 0.0))
 
     def records(self) -> dict:
         """metrics.json's ``nav_events``: sysid -> its degraded intervals (vehicles that had

@@ -236,7 +236,9 @@ class StateTracker:
             self._kf = None
             return
         kf = self._kf
-        if jumped or kf is None or prev is None or not (0.0 < t - kf.t_s <= MAX_FILTER_GAP_S):
+        if kf is not None and not jumped and t <= kf.t_s:
+            return  # older than the filter's (reordered, repeated): the filter ignores it
+        if jumped or kf is None or prev is None or t - kf.t_s > MAX_FILTER_GAP_S:
             self._kf = _Filter(t, (x, y, h), (vn, ve, -vd), noise, off)
             return
         self._filter(kf, carry(prev, t, t - prev.t_s), t, (x, y, h), (vn, ve, -vd), noise)

@@ -111,7 +111,7 @@ class GroundStation:
         self.reported_thrust: dict[int, float] = {}  # VFR_HUD throttle of each vehicle, 0..1
         self.links_policy = LinkSupervisor(cfg, links, leader_sysid, self.follower_ids,
                                            self._event, self.engagement.release)
-        self.nav = NavMonitor(links, cfg.nav, self._event)
+        self.nav = NavMonitor(links, cfg.nav, self._event, leader_sysid)
         self.nav_holds: dict[int, SafeHold] = {}  # followers held on a safe course, by sysid
         self._leader_nav_degraded = False
 

@@ -228,6 +228,7 @@ def test_a_degraded_leader_is_logged_and_the_followers_keep_formation():
     fl.fly_to(12.0)
     assert st.nav.degraded(1) and fl.events("leader 1: navigation degraded")
     assert not st.nav_holds and np.isfinite(st.last_errors).all()
+    assert st.nav.margin_m(1) == 0.0  # no wider threat: the formation flies on its estimate
     assert {2, 3} <= st.engagement.engaged
     assert st.nav.records()["1"][0]["end_s"] is None  # still degraded
 
@@ -417,3 +418,14 @@ def test_the_filter_follows_a_steady_turn_without_lag():
     assert tr.jumps == 0
     assert np.sqrt(np.mean(filt_err ** 2)) < 0.5 * np.sqrt(np.mean(np.square(raw_err)))
     assert np.all(np.abs(filt_err.mean(axis=0)) < 0.3)  # no lag towards the turn's outside
+
+
+def test_the_filter_ignores_a_sample_older_than_its_own():
+    tr = StateTracker(2, ORIGIN)
+    tr.noise = MeasurementNoise(1.0, 1.0, 0.1, 1.4, 1.0)
+    for k in range(50):
+        tr.on_message(_gpi(k * 20, 4.0 * k, 0.0, 3000.0, 200.0, 0.0, 0.0))
+        tr.on_message(_att(k * 20))
+    s = tr.state
+    tr.on_message(_gpi(960, 4.0 * 48, 0.0, 3000.0, 200.0, 0.0, 0.0))  # a reordered one
+    assert tr.state.t_s == s.t_s and tr.state.x_m == s.x_m and tr.jumps == 0
