@@ -42,3 +42,4 @@ nav:                          # navigation health and the tracker's filter (docs
   accuracy_margin_sigmas: 3.0 # any aircraft's threat radius: this many reported h_acc (0 when ideal)
   accel_noise_m_s2: 3.0       # tracker filter: 1-sigma unmodelled acceleration (process noise)
   manoeuvre_noise: 0.5        #   plus this share of the aircraft's turn acceleration (V x turn rate)
+  yaw_rate_filter_s: 0.2      # tracker filter: ATTITUDE's turn rate low-passed this long (gyro noise)

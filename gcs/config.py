@@ -45,6 +45,7 @@ class NavConfig:
     accuracy_margin_sigmas: float = field(default=3.0, metadata=rng(0.0, 100.0))
     accel_noise_m_s2: float = field(default=3.0, metadata=rng(0.01, 1000.0))
     manoeuvre_noise: float = field(default=0.5, metadata=rng(0.0, 10.0))
+    yaw_rate_filter_s: float = field(default=0.2, metadata=rng(0.0, 10.0))
 
 
 @dataclass(frozen=True)

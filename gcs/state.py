@@ -21,6 +21,10 @@ exact pass-through: the state is the last sample's, bit for bit. Every sample is
 against the previous state carried to its time: a position farther than the jump gate
 (``jump_gate_m`` + ``jump_gate_sigmas`` reported accuracies + ``jump_accel_m_s2`` dt^2 / 2) is
 a **jump** (counted in :attr:`StateTracker.jumps`, the filter restarting at the new position).
+While it filters, the turn rate from ATTITUDE's body rates (the gyro's noise is in them) is
+low-passed too, first order over ``yaw_rate_filter_s``: the slots' motion and the states'
+prediction follow it, and a rate noise of a milli-radian per second moves a slot 1 km out
+sideways by a metre a second.
 """
 
 from __future__ import annotations
@@ -170,8 +174,16 @@ class StateTracker:
             if not (math.isfinite(msg.roll) and math.isfinite(msg.pitch)
                     and math.isfinite(msg.yaw)):
                 return False
-            self._att = (msg.time_boot_ms * 1e-3, msg.roll, msg.pitch, msg.yaw,
-                         euler_yaw_rate(msg.roll, msg.pitch, msg.pitchspeed, msg.yawspeed))
+            t = msg.time_boot_ms * 1e-3
+            r = euler_yaw_rate(msg.roll, msg.pitch, msg.pitchspeed, msg.yawspeed)
+            prev = self._att
+            if self.noise is not None and prev is not None and math.isfinite(prev[4]) \
+                    and math.isfinite(r) and t > prev[0]:
+                # a vehicle on real sensors reports its gyro's noise in the rates: the turn
+                # rate the slots move by is low-passed (first order, yaw_rate_filter_s)
+                dt = t - prev[0]
+                r = prev[4] + dt / (self.nav.yaw_rate_filter_s + dt) * (r - prev[4])
+            self._att = (t, msg.roll, msg.pitch, msg.yaw, r)
         else:
             return False
         self._dirty = True

@@ -126,6 +126,26 @@ class FormationChange:
     formation: str
 
 
+FAULT_KINDS = ("gnss_glitch", "gnss_lost", "airspeed_frozen", "baro_glitch")
+
+
+@dataclass(frozen=True)
+class Fault:
+    """A sensor fault on aircraft ``sysid`` from ``t_s`` for ``duration_s`` (s of simulation
+    time), set as ArduPilot SITL sets one, by its SIM_* parameters (docs/vehicle.md,
+    "Faults"): ``gnss_glitch`` moves the fixes by (``north_m``, ``east_m``, ``up_m``);
+    ``gnss_lost`` takes the fix away; ``airspeed_frozen`` holds the airspeed reading;
+    ``baro_glitch`` moves the baro altitude by ``up_m``."""
+
+    t_s: float = field(metadata=rng(0.0, 86_400.0))
+    sysid: int = field(metadata=rng(1, 250))
+    kind: Literal["gnss_glitch", "gnss_lost", "airspeed_frozen", "baro_glitch"]
+    duration_s: float = field(metadata=rng(0.0, 86_400.0, lo_open=True))
+    north_m: float = field(default=0.0, metadata=rng(-100_000.0, 100_000.0))
+    east_m: float = field(default=0.0, metadata=rng(-100_000.0, 100_000.0))
+    up_m: float = field(default=0.0, metadata=rng(-10_000.0, 10_000.0))
+
+
 @dataclass(frozen=True)
 class Waypoint:
     """A route waypoint in local coordinates (m) with its acceptance radius (m)."""
@@ -237,6 +257,7 @@ class Scenario:
     route: Route
     origin: Origin = field(default_factory=Origin)
     formation_changes: tuple[FormationChange, ...] = ()
+    faults: tuple[Fault, ...] = ()
     static_obstacles: tuple[StaticObstacle, ...] = ()
     moving_obstacles: tuple[MovingObstacle, ...] = ()
     world: World = field(default_factory=World)
@@ -256,6 +277,7 @@ class Scenario:
         self._check_aircraft()
         self._check_formations()
         self._check_schedule()
+        self._check_faults()
 
     def _check_aircraft(self) -> None:
         if not self.aircraft:
@@ -303,6 +325,13 @@ class Scenario:
         if self.initial_formation not in self.formations:
             raise ScenarioValueError("initial_formation",
                                      "one of the formations " + ", ".join(self.formations))
+
+    def _check_faults(self) -> None:
+        ids = {a.sysid for a in self.aircraft}
+        for i, f in enumerate(self.faults):
+            if f.sysid not in ids:
+                raise ScenarioValueError(f"faults[{i}].sysid", "the sysid of one of the aircraft "
+                                         + ", ".join(str(s) for s in sorted(ids)))
 
     def _check_schedule(self) -> None:
         last = 0.0

@@ -19,6 +19,7 @@ from mission.stopsignal import StopSignal
 
 from .config import load_settings
 from .plant import Atmosphere
+from .faults import fault_window
 from .sensors import load_sensors
 from .udp import StartLine, UdpTransport, hold_clock, run_realtime
 from .adsb import Traffic
@@ -45,11 +46,13 @@ def spec_from_scenario(scenario, sysid: int, seed: int, sensors: str | None = No
                 x_m=o.x_m, y_m=o.y_m, h_m=o.report_h_m, vx_m_s=o.vx_m_s, vy_m_s=o.vy_m_s)
         for k, o in enumerate(sc.moving_obstacles))
     origin = sc.origin.geo() if hasattr(sc.origin, "geo") else sc.origin
+    lat0, _, alt0 = origin.to_geodetic(i.x_m, i.y_m, i.h_m)
+    faults = tuple(fault_window(f, lat0, alt0) for f in sc.faults if f.sysid == sysid)
     return VehicleSpec(
         sysid=sysid, x_m=i.x_m, y_m=i.y_m, h_m=i.h_m, speed_m_s=i.speed_m_s,
         heading_rad=math.radians(i.heading_deg), mode=Mode[i.mode], origin=origin,
         atmosphere=Atmosphere(w.wind_north_m_s, w.wind_east_m_s, w.wind_down_m_s, w.turbulence),
-        traffic=traffic, seed=seed + sysid, flight_seed=seed,
+        traffic=traffic, seed=seed + sysid, flight_seed=seed, faults=faults,
         sensors=load_sensors(sensors or sensors_of(sc, sysid)))
 
 

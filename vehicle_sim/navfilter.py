@@ -205,6 +205,14 @@ class NavFilter:
                 self._init_baro(r.baro_alt_m)
 
     # -- initialisation ---------------------------------------------------------------------
+    def start_at(self, fix: GnssFix, r: SensorReadings) -> None:
+        """Start converged at ``fix`` now (an aircraft that starts in flight, its navigation
+        aligned before), instead of waiting for the receiver's first 3-D fix."""
+        self.t_s = r.t_s
+        self._initialise(fix, r)
+        if r.baro_alt_m is not None:
+            self._init_baro(r.baro_alt_m)
+
     def _initialise(self, fix: GnssFix, r: SensorReadings) -> None:
         """Start at the fix, carried from its epoch to now with the present acceleration."""
         c = self.cfg

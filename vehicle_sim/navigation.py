@@ -17,8 +17,10 @@ is a :class:`PlantState` the autopilot and the telemetry read as they read the t
 - angle of attack, sideslip, load factor, surfaces, fuel: the truth (what the onboard model
   reads from the airframe).
 
-Setting a parameter away from ideal while flying switches to the sensors on the next step
-(the filter initialises on the first 3-D fix); setting every one back returns to the truth.
+Setting a parameter away from ideal while flying switches to the sensors on the next step;
+setting every one back returns to the truth. The filter starts aligned on the truth of its
+first step (an aircraft that starts in flight, or switches to its sensors, has a converged
+estimate), then runs on the sensors alone.
 The control-input noise (``SIM_CTL_*``, ``SIM_THR_*``) is applied to the commands before the
 plant takes them.
 """
@@ -105,7 +107,10 @@ class Navigation:
             self.state = truth
             return truth
         readings = self.suite.step(self._truth.sample(truth))
-        self.filter.step(readings)
+        if not self.filter.initialised:
+            self.filter.start_at(self._aligned_fix(truth), readings)
+        else:
+            self.filter.step(readings)
         est = self.estimate = self.filter.estimate()
         nav = self._nav
         for f in _FIELDS:
@@ -139,6 +144,16 @@ class Navigation:
             self._fix_ok = fix_ok
             out.append((_INFO, "GPS 1: 3D fix") if fix_ok else (_WARNING, "GPS 1: lost fix"))
         return out
+
+    def _aligned_fix(self, truth: PlantState) -> GnssFix:
+        """The fix a flight starts from (:meth:`NavFilter.start_at`): the truth now, with the
+        receiver's reported accuracies."""
+        p = self.settings.cfg
+        h_acc = math.hypot(p.gps1_hnoise_m, p.gps1_own_h_m)
+        v_acc = math.hypot(p.gps1_noise_m, p.gps1_own_v_m)
+        return GnssFix(truth.t_s, truth.t_s, truth.lat_deg, truth.lon_deg, truth.alt_m,
+                       truth.vn_m_s, truth.ve_m_s, truth.vd_m_s, 3, p.gps1_numsats, 1.0, 1.0,
+                       h_acc, v_acc, 0.1)
 
     def _rates(self, gyro: np.ndarray, truth: PlantState) -> tuple[float, float, float]:
         """Body rates (rad/s) from the gyro: low-passed, less the bias estimate."""

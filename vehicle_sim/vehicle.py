@@ -29,6 +29,7 @@ from .autopilot import Autopilot
 from .commands import CommandHandler
 from .config import Configured, VehicleConfig, VehicleSettings
 from .failsafe import Escalation, FailsafeState, LinkFailsafe
+from .faults import FaultSchedule, FaultWindow
 from .ftp import ftp_nak
 from .guided import GUIDED_WAYPOINT, guided_waypoint
 from .home import Home
@@ -65,6 +66,7 @@ class VehicleSpec:
     extra: dict = field(default_factory=dict)
     sensors: SensorParams = IDEAL  # the SIM_* sensor parameters it starts with
     flight_seed: int | None = None  # the flight's base seed (the GNSS sky it shares)
+    faults: tuple[FaultWindow, ...] = ()  # scheduled sensor faults (vehicle_sim/faults.py)
 
 
 class Vehicle(Configured):
@@ -100,6 +102,7 @@ class Vehicle(Configured):
         # what the autopilot and the telemetry know: the truth, or the sensors' estimate
         self.nav = Navigation(self.plant, spec.sensors, spec.seed, spec.origin,
                               spec.flight_seed)
+        self.faults = FaultSchedule(self.nav.settings, spec.faults)
         self.home = Home(spec.origin, lat, lon, spec.origin.alt_m)  # ground below the start
         self.armed = True
         self.failsafe = LinkFailsafe(settings.failsafe)
@@ -207,6 +210,8 @@ class Vehicle(Configured):
         if self._steps % 4 == 0:
             self.mission.tick()
             self.params.pump()
+            for label in self.faults.step(t):
+                self.events.append((t, f"fault: {label}"))
             for severity_, text in nav.news():
                 self.statustext(severity_, text)
         for mid in self.streams.due(t):
