@@ -24,7 +24,7 @@ from tests.client_helpers import (MAVPROXY, MavproxySession, Observer, SniffProx
                                   plane_mode_number)
 from tests.udp_helpers import vehicle_process
 
-pytestmark = [pytest.mark.clients, pytest.mark.udp, pytest.mark.timeout(60)]
+pytestmark = [pytest.mark.clients, pytest.mark.udp, pytest.mark.timeout(90)]
 
 NAV_WAYPOINT = 16
 FRAME_GLOBAL = 0
@@ -35,6 +35,7 @@ MAV_CMD_REQUEST_MESSAGE = 512
 MSG_ID_AUTOPILOT_VERSION = 148
 MAV_RESULT_ACCEPTED = 0
 MAV_MODE_FLAG_SAFETY_ARMED = 128
+EKF_POS_HORIZ_ABS = 16
 
 # QGC WPL 110 as MAVProxy's `wp save` writes it: line 0 is home (ArduPilot's seq 0), then
 # the route, frame GLOBAL_RELATIVE_ALT, param2 = acceptance radius.
@@ -132,6 +133,15 @@ def mavproxy(tmp_path_factory):
             since = mp.send("param show WP_RADIUS")
             run.wp_radius_shown = mp.expect(rf"\bWP_RADIUS\s+{NUM}", since, 10, pump)
 
+            # a SITL sensor parameter (docs/vehicle.md): the receiver lost, then back
+            run.fix_before = obs.wait("GPS_RAW_INT", lambda m: m.fix_type >= 3, timeout_s=5)
+            mp.send("param set SIM_GPS1_ENABLE 0")
+            run.fix_lost = obs.wait("GPS_RAW_INT", lambda m: m.fix_type < 3, timeout_s=5)
+            run.ekf_lost = obs.wait("EKF_STATUS_REPORT",
+                                    lambda m: not m.flags & EKF_POS_HORIZ_ABS, timeout_s=12)
+            mp.send("param set SIM_GPS1_ENABLE 1")
+            run.fix_back = obs.wait("GPS_RAW_INT", lambda m: m.fix_type >= 3, timeout_s=5)
+
             since = mp.send(f"wp load {wpl}")
             run.wp_loaded = mp.expect(r"Loaded (\d+) waypoints from", since, 10, pump)
             run.wp_ack = mp.expect(r"Got MISSION_ACK: TYPE_MISSION: (\w+)", since, 20, pump)
@@ -207,6 +217,16 @@ def test_mavproxy_sets_a_parameter(mavproxy):
     assert not any("Failed to set" in line for line in mavproxy.output), _explain(mavproxy)
     sets = [m for m in mavproxy.up if m.get_type() == "PARAM_SET" and m.param_id == "WP_RADIUS"]
     assert sets and sets[0].param_value == 600.0
+
+
+def test_mavproxy_sets_a_sitl_sensor_parameter_and_the_telemetry_shows_it(mavproxy):
+    assert mavproxy.fix_before is not None, _explain(mavproxy)
+    assert mavproxy.fix_lost is not None, _explain(mavproxy)       # GPS_RAW_INT: no fix
+    assert mavproxy.ekf_lost is not None, _explain(mavproxy)       # EKF: no absolute position
+    assert mavproxy.fix_back is not None, _explain(mavproxy)
+    sets = [m for m in mavproxy.up if m.get_type() == "PARAM_SET"
+            and m.param_id == "SIM_GPS1_ENABLE"]
+    assert [m.param_value for m in sets] == [0.0, 1.0]
 
 
 def test_mavproxy_wp_load_stores_the_file_on_the_vehicle(mavproxy):

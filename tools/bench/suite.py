@@ -294,7 +294,9 @@ def wedge_scenario(n_aircraft: int, spacing_m: float = 400.0, h_m: float = 3000.
                    speed_m_s: float = 200.0) -> dict:
     """A scenario (YAML data) of ``n_aircraft`` in a wedge, ``spacing_m`` between ranks along
     and across the track, flying north in a straight line for the scaling figure: AFFC and
-    the predictive field, no obstacles (the pair terms between aircraft still run)."""
+    the predictive field, no obstacles (the pair terms between aircraft still run); ideal
+    sensors, as the paper scenario (the sensor models and the navigation filter add their own
+    cost per plant step, docs/vehicle.md)."""
     aircraft, slots = [], {}
     for k in range(n_aircraft):
         rank, side = (k + 1) // 2, (1 if k % 2 else -1)
@@ -309,7 +311,7 @@ def wedge_scenario(n_aircraft: int, spacing_m: float = 400.0, h_m: float = 3000.
             "initial_formation": "wedge",
             "route": {"waypoints": [{"x_m": 200000.0, "y_m": 0.0, "h_m": h_m}],
                       "speed_m_s": speed_m_s, "time_limit_s": 3600.0},
-            "guidance": {"controller": "affc", "apf_mode": "predictive"}}
+            "guidance": {"controller": "affc", "apf_mode": "predictive"}, "sensors": "ideal"}
 
 
 def bench_scaling(ns=(5, 10, 20, 50), duration_s: float = 20.0) -> dict:
