@@ -39,7 +39,6 @@ from .navfilter import NavEstimate, NavFilter, NavFilterConfig
 from .plant import F15Plant, PlantState
 from .sensors import IDEAL, GnssFix, SensorParams, SensorSettings, SensorSuite, TruthTracker
 
-
 _WARNING, _INFO = mavlink2.MAV_SEVERITY_WARNING, mavlink2.MAV_SEVERITY_INFO
 GYRO_FILTER_HZ = 20.0  # ArduPlane's INS_GYRO_FILTER default
 GYRO_BIAS_TAU_S = 30.0  # the gyro-bias estimate's time constant
@@ -67,6 +66,7 @@ class Navigation:
         self._gyro_bias = np.zeros(3)
         self._glitching = False  # what :meth:`news` last reported
         self._fix_ok = True
+        self._check_cfg()
 
     @property
     def ideal(self) -> bool:
