@@ -37,9 +37,9 @@ import numpy as np
 
 from gcs.fuzzy import FuzzyTable, load_table, lookup_point
 from gcs.pid import PIDBank, PIDChannelConfig, _mask
-from mission.jit import kernel
 from mission.configio import (ConfigError, config_path, from_mapping, load_yaml, parse_yaml,
                               rng)
+from mission.jit import kernel
 
 CHANNELS = ("x", "y", "z", "v", "gamma", "chi", "mu")   # columns of the error matrix
 COMMANDS = ("alpha_rad", "thrust", "bank_rad")           # columns of the command matrix
