@@ -208,6 +208,24 @@ def bench_mavlink() -> dict:
             "mavlink_msgs_per_s_pymavlink": round(2.0 / _timeit(reference))}
 
 
+def _jsbsim_alone_s(plants, sim_s: float) -> float:
+    """Wall seconds per simulated second of the JSBSim f15s ``plants`` ((init, atmosphere,
+    seed) each) stepped alone in lockstep at 120 Hz for ``sim_s``: the ceiling."""
+    from vehicle_sim.plant import F15Plant
+
+    fdms = []
+    for init, atmosphere, seed in plants:
+        p = F15Plant(init, atmosphere, seed)
+        p.start()
+        fdms.append(p._fdm)
+    steps = int(round(sim_s * F15Plant.RATE_HZ))
+    t0 = time.perf_counter()
+    for _ in range(steps):
+        for fdm in fdms:
+            fdm.run()
+    return (time.perf_counter() - t0) / (steps / F15Plant.RATE_HZ)
+
+
 def bench_sim(duration_s: float, runs: int = 2) -> dict:
     """The paper scenario in lockstep (AFFC, look-ahead APF, as `formation sim` flies it): the
     flight loop's simulated seconds per wall second (best of ``runs``; the start-up -- loading,
@@ -217,7 +235,6 @@ def bench_sim(duration_s: float, runs: int = 2) -> dict:
     lockstep at 120 Hz with nothing else running."""
     from tools.runtime.world import fly
     from tools.runtime.lockstep import make_world
-    from vehicle_sim.plant import F15Plant
 
     best = None
     for _ in range(runs):
@@ -234,17 +251,7 @@ def bench_sim(duration_s: float, runs: int = 2) -> dict:
                     startup_s)
             plants = [(v.plant.init, v.plant.atmosphere, v.plant.seed) for v in w.vehicles.values()]
     factor, sim, wall, veh_s, gcs_s, startup_s = best
-    fdms = []
-    for init, atmosphere, seed in plants:
-        p = F15Plant(init, atmosphere, seed)
-        p.start()
-        fdms.append(p._fdm)
-    steps = int(round(min(sim, 20.0) * F15Plant.RATE_HZ))
-    t0 = time.perf_counter()
-    for _ in range(steps):
-        for fdm in fdms:
-            fdm.run()
-    jsbsim_ms = (time.perf_counter() - t0) / (steps / F15Plant.RATE_HZ) * 1e3
+    jsbsim_ms = _jsbsim_alone_s(plants, min(sim, 20.0)) * 1e3
     per = 1e3 / sim  # wall seconds -> wall ms per simulated second
     return {"sim_realtime_factor": round(factor, 2), "sim_seconds": round(sim, 2),
             "sim_startup_s": round(startup_s, 2),
@@ -322,7 +329,6 @@ def bench_scaling(ns=(5, 10, 20, 50), duration_s: float = 20.0) -> dict:
     from mission.scenario import scenario_from_mapping
     from tools.runtime.lockstep import make_world
     from tools.runtime.world import fly
-    from vehicle_sim.plant import F15Plant
 
     rows = {}
     for n in ns:
@@ -331,17 +337,8 @@ def bench_scaling(ns=(5, 10, 20, 50), duration_s: float = 20.0) -> dict:
         veh0, gcs0 = w.vehicles_wall_s, w.gcs_wall_s
         fly(w, sim0 + duration_s)
         wall, sim = time.perf_counter() - t0, w.t_s - sim0
-        fdms = []
-        for v in w.vehicles.values():
-            p = F15Plant(v.plant.init, v.plant.atmosphere, v.plant.seed)
-            p.start()
-            fdms.append(p._fdm)
-        steps = int(round(min(sim, 5.0) * F15Plant.RATE_HZ))
-        t1 = time.perf_counter()
-        for _ in range(steps):
-            for fdm in fdms:
-                fdm.run()
-        jsb = (time.perf_counter() - t1) / (steps / F15Plant.RATE_HZ)
+        jsb = _jsbsim_alone_s([(v.plant.init, v.plant.atmosphere, v.plant.seed)
+                               for v in w.vehicles.values()], min(sim, 5.0))
         per = 1e3 / (sim * n)  # wall s -> wall ms per aircraft per simulated second
         rows[n] = {"realtime_factor": round(sim / wall, 2),
                    "ms_per_aircraft_sim_s": round(wall * per, 2),
