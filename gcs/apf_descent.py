@@ -24,6 +24,7 @@ import math
 
 import numpy as np
 
+from mission.flightmech import s_turn_time_s
 from mission.jit import kernel
 
 from .apf_kernel import eq23_point, time_weight_point
@@ -232,17 +233,35 @@ def pair_samples(pair_i, pair_j, t_grid, t_star, t_lo, t_hi, path_pos, path_vel,
     return geo, valid
 
 
+@kernel(lambda: (150.0, 400.0, 200.0, 4000.0, 2.0, 38.0, 25.0))
+def pair_window(lack_m, clear_m, speed, turn_radius, margin, horizon, full):
+    """An obstacle pair's weight window ``(horizon_s, full_s)``: the S-turn at ``speed`` (m/s)
+    and ``turn_radius`` (m) that moves the path by ``lack_m`` (m, what it lacks of the
+    threat's ``clear_m`` = radius + d0; clipped to 0 .. clear_m) takes ``t_m`` s; full weight
+    from ``margin * t_m`` s to go, ramped in from ``(margin + 1) t_m``. A path that lacks nothing
+    gets ``(0, 0)`` (the pair does not act); an aircraft whose speed is not given keeps the
+    formation's window ``(horizon, full)`` (s)."""
+    if not (math.isfinite(speed) and math.isfinite(turn_radius)):
+        return horizon, full
+    lack = min(lack_m, clear_m)
+    if lack <= 0.0:
+        return 0.0, 0.0
+    t_m = s_turn_time_s(lack, speed, turn_radius)
+    return (margin + 1.0) * t_m, margin * t_m
+
+
 def _geometry_examples():
     m = np.zeros(2)
     return (np.zeros(1, dtype=np.intp), np.zeros(1, dtype=np.intp), np.zeros((1, 3)),
             np.ones((1, 3)), np.zeros(2, dtype=np.int8), m, m, m, m, m, m, m, m, np.ones(2),
             np.ones(2), np.linspace(-10.0, 30.0, 3), -10.0, 30.0, 10.0, 30.0, 20.0, 10.0,
-            np.zeros(3))
+            np.zeros(3), np.zeros(1), 200.0, 4000.0, 2.0)
 
 
 @kernel(_geometry_examples)
 def pair_geometry(pair_i, pair_j, path_pos, path_vel, kind, ox, oy, ovx, ovy, ovh, bottom, top,
-                  radius, d0, ext, t_grid, t_lo, t_hi, t_manoeuvre, horizon, full, hold, goal):
+                  radius, d0, ext, t_grid, t_lo, t_hi, t_manoeuvre, horizon, full, hold, goal,
+                  slack, speed, turn_radius, margin):
     """The pairs (aircraft ``pair_i``, threat ``pair_j``) that can act: weighted by the time to
     go to the closest approach of the unshifted paths (another aircraft at full weight over
     its next ``t_manoeuvre`` s only) and passing within ``ext`` (M,; m) of the threat's axis.
@@ -251,6 +270,12 @@ def pair_geometry(pair_i, pair_j, path_pos, path_vel, kind, ox, oy, ovx, ovy, ov
     axis ``ox, oy`` (m), velocity ``ovx, ovy, ovh`` (m/s), ``bottom, top, radius, d0`` (m);
     the window ``t_lo .. t_hi`` (s) sampled at ``t_grid`` (s), the weight's ``horizon, full,
     hold`` (s; :func:`gcs.apf_kernel.time_weight_point`), ``goal`` (3,; m).
+
+    An obstacle pair's weight ramps in over its own window (:func:`pair_window`): the S-turn
+    that clears what the pair lacks of ``radius + d0``, ``slack`` (N,; m, each aircraft's
+    lateral shift already planned) counted as lacking, at ``speed`` (m/s) and ``turn_radius``
+    (m), full weight ``margin`` times that S-turn's time to go (docs/avoidance.md, "When a
+    threat starts to act").
 
     Returns the kept pairs' ``i, j``, :func:`pair_samples`' ``geo`` and ``valid``, and their
     radius, d0, weight and time to go (s)."""
@@ -272,8 +297,14 @@ def pair_geometry(pair_i, pair_j, path_pos, path_vel, kind, ox, oy, ovx, ovy, ov
         hi[p] = t_manoeuvre if ac else t_hi
         t_star[p], bx, by, _ = closest_point(rel[p, 0], rel[p, 1], rel[p, 2], rel[p, 3], lo[p],
                                              hi[p])
-        w[p] = 1.0 if ac else time_weight_point(t_star[p], horizon, full, hold)
-        near[p] = w[p] > 0 and math.hypot(bx, by) < ext[j]
+        miss = math.hypot(bx, by)
+        if ac:
+            w[p] = 1.0
+        else:
+            h_p, f_p = pair_window(radius[j] + d0[j] - miss + slack[i], radius[j] + d0[j], speed,
+                                   turn_radius, margin, horizon, full)
+            w[p] = time_weight_point(t_star[p], h_p, f_p, hold) if h_p > 0 else 0.0
+        near[p] = w[p] > 0 and miss < ext[j]
     k = np.flatnonzero(near)
     i_k, j_k = pair_i[k], pair_j[k]
     geo, valid = pair_samples(i_k, j_k, t_grid, t_star[k], lo[k], hi[k], path_pos, path_vel,

@@ -76,7 +76,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from mission.configio import rng
-from mission.flightmech import turn_radius_m
+from mission.flightmech import s_turn_shift_m, s_turn_time_s, turn_radius_m
 from mission.jit import kernel
 
 from . import apf_descent
@@ -142,23 +142,6 @@ class Reach:
                        float(self.accel_m_s2), float(self.climb_m_s), self.lengths_m)
 
 
-def s_turn_time_s(shift_m: float, speed_m_s: float, radius_m: float) -> float:
-    """Time (s) of two opposite arcs of ``radius_m`` that move the track sideways by ``shift_m``
-    (beyond 2 R: two quarter turns and a straight cross leg)."""
-    if shift_m <= 2.0 * radius_m:
-        return 2.0 * radius_m * math.acos(1.0 - shift_m / (2.0 * radius_m)) / speed_m_s
-    return (math.pi * radius_m + shift_m - 2.0 * radius_m) / speed_m_s
-
-
-@kernel(lambda: (10.0, 200.0, 3000.0))
-def s_turn_shift_m(t_s: float, speed_m_s: float, radius_m: float) -> float:
-    """Sideways displacement (m) an S-turn of ``t_s`` at ``radius_m`` makes (inverse of the above)."""
-    theta = speed_m_s * t_s / (2.0 * radius_m)
-    if theta <= math.pi / 2:
-        return 2.0 * radius_m * (1.0 - math.cos(theta))
-    return 2.0 * radius_m + speed_m_s * t_s - math.pi * radius_m
-
-
 @kernel(lambda: (np.zeros(2), 200.0, 3000.0, 2.0, 20.0, np.ones(3)))
 def _within(t_s, speed_m_s, radius_m, accel_m_s2, climb_m_s, lengths_m):
     """:meth:`Reach.within_m` of (n,) times to go ``t_s`` (s, >= 0)."""
@@ -214,7 +197,9 @@ class _Pairs:
 
 
 def _pairs(cfg: ApfConfig, fc: FieldConfig, r: Reach, path_pos, path_vel, obs: ObstacleSet,
-           goal) -> _Pairs:
+           goal, slack_m=None) -> _Pairs:
+    """The pairs that can act (:func:`gcs.apf_descent.pair_geometry`); ``slack_m`` (N,): each
+    aircraft's planned lateral shift (m; default none)."""
     t_lo, t_hi = -r.hold_s, r.horizon_s
     d0_all = cfg.d0_by_kind()[obs.kind]
     ext = obs.radius_m + d0_all + r.lateral_m
@@ -225,7 +210,9 @@ def _pairs(cfg: ApfConfig, fc: FieldConfig, r: Reach, path_pos, path_vel, obs: O
         i.astype(np.intp), j.astype(np.intp), path_pos, path_vel, obs.kind, obs.x_m, obs.y_m,
         obs.vx_m_s, obs.vy_m_s, obs.vh_m_s, obs.bottom_m, obs.top_m, obs.radius_m, d0_all, ext,
         np.linspace(t_lo, t_hi, fc.samples), float(t_lo), float(t_hi), float(r.t_manoeuvre_s),
-        float(r.horizon_s), float(r.t_full_s), float(r.hold_s), np.asarray(goal, dtype=float)))
+        float(r.horizon_s), float(r.t_full_s), float(r.hold_s), np.asarray(goal, dtype=float),
+        np.zeros(len(path_pos)) if slack_m is None else np.asarray(slack_m, dtype=float),
+        float(r.speed_m_s), float(r.turn_radius_m), float(fc.manoeuvre_margin)))
 
 
 def _packed(fc: FieldConfig, pr: _Pairs, t_hat, n_hat) -> tuple:
@@ -300,7 +287,8 @@ def solve_field(cfg: ApfConfig, fc: FieldConfig, r: Reach, pos_m, vel_m_s,
                if n_ac > 1 else obstacles)
     # no goal known: far away, the goal factor is 1
     goal = path_pos.mean(axis=0) + 1e12 if goal_m is None else np.asarray(goal_m, dtype=float)
-    pr = _pairs(cfg, fc, r, path_pos, path_vel, threats, goal)
+    slack = None if warm_m is None else np.abs(np.asarray(warm_m, dtype=float)[:, 1])
+    pr = _pairs(cfg, fc, r, path_pos, path_vel, threats, goal, slack)
     if gives_way is not None and pr.i.size:
         yields = np.asarray(gives_way, dtype=bool)[pr.i] | (threats.kind[pr.j] != KIND_AIRCRAFT)
         pr = pr.subset(yields)

@@ -10,7 +10,11 @@ position relative to the leader, r(t), which moves from the old slot r0 to the n
 - steady-state error e_ss: mean |r - r1| over [t_c + 90 s, t_c + 100 s] (the paper's
   [140, 150] s for its change at 50 s, before the first obstacle); null if the run is shorter.
 All four are judged on [t_c, t_c + 100 s] only, so that the later obstacle passage (where the
-APF displaces the slots on purpose) does not count as a failure to settle.
+APF displaces the slots on purpose) does not count as a failure to settle. Where the avoidance
+starts moving slots (or biasing the leader) inside that window, the response is censored there:
+only the samples before the onset count, and what they cannot establish (an e_ss window not
+covered, a settling not seen through it) is null, with ``formation_change_censored_at_s``
+saying why.
 Distances: between every pair of aircraft (3-D), and from every aircraft to every obstacle's
 threat surface (horizontal distance to the axis minus threat radius while below the top;
 above it, the distance to the top disc's edge). Obstacles are numbered static first, then
@@ -28,15 +32,35 @@ RISE_LEVEL = 0.9
 ESS_WINDOW_S = (90.0, 100.0)
 
 
-def step_response(t: np.ndarray, r: np.ndarray, t_c: float, r0: float, r1: float) -> dict:
-    """Rise/settling/overshoot/e_ss of one axis, judged on [t_c, t_c + 100 s]."""
+def avoidance_onset_s(series: dict) -> float | None:
+    """The first time (s) the recorded avoidance output moved a slot or biased the leader; None
+    if it never did (or the series has no avoidance columns)."""
+    if "avoid_dy" not in series or len(series["avoid_dy"]) != len(series["t"]):
+        return None
+    acting = np.zeros(len(series["t"]), dtype=bool)
+    for key in ("avoid_dx", "avoid_dy", "avoid_dh"):
+        v = np.asarray(series[key], dtype=float)
+        if v.ndim == 2 and v.shape[1]:
+            acting |= np.any(np.abs(v) > 0.0, axis=1)
+    for key in ("avoid_course", "avoid_h"):
+        acting |= np.abs(np.asarray(series[key], dtype=float)) > 0.0
+    first = np.flatnonzero(acting)
+    return float(series["t"][first[0]]) if first.size else None
+
+
+def step_response(t: np.ndarray, r: np.ndarray, t_c: float, r0: float, r1: float,
+                  censor_s: float | None = None) -> dict:
+    """Rise/settling/overshoot/e_ss of one axis, judged on [t_c, t_c + 100 s]; samples from
+    ``censor_s`` (s) on do not count (module doc)."""
     step = r1 - r0
-    after = (t >= t_c) & (t <= t_c + ESS_WINDOW_S[1] + 1e-6)
+    end = t_c + ESS_WINDOW_S[1] + 1e-6
+    after = (t >= t_c) & (t <= end) & (t < (np.inf if censor_s is None else censor_s))
     tt, rr = t[after] - t_c, r[after]
     e_ss = None
     lo, hi = ESS_WINDOW_S
     win = (tt >= lo) & (tt <= hi) & np.isfinite(rr)
-    if np.any(win) and tt[-1] >= hi - 0.1:  # the run covers the window (to a tick or so)
+    covered = bool(np.any(win)) and tt[-1] >= hi - 0.1  # the window is seen (to a tick or so)
+    if covered:
         e_ss = float(np.mean(np.abs(rr[win] - r1)))
     if abs(step) < 1e-6 or tt.size == 0:
         return {"rise_time_s": None, "settling_time_s": None, "overshoot_pct": None,
@@ -51,7 +75,7 @@ def step_response(t: np.ndarray, r: np.ndarray, t_c: float, r0: float, r1: float
         settle = None
     else:
         settle = float(tt[outside[-1] + 1])
-    if settle is not None and settle > ESS_WINDOW_S[0]:
+    if settle is not None and (settle > ESS_WINDOW_S[0] or not covered):
         settle = None  # not seen inside the band for the whole e_ss window: not settled
     finite = progress[np.isfinite(progress)]
     overshoot = float(max(0.0, finite.max() - 1.0) * 100.0) if finite.size else None
@@ -74,8 +98,14 @@ def compute_metrics(series: dict, scenario) -> dict:
     x, y, h = series["x"], series["y"], series["h"]
     out: dict = {"formation_change": {}, "min_separation_m": {}, "min_obstacle_distance_m": {},
                  "safety_violations": []}
+    onset = avoidance_onset_s(series)
+    out["avoidance_onset_s"] = onset
+    out["formation_change_censored_at_s"] = None
     if scenario.formation_changes:
         change = scenario.formation_changes[0]
+        censor = (onset if onset is not None and onset < change.t_s + ESS_WINDOW_S[1]
+                  else None)
+        out["formation_change_censored_at_s"] = censor
         old = scenario.formations[scenario.initial_formation].slots
         new = scenario.formations[change.formation].slots
         for j, s in enumerate(followers):
@@ -83,7 +113,7 @@ def compute_metrics(series: dict, scenario) -> dict:
             for axis, key, attr in (("dx", "r_x", "dx_m"), ("dy", "r_y", "dy_m"),
                                     ("dh", "r_z", "dh_m")):
                 fc[axis] = step_response(t, series[key][:, j], change.t_s,
-                                         getattr(old[s], attr), getattr(new[s], attr))
+                                         getattr(old[s], attr), getattr(new[s], attr), censor)
             out["formation_change"][str(s)] = fc
     for a in range(len(sysids)):
         for b in range(a + 1, len(sysids)):

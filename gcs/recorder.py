@@ -24,6 +24,9 @@ from mission.atomicio import atomic_open
 from mission.formation import relative_in_track_frame_1
 
 TRUTH_FIELDS = ("truth_x", "truth_y", "truth_h", "truth_r_x", "truth_r_y", "truth_r_z")
+# the avoidance's output in force: follower slot shifts (m, leader's track frame), the leader's
+# course bias (rad) and altitude bias (m)
+AVOID_FIELDS = ("avoid_dx", "avoid_dy", "avoid_dh", "avoid_course", "avoid_h")
 _AC_FIELDS = ("x", "y", "h", "V", "roll", "pitch", "yaw", "gamma", "chi", "alpha", "mu")
 _ATTRS = ("x_m", "y_m", "h_m", "speed_m_s", "roll_rad", "pitch_rad", "yaw_rad", "gamma_rad",
           "chi_rad", "alpha_rad", "mu_rad")
@@ -39,7 +42,7 @@ class Recorder:
         self._n = 0
         self.rows: dict[str, list] = {k: [] for k in ("t", "formation", *_AC_FIELDS, "e_x", "e_y",
                                                        "e_z", "r_x", "r_y", "r_z", "cmd_alpha",
-                                                       "cmd_mu", "cmd_thrust")}
+                                                       "cmd_mu", "cmd_thrust", *AVOID_FIELDS)}
         self.follower_ids: tuple[int, ...] = ()
         self.stale_s = stale_s  # states predicted further than this are not data: NaN
         self.truth = None
@@ -54,7 +57,9 @@ class Recorder:
         self.rows.update({k: [] for k in TRUTH_FIELDS})
 
     def record(self, t: float, states: dict, errors: np.ndarray, follower_ids, commands: dict,
-               formation_id: int) -> None:
+               formation_id: int, bias=None) -> None:
+        """One row; ``bias``: the avoidance's :class:`gcs.avoider.AvoidanceBias` in force (None:
+        no avoidance, recorded as zero shifts)."""
         self._n += 1
         if (self._n - 1) % self.every:
             return
@@ -87,6 +92,16 @@ class Recorder:
             self._record_truth(self.truth())
         for key, attr in (("cmd_alpha", "alpha_rad"), ("cmd_mu", "mu_rad"), ("cmd_thrust", "thrust")):
             r[key].append([getattr(commands[s], attr) if s in commands else nan for s in self.sysids])
+        self._record_bias(bias)
+
+    def _record_bias(self, bias) -> None:
+        n_f = len(self.follower_ids)
+        r = self.rows
+        for key, attr in (("avoid_dx", "ddx_m"), ("avoid_dy", "ddy_m"), ("avoid_dh", "ddh_m")):
+            v = np.zeros(n_f) if bias is None else np.asarray(getattr(bias, attr), dtype=float)
+            r[key].append(v if v.shape == (n_f,) else np.full(n_f, np.nan))
+        r["avoid_course"].append(0.0 if bias is None else float(bias.leader_course_rad))
+        r["avoid_h"].append(0.0 if bias is None else float(bias.leader_h_m))
 
     def _record_truth(self, truth: dict) -> None:
         nan = float("nan")

@@ -379,7 +379,7 @@ class GroundStation:
                     fs[i], self.nav_holds[s], alpha_1g, leader.speed_m_s, self.cfg.leader), t)
         if self.recorder is not None:
             self.recorder.record(t, snap.states, E, snap.follower_ids, self.last_commands,
-                                 snap.formation_id)
+                                 snap.formation_id, self._bias if self.avoidance else None)
 
     def _thrust_flown(self, sysid: int) -> float:
         """The thrust (0..1) vehicle ``sysid`` flies now: our last command, else its VFR_HUD

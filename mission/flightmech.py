@@ -40,6 +40,25 @@ def bank_for_radius_rad(speed_m_s: float, radius_m: float) -> float:
     return math.atan(speed_m_s * speed_m_s / (G0_M_S2 * radius_m))
 
 
+@kernel(lambda: (100.0, 200.0, 3000.0))
+def s_turn_time_s(shift_m: float, speed_m_s: float, radius_m: float) -> float:
+    """Time (s) of two opposite arcs of ``radius_m`` that move the track sideways by ``shift_m``
+    (m) at ``speed_m_s`` (beyond 2 R: two quarter turns and a straight cross leg)."""
+    if shift_m <= 2.0 * radius_m:
+        return 2.0 * radius_m * math.acos(1.0 - shift_m / (2.0 * radius_m)) / speed_m_s
+    return (math.pi * radius_m + shift_m - 2.0 * radius_m) / speed_m_s
+
+
+@kernel(lambda: (10.0, 200.0, 3000.0))
+def s_turn_shift_m(t_s: float, speed_m_s: float, radius_m: float) -> float:
+    """Sideways displacement (m) an S-turn of ``t_s`` (s) at ``radius_m`` makes (the inverse of
+    :func:`s_turn_time_s`)."""
+    theta = speed_m_s * t_s / (2.0 * radius_m)
+    if theta <= math.pi / 2:
+        return 2.0 * radius_m * (1.0 - math.cos(theta))
+    return 2.0 * radius_m + speed_m_s * t_s - math.pi * radius_m
+
+
 @kernel(lambda: (1.0, 0.0, 0.0, 0.0))
 def quaternion_to_euler(w: float, x: float, y: float, z: float) -> tuple[float, float, float]:
     """Unit quaternion (MAVLink order w, x, y, z) -> (roll, pitch, yaw) rad, ZYX."""

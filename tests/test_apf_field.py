@@ -11,11 +11,12 @@ import numpy as np
 import pytest
 
 from gcs.apf import load_apf_config
-from gcs.apf_field import (_pairs, field_energy, reach, s_turn_shift_m, s_turn_time_s)
+from gcs.apf_field import _pairs, field_energy, reach
 from gcs.apf_predictive import predictive_commands
 from gcs.avoidance import make_avoider
 from gcs.obstacles import ObstacleSet, moving_obstacles, static_obstacles, track_axes
 from gcs.snapshot import FormationSnapshot, LeaderReference, SlotArrays
+from mission.flightmech import s_turn_shift_m, s_turn_time_s
 from mission.scenario import StaticObstacle
 
 V_M_S = 200.0

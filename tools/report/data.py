@@ -207,8 +207,8 @@ class RunData:
                 np.array([new.dx_m, new.dy_m, new.dh_m]))
 
 
-RECOMPUTED_KEYS = ("formation_change", "min_separation_m", "min_obstacle_distance_m",
-                   "safety_violations")
+RECOMPUTED_KEYS = ("formation_change", "formation_change_censored_at_s", "min_separation_m",
+                   "min_obstacle_distance_m", "safety_violations")
 
 
 def _close(a, b, rel: float = 1e-3) -> bool:

@@ -148,6 +148,30 @@ def _paper_note(run: RunData) -> str:
     return ""
 
 
+def _censored_s(run: RunData) -> float | None:
+    return run.metrics.get("formation_change_censored_at_s")
+
+
+def _cell(m: dict, key: str, censored_s: float | None) -> str:
+    """A Table 7 cell: the value; a null the censoring left undetermined says so (a metric of
+    an axis with a step, or an e_ss), any other null is a dash."""
+    v = m.get(key)
+    if v is None and censored_s is not None and (key == "steady_state_error_m"
+                                                 or m.get("overshoot_pct") is not None):
+        return "censored"
+    return fmt(v)
+
+
+def _censor_note(run: RunData) -> str:
+    c = _censored_s(run)
+    if c is None:
+        return ""
+    return (f"\n\n**Censored at t = {c:.1f} s:** the avoidance started moving slots (or the "
+            "leader) inside the measurement window, so only the samples before it count; a cell "
+            "they cannot establish reads *censored* (docs/model.md, \"Formation-change "
+            "metrics\").")
+
+
 def table7_focus(run: RunData) -> str:
     """Table 7 for Follower 2: ours beside the paper's for the same controller."""
     sysid = run.focus()
@@ -162,7 +186,7 @@ def table7_focus(run: RunData) -> str:
     for key, label in METRICS:
         row = [label]
         for axis in ("dx", "dy"):
-            row.append(f"**{fmt(fc.get(axis, {}).get(key))}**")
+            row.append(f"**{_cell(fc.get(axis, {}), key, _censored_s(run))}**")
             row.append(fmt(paper[axis][key]) if paper else "n/a")
         rows.append(row)
     return (f"## Table 7: {run.label(sysid)} after the formation change\n\n"
@@ -170,7 +194,8 @@ def table7_focus(run: RunData) -> str:
             "first reach of 90 % of the step, t_s = stays within ±2 % of the step, overshoot in % "
             "of the step, e_ss = mean |error| 90-100 s after the change (the paper's [140, 150] s). "
             "A dash: undefined (no step on that axis, never reached, not settled within 100 s, or "
-            "the run too short).\n\n" + md_table(headers, rows) + _paper_note(run))
+            "the run too short)." + _censor_note(run) + "\n\n" + md_table(headers, rows)
+            + _paper_note(run))
 
 
 def table7_all(run: RunData) -> str:
@@ -187,7 +212,7 @@ def table7_all(run: RunData) -> str:
             m = fcs[sysid].get(axis)
             if m is None:
                 continue
-            cells = [fmt(m.get(k)) for k, _ in METRICS]
+            cells = [_cell(m, k, _censored_s(run)) for k, _ in METRICS]
             who = run.label(sysid)
             if bold:
                 who, cells = f"**{who}**", [f"**{c}**" for c in cells]
