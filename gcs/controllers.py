@@ -36,6 +36,7 @@ from typing import Literal, Mapping
 import numpy as np
 
 from gcs.fuzzy import FuzzyTable, load_table, lookup_point
+from gcs.fuzzy_activity import FuzzyActivity
 from gcs.pid import PIDBank, PIDChannelConfig, _mask
 from mission.configio import (ConfigError, config_path, from_mapping, load_yaml, parse_yaml,
                               rng)
@@ -218,6 +219,14 @@ class FormationController(abc.ABC):
         """(kp, ki, kd), each (n, 7), or (1, 7) for every follower, scheduled at errors ``e``
         and rates ``ec``."""
 
+    def observe(self, e, ec, kp, ki, kd, rows: np.ndarray) -> None:
+        """Called once per :meth:`update` with the tick's errors, rates, gains and the rows
+        flown (n,) bool; the fuzzy controllers record their activity."""
+
+    def activity(self) -> dict | None:
+        """metrics.json's ``fuzzy_activity`` (:mod:`gcs.fuzzy_activity`); None: no fuzzy layer."""
+        return None
+
     def _bias(self, feedforward: np.ndarray | None) -> np.ndarray:
         if feedforward is None:
             return self.zero_ff
@@ -244,6 +253,7 @@ class FormationController(abc.ABC):
         ec = self.bank.update_rate(e, float(dt_s), error_rates)
         kp, ki, kd = self.gains(e, ec)
         self.last_gains = (kp, ki, kd)
+        self.observe(e, ec, kp, ki, kd, ~bad)
         bias = self._bias(feedforward)
         if pend is not None:
             self.bank.handover(self._pending_target, e, ec, kp, kd, bias, pend)
@@ -326,6 +336,19 @@ class FCController(FormationController):
         self.k_u0 = np.array([[c.dkp_max, c.dki_max, c.dkd_max] for c in ch]) / self.levels
         self._k_e0_row, self._k_ec0_row = self.k_e0[None, :], self.k_ec0[None, :]
         self._k_u0_row = self.k_u0[None, :, :]
+        self._scales_used = (self._k_e0_row, self._k_ec0_row)
+        b = self.bank
+        self._activity = FuzzyActivity(self.levels, b.kp0, b.ki0, b.kd0, CHANNELS)
+
+    def observe(self, e, ec, kp, ki, kd, rows):
+        self._activity.add(e, ec, *self._scales_used, kp, ki, kd, rows, self._factor_used())
+
+    def _factor_used(self):
+        return None
+
+    def activity(self) -> dict | None:
+        return self._activity.summary(self._factor_used() is not None,
+                                      (self.k_u0 * self.levels).T)
 
     def scales(self, e: np.ndarray, ec: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(k_e, k_ec, k_u) at (e, ec), (n, 7), (n, 7) and (n, 7, 3), or one row (1, 7) and
@@ -334,6 +357,7 @@ class FCController(FormationController):
 
     def gains(self, e, ec):
         k_e, k_ec, k_u = self.scales(e, ec)
+        self._scales_used = (k_e, k_ec)
         b = self.bank
         kp, ki, kd = np.empty(e.shape), np.empty(e.shape), np.empty(e.shape)
         scheduled_gains(e, ec, k_e, k_ec, k_u, self.fc_config.error_sign == "magnitude",
@@ -388,6 +412,9 @@ class AFFCController(FCController):
         f, k_e, k_ec, k_u = self._scales(e, ec)
         self.last_factor = f
         return k_e, k_ec, k_u
+
+    def _factor_used(self):
+        return self.last_factor
 
 
 def _example_scales():

@@ -85,8 +85,14 @@ def metrics_record(scenario, controller: str, mode: str, seed: int, result: RunR
                     "end_reason": ExitStatus(result.end_reason).value, **m,
                     "failsafe_events": failsafes, "links": links,
                     "nav_events": nav.records() if nav is not None else {},
+                    "fuzzy_activity": _activity(station),
                     **({"host_stalls": {"gcs": result.extra["host_stalls"]}}
                        if "host_stalls" in result.extra else {})})
+
+
+def _activity(station) -> dict | None:
+    controller = getattr(station, "controller", None)
+    return controller.activity() if controller is not None else None
 
 
 def write_metrics(run_dir: Path, record: dict) -> Path:

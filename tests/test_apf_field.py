@@ -297,3 +297,18 @@ def test_station_moves_the_slots_by_the_leaders_unflown_shift(cfg):
     b = _avoider(cfg, [], WP).update(_snap(_state(1, 0.0, 0.0), [_state(2, -500.0, -500.0)],
                                            slots, course_rad=0.0, h_m=ALT_M))
     assert b.ddy_m[0] == 0.0 and b.leader_course_rad == 0.0
+
+
+def test_pair_window_follows_what_the_path_lacks():
+    """docs/avoidance.md, "When a threat starts to act"."""
+    from gcs.apf_descent import pair_window
+    v, radius_m, margin = 200.0, 4077.0, 2.0
+    full_h, full_f = pair_window(400.0, 400.0, v, radius_m, margin, 99.0, 66.0)
+    t_m = s_turn_time_s(400.0, v, radius_m)
+    assert full_h == pytest.approx(3 * t_m) and full_f == pytest.approx(2 * t_m)
+    graze_h, _ = pair_window(150.0, 400.0, v, radius_m, margin, 99.0, 66.0)
+    assert 0.0 < graze_h < full_h
+    assert graze_h == pytest.approx(3 * s_turn_time_s(150.0, v, radius_m))
+    assert pair_window(0.0, 400.0, v, radius_m, margin, 99.0, 66.0) == (0.0, 0.0)
+    assert pair_window(900.0, 400.0, v, radius_m, margin, 99.0, 66.0) == (full_h, full_f)
+    assert pair_window(150.0, 400.0, math.inf, math.inf, margin, 99.0, 66.0) == (99.0, 66.0)

@@ -301,3 +301,27 @@ def test_configs_are_strict():
         C.make_controller("lqr", 1)
     with pytest.raises(ValueError):
         C.make_controller("pid", 2).update(np.zeros((3, 7)), DT)
+
+
+def test_fuzzy_activity_counts_saturation_and_corrections():
+    """gcs/fuzzy_activity.py: errors beyond e_max read Table 1's edge (saturated); zero error
+    and rate is the table's centre; PID has no fuzzy layer."""
+    assert C.make_controller("pid", 1).activity() is None
+    ctrl = C.make_controller("fc", 2)
+    emax = np.array([c.e_max for c in ctrl.fc_config.channels.as_tuple()])
+    e = np.stack([np.zeros(7), 2.0 * emax])      # follower 0 at its slot, 1 far beyond e_max
+    for _ in range(10):
+        ctrl.update(e, DT, error_rates=np.zeros((2, 7)))
+    a = ctrl.activity()
+    assert set(a) == {"x", "y", "z"}
+    for ch in a.values():
+        assert ch["ticks"] == 20
+        assert ch["e_saturated_frac"] == pytest.approx(0.5)
+        assert ch["ec_saturated_frac"] == 0.0
+        assert ch["dkp_of_full"] > 0.0
+    affc = C.make_controller("affc", 1)
+    affc.update(np.zeros((1, 7)), DT, error_rates=np.zeros((1, 7)))
+    assert affc.activity()["x"]["mean_factor"] > 0.0
+    nan_row = np.full((1, 7), np.nan)
+    affc.update(nan_row, DT)                      # a lost follower's row is not counted
+    assert affc.activity()["x"]["ticks"] == 1

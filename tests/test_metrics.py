@@ -40,3 +40,24 @@ def test_cylinder_distance_beside_and_above():
     assert_allclose(cylinder_distance(100.0, 0.0, 4300.0, 0.0, 0.0, 200.0, 4000.0), 300.0)
     assert_allclose(cylinder_distance(600.0, 0.0, 4300.0, 0.0, 0.0, 200.0, 4000.0), 500.0)
     assert cylinder_distance(50.0, 0.0, 100.0, 0.0, 0.0, 200.0, 4000.0) < 0
+
+
+def test_avoidance_onset_censors_the_step_response():
+    """docs/model.md, "Formation-change metrics": samples from the onset on do not count."""
+    from gcs.metrics import avoidance_onset_s
+    t = np.arange(0.0, 200.0, 0.1)
+    r = np.where(t < 50, 0.0, 500.0 * (1 - np.exp(-(t - 50) / 3)))
+    shift = np.where(t >= 120.0, 40.0, 0.0)[:, None]
+    series = {"t": t, "avoid_dx": np.zeros_like(shift), "avoid_dy": shift,
+              "avoid_dh": np.zeros_like(shift), "avoid_course": np.zeros_like(t),
+              "avoid_h": np.zeros_like(t)}
+    onset = avoidance_onset_s(series)
+    assert_allclose(onset, 120.0)
+    m = step_response(t, r, 50.0, 0.0, 500.0, censor_s=onset)
+    assert m["rise_time_s"] is not None          # reached before the onset
+    assert m["settling_time_s"] is None and m["steady_state_error_m"] is None
+    full = step_response(t, r, 50.0, 0.0, 500.0)
+    assert full["settling_time_s"] is not None and full["steady_state_error_m"] is not None
+    assert avoidance_onset_s({"t": t}) is None
+    quiet = dict(series, avoid_dy=np.zeros_like(shift))
+    assert avoidance_onset_s(quiet) is None

@@ -100,6 +100,21 @@ def test_report_of_a_synthetic_run(tmp_path):
     assert not list(tmp_path.glob("*.tmp")) and not list(tmp_path.glob(".*"))
 
 
+def test_table7_says_where_the_avoidance_censored_it(tmp_path):
+    """A response the avoidance cut short reads "censored" with the onset beside the table."""
+    metrics = _synthetic_run(tmp_path)
+    metrics["formation_change_censored_at_s"] = 45.0
+    for axes in metrics["formation_change"].values():
+        for m in axes.values():
+            m["steady_state_error_m"] = None
+            m["settling_time_s"] = None
+    (tmp_path / "metrics.json").write_text(json.dumps(metrics))
+    text = write_report(tmp_path).read_text()
+    assert "Censored at t = 45.0 s" in text
+    table = text[text.index("## Table 7"):text.index("## Table 8")]
+    assert "**censored**" in table
+
+
 def test_report_degrades_without_series_or_scenario(tmp_path):
     fc = {"rise_time_s": None, "settling_time_s": None, "overshoot_pct": None,
           "steady_state_error_m": None}
