@@ -107,3 +107,51 @@ def test_expansion_is_stable_and_keyed_on_inputs(tmp_path):
     assert data["world"]["turbulence"] == a[0].params.turbulence
     assert data["aircraft"][0]["initial"]["x_m"] != 0.0
     json.dumps(data)
+
+
+TINY_FAMILY = """\
+name: tinyfam
+seeds: 1
+duration_s: 35
+timeout_s: 300
+scenarios: [quick_trio]
+random:
+  params:
+    wind_east_m_s: {dist: normal, mean: 0.0, std: 3.0}
+conditions:
+  clean: {sensors: ideal}
+  robust: {sensors: default, effectiveness_scale: [0.9, 1.1], lift_scale: [0.9, 1.1]}
+"""
+
+
+def test_compare_family_flies_its_conditions_and_renders_from_its_data_set(tmp_path):
+    """compare --family: DIR/<condition>/<scenario>/ run folders, a data set whose rows record
+    their condition, sensors and mismatch, and tables that --from renders again unchanged."""
+    from tools.compare.evidence import load_data_set, render_from
+    from tools.compare.family import compare_family
+
+    fam = _write(tmp_path, TINY_FAMILY, "tinyfam.yaml")
+    out = tmp_path / "out"
+    md = compare_family(fam, out, workers=1, show_progress=False, log=lambda *_: None)
+    for cond in ("clean", "robust"):
+        assert len(read_rows(out / cond / "quick_trio")) == 3
+    ds = load_data_set(out / "data")
+    rows = {(r["condition"], r["controller"]): r for r in ds.rows}
+    assert len(ds.rows) == 6 and all(r["status"] == "ok" for r in ds.rows)
+    assert all(r["commit"] and r["family"] == "tinyfam" for r in ds.rows)
+    for c in ("pid", "fc", "affc"):
+        clean, robust = rows[("clean", c)], rows[("robust", c)]
+        assert (clean["sensors"], clean["effectiveness_scale"], clean["lift_scale"]) == \
+            ("ideal", 1.0, 1.0)
+        assert robust["sensors"] == "default"
+        assert (robust["effectiveness_scale"], robust["lift_scale"]) == \
+            (rows[("robust", "pid")]["effectiveness_scale"], rows[("robust", "pid")]["lift_scale"])
+        assert {robust["effectiveness_scale"], robust["lift_scale"]} <= {0.9, 1.1}
+        assert clean["wind_east_m_s"] == robust["wind_east_m_s"]
+        assert clean["truth.slot_error.2.mean_last_50s_m"] is not None
+        assert clean["slot_error.2.mean_last_50s_m"] is not None            # the estimate
+    text = md.read_text()
+    assert "## Condition `clean`" in text and "## Condition `robust`" in text and "m = " in text
+    again = render_from(out / "data", tmp_path / "again")
+    assert again.read_text() == text
+    assert (tmp_path / "again" / "stats.json").read_bytes() == (out / "stats.json").read_bytes()

@@ -17,9 +17,12 @@ from gcs import controllers as C
 from gcs.recorder import truth_series
 from mission.configio import ConfigError
 from mission.scenario import resolve_scenario_path
+from tools.compare import analysis as CA
 from tools.compare import family as CF
+from tools.compare import stats as S
 from tools.tuning import tune as T
-from tools.tuning.protocol import (ProtocolError, check_disjoint, load_family, load_training_set)
+from tools.tuning.protocol import (Condition, ProtocolError, check_disjoint, load_family,
+                                   load_training_set)
 
 
 def test_shipped_training_set_and_family_are_disjoint():
@@ -27,6 +30,64 @@ def test_shipped_training_set_and_family_are_disjoint():
     check_disjoint(training, family)
     assert len(family.scenarios) >= 5 and "paper_wedge" in family.scenarios
     assert len(training.runs) >= 4
+
+
+def _family(tmp_path, extra: str):
+    f = tmp_path / "family.yaml"
+    f.write_text("name: f\nseeds: 3\nscenarios: [quick_trio]\n" + extra)
+    return f
+
+
+def test_family_conditions_default_to_one_clean_and_are_validated(tmp_path):
+    assert load_family(_family(tmp_path, "")).conditions == {"clean": Condition()}
+    shipped = load_family()
+    assert list(shipped.conditions) == ["clean", "robust"]
+    robust = shipped.conditions["robust"]
+    assert robust.sensors == "default"
+    assert robust.campaign_params()[1] == {
+        "effectiveness_scale": {"dist": "choice", "values": [0.9, 1.1]},
+        "lift_scale": {"dist": "choice", "values": [0.9, 1.1]}}
+    for bad, match in (("conditions: {x: {bogus: 1}}", "bogus"),
+                       ("conditions: {x: {sensors: no_such_sensors}}", "no_such_sensors"),
+                       ("conditions: {x: {lift_scale: [0.9, 3.0]}}", "lift_scale"),
+                       ("conditions: {Bad-Name: {}}", "Bad-Name"),
+                       ("conditions: {}", "at least one"),
+                       ("random: {params: {lift_scale: {dist: choice, values: [1.0]}}}\n"
+                        "conditions: {x: {lift_scale: 0.9}}", "lift_scale")):
+        with pytest.raises(ConfigError, match=match):
+            load_family(_family(tmp_path, bad))
+
+
+def test_conditions_share_the_seeds_draws_and_draw_the_mismatch_per_seed(tmp_path):
+    """Every condition of a scenario draws the same wind per seed; the robust condition's
+    scales are one of {0.9, 1.1} per seed, the same for every controller; its sensors reach
+    the run's scenario."""
+    from tools.campaign.spec import expand, load_campaign
+    from tools.campaign.worker import per_run_scenario
+
+    fam = load_family(_family(tmp_path, (
+        "random: {params: {wind_east_m_s: {dist: normal, mean: 0.0, std: 4.0}}}\n"
+        "conditions:\n  clean: {sensors: ideal}\n"
+        "  robust: {sensors: default, effectiveness_scale: [0.9, 1.1], lift_scale: [0.9, 1.1]}\n")))
+    runs = {}
+    for cond in fam.conditions:
+        f = tmp_path / f"{cond}.yaml"
+        mapping = CF.campaign_mapping(fam, "quick_trio", cond)
+        f.write_text(yaml.safe_dump(mapping, sort_keys=False))     # the order of the draws
+        runs[cond] = expand(load_campaign(f), f)
+    wind = {c: {(s.params.controller, s.params.seed): s.params.wind_east_m_s for s in r}
+            for c, r in runs.items()}
+    assert wind["clean"] == wind["robust"] and len(set(wind["clean"].values())) == 3
+    for s in runs["clean"]:
+        assert (s.params.sensors, s.params.effectiveness_scale, s.params.lift_scale) == \
+            ("ideal", 1.0, 1.0)
+    per_seed = {}
+    for s in runs["robust"]:
+        pair = (s.params.effectiveness_scale, s.params.lift_scale)
+        assert set(pair) <= {0.9, 1.1} and s.params.sensors == "default"
+        assert per_seed.setdefault(s.params.seed, pair) == pair       # every controller alike
+    scen = per_run_scenario(runs["robust"][0])
+    assert scen["sensors"] == "default" and all(a["sensors"] is None for a in scen["aircraft"])
 
 
 def _training_file(tmp_path, scenario_path, extra=""):
@@ -180,14 +241,21 @@ def test_install_writes_only_the_tuned_kind(tmp_path):
 
 
 # -- statistics ---------------------------------------------------------------------------------
-def test_summary_interval_holds_the_mean_and_is_seeded():
+def test_summary_intervals_are_seeded_percentile_bootstraps():
+    from scipy.stats import bootstrap
+
     x = list(np.random.default_rng(3).normal(10.0, 2.0, 20))
-    s = CF.summary(x)
-    assert s["n"] == 20 and s["ci95"][0] < s["mean"] < s["ci95"][1]
-    assert s["median"] == pytest.approx(float(np.median(x)))
-    assert CF.summary(x) == s
-    assert CF.summary([1.0, 1.0])["ci95"] == [1.0, 1.0]
-    assert CF.summary([None])["n"] == 0
+    s = CA.summary(x)
+    assert s["n"] == 20 and s["median"] == pytest.approx(float(np.median(x)))
+    assert s["median_ci95"][0] < s["median"] < s["median_ci95"][1]
+    assert s["mean_ci95"][0] < s["mean"] < s["mean_ci95"][1]
+    ref = bootstrap((np.array(x),), np.median, confidence_level=0.95, n_resamples=S.BOOT_RESAMPLES,
+                    method="percentile", rng=np.random.default_rng(S.BOOT_SEED))
+    assert s["median_ci95"] == pytest.approx([ref.confidence_interval.low,
+                                              ref.confidence_interval.high])
+    assert CA.summary(x) == s
+    assert CA.summary([1.0, 1.0])["median_ci95"] == [1.0, 1.0]
+    assert CA.summary([None])["n"] == 0 and CA.summary([None])["median_ci95"] is None
 
 
 def test_paired_test_is_scipys_wilcoxon_on_common_seeds():
@@ -195,12 +263,56 @@ def test_paired_test_is_scipys_wilcoxon_on_common_seeds():
     a = {s: float(v) for s, v in enumerate(gen.normal(0, 1, 20))}
     b = {s: float(v) + 0.3 for s, v in enumerate(gen.normal(0, 1, 20))}
     b[7] = None
-    r = CF.paired(a, b)
+    r = CA.paired(a, b)
     seeds = [s for s in a if b[s] is not None]
     d = np.array([a[s] - b[s] for s in seeds])
     assert r["n"] == 19 and r["p"] == pytest.approx(wilcoxon(d).pvalue)
     assert r["wins"] == int((d < 0).sum())
-    assert CF.paired({0: 1.0}, {0: 1.0})["p"] == 1.0
+    assert [k for k, _ in r["diffs"]] == seeds
+    assert [v for _, v in r["diffs"]] == pytest.approx(list(d))
+    assert r["median_diff"] == pytest.approx(float(np.median(d)))
+    assert r["median_diff_ci95"][0] <= r["median_diff"] <= r["median_diff_ci95"][1]
+    assert CA.paired({0: 1.0}, {0: 1.0})["p"] == 1.0
+    assert CA.paired({0: 1.0}, {0: None})["p"] is None
+
+
+def test_holm_matches_a_hand_example():
+    # sorted: 0.005 x4 = 0.02, 0.01 x3 = 0.03, 0.03 x2 = 0.06, 0.04 x1 = 0.04 -> 0.06 (monotone)
+    assert S.holm([0.01, 0.04, 0.03, 0.005]) == pytest.approx([0.03, 0.06, 0.06, 0.02])
+    assert S.holm([0.5, 0.6]) == pytest.approx([1.0, 1.0])           # capped at 1
+    assert S.holm([0.02]) == pytest.approx([0.02]) and S.holm([]) == []
+
+
+def _rows(scenario, effect, seeds=20, condition="clean"):
+    """Rows of one scenario: affc's dy t_s ``effect`` s off fc's on every seed."""
+    gen = np.random.default_rng(len(scenario))
+    out = []
+    for seed in range(seeds):
+        base = 40.0 + float(gen.normal(0, 3))
+        for c, ts in (("pid", base + float(gen.normal(0, 1))), ("fc", base),
+                      ("affc", base + effect)):
+            out.append({"status": "ok", "controller": c, "seed": seed, "scenario": scenario,
+                        "condition": condition, "truth.n_safety_violations": 0,
+                        "truth.formation_change.2.dy.overshoot_pct": 1.0,
+                        "truth.formation_change.2.dy.settling_time_s": ts})
+    return out
+
+
+def test_verdict_counts_scenarios_at_holm_adjusted_p():
+    rows = _rows("a", -5.0) + _rows("b", -5.0) + _rows("c", 0.0)
+    st = CA.family_stats(rows, ["clean"], ["a", "b", "c"])
+    cs = st["conditions"][0]
+    tests = [pr for s in cs["scenarios"] for e in s["metrics"] for pr in e["pairs"].values()]
+    assert cs["tests"]["m"] == len([t for t in tests if t["p"] is not None]) > 3
+    assert cs["tests"]["method"] == "Holm-Bonferroni"
+    ps = [t["p"] for t in tests if t["p"] is not None]
+    assert [t["p_holm"] for t in tests if t["p"] is not None] == pytest.approx(S.holm(ps))
+    v = next(v for v in cs["verdict"] if v["metric"] == "settling_time_s" and v["axis"] == "dy"
+             and v["pair"] == "affc-fc")
+    assert v["tested"] == ["a", "b", "c"] and v["lower"] == ["a", "b"] and v["higher"] == []
+    pooled = next(e for e in cs["pooled"] if e["metric"] == "settling_time_s")
+    assert pooled["per_controller"]["fc"]["n"] == 60 and pooled["pairs"]["affc-fc"]["n"] == 60
+    assert "p" not in pooled["pairs"]["affc-fc"]               # descriptive: no pooled test
 
 
 def test_run_value_means_the_stepping_followers_and_counts_censoring():
@@ -211,10 +323,10 @@ def test_run_value_means_the_stepping_followers_and_counts_censoring():
            "truth.formation_change.3.dx.settling_time_s": None,
            "truth.formation_change.4.dx.overshoot_pct": None,       # no step on dx
            "truth.formation_change.4.dx.settling_time_s": None}
-    v, censored = CF.run_value(row, "dx", "settling_time_s")
-    assert v == pytest.approx((30.0 + CF.WINDOW_S) / 2) and censored
-    assert CF.run_value(row, "dx", "settling_time_s", only="2") == (30.0, False)
-    assert CF.run_value({"status": "failed"}, "dx", "settling_time_s") == (None, False)
+    v, censored = CA.run_value(row, "dx", "settling_time_s")
+    assert v == pytest.approx((30.0 + CA.WINDOW_S) / 2) and censored
+    assert CA.run_value(row, "dx", "settling_time_s", only="2") == (30.0, False)
+    assert CA.run_value({"status": "failed"}, "dx", "settling_time_s") == (None, False)
 
 
 def test_scenario_stats_pairs_by_seed_and_counts_success():
@@ -227,11 +339,11 @@ def test_scenario_stats_pairs_by_seed_and_counts_success():
                          "truth.formation_change.2.dy.settling_time_s": ts + seed,
                          "formation_change.2.dy.overshoot_pct": 1.0,
                          "formation_change.2.dy.settling_time_s": ts + seed + 0.5})
-    st = CF.scenario_stats("x", rows)
+    st = CA.scenario_stats("x", rows)
     assert st["success"]["fc"] == {"n": 6, "ok": 5} and st["success"]["pid"]["ok"] == 6
     e = next(m for m in st["metrics"] if m["metric"] == "settling_time_s" and m["axis"] == "dy")
     assert e["per_controller"]["pid"]["median"] == pytest.approx(42.5)
-    assert e["per_controller"]["pid"]["gcs_median"] == pytest.approx(43.0)
+    assert e["per_controller"]["pid"]["estimate"]["median"] == pytest.approx(43.0)
     assert e["pairs"]["affc-fc"]["median_diff"] == pytest.approx(-5.0)
     assert e["pairs"]["affc-fc"]["wins"] == 6
 

@@ -33,6 +33,7 @@ import dataclasses
 import hashlib
 import itertools
 import json
+import subprocess
 from dataclasses import dataclass, field
 from functools import lru_cache
 from pathlib import Path
@@ -42,6 +43,7 @@ import numpy as np
 
 from mission.configio import CONFIG_DIR, ConfigError, from_mapping, read_yaml, rng, to_mapping
 from mission.scenario import resolve_scenario_path, scenario_from_mapping
+from mission.sensorsel import sensors_choice
 from tools.runtime.impairment import GilbertElliott
 
 Turbulence = Literal["none", "light", "moderate", "severe"]
@@ -57,8 +59,11 @@ class RunParams:
     a name under config/links/) is used instead when set (then the others must stay 0 / none).
     Initial dispersion: every aircraft's start is shifted by normal draws with these standard
     deviations (seeded by ``seed``), keeping the scenario's minimum separation. Model mismatch:
-    the onboard NDI model's control effectiveness and lift scales (config/ndi.yaml). Formation
-    and obstacles on the path: ``formation`` and ``obstacle_*`` (:mod:`tools.campaign.obstacles`).
+    the onboard NDI model's control effectiveness and lift scales (config/ndi.yaml). Sensors:
+    ``sensors`` puts every aircraft on ``ideal``, ``default`` or a sensors file
+    (:mod:`mission.sensorsel`, as ``formation sim --sensors``); None keeps the scenario's.
+    Formation and obstacles on the path: ``formation`` and ``obstacle_*``
+    (:mod:`tools.campaign.obstacles`).
     """
 
     controller: Literal["pid", "fc", "affc"] | None = None
@@ -78,6 +83,7 @@ class RunParams:
     dispersion_heading_deg: float = field(default=0.0, metadata=rng(0.0, 45.0))
     effectiveness_scale: float = field(default=1.0, metadata=rng(0.5, 2.0))
     lift_scale: float = field(default=1.0, metadata=rng(0.5, 2.0))
+    sensors: str | None = None
     formation: str | None = None
     obstacle_case: ObstacleCase = "none"
     obstacle_pick: float = field(default=0.0, metadata=rng(0.0, 1.0))
@@ -94,6 +100,8 @@ class RunParams:
                                               or self.burst != "none"):
             raise ValueError("link_profile replaces latency_s/jitter_s/loss_prob/burst: "
                              "set one or the other")
+        if self.sensors is not None:
+            sensors_choice(self.sensors)  # ValueError naming what was looked for
 
 
 PARAM_NAMES = tuple(f.name for f in dataclasses.fields(RunParams))
@@ -231,6 +239,21 @@ def project_fingerprint(config_dir: Path = CONFIG_DIR) -> dict:
     except PackageNotFoundError:
         ver = "unknown"
     return {"project_version": ver, "config_hash": _config_hash(str(config_dir))}
+
+
+@lru_cache(maxsize=1)
+def source_commit() -> str:
+    """The checkout's commit (``+dirty`` with uncommitted changes to tracked files), or
+    ``unknown`` where there is no git: the code a run was flown with (a row records it)."""
+    root = Path(__file__).resolve().parents[2]
+    try:
+        sha = subprocess.run(["git", "rev-parse", "HEAD"], cwd=root, capture_output=True,
+                             text=True, check=True).stdout.strip()
+        dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"],
+                               cwd=root, capture_output=True, text=True).stdout.strip()
+    except (OSError, subprocess.CalledProcessError):
+        return "unknown"
+    return sha + ("+dirty" if dirty else "")
 
 
 def campaign_file(path: str | Path) -> Path:

@@ -19,10 +19,10 @@ import numpy as np
 
 from gcs.runfolder import ExitStatus
 from mission.configio import ConfigError, to_mapping
-from mission.scenario import Scenario, scenario_from_mapping
+from mission.scenario import Scenario, scenario_from_mapping, with_sensors
 
 from tools.campaign.obstacles import place_obstacles
-from tools.campaign.spec import RunSpec, project_fingerprint
+from tools.campaign.spec import RunSpec, project_fingerprint, source_commit
 from tools.runtime.impairment import (DirectionProfile, LinkProfile, LinkProfiles,
                                       load_link_profiles)
 from tools.runtime.lockstep import simulate
@@ -35,10 +35,11 @@ def run_scenario(spec: RunSpec) -> Scenario:
 
 
 def per_run_scenario(spec: RunSpec) -> dict:
-    """The scenario mapping for this run: formation and obstacles, world overrides and dispersed
-    initial states (ConfigError if they do not make a valid scenario)."""
+    """The scenario mapping for this run: formation and obstacles, sensors, world overrides and
+    dispersed initial states (ConfigError if they do not make a valid scenario)."""
     p = spec.params
-    base = place_obstacles(scenario_from_mapping(spec.scenario_data, spec.scenario_name), p)
+    scenario = scenario_from_mapping(spec.scenario_data, spec.scenario_name)
+    base = with_sensors(place_obstacles(scenario, p), p.sensors)
     world = base.world
     changes = {k: getattr(p, k) for k in ("wind_north_m_s", "wind_east_m_s", "wind_down_m_s",
                                            "turbulence") if getattr(p, k) is not None}
@@ -109,7 +110,7 @@ def execute_run(spec: RunSpec) -> dict:
     row = {**spec.inputs(), "burst_p_good_to_bad": spec.burst.p_good_to_bad if spec.burst else None,
            "burst_p_bad_to_good": spec.burst.p_bad_to_good if spec.burst else None,
            "status": "failed", "error": "", "worker": _worker_name(), "started_at": t0,
-           **spec.fingerprint}
+           "commit": source_commit(), **spec.fingerprint}
     fp = project_fingerprint()
     if fp != spec.fingerprint:
         row["worker_fingerprint"] = json.dumps(fp, sort_keys=True)

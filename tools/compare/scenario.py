@@ -5,6 +5,10 @@ another, into ``DIR/<controller>/`` with its own report; then ``DIR/compare.md``
 Follower 2 (ours for pid/fc/affc beside the paper's, the best of ours per metric marked), the
 other followers' values, safety per controller, and ``DIR/compare_follower2_response.png``
 overlays the three Follower 2 dx/dy error responses.
+
+``--family FILE`` flies a held-out family instead (:mod:`tools.compare.family`); ``--from
+DATA_DIR`` renders a committed data set's tables and figures without flying
+(:mod:`tools.compare.evidence`).
 """
 
 from __future__ import annotations
@@ -35,10 +39,21 @@ def add_parser(sub) -> argparse.ArgumentParser:
     p.add_argument("scenario", nargs="?",
                    help="scenario YAML (e.g. config/missions/paper_wedge.yaml); or --family")
     p.add_argument("--family", metavar="FILE",
-                   help="instead of one scenario: fly every scenario of a held-out family "
-                        "(config/evaluation/heldout.yaml) with each controller over many seeds "
-                        "on the campaign engine and write the statistics (medians, bootstrap "
-                        "intervals, paired Wilcoxon tests, success rates) to DIR/compare.md")
+                   help="instead of one scenario: fly every condition and scenario of a "
+                        "held-out family (config/evaluation/heldout.yaml) with each controller "
+                        "over many seeds on the campaign engine into DIR/<condition>/<scenario>/, "
+                        "write the data set (DIR/data/ or --data) and render from it the "
+                        "statistics (medians with bootstrap intervals, paired differences, "
+                        "Wilcoxon and Holm-adjusted p, success rates, the verdict over "
+                        "scenarios) to DIR/compare.md, DIR/stats.json and the figures")
+    p.add_argument("--from", dest="from_data", metavar="DATA_DIR",
+                   help="instead of flying: render compare.md, stats.json and the figures of a "
+                        "data set (docs/results/data/<family>/) into --out, deterministically")
+    p.add_argument("--data", metavar="DATA_DIR",
+                   help="with --family: where the data set goes (default DIR/data)")
+    p.add_argument("--publish", action="store_true",
+                   help="with --from: also write the rendered section into the page and the "
+                        "figures into the folder the data set's manifest names (outputs)")
     p.add_argument("--seeds", type=int, metavar="N",
                    help="with --family: seeds 0..N-1 (default: the family file's)")
     p.add_argument("--workers", type=int, metavar="N",
@@ -59,6 +74,8 @@ def add_parser(sub) -> argparse.ArgumentParser:
 def run(args) -> int:
     from mission.scenario import load_scenario
 
+    if args.from_data:
+        return render_data(args)
     if args.family:
         from tools.compare.family import compare_family
         from tools.tuning.protocol import load_family
@@ -67,7 +84,7 @@ def run(args) -> int:
         out = Path(args.out or f"runs/compare-{fam.name}-{time.strftime('%Y%m%d-%H%M%S')}")
         path = compare_family(args.family, out, seeds=args.seeds, workers=args.workers,
                               scheduler=args.scheduler, show_progress=not args.quiet,
-                              tune_dirs=args.tuning or ())
+                              tune_dirs=args.tuning or (), data_dir=args.data)
         print(f"comparison: {path}")
         return 0
     if not args.scenario:
@@ -79,6 +96,20 @@ def run(args) -> int:
     path = compare(args.scenario, out, seed=args.seed, duration_s=args.duration, apf=args.apf,
                    show_progress=not args.quiet)
     print(f"comparison: {path}")
+    return 0
+
+
+def render_data(args) -> int:
+    """``--from DATA_DIR``: render a data set into ``--out`` (and its pages with --publish)."""
+    from tools.compare.evidence import publish, render_from
+
+    if not (args.out or args.publish):
+        print("formation compare --from DATA_DIR: --out OUT and/or --publish")
+        return 2
+    if args.out:
+        print(f"comparison: {render_from(Path(args.from_data), Path(args.out))}")
+    if args.publish:
+        print(f"published: {publish(Path(args.from_data))}")
     return 0
 
 

@@ -19,6 +19,12 @@ The **held-out family** (``config/evaluation/*.yaml``, :func:`load_family`) is w
     seeds: 20                     # seeds 0 .. 19, the same draws for every controller
     scenarios: [paper_wedge, high_diamond, ...]     # names under config/missions/ or paths
     random: {params: {...}}       # as a campaign file's ``random`` (tools.campaign.spec)
+    conditions:                   # each flown with the same seeds (default: one, clean: {})
+      clean: {sensors: ideal}
+      robust: {sensors: default, effectiveness_scale: [0.9, 1.1], lift_scale: [0.9, 1.1]}
+
+A :class:`Condition` sets the sensors of every aircraft and the onboard NDI model's mismatch; a
+list of scales is drawn per seed (one value of it, seeded, the same for every controller).
 
 :func:`check_disjoint` refuses a training set that holds an evaluation scenario: the same name,
 or the same flight (aircraft, formations and their changes, route and obstacles equal: a copy
@@ -28,12 +34,14 @@ under another name). The paper scenario is always an evaluation scenario. docs/t
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Literal
 
 from mission.configio import CONFIG_DIR, ConfigError, from_mapping, read_yaml, rng, to_mapping
 from mission.scenario import Scenario, load_scenario, resolve_scenario_path
+from mission.sensorsel import sensors_choice
 
 from tools.campaign.spec import RandomParams, RunParams
 
@@ -72,6 +80,47 @@ class _TrainingFile:
     description: str = ""
 
 
+CONDITION_NAME = re.compile(r"[a-z][a-z0-9_]*")
+MISMATCH = ("effectiveness_scale", "lift_scale")
+
+
+@dataclass(frozen=True)
+class Condition:
+    """How every scenario of a family is flown in this condition (the family's seeds).
+
+    ``sensors``: every aircraft's sensor models (``ideal``, ``default`` or a sensors file;
+    :mod:`mission.sensorsel`), None: each scenario's own. ``effectiveness_scale`` and
+    ``lift_scale`` (ratios, config/ndi.yaml ``fast.effectiveness_scale`` and
+    ``very_slow.lift_scale``): the onboard NDI model's mismatch; one number is flown as it is, a
+    list is a draw of one of its values per scenario and seed, independently for the two scales
+    (the campaign's common random numbers: the same for every controller).
+    """
+
+    sensors: str | None = None
+    effectiveness_scale: float | tuple[float, ...] = field(default=1.0, metadata=rng(0.5, 2.0))
+    lift_scale: float | tuple[float, ...] = field(default=1.0, metadata=rng(0.5, 2.0))
+
+    def __post_init__(self):
+        if self.sensors is not None:
+            sensors_choice(self.sensors)
+        for name in MISMATCH:
+            if getattr(self, name) == ():
+                raise ValueError(f"{name}: a number or a non-empty list")
+
+    def campaign_params(self) -> tuple[dict[str, Any], dict[str, dict]]:
+        """(fixed run parameters, drawn ones as campaign ``random.params`` entries)."""
+        fixed: dict[str, Any] = {} if self.sensors is None else {"sensors": self.sensors}
+        drawn: dict[str, dict] = {}
+        for name in MISMATCH:
+            v = getattr(self, name)
+            values = tuple(dict.fromkeys(v)) if isinstance(v, tuple) else (v,)
+            if len(values) > 1:
+                drawn[name] = {"dist": "choice", "values": list(values)}
+            elif values[0] != 1.0:
+                fixed[name] = values[0]
+        return fixed, drawn
+
+
 @dataclass(frozen=True)
 class Family:
     """A validated held-out family file (see the module docstring)."""
@@ -84,10 +133,20 @@ class Family:
     timeout_s: float = field(default=900.0, metadata=rng(0.0, 86_400.0, lo_open=True))
     description: str = ""
     random: RandomParams = field(default_factory=RandomParams)
+    conditions: dict[str, Condition] = field(default_factory=lambda: {"clean": Condition()})
 
     def __post_init__(self):
         if not self.scenarios:
             raise ValueError("at least one scenario")
+        if not self.conditions:
+            raise ValueError("conditions: at least one")
+        for name, cond in self.conditions.items():
+            if not CONDITION_NAME.fullmatch(name):
+                raise ValueError(f"conditions.{name}: a name of lower-case letters, digits, _")
+            fixed, drawn = cond.campaign_params()
+            both = sorted((set(fixed) | set(drawn)) & set(self.random.params))
+            if both:
+                raise ValueError(f"conditions.{name}.{both[0]}: set by random.params too")
 
 
 def _training_scenario_path(name: str, source: Path) -> Path:
@@ -186,6 +245,6 @@ def training_dict(training: TrainingSet) -> dict:
                          if v != getattr(RunParams(), k)}} for r in training.runs]}
 
 
-__all__ = ["DEFAULT_FAMILY", "DEFAULT_TRAINING", "Family", "PAPER_SCENARIO", "ProtocolError",
-           "TrainingRun", "TrainingSet", "check_disjoint", "evaluation_scenarios",
+__all__ = ["Condition", "DEFAULT_FAMILY", "DEFAULT_TRAINING", "Family", "PAPER_SCENARIO",
+           "ProtocolError", "TrainingRun", "TrainingSet", "check_disjoint", "evaluation_scenarios",
            "flight_of", "load_family", "load_training_set", "training_dict"]
