@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import copy
 import json
+import math
 
 import numpy as np
 import pytest
@@ -49,6 +50,104 @@ def test_refuses_the_paper_scenario_under_another_name(tmp_path):
     scen.write_text(yaml.safe_dump(data))
     with pytest.raises(ProtocolError, match="same flight"):
         check_disjoint(load_training_set(_training_file(tmp_path, scen)), None)
+
+
+# -- near-copies (tools/tuning/nearcopy.py) ------------------------------------------------------
+def _paper():
+    return yaml.safe_load(resolve_scenario_path("paper_wedge").read_text())
+
+
+def _rotate_ne(n, e, deg):
+    """(north, east) rotated clockwise by ``deg`` (a heading change of ``deg``)."""
+    c, s = math.cos(math.radians(deg)), math.sin(math.radians(deg))
+    return n * c - e * s, n * s + e * c
+
+
+def _moved(data, deg, shift_n, shift_e, name="moved"):
+    """The scenario ``data`` rotated by ``deg`` about the origin and shifted, as a whole."""
+    d = copy.deepcopy(data)
+    d["name"] = name
+
+    def place(obj, xk="x_m", yk="y_m"):
+        obj[xk], obj[yk] = (v + s for v, s in zip(_rotate_ne(obj[xk], obj[yk], deg),
+                                                  (shift_n, shift_e)))
+    for a in d["aircraft"]:
+        place(a["initial"])
+        a["initial"]["heading_deg"] = (a["initial"].get("heading_deg", 0.0) + deg) % 360.0
+    for w in d["route"]["waypoints"]:
+        place(w)
+    for o in d.get("static_obstacles", []):
+        place(o)
+    for o in d.get("moving_obstacles", []):
+        place(o)
+        o["vx_m_s"], o["vy_m_s"] = _rotate_ne(o["vx_m_s"], o["vy_m_s"], deg)
+    return d
+
+
+def _refusal(tmp_path, data):
+    scen = tmp_path / f"{data['name']}.yaml"
+    scen.write_text(yaml.safe_dump(data))
+    try:
+        check_disjoint(load_training_set(_training_file(tmp_path, scen)), load_family())
+    except ProtocolError as exc:
+        return str(exc)
+    return None
+
+
+def test_refuses_a_shifted_and_rotated_copy_of_the_paper_scenario(tmp_path):
+    why = _refusal(tmp_path, _moved(_paper(), 137.0, 40_000.0, -25_000.0))
+    assert why and "near-copy of the evaluation scenario 'paper_wedge'" in why
+    assert "formation step" in why and "3 of the 3 obstacles" in why
+
+
+def test_refuses_an_obstacle_stripped_copy_with_fewer_followers(tmp_path):
+    """The paper's formations without its obstacles (all followers, or Follower 2 alone) at its
+    condition, rotated: still the step the evaluation measures."""
+    d = _moved(_paper(), 250.0, 1000.0, 2000.0, "stripped")
+    d.pop("static_obstacles")
+    d.pop("moving_obstacles")
+    d["formation_changes"] = [{"t_s": 25.0, "formation": "wedge"}]       # another time
+    d["route"]["time_limit_s"] = 130.0
+    why = _refusal(tmp_path, d)
+    assert why and "'paper_wedge'" in why and "0 of the 3 obstacles" in why
+    alone = copy.deepcopy(d)
+    alone["name"] = "alone"
+    alone["aircraft"] = [a for a in d["aircraft"] if a["sysid"] in (1, 3)]
+    for f in alone["formations"].values():
+        f["slots"] = {3: f["slots"][3]}
+    why = _refusal(tmp_path, alone)
+    assert why and "follower 3's slots" in why and "'paper_wedge'" in why
+
+
+def test_refuses_a_mirrored_copy_and_an_obstacle_course_copy(tmp_path):
+    d = _moved(_paper(), 30.0, 0.0, 0.0, "mirror")
+    for f in d["formations"].values():                   # the wedge flown left for right
+        for slot in f["slots"].values():
+            slot["dy_m"] = -slot["dy_m"] + 20.0
+    why = _refusal(tmp_path, d)
+    assert why and "formation step" in why and "mirrored" in why
+    course = _moved(_paper(), 90.0, 0.0, 0.0, "course")
+    for f in course["formations"].values():              # other formations, the same obstacles
+        for slot in f["slots"].values():
+            slot["dx_m"] *= 1.5
+    why = _refusal(tmp_path, course)
+    assert why and "obstacle course" in why
+
+
+def test_accepts_another_flight_condition_with_other_formations(tmp_path):
+    d = _moved(_paper(), 60.0, 0.0, 0.0, "higher")
+    for a in d["aircraft"]:
+        a["initial"]["h_m"] += 500.0                     # 3500 m: 17 % above the paper's
+    d["route"]["waypoints"][0]["h_m"] += 500.0
+    for f in d["formations"].values():
+        for slot in f["slots"].values():
+            slot["dx_m"] *= 0.7
+    assert _refusal(tmp_path, d) is None
+    d["formations"] = _paper()["formations"]             # the same formations: 17 % is not 10 %
+    assert _refusal(tmp_path, d) is None
+    for a in d["aircraft"]:
+        a["initial"]["h_m"] -= 250.0                     # 3250 m: 8 %, a near-copy again
+    assert "formation step" in _refusal(tmp_path, d)
 
 
 def test_training_set_rejects_a_controller_and_unknown_keys(tmp_path):

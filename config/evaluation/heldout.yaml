@@ -1,8 +1,10 @@
 # The held-out evaluation of `formation compare --family` (docs/tuning.md, "Protocol"): the
 # paper scenario and four others none of which `formation tune` may train on (it refuses a
-# training set holding any of them, by name or as the same flight under another name): another
-# formation at 6000 m / 230 m/s (high_diamond), 1500 m / 170 m/s in wind (low_slow), a 60-degree
-# turn of seven aircraft (echelon_turn), a step then a 90-degree turn of three (trio_turn).
+# training set holding any of them, by name, as the same flight under another name, or as a
+# near-copy: one of its formation steps or its obstacles, shifted, rotated or mirrored, at its
+# flight condition within 10 %): another formation at 6000 m / 230 m/s (high_diamond),
+# 1500 m / 170 m/s in wind (low_slow), a 60-degree turn of seven aircraft (echelon_turn), a step
+# then a 90-degree turn of three (trio_turn).
 # Each flown with pid, fc and affc over the same seeds; per seed the same random wind,
 # turbulence and initial dispersion for every controller (a paired comparison).
 name: heldout

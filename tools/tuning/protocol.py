@@ -21,8 +21,10 @@ The **held-out family** (``config/evaluation/*.yaml``, :func:`load_family`) is w
     random: {params: {...}}       # as a campaign file's ``random`` (tools.campaign.spec)
 
 :func:`check_disjoint` refuses a training set that holds an evaluation scenario: the same name,
-or the same flight (aircraft, formations and their changes, route and obstacles equal: a copy
-under another name). The paper scenario is always an evaluation scenario. docs/tuning.md,
+the same flight (aircraft, formations and their changes, route and obstacles equal: a copy
+under another name), or a near-copy (:mod:`tools.tuning.nearcopy`: one of its formation steps,
+or its obstacle course, up to a shift, rotation or mirror of the whole scenario, at its flight
+condition within 10 %). The paper scenario is always an evaluation scenario. docs/tuning.md,
 "Protocol".
 """
 
@@ -36,6 +38,7 @@ from mission.configio import CONFIG_DIR, ConfigError, from_mapping, read_yaml, r
 from mission.scenario import Scenario, load_scenario, resolve_scenario_path
 
 from tools.campaign.spec import RandomParams, RunParams
+from tools.tuning.nearcopy import near_copy
 
 TRAINING_DIR = CONFIG_DIR / "training"
 FAMILY_DIR = CONFIG_DIR / "evaluation"
@@ -161,7 +164,9 @@ class ProtocolError(ValueError):
 
 
 def check_disjoint(training: TrainingSet, family: Family | None) -> None:
-    """Raise :class:`ProtocolError` if a training run flies an evaluation scenario."""
+    """Raise :class:`ProtocolError` if a training run flies an evaluation scenario: by name,
+    as the same flight under another name, or as a near-copy (the error names the evaluation
+    scenario and the test that matched)."""
     evaluation = evaluation_scenarios(family)
     flights = {n: flight_of(sc) for n, sc in evaluation.items()}
     for run in training.runs:
@@ -175,6 +180,12 @@ def check_disjoint(training: TrainingSet, family: Family | None) -> None:
                 raise ProtocolError(f"{training.source}: training run {run.scenario!r} flies "
                                     f"the same flight as the evaluation scenario {n!r} "
                                     "under another name")
+        for n, other in evaluation.items():
+            why = near_copy(sc, other)
+            if why:
+                raise ProtocolError(f"{training.source}: training run {run.scenario!r} is a "
+                                    f"near-copy of the evaluation scenario {n!r}: {why}; "
+                                    "tune on other flights")
 
 
 def training_dict(training: TrainingSet) -> dict:

@@ -17,15 +17,30 @@ What it does (docs/tuning.md, "Protocol", has the method and the results):
   whose slot steps, t_r + t_s + W_OS * overshoot% + W_ESS * e_ss; for an axis that holds,
   W_ESS * e_ss; T_UNSETTLED for a t_r or t_s never reached; W_UNSAFE per safety violation;
   J_FAILED for a run that did not fly. Lower is better.
+- **The start** (``--start``): ``neutral`` (default), the kind's layer derived from the
+  aircraft and the training set's slot geometry (:mod:`tools.tuning.neutral`) over the
+  installed lower layers; ``installed``, the installed file as it is. tune.json records which.
 - **The search**, the same for every kind: a deterministic coordinate search with
   multiplicative steps. For each parameter in turn, value * s and value / s are flown (two
   evaluations, together), and the better replaces the best if it improves on it; after a sweep
   without improvement s <- sqrt(s); stop at ``--budget`` evaluations or when s < ``min_step``.
   A gain at 0 with a nonzero ki starts at kd = kp T_i / 4 = kp^2 / (4 ki) (Ziegler-Nichols'
-  T_d = T_i / 4), so that a zero derivative gain is searchable.
+  T_d = T_i / 4), so that a zero derivative gain is searchable. Table 2's spread moves by
+  additive steps +-(s - 1) (:data:`tools.tuning.search.ADDITIVE`), so that it can leave 0.
+- **AFFC, FC's nested model** (:mod:`tools.tuning.affc`): with factor_center 1 and
+  factor_spread 0 the AFFC is the FC (f = 1). Its search starts from the FC point, from
+  Table 2 as written (1, 1) and from Table 2 at half its range anchored at f(0, 0) = 1; the
+  start points are flown first, then a coordinate search from each with an equal share of the
+  rest of the budget; the best of everything flown is kept, so J(AFFC) <= J(FC point) in
+  sample, and a result worse than the FC point fails the tuning. Candidates whose largest
+  factor exceeds ``factor_bound`` (Table 1's inputs saturated by the settling band) are not
+  flown.
+- **Score only** (``--score-only``): the start's files flown once over the training set,
+  scored and recorded, no search.
 - **The tuning folder** (``--out``, default runs/tune/<controller>-<time>/): tune.json (the
   controller, budget, evaluations used, search settings, objective weights, the training set,
-  the commit, the start and best parameters and scores, wall time), evaluations.jsonl (every
+  the commit, the start (neutral or installed) and best parameters and scores, wall time; for
+  affc the FC point's, Table 2's and the best's J side by side), evaluations.jsonl (every
   evaluation: parameters, score, each run's score), best/ (the controller files of the best
   candidate). ``--write`` installs the tuned kind's file into config/controllers/.
 """
@@ -37,7 +52,6 @@ import copy
 import hashlib
 import itertools
 import json
-import math
 import subprocess
 import time
 from pathlib import Path
@@ -48,20 +62,17 @@ from mission.cliargs import CONTROLLERS, add_flight_args
 from mission.configio import config_path, read_yaml
 from mission.scenario import load_scenario
 
-from tools.tuning.protocol import (DEFAULT_FAMILY, DEFAULT_TRAINING, ProtocolError, TrainingSet, check_disjoint,
-                       load_family, load_training_set, training_dict)
+from tools.tuning import neutral
+from tools.tuning.affc import (TuningError, affc_budget_needed, affc_search, affc_summary,
+                               factor_bound)
+from tools.tuning.protocol import (DEFAULT_FAMILY, DEFAULT_TRAINING, ProtocolError, TrainingSet,
+                                   check_disjoint, load_family, load_training_set, training_dict)
+# the search's names, used here and part of this module's interface
+from tools.tuning.search import (ADDITIVE, PARAMS, coordinate_search, get_param, params_of,
+                                 set_param, start_value)
 
 KINDS = CONTROLLERS
 FILES = {"pid": "pid.yaml", "fc": "fc.yaml", "affc": "affc.yaml"}
-PARAMS = {
-    "pid": ("pid:x.kp", "pid:x.ki", "pid:x.kd", "pid:x.lim", "pid:v.kp",
-            "pid:y.kp", "pid:y.ki", "pid:y.kd", "pid:y.lim", "pid:chi.kp", "pid:mu.kp",
-            "pid:z.kp", "pid:z.ki", "pid:z.kd", "pid:gamma.kp"),
-    "fc": ("fc:x.e_max", "fc:x.ec_max", "fc:x.dkp_max", "fc:x.dki_max", "fc:x.dkd_max",
-           "fc:y.e_max", "fc:y.ec_max", "fc:y.dkp_max", "fc:y.dki_max", "fc:y.dkd_max",
-           "fc:z.dkp_max", "fc:z.dki_max", "fc:z.dkd_max", "fc:v.dkp_max", "fc:chi.dkp_max"),
-    "affc": ("affc:factor_center", "affc:factor_spread"),
-}
 W_OS = 2.0            # s per % of overshoot
 W_ESS = 20.0          # s per m of steady-state error
 T_UNSETTLED = 120.0   # s counted for a rise or settling never reached in the 100 s window
@@ -69,46 +80,13 @@ W_UNSAFE = 1000.0     # per safety violation
 J_FAILED = 5000.0     # a run that did not fly
 WEIGHTS = {"W_OS": W_OS, "W_ESS": W_ESS, "T_UNSETTLED": T_UNSETTLED, "W_UNSAFE": W_UNSAFE,
            "J_FAILED": J_FAILED}
+STARTS = ("neutral", "installed")
 
 
 # -- candidate configs ------------------------------------------------------------------------
 def load_configs(src: Path = CONTROLLER_DIR) -> dict:
     """The editable mappings ``{"pid": ..., "fc": ..., "affc": ...}`` of config/controllers/."""
     return {k: read_yaml(src / f) for k, f in FILES.items()}
-
-
-def _channel_param(cfgs: dict, name: str) -> tuple[dict, str]:
-    kind, path = name.split(":")
-    if "." not in path:
-        return cfgs[kind], path
-    ch, key = path.split(".")
-    return cfgs[kind]["channels"][ch], key
-
-
-def get_param(cfgs: dict, name: str) -> float:
-    d, key = _channel_param(cfgs, name)
-    return float(d["out_max"] if key == "lim" else d.get(key, 0.0))
-
-
-def set_param(cfgs: dict, name: str, value: float) -> None:
-    d, key = _channel_param(cfgs, name)
-    if key == "lim":                       # a symmetric channel limit
-        d["out_min"], d["out_max"] = -float(value), float(value)
-    else:
-        d[key] = float(value)
-
-
-def start_value(cfgs: dict, name: str) -> float | None:
-    """A parameter's first value: its own, or for a zero kd of a channel with kp and ki the
-    Ziegler-Nichols kd = kp^2 / (4 ki); None if it cannot be searched multiplicatively."""
-    v = get_param(cfgs, name)
-    if v > 0.0:
-        return v
-    if name.endswith(".kd"):
-        d, _ = _channel_param(cfgs, name)
-        if d.get("kp", 0.0) > 0.0 and d.get("ki", 0.0) > 0.0:
-            return d["kp"] ** 2 / (4.0 * d["ki"])
-    return None
 
 
 def _g(v):
@@ -220,50 +198,7 @@ class Evaluator:
         return out
 
 
-# -- the search -------------------------------------------------------------------------------
-def coordinate_search(kind: str, cfgs: dict, evaluate: Callable, budget: int, step: float = 1.5,
-                      min_step: float = 1.05, log=print, record=None) -> dict:
-    """The search of the module doc; returns {cfgs, score, evaluations, start_score}."""
-    names = [p for p in PARAMS[kind] if start_value(cfgs, p) is not None]
-    best = copy.deepcopy(cfgs)
-    (j_best, rows), = evaluate([best])
-    n = 1
-    j0 = j_best
-    if record:
-        record({"n": n, "param": None, "value": None, "score": j_best, "accepted": True,
-                "params": {p: get_param(best, p) for p in PARAMS[kind]}, "runs": rows})
-    log(f"[1] start J={j_best:.2f}")
-    while n < budget and step >= min_step:
-        improved = False
-        for p in names:
-            if n >= budget:
-                break
-            v0 = get_param(best, p) or start_value(best, p)
-            values = [v0 * step, v0 / step] if get_param(best, p) > 0 else [v0]
-            values = values[:budget - n]
-            cands = []
-            for v in values:
-                c = copy.deepcopy(best)
-                set_param(c, p, v)
-                cands.append(c)
-            results = evaluate(cands)
-            k_best = min(range(len(cands)), key=lambda k: results[k][0])
-            accepted = results[k_best][0] < j_best - 1e-6
-            for k, ((j, rows), v, c) in enumerate(zip(results, values, cands)):
-                n += 1
-                log(f"[{n}] {p}={v:.4g} J={j:.2f} (best {j_best:.2f})")
-                if record:
-                    record({"n": n, "param": p, "value": v, "score": j,
-                            "accepted": accepted and k == k_best,
-                            "params": {q: get_param(c, q) for q in PARAMS[kind]}, "runs": rows})
-            if accepted:
-                best, j_best, improved = cands[k_best], results[k_best][0], True
-        if not improved:
-            step = math.sqrt(step)
-            log(f"step -> {step:.4f}")
-    return {"cfgs": best, "score": j_best, "evaluations": n, "start_score": j0}
-
-
+# -- the tuning -------------------------------------------------------------------------------
 def commit() -> str:
     """The repository's commit (with ``+dirty`` if it has uncommitted changes), or unknown."""
     try:
@@ -277,42 +212,137 @@ def commit() -> str:
         return "unknown"
 
 
+def start_configs(kind: str, start: str, training: TrainingSet,
+                  installed: dict) -> tuple[dict, "neutral.NeutralDesign | None"]:
+    """The configs a tuning of ``kind`` starts from and the neutral design (or None):
+    ``installed`` as they are, or with ``kind``'s layer set to the neutral start
+    (:mod:`tools.tuning.neutral`; the lower layers stay installed)."""
+    if start not in STARTS:
+        raise ValueError(f"start {start!r}: one of {STARTS}")
+    cfgs = copy.deepcopy(installed)
+    if start == "installed":
+        return cfgs, None
+    if kind == "affc":
+        for p, v in neutral.AFFC_NEUTRAL.items():
+            set_param(cfgs, p, v)
+        return cfgs, None
+    d = neutral.training_design(training, cfgs["pid"])
+    if kind == "pid":
+        for p, v in neutral.pid_gains(d).items():
+            set_param(cfgs, p, v)
+    else:
+        for ch, vals in neutral.fc_channels(d).items():
+            cfgs["fc"]["channels"][ch].update(vals)
+    return cfgs, d
+
+
+def _design_dict(d) -> dict | None:
+    import dataclasses
+
+    return None if d is None else dataclasses.asdict(d)
+
+
+def _info(kind, budget, step, min_step, training, family_path, start, cfgs, design) -> dict:
+    return {"controller": kind, "budget": budget, "search": {
+                "method": "multi-start coordinate" if kind == "affc" else "coordinate",
+                "step": step, "min_step": min_step, "params": list(PARAMS[kind]),
+                "additive": sorted(ADDITIVE & set(PARAMS[kind]))},
+            "objective": WEIGHTS, "training": training_dict(training),
+            "family_checked": str(family_path), "commit": commit(),
+            "started_at": time.strftime("%Y-%m-%dT%H:%M:%S%z"),
+            "start_from": start, "start": params_of(kind, cfgs),
+            "neutral_design": _design_dict(design)}
+
+
+def _recorder(path: Path):
+    f = path.open("w")
+
+    def record(entry):
+        f.write(json.dumps(entry, default=str) + "\n")
+        f.flush()
+    return f, record
+
+
 def tune(kind: str, out_dir: Path, *, training_path=DEFAULT_TRAINING, family_path=DEFAULT_FAMILY,
          budget: int = 40, step: float = 1.5, min_step: float = 1.05, workers: int | None = None,
-         scheduler: str | None = None, log=print) -> dict:
-    """Tune ``kind`` (see the module doc); writes the tuning folder, returns tune.json's dict."""
+         scheduler: str | None = None, start: str = "neutral",
+         controllers_dir: Path = CONTROLLER_DIR, log=print) -> dict:
+    """Tune ``kind`` (see the module doc); writes the tuning folder, returns tune.json's dict.
+    Raises :class:`TuningError` (after writing tune.json) if an AFFC ends worse than its FC
+    point."""
     from tools.campaign.engine import dask_client
 
     training = load_training_set(training_path)
     check_disjoint(training, load_family(family_path))
     out_dir = Path(out_dir)
     (out_dir / "best").mkdir(parents=True, exist_ok=True)
-    cfgs = load_configs()
+    installed = load_configs(Path(controllers_dir))
+    cfgs, design = start_configs(kind, start, training, installed)
     t0 = time.perf_counter()
-    evals = (out_dir / "evaluations.jsonl").open("w")
-
-    def record(entry):
-        evals.write(json.dumps(entry, default=str) + "\n")
-        evals.flush()
-
-    info = {"controller": kind, "budget": budget, "search": {"method": "coordinate",
-            "step": step, "min_step": min_step, "params": list(PARAMS[kind])},
-            "objective": WEIGHTS, "training": training_dict(training),
-            "family_checked": str(family_path), "commit": commit(),
-            "started_at": time.strftime("%Y-%m-%dT%H:%M:%S%z"),
-            "start": {p: get_param(cfgs, p) for p in PARAMS[kind]}}
+    info = _info(kind, budget, step, min_step, training, family_path, start, cfgs, design)
+    evals, record = _recorder(out_dir / "evaluations.jsonl")
+    failure = None
     try:
         with dask_client(scheduler, workers) as client:
-            res = coordinate_search(kind, cfgs, Evaluator(client, training, kind), budget, step,
-                                    min_step, log, record)
+            evaluate = Evaluator(client, training, kind)
+            if kind == "affc":
+                extra = ({"installed": (get_param(installed, "affc:factor_center"),
+                                        get_param(installed, "affc:factor_spread"))}
+                         if start == "installed" else None)
+                try:
+                    res = affc_search(cfgs, evaluate, budget,
+                                      factor_bound(cfgs["fc"], neutral.typical_steps(training)),
+                                      step, min_step, log, record, extra_starts=extra)
+                except TuningError as exc:
+                    res, failure = exc.result, exc
+                info["affc"] = affc_summary(res)
+            else:
+                res = coordinate_search(kind, cfgs, evaluate, budget, step, min_step, log, record)
     finally:
         evals.close()
     best = res["cfgs"]
     for name, text in controller_files(best):
         (out_dir / "best" / name).write_text(text)
-    info.update(best={p: get_param(best, p) for p in PARAMS[kind]}, start_score=res["start_score"],
+    info.update(best=params_of(kind, best), start_score=res["start_score"],
                 best_score=res["score"], evaluations=res["evaluations"],
+                wall_time_s=round(time.perf_counter() - t0, 1),
+                failed=str(failure) if failure else None)
+    (out_dir / "tune.json").write_text(json.dumps(info, indent=2) + "\n")
+    if failure:
+        raise failure
+    return info
+
+
+def score_only(kind: str, out_dir: Path, *, training_path=DEFAULT_TRAINING,
+               family_path=DEFAULT_FAMILY, start: str = "installed",
+               controllers_dir: Path = CONTROLLER_DIR, workers: int | None = None,
+               scheduler: str | None = None, evaluate: Callable | None = None) -> dict:
+    """Fly the start's files (by default the files of ``controllers_dir`` as they are) once
+    over the training set and record their J, with no search: tune.json (``score_only``
+    true, ``score``, each run's score) and evaluations.jsonl. ``evaluate``: an evaluator
+    instead of the campaign engine."""
+    training = load_training_set(training_path)
+    check_disjoint(training, load_family(family_path))
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    cfgs, design = start_configs(kind, start, training, load_configs(Path(controllers_dir)))
+    t0 = time.perf_counter()
+    if evaluate is None:
+        from tools.campaign.engine import dask_client
+
+        with dask_client(scheduler, workers) as client:
+            (j, rows), = Evaluator(client, training, kind)([cfgs])
+    else:
+        (j, rows), = evaluate([cfgs])
+    info = _info(kind, 1, None, None, training, family_path, start, cfgs, design)
+    info["search"] = {"method": "score only", "params": list(PARAMS[kind])}
+    info.update(score_only=True, controllers=str(controllers_dir), score=j,
+                run_scores=[run_score(r) for r in rows], evaluations=1,
                 wall_time_s=round(time.perf_counter() - t0, 1))
+    evals, record = _recorder(out_dir / "evaluations.jsonl")
+    with evals:
+        record({"n": 1, "param": None, "value": None, "score": j, "accepted": True,
+                "params": params_of(kind, cfgs), "runs": rows})
     (out_dir / "tune.json").write_text(json.dumps(info, indent=2) + "\n")
     return info
 
@@ -341,31 +371,56 @@ def install(kind: str, tune_dir: Path, dest: Path = CONTROLLER_DIR) -> Path:
     header = (ROLES[kind] + "\n\n"
               f"Tuned by `formation tune --controller {kind}` (docs/tuning.md, \"Protocol\"):\n"
               f"training set {info['training']['name']}, budget {info['budget']}, "
-              f"{info['evaluations']} evaluations, J {info['start_score']:.2f} -> "
-              f"{info['best_score']:.2f}, commit {info['commit'][:12]}.\n"
-              "Units of the channel keys: gcs/pid.py (PIDChannelConfig), gcs/controllers.py.")
+              f"{info['evaluations']} evaluations from the {info.get('start_from', 'installed')} "
+              f"start, J {info['start_score']:.2f} -> {info['best_score']:.2f}, "
+              f"commit {info['commit'][:12]}.\n"
+              + _affc_header(info)
+              + "Units of the channel keys: gcs/pid.py (PIDChannelConfig), gcs/controllers.py.")
     out = dest / FILES[kind]
     out.write_text(dump(cfgs[kind], header))
     return out
+
+
+def _affc_header(info: dict) -> str:
+    a = info.get("affc")
+    if not a:
+        return ""
+    return (f"In sample: J(FC point) {a['fc_point']['score']:.2f}, J(Table 2 as written) "
+            f"{a['table2_as_written']['score']:.2f}, J(best) {a['best']['score']:.2f}.\n")
 
 
 def add_parser(sub) -> argparse.ArgumentParser:
     p = sub.add_parser(
         "tune", help="tune one controller's own parameters on the training set",
         description="Tune the parameters controller K owns (pid: the base gains; fc: the Table 1 "
-                    "scalings over pid.yaml; affc: Table 2's output range over fc.yaml) on the "
-                    "training set (config/training/), never on an evaluation scenario, with the "
-                    "same objective, search and budget for every controller. Writes a tuning "
-                    "folder; --write installs the result into config/controllers/.")
+                    "scalings over pid.yaml; affc: Table 2's output range over fc.yaml, from the "
+                    "FC point, Table 2 as written and a third start) on the training set "
+                    "(config/training/), never on an evaluation scenario or a near-copy of one, "
+                    "with the same objective, search and budget for every controller, from "
+                    "neutral starts derived from the aircraft and the slot geometry (or --start "
+                    "installed). Writes a tuning folder; --write installs the result into "
+                    "config/controllers/; --score-only scores files without a search.")
     add_flight_args(p, "controller", required=("controller",))
     p.add_argument("--budget", type=int, default=40, help="evaluations (candidates flown over "
-                   "the whole training set; default 40)")
+                   "the whole training set; default 40; affc: at least its start points, 3, "
+                   "4 with --start installed)")
     p.add_argument("--training", default=str(DEFAULT_TRAINING), metavar="FILE",
                    help="training set (default config/training/training.yaml)")
     p.add_argument("--family", default=str(DEFAULT_FAMILY), metavar="FILE",
                    help="the held-out family it must not share a scenario with (default "
                         "config/evaluation/heldout.yaml)")
     p.add_argument("--step", type=float, default=1.5, help="first multiplicative step (1.5)")
+    p.add_argument("--start", choices=STARTS, default=None,
+                   help="where the search starts: neutral (the default when tuning: the layer "
+                        "derived from the aircraft and the training set, tools/tuning/neutral.py) "
+                        "or installed (the --controllers files as they are; the default of "
+                        "--score-only)")
+    p.add_argument("--controllers", default=str(CONTROLLER_DIR), metavar="DIR",
+                   help="the installed controller files (pid.yaml, fc.yaml, affc.yaml; default "
+                        "config/controllers/)")
+    p.add_argument("--score-only", action="store_true",
+                   help="fly the start's files once over the training set and record their J; "
+                        "no search")
     p.add_argument("--out", metavar="DIR", help="tuning folder (default runs/tune/<K>-<time>)")
     p.add_argument("--workers", type=int, metavar="N", help="LocalCluster worker processes "
                    "(default one per core)")
@@ -384,12 +439,32 @@ def run(args) -> int:
         return 0
     out = Path(args.out or f"runs/tune/{args.controller}-{time.strftime('%Y%m%d-%H%M%S')}")
     try:
+        if args.score_only:
+            info = score_only(args.controller, out, training_path=args.training,
+                              family_path=args.family, start=args.start or "installed",
+                              controllers_dir=Path(args.controllers), workers=args.workers,
+                              scheduler=args.scheduler)
+            print(f"{args.controller} ({info['start_from']} files): J {info['score']:.2f} over "
+                  f"{len(info['run_scores'])} runs; folder {out}")
+            return 0
+        need = affc_budget_needed(args.start or "neutral")
+        if args.controller == "affc" and args.budget < need:
+            print(f"formation tune: affc needs a budget of at least {need} (its start points)")
+            return 2
         info = tune(args.controller, out, training_path=args.training, family_path=args.family,
                     budget=args.budget, step=args.step, workers=args.workers,
-                    scheduler=args.scheduler, log=lambda s: print(s, flush=True))
-    except ProtocolError as exc:
+                    scheduler=args.scheduler, start=args.start or "neutral",
+                    controllers_dir=Path(args.controllers), log=lambda s: print(s, flush=True))
+    except (ProtocolError, neutral.DesignError) as exc:
         print(f"formation tune: {exc}")
         return 2
+    except TuningError as exc:
+        print(f"formation tune: FAILED: {exc} (folder {out})")
+        return 3
+    if "affc" in info:
+        a = info["affc"]
+        print(f"affc: J(FC point) {a['fc_point']['score']:.2f}, J(Table 2 as written) "
+              f"{a['table2_as_written']['score']:.2f}, J(best) {a['best']['score']:.2f}")
     print(f"{args.controller}: J {info['start_score']:.2f} -> {info['best_score']:.2f} after "
           f"{info['evaluations']} evaluations in {info['wall_time_s']:.0f} s; folder {out}")
     for p, v in info["best"].items():
