@@ -28,7 +28,7 @@ from mission.flightmech import s_turn_time_s
 from mission.jit import kernel
 
 from .apf_kernel import eq23_point, time_weight_point
-from .obstacles import KIND_AIRCRAFT, closest_point, surface_point
+from .obstacles import KIND_AIRCRAFT, KIND_STATIC, closest_point, surface_point
 
 
 @kernel()
@@ -233,21 +233,68 @@ def pair_samples(pair_i, pair_j, t_grid, t_star, t_lo, t_hi, path_pos, path_vel,
     return geo, valid
 
 
-@kernel(lambda: (150.0, 400.0, 200.0, 4000.0, 2.0, 38.0, 25.0))
-def pair_window(lack_m, clear_m, speed, turn_radius, margin, horizon, full):
+@kernel(lambda: (np.zeros(2, dtype=np.int8), np.array([0.0, 300.0]), np.zeros(2), np.ones(2),
+                 np.ones(2)))
+def threat_clusters(kind, ox, oy, radius, d0):
+    """A cluster label per threat (M,): static obstacles whose influence discs (``radius +
+    d0``, m, about the axis ``ox, oy``) overlap belong to one cluster (transitively); every
+    other threat is its own."""
+    m = kind.shape[0]
+    label = np.arange(m)
+    for a in range(m):
+        if kind[a] != KIND_STATIC:
+            continue
+        for b in range(a + 1, m):
+            if kind[b] != KIND_STATIC:
+                continue
+            if math.hypot(ox[a] - ox[b], oy[a] - oy[b]) < radius[a] + d0[a] + radius[b] + d0[b]:
+                la, lb = label[a], label[b]
+                lo, hi = min(la, lb), max(la, lb)
+                for k in range(m):
+                    if label[k] == hi:
+                        label[k] = lo
+    return label
+
+
+@kernel(lambda: (150.0, 200.0, 4000.0, 2.0, 38.0, 25.0))
+def pair_window(lack_m, speed, turn_radius, margin, horizon, full):
     """An obstacle pair's weight window ``(horizon_s, full_s)``: the S-turn at ``speed`` (m/s)
-    and ``turn_radius`` (m) that moves the path by ``lack_m`` (m, what it lacks of the
-    threat's ``clear_m`` = radius + d0; clipped to 0 .. clear_m) takes ``t_m`` s; full weight
-    from ``margin * t_m`` s to go, ramped in from ``(margin + 1) t_m``. A path that lacks nothing
-    gets ``(0, 0)`` (the pair does not act); an aircraft whose speed is not given keeps the
-    formation's window ``(horizon, full)`` (s)."""
+    and ``turn_radius`` (m) that moves the path by ``lack_m`` (m) takes ``t_m`` s; full weight
+    from ``margin * t_m`` s to go, ramped in from ``(margin + 1) t_m``, never earlier than the
+    formation's window ``(horizon, full)`` (s). A path that lacks nothing gets ``(0, 0)`` (the
+    pair does not act); an aircraft whose speed is not given keeps the formation's window."""
     if not (math.isfinite(speed) and math.isfinite(turn_radius)):
         return horizon, full
-    lack = min(lack_m, clear_m)
-    if lack <= 0.0:
+    if lack_m <= 0.0:
         return 0.0, 0.0
-    t_m = s_turn_time_s(lack, speed, turn_radius)
-    return (margin + 1.0) * t_m, margin * t_m
+    t_m = s_turn_time_s(lack_m, speed, turn_radius)
+    return min((margin + 1.0) * t_m, horizon), min(margin * t_m, full)
+
+
+@kernel(lambda: (np.zeros(2, dtype=np.intp), np.zeros(2, dtype=np.intp), np.arange(2),
+                 np.array([-100.0, 250.0]), np.full(2, 400.0), np.ones(2, dtype=np.bool_),
+                 np.zeros(1)))
+def path_lacks(pair_i, pair_j, cluster, side_m, width_m, obstacle, slack):
+    """What each pair's path lacks (m) of clearing the cluster of its threat: the threats of one
+    cluster (:func:`threat_clusters`) that the aircraft meets span the lateral interval of
+    ``side_m +- width_m`` (the axis's signed offset right of the path at the closest approach,
+    and radius + d0; m); a path inside it lacks the sideways distance to its nearer edge
+    (0 outside), plus ``slack[i]`` (the aircraft's planned lateral shift, m). Pairs that are not
+    an ``obstacle`` get 0."""
+    n = pair_i.shape[0]
+    out = np.zeros(n)
+    for p in range(n):
+        if not obstacle[p]:
+            continue
+        lo, hi = side_m[p] - width_m[p], side_m[p] + width_m[p]
+        for q in range(n):
+            if q != p and obstacle[q] and pair_i[q] == pair_i[p] and \
+                    cluster[pair_j[q]] == cluster[pair_j[p]]:
+                lo = min(lo, side_m[q] - width_m[q])
+                hi = max(hi, side_m[q] + width_m[q])
+        lack = min(-lo, hi) if lo < 0.0 < hi else 0.0
+        out[p] = lack + slack[pair_i[p]]
+    return out
 
 
 def _geometry_examples():
@@ -272,10 +319,10 @@ def pair_geometry(pair_i, pair_j, path_pos, path_vel, kind, ox, oy, ovx, ovy, ov
     hold`` (s; :func:`gcs.apf_kernel.time_weight_point`), ``goal`` (3,; m).
 
     An obstacle pair's weight ramps in over its own window (:func:`pair_window`): the S-turn
-    that clears what the pair lacks of ``radius + d0``, ``slack`` (N,; m, each aircraft's
-    lateral shift already planned) counted as lacking, at ``speed`` (m/s) and ``turn_radius``
-    (m), full weight ``margin`` times that S-turn's time to go (docs/avoidance.md, "When a
-    threat starts to act").
+    that clears what the path lacks of the threat's cluster (:func:`path_lacks`; ``slack``
+    (N,; m), each aircraft's lateral shift already planned, counted as lacking), at ``speed``
+    (m/s) and ``turn_radius`` (m), full weight ``margin`` times that S-turn's time to go
+    (docs/avoidance.md, "When a threat starts to act").
 
     Returns the kept pairs' ``i, j``, :func:`pair_samples`' ``geo`` and ``valid``, and their
     radius, d0, weight and time to go (s)."""
@@ -285,6 +332,10 @@ def pair_geometry(pair_i, pair_j, path_pos, path_vel, kind, ox, oy, ovx, ovy, ov
     lo = np.empty(n_pairs)
     hi = np.empty(n_pairs)
     rel = np.empty((n_pairs, 4))
+    miss = np.empty(n_pairs)
+    side = np.empty(n_pairs)
+    width = np.empty(n_pairs)
+    obstacle = np.empty(n_pairs, dtype=np.bool_)
     near = np.zeros(n_pairs, dtype=np.bool_)
     for p in range(n_pairs):
         i, j = pair_i[p], pair_j[p]
@@ -293,18 +344,26 @@ def pair_geometry(pair_i, pair_j, path_pos, path_vel, kind, ox, oy, ovx, ovy, ov
         rel[p, 2] = path_vel[i, 0] - ovx[j]
         rel[p, 3] = path_vel[i, 1] - ovy[j]
         ac = kind[j] == KIND_AIRCRAFT
+        obstacle[p] = not ac
         lo[p] = 0.0 if ac else t_lo
         hi[p] = t_manoeuvre if ac else t_hi
         t_star[p], bx, by, _ = closest_point(rel[p, 0], rel[p, 1], rel[p, 2], rel[p, 3], lo[p],
                                              hi[p])
-        miss = math.hypot(bx, by)
-        if ac:
-            w[p] = 1.0
-        else:
-            h_p, f_p = pair_window(radius[j] + d0[j] - miss + slack[i], radius[j] + d0[j], speed,
-                                   turn_radius, margin, horizon, full)
+        miss[p] = math.hypot(bx, by)
+        # the axis's offset right of the relative path: -(aircraft - axis) . its right normal
+        vx, vy = rel[p, 2], rel[p, 3]
+        vn = math.hypot(vx, vy)
+        side[p] = (bx * vy - by * vx) / vn if vn > 0.0 else miss[p]
+        width[p] = radius[j] + d0[j]
+    lack = path_lacks(pair_i, pair_j, threat_clusters(kind, ox, oy, radius, d0), side, width,
+                      obstacle, slack)
+    for p in range(n_pairs):
+        if obstacle[p]:
+            h_p, f_p = pair_window(lack[p], speed, turn_radius, margin, horizon, full)
             w[p] = time_weight_point(t_star[p], h_p, f_p, hold) if h_p > 0 else 0.0
-        near[p] = w[p] > 0 and miss < ext[j]
+        else:
+            w[p] = 1.0
+        near[p] = w[p] > 0 and miss[p] < ext[pair_j[p]]
     k = np.flatnonzero(near)
     i_k, j_k = pair_i[k], pair_j[k]
     geo, valid = pair_samples(i_k, j_k, t_grid, t_star[k], lo[k], hi[k], path_pos, path_vel,

@@ -301,14 +301,25 @@ def test_station_moves_the_slots_by_the_leaders_unflown_shift(cfg):
 
 def test_pair_window_follows_what_the_path_lacks():
     """docs/avoidance.md, "When a threat starts to act"."""
-    from gcs.apf_descent import pair_window
+    from gcs.apf_descent import pair_window, path_lacks, threat_clusters
     v, radius_m, margin = 200.0, 4077.0, 2.0
-    full_h, full_f = pair_window(400.0, 400.0, v, radius_m, margin, 99.0, 66.0)
     t_m = s_turn_time_s(400.0, v, radius_m)
-    assert full_h == pytest.approx(3 * t_m) and full_f == pytest.approx(2 * t_m)
-    graze_h, _ = pair_window(150.0, 400.0, v, radius_m, margin, 99.0, 66.0)
-    assert 0.0 < graze_h < full_h
-    assert graze_h == pytest.approx(3 * s_turn_time_s(150.0, v, radius_m))
-    assert pair_window(0.0, 400.0, v, radius_m, margin, 99.0, 66.0) == (0.0, 0.0)
-    assert pair_window(900.0, 400.0, v, radius_m, margin, 99.0, 66.0) == (full_h, full_f)
-    assert pair_window(150.0, 400.0, math.inf, math.inf, margin, 99.0, 66.0) == (99.0, 66.0)
+    formation = (3 * t_m, 2 * t_m)
+    full_h, full_f = pair_window(400.0, v, radius_m, margin, *formation)
+    assert (full_h, full_f) == pytest.approx(formation)
+    graze_h, _ = pair_window(150.0, v, radius_m, margin, *formation)
+    assert graze_h == pytest.approx(3 * s_turn_time_s(150.0, v, radius_m)) and graze_h < full_h
+    assert pair_window(0.0, v, radius_m, margin, *formation) == (0.0, 0.0)
+    assert pair_window(900.0, v, radius_m, margin, *formation) == pytest.approx(formation)
+    assert pair_window(150.0, math.inf, math.inf, margin, 99.0, 66.0) == (99.0, 66.0)
+    # two cylinders 208 m apart with d0 200 m overlap: one cluster; a path through the gap
+    # lacks the way round the nearer one, not the 96 m each alone would say
+    kind = np.zeros(3, dtype=np.int8)
+    ox, oy = np.array([0.0, 0.0, 5000.0]), np.array([-262.0, 262.0, 0.0])
+    r, d0 = np.full(3, 158.0), np.full(3, 200.0)
+    labels = threat_clusters(kind, ox, oy, r, d0)
+    assert labels[0] == labels[1] != labels[2]
+    i, j = np.zeros(3, dtype=np.intp), np.arange(3, dtype=np.intp)
+    lack = path_lacks(i, j, labels, oy - 0.0, r + d0, np.ones(3, dtype=np.bool_), np.zeros(1))
+    assert lack[0] == pytest.approx(262.0 + 358.0) and lack[1] == pytest.approx(620.0)
+    assert lack[2] == pytest.approx(358.0)     # straight at the lone one
