@@ -224,25 +224,84 @@ def family_stats(rows: list[dict], conditions: list[str], scenarios: list[str]) 
                                            scenarios) for c in conditions]}
 
 
-def in_sample(histories: dict[str, dict]) -> dict:
-    """Per controller, from its tuning history (:func:`tools.compare.evidence.tuning_history`):
-    the best candidate's training runs (formation means over the runs, the in-sample figures)
-    and the search's record."""
+FUZZY_CHANNELS = ("x", "y", "z")
+FUZZY_MEANS = ("saturated_frac", "dkp_of_base", "dki_of_base", "dkd_of_base", "mean_factor")
+
+
+def formation_means(runs: list[dict]) -> dict:
+    """Per axis and step metric, and the last-50 s slot error: the mean over ``runs`` of the
+    formation means (truth; s, %, m), as the tuning scored them."""
+    vals = {}
+    for axis in AXES:
+        for metric, _ in STEP_METRICS:
+            v = [x for x in (run_value(r, axis, metric)[0] for r in runs) if x is not None]
+            if v:
+                vals[f"{axis}.{metric}"] = float(np.mean(v))
+    slot = [x for x in (slot_values(r)[0] for r in runs) if x is not None]
+    vals["slot_mean_last_50s_m"] = float(np.mean(slot)) if slot else None
+    return vals
+
+
+def fuzzy_means(runs: list[dict]) -> dict | None:
+    """Per channel x, y, z: the mean over the runs that carry it of each of FUZZY_MEANS (the
+    saturated fraction, the mean |dk*| as fractions of the base gain, AFFC's mean factor;
+    dimensionless) and how many runs carry that channel; None if no run carries any."""
     out = {}
-    for c in [c for c in CONTROLLERS if c in histories]:
-        h = histories[c]
-        runs = h["best"]["runs"]
-        vals = {}
-        for axis in AXES:
-            for metric, _ in STEP_METRICS:
-                v = [x for x in (run_value(r, axis, metric)[0] for r in runs) if x is not None]
-                if v:
-                    vals[f"{axis}.{metric}"] = float(np.mean(v))
-        slot = [x for x in (slot_values(r)[0] for r in runs) if x is not None]
-        vals["slot_mean_last_50s_m"] = float(np.mean(slot)) if slot else None
-        info = h["tune"]
-        out[c] = {"budget": info.get("budget"), "evaluations": info.get("evaluations"),
-                  "start_score": info.get("start_score"), "best_score": info.get("best_score"),
-                  "wall_time_s": info.get("wall_time_s"), "commit": info.get("commit"),
-                  "runs": len(runs), "values": vals}
+    for ch in FUZZY_CHANNELS:
+        cols = {name: f"fuzzy_activity.{ch}.{name}" for name in FUZZY_MEANS}
+        entry = {}
+        for name, col in cols.items():
+            v = [r[col] for r in runs if r.get(col) is not None]
+            entry[name] = float(np.mean(v)) if v else None
+        entry["runs"] = sum(any(r.get(c) is not None for c in cols.values()) for r in runs)
+        out[ch] = entry
+    return out if any(e["runs"] for e in out.values()) else None
+
+
+def affc_points(info: dict) -> list[dict] | None:
+    """An AFFC search's points side by side from its tune.json (``affc``): the FC point,
+    Table 2 as written, the other starts (by name), the best; each with its Table 2 range
+    (factor_center, factor_spread), J, and whether it was a candidate. None: no such block."""
+    a = info.get("affc")
+    if not a:
+        return None
+    named = [("fc_point", a["fc_point"]), ("table2_as_written", a["table2_as_written"])]
+    named += sorted((a.get("others") or {}).items())
+    named.append(("best", {**a["best"], "admissible": True}))
+    return [{"point": n, "factor_center": p["params"].get("affc:factor_center"),
+             "factor_spread": p["params"].get("affc:factor_spread"), "score": p.get("score"),
+             "admissible": p.get("admissible", True), "why_not": p.get("why_not")}
+            for n, p in named]
+
+
+def training_of(info: dict) -> dict:
+    """The training set a tuning flew: its name, how many runs, their sensors."""
+    t = info.get("training") or {}
+    runs = t.get("runs") or []
+    return {"name": t.get("name"), "runs": len(runs),
+            "sensors": sorted({r.get("sensors") or "scenario's own" for r in runs})}
+
+
+def in_sample(histories: dict[str, dict]) -> dict:
+    """Per tuning history (by name, :func:`tools.compare.evidence.tuning_history`): the search's
+    record (budget, evaluations used, J of the start and of the best, start, commit, training
+    set, for AFFC its points side by side; a score-only folder's J as both) and its best
+    candidate's training runs (formation means and fuzzy activity: the in-sample figures)."""
+    out = {}
+    for name, h in histories.items():
+        info, runs = h["tune"], h["best"]["runs"]
+        only = bool(info.get("score_only"))
+        start = info.get("start") or {}
+        out[name] = {
+            "controller": h["controller"], "score_only": only, "budget": info.get("budget"),
+            "evaluations": info.get("evaluations"),
+            "start_score": info.get("score") if only else info.get("start_score"),
+            "best_score": info.get("score") if only else info.get("best_score"),
+            "wall_time_s": info.get("wall_time_s"), "commit": info.get("commit"),
+            "start_from": info.get("start_from"), "files": info.get("controllers"),
+            "factor": ([start.get("affc:factor_center"), start.get("affc:factor_spread")]
+                       if h["controller"] == "affc" else None),
+            "failed": info.get("failed"), "training": training_of(info), "runs": len(runs),
+            "values": formation_means(runs), "fuzzy": fuzzy_means(runs),
+            "affc": affc_points(info)}
     return out

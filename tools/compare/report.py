@@ -1,5 +1,7 @@
 """The markdown tables and the figures of `formation compare --family` / `--from`, from
-stats.json's statistics and a data set's rows (:mod:`tools.compare.evidence`).
+stats.json's statistics and a data set's rows (:mod:`tools.compare.evidence`): a family's
+section (its conditions, and the tunings' in-sample figures beside them) or a tuning set's
+(the in-sample figures alone).
 
 Fixed formats throughout (two decimals; p with three decimals, or two significant digits in
 exponent form below 0.001), so the same statistics give the same text.
@@ -14,6 +16,12 @@ from mission.cliargs import CONTROLLERS
 from tools.report.data import CONTROLLER_NAMES, PAPER_TABLE7, md_table
 
 ND = 2                     # decimals of every value in the tables
+ND_FRACTION = 3            # decimals of the fuzzy activity's fractions and the AFFC factors
+TUNING_TITLE = "# In sample: the tunings on the training set"
+AFFC_POINTS = {(1.0, 0.0): "the FC point", (1.0, 1.0): "Table 2 as written"}
+POINT_NAMES = {"fc_point": "FC point (f = 1)", "table2_as_written": "Table 2 as written",
+               "table2_half_anchored": "Table 2 at half its range, f(0, 0) = 1",
+               "installed": "the installed point", "best": "best"}
 
 
 def _f(v, nd: int = ND) -> str:
@@ -46,7 +54,28 @@ def _short(commit: str) -> str:
 
 
 def title(manifest: dict) -> str:
+    """The title of a data set's compare.md (and of a page made for it)."""
+    if manifest.get("kind") == "tuning":
+        return TUNING_TITLE
     return f"# PID vs FC vs AFFC on the family `{manifest['family']}`"
+
+
+def page_head(manifest: dict, data: str) -> str:
+    """The text a new page for a data set starts with: its title, and for a tuning set what the
+    numbers are (in sample), from which data set and by which command."""
+    if manifest.get("kind") != "tuning":
+        return title(manifest) + "\n"
+    return (f"{TUNING_TITLE}\n\nEvery number below the marker is in sample: the objective J and "
+            "the figures of the training set (`config/training/`) the parameters were chosen "
+            "on, as each tuning scored them; not evidence of how the controllers do on the "
+            "held-out family (docs/results/heldout.md). Method: docs/tuning.md (\"Protocol\", "
+            "\"AFFC\", \"Fuzzy activity\", \"Evidence\").\n\n"
+            f"Rendered from the committed data set `{data}` (tunings only, no held-out run) by"
+            f"\n\n    formation compare --from {data} --publish\n\nwhich flies nothing; "
+            "`tests/test_evidence.py` fails when this page's section differs from what the data "
+            "set renders. The data set is written from the tuning folders by\n\n"
+            f"    formation compare --tuning PID_DIR FC_DIR AFFC_DIR [SCORE_DIR ...] --data "
+            f"{data}\n")
 
 
 # -- header -----------------------------------------------------------------------------------
@@ -78,10 +107,9 @@ def header(stats: dict, manifest: dict, data: str) -> str:
     commits = [_short(c) for c in prov["commits"]]
     line = f"Flown at {', '.join(commits[:4])}" + (f" and {len(commits) - 4} more"
                                                   if len(commits) > 4 else "")
-    ins = stats.get("in_sample") or {}
-    if ins:
-        line += "; tuned at " + ", ".join(f"{_short(ins[c].get('commit') or 'unknown')} ({c})"
-                                         for c in CONTROLLERS if c in ins)
+    tuned = tuned_text(stats.get("in_sample") or {})
+    if tuned:
+        line += "; " + tuned
     conds = "; ".join(f"`{c['name']}`: {condition_text(c, prov['conditions'].get(c['name'], {}))}"
                       for c in manifest["conditions"])
     return (f"{line}. Data set `{data}` ({prov['runs']} runs; family file "
@@ -219,23 +247,172 @@ def condition_section(cs: dict, pairs: list[str], figure: str | None) -> str:
     return "\n\n".join(out)
 
 
-def in_sample_section(ins: dict) -> str:
+# -- in sample ----------------------------------------------------------------------------------
+def in_sample_order(ins: dict) -> list[str]:
+    """The tunings' names in table order: the searches by controller, then the score-only
+    folders by name."""
+    searches = [c for c in CONTROLLERS if c in ins and not ins[c].get("score_only")]
+    return searches + sorted(n for n in ins if n not in searches)
+
+
+def tuned_text(ins: dict) -> str:
+    """"tuned at <commit> (<controller>), ...; scored at <commit> (<name>), ..." ("" if none)."""
+    names = in_sample_order(ins)
+    parts = []
+    for verb, only in (("tuned at", False), ("scored at", True)):
+        done = [f"{_short(ins[n].get('commit') or 'unknown')} ({n})" for n in names
+                if bool(ins[n].get("score_only")) == only]
+        if done:
+            parts.append(f"{verb} {', '.join(done)}")
+    return "; ".join(parts)
+
+
+def _column(name: str, e: dict) -> str:
+    return _name(e["controller"]) + (f" (`{name}`)" if e.get("score_only") else "")
+
+
+def files_label(e: dict) -> str:
+    """What a tuning started from (a score-only folder: what it flew), from its record: the
+    files of its controllers folder, or the neutral start over them; for AFFC the Table 2 point
+    (factor_center, factor_spread) over the FC of those files."""
+    src = f"`{e['files']}`" if e.get("files") else "the installed folder"
+    factor = e.get("factor") or [None, None]
+    if e["controller"] == "affc" and None not in factor:
+        c, s = (float(v) for v in factor)
+        point = AFFC_POINTS.get((c, s), "Table 2")
+        return (f"{point} (factor_center {c:g}, factor_spread {s:g}) over the FC of the files "
+                f"of {src}")
+    if e.get("start_from") == "installed":
+        return f"the files of {src}"
+    start = e.get("start_from") or "-"
+    return f"the {start} {_name(e['controller'])} layer over the files of {src}"
+
+
+def _training(t: dict) -> str:
+    n = t["runs"]
+    return (f"{t.get('name') or '-'}: {n} run{'' if n == 1 else 's'}, sensors "
+            f"{', '.join(t['sensors']) or '-'}")
+
+
+def _objective(e: dict) -> str:
+    if e.get("score_only"):
+        return _f(e["best_score"], 1)
+    return f"{_f(e['start_score'], 1)} -> {_f(e['best_score'], 1)}"
+
+
+def _value_keys(ins: dict) -> list[str]:
+    from tools.compare.analysis import AXES, STEP_METRICS
+
+    keys = [f"{a}.{m}" for a in AXES for m, _ in STEP_METRICS] + ["slot_mean_last_50s_m"]
+    return [k for k in keys if any(k in e["values"] for e in ins.values())]
+
+
+def _value_label(key: str) -> str:
     from tools.compare.analysis import STEP_METRICS
 
-    ctrls = [c for c in CONTROLLERS if c in ins]
-    rows = [["history"] + [f"`tuning/{c}.json`" for c in ctrls],
-            ["budget / evaluations used"] + [f"{ins[c]['budget']} / {ins[c]['evaluations']}"
-                                             for c in ctrls],
-            ["objective J, start -> best"] + [f"{_f(ins[c]['start_score'], 1)} -> "
-                                              f"{_f(ins[c]['best_score'], 1)}" for c in ctrls],
-            ["wall time (s)"] + [_f(ins[c]["wall_time_s"], 0) for c in ctrls]]
-    for k in ins[ctrls[0]]["values"]:
-        label = ("slot error, last 50 s (m)" if "." not in k
-                 else k.split(".")[0] + " " + dict(STEP_METRICS)[k.split(".")[1]])
-        rows.append([label] + [_f(ins[c]["values"].get(k)) for c in ctrls])
-    return ("## In sample: the training set, each controller's best candidate\n\nFormation "
-            "means over the training runs (truth), as the tuning scored them.\n\n"
-            + md_table(["", *map(_name, ctrls)], rows, "l" + "r" * len(ctrls)))
+    if "." not in key:
+        return "slot error, last 50 s (m)"
+    axis, metric = key.split(".")
+    return f"{axis} {dict(STEP_METRICS)[metric]}"
+
+
+def in_sample_table(ins: dict, names: list[str]) -> str:
+    """One column per tuning: its record, then the formation means of its best candidate."""
+    es = [ins[n] for n in names]
+    rows = [["history"] + [f"`tuning/{n}.json`" for n in names],
+            ["start"] + [files_label(e) if e.get("score_only") else (e.get("start_from") or "-")
+                         for e in es],
+            ["training set"] + [_training(e["training"]) if e.get("training") else "-"
+                                for e in es],
+            ["commit"] + [_short(e.get("commit") or "unknown") for e in es],
+            ["budget / evaluations used"] + [f"{e['budget']} / {e['evaluations']}" for e in es],
+            ["objective J, start -> best"] + [_objective(e) for e in es],
+            ["wall time (s)"] + [_f(e["wall_time_s"], 0) for e in es]]
+    if any(e.get("failed") for e in es):
+        rows.append(["failed"] + [e.get("failed") or "-" for e in es])
+    rows += [[_value_label(k)] + [_f(e["values"].get(k)) for e in es] for k in _value_keys(ins)]
+    return md_table(["", *(_column(n, ins[n]) for n in names)], rows, "l" + "r" * len(names))
+
+
+def _point_j(p: dict) -> str:
+    if p["score"] is None:
+        return f"not flown ({p.get('why_not') or '-'})"
+    if not p.get("admissible", True):
+        return f"{_f(p['score'])} (a reference, not a candidate: {p.get('why_not') or '-'})"
+    return _f(p["score"])
+
+
+def affc_table(points: list[dict]) -> str:
+    """The AFFC search's points side by side: Table 2's range and J."""
+    rows = [[POINT_NAMES.get(p["point"], p["point"]), _f(p["factor_center"], ND_FRACTION),
+             _f(p["factor_spread"], ND_FRACTION), _point_j(p)] for p in points]
+    return md_table(["point", "factor_center", "factor_spread", "objective J"], rows, "lrrr")
+
+
+def fuzzy_table(ins: dict, names: list[str]) -> str | None:
+    """Per FC / AFFC tuning and channel x, y, z: the best candidate's fuzzy activity, mean over
+    its training runs (None: no tuning carries any)."""
+    rows = []
+    for n in names:
+        fz = ins[n].get("fuzzy")
+        for ch, v in sorted((fz or {}).items(), key=lambda kv: "xyz".index(kv[0])):
+            rows.append([_column(n, ins[n]), ch, str(v["runs"]),
+                         *(_f(v.get(k), ND_FRACTION) for k in (
+                             "saturated_frac", "dkp_of_base", "dki_of_base", "dkd_of_base",
+                             "mean_factor"))])
+    if not rows:
+        return None
+    return md_table(["tuning", "channel", "runs", "saturated", "dkp / kp0", "dki / ki0",
+                     "dkd / kd0", "mean f"], rows, "llrrrrrr")
+
+
+def fuzzy_section(ins: dict, names: list[str]) -> str | None:
+    """The fuzzy-activity table of the FC and AFFC tunings, and which carry none (None: no FC
+    or AFFC tuning)."""
+    fuzzy = [n for n in names if ins[n]["controller"] in ("fc", "affc")]
+    if not fuzzy:
+        return None
+    out = ["### Fuzzy activity of the best candidate\n\nPer position channel, the mean over the "
+           "training runs (how many carry it: runs) of the fraction of ticks with Table 1's input "
+           "saturated and of the mean |correction| Table 1 adds to kp, ki and kd as a fraction "
+           "of the base gain; for AFFC the mean Table 2 factor f (docs/tuning.md, \"Fuzzy "
+           "activity\")."]
+    table = fuzzy_table(ins, fuzzy)
+    if table:
+        out.append(table)
+    missing = [_column(n, ins[n]) for n in fuzzy if not ins[n].get("fuzzy")]
+    if missing:
+        out.append(f"No fuzzy activity in the training runs' rows of: {', '.join(missing)}.")
+    return "\n\n".join(out)
+
+
+def in_sample_section(ins: dict) -> str:
+    """The in-sample section: every tuning's record and best candidate, AFFC's points side by
+    side, the fuzzy activity."""
+    names = in_sample_order(ins)
+    parts = ["## In sample: the training set, each tuning's best candidate\n\nFormation means "
+             "over the training runs (truth) of each search's best candidate and of the files "
+             "each score-only folder flew, as the tuning scored them.\n\n"
+             + in_sample_table(ins, names)]
+    for n in names:
+        if ins[n].get("affc"):
+            parts.append(f"### AFFC: the FC point, Table 2 as written and the best "
+                         f"(`tuning/{n}.json`)\n\nWith factor_center 1 and factor_spread 0 the "
+                         "AFFC is the FC: the best of the search is at most the FC point's J.\n\n"
+                         + affc_table(ins[n]["affc"]))
+    fuzzy = fuzzy_section(ins, names)
+    if fuzzy:
+        parts.append(fuzzy)
+    return "\n\n".join(parts)
+
+
+def render_tuning_section(stats: dict, data: str) -> str:
+    """A tuning set's rendered markdown but the title: where from, then the in-sample section."""
+    ins = stats["in_sample"]
+    tuned = tuned_text(ins)
+    return (f"{tuned[:1].upper() + tuned[1:]}. Data set `{data}` (tunings only, no held-out run: "
+            f"{len(ins)} tuning histories), rendered by `formation compare --from`.\n\n"
+            + in_sample_section(ins) + "\n")
 
 
 def render_section(stats: dict, manifest: dict, figures: dict[str, str], data: str) -> str:

@@ -6,7 +6,8 @@ Follower 2 (ours for pid/fc/affc beside the paper's, the best of ours per metric
 other followers' values, safety per controller, and ``DIR/compare_follower2_response.png``
 overlays the three Follower 2 dx/dy error responses.
 
-``--family FILE`` flies a held-out family instead (:mod:`tools.compare.family`); ``--from
+``--family FILE`` flies a held-out family instead (:mod:`tools.compare.family`); ``--tuning
+DIRS --data DATA_DIR`` alone writes a data set of tunings only, flying nothing; ``--from
 DATA_DIR`` renders a committed data set's tables and figures without flying
 (:mod:`tools.compare.evidence`).
 """
@@ -35,9 +36,13 @@ def add_parser(sub) -> argparse.ArgumentParser:
         "compare", help="fly pid, fc and affc on a scenario and compare them with the paper",
         description="Fly SCENARIO in lockstep with each follower controller (pid, fc, affc; same "
                     "seed), write each run folder with its report under DIR/<controller>/, and "
-                    "DIR/compare.md with Table 7 for Follower 2 beside the paper's values.")
+                    "DIR/compare.md with Table 7 for Follower 2 beside the paper's values. Or: "
+                    "--family FILE flies a held-out family; --tuning DIR... --data DATA_DIR "
+                    "writes a data set of tunings only (the in-sample record), flying nothing; "
+                    "--from DATA_DIR renders a data set.")
     p.add_argument("scenario", nargs="?",
-                   help="scenario YAML (e.g. config/missions/paper_wedge.yaml); or --family")
+                   help="scenario YAML (e.g. config/missions/paper_wedge.yaml); or --family, "
+                        "--tuning or --from")
     p.add_argument("--family", metavar="FILE",
                    help="instead of one scenario: fly every condition and scenario of a "
                         "held-out family (config/evaluation/heldout.yaml) with each controller "
@@ -50,7 +55,8 @@ def add_parser(sub) -> argparse.ArgumentParser:
                    help="instead of flying: render compare.md, stats.json and the figures of a "
                         "data set (docs/results/data/<family>/) into --out, deterministically")
     p.add_argument("--data", metavar="DATA_DIR",
-                   help="with --family: where the data set goes (default DIR/data)")
+                   help="with --family: where the data set goes (default DIR/data); with "
+                        "--tuning alone: the tuning set's folder (required)")
     p.add_argument("--publish", action="store_true",
                    help="with --from: also write the rendered section into the page and the "
                         "figures into the folder the data set's manifest names (outputs)")
@@ -61,8 +67,12 @@ def add_parser(sub) -> argparse.ArgumentParser:
     p.add_argument("--scheduler", metavar="ADDR",
                    help="with --family: a running Dask scheduler (tcp://HOST:8786)")
     p.add_argument("--tuning", nargs="+", metavar="DIR",
-                   help="with --family: tuning folders (formation tune) whose training-set "
-                        "figures go beside the held-out ones")
+                   help="tuning folders (formation tune, searches or --score-only): with "
+                        "--family their training-set figures go beside the held-out ones; "
+                        "without it they make a data set of tunings only in --data DATA_DIR "
+                        "(no run flown; its page, by default docs/results/<DATA_DIR's name>.md, "
+                        "gets the in-sample section with --from DATA_DIR --publish), rendered "
+                        "into --out if given")
     add_flight_args(p, "seed", "duration", "apf")
     p.add_argument("--out", metavar="DIR",
                    help="output folder (default runs/compare-<scenario>-<time>)")
@@ -87,8 +97,11 @@ def run(args) -> int:
                               tune_dirs=args.tuning or (), data_dir=args.data)
         print(f"comparison: {path}")
         return 0
+    if args.tuning:
+        return write_tuning_data(args)
     if not args.scenario:
-        print("formation compare: a SCENARIO or --family FILE")
+        print("formation compare: a SCENARIO, --family FILE, --tuning DIR... --data DATA_DIR "
+              "or --from DATA_DIR")
         return 2
 
     scenario = load_scenario(args.scenario)
@@ -96,6 +109,26 @@ def run(args) -> int:
     path = compare(args.scenario, out, seed=args.seed, duration_s=args.duration, apf=args.apf,
                    show_progress=not args.quiet)
     print(f"comparison: {path}")
+    return 0
+
+
+def write_tuning_data(args) -> int:
+    """``--tuning DIR... --data DATA_DIR`` (no --family): write a data set of the tunings alone,
+    flying nothing (and render it into ``--out`` if given)."""
+    from tools.compare.evidence import render_from, write_tuning_set
+
+    if args.scenario or not args.data:
+        print("formation compare --tuning DIR...: with --family FILE, or alone with --data "
+              "DATA_DIR (no SCENARIO)")
+        return 2
+    try:
+        data = write_tuning_set(Path(args.data), [Path(d) for d in args.tuning])
+    except (ValueError, FileNotFoundError) as exc:
+        print(f"formation compare: {exc}")
+        return 2
+    print(f"data set: {data} (tunings only); render it with formation compare --from {data}")
+    if args.out:
+        print(f"comparison: {render_from(data, Path(args.out))}")
     return 0
 
 

@@ -43,6 +43,7 @@ def flatten_metrics(m: dict) -> dict:
     for sysid, st in (m.get("links") or {}).items():
         for name, v in st.items():
             row[f"links.{sysid}.{name}"] = v
+    row.update(flatten_activity(m.get("fuzzy_activity")))
     viol = m.get("safety_violations") or []
     fs = m.get("failsafe_events") or []
     row["n_safety_violations"] = len(viol)
@@ -58,6 +59,14 @@ def flatten_metrics(m: dict) -> dict:
             flat.pop(k, None)
         row.update({f"truth.{k}": v for k, v in flat.items()})
     return row
+
+
+def flatten_activity(activity: dict | None) -> dict:
+    """metrics.json's ``fuzzy_activity`` (:mod:`gcs.fuzzy_activity`) as
+    ``fuzzy_activity.<channel>.<name>`` columns (fractions, ticks, AFFC's mean factor); none for
+    PID (null) or a channel never flown."""
+    return {f"fuzzy_activity.{ch}.{name}": v for ch, vals in (activity or {}).items()
+            if vals for name, v in vals.items()}
 
 
 def measured_follower_of(row: dict) -> str | None:
