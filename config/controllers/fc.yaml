@@ -4,17 +4,17 @@
 # (floored at 0). Units: e_max error units, ec_max error units/s, dk*_max gain units.
 #
 # Tuned by `formation tune --controller fc` (docs/tuning.md, "Protocol"):
-# training set default, budget 40, 40 evaluations, J 211.58 -> 199.83, commit a8769b30e7a7.
+# training set default, budget 40, 40 evaluations from the neutral start, J 324.35 -> 285.63, commit 64723e5d6bdd.
 # Units of the channel keys: gcs/pid.py (PIDChannelConfig), gcs/controllers.py.
 description: "tuned by formation tune on the training set default"
 pid_config: "pid.yaml"
 gain_table: "../fuzzy/table1_pid_gains.yaml"
 error_sign: "signed"
 channels:
-  x:     {e_max: 295.857, ec_max: 9.87653, dkp_max: 0.0063375, dki_max: 1.48368e-05, dkd_max: 0.0225}
-  v:     {e_max: 30.0, ec_max: 5.0, dkp_max: 0.0074074, dki_max: 0.0, dkd_max: 0.0}
-  y:     {e_max: 333.333, ec_max: 40.0, dkp_max: 0.00345511, dki_max: 3.84615e-05, dkd_max: 0.0138667}
-  chi:   {e_max: 0.5, ec_max: 0.2, dkp_max: 1.25357, dki_max: 0.0, dkd_max: 0.0}
+  x:     {e_max: 200.0, ec_max: 3.47161, dkp_max: 0.000506319, dki_max: 1.61259e-05, dkd_max: 0.00476921}
+  v:     {e_max: 30.0, ec_max: 5.0, dkp_max: 0.00476921, dki_max: 0.0, dkd_max: 0.0}
+  y:     {e_max: 487.5, ec_max: 12.9342, dkp_max: 0.00241662, dki_max: 5.22864e-05, dkd_max: 0.00661884}
+  chi:   {e_max: 0.5, ec_max: 0.2, dkp_max: 1.93601, dki_max: 0.0, dkd_max: 0.0}
   mu:    {e_max: 1.0, ec_max: 1.0, dkp_max: 0.05, dki_max: 0.0, dkd_max: 0.0}
-  z:     {e_max: 100.0, ec_max: 20.0, dkp_max: 6.0e-05, dki_max: 4.44445e-06, dkd_max: 0.0014625}
+  z:     {e_max: 100.0, ec_max: 20.0, dkp_max: 0.000275185, dki_max: 2.20148e-05, dkd_max: 0.000687963}
   gamma: {e_max: 0.1, ec_max: 0.1, dkp_max: 0.2, dki_max: 0.0, dkd_max: 0.0}
