@@ -81,6 +81,7 @@ J_FAILED = 5000.0     # a run that did not fly
 WEIGHTS = {"W_OS": W_OS, "W_ESS": W_ESS, "T_UNSETTLED": T_UNSETTLED, "W_UNSAFE": W_UNSAFE,
            "J_FAILED": J_FAILED}
 STARTS = ("neutral", "installed")
+FILE_REFERENCES = ("pid_config", "gain_table", "fc_config", "factor_table")  # keys naming files
 
 
 # -- candidate configs ------------------------------------------------------------------------
@@ -365,6 +366,11 @@ def install(kind: str, tune_dir: Path, dest: Path = CONTROLLER_DIR) -> Path:
     """Write the tuned kind's file from a tuning folder into ``dest`` (config/controllers/)."""
     info = json.loads((Path(tune_dir) / "tune.json").read_text())
     cfgs = load_configs(dest)
+    best = read_yaml(Path(tune_dir) / "best" / FILES[kind])
+    # the whole layer as flown (a neutral start sets keys the search does not move), the
+    # installed file's references to the other files kept
+    cfgs[kind] = {k: (cfgs[kind][k] if k in FILE_REFERENCES and k in cfgs[kind] else v)
+                  for k, v in best.items()}
     for p, v in info["best"].items():
         set_param(cfgs, p, v)
     cfgs[kind]["description"] = f"tuned by formation tune on the training set {info['training']['name']}"
