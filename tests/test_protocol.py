@@ -332,11 +332,35 @@ def test_install_writes_only_the_tuned_kind(tmp_path):
             "budget": 3, "evaluations": 3, "start_score": 2.0, "best_score": 1.0,
             "commit": "abc"}
     (folder / "tune.json").write_text(json.dumps(info))
+    (folder / "best").mkdir()
+    (folder / "best" / "pid.yaml").write_text(before["pid.yaml"])
     T.install("pid", folder, dest)
     assert (dest / "fc.yaml").read_text() == before["fc.yaml"]
     assert (dest / "affc.yaml").read_text() == before["affc.yaml"]
     pid = C.load_pid_config(dest / "pid.yaml")
     assert pid.channels.x.kp == 0.0123 and pid.channels.x.kd == 0.004
+
+
+def test_install_takes_the_whole_layer_as_flown(tmp_path):
+    """A key the search did not move (set by the neutral start) is installed as flown; the
+    installed file's references to the other files stay."""
+    dest = tmp_path / "controllers"
+    dest.mkdir()
+    for name in ("pid.yaml", "fc.yaml", "affc.yaml"):
+        (dest / name).write_text((C.CONTROLLER_DIR / name).read_text())
+    folder = tmp_path / "tune"
+    (folder / "best").mkdir(parents=True)
+    flown = T.load_configs(dest)["fc"]
+    flown["gain_table"] = "/elsewhere/table1.yaml"
+    flown["channels"]["v"]["e_max"] = 12.5
+    (folder / "best" / "fc.yaml").write_text(T.dump(flown))
+    info = {"best": {"fc:x.e_max": 111.0}, "training": {"name": "t"}, "budget": 3,
+            "evaluations": 3, "start_score": 2.0, "best_score": 1.0, "commit": "abc"}
+    (folder / "tune.json").write_text(json.dumps(info))
+    T.install("fc", folder, dest)
+    fc = T.load_configs(dest)["fc"]
+    assert fc["channels"]["v"]["e_max"] == 12.5 and fc["channels"]["x"]["e_max"] == 111.0
+    assert fc["gain_table"] == "../fuzzy/table1_pid_gains.yaml"
 
 
 # -- statistics ---------------------------------------------------------------------------------
