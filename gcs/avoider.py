@@ -33,7 +33,7 @@ import numpy as np
 from mission.pathlaw import intercept_offset_rad
 
 from .apf_kernel import AvoidanceCommand
-from .obstacles import ObstacleSet, moving_obstacles, static_obstacles, track_axes
+from .obstacles import KIND_AIRCRAFT, ObstacleSet, moving_obstacles, static_obstacles, track_axes
 from .snapshot import FormationSnapshot
 from .state import AircraftState, turn_rate_rad_s
 
@@ -41,13 +41,15 @@ from .state import AircraftState, turn_rate_rad_s
 @dataclass(frozen=True)
 class AvoidanceBias:
     """Leader course bias (rad) and altitude bias (m); follower slot shifts (m, track frame),
-    one per follower in the snapshot's ``follower_ids`` order."""
+    one per follower in the snapshot's ``follower_ids`` order; whether an obstacle, rather than
+    another aircraft, is what some aircraft avoids."""
 
     leader_course_rad: float
     leader_h_m: float
     ddx_m: np.ndarray
     ddy_m: np.ndarray
     ddh_m: np.ndarray
+    obstacle_acting: bool = False  # an obstacle (not another aircraft) is some row's threat
 
 
 @runtime_checkable
@@ -172,4 +174,6 @@ class StationScene:
                 ddx[n], ddy[n], ddh[n] = (cmd.along_m[k] + slot_shift_m[0],
                                           cmd.lateral_m[k] + slot_shift_m[1],
                                           up[k] + slot_shift_m[2])
-        return AvoidanceBias(course, float(up[0]), ddx, ddy, ddh)
+        kind = np.asarray(cmd.threat_kind)
+        obstacle = bool(np.any((kind >= 0) & (kind != KIND_AIRCRAFT)))
+        return AvoidanceBias(course, float(up[0]), ddx, ddy, ddh, obstacle)

@@ -33,8 +33,10 @@ ESS_WINDOW_S = (90.0, 100.0)
 
 
 def avoidance_onset_s(series: dict) -> float | None:
-    """The first time (s) the recorded avoidance output moved a slot or biased the leader; None
-    if it never did (or the series has no avoidance columns)."""
+    """The first time (s) the recorded avoidance output moved a slot or biased the leader for an
+    obstacle (ticks where only other aircraft are avoided, as in a formation change's
+    deconfliction, do not count where the series says so); None if it never did (or the series
+    has no avoidance columns)."""
     if "avoid_dy" not in series or len(series["avoid_dy"]) != len(series["t"]):
         return None
     acting = np.zeros(len(series["t"]), dtype=bool)
@@ -44,6 +46,8 @@ def avoidance_onset_s(series: dict) -> float | None:
             acting |= np.any(np.abs(v) > 0.0, axis=1)
     for key in ("avoid_course", "avoid_h"):
         acting |= np.abs(np.asarray(series[key], dtype=float)) > 0.0
+    if "avoid_obstacle" in series and len(series["avoid_obstacle"]) == len(series["t"]):
+        acting &= np.asarray(series["avoid_obstacle"], dtype=float) > 0.0
     first = np.flatnonzero(acting)
     return float(series["t"][first[0]]) if first.size else None
 

@@ -25,8 +25,8 @@ from mission.formation import relative_in_track_frame_1
 
 TRUTH_FIELDS = ("truth_x", "truth_y", "truth_h", "truth_r_x", "truth_r_y", "truth_r_z")
 # the avoidance's output in force: follower slot shifts (m, leader's track frame), the leader's
-# course bias (rad) and altitude bias (m)
-AVOID_FIELDS = ("avoid_dx", "avoid_dy", "avoid_dh", "avoid_course", "avoid_h")
+# course bias (rad) and altitude bias (m), and whether an obstacle (not an aircraft) is avoided (0/1)
+AVOID_FIELDS = ("avoid_dx", "avoid_dy", "avoid_dh", "avoid_course", "avoid_h", "avoid_obstacle")
 _AC_FIELDS = ("x", "y", "h", "V", "roll", "pitch", "yaw", "gamma", "chi", "alpha", "mu")
 _ATTRS = ("x_m", "y_m", "h_m", "speed_m_s", "roll_rad", "pitch_rad", "yaw_rad", "gamma_rad",
           "chi_rad", "alpha_rad", "mu_rad")
@@ -102,6 +102,7 @@ class Recorder:
             r[key].append(v if v.shape == (n_f,) else np.full(n_f, np.nan))
         r["avoid_course"].append(0.0 if bias is None else float(bias.leader_course_rad))
         r["avoid_h"].append(0.0 if bias is None else float(bias.leader_h_m))
+        r["avoid_obstacle"].append(float(bool(getattr(bias, "obstacle_acting", False))))
 
     def _record_truth(self, truth: dict) -> None:
         nan = float("nan")

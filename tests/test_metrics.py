@@ -61,3 +61,6 @@ def test_avoidance_onset_censors_the_step_response():
     assert avoidance_onset_s({"t": t}) is None
     quiet = dict(series, avoid_dy=np.zeros_like(shift))
     assert avoidance_onset_s(quiet) is None
+    # a shift for another aircraft only (a formation change's deconfliction) is not an onset
+    aircraft_only = dict(series, avoid_obstacle=np.where(t >= 150.0, 1.0, 0.0))
+    assert_allclose(avoidance_onset_s(aircraft_only), 150.0)
