@@ -3,11 +3,12 @@
 # f = factor_center + factor_spread (f_table - 1) (docs/tuning.md, "AFFC").
 #
 # Tuned by `formation tune --controller affc` (docs/tuning.md, "Protocol"):
-# training set default, budget 40, 29 evaluations, J 217.09 -> 216.83, commit a8769b30e7a7.
+# training set default, budget 40, 40 evaluations from the neutral start, J 285.63 -> 252.21, commit 398a6b771b13.
+# In sample: J(FC point) 285.63, J(Table 2 as written) 304.78, J(best) 252.21.
 # Units of the channel keys: gcs/pid.py (PIDChannelConfig), gcs/controllers.py.
 description: "tuned by formation tune on the training set default"
 fc_config: "fc.yaml"
 factor_table: "../fuzzy/table2_factor.yaml"
 adapt_k_u: True
-factor_center: 49.5312
-factor_spread: 78.1593
+factor_center: 5.0625
+factor_spread: 0.0
