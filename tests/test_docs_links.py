@@ -12,7 +12,7 @@ PAGES = [ROOT / "README.md", *sorted((ROOT / "docs").rglob("*.md"))]
 LINK = re.compile(r"\]\(([^)\s]+)\)")
 FENCE = re.compile(r"^(```|~~~)")
 HASH = re.compile(r"\b(?=[0-9a-f]*[a-f])(?=[0-9a-f]*[0-9])[0-9a-f]{7,40}\b")
-HEADER = re.compile(r"^(Flown|Measured) at ")
+HEADER = re.compile(r"^(Flown|Measured|Tuned) at ")
 HISTORY = re.compile(r"\b" + "iss" + r"ues?\b|at commit|superseded", re.IGNORECASE)  # split: a grep of the tree for the word stays empty
 
 

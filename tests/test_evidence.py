@@ -290,7 +290,7 @@ def test_a_tuning_set_gives_the_expected_in_sample_tables(tmp_path):
     assert "| budget / evaluations used | 2 / 2 | 2 / 2 | 2 / 2 | 1 / 1 |" in md
     assert ("| start | neutral | neutral | neutral | Table 2 as written (factor_center 1, "
             "factor_spread 1) over the FC of the files of `config/controllers` |") in md
-    assert "| commit | 93ae42f | 93ae42f | 93ae42f | 93ae42f |" in md
+    assert "| commit |" not in md and "Tuned at 93ae42f" in md
     assert "| training set |" + " default: 1 run, sensors ideal |" * 4 in md
     assert "| dy t_s (s) | 40.00 | 35.50 | 30.50 | 30.00 |" in md      # seeds 0, 1: + 0.5
     # AFFC's points side by side

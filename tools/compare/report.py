@@ -324,7 +324,6 @@ def in_sample_table(ins: dict, names: list[str]) -> str:
                          for e in es],
             ["training set"] + [_training(e["training"]) if e.get("training") else "-"
                                 for e in es],
-            ["commit"] + [_short(e.get("commit") or "unknown") for e in es],
             ["budget / evaluations used"] + [f"{e['budget']} / {e['evaluations']}" for e in es],
             ["objective J, start -> best"] + [_objective(e) for e in es],
             ["wall time (s)"] + [_f(e["wall_time_s"], 0) for e in es]]
