@@ -213,8 +213,9 @@ def test_handover_offset_decays():
     e = np.array([[10.0, -8.0, 4.0, 0.0, 0.0, 0.0, 0.0]])
     fresh = C.make_controller("pid", 1)
     fresh.bank.prime(e, np.ones(1, dtype=bool))    # its derivative starts as the hand-over's
-    fresh.update(e, DT)
-    target = np.array([0.09, 0.7, 0.4])
+    # a residual small beside the channels' output limits (whatever the installed gains), so
+    # that the hand-over does not put a channel into saturation the fresh one is not in
+    target = fresh.update(e, DT)[0] + np.array([0.005, 0.02, 0.02])
     ctrl.handover(target, errors=e)
     np.testing.assert_allclose(ctrl.update(e, DT)[0], target, atol=1e-9)
     for _ in range(int(8 * np.max(tau[np.isfinite(tau)]) / DT)):
