@@ -38,6 +38,7 @@ import numpy as np
 from gcs.fuzzy import FuzzyTable, load_table, lookup_point
 from gcs.fuzzy_activity import FuzzyActivity
 from gcs.pid import PIDBank, PIDChannelConfig, _mask
+from mission.cliargs import CONTROLLER_VARIANTS
 from mission.configio import (ConfigError, config_path, from_mapping, load_yaml, parse_yaml,
                               rng)
 from mission.jit import kernel
@@ -485,7 +486,7 @@ def scheduled_gains(e, ec, k_e, k_ec, k_u, magnitude, cells, gec, e0, e1, c0, c1
             kd[i, j] = 0.0 if v < 0.0 else v
 
 
-def make_controller(kind: Literal["pid", "fc", "affc"], n_followers: int,
+def make_controller(kind: Literal["pid", "fc", "affc", "affc_t2"], n_followers: int,
                     path: str | Path | None = None,
                     files: Mapping[str, str] | None = None) -> FormationController:
     """Build a controller from ``path`` (default config/controllers/<kind>.yaml).
@@ -493,7 +494,11 @@ def make_controller(kind: Literal["pid", "fc", "affc"], n_followers: int,
     ``files`` (name -> YAML text): controller files held in memory, e.g. a `formation tune`
     candidate's pid.yaml, fc.yaml and affc.yaml naming each other by name (and the rule tables
     by absolute path); the controller is then ``files``' ``<kind>.yaml`` unless ``path`` names
-    another of them."""
+    another of them. A variant's name (``affc_t2``, :data:`mission.cliargs.CONTROLLER_VARIANTS`)
+    is its kind flown from its own file under config/controllers/ unless ``path`` is given."""
+    if kind in CONTROLLER_VARIANTS:
+        kind, name = CONTROLLER_VARIANTS[kind]
+        path = path or (IN_MEMORY_DIR if files and name in files else CONTROLLER_DIR) / name
     folder = _Folder(files)
     if files and path is None:
         path = IN_MEMORY_DIR / f"{kind}.yaml"

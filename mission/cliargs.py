@@ -22,6 +22,11 @@ from mission.sensorsel import sensors_choice
 
 # The follower controllers (config/controllers/<name>.yaml; docs/model.md).
 CONTROLLERS = ("pid", "fc", "affc")
+# Named variants of a controller: another file of its kind under config/controllers/, flown by
+# name where a controller is chosen (docs/tuning.md, "AFFC"): the AFFC of Table 2 as written
+# (f = f_table) over the installed FC. `formation tune` tunes kinds only.
+CONTROLLER_VARIANTS = {"affc_t2": ("affc", "affc_table2.yaml")}
+CONTROLLER_CHOICES = CONTROLLERS + tuple(CONTROLLER_VARIANTS)
 # The APF modes of config/apf.yaml `mode` and a scenario's `apf_mode` (docs/avoidance.md) ...
 APF_MODES = ("predictive", "lookahead", "paper")
 # ... and what --apf (or a campaign's `apf`) takes: one of them, or no avoidance at all.
@@ -51,7 +56,7 @@ class FlightFlag:
 FLIGHT_FLAGS: dict[str, FlightFlag] = {
     "controller": FlightFlag(
         "--controller", "follower controller", "the scenario's",
-        dict(choices=CONTROLLERS)),
+        dict(choices=CONTROLLER_CHOICES)),
     "apf": FlightFlag(
         "--apf", "obstacle avoidance mode, or off for none",
         "the scenario's, or the campaign file's `apf`",

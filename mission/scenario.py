@@ -242,7 +242,7 @@ class World:
 class GuidanceSelection:
     """Which follower controller the GCS runs and which APF mode (docs/model.md)."""
 
-    controller: Literal["pid", "fc", "affc"] = "affc"
+    controller: Literal["pid", "fc", "affc", "affc_t2"] = "affc"
     apf_mode: Literal["predictive", "lookahead", "paper"] = "predictive"
 
 

@@ -7,7 +7,9 @@ import typing
 
 import pytest
 
-from mission.cliargs import APF_CHOICES, APF_MODES, CONTROLLERS, FLIGHT_FLAGS, GROUP_TITLE
+from mission.cliargs import (APF_CHOICES, APF_MODES, CONTROLLER_CHOICES, CONTROLLER_VARIANTS,
+                            CONTROLLERS, FLIGHT_FLAGS, GROUP_TITLE)
+from mission.configio import CONFIG_DIR
 from tools.cli import build_parser
 
 OPTIONS = {flag.option: name for name, flag in FLIGHT_FLAGS.items()}
@@ -93,5 +95,8 @@ def test_the_mode_and_controller_names_agree_with_the_loaders():
     assert APF_CHOICES == APF_MODES + ("off",)
     for cls in (Campaign, TrainingSet, Family):
         assert literal(cls, "apf") == APF_CHOICES, cls
-    assert literal(GuidanceSelection, "controller") == CONTROLLERS
-    assert literal(RunParams, "controller") == CONTROLLERS
+    assert literal(GuidanceSelection, "controller") == CONTROLLER_CHOICES
+    assert literal(RunParams, "controller") == CONTROLLER_CHOICES
+    assert CONTROLLER_CHOICES == CONTROLLERS + tuple(CONTROLLER_VARIANTS)
+    for kind, name in CONTROLLER_VARIANTS.values():
+        assert kind in CONTROLLERS and (CONFIG_DIR / "controllers" / name).is_file()

@@ -267,6 +267,15 @@ def test_affc_factor_follows_table2():
     assert (np.abs(mid - 1.1) < 0.05).all()        # between ML and M per Table 2 row NS/PS
 
 
+def test_the_table2_variant_is_table2_as_written_over_the_installed_fc():
+    """``affc_t2`` (mission/cliargs.py CONTROLLER_VARIANTS): the AFFC at factor centre 1 and
+    spread 1 on the same FC as the installed AFFC."""
+    t2, affc = C.make_controller("affc_t2", 3), C.make_controller("affc", 3)
+    assert isinstance(t2, C.AFFCController)
+    assert (t2.affc_config.factor_center, t2.affc_config.factor_spread) == (1.0, 1.0)
+    assert t2.fc_config == affc.fc_config and t2.config == affc.config
+
+
 def test_fc_gains_follow_table1():
     ctrl = C.make_controller("fc", 1)
     # e NL, ec ZE -> dKp PM, dKi NM: kp above base, ki below base (where u_max > 0)

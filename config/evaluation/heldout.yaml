@@ -5,7 +5,8 @@
 # flight condition within 10 %): another formation at 6000 m / 230 m/s (high_diamond),
 # 1500 m / 170 m/s in wind (low_slow), a 60-degree turn of seven aircraft (echelon_turn), a step
 # then a 90-degree turn of three (trio_turn).
-# Each flown with pid, fc and affc over the same seeds; per seed the same random wind,
+# Each flown with pid, fc, affc and affc_t2 (Table 2 as written over the installed FC) over the
+# same seeds; per seed the same random wind,
 # turbulence and initial dispersion for every controller (a paired comparison), in two
 # conditions flown with those same seeds and draws: clean (ideal sensors, the onboard NDI model
 # as the plant) and robust (config/sensors.yaml's default sensors, and the NDI model's control
@@ -16,6 +17,7 @@ description: "paper scenario + four held-out scenarios, 20 seeds, wind, turbulen
 seeds: 20
 timeout_s: 900
 scenarios: [paper_wedge, high_diamond, low_slow, echelon_turn, trio_turn]
+controllers: [pid, fc, affc, affc_t2]
 random:
   draws: 1
   params:

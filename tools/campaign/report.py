@@ -20,7 +20,7 @@ from pathlib import Path
 import numpy as np
 
 from mission.atomicio import write_text_atomic
-from mission.cliargs import CONTROLLERS
+from mission.cliargs import CONTROLLER_CHOICES
 
 from tools.campaign.obstacle_report import has_obstacles, obstacle_section
 from tools.campaign.results import read_rows
@@ -78,7 +78,7 @@ def _median(vals) -> float | None:
 
 def _controllers(rows) -> list[str]:
     found = {r["controller_name"] for r in rows}
-    return [c for c in CONTROLLERS if c in found] + sorted(found - set(CONTROLLERS))
+    return [c for c in CONTROLLER_CHOICES if c in found] + sorted(found - set(CONTROLLER_CHOICES))
 
 
 def _headline(rows: list[dict]) -> list[str]:

@@ -66,7 +66,7 @@ class RunParams:
     (:mod:`tools.campaign.obstacles`).
     """
 
-    controller: Literal["pid", "fc", "affc"] | None = None
+    controller: Literal["pid", "fc", "affc", "affc_t2"] | None = None
     seed: int = field(default=0, metadata=rng(0, 2**31 - 1))
     latency_s: float = field(default=0.0, metadata=rng(0.0, 60.0))
     jitter_s: float = field(default=0.0, metadata=rng(0.0, 60.0))

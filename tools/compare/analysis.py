@@ -23,13 +23,14 @@ from __future__ import annotations
 
 import numpy as np
 
-from mission.cliargs import CONTROLLERS
+from mission.cliargs import CONTROLLER_CHOICES
 
 from tools.compare.stats import (ALPHA, BOOT_RESAMPLES, BOOT_SEED, CONFIDENCE, difference_summary,
                                  differences, holm, paired, summary)
 from tools.runtime.outcome import measured_follower_of
 
-PAIRS = (("fc", "pid"), ("affc", "fc"), ("affc", "pid"))
+# (a, b): a - b; those whose two controllers a data set holds are tested
+PAIRS = (("fc", "pid"), ("affc", "fc"), ("affc", "pid"), ("affc_t2", "fc"), ("affc", "affc_t2"))
 STEP_METRICS = (("rise_time_s", "t_r (s)"), ("settling_time_s", "t_s (s)"),
                 ("overshoot_pct", "overshoot (%)"), ("steady_state_error_m", "e_ss (m)"))
 SLOT_METRICS = (("slot_mean_last_50s_m", 0, "slot error, last 50 s (m)"),
@@ -133,7 +134,7 @@ def _entry(group: tuple, by: dict[str, dict[int, dict]], ctrls: list[str]) -> di
 def scenario_stats(name: str, rows: list[dict]) -> dict:
     """Every statistic of one scenario's rows in one condition (see the module doc)."""
     by = _by_controller(rows)
-    ctrls = [c for c in CONTROLLERS if c in by]
+    ctrls = [c for c in CONTROLLER_CHOICES if c in by]
     out = {"scenario": name, "controllers": ctrls, "success": {}, "metrics": []}
     for c in ctrls:
         rs = list(by[c].values())
@@ -157,7 +158,7 @@ def pooled_stats(by_scenario: dict[str, list[dict]]) -> list[dict]:
             for r in rows:
                 values.setdefault(r.get("controller"), {})[(name, int(r.get("seed", 0)))] = \
                     metric_value(r, group)[0]
-        ctrls = [c for c in CONTROLLERS if c in values]
+        ctrls = [c for c in CONTROLLER_CHOICES if c in values]
         if all(v is None for c in ctrls for v in values[c].values()):
             continue
         out.append({"who": group[0], "axis": group[1], "metric": group[2],
@@ -213,13 +214,14 @@ def condition_stats(name: str, rows: list[dict], scenarios: list[str]) -> dict:
 
 def family_stats(rows: list[dict], conditions: list[str], scenarios: list[str]) -> dict:
     """The statistics of a family's rows (condition by condition, scenarios in this order)."""
+    flown = {r.get("controller") for r in rows}
     return {"method": {"interval": f"percentile bootstrap, {BOOT_RESAMPLES} resamples, "
                                    f"generator seed {BOOT_SEED}, {CONFIDENCE:.0%}",
                        "test": "two-sided Wilcoxon signed-rank on the per-seed differences "
                                "a - b (zero differences dropped)",
                        "adjustment": "Holm-Bonferroni per condition", "alpha": ALPHA,
                        "censoring": f"t_r, t_s not reached count as {WINDOW_S:g} s"},
-            "pairs": [f"{a}-{b}" for a, b in PAIRS],
+            "pairs": [f"{a}-{b}" for a, b in PAIRS if {a, b} <= flown],
             "conditions": [condition_stats(c, [r for r in rows if r.get("condition") == c],
                                            scenarios) for c in conditions]}
 

@@ -290,7 +290,7 @@ def manifest_of(family, family_path, tuning: list[str], previous: dict | None) -
             "family_file": portable(str(Path(family_path).resolve())), "seeds": family.seeds,
             "conditions": [_condition_entry(n, c) for n, c in family.conditions.items()],
             "scenarios": [load_scenario(resolve_scenario_path(s)).name for s in family.scenarios],
-            "controllers": list(CONTROLLERS), "rows": ROWS, "stats": STATS,
+            "controllers": list(family.controllers), "rows": ROWS, "stats": STATS,
             "family_copy": FAMILY_COPY, "tuning": tuning, "outputs": outputs}
 
 

@@ -19,7 +19,6 @@ from pathlib import Path
 
 import yaml
 
-from mission.cliargs import CONTROLLERS
 from mission.configio import to_mapping
 from mission.scenario import Scenario, load_scenario, resolve_scenario_path, sensors_of
 
@@ -40,7 +39,7 @@ def campaign_mapping(family: Family, scenario: str, condition: str | None = None
     out = {"name": f"{family.name}-{load_scenario(path).name}", "scenario": str(path),
            "seeds": list(range(family.seeds)), "timeout_s": family.timeout_s,
            "description": f"held-out family {family.name}: {scenario}",
-           "grid": {"controller": list(CONTROLLERS)}}
+           "grid": {"controller": list(family.controllers)}}
     if fixed:
         out["fixed"] = fixed
     if family.apf:

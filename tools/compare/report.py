@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import io
 
-from mission.cliargs import CONTROLLERS
+from mission.cliargs import CONTROLLER_CHOICES
 
 from tools.report.data import CONTROLLER_NAMES, PAPER_TABLE7, md_table
 
@@ -43,6 +43,12 @@ def _name(c: str) -> str:
 def _pair_name(pair: str) -> str:
     a, b = pair.split("-")
     return f"{_name(a)} - {_name(b)}"
+
+
+def _controllers(cs: dict) -> list[str]:
+    """The controllers a condition's scenario tables hold, in the order of the choices."""
+    held = {c for st in cs["scenarios"] for c in st["controllers"]}
+    return [c for c in CONTROLLER_CHOICES if c in held]
 
 
 def _metric_name(e: dict) -> str:
@@ -147,10 +153,11 @@ def verdict_table(cs: dict) -> str:
 
 
 def success_table(cs: dict) -> str:
+    ctrls = _controllers(cs)
     rows = [[st["scenario"]] + [f"{st['success'][c]['ok']}/{st['success'][c]['n']}"
-                                if c in st["success"] else "-" for c in CONTROLLERS]
+                                if c in st["success"] else "-" for c in ctrls]
             for st in cs["scenarios"]]
-    return md_table(["scenario", *map(_name, CONTROLLERS)], rows, "l" + "r" * len(CONTROLLERS))
+    return md_table(["scenario", *map(_name, ctrls)], rows, "l" + "r" * len(ctrls))
 
 
 def _value_cell(s: dict) -> str:
@@ -168,26 +175,29 @@ def _pair_cell(pr: dict) -> str:
 
 
 def scenario_table(st: dict, pairs: list[str]) -> str:
+    ctrls = st["controllers"]
     rows = [[e["who"], e["axis"], e["label"],
-             *(_value_cell(e["per_controller"].get(c)) for c in CONTROLLERS),
+             *(_value_cell(e["per_controller"].get(c)) for c in ctrls),
              *(_pair_cell(e["pairs"].get(p)) for p in pairs)] for e in st["metrics"]]
-    return md_table(["who", "axis", "metric", *map(_name, CONTROLLERS),
-                     *map(_pair_name, pairs)], rows, "lll" + "r" * (len(CONTROLLERS) + len(pairs)))
+    return md_table(["who", "axis", "metric", *map(_name, ctrls),
+                     *map(_pair_name, pairs)], rows, "lll" + "r" * (len(ctrls) + len(pairs)))
 
 
 def pooled_table(cs: dict, pairs: list[str]) -> str:
+    ctrls = _controllers(cs)
     rows = []
     for e in cs["pooled"]:
         cells = [f"{_value_cell(e['per_controller'].get(c))} ({e['per_controller'][c]['n']})"
-                 if c in e["per_controller"] else "-" for c in CONTROLLERS]
+                 if c in e["per_controller"] else "-" for c in ctrls]
         diffs = [f"{_f(pr['median_diff'])} {_ci(pr['median_diff_ci95'])} ({pr['n']})"
                  if (pr := e["pairs"].get(p)) and pr["n"] else "-" for p in pairs]
         rows.append([e["who"], _metric_name(e), *cells, *diffs])
-    return md_table(["who", "metric", *map(_name, CONTROLLERS), *map(_pair_name, pairs)], rows,
-                    "ll" + "r" * (len(CONTROLLERS) + len(pairs)))
+    return md_table(["who", "metric", *map(_name, ctrls), *map(_pair_name, pairs)], rows,
+                    "ll" + "r" * (len(ctrls) + len(pairs)))
 
 
 def estimate_table(cs: dict) -> str:
+    ctrls = _controllers(cs)
     rows = []
     for st in cs["scenarios"]:
         e = next((e for e in st["metrics"] if e["metric"] == "slot_mean_last_50s_m"), None)
@@ -196,8 +206,8 @@ def estimate_table(cs: dict) -> str:
         per = e["per_controller"]
         rows.append([st["scenario"]] + [
             f"{_value_cell(per[c])} / {_value_cell(per[c]['estimate'])}" if c in per else "-"
-            for c in CONTROLLERS])
-    return md_table(["scenario", *map(_name, CONTROLLERS)], rows, "l" + "r" * len(CONTROLLERS))
+            for c in ctrls])
+    return md_table(["scenario", *map(_name, ctrls)], rows, "l" + "r" * len(ctrls))
 
 
 def table7(st: dict) -> str | None:
@@ -206,14 +216,14 @@ def table7(st: dict) -> str | None:
         if not e["who"].startswith("Follower 2"):
             continue
         row = [e["axis"], e["label"]]
-        for c in CONTROLLERS:
+        for c in st["controllers"]:
             row += [_value_cell(e["per_controller"].get(c)),
                     _f(PAPER_TABLE7.get(c, {}).get(e["axis"], {}).get(e["metric"]))]
         rows.append(row)
     if not rows:
         return None
     heads = ["axis", "metric"]
-    for c in CONTROLLERS:
+    for c in st["controllers"]:
         heads += [f"{_name(c)} ours", f"{_name(c)} paper"]
     return md_table(heads, rows, "ll" + "r" * (len(heads) - 2))
 
@@ -251,7 +261,7 @@ def condition_section(cs: dict, pairs: list[str], figure: str | None) -> str:
 def in_sample_order(ins: dict) -> list[str]:
     """The tunings' names in table order: the searches by controller, then the score-only
     folders by name."""
-    searches = [c for c in CONTROLLERS if c in ins and not ins[c].get("score_only")]
+    searches = [c for c in CONTROLLER_CHOICES if c in ins and not ins[c].get("score_only")]
     return searches + sorted(n for n in ins if n not in searches)
 
 
@@ -439,8 +449,10 @@ def figure_png(rows: list[dict], scenarios: list[str], title_text: str) -> bytes
     fig = Figure(figsize=(14, 4.5), layout="constrained")
     axs = fig.subplots(1, len(panels))
     names = [s for s in scenarios if any(r.get("scenario") == s for r in rows)]
+    ctrls = [c for c in CONTROLLER_CHOICES if any(r.get("controller") == c for r in rows)]
+    step = 0.81 / max(len(ctrls), 1)   # box spacing within a scenario (0.27 for three)
     for ax, (axis, metric, name) in zip(axs, panels):
-        for k, c in enumerate(CONTROLLERS):
+        for k, c in enumerate(ctrls):
             data, pos = [], []
             for i, n in enumerate(names):
                 vals = [slot_values(r)[0] if axis is None else run_value(r, axis, metric)[0]
@@ -448,10 +460,10 @@ def figure_png(rows: list[dict], scenarios: list[str], title_text: str) -> bytes
                 vals = [v for v in vals if v is not None]
                 if vals:
                     data.append(vals)
-                    pos.append(i + (k - 1) * 0.27)
+                    pos.append(i + (k - (len(ctrls) - 1) / 2) * step)
             color = plots.CONTROLLER_COLORS.get(c, f"C{k}")
             if data:
-                bp = ax.boxplot(data, positions=pos, widths=0.22, patch_artist=True,
+                bp = ax.boxplot(data, positions=pos, widths=0.8 * step, patch_artist=True,
                                 manage_ticks=False)
                 for b in bp["boxes"]:
                     b.set_facecolor(color)

@@ -41,7 +41,7 @@ PAPER_OBSTACLE = ("1", "3", 71.0)  # Table 9's smallest: Leader (sysid 1) - obst
 
 METRICS = (("rise_time_s", "t_r (s)"), ("settling_time_s", "t_s (s)"),
            ("overshoot_pct", "overshoot (%)"), ("steady_state_error_m", "e_ss (m)"))
-CONTROLLER_NAMES = {"pid": "PID", "fc": "FC", "affc": "AFFC"}
+CONTROLLER_NAMES = {"pid": "PID", "fc": "FC", "affc": "AFFC", "affc_t2": "AFFC (Table 2)"}
 
 
 @dataclass(frozen=True)

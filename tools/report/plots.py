@@ -23,7 +23,8 @@ from tools.report.data import CONTROLLER_NAMES, PAPER_TABLE7, RunData
 DPI = 110
 FOLLOWER_COLORS = ("tab:blue", "tab:orange", "tab:green", "tab:purple", "tab:brown", "tab:pink",
                    "tab:olive", "tab:cyan", "tab:gray")
-CONTROLLER_COLORS = {"pid": "tab:red", "fc": "tab:blue", "affc": "tab:green"}
+CONTROLLER_COLORS = {"pid": "tab:red", "fc": "tab:blue", "affc": "tab:green",
+                     "affc_t2": "tab:olive"}
 AXES = (("dx", "r_x", 0), ("dy", "r_y", 1))
 _LABEL_BOX = {"boxstyle": "round,pad=0.15", "fc": "white", "ec": "none", "alpha": 0.8}
 

@@ -18,6 +18,7 @@ The **held-out family** (``config/evaluation/*.yaml``, :func:`load_family`) is w
     name: heldout
     seeds: 20                     # seeds 0 .. 19, the same draws for every controller
     scenarios: [paper_wedge, high_diamond, ...]     # names under config/missions/ or paths
+    controllers: [pid, fc, affc, affc_t2]           # default pid, fc, affc (mission/cliargs.py)
     random: {params: {...}}       # as a campaign file's ``random`` (tools.campaign.spec)
     conditions:                   # each flown with the same seeds (default: one, clean: {})
       clean: {sensors: ideal}
@@ -41,6 +42,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Literal
 
+from mission.cliargs import CONTROLLER_CHOICES, CONTROLLERS
 from mission.configio import CONFIG_DIR, ConfigError, from_mapping, read_yaml, rng, to_mapping
 from mission.scenario import Scenario, load_scenario, resolve_scenario_path
 from mission.sensorsel import sensors_choice
@@ -137,10 +139,16 @@ class Family:
     description: str = ""
     random: RandomParams = field(default_factory=RandomParams)
     conditions: dict[str, Condition] = field(default_factory=lambda: {"clean": Condition()})
+    controllers: tuple[str, ...] = CONTROLLERS
 
     def __post_init__(self):
         if not self.scenarios:
             raise ValueError("at least one scenario")
+        for c in self.controllers:
+            if c not in CONTROLLER_CHOICES:
+                raise ValueError(f"controllers: {c!r} is not one of {', '.join(CONTROLLER_CHOICES)}")
+        if len(set(self.controllers)) != len(self.controllers) or not self.controllers:
+            raise ValueError("controllers: a non-empty list without repeats")
         if not self.conditions:
             raise ValueError("conditions: at least one")
         for name, cond in self.conditions.items():

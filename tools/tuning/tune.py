@@ -53,6 +53,7 @@ import hashlib
 import itertools
 import json
 import subprocess
+import sys
 import time
 from pathlib import Path
 from typing import Callable
@@ -440,6 +441,10 @@ def add_parser(sub) -> argparse.ArgumentParser:
 
 
 def run(args) -> int:
+    if args.controller not in CONTROLLERS:
+        print(f"formation tune: --controller {args.controller} is a named variant of a kind "
+              f"(mission/cliargs.py); tune one of {', '.join(CONTROLLERS)}", file=sys.stderr)
+        return 2
     if args.install:
         print("wrote", install(args.controller, Path(args.install)))
         return 0
