@@ -75,7 +75,7 @@ def slot_keeping(series: dict, scenario) -> dict:
 
 def route_corners(scenario) -> list[tuple[int, float, float, tuple[float, float]]]:
     """(waypoint index, old course rad, new course rad, corner (x, y) m) of each corner."""
-    first = next(a for a in scenario.aircraft if a.role == "leader").initial
+    first = scenario.leader().initial
     pts = [(first.x_m, first.y_m)] + [(w.x_m, w.y_m) for w in scenario.route.waypoints]
     out = []
     for i in range(1, len(pts) - 1):

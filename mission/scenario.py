@@ -55,6 +55,14 @@ def _join(base: str, sub: str) -> str:
 
 
 @dataclass(frozen=True)
+class FlightCondition:
+    """Altitude above sea level (m) and true airspeed (m/s)."""
+
+    alt_m: float
+    speed_m_s: float
+
+
+@dataclass(frozen=True)
 class Origin(GeoOrigin):
     """Geodetic origin of the local frame: degrees, metres (WGS-84). Is a :class:`GeoOrigin`."""
 
@@ -347,6 +355,11 @@ class Scenario:
     def leader(self) -> AircraftSpec:
         """The one aircraft with role 'leader'."""
         return next(ac for ac in self.aircraft if ac.role == "leader")
+
+    def leader_condition(self) -> FlightCondition:
+        """The leader's start: the origin's altitude plus its h (m MSL), and its speed (m/s)."""
+        init = self.leader().initial
+        return FlightCondition(self.origin.alt_m + init.h_m, init.speed_m_s)
 
     def followers(self) -> tuple[AircraftSpec, ...]:
         """The followers, in file order."""

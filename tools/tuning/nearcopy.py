@@ -31,18 +31,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from mission.scenario import Scenario
+from mission.scenario import FlightCondition, Scenario
 
 TOLERANCE = 0.10          # relative: offsets, flight condition, obstacles
 MIN_SPEED_SCALE_M_S = 1.0  # a moving obstacle's velocity is compared at least on this scale
-
-
-@dataclass(frozen=True)
-class Condition:
-    """The leader's start: altitude above sea level (m) and speed (m/s)."""
-
-    alt_m: float
-    speed_m_s: float
 
 
 @dataclass(frozen=True)
@@ -69,16 +61,6 @@ class Obstacle:
     top_above_leader_m: float
 
 
-def _leader(sc: Scenario):
-    return next(a for a in sc.aircraft if a.role == "leader")
-
-
-def condition(sc: Scenario) -> Condition:
-    """The leader's start altitude (origin altitude plus its h, m) and speed (m/s)."""
-    init = _leader(sc).initial
-    return Condition(sc.origin.alt_m + init.h_m, init.speed_m_s)
-
-
 def _formation_sequence(sc: Scenario) -> list[str]:
     changes = sorted(sc.formation_changes, key=lambda c: c.t_s)
     return [sc.initial_formation, *(c.formation for c in changes)]
@@ -99,20 +81,20 @@ def slot_steps(sc: Scenario) -> list[SlotStep]:
 
 
 def _to_leader_frame(sc: Scenario, x_m: float, y_m: float) -> tuple[float, float]:
-    init = _leader(sc).initial
+    init = sc.leader().initial
     psi = math.radians(init.heading_deg)
     dx, dy = x_m - init.x_m, y_m - init.y_m
     return (math.cos(psi) * dx + math.sin(psi) * dy, -math.sin(psi) * dx + math.cos(psi) * dy)
 
 
 def _rotate(sc: Scenario, vn: float, ve: float) -> tuple[float, float]:
-    psi = math.radians(_leader(sc).initial.heading_deg)
+    psi = math.radians(sc.leader().initial.heading_deg)
     return (math.cos(psi) * vn + math.sin(psi) * ve, -math.sin(psi) * vn + math.cos(psi) * ve)
 
 
 def obstacles(sc: Scenario) -> list[Obstacle]:
     """The static and moving obstacles in the leader's initial frame."""
-    h0 = _leader(sc).initial.h_m
+    h0 = sc.leader().initial.h_m
     out = [Obstacle("static", _to_leader_frame(sc, o.x_m, o.y_m), (0.0, 0.0),
                     o.threat_radius_m, o.height_m - h0) for o in sc.static_obstacles]
     out += [Obstacle("moving", _to_leader_frame(sc, o.x_m, o.y_m), _rotate(sc, o.vx_m_s, o.vy_m_s),
@@ -130,7 +112,7 @@ def _mirror(v: tuple, sign: float) -> tuple:
     return (v[0], sign * v[1], *v[2:])
 
 
-def same_condition(t: Condition, e: Condition) -> bool:
+def same_condition(t: FlightCondition, e: FlightCondition) -> bool:
     """Altitude and speed of ``t`` each within TOLERANCE of ``e``'s."""
     return (abs(t.alt_m - e.alt_m) <= TOLERANCE * e.alt_m
             and abs(t.speed_m_s - e.speed_m_s) <= TOLERANCE * e.speed_m_s)
@@ -203,7 +185,7 @@ def _obstacle_note(t: Scenario, e: Scenario, e_alt_m: float) -> str:
 def near_copy(t: Scenario, e: Scenario) -> str | None:
     """Why training scenario ``t`` is a near-copy of evaluation scenario ``e`` (the module
     doc's rule), or None."""
-    ct, ce = condition(t), condition(e)
+    ct, ce = t.leader_condition(), e.leader_condition()
     if not same_condition(ct, ce):
         return None
     cond = (f"flight condition {ct.alt_m:g} m / {ct.speed_m_s:g} m/s within {TOLERANCE:.0%} of "
@@ -217,5 +199,5 @@ def near_copy(t: Scenario, e: Scenario) -> str | None:
     return None
 
 
-__all__ = ["Condition", "Obstacle", "SlotStep", "TOLERANCE", "condition", "near_copy",
+__all__ = ["Obstacle", "SlotStep", "TOLERANCE", "near_copy",
            "obstacle_matches", "obstacles", "same_condition", "slot_steps", "step_matches"]

@@ -41,7 +41,7 @@ import numpy as np
 
 from mission.angles import G0_M_S2
 from mission.configio import config_path, load_yaml, read_yaml
-from mission.scenario import load_scenario
+from mission.scenario import FlightCondition, load_scenario
 
 DAMPING_RATIO = 1.0    # zeta of every position loop: critical damping
 PI_RATIO = 5.0         # bandwidth / PI corner: ki = kp omega / PI_RATIO
@@ -65,14 +65,6 @@ class DesignError(ValueError):
 
 # -- the flight condition and the slot geometry of a training set ------------------------------
 @dataclass(frozen=True)
-class FlightCondition:
-    """Altitude above sea level (m) and true airspeed (m/s) of a design."""
-
-    alt_m: float
-    speed_m_s: float
-
-
-@dataclass(frozen=True)
 class TypicalSteps:
     """The typical slot step (m) of each axis: x along-track, y lateral, z vertical."""
 
@@ -87,12 +79,9 @@ def _scenarios(training) -> list:
 
 def training_condition(training) -> FlightCondition:
     """The median over the training runs of the leader's start altitude (MSL) and speed."""
-    alts, speeds = [], []
-    for sc in _scenarios(training):
-        lead = next(a for a in sc.aircraft if a.role == "leader").initial
-        alts.append(sc.origin.alt_m + lead.h_m)
-        speeds.append(lead.speed_m_s)
-    return FlightCondition(statistics.median(alts), statistics.median(speeds))
+    conds = [sc.leader_condition() for sc in _scenarios(training)]
+    return FlightCondition(statistics.median(c.alt_m for c in conds),
+                           statistics.median(c.speed_m_s for c in conds))
 
 
 def _axis_steps(sc) -> tuple[list[float], list[float], list[float]]:
