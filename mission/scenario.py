@@ -214,6 +214,11 @@ class MovingObstacle:
 
     It is seen by the aircraft as ADS-B traffic reporting altitude ``h_m`` (local h, m;
     ``None`` means its top, ``height_m``). Radii and distances in metres.
+
+    A pop-up threat (docs/avoidance.md, "Pop-up threats"): its transponder is silent before
+    ``appears_at_s`` (s of simulation time), and an aircraft hears it only within
+    ``detect_range_m`` (m, horizontal; None: the world's ``adsb_range_m``). It moves and counts
+    for the safety metrics all along: only what the GCS can know of it changes.
     """
 
     x_m: float = field(metadata=_POS_M)
@@ -224,6 +229,8 @@ class MovingObstacle:
     height_m: float = field(metadata=rng(0.0, 30_000.0, lo_open=True))
     safe_distance_m: float = field(default=30.0, metadata=rng(0.0, 10_000.0))
     h_m: float | None = field(default=None, metadata=rng(-1_000.0, 30_000.0))
+    appears_at_s: float = field(default=0.0, metadata=rng(0.0, 86_400.0))
+    detect_range_m: float | None = field(default=None, metadata=rng(0.0, 500_000.0, lo_open=True))
 
     @property
     def report_h_m(self) -> float:

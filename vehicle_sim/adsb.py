@@ -17,7 +17,8 @@ ADSB_FLAGS = (mavlink2.ADSB_FLAGS_VALID_COORDS | mavlink2.ADSB_FLAGS_VALID_ALTIT
 
 @dataclass(frozen=True)
 class Traffic:
-    """A moving obstacle broadcasting ADS-B: local start (m), velocity (m/s), top height (m)."""
+    """A moving obstacle broadcasting ADS-B: local start (m), velocity (m/s), top height (m);
+    silent before ``appears_at_s`` (s), heard within ``range_m`` (m; None: the receiver's)."""
 
     icao: int
     callsign: str
@@ -26,6 +27,8 @@ class Traffic:
     h_m: float
     vx_m_s: float
     vy_m_s: float
+    appears_at_s: float = 0.0
+    range_m: float | None = None
 
 
 class AdsbReceiver:
@@ -43,8 +46,10 @@ class AdsbReceiver:
         x, y, _h = xyh
         out = []
         for tr in self.traffic:
+            if t_s < tr.appears_at_s:
+                continue
             tx, ty = tr.x_m + tr.vx_m_s * t_s, tr.y_m + tr.vy_m_s * t_s
-            if math.hypot(tx - x, ty - y) > self.range_m:
+            if math.hypot(tx - x, ty - y) > (self.range_m if tr.range_m is None else tr.range_m):
                 continue
             lat, lon, alt = self.origin.to_geodetic(tx, ty, tr.h_m)
             heading = math.degrees(math.atan2(tr.vy_m_s, tr.vx_m_s)) % 360.0
