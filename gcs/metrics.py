@@ -18,13 +18,17 @@ saying why.
 Distances: between every pair of aircraft (3-D), and from every aircraft to every obstacle's
 threat surface (horizontal distance to the axis minus threat radius while below the top;
 above it, the distance to the top disc's edge). Obstacles are numbered static first, then
-moving, from 1, as in the scenario file.
+moving, from 1, as in the scenario file (:mod:`gcs.obstacle_geometry`).
+The avoidance's deviation against what the geometry required, and the time to re-form:
+:mod:`gcs.deviation_metrics` (``avoidance_deviation``).
 """
 
 from __future__ import annotations
 
 import numpy as np
 
+from .deviation_metrics import avoidance_deviation
+from .obstacle_geometry import cylinder_distance, obstacle_tracks
 from .tracking_metrics import leader_turns, slot_keeping
 
 SETTLE_BAND = 0.02
@@ -87,15 +91,12 @@ def step_response(t: np.ndarray, r: np.ndarray, t_c: float, r0: float, r1: float
             "steady_state_error_m": e_ss}
 
 
-def cylinder_distance(x, y, h, cx, cy, radius_m: float, top_m: float):
-    """Distance (m) from points to a ground-to-top cylinder's surface (negative inside)."""
-    d_axis = np.hypot(np.subtract(x, cx), np.subtract(y, cy)) - radius_m
-    above = np.subtract(h, top_m)
-    return np.where(above <= 0.0, d_axis, np.hypot(np.maximum(d_axis, 0.0), above))
 
 
 
-def compute_metrics(series: dict, scenario) -> dict:
+def compute_metrics(series: dict, scenario, apf=None) -> dict:
+    """Every metric of the module docstring; ``apf``: the field's config whose influence radii
+    the deviation metrics use (default config/apf.yaml)."""
     t = series["t"]
     sysids = [int(s) for s in series["sysids"]]
     followers = [int(s) for s in series["follower_ids"]]
@@ -131,14 +132,8 @@ def compute_metrics(series: dict, scenario) -> dict:
             if d[k] < scenario.min_separation_m:
                 out["safety_violations"].append({"kind": "separation", "t_s": float(t[k]),
                                                  "who": key, "distance_m": float(d[k])})
-    obstacles = []
-    for o in scenario.static_obstacles:
-        obstacles.append((np.full_like(t, o.x_m), np.full_like(t, o.y_m), o.threat_radius_m,
-                          o.height_m, o.safe_distance_m))
-    for o in scenario.moving_obstacles:
-        obstacles.append((o.x_m + o.vx_m_s * t, o.y_m + o.vy_m_s * t, o.radius_m, o.height_m,
-                          o.safe_distance_m))
-    for k, (cx, cy, radius, top, safe) in enumerate(obstacles, start=1):
+    for k, (cx, cy, radius, top, safe, _moving) in enumerate(obstacle_tracks(scenario, t),
+                                                             start=1):
         per = {}
         for a, s in enumerate(sysids):
             d = cylinder_distance(x[:, a], y[:, a], h[:, a], cx, cy, radius, top)
@@ -151,5 +146,11 @@ def compute_metrics(series: dict, scenario) -> dict:
                                                  "who": f"{s}-obstacle{k}", "distance_m": float(d[i])})
         out["min_obstacle_distance_m"][str(k)] = per
     out["slot_error"] = slot_keeping(series, scenario)
+    if apf is None:
+        from .apf import load_apf_config
+        apf = load_apf_config()
+    g = apf.gains
+    out["avoidance_deviation"] = avoidance_deviation(series, scenario, g.d0_static_m,
+                                                     g.d0_dynamic_m)
     out["turns"] = leader_turns(series, scenario)
     return out

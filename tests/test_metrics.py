@@ -3,7 +3,8 @@
 import numpy as np
 from numpy.testing import assert_allclose
 
-from gcs.metrics import cylinder_distance, step_response
+from gcs.metrics import step_response
+from gcs.obstacle_geometry import cylinder_distance
 
 
 def test_first_order_step_response():

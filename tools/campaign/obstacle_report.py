@@ -57,6 +57,50 @@ def _table(rows: list[dict], by: str, keys) -> list[str]:
     return lines
 
 
+REFORM_WITHIN_S = 30.0   # the deviation table's re-form criterion (s after the last threat)
+
+
+def _truth_first(r: dict, key: str):
+    v = r.get(f"truth.{key}")
+    return r.get(key) if v is None else v
+
+
+def deviation_lines(rows: list[dict]) -> list[str]:
+    """The deviation table (:mod:`gcs.deviation_metrics`): per (run, follower) the largest
+    deviation beyond the required one, pooled; the share of runs with a threat re-formed within
+    :data:`REFORM_WITHIN_S`; the smallest separation. Truth where the rows have it."""
+    excess, required, ratio = [], [], []
+    threats = reformed = 0
+    for r in rows:
+        pre = "truth.avoidance_deviation." if any(k.startswith("truth.avoidance_deviation.")
+                                                  for k in r) else "avoidance_deviation."
+        for k, v in r.items():
+            if k.startswith(pre) and v is not None:
+                name = k[len(pre):]
+                if name.endswith(".excess_m") and not name.startswith("max_"):
+                    excess.append(v)
+                elif name.endswith(".required_m"):
+                    required.append(v)
+                elif name.endswith(".ratio") and not name.startswith("max_"):
+                    ratio.append(v)
+        if r.get(pre + "last_threat_t_s") is not None:
+            threats += 1
+            rs = r.get(pre + "reform_s")
+            reformed += rs is not None and rs <= REFORM_WITHIN_S
+    if not excess:
+        return []
+    seps = [_truth_first(r, "min_separation_overall_m") for r in rows]
+    seps = [v for v in seps if v is not None]
+    return ["| followers x runs | required (m): median / 95 % | largest - required (m): median "
+            "/ 95 % / max | largest / required: median | runs with a threat | re-formed within "
+            f"{REFORM_WITHIN_S:g} s | smallest separation (m) |", "|---|---|---|---|---|---|---|",
+            f"| {len(excess)} | {_pct(required, 50)} / {_pct(required, 95)} | {_pct(excess, 50)} "
+            f"/ {_pct(excess, 95)} / {_pct(excess, 100)} | "
+            f"{(f'{np.median(ratio):.2f}' if ratio else '-')} | {threats} | "
+            f"{(f'{100.0 * reformed / threats:.1f} %' if threats else '-')} | "
+            f"{(f'{min(seps):.0f}' if seps else '-')} |"]
+
+
 def _hist(ax, sets, key: str, label: str) -> None:
     vals = [[r[key] for r in rows if r.get(key) is not None] for rows, _ in sets]
     flat = [v for vs in vals for v in vs]
@@ -106,6 +150,10 @@ def obstacle_section(rows: list[dict], out_dir: Path, against: Path | None = Non
         lines += [f"### APF {name}", ""]
         lines += _table(rs, "obstacle_case", CASES) + [""]
         lines += _table(rs, "formation", sorted({str(r.get("formation")) for r in rs})) + [""]
+        dev = deviation_lines(rs)
+        if dev:
+            lines += ["Deviation against what the geometry required (docs/avoidance.md, "
+                      "\"Deviation metrics\"):", ""] + dev + [""]
         low = [r for r in rs if (r.get("obstacle_top_m") or 0.0) < 0.0
                and r.get("obstacle_case") != "crossing"]
         if low:

@@ -15,7 +15,8 @@ from pathlib import Path
 
 import numpy as np
 
-from gcs.metrics import compute_metrics, cylinder_distance
+from gcs.metrics import compute_metrics
+from gcs.obstacle_geometry import cylinder_distance
 from gcs.runfolder import read_metrics, read_series
 from mission.configio import ConfigError
 from mission.scenario import Scenario, load_scenario, measured_follower

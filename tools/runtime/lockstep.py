@@ -100,5 +100,5 @@ def truth_metrics(series: dict, scenario) -> dict | None:
         return None
     m = compute_metrics(truth, scenario)
     return rounded({k: m[k] for k in ("formation_change", "formation_change_censored_at_s",
-                                       "slot_error", "min_separation_m",
+                                       "slot_error", "avoidance_deviation", "min_separation_m",
                                        "min_obstacle_distance_m", "safety_violations")})

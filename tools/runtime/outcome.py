@@ -40,6 +40,7 @@ def flatten_metrics(m: dict) -> dict:
             row[f"slot_error.{sysid}.{name}"] = v
     row["slot_error_max_overall_m"] = max((st.get("max_m") for st in slot.values()
                                            if st.get("max_m") is not None), default=None)
+    row.update(flatten_deviation(m.get("avoidance_deviation")))
     for sysid, st in (m.get("links") or {}).items():
         for name, v in st.items():
             row[f"links.{sysid}.{name}"] = v
@@ -58,6 +59,23 @@ def flatten_metrics(m: dict) -> dict:
                   "measured_follower", "n_failsafe_events", "failsafe_events"):
             flat.pop(k, None)
         row.update({f"truth.{k}": v for k, v in flat.items()})
+    return row
+
+
+def flatten_deviation(dev: dict | None) -> dict:
+    """metrics.json's ``avoidance_deviation`` (:mod:`gcs.deviation_metrics`) as
+    ``avoidance_deviation.<sysid>.<name>`` columns, the largest excess and ratio over the
+    followers, ``last_threat_t_s`` and ``reform_s``; none for a run without it."""
+    if not dev:
+        return {}
+    per = dev.get("followers") or {}
+    row = {f"avoidance_deviation.{s}.{name}": v for s, vals in per.items()
+           for name, v in vals.items()}
+    for name in ("excess_m", "ratio"):
+        vals = [v[name] for v in per.values() if v.get(name) is not None]
+        row[f"avoidance_deviation.max_{name}"] = max(vals, default=None)
+    row["avoidance_deviation.last_threat_t_s"] = dev.get("last_threat_t_s")
+    row["avoidance_deviation.reform_s"] = dev.get("reform_s")
     return row
 
 
