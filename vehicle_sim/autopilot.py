@@ -146,7 +146,7 @@ class Autopilot:
         self.last_thrust = thrust
         fast = self.fast
         ail, ele, rud = cascade(roll_c, pitch_c, ff_p, ff_q, s.roll_rad, s.pitch_rad, s.tas_m_s,
-                                s.alpha_rad, s.beta_rad, s.qbar_pa, s.p_rad_s, s.q_rad_s,
+                                s.alpha_rad, s.beta_rad, s.mach, s.qbar_pa, s.p_rad_s, s.q_rad_s,
                                 s.r_rad_s, s.aileron_norm, s.elevator_norm, s.rudder_norm, dt_s,
                                 self.slow.gains, fast.gains, fast.model.vector, fast.state)
         return ail, ele, rud, thrust_to_throttle(thrust)

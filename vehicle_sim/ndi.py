@@ -91,15 +91,15 @@ def attitude_rates(roll_c, pitch_c, ff_p, ff_q, phi, theta, tas_m_s, alpha, beta
 def _fast_example() -> tuple:
     from .config import load_settings
     fast = FastLoop(load_settings().ndi.fast, OnboardModel())
-    return (0.01, 0.02, 0.0, 0.0, 0.01, 0.0, 0.05, 30000.0, 0.0, 0.0, 0.0, 1.0 / 120.0,
+    return (0.01, 0.02, 0.0, 0.0, 0.01, 0.0, 0.05, 0.6, 30000.0, 0.0, 0.0, 0.0, 1.0 / 120.0,
             fast.gains, fast.model.vector, fast.state.copy())
 
 
 @kernel(_fast_example)
-def indi_surfaces(p_c, q_c, r_c, p, q, r, alpha, qbar_pa, ail_pos, ele_pos, rud_pos, dt_s,
-                  g, m, z):
-    """Fast loop (INDI): body-rate commands and rates (rad/s), ``alpha`` (rad), ``qbar_pa``
-    (Pa), measured surface positions (norm) over a step of ``dt_s`` (s), gains ``g``, model
+def indi_surfaces(p_c, q_c, r_c, p, q, r, alpha, mach, qbar_pa, ail_pos, ele_pos, rud_pos,
+                  dt_s, g, m, z):
+    """Fast loop (INDI): body-rate commands and rates (rad/s), ``alpha`` (rad), ``mach``,
+    ``qbar_pa`` (Pa), measured surface positions (norm) over a step of ``dt_s`` (s), gains ``g``, model
     vector ``m`` -> surface commands (aileron, elevator, rudder) normalised -1..1, clipped to
     the travel. Updates the filter state ``z`` in place."""
     w = dt_s / (dt_s + 1.0 / (2.0 * math.pi * g[F_SYNC_HZ]))
@@ -118,7 +118,8 @@ def indi_surfaces(p_c, q_c, r_c, p, q, r, alpha, qbar_pa, ail_pos, ele_pos, rud_
     z[Z_UA], z[Z_UE], z[Z_UR] = ua, ue, ur
 
     # max(qbar, 1000), NaN as max
-    p_a, p_r, q_e, r_a, r_r = effectiveness_of(alpha, 1000.0 if 1000.0 > qbar_pa else qbar_pa, m)
+    p_a, p_r, q_e, r_a, r_r = effectiveness_of(alpha, mach, 1000.0 if 1000.0 > qbar_pa else qbar_pa,
+                                              m)
     dv_p = g[F_K_P] * (p_c - p) - pd
     dv_q = g[F_K_Q] * (q_c - q) - qd
     dv_r = g[F_K_R] * (r_c - r) - rd
@@ -138,19 +139,19 @@ def indi_surfaces(p_c, q_c, r_c, p, q, r, alpha, qbar_pa, ail_pos, ele_pos, rud_
 def _cascade_example() -> tuple:
     s = _slow_example()
     f = _fast_example()
-    return (*s[:4], *s[4:6], s[6], s[7], s[8], 30000.0, 0.01, 0.0, 0.0, 0.0, 0.0, 0.0,
-            1.0 / 120.0, s[9], f[12], f[13], f[14])
+    return (*s[:4], *s[4:6], s[6], s[7], s[8], 0.6, 30000.0, 0.01, 0.0, 0.0, 0.0, 0.0, 0.0,
+            1.0 / 120.0, s[9], f[13], f[14], f[15])
 
 
 @kernel(_cascade_example)
-def cascade(roll_c, pitch_c, ff_p, ff_q, phi, theta, tas_m_s, alpha, beta, qbar_pa, p, q, r,
-            ail_pos, ele_pos, rud_pos, dt_s, slow_g, fast_g, m, z):
+def cascade(roll_c, pitch_c, ff_p, ff_q, phi, theta, tas_m_s, alpha, beta, mach, qbar_pa, p, q,
+            r, ail_pos, ele_pos, rud_pos, dt_s, slow_g, fast_g, m, z):
     """Slow then fast loop in one call (units as :func:`attitude_rates` and
     :func:`indi_surfaces`) -> (aileron, elevator, rudder) normalised -1..1."""
     p_c, q_c, r_c = attitude_rates(roll_c, pitch_c, ff_p, ff_q, phi, theta, tas_m_s, alpha,
                                    beta, slow_g)
-    return indi_surfaces(p_c, q_c, r_c, p, q, r, alpha, qbar_pa, ail_pos, ele_pos, rud_pos,
-                         dt_s, fast_g, m, z)
+    return indi_surfaces(p_c, q_c, r_c, p, q, r, alpha, mach, qbar_pa, ail_pos, ele_pos,
+                         rud_pos, dt_s, fast_g, m, z)
 
 
 class FastLoop(Configured):
@@ -177,7 +178,7 @@ class FastLoop(Configured):
     def update(self, s: PlantState, p_c: float, q_c: float, r_c: float,
                dt_s: float) -> tuple[float, float, float]:
         return indi_surfaces(p_c, q_c, r_c, s.p_rad_s, s.q_rad_s, s.r_rad_s, s.alpha_rad,
-                             s.qbar_pa, s.aileron_norm, s.elevator_norm, s.rudder_norm, dt_s,
+                             s.mach, s.qbar_pa, s.aileron_norm, s.elevator_norm, s.rudder_norm, dt_s,
                              self.gains, self.model.vector, self.state)
 
 

@@ -1,4 +1,4 @@
-"""The autopilot's own model of the F-15: control effectiveness from the f15 data, not the plant.
+"""The autopilot's own model of its aircraft: control effectiveness from the aircraft's data, not the plant.
 
 The NDI fast loop is *incremental* NDI (INDI): it inverts only the control-effectiveness part of
 the moment equations and takes the rest (aerodynamic damping, stability, gyroscopic terms,
@@ -12,9 +12,11 @@ turbulence) from the measured angular acceleration. We chose INDI over classical
 - it has no integrator to wind up: each command is the *measured* surface position plus an
   increment, so rate and position limits never accumulate error.
 
-The model here is read once from ``aircraft/f15/f15.xml`` of the jsbsim package (geometry,
-inertia, the control-derivative coefficients and tables, surface travel) and then lives apart
-from the plant: scaling it with ``effectiveness_scale`` makes the mismatch real.
+The model here is read once from the aircraft's XML in the jsbsim package
+(``aircraft/<model>/<model>.xml`` and the systems files it includes; :func:`load_aircraft_data`,
+docs/vehicle.md "The onboard model"): geometry, inertia, the lift table, each control
+derivative as a product of an alpha and a Mach table, surface travel. It then lives apart from
+the plant: scaling it with ``effectiveness_scale`` makes the mismatch real.
 All outputs are SI: angular acceleration (rad/s^2) per radian of surface deflection.
 
 The per-step laws (table lookup, surface travel, effectiveness) are numba kernels
@@ -125,9 +127,26 @@ class SurfaceTravel:
 
 
 @dataclass(frozen=True)
-class F15Data:
-    """What the onboard model takes from f15.xml (SI units)."""
+class Derivative:
+    """A control derivative, per rad of its surface: ``alpha(alpha_rad) * mach(Mach)`` (a
+    constant is a one-point table; no Mach dependence is the one-point table 1)."""
 
+    alpha: Table1D
+    mach: Table1D
+
+    def __call__(self, alpha_rad: float, mach: float) -> float:
+        return self.alpha(alpha_rad) * self.mach(mach)
+
+    @property
+    def packed(self) -> tuple[float, ...]:
+        return (*self.alpha.packed, *self.mach.packed)
+
+
+@dataclass(frozen=True)
+class AircraftData:
+    """What the onboard model takes from an aircraft's JSBSim XML (SI units)."""
+
+    model: str
     wing_area_m2: float
     span_m: float
     chord_m: float
@@ -137,74 +156,194 @@ class F15Data:
     ixz_kgm2: float
     empty_mass_kg: float
     cl_alpha: Table2D  # lift coefficient vs (alpha rad, Mach)
-    cl_de: float  # lift per rad elevator
-    cl_da: Table1D  # roll moment per rad left aileron, vs alpha
-    cl_dr: float  # roll per rad rudder
-    cm_de: float  # pitch per rad elevator
-    cn_da: float  # yaw per rad aileron
-    cn_dr: Table1D  # yaw per rad rudder, vs alpha
+    cl_da: Derivative  # roll moment per rad left aileron
+    cl_dr: Derivative  # roll per rad rudder
+    cm_de: Derivative  # pitch per rad elevator
+    cn_da: Derivative  # yaw per rad aileron
+    cn_dr: Derivative  # yaw per rad rudder
     aileron: SurfaceTravel
     elevator: SurfaceTravel
     rudder: SurfaceTravel
 
 
-def _f15_xml() -> Path:
-    return Path(jsbsim.get_default_root_dir()) / "aircraft" / "f15" / "f15.xml"
+class OnboardModelError(ValueError):
+    """An aircraft whose XML the onboard model cannot read: the model and what is missing."""
 
 
-def _table(fn: ET.Element) -> Table1D:
-    rows = fn.find("product/table/tableData").text.split()
-    vals = [float(v) for v in rows]
-    return Table1D(tuple(vals[0::2]), tuple(vals[1::2]))
+# The surfaces the INDI commands (the deflection properties the XML's moments are products of),
+# the factors a coefficient function may multiply them by, and the variables its tables may
+# depend on (docs/vehicle.md, "The onboard model").
+SURFACES = {"aileron": "fcs/left-aileron-pos-rad", "elevator": "fcs/elevator-pos-rad",
+            "rudder": "fcs/rudder-pos-rad"}
+FACTORS = {"aero/qbar-psf", "metrics/Sw-sqft", "metrics/bw-ft", "metrics/cbarw-ft"}
+TABLE_VARS = {"aero/alpha-rad": "alpha", "velocities/mach": "mach"}
+DERIVATIVES = {("ROLL", "aileron"): "cl_da", ("ROLL", "rudder"): "cl_dr",
+               ("PITCH", "elevator"): "cm_de", ("YAW", "aileron"): "cn_da",
+               ("YAW", "rudder"): "cn_dr"}
+REQUIRED = ("cl_da", "cm_de", "cn_dr")   # without these the INDI cannot invert its axes
+ONE = Table1D((0.0,), (1.0,))
 
 
-def _table2d(fn: ET.Element) -> Table2D:
-    lines = [ln.split() for ln in fn.find("product/table/tableData").text.strip().splitlines()]
-    cols = tuple(float(v) for v in lines[0])
-    body = [[float(v) for v in ln] for ln in lines[1:]]
-    xs = tuple(r[0] for r in body)
-    return Table2D(xs, cols, tuple(Table1D(xs, tuple(r[j + 1] for r in body))
-                                   for j in range(len(cols))))
+def aircraft_xml(model: str) -> Path:
+    """``aircraft/<model>/<model>.xml`` of the jsbsim package."""
+    return Path(jsbsim.get_default_root_dir()) / "aircraft" / model / f"{model}.xml"
 
 
-def _value(fn: ET.Element) -> float:
-    return float(fn.find("product/value").text)
+def _system_roots(root: ET.Element, xml: Path) -> list[ET.Element]:
+    """The aircraft file and the ``<system file=...>`` it includes, found where JSBSim looks
+    (the aircraft's folder, its Systems/, then the package's systems/)."""
+    out = [root]
+    base = Path(jsbsim.get_default_root_dir())
+    for sys in root.iter("system"):
+        name = sys.get("file")
+        if not name:
+            continue
+        for folder in (xml.parent, xml.parent / "Systems", base / "systems"):
+            f = folder / (name if name.endswith(".xml") else f"{name}.xml")
+            if f.is_file():
+                out.append(ET.parse(f).getroot())
+                break
+    return out
 
 
-@lru_cache(maxsize=1)
-def load_f15_data() -> F15Data:
-    root = ET.parse(_f15_xml()).getroot()
+def _text(e: ET.Element | None) -> str | None:
+    return None if e is None or e.text is None else e.text.strip()
+
+
+def _table1d(model: str, name: str, tab: ET.Element) -> tuple[str, Table1D]:
+    var = [_text(v) for v in tab.findall("independentVar")]
+    if len(var) != 1 or var[0] not in TABLE_VARS:
+        raise OnboardModelError(f"{model}: {name} depends on {', '.join(map(str, var))}; the "
+                                "onboard INDI takes control derivatives over alpha and Mach only")
+    vals = [float(v) for v in tab.find("tableData").text.split()]
+    return TABLE_VARS[var[0]], Table1D(tuple(vals[0::2]), tuple(vals[1::2]))
+
+
+def _term(model: str, fn: ET.Element) -> tuple[str, Derivative] | None:
+    """(surface, derivative) of a coefficient function linear in one surface's deflection;
+    None for a function of no surface; OnboardModelError for any other form."""
+    name = fn.get("name", "an unnamed function")
+    every = {_text(p) for p in fn.iter("property")}
+    surfaces = [k for k, prop in SURFACES.items() if prop in every]
+    if not surfaces:
+        return None
+    prod = fn.find("product")
+    if len(surfaces) > 1 or prod is None or any(c.tag not in ("property", "value", "table")
+                                                for c in prod):
+        raise OnboardModelError(f"{model}: {name} is not a product of one surface's deflection, "
+                                "constants and tables; the onboard INDI needs derivatives "
+                                "linear in the surface")
+    props = [_text(p) for p in prod.findall("property")]
+    other = [q for q in props if q not in FACTORS and q != SURFACES[surfaces[0]]]
+    if other:
+        raise OnboardModelError(f"{model}: {name} multiplies the deflection by "
+                                f"{', '.join(other)}; the onboard INDI takes control "
+                                "derivatives over alpha and Mach only")
+    value = 1.0
+    for v in prod.findall("value"):
+        value *= float(v.text)
+    tables = dict(_table1d(model, name, t) for t in prod.findall("table"))
+    if len(tables) != len(prod.findall("table")):
+        raise OnboardModelError(f"{model}: {name} has two tables over one variable")
+    alpha = tables.get("alpha", Table1D((0.0,), (1.0,)))
+    if value != 1.0 or "alpha" not in tables:
+        alpha = Table1D(alpha.xs, tuple(value * y for y in alpha.ys))
+    return surfaces[0], Derivative(alpha, tables.get("mach", ONE))
+
+
+def _derivatives(model: str, root: ET.Element) -> dict[str, Derivative]:
+    out: dict[str, Derivative] = {}
+    for axis in root.find("aerodynamics").findall("axis"):
+        for fn in axis.findall("function"):
+            term = _term(model, fn) if axis.get("name") in ("ROLL", "PITCH", "YAW") else None
+            if term is None:
+                continue
+            key = DERIVATIVES.get((axis.get("name"), term[0]))
+            if key is None:
+                continue
+            if key in out:
+                raise OnboardModelError(f"{model}: two {axis.get('name').lower()} terms per "
+                                        f"{term[0]} ({fn.get('name')} and another)")
+            out[key] = term[1]
+    missing = [k for k in REQUIRED if k not in out]
+    if missing:
+        raise OnboardModelError(f"{model}: no {', '.join(missing)} (a moment linear in "
+                                f"{', '.join(SURFACES.values())}) in {aircraft_xml(model).name}")
+    zero = Derivative(Table1D((0.0,), (0.0,)), ONE)
+    return {k: out.get(k, zero) for k in DERIVATIVES.values()}
+
+
+def _lift(model: str, root: ET.Element) -> Table2D:
+    """The lift coefficient over alpha (rows) and Mach (columns, one column if it has none)."""
+    for fn in root.find("aerodynamics").iter("function"):
+        if not (fn.get("name") or "").endswith("/CLalpha"):
+            continue
+        tab = fn.find("product/table")
+        var = {v.get("lookup", "row"): _text(v) for v in tab.findall("independentVar")}
+        data = tab.find("tableData").text.strip().splitlines()
+        if var == {"row": "aero/alpha-rad"}:
+            vals = [float(v) for v in " ".join(data).split()]
+            xs = tuple(vals[0::2])
+            return Table2D(xs, (0.0,), (Table1D(xs, tuple(vals[1::2])),))
+        if var == {"row": "aero/alpha-rad", "column": "velocities/mach"}:
+            lines = [ln.split() for ln in data]
+            cols = tuple(float(v) for v in lines[0])
+            body = [[float(v) for v in ln] for ln in lines[1:]]
+            xs = tuple(r[0] for r in body)
+            return Table2D(xs, cols, tuple(Table1D(xs, tuple(r[j + 1] for r in body))
+                                           for j in range(len(cols))))
+        raise OnboardModelError(f"{model}: CLalpha over {', '.join(map(str, var.values()))}; "
+                                "the onboard model takes lift over alpha and Mach only")
+    raise OnboardModelError(f"{model}: no CLalpha lift function")
+
+
+def _travel(model: str, roots: list[ET.Element]) -> dict[str, SurfaceTravel]:
+    travel = {}
+    for r in roots:
+        for scale in r.iter("aerosurface_scale"):
+            out = _text(scale.find("output"))
+            if out is None or scale.find("range") is None:
+                continue
+            gain = abs(float(_text(scale.find("gain")) or 1.0))
+            lo = abs(float(scale.find("range/min").text))
+            hi = abs(float(scale.find("range/max").text))
+            travel[out] = SurfaceTravel(pos_rad=hi * gain, neg_rad=lo * gain)
+    missing = [p for p in SURFACES.values() if p not in travel]
+    if missing:
+        raise OnboardModelError(f"{model}: no aerosurface_scale writes {', '.join(missing)}")
+    return travel
+
+
+@lru_cache(maxsize=None)
+def load_aircraft_data(model: str = "f15") -> AircraftData:
+    """The onboard model's data of the JSBSim aircraft ``model`` (OnboardModelError: an aircraft
+    whose XML it cannot read, naming the function or element)."""
+    xml = aircraft_xml(model)
+    if not xml.is_file():
+        raise OnboardModelError(f"{model}: no {xml}")
+    root = ET.parse(xml).getroot()
     m = root.find("metrics")
     mb = root.find("mass_balance")
-    fns = {f.get("name").split("/")[-1]: f for f in root.iter("function")}
-    travel = {}
-    for scale in root.iter("aerosurface_scale"):
-        out = scale.find("output").text.strip()
-        lo = abs(float(scale.find("range/min").text))
-        hi = abs(float(scale.find("range/max").text))
-        gain = abs(float(scale.find("gain").text))
-        travel[out] = SurfaceTravel(pos_rad=hi * gain, neg_rad=lo * gain)
-    return F15Data(
+    travel = _travel(model, _system_roots(root, xml))
+
+    def inertia(tag: str) -> float:
+        return float(_text(mb.find(tag)) or 0.0) * SLUGFT2_TO_KGM2
+
+    return AircraftData(
+        model=model,
         wing_area_m2=float(m.find("wingarea").text) * FT * FT,
         span_m=float(m.find("wingspan").text) * FT,
         chord_m=float(m.find("chord").text) * FT,
-        ixx_kgm2=float(mb.find("ixx").text) * SLUGFT2_TO_KGM2,
-        iyy_kgm2=float(mb.find("iyy").text) * SLUGFT2_TO_KGM2,
-        izz_kgm2=float(mb.find("izz").text) * SLUGFT2_TO_KGM2,
-        ixz_kgm2=float(mb.find("ixz").text) * SLUGFT2_TO_KGM2,
+        ixx_kgm2=inertia("ixx"), iyy_kgm2=inertia("iyy"), izz_kgm2=inertia("izz"),
+        ixz_kgm2=inertia("ixz"),
         empty_mass_kg=(float(mb.find("emptywt").text)
                        + sum(float(pm.find("weight").text) for pm in mb.findall("pointmass")))
         * 0.45359237,
-        cl_alpha=_table2d(fns["CLalpha"]),
-        cl_de=_value(fns["CLDe"]),
-        cl_da=_table(fns["ClDa"]),
-        cl_dr=_value(fns["ClDr"]),
-        cm_de=_value(fns["Cmde"]),
-        cn_da=_value(fns["Cnda"]),
-        cn_dr=_table(fns["Cndr"]),
-        aileron=travel["fcs/left-aileron-pos-rad"],
-        elevator=travel["fcs/elevator-pos-rad"],
-        rudder=travel["fcs/rudder-pos-rad"],
+        cl_alpha=_lift(model, root),
+        **_derivatives(model, root),
+        aileron=travel[SURFACES["aileron"]],
+        elevator=travel[SURFACES["elevator"]],
+        rudder=travel[SURFACES["rudder"]],
     )
 
 
@@ -219,55 +358,69 @@ class Effectiveness(NamedTuple):
     r_r: float
 
 
-# The model vector's layout: scalars, then the packed cl_da table, then the packed cn_dr table
-# (each [n, xs, ys]; cn_dr starts at M_TABLES + 1 + 2 n of cl_da).
+# The model vector's layout: scalars, then the packed tables of the five derivatives in
+# DERIVATIVE_ORDER, each its alpha table then its Mach table (each [n, xs, ys]).
 M_SCALE = 0  # effectiveness_scale, -
 M_AREA = 1  # wing area, m^2
 M_SPAN = 2  # span, m
 M_CHORD = 3  # mean chord, m
-M_CL_DR = 4  # roll moment coefficient per rad rudder
-M_CN_DA = 5  # yaw moment coefficient per rad aileron
-M_CM_DE = 6  # pitch moment coefficient per rad elevator
-M_I11 = 7  # inverse lateral inertia [[i11, i13], [i13, i33]], 1/(kg m^2)
-M_I13 = 8
-M_I33 = 9
-M_IYY = 10  # pitch inertia, kg m^2
-M_AIL_POS = 11  # surface travel (rad) at +1 and at -1 (magnitude): aileron, elevator, rudder
-M_AIL_NEG = 12
-M_ELE_POS = 13
-M_ELE_NEG = 14
-M_RUD_POS = 15
-M_RUD_NEG = 16
-M_TABLES = 17  # cl_da (roll per rad aileron vs alpha rad), then cn_dr (yaw per rad rudder)
+M_I11 = 4  # inverse lateral inertia [[i11, i13], [i13, i33]], 1/(kg m^2)
+M_I13 = 5
+M_I33 = 6
+M_IYY = 7  # pitch inertia, kg m^2
+M_AIL_POS = 8  # surface travel (rad) at +1 and at -1 (magnitude): aileron, elevator, rudder
+M_AIL_NEG = 9
+M_ELE_POS = 10
+M_ELE_NEG = 11
+M_RUD_POS = 12
+M_RUD_NEG = 13
+M_TABLES = 14  # cl_da, cl_dr, cm_de, cn_da, cn_dr: per rad of the surface, over alpha and Mach
+DERIVATIVE_ORDER = ("cl_da", "cl_dr", "cm_de", "cn_da", "cn_dr")
 
 
 def _model_example() -> tuple:
-    return (0.05, 30000.0, OnboardModel().vector)
+    return (0.05, 0.6, 30000.0, OnboardModel().vector)
+
+
+@kernel(lambda: (0, OnboardModel().vector))
+def derivative_at(k, m):
+    """Start index in the model vector ``m`` of derivative ``k`` (DERIVATIVE_ORDER)'s alpha
+    table; its Mach table follows it."""
+    i = M_TABLES
+    for _ in range(2 * k):
+        i += 1 + 2 * int(m[i])
+    return i
+
+
+@kernel(lambda: (0, 0.05, 0.6, OnboardModel().vector))
+def derivative_of(k, alpha_rad, mach, m):
+    """Derivative ``k`` (DERIVATIVE_ORDER) at ``alpha_rad`` (rad) and ``mach``, per rad."""
+    i = derivative_at(k, m)
+    return table_lookup(m[i:], alpha_rad) * table_lookup(m[i + 1 + 2 * int(m[i]):], mach)
 
 
 @kernel(_model_example)
-def effectiveness_of(alpha_rad, qbar_pa, m):
-    """Angular acceleration (rad/s^2) per rad of deflection at ``alpha_rad`` (rad) and dynamic
-    pressure ``qbar_pa`` (Pa), from the model vector ``m``: (p_a, p_r, q_e, r_a, r_r)."""
-    cl_da = m[M_TABLES:]
-    cn_dr = m[M_TABLES + 1 + 2 * int(m[M_TABLES]):]
+def effectiveness_of(alpha_rad, mach, qbar_pa, m):
+    """Angular acceleration (rad/s^2) per rad of deflection at ``alpha_rad`` (rad), ``mach`` and
+    dynamic pressure ``qbar_pa`` (Pa), from the model vector ``m``: (p_a, p_r, q_e, r_a, r_r)."""
     k = m[M_SCALE] * qbar_pa * m[M_AREA]
-    l_a = k * m[M_SPAN] * table_lookup(cl_da, alpha_rad)
-    l_r = k * m[M_SPAN] * m[M_CL_DR]
-    n_a = k * m[M_SPAN] * m[M_CN_DA]
-    n_r = k * m[M_SPAN] * table_lookup(cn_dr, alpha_rad)
-    m_e = k * m[M_CHORD] * m[M_CM_DE]
+    l_a = k * m[M_SPAN] * derivative_of(0, alpha_rad, mach, m)
+    l_r = k * m[M_SPAN] * derivative_of(1, alpha_rad, mach, m)
+    m_e = k * m[M_CHORD] * derivative_of(2, alpha_rad, mach, m)
+    n_a = k * m[M_SPAN] * derivative_of(3, alpha_rad, mach, m)
+    n_r = k * m[M_SPAN] * derivative_of(4, alpha_rad, mach, m)
     i11, i13, i33 = m[M_I11], m[M_I13], m[M_I33]
     return (i11 * l_a + i13 * n_a, i11 * l_r + i13 * n_r, m_e / m[M_IYY],
             i13 * l_a + i33 * n_a, i13 * l_r + i33 * n_r)
 
 
 class OnboardModel:
-    """Control effectiveness of the f15 at a flight condition, scaled by the mismatch knob."""
+    """Control effectiveness of an aircraft (default the f15) at a flight condition, scaled by
+    the mismatch knob."""
 
     def __init__(self, effectiveness_scale: float = 1.0, lift_scale: float = 1.0,
-                 data: F15Data | None = None):
-        self.data = data or load_f15_data()
+                 data: AircraftData | None = None):
+        self.data = data or load_aircraft_data()
         self.scale = effectiveness_scale
         self.lift_scale = lift_scale
         d = self.data
@@ -276,13 +429,14 @@ class OnboardModel:
         i11, i13, i33 = d.izz_kgm2 / det, d.ixz_kgm2 / det, d.ixx_kgm2 / det
         #: everything the kernels read, laid out by the ``M_*`` indices (float64)
         self.vector = np.array(
-            [self.scale, d.wing_area_m2, d.span_m, d.chord_m, d.cl_dr, d.cn_da, d.cm_de,
+            [self.scale, d.wing_area_m2, d.span_m, d.chord_m,
              i11, i13, i33, d.iyy_kgm2, d.aileron.pos_rad, d.aileron.neg_rad,
              d.elevator.pos_rad, d.elevator.neg_rad, d.rudder.pos_rad, d.rudder.neg_rad,
-             *d.cl_da.packed, *d.cn_dr.packed], dtype=np.float64)
+             *(v for name in DERIVATIVE_ORDER for v in getattr(d, name).packed)],
+            dtype=np.float64)
 
-    def effectiveness(self, alpha_rad: float, qbar_pa: float) -> Effectiveness:
-        return Effectiveness(*effectiveness_of(alpha_rad, qbar_pa, self.vector))
+    def effectiveness(self, alpha_rad: float, mach: float, qbar_pa: float) -> Effectiveness:
+        return Effectiveness(*effectiveness_of(alpha_rad, mach, qbar_pa, self.vector))
 
     def alpha_for_lift(self, cl: float, mach: float) -> float:
         """Angle of attack (rad) giving lift coefficient ``cl`` at ``mach``.
