@@ -13,8 +13,8 @@ scenario:
   (docs/avoidance.md, "The resulting clearance"; ``config/apf.yaml`` ``d0_static_m``,
   ``d0_dynamic_m``), so the **required deviation** is what the slot path lacks of it:
   ``required_m = max over obstacles of max(0, d0 - miss_m)``.
-- ``largest_m``: the follower's largest slot error after settling (the mask of
-  ``slot_error.max_m``, :mod:`gcs.tracking_metrics`); ``excess_m = largest_m - required_m`` and
+- ``largest_m``: the follower's largest slot error after settling
+  (:func:`gcs.tracking_metrics.settled_mask`, as ``slot_error.max_m``); ``excess_m = largest_m - required_m`` and
   ``ratio = largest_m / required_m`` (None where nothing was required).
 - ``last_threat_t_s``: the latest closest approach among the (aircraft, obstacle) pairs whose
   path (a follower's slot path, the leader's own) came within ``d0`` of the threat surface;
@@ -28,7 +28,7 @@ from __future__ import annotations
 import numpy as np
 
 from gcs.obstacle_geometry import cylinder_distance, obstacle_tracks
-from gcs.tracking_metrics import CHANGE_GRACE_S, SETTLE_AFTER_S, nominal_slots, slot_error_3d
+from gcs.tracking_metrics import nominal_slots, settled_mask, slot_error_3d
 
 REFORM_M = 10.0        # every follower within this of its slot (m) ...
 REFORM_HOLD_S = 10.0   # ... for this long (s): the formation has re-formed
@@ -45,13 +45,6 @@ def slot_paths(series: dict, scenario) -> np.ndarray:
     h0 = np.asarray(series["h"], dtype=float)[:, [0]]
     dx, dy, dh = slots[..., 0], slots[..., 1], slots[..., 2]
     return np.stack([x0 + dx * cos - dy * sin, y0 + dx * sin + dy * cos, h0 + dh], axis=-1)
-
-
-def _settled(t: np.ndarray, scenario) -> np.ndarray:
-    m = t >= t[0] + SETTLE_AFTER_S
-    for change in scenario.formation_changes:
-        m &= ~((t >= change.t_s) & (t < change.t_s + CHANGE_GRACE_S))
-    return m
 
 
 def reform_time_s(t: np.ndarray, err: np.ndarray, t_from: float) -> float | None:
@@ -83,13 +76,14 @@ def avoidance_deviation(series: dict, scenario, d0_static_m: float,
     paths = slot_paths(series, scenario)
     lead = [np.asarray(series[k], dtype=float)[:, 0] for k in ("x", "y", "h")]
     err = slot_error_3d(series, scenario)
-    settled = _settled(t, scenario)
+    settled = settled_mask(t, scenario)
     required = np.zeros(len(followers))
     last = None
+    tracks = [(paths[:, j, 0], paths[:, j, 1], paths[:, j, 2]) for j in range(len(followers))]
+    tracks.append(tuple(lead))                  # the leader's own path last
     for cx, cy, radius, top, _safe, moving in obstacle_tracks(scenario, t):
         d0 = d0_dynamic_m if moving else d0_static_m
-        tracks = [(paths[:, j, 0], paths[:, j, 1], paths[:, j, 2]) for j in range(len(followers))]
-        for k, (px, py, ph) in enumerate([*tracks, tuple(lead)]):
+        for k, (px, py, ph) in enumerate(tracks):
             d = cylinder_distance(px, py, ph, cx, cy, radius, top)
             if not np.any(np.isfinite(d)):
                 continue

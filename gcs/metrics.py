@@ -27,6 +27,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from .apf import load_apf_config
 from .deviation_metrics import avoidance_deviation
 from .obstacle_geometry import cylinder_distance, obstacle_tracks
 from .tracking_metrics import leader_turns, slot_keeping
@@ -91,12 +92,9 @@ def step_response(t: np.ndarray, r: np.ndarray, t_c: float, r0: float, r1: float
             "steady_state_error_m": e_ss}
 
 
-
-
-
-def compute_metrics(series: dict, scenario, apf=None) -> dict:
-    """Every metric of the module docstring; ``apf``: the field's config whose influence radii
-    the deviation metrics use (default config/apf.yaml)."""
+def compute_metrics(series: dict, scenario) -> dict:
+    """Every metric of the module docstring (the deviation metrics with the influence radii of
+    config/apf.yaml)."""
     t = series["t"]
     sysids = [int(s) for s in series["sysids"]]
     followers = [int(s) for s in series["follower_ids"]]
@@ -146,10 +144,7 @@ def compute_metrics(series: dict, scenario, apf=None) -> dict:
                                                  "who": f"{s}-obstacle{k}", "distance_m": float(d[i])})
         out["min_obstacle_distance_m"][str(k)] = per
     out["slot_error"] = slot_keeping(series, scenario)
-    if apf is None:
-        from .apf import load_apf_config
-        apf = load_apf_config()
-    g = apf.gains
+    g = load_apf_config().gains
     out["avoidance_deviation"] = avoidance_deviation(series, scenario, g.d0_static_m,
                                                      g.d0_dynamic_m)
     out["turns"] = leader_turns(series, scenario)

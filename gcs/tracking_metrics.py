@@ -54,15 +54,22 @@ def _nanmax(a: np.ndarray) -> float | None:
     return float(a.max()) if a.size else None
 
 
+def settled_mask(t: np.ndarray, scenario) -> np.ndarray:
+    """The ticks after settling: past the first 30 s, and outside the first 60 s after each
+    formation change (while the slot moves)."""
+    settled = t >= t[0] + SETTLE_AFTER_S
+    for change in scenario.formation_changes:
+        settled &= ~((t >= change.t_s) & (t < change.t_s + CHANGE_GRACE_S))
+    return settled
+
+
 def slot_keeping(series: dict, scenario) -> dict:
     t = np.asarray(series["t"], dtype=float)
     followers = [int(s) for s in series["follower_ids"]]
     if t.size == 0 or not followers:
         return {}
     err = slot_error_3d(series, scenario)
-    settled = t >= t[0] + SETTLE_AFTER_S
-    for change in scenario.formation_changes:
-        settled &= ~((t >= change.t_s) & (t < change.t_s + CHANGE_GRACE_S))
+    settled = settled_mask(t, scenario)
     last = t >= t[-1] - LAST_WINDOW_S
     out = {}
     for j, s in enumerate(followers):
