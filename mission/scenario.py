@@ -97,6 +97,9 @@ class AircraftSpec:
     name: str = ""
     # its sensor models (mission.sensorsel), overriding the scenario's ``sensors``
     sensors: str | None = None
+    # its JSBSim aircraft, a key of config/aircraft/types.yaml (the vehicle checks that its
+    # onboard model can read it: docs/vehicle.md, "Aircraft types")
+    model: str = "f15"
 
     def __post_init__(self):
         if not self.name:

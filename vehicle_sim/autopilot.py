@@ -20,8 +20,9 @@ from .config import NdiConfig
 from .flight_path import FlightPathCommand, FlightPathLoop, Navigator
 from .home import Home
 from .ndi import FastLoop, SlowLoop, cascade
-from .onboard_model import OnboardModel
-from .plant import PlantState, thrust_to_throttle
+from .aircraft_types import AircraftType, aircraft_type
+from .onboard_model import OnboardModel, load_aircraft_data
+from .plant import PlantState
 
 _GUIDED = Mode.GUIDED  # a module global: cheaper than the enum class attribute every step
 
@@ -52,8 +53,11 @@ class _Hold:
 class Autopilot:
     """Runs the mode logic and the NDI cascade, one plant step at a time."""
 
-    def __init__(self, ndi: NdiConfig, trim_thrust: float, cruise_speed_m_s: float, home: Home):
-        model = OnboardModel(ndi.fast.effectiveness_scale, ndi.very_slow.lift_scale)
+    def __init__(self, ndi: NdiConfig, trim_thrust: float, cruise_speed_m_s: float, home: Home,
+                 aircraft: AircraftType | None = None):
+        self.aircraft = aircraft or aircraft_type()
+        model = OnboardModel(ndi.fast.effectiveness_scale, ndi.very_slow.lift_scale,
+                             load_aircraft_data(self.aircraft.model))
         self.fast = FastLoop(ndi.fast, model)
         self.slow = SlowLoop(ndi.slow)
         self.path = FlightPathLoop(ndi.very_slow, model, trim_thrust)
@@ -149,7 +153,7 @@ class Autopilot:
                                 s.alpha_rad, s.beta_rad, s.mach, s.qbar_pa, s.p_rad_s, s.q_rad_s,
                                 s.r_rad_s, s.aileron_norm, s.elevator_norm, s.rudder_norm, dt_s,
                                 self.slow.gains, fast.gains, fast.model.vector, fast.state)
-        return ail, ele, rud, thrust_to_throttle(thrust)
+        return ail, ele, rud, self.aircraft.thrust_to_throttle(thrust)
 
     def target_xyh(self) -> tuple[float, float, float] | None:
         """The point the current mode flies to or around (local m), or None (hold course,

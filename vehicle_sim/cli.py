@@ -23,6 +23,7 @@ from .faults import fault_window
 from .sensors import load_sensors
 from .udp import StartLine, UdpTransport, hold_clock, run_realtime
 from .adsb import Traffic
+from .aircraft_types import aircraft_type
 from .vehicle import Vehicle, VehicleSpec
 
 log = logging.getLogger("vehicle")
@@ -49,12 +50,18 @@ def spec_from_scenario(scenario, sysid: int, seed: int, sensors: str | None = No
     origin = sc.origin.geo() if hasattr(sc.origin, "geo") else sc.origin
     lat0, _, alt0 = origin.to_geodetic(i.x_m, i.y_m, i.h_m)
     faults = tuple(fault_window(f, lat0, alt0) for f in sc.faults if f.sysid == sysid)
+    try:
+        aircraft_type(ac.model)
+    except ConfigError as exc:
+        where = str(scenario) if not isinstance(scenario, Scenario) else sc.name
+        k = next(n for n, a in enumerate(sc.aircraft) if a.sysid == sysid)
+        raise ConfigError(where, f"aircraft[{k}].model", exc.expected) from None
     return VehicleSpec(
         sysid=sysid, x_m=i.x_m, y_m=i.y_m, h_m=i.h_m, speed_m_s=i.speed_m_s,
         heading_rad=math.radians(i.heading_deg), mode=Mode[i.mode], origin=origin,
         atmosphere=Atmosphere(w.wind_north_m_s, w.wind_east_m_s, w.wind_down_m_s, w.turbulence),
         traffic=traffic, seed=seed + sysid, flight_seed=seed, faults=faults,
-        sensors=load_sensors(sensors or sensors_of(sc, sysid)))
+        sensors=load_sensors(sensors or sensors_of(sc, sysid)), model=ac.model)
 
 
 def add_parser(sub) -> argparse.ArgumentParser:

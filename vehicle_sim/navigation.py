@@ -36,7 +36,7 @@ from mission.framing import mavlink2
 from mission.geodesy import GeoOrigin
 
 from .navfilter import NavEstimate, NavFilter, NavFilterConfig
-from .plant import F15Plant, PlantState
+from .plant import Plant, PlantState
 from .sensors import IDEAL, GnssFix, SensorParams, SensorSettings, SensorSuite, TruthTracker
 
 _WARNING, _INFO = mavlink2.MAV_SEVERITY_WARNING, mavlink2.MAV_SEVERITY_INFO
@@ -49,7 +49,7 @@ class Navigation:
     scenario's seed + its sysid, as its turbulence); ``sky_seed``: the flight's (the GNSS
     wander every aircraft of the flight shares)."""
 
-    def __init__(self, plant: F15Plant, params: SensorParams, seed: int, origin: GeoOrigin,
+    def __init__(self, plant: Plant, params: SensorParams, seed: int, origin: GeoOrigin,
                  sky_seed: int | None = None):
         self.plant = plant
         self.settings = SensorSettings(params)

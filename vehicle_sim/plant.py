@@ -1,13 +1,17 @@
-"""The plant: JSBSim's ``f15`` (from the jsbsim wheel), airborne, trimmed, stepped at 120 Hz.
+"""The plant: a JSBSim aircraft (the ``f15`` by default; its type in
+``config/aircraft/types.yaml``, :mod:`vehicle_sim.aircraft_types`), airborne, trimmed, stepped
+at 120 Hz.
 
 JSBSim is the truth model only; the autopilot never reads its tables (it has its own onboard
 model, :mod:`vehicle_sim.onboard_model`). Every JSBSim property the project touches is declared
 once below with its unit, and the wrapper converts to SI at the boundary.
 
-Thrust convention: the F100 engines use JSBSim augmentation method 2, where
-``fcs/throttle-cmd-norm`` 0..1 spans idle..military power and 1..2 the afterburner. The
-MAVLink thrust setpoint 0..1 maps linearly onto 0..2 (see :func:`thrust_to_throttle`), so 0.5 is
-military power and 1.0 full afterburner; trim at 3000 m / 200 m/s is thrust ~0.30. The f15's
+Thrust convention: the MAVLink thrust setpoint 0..1 maps linearly onto the type's
+``fcs/throttle-cmd-norm`` 0..``full_throttle_norm``
+(:meth:`vehicle_sim.aircraft_types.AircraftType.thrust_to_throttle`). The f15's F100 engines use
+JSBSim augmentation method 2, where 0..1 spans idle..military power and 1..2 the afterburner: its
+thrust 0.5 is military power and 1.0 full afterburner; trim at 3000 m / 200 m/s is thrust ~0.30.
+The f15's
 speed brake actuator exists (``fcs/speedbrake-cmd-norm``) but ``f15.xml`` has no drag term for
 it (measured: identical speed after 5 s with it fully out), so a thrust of 0 means idle, whose
 net thrust is slightly negative at 200 m/s.
@@ -21,6 +25,8 @@ from dataclasses import dataclass
 from typing import Literal
 
 import jsbsim
+
+from vehicle_sim.aircraft_types import AircraftType, aircraft_type
 
 FT = 0.3048  # m per ft
 KTS = 0.514444  # m/s per knot
@@ -49,15 +55,14 @@ P_TIME = "simulation/sim-time-sec"  # s
 P_CMD_AIL = "fcs/aileron-cmd-norm"  # -1..1
 P_CMD_ELE = "fcs/elevator-cmd-norm"  # -1..1 (positive: trailing edge down, nose down)
 P_CMD_RUD = "fcs/rudder-cmd-norm"  # -1..1
-P_CMD_THR = ("fcs/throttle-cmd-norm[0]", "fcs/throttle-cmd-norm[1]")  # 0..2 (1..2 afterburner)
+P_CMD_THR = "fcs/throttle-cmd-norm[{}]"  # per engine; 0..full_throttle_norm of the type
 P_CMD_SPDBRK = "fcs/speedbrake-cmd-norm"  # 0..1
-P_POS_AIL = "fcs/aileron-pos-norm"  # -1..1
-P_POS_ELE = "fcs/elevator-pos-norm"  # -1..1
-P_POS_RUD = "fcs/rudder-pos-norm"  # -1..1
+# the measured surface positions: the type's surface_positions (norm, or rad normalised by the
+# XML's travel)
 P_PITCH_TRIM = "fcs/pitch-trim-cmd-norm"  # -1..1
 P_ROLL_TRIM = "fcs/roll-trim-cmd-norm"
 P_YAW_TRIM = "fcs/yaw-trim-cmd-norm"
-P_FUEL = ("propulsion/tank[0]/contents-lbs", "propulsion/tank[1]/contents-lbs")
+P_FUEL = "propulsion/tank[{}]/contents-lbs"  # per tank
 P_WIND_N = "atmosphere/wind-north-fps"
 P_WIND_E = "atmosphere/wind-east-fps"
 P_WIND_D = "atmosphere/wind-down-fps"
@@ -66,18 +71,8 @@ P_TURB_SEVERITY = "atmosphere/turbulence/milspec/severity"  # probability-of-exc
 P_TURB_W20 = "atmosphere/turbulence/milspec/windspeed_at_20ft_AGL-fps"
 P_SEED = "simulation/randomseed"
 
-MAX_THROTTLE_NORM = 2.0
 TURBULENCE_SEVERITY = {"none": 0, "light": 1, "moderate": 3, "severe": 6}
 Turbulence = Literal["none", "light", "moderate", "severe"]
-
-
-def thrust_to_throttle(thrust: float) -> float:
-    """MAVLink thrust 0..1 -> JSBSim throttle 0..2 (1 = military power)."""
-    return min(max(thrust, 0.0), 1.0) * MAX_THROTTLE_NORM
-
-
-def throttle_to_thrust(throttle_norm: float) -> float:
-    return throttle_norm / MAX_THROTTLE_NORM
 
 
 class PlantError(RuntimeError):
@@ -93,7 +88,6 @@ class PlantInit:
     alt_m: float
     speed_m_s: float = 200.0
     heading_rad: float = 0.0
-    fuel_kg_per_tank: float = 1134.0  # the f15.xml default, 2500 lb each
 
 
 @dataclass(frozen=True)
@@ -109,13 +103,9 @@ class Atmosphere:
 @dataclass(frozen=True)
 class TrimResult:
     alpha_rad: float
-    throttle_norm: float  # JSBSim 0..2
+    throttle_norm: float  # JSBSim fcs/throttle-cmd-norm
     elevator_norm: float
-
-    @property
-    def thrust(self) -> float:
-        """Trim thrust as a MAVLink 0..1 setpoint."""
-        return throttle_to_thrust(self.throttle_norm)
+    thrust: float  # the trim as a MAVLink 0..1 setpoint
 
 
 @dataclass
@@ -163,12 +153,15 @@ class PlantState:
         return math.atan2(-self.vd_m_s, max(self.ground_speed_m_s, 1e-3))
 
 
-class F15Plant:
-    """JSBSim f15 at a fixed step. Nothing is loaded until :meth:`start`."""
+class Plant:
+    """A JSBSim aircraft of type ``aircraft`` (default the f15) at a fixed step. Nothing is
+    loaded until :meth:`start`."""
 
     RATE_HZ = 120.0
 
-    def __init__(self, init: PlantInit, atmosphere: Atmosphere = Atmosphere(), seed: int = 0):
+    def __init__(self, init: PlantInit, atmosphere: Atmosphere = Atmosphere(), seed: int = 0,
+                 aircraft: AircraftType | None = None):
+        self.aircraft = aircraft or aircraft_type()
         self.init = init
         self.atmosphere = atmosphere
         self.seed = seed
@@ -183,8 +176,9 @@ class F15Plant:
         jsbsim.FGJSBBase().debug_lvl = 0
         fdm = jsbsim.FGFDMExec(None)
         fdm.set_debug_level(0)
-        if not fdm.load_model("f15"):
-            raise PlantError("JSBSim could not load model 'f15' from the jsbsim package")
+        ac = self.aircraft
+        if not fdm.load_model(ac.model):
+            raise PlantError(f"JSBSim could not load model {ac.model!r} from the jsbsim package")
         fdm.set_dt(self.dt_s)
         i = self.init
         fdm["ic/lat-geod-deg"] = i.lat_deg
@@ -193,14 +187,15 @@ class F15Plant:
         fdm["ic/vt-fps"] = i.speed_m_s / FT
         fdm["ic/psi-true-deg"] = math.degrees(i.heading_rad)
         fdm["ic/gamma-deg"] = 0.0
-        for name in P_FUEL:
-            fdm[name] = i.fuel_kg_per_tank / 0.45359237
+        if ac.fuel_kg_per_tank is not None:
+            for k in range(ac.tanks):
+                fdm[P_FUEL.format(k)] = ac.fuel_kg_per_tank / 0.45359237
         fdm["gear/gear-cmd-norm"] = 0.0
-        for k in range(2):
+        for k in range(ac.engines):
             fdm[f"propulsion/engine[{k}]/set-running"] = 1
         fdm[P_SEED] = float(self.seed)
         if not fdm.run_ic():
-            raise PlantError("JSBSim run_ic() failed for f15 at the initial condition")
+            raise PlantError(f"JSBSim run_ic() failed for {ac.model} at the initial condition")
         try:
             fdm["simulation/do_simple_trim"] = 1
         except RuntimeError as exc:  # JSBSim raises TrimFailureException as RuntimeError
@@ -209,8 +204,9 @@ class F15Plant:
         elevator = fdm[P_PITCH_TRIM] + fdm[P_CMD_ELE]
         fdm[P_PITCH_TRIM] = 0.0
         fdm[P_CMD_ELE] = elevator
-        self.trim = TrimResult(alpha_rad=fdm[P_ALPHA], throttle_norm=fdm[P_CMD_THR[0]],
-                               elevator_norm=elevator)
+        throttle = fdm[P_CMD_THR.format(0)]
+        self.trim = TrimResult(alpha_rad=fdm[P_ALPHA], throttle_norm=throttle,
+                               elevator_norm=elevator, thrust=ac.throttle_to_thrust(throttle))
         a = self.atmosphere
         fdm[P_WIND_N] = a.wind_north_m_s / FT
         fdm[P_WIND_E] = a.wind_east_m_s / FT
@@ -228,18 +224,27 @@ class F15Plant:
         """Property nodes for the per-step reads and writes (a node access costs ~0.1 us; the
         FGFDMExec dict interface costs ~0.15 us to read and ~1.1 us to write)."""
         pm = fdm.get_property_manager()
+        ac = self.aircraft
 
         def node(name: str):
             n = pm.get_node(name, False)
             if n is None:
-                raise PlantError(f"JSBSim f15 has no property {name!r}")
+                raise PlantError(f"JSBSim {ac.model} has no property {name!r}")
             return n
 
-        self._in = tuple(node(n).get_double_value for n in _READ)
+        self._in = tuple(node(n).get_double_value
+                         for n in (*_READ, *ac.surface_positions, P_CMD_THR.format(0),
+                                   *(P_FUEL.format(k) for k in range(ac.tanks))))
+        self._travel = None
+        if ac.surface_unit == "rad":
+            from vehicle_sim.onboard_model import load_aircraft_data
+            d = load_aircraft_data(ac.model)
+            self._travel = (d.aileron, d.elevator, d.rudder)
         self._out_ail, self._out_ele, self._out_rud = (node(P_CMD_AIL).set_double_value,
                                                        node(P_CMD_ELE).set_double_value,
                                                        node(P_CMD_RUD).set_double_value)
-        self._out_thr = tuple(node(n).set_double_value for n in P_CMD_THR)
+        self._out_thr = tuple(node(P_CMD_THR.format(k)).set_double_value
+                              for k in range(ac.engines))
         self._out_spdbrk = node(P_CMD_SPDBRK).set_double_value
 
     def stop(self) -> None:
@@ -248,17 +253,18 @@ class F15Plant:
     # -- stepping --------------------------------------------------------------------------
     def set_controls(self, aileron_norm: float, elevator_norm: float, rudder_norm: float,
                      throttle_norm: float, speedbrake_norm: float = 0.0) -> None:
-        """Actuator commands; clipped to the surfaces' travel and the throttle's 0..2.
+        """Actuator commands; clipped to the surfaces' travel and the throttle's
+        0..full_throttle_norm.
         (Conditional expressions, not min(max()): the same values, NaN passes either way, at a
         third of the cost; this runs every plant step.)"""
         self._out_ail(-1.0 if aileron_norm < -1.0 else (1.0 if aileron_norm > 1.0 else aileron_norm))
         self._out_ele(-1.0 if elevator_norm < -1.0 else (
             1.0 if elevator_norm > 1.0 else elevator_norm))
         self._out_rud(-1.0 if rudder_norm < -1.0 else (1.0 if rudder_norm > 1.0 else rudder_norm))
-        thr = 0.0 if throttle_norm < 0.0 else (
-            MAX_THROTTLE_NORM if throttle_norm > MAX_THROTTLE_NORM else throttle_norm)
-        self._out_thr[0](thr)
-        self._out_thr[1](thr)
+        full = self.aircraft.full_throttle_norm
+        thr = 0.0 if throttle_norm < 0.0 else (full if throttle_norm > full else throttle_norm)
+        for out in self._out_thr:
+            out(thr)
         self._out_spdbrk(0.0 if speedbrake_norm < 0.0 else (
             1.0 if speedbrake_norm > 1.0 else speedbrake_norm))
 
@@ -271,7 +277,10 @@ class F15Plant:
 
     def _read(self) -> None:
         (t, lat, lon, alt_ft, vn, ve, vd, phi, theta, psi, p, q, r, vt, vc, mach, alpha, beta,
-         qbar, nz, ail, ele, rud, thr, fuel0, fuel1) = map(operator.call, self._in)
+         qbar, nz, ail, ele, rud, thr, *fuel) = map(operator.call, self._in)
+        if self._travel is not None:
+            ta, te, tr = self._travel
+            ail, ele, rud = ta.to_norm(ail), te.to_norm(ele), tr.to_norm(rud)
         s = self.state
         s.t_s = t
         s.lat_deg = lat
@@ -297,10 +306,10 @@ class F15Plant:
         s.elevator_norm = ele
         s.rudder_norm = rud
         s.throttle_norm = thr
-        s.fuel_kg = (fuel0 + fuel1) * 0.45359237
+        s.fuel_kg = sum(fuel) * 0.45359237
 
 
-# Read every step, in the order _read unpacks them.
+# Read every step, in the order _read unpacks them; then the type's surface positions, the
+# first engine's throttle command and each tank's fuel.
 _READ = (P_TIME, P_LAT, P_LON, P_ALT, P_VN, P_VE, P_VD, P_PHI, P_THETA, P_PSI, P_P, P_Q, P_R,
-         P_VT, P_VC, P_MACH, P_ALPHA, P_BETA, P_QBAR, P_NZ, P_POS_AIL, P_POS_ELE, P_POS_RUD,
-         P_CMD_THR[0], P_FUEL[0], P_FUEL[1])
+         P_VT, P_VC, P_MACH, P_ALPHA, P_BETA, P_QBAR, P_NZ)

@@ -25,6 +25,7 @@ from mission.protocol import MissionServer
 from mission.signing import VEHICLE_UNSIGNED_OK, SigningKey, SigningKeyError, SigningPolicy
 
 from .adsb import AdsbReceiver, Traffic
+from .aircraft_types import DEFAULT_MODEL, aircraft_type
 from .autopilot import Autopilot
 from .commands import CommandHandler
 from .config import Configured, VehicleConfig, VehicleSettings
@@ -36,7 +37,7 @@ from .home import Home
 from .msgfields import time_boot_ms
 from .navigation import Navigation
 from .params import ParamTable
-from .plant import Atmosphere, F15Plant, PlantInit
+from .plant import Atmosphere, Plant, PlantInit
 from .sensors import IDEAL, SensorParams
 from .setpoints import attitude_target, position_target
 from .telemetry import StreamScheduler
@@ -67,6 +68,7 @@ class VehicleSpec:
     sensors: SensorParams = IDEAL  # the SIM_* sensor parameters it starts with
     flight_seed: int | None = None  # the flight's base seed (the GNSS sky it shares)
     faults: tuple[FaultWindow, ...] = ()  # scheduled sensor faults (vehicle_sim/faults.py)
+    model: str = DEFAULT_MODEL  # its JSBSim aircraft (config/aircraft/types.yaml)
 
 
 class Vehicle(Configured):
@@ -96,8 +98,9 @@ class Vehicle(Configured):
         self.events: list[tuple[float, str]] = []  # (t_s, STATUSTEXT) for logs and tests
         self.origin = spec.origin
         lat, lon, _ = spec.origin.to_geodetic(spec.x_m, spec.y_m, 0.0)
-        self.plant = F15Plant(PlantInit(lat, lon, spec.h_m + spec.origin.alt_m, spec.speed_m_s,
-                                        spec.heading_rad), spec.atmosphere, spec.seed)
+        self.plant = Plant(PlantInit(lat, lon, spec.h_m + spec.origin.alt_m, spec.speed_m_s,
+                                     spec.heading_rad), spec.atmosphere, spec.seed,
+                           aircraft_type(spec.model))
         self.plant.dt_s = 1.0 / settings.vehicle.rate_hz
         # what the autopilot and the telemetry know: the truth, or the sensors' estimate
         self.nav = Navigation(self.plant, spec.sensors, spec.seed, spec.origin,
@@ -125,7 +128,8 @@ class Vehicle(Configured):
     def start(self) -> None:
         trim = self.plant.start()
         self.trim = trim
-        self.autopilot = Autopilot(self._ndi, trim.thrust, self.spec.speed_m_s, self.home)
+        self.autopilot = Autopilot(self._ndi, trim.thrust, self.spec.speed_m_s, self.home,
+                                   self.plant.aircraft)
         ap = self.autopilot
         ap.rtl_alt_m = self.rtl_alt_m()
         level = self.failsafe.cfg.rtl_level_until_m
@@ -150,7 +154,8 @@ class Vehicle(Configured):
             sensors=self.nav.settings)
         ap.set_mode(self.spec.mode, self.nav.state, self.xyh())
         self.statustext(mavlink2.MAV_SEVERITY_INFO,
-                        f"F-15 SITL sysid {self.sysid} ready, trim thrust {trim.thrust:.3f}")
+                        f"{self.spec.model} SITL sysid {self.sysid} ready, trim thrust "
+                        f"{trim.thrust:.3f}")
 
     @property
     def settings(self) -> VehicleSettings:

@@ -57,10 +57,10 @@ def bench_vehicle(steps: int = 2400, batches: int = 3) -> dict:
     """Each figure is the best of ``batches`` batches of ``steps`` steps (the first steps
     after a start run slower: caches, the interpreter's specialisation)."""
     from vehicle_sim.config import load_settings
-    from vehicle_sim.plant import F15Plant, PlantInit
+    from vehicle_sim.plant import Plant, PlantInit
     from vehicle_sim.vehicle import Vehicle, VehicleSpec
 
-    bare = F15Plant(PlantInit(31.2, 121.5, 3000.0))
+    bare = Plant(PlantInit(31.2, 121.5, 3000.0))
     bare.start()
     fdm = bare._fdm
 
@@ -211,19 +211,19 @@ def bench_mavlink() -> dict:
 def _jsbsim_alone_s(plants, sim_s: float) -> float:
     """Wall seconds per simulated second of the JSBSim f15s ``plants`` ((init, atmosphere,
     seed) each) stepped alone in lockstep at 120 Hz for ``sim_s``: the ceiling."""
-    from vehicle_sim.plant import F15Plant
+    from vehicle_sim.plant import Plant
 
     fdms = []
     for init, atmosphere, seed in plants:
-        p = F15Plant(init, atmosphere, seed)
+        p = Plant(init, atmosphere, seed)
         p.start()
         fdms.append(p._fdm)
-    steps = int(round(sim_s * F15Plant.RATE_HZ))
+    steps = int(round(sim_s * Plant.RATE_HZ))
     t0 = time.perf_counter()
     for _ in range(steps):
         for fdm in fdms:
             fdm.run()
-    return (time.perf_counter() - t0) / (steps / F15Plant.RATE_HZ)
+    return (time.perf_counter() - t0) / (steps / Plant.RATE_HZ)
 
 
 def bench_sim(duration_s: float, runs: int = 2) -> dict:

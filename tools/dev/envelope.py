@@ -26,14 +26,14 @@ import yaml
 
 from mission.angles import G0_M_S2
 from mission.atomicio import write_text_atomic
-from vehicle_sim.plant import MAX_THROTTLE_NORM, F15Plant, PlantError, PlantInit
+from vehicle_sim.plant import Plant, PlantError, PlantInit
 
 ALTITUDES_M = (500.0, 1500.0, 3000.0, 4500.0, 6000.0, 7500.0, 9000.0, 10500.0, 12000.0)
 SPEEDS_M_S = tuple(float(v) for v in range(80, 421, 20))
 
 
-def _trimmed(alt_m: float, speed_m_s: float) -> F15Plant | None:
-    plant = F15Plant(PlantInit(31.2, 121.5, alt_m, speed_m_s))
+def _trimmed(alt_m: float, speed_m_s: float) -> Plant | None:
+    plant = Plant(PlantInit(31.2, 121.5, alt_m, speed_m_s))
     try:
         plant.start()
     except PlantError:
@@ -69,8 +69,9 @@ def measure(alt_m: float, alpha_max_rad: float, hold_s: float, window_s: float) 
         ok = plant is not None and plant.trim.alpha_rad <= alpha_max_rad
         rows.append({
             "speed_m_s": v,
-            "trim_throttle": round(plant.trim.throttle_norm / MAX_THROTTLE_NORM, 4) if ok else None,
-            "accel_max_m_s2": round(_accel(alt_m, v, MAX_THROTTLE_NORM, hold_s, window_s), 3)
+            "trim_throttle": round(plant.trim.thrust, 4) if ok else None,
+            "accel_max_m_s2": round(_accel(alt_m, v, plant.aircraft.full_throttle_norm, hold_s,
+                                           window_s), 3)
             if ok else None,
             "accel_min_m_s2": round(_accel(alt_m, v, 0.0, hold_s, window_s), 3) if ok else None,
         })

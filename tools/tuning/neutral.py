@@ -175,12 +175,12 @@ def _trim_thrust(table, alt_m: float, speed_m_s: float) -> float:
 def _lift(alt_m: float, speed_m_s: float) -> tuple[float, float]:
     """(vertical acceleration per rad of alpha m/s^2, 1-g alpha rad) of the onboard model
     (f15 lift table, geometry, empty mass plus full tanks) in ISA air."""
+    from vehicle_sim.aircraft_types import aircraft_type
     from vehicle_sim.onboard_model import OnboardModel
-    from vehicle_sim.plant import P_FUEL, PlantInit
 
     model = OnboardModel()
-    fuel = next(f.default for f in dataclasses.fields(PlantInit) if f.name == "fuel_kg_per_tank")
-    mass_kg = model.data.empty_mass_kg + len(P_FUEL) * fuel
+    ac = aircraft_type()
+    mass_kg = model.data.empty_mass_kg + ac.tanks * ac.fuel_kg_per_tank
     rho, a = isa(alt_m)
     qbar_s = 0.5 * rho * speed_m_s ** 2 * model.data.wing_area_m2
     cl, mach, dcl = mass_kg * G0_M_S2 / qbar_s, speed_m_s / a, 0.01
