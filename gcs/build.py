@@ -33,6 +33,7 @@ def build_station(scenario: Scenario, controller, avoider, config: GcsConfig | N
     mission's slots are not for the scenario's followers.
     """
     from .avoidance import make_avoider
+    from .formation_turns import load_envelope
     from .controllers import make_controller
 
     cfg = config or load_gcs_config()
@@ -43,7 +44,9 @@ def build_station(scenario: Scenario, controller, avoider, config: GcsConfig | N
                        f"followers, the scenario has {n_followers}")
     if isinstance(controller, str):
         controller = make_controller(controller, n_followers)
+    models = {a.sysid: a.model for a in scenario.aircraft}
     if isinstance(avoider, str):
-        avoider = make_avoider(avoider, knowledge, cfg)
+        avoider = make_avoider(avoider, knowledge, cfg,
+                               envelope=load_envelope(models=tuple(models.values())))
     return GroundStation(cfg, scenario.origin, scenario.leader().sysid, knowledge, links,
-                         controller, avoider, recorder, tap=tap)
+                         controller, avoider, recorder, tap=tap, models=models)

@@ -16,12 +16,15 @@ i.e. ``V rho / R`` (``V (R + dy) / R`` for a slot abeam on the outside). Two lim
   the formation's speed and altitude. (With ``omega = g tan(mu) / V`` the leader's roll rate
   is ``d(omega)/dt V cos^2(mu) / g``; alone, it is ``max_roll_rate_deg_s`` at wings level.)
 
-The envelope (``config/aircraft/f15_envelope.yaml``) is measured by ``formation envelope``
-(tools/dev/envelope.py).
+The envelope (``config/aircraft/<model>_envelope.yaml``, one per aircraft type) is measured by
+``formation envelope --model M`` (tools/dev/envelope.py); a formation of several types flies the
+most limited member's (:meth:`Envelope.most_limited`: a speed is inside where every member trims,
+the acceleration is the smallest, the deceleration the weakest).
 """
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -48,6 +51,7 @@ class EnvelopePoint:
     trim_throttle: float | None = field(default=None, metadata=rng(0.0, 1.0))
     accel_max_m_s2: float | None = None
     accel_min_m_s2: float | None = None
+    trim_alpha_deg: float | None = field(default=None, metadata=rng(-10.0, 45.0))
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -66,6 +70,33 @@ class EnvelopeTable:
 class Envelope:
     """The measured envelope, interpolated linearly in altitude and speed."""
 
+    @classmethod
+    def most_limited(cls, tables: list[EnvelopeTable]) -> "Envelope":
+        """The envelope of a formation of these aircraft (module doc): on their common grid, a
+        point inside only where every member trims; the smallest full-power acceleration, the
+        weakest idle deceleration; the trims are the first table's."""
+        if len(tables) == 1:
+            return cls(tables[0])
+        first = tables[0]
+        alts = []
+        for k, a in enumerate(first.altitudes):
+            pts = []
+            for j, p in enumerate(a.points):
+                members = [t.altitudes[k].points[j] if k < len(t.altitudes)
+                           and j < len(t.altitudes[k].points) else None for t in tables]
+                if any(m is None or m.speed_m_s != p.speed_m_s or t.altitudes[k].alt_m != a.alt_m
+                       for m, t in zip(members, tables)):
+                    raise ValueError("the envelopes of a formation must share one grid")
+                inside = all(m.trim_throttle is not None for m in members)
+                pts.append(dataclasses.replace(
+                    p, trim_throttle=p.trim_throttle if inside else None,
+                    accel_max_m_s2=min(m.accel_max_m_s2 for m in members) if inside else None,
+                    accel_min_m_s2=max(m.accel_min_m_s2 for m in members) if inside else None))
+            alts.append(EnvelopeAltitude(alt_m=a.alt_m, points=tuple(pts)))
+        return cls(EnvelopeTable(aircraft="+".join(t.aircraft for t in tables),
+                                 alpha_max_deg=min(t.alpha_max_deg for t in tables),
+                                 altitudes=tuple(alts)))
+
     def __init__(self, table: EnvelopeTable):
         alts = [a.alt_m for a in table.altitudes]
         if len(alts) < 1 or alts != sorted(alts):
@@ -80,6 +111,11 @@ class Envelope:
                           np.nan if p.trim_throttle is None else p.accel_min_m_s2)
                          for p in a.points])
         self.accel = np.array(grid, dtype=float)  # (n_alt, n_speed, 2); NaN outside
+        # the level 1-g trims: alpha (rad) and MAVLink thrust (0..1); NaN outside or unmeasured
+        self.trim = np.array([[(np.nan if p.trim_alpha_deg is None or p.trim_throttle is None
+                                else math.radians(p.trim_alpha_deg),
+                                np.nan if p.trim_throttle is None else p.trim_throttle)
+                               for p in a.points] for a in table.altitudes], dtype=float)
         inside = np.isfinite(self.accel[..., 0])
         self.v_min_m_s = np.array([self.speeds[row].min() if row.any() else np.inf
                                    for row in inside])
@@ -90,6 +126,19 @@ class Envelope:
         """(lowest, highest) level 1-g speed (m/s) inside the envelope at ``alt_m``."""
         return (float(np.interp(alt_m, self.alt_m, self.v_min_m_s)),
                 float(np.interp(alt_m, self.alt_m, self.v_max_m_s)))
+
+    def trims(self, alt_m: float, speed_m_s: float) -> tuple[float, float]:
+        """(1-g alpha rad, thrust 0..1) of a level trim at (alt_m, speed_m_s), bilinear over
+        the grid; NaN where a neighbouring point is outside or unmeasured."""
+        i = int(np.clip(np.searchsorted(self.alt_m, alt_m), 1, max(len(self.alt_m) - 1, 1)))
+        rows = [self.trim[k] for k in ((i - 1, i) if len(self.alt_m) > 1 else (0, 0))]
+        vals = [[float(np.interp(speed_m_s, self.speeds, r[:, j], left=np.nan, right=np.nan))
+                 for j in (0, 1)] for r in rows]
+        if len(self.alt_m) == 1:
+            return vals[0][0], vals[0][1]
+        a0, a1 = self.alt_m[i - 1], self.alt_m[i]
+        w = float(np.clip((alt_m - a0) / (a1 - a0), 0.0, 1.0))
+        return ((1 - w) * vals[0][0] + w * vals[1][0], (1 - w) * vals[0][1] + w * vals[1][1])
 
     def accelerations(self, alt_m: float, speed_m_s: float) -> tuple[float, float]:
         """(full-power acceleration > 0, idle deceleration < 0) m/s^2 at (alt_m, speed_m_s),
@@ -111,12 +160,36 @@ class Envelope:
         return float(out[0]), float(out[1])
 
 
-def load_envelope(path: str | Path | None = None) -> Envelope:
-    p = Path(path or config_path("aircraft") / "f15_envelope.yaml")
+def envelope_path(model: str = "f15") -> Path:
+    """config/aircraft/<model>_envelope.yaml."""
+    return config_path("aircraft") / f"{model}_envelope.yaml"
+
+
+def load_envelope_table(model: str = "f15", path: str | Path | None = None) -> EnvelopeTable:
+    """The measured envelope table of aircraft ``model`` (ConfigError: none measured, or one
+    of another aircraft)."""
+    p = Path(path or envelope_path(model))
+    if not p.exists():
+        raise ConfigError(str(p), "", f"the envelope of {model}: run `formation envelope "
+                                      f"--model {model}`")
+    table = load_yaml(EnvelopeTable, p)
+    if path is None and table.aircraft != model:
+        raise ConfigError(str(p), "aircraft", f"{model} (the file is {table.aircraft}'s)")
+    return table
+
+
+def load_envelope(path: str | Path | None = None, models: tuple[str, ...] = ("f15",)
+                  ) -> Envelope:
+    """The envelope of ``path``, else the most limited of the ``models``' measured ones."""
     try:
-        return Envelope(load_yaml(EnvelopeTable, p))
+        if path is not None:
+            return Envelope(load_envelope_table(path=path))
+        return Envelope.most_limited([load_envelope_table(m) for m in dict.fromkeys(models)])
+    except ConfigError:
+        raise
     except ValueError as exc:
-        raise ConfigError(str(p), "altitudes", str(exc)) from None
+        where = str(path or envelope_path(models[0]))
+        raise ConfigError(where, "altitudes", str(exc)) from None
 
 
 @dataclass(frozen=True)

@@ -26,12 +26,15 @@ N_ERRORS = 7
 
 
 def error_rows(leader: AircraftState, fs: list, dx: list, dy: list, dh: list,
-               alpha_1g_rad: float | None, thrust_trim: float
+               alpha_1g_rad: float | None, thrust_trim: float,
+               trim_factors: list[tuple[float, float]] | None = None
                ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(E, rates, ff): the error matrix (n, 7), the slot-error rates (n, 7; NaN: the
     controller differentiates itself) and the feed-forward (n, 3: alpha rad, thrust 0..1,
     bank rad) for followers ``fs`` (None: no state yet) and their slots (dx, dy, dh) m, given
-    the formation's low-passed 1-g alpha (rad; None: not known yet) and thrust trim.
+    the formation's low-passed 1-g alpha (rad; None: not known yet) and thrust trim, each
+    follower's moved by its ``trim_factors`` (alpha offset rad, thrust factor; None: 0 and 1,
+    the leader's type; :mod:`gcs.type_trims`).
 
     Plain floats per follower (a few numbers each: one array built at the end is ~5x cheaper
     than numpy on (n,) arrays at this size); the position error is the arithmetic of
@@ -46,7 +49,8 @@ def error_rows(leader: AircraftState, fs: list, dx: list, dy: list, dh: list,
     mu_trim = leader.mu_rad - coordinated_bank_rad(leader.speed_m_s, chi_dot)
     alpha_1g = alpha_1g_rad if alpha_1g_rad is not None else nan
     e_rows, r_rows, ff_rows = [], [], []
-    for f, sx, sy, sh in zip(fs, dx, dy, dh):
+    factors = trim_factors or [(0.0, 1.0)] * len(fs)
+    for f, sx, sy, sh, (d_alpha, k_thrust) in zip(fs, dx, dy, dh, factors):
         if f is None:
             e_rows.append((0.0,) * N_ERRORS)
             r_rows.append((nan,) * N_ERRORS)
@@ -69,8 +73,8 @@ def error_rows(leader: AircraftState, fs: list, dx: list, dy: list, dh: list,
                        -(leader.vd_m_s - f.vd_m_s), nan, nan, nan, nan))
         # 1-g alpha scales with 1 / dynamic pressure (same air) and with the load factor
         v_f = max(f.speed_m_s, 50.0)
-        ff_rows.append((alpha_1g * (v_l / v_f) ** 2 / max(math.cos(f.mu_rad), 0.5),
-                        thrust_trim, mu_slot))
+        ff_rows.append((alpha_1g * (v_l / v_f) ** 2 / max(math.cos(f.mu_rad), 0.5) + d_alpha,
+                        thrust_trim * k_thrust, mu_slot))
     return np.array(e_rows), np.array(r_rows), np.array(ff_rows)
 
 

@@ -43,7 +43,8 @@ from mission.geodesy import GeoOrigin
 
 from .config import GcsConfig
 from .engagement import Engagement
-from .formation_turns import FormationTurnLimits, load_envelope
+from .formation_turns import FormationTurnLimits
+from .type_trims import TypeTrims
 from .leader import LeaderGuidance, WindCommand
 from .link_policy import LinkSupervisor
 from .mission_knowledge import MissionKnowledge
@@ -78,7 +79,7 @@ class GroundStation:
 
     def __init__(self, cfg: GcsConfig, origin: GeoOrigin, leader_sysid: int,
                  knowledge: MissionKnowledge, links: dict, controller, avoidance=None,
-                 recorder=None, *, tap=None):
+                 recorder=None, *, tap=None, models: dict[int, str] | None = None):
         self.cfg = cfg
         self.origin = origin
         self.leader_sysid = leader_sysid
@@ -103,7 +104,10 @@ class GroundStation:
         self.avoidance_grid = FixedGrid(1.0 / cfg.avoidance_rate_hz)
         self.steps = StepTimer(self.period_s)
         self.trim = AlphaTrim(cfg.trim_filter_s)
-        self.turns = FormationTurnLimits(cfg.formation_turns, load_envelope(),
+        # each aircraft's JSBSim type (default f15): the formation flies the most limited
+        # member's envelope, and a follower of another type than the leader's its own trims
+        self.trims = TypeTrims(models or {}, leader_sysid, self.follower_ids)
+        self.turns = FormationTurnLimits(cfg.formation_turns, self.trims.envelope,
                                          math.radians(cfg.leader.max_bank_deg),
                                          knowledge.formations, self.follower_ids)
         self.engagement = Engagement(controller, self.follower_ids, knowledge.formations,
@@ -360,7 +364,8 @@ class GroundStation:
         self._send(self.leader_sysid, leader, lead_cmd, t)
         if not snap.follower_ids or self.holding:
             return
-        E, rates, ff = error_rows(leader, fs, dx, dy, dh, alpha_1g, self.leader.thrust_trim)
+        E, rates, ff = error_rows(leader, fs, dx, dy, dh, alpha_1g, self.leader.thrust_trim,
+                                  self.trims.factors(leader.h_m, leader.speed_m_s))
         lost = [i for i, good in enumerate(ok) if not good]
         if lost:
             E[lost] = np.nan  # lost followers: the controller leaves their rows alone
