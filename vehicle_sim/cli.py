@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import logging
 import math
 import sys
@@ -66,8 +67,10 @@ def spec_from_scenario(scenario, sysid: int, seed: int, sensors: str | None = No
 
 def add_parser(sub) -> argparse.ArgumentParser:
     p = sub.add_parser(
-        "vehicle", help="run one simulated F-15 (JSBSim + onboard NDI) as a MAVLink vehicle",
-        description="Start one JSBSim F-15 flown by the onboard NDI autopilot, speaking MAVLink 2 "
+        "vehicle", help="run one simulated jet (JSBSim + onboard NDI; the F-15 by default) as a "
+                        "MAVLink vehicle",
+        description="Start one JSBSim aircraft (the F-15, or --model) flown by the onboard NDI "
+                    "autopilot, speaking MAVLink 2 "
                     "over UDP like an ArduPlane SITL instance (ArduPlane mode numbers, parameters, "
                     "missions, GUIDED attitude setpoints, GCS failsafe). It starts airborne, trimmed "
                     "and armed, in GUIDED holding course unless the scenario says otherwise.",
@@ -75,6 +78,8 @@ def add_parser(sub) -> argparse.ArgumentParser:
     p.add_argument("--sysid", type=int, required=True, help="MAVLink system id (1..250)")
     p.add_argument("--link", help=f"connection string (default udpin:127.0.0.1:{BASE_PORT}+SYSID)")
     p.add_argument("--scenario", help="scenario YAML: initial state, origin, wind, traffic")
+    p.add_argument("--model", help="the JSBSim aircraft, a key of config/aircraft/types.yaml "
+                                   "(f15, A4, F4N; default the scenario's, else f15)")
     add_flight_args(p, "speedup", "seed", "duration", "sensors")
     p.add_argument("--config-dir", help="directory with vehicle.yaml, ndi.yaml, failsafe.yaml "
                                         "(default: the project's config/)")
@@ -122,6 +127,12 @@ def run(args) -> int:
                                speed_m_s=v.initial_speed_m_s,
                                heading_rad=math.radians(v.initial_heading_deg), seed=args.seed,
                                sensors=load_sensors(args.sensors or DEFAULT_SENSORS))
+        if args.model:
+            aircraft_type(args.model)
+            spec = dataclasses.replace(spec, model=args.model)
+    except ConfigError as exc:  # an aircraft type it cannot fly
+        print(f"formation vehicle: {'--model: ' if args.model else ''}{exc}", file=sys.stderr)
+        return 2
     except ValueError as exc:  # a --sensors that names no preset and no file
         print(f"formation vehicle: --sensors: {exc}", file=sys.stderr)
         return 2
