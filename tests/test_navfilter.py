@@ -17,7 +17,7 @@ from vehicle_sim.navfilter import (EKF_ATTITUDE, EKF_GPS_GLITCHING, EKF_POS_HORI
                                    EKF_POS_VERT_ABS, EKF_PRED_POS_HORIZ_ABS, EKF_UNINITIALIZED,
                                    EKF_VELOCITY_HORIZ, NavFilter, NavFilterConfig,
                                    ekf_status_report_fields)
-from vehicle_sim.plant import F15Plant, PlantInit
+from vehicle_sim.plant import Plant, PlantInit
 from vehicle_sim.sensors import DEFAULT, IDEAL, SensorSettings, SensorSuite, TruthTracker
 
 TURN = math.radians(3.0)  # rate 1 turn at 200 m/s: bank 47 deg
@@ -195,7 +195,7 @@ def test_plant_truth_through_the_tracker_is_dead_reckoned_exactly():
     """The JSBSim plant's states through TruthTracker and ideal sensors: the filter follows
     the plant to a millimetre while it rolls into a turn (the specific force derived from the
     plant's velocity steps integrates back to them)."""
-    plant = F15Plant(PlantInit(31.2, 121.5, 3000.0, 200.0, 0.5), seed=3)
+    plant = Plant(PlantInit(31.2, 121.5, 3000.0, 200.0, 0.5), seed=3)
     trim = plant.start()
     tracker, suite = TruthTracker(), SensorSuite(SensorSettings(IDEAL), 3)
     nav = NavFilter(NavFilterConfig.matched(IDEAL))
