@@ -176,8 +176,14 @@ def adjust(scenarios: list[dict]) -> dict:
              if pr["p"] is not None]
     for pr, q in zip(tests, holm([pr["p"] for pr in tests])):
         pr["p_holm"] = q
+    # what the seeds allow: an exact two-sided signed-rank test of n non-zero differences
+    # cannot give p below 2^(1 - n), nor Holm over m tests below m times that
+    n_max = max((sum(d != 0.0 for _, d in pr["diffs"]) for pr in tests), default=0)
+    floor = 2.0 ** (1 - n_max) if n_max else None
     return {"method": "Holm-Bonferroni", "m": len(tests), "alpha": ALPHA,
-            "over": "every paired test of the condition's per-scenario tables"}
+            "over": "every paired test of the condition's per-scenario tables",
+            "n_max": n_max, "min_p": floor,
+            "min_p_holm": None if floor is None else min(1.0, len(tests) * floor)}
 
 
 def verdict(scenarios: list[dict]) -> list[dict]:

@@ -230,9 +230,16 @@ def table7(st: dict) -> str | None:
 
 def condition_section(cs: dict, pairs: list[str], figure: str | None) -> str:
     t = cs["tests"]
+    power = ""
+    if t.get("min_p_holm") is not None:
+        power = (f" With at most {t['n_max']} non-zero per-seed differences a test's smallest "
+                 f"attainable p is 2^(1 - {t['n_max']}) = {_p(t['min_p'])}, and after Holm over "
+                 f"m = {t['m']} tests {_p(t['min_p_holm'])}"
+                 + (": at this number of seeds no difference can be significant, whatever the "
+                    "data; read the intervals." if t["min_p_holm"] >= t["alpha"] else "."))
     out = [f"## Condition `{cs['condition']}`",
            f"Paired tests: m = {t['m']} ({t['over']}), adjusted by {t['method']}; significant: "
-           f"Holm-adjusted p < {t['alpha']:g}.",
+           f"Holm-adjusted p < {t['alpha']:g}.{power}",
            "### Verdict over scenarios\n\nA cell: in how many of the scenarios where the "
            "metric was tested the first controller is lower (higher) than the second at "
            f"Holm-adjusted p < {t['alpha']:g}, by the sign of the median paired difference.\n\n"
