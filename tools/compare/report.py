@@ -237,9 +237,11 @@ def condition_section(cs: dict, pairs: list[str], figure: str | None) -> str:
                  f"m = {t['m']} tests {_p(t['min_p_holm'])}"
                  + (": at this number of seeds no difference can be significant, whatever the "
                     "data; read the intervals." if t["min_p_holm"] >= t["alpha"] else "."))
+    flown = ", ".join(f"{st['scenario']} ({max(v['n'] for v in st['success'].values())} seeds)"
+                      for st in cs["scenarios"])
     out = [f"## Condition `{cs['condition']}`",
-           f"Paired tests: m = {t['m']} ({t['over']}), adjusted by {t['method']}; significant: "
-           f"Holm-adjusted p < {t['alpha']:g}.{power}",
+           f"Flown: {flown}. Paired tests: m = {t['m']} ({t['over']}), adjusted by "
+           f"{t['method']}; significant: Holm-adjusted p < {t['alpha']:g}.{power}",
            "### Verdict over scenarios\n\nA cell: in how many of the scenarios where the "
            "metric was tested the first controller is lower (higher) than the second at "
            f"Holm-adjusted p < {t['alpha']:g}, by the sign of the median paired difference.\n\n"
