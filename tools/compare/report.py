@@ -238,7 +238,7 @@ def condition_section(cs: dict, pairs: list[str], figure: str | None) -> str:
                  + (": at this number of seeds no difference can be significant, whatever the "
                     "data; read the intervals." if t["min_p_holm"] >= t["alpha"] else "."))
     flown = ", ".join(f"{st['scenario']} ({max(v['n'] for v in st['success'].values())} seeds)"
-                      for st in cs["scenarios"])
+                      for st in cs["scenarios"]) or "no run yet"
     out = [f"## Condition `{cs['condition']}`",
            f"Flown: {flown}. Paired tests: m = {t['m']} ({t['over']}), adjusted by "
            f"{t['method']}; significant: Holm-adjusted p < {t['alpha']:g}.{power}",
