@@ -378,6 +378,9 @@ def _mavproxy_session(signing_vehicle, passphrase: str | None, tag: str):
     _wpl(wpl)
     workdir = work / tag
     workdir.mkdir()
+    # one stats period first: the counters of an earlier session's last frames (a client
+    # still sending while it quits) are written before this session's baseline is read
+    obs.idle(1.2)
     before = _stats(stats, obs)
     mp = MavproxySession(f"udpout:127.0.0.1:{port}", workdir).start()
     seen = {}
