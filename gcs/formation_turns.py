@@ -34,6 +34,7 @@ import numpy as np
 from mission.angles import G0_M_S2
 from mission.configio import ConfigError, config_path, load_yaml, rng
 from mission.flightmech import bank_for_radius_rad
+from mission.scenario import DEFAULT_MODEL
 
 
 
@@ -160,12 +161,12 @@ class Envelope:
         return float(out[0]), float(out[1])
 
 
-def envelope_path(model: str = "f15") -> Path:
+def envelope_path(model: str = DEFAULT_MODEL) -> Path:
     """config/aircraft/<model>_envelope.yaml."""
     return config_path("aircraft") / f"{model}_envelope.yaml"
 
 
-def load_envelope_table(model: str = "f15", path: str | Path | None = None) -> EnvelopeTable:
+def load_envelope_table(model: str = DEFAULT_MODEL, path: str | Path | None = None) -> EnvelopeTable:
     """The measured envelope table of aircraft ``model`` (ConfigError: none measured, or one
     of another aircraft)."""
     p = Path(path or envelope_path(model))
@@ -178,7 +179,7 @@ def load_envelope_table(model: str = "f15", path: str | Path | None = None) -> E
     return table
 
 
-def load_envelope(path: str | Path | None = None, models: tuple[str, ...] = ("f15",)
+def load_envelope(path: str | Path | None = None, models: tuple[str, ...] = (DEFAULT_MODEL,)
                   ) -> Envelope:
     """The envelope of ``path``, else the most limited of the ``models``' measured ones."""
     try:

@@ -15,9 +15,9 @@ from __future__ import annotations
 
 import math
 
-from .formation_turns import Envelope, load_envelope
+from mission.scenario import DEFAULT_MODEL
 
-DEFAULT_MODEL = "f15"
+from .formation_turns import Envelope, load_envelope
 
 
 class TypeTrims:

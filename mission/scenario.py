@@ -54,6 +54,11 @@ def _join(base: str, sub: str) -> str:
     return f"{base}{sub}" if sub.startswith("[") else f"{base}.{sub}"
 
 
+# the JSBSim aircraft an aircraft flies unless its ``model`` names another (docs/vehicle.md,
+# "Aircraft types")
+DEFAULT_MODEL = "f15"
+
+
 @dataclass(frozen=True)
 class FlightCondition:
     """Altitude above sea level (m) and true airspeed (m/s)."""
@@ -99,7 +104,7 @@ class AircraftSpec:
     sensors: str | None = None
     # its JSBSim aircraft, a key of config/aircraft/types.yaml (the vehicle checks that its
     # onboard model can read it: docs/vehicle.md, "Aircraft types")
-    model: str = "f15"
+    model: str = DEFAULT_MODEL
 
     def __post_init__(self):
         if not self.name:

@@ -11,8 +11,7 @@ from functools import lru_cache
 from typing import Literal
 
 from mission.configio import ConfigError, config_path, from_mapping, read_yaml, rng
-
-DEFAULT_MODEL = "f15"
+from mission.scenario import DEFAULT_MODEL
 
 
 @dataclass(frozen=True)

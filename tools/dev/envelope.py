@@ -30,6 +30,7 @@ from gcs.formation_turns import envelope_path
 from mission.angles import G0_M_S2
 from mission.atomicio import write_text_atomic
 from mission.configio import ConfigError
+from mission.scenario import DEFAULT_MODEL
 from vehicle_sim.aircraft_types import aircraft_type
 from vehicle_sim.plant import Plant, PlantError, PlantInit
 
@@ -68,7 +69,7 @@ def _accel(alt_m: float, speed_m_s: float, thrust: float, hold_s: float,
 
 
 def measure(alt_m: float, alpha_max_rad: float, hold_s: float, window_s: float,
-            model: str = "f15") -> dict:
+            model: str = DEFAULT_MODEL) -> dict:
     rows = []
     for v in SPEEDS_M_S:
         plant = _trimmed(alt_m, v, model)
@@ -89,7 +90,7 @@ def add_parser(sub) -> argparse.ArgumentParser:
     p = sub.add_parser("envelope", help="measure an aircraft's speed envelope and acceleration "
                        "(the table the GCS's formation-turn limits and trims read)",
                        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("--model", default="f15",
+    p.add_argument("--model", default=DEFAULT_MODEL,
                    help="the JSBSim aircraft, a key of config/aircraft/types.yaml (default "
                         "%(default)s)")
     p.add_argument("--out", help="where to write the table (default "
