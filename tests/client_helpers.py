@@ -115,6 +115,10 @@ class SniffProxy:
         self.port = self.front.getsockname()[1]
         self.back = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
         self.back.bind(("127.0.0.1", 0))
+        # room for ~1 s of a vehicle's telemetry at --speedup 20 (as tests/udp_helpers.connect):
+        # the record must stay complete while this process is descheduled on a loaded machine
+        for sock in (self.front, self.back):
+            sock.setsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF, 4 << 20)
         self.client: tuple | None = None
         self.captured: list[Captured] = []
         self._lock = threading.Lock()
@@ -166,6 +170,32 @@ class SniffProxy:
         with self._lock:
             return [c.msg for c in self.captured if c.direction == direction
                     and (kind is None or c.msg.get_type() == kind) and cond(c.msg)]
+
+    def mark(self) -> int:
+        """An index into the record: :meth:`wait` from here sees only later messages."""
+        with self._lock:
+            return len(self.captured)
+
+    def wait(self, direction: str, kind: str, cond=lambda m: True, since: int = 0,
+             timeout_s: float = 10.0, pump=None):
+        """The first ``kind`` message recorded in ``direction`` from mark ``since`` on that
+        satisfies ``cond``, waiting up to ``timeout_s``; ``pump(seconds)`` runs while waiting.
+        What the vehicle answered a client, whether or not the client's own socket kept it."""
+        end = time.monotonic() + timeout_s
+        seen = since
+        while True:
+            with self._lock:
+                fresh = self.captured[seen:]
+            seen += len(fresh)
+            for c in fresh:
+                if c.direction == direction and c.msg.get_type() == kind and cond(c.msg):
+                    return c.msg
+            if time.monotonic() >= end:
+                return None
+            if pump is not None:
+                pump(0.1)
+            else:
+                self._stop.wait(0.05)
 
     def summary(self, direction: str) -> dict[str, int]:
         counts: dict[str, int] = {}

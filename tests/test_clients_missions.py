@@ -5,6 +5,9 @@ waypoint passed within its acceptance radius, and the altitude within +-20 m of 
 between waypoints. Judged from the vehicle's own telemetry (GLOBAL_POSITION_INT at 50 Hz of
 simulation time, MISSION_ITEM_REACHED, MISSION_CURRENT) seen by an independent pymavlink peer;
 the closest approaches are computed here from the position samples, not taken from the vehicle.
+MAVProxy talks to the vehicle through a recording proxy: the vehicle's answers to it (MISSION_ACK,
+COMMAND_ACK) are judged from that record, since at --speedup 20 the vehicle's telemetry can
+overflow MAVProxy's socket and a reply printed once would be lost with its datagram.
 
 A WPL file exported by ``formation mission export`` and loaded with MAVProxy's
 ``wp load`` (and its fence file with ``fence load``) is the same mission as the scenario uploaded
@@ -45,6 +48,8 @@ MAV_CMD_SET_MESSAGE_INTERVAL = 511
 MSG_ID_GLOBAL_POSITION_INT = 33
 MSG_ID_MISSION_CURRENT = 42
 MAV_RESULT_ACCEPTED = 0
+MAV_CMD_DO_SET_MODE = 176
+MAV_MISSION_ACCEPTED = 0
 
 
 def _formation(*args: str, timeout_s: float = 60.0) -> subprocess.CompletedProcess:
@@ -84,6 +89,22 @@ SIM_BUDGET_S = 480.0   # the route is about 80 km, about 410 s at 200 m/s
 WALL_BUDGET_S = 75.0   # at --speedup 20 about 21 s; a loaded machine gets a margin
 
 
+def _answers(reply, request) -> bool:
+    """``reply`` is addressed to the sender of ``request`` (not to the observer beside it)."""
+    return (reply.target_system, reply.target_component) == (request.get_srcSystem(),
+                                                             request.get_srcComponent())
+
+
+def _upload_ack(sniff: SniffProxy, at: int, mission_type: int, pump):
+    """The vehicle's MISSION_ACK to the client's upload (MISSION_COUNT) of ``mission_type``
+    recorded after mark ``at``, or None."""
+    count = sniff.wait("up", "MISSION_COUNT", lambda m: m.mission_type == mission_type, at, 10,
+                       pump)
+    return count and sniff.wait(
+        "down", "MISSION_ACK", lambda m: _answers(m, count) and m.mission_type == mission_type,
+        at, 20, pump)
+
+
 def write_route_wpl(path) -> list[tuple[float, float]]:
     """QGC WPL 110 as MAVProxy's `wp save` writes it; returns the waypoints' (lat, lon)."""
     lines = ["QGC WPL 110",
@@ -108,9 +129,10 @@ def auto_flight(tmp_path_factory):
     wpl = workdir / "route.waypoints"
     run = SimpleNamespace(latlon=write_route_wpl(wpl), samples=[], reached=[], current=[],
                           statustext=[])
-    with vehicle_process(AUTO_SYSID, None, speedup=AUTO_SPEEDUP) as (_proc, port):
+    with vehicle_process(AUTO_SYSID, None, speedup=AUTO_SPEEDUP) as (_proc, port), \
+            SniffProxy(port) as sniff:
         obs = Observer(port, AUTO_SYSID)
-        mp = MavproxySession(f"udpout:127.0.0.1:{port}", workdir).start()
+        mp = MavproxySession(f"udpout:127.0.0.1:{sniff.port}", workdir).start()
         pump = obs.idle
         try:
             run.detected = mp.expect(rf"Detected vehicle {AUTO_SYSID}:1", 0, 20, pump)
@@ -120,14 +142,20 @@ def auto_flight(tmp_path_factory):
             run.gpi_interval_ok = _set_interval(obs, MSG_ID_GLOBAL_POSITION_INT, 50.0)
             run.mc_interval_ok = _set_interval(obs, MSG_ID_MISSION_CURRENT, 10.0)
 
+            at = sniff.mark()
             since = mp.send(f"wp load {wpl}")
             run.wp_loaded = mp.expect(r"Loaded (\d+) waypoints from", since, 10, pump)
-            run.wp_ack = mp.expect(r"Got MISSION_ACK: TYPE_MISSION: (\w+)", since, 20, pump)
+            run.wp_ack = _upload_ack(sniff, at, MISSION_TYPE_MISSION, pump)
             run.downloaded = obs.download_mission()
 
+            at = sniff.mark()
             since = mp.send("mode AUTO")
-            ack = mp.expect(r"Got COMMAND_ACK: DO_SET_MODE: (\w+)", since, 10, pump)
-            run.mode_ack = ack and ack.group(1)
+            run.mode_cmd = sniff.wait("up", "COMMAND_LONG",
+                                      lambda m: m.command == MAV_CMD_DO_SET_MODE, at, 10, pump)
+            run.mode_ack = run.mode_cmd and sniff.wait(
+                "down", "COMMAND_ACK",
+                lambda m: m.command == MAV_CMD_DO_SET_MODE and _answers(m, run.mode_cmd),
+                at, 10, pump)
             hb = obs.wait_mode(plane_mode_number("AUTO"), timeout_s=10)
             run.auto_hb = hb
             run.mark_auto = since
@@ -186,7 +214,8 @@ def test_wp_load_puts_the_route_on_the_vehicle(auto_flight):
     assert run.detected and run.params, _explain(run)
     assert run.gpi_interval_ok and run.mc_interval_ok
     assert run.wp_loaded and int(run.wp_loaded.group(1)) == 1 + len(ROUTE), _explain(run)
-    assert run.wp_ack and run.wp_ack.group(1) == "ACCEPTED", _explain(run)
+    assert run.wp_ack is not None, _explain(run)
+    assert run.wp_ack.type == MAV_MISSION_ACCEPTED, run.wp_ack
     got = run.downloaded
     assert len(got) == 1 + len(ROUTE)
     for item, (lat, lon), (_x, _y, radius) in zip(got[1:], run.latlon, ROUTE):
@@ -197,8 +226,12 @@ def test_wp_load_puts_the_route_on_the_vehicle(auto_flight):
 
 def test_mavproxy_switches_to_auto(auto_flight):
     run = auto_flight
-    assert run.mode_ack == "ACCEPTED", _explain(run)
-    assert run.auto_hb is not None, "no AUTO heartbeat"
+    assert run.mode_cmd is not None, _explain(run)   # MAVProxy sent DO_SET_MODE ...
+    assert run.mode_ack is not None and run.mode_ack.result == MAV_RESULT_ACCEPTED, run.mode_ack
+    assert run.auto_hb is not None, "no AUTO heartbeat"  # ... and the vehicle flies AUTO
+    # MAVProxy's prompt follows the heartbeat, which repeats (an ack line, printed once, can be
+    # lost with the datagram when MAVProxy's socket overflows at --speedup 20)
+    assert any("AUTO>" in line for line in run.output_auto), _explain(run)
 
 
 def test_auto_reaches_every_waypoint_in_order(auto_flight):
@@ -306,13 +339,15 @@ def two_uploads(tmp_path_factory):
         try:
             run.detected = mp.expect(rf"Detected vehicle {SYSID_A}:1", 0, 20, pump)
             run.params = mp.expect(r"Received (\d+) parameters", 0, 30, pump)
+            at = sniff.mark()
             since = mp.send(f"wp load {wpl}")
             run.wp_loaded = mp.expect(r"Loaded (\d+) waypoints from", since, 10, pump)
-            run.wp_ack = mp.expect(r"Got MISSION_ACK: TYPE_MISSION: (\w+)", since, 20, pump)
+            run.wp_ack = _upload_ack(sniff, at, MISSION_TYPE_MISSION, pump)
             if run.fence_wpl.exists():
+                at = sniff.mark()
                 since = mp.send(f"fence load {run.fence_wpl}")
                 run.fence_loaded = mp.expect(r"Loaded (\d+) (?:geo-fence|fence)", since, 10, pump)
-                run.fence_ack = mp.expect(r"Got MISSION_ACK: TYPE_FENCE: (\w+)", since, 20, pump)
+                run.fence_ack = _upload_ack(sniff, at, MISSION_TYPE_FENCE, pump)
                 run.fence_output = mp.output(since)
 
             # our CLI, a separate process, while the observers keep their heartbeats going
@@ -367,7 +402,8 @@ def test_mavproxy_loads_the_exported_wpl(two_uploads):
     run = two_uploads
     assert run.detected, _explain(run)
     assert run.wp_loaded, _explain(run)
-    assert run.wp_ack and run.wp_ack.group(1) == "ACCEPTED", _explain(run)
+    assert run.wp_ack is not None, _explain(run)
+    assert run.wp_ack.type == MAV_MISSION_ACCEPTED, run.wp_ack
     # it sent the items as MISSION_ITEM_INT, with the file's frames
     items = [m for m in run.up if m.get_type() in ("MISSION_ITEM", "MISSION_ITEM_INT")
              and m.mission_type == MISSION_TYPE_MISSION]
@@ -402,8 +438,8 @@ def test_wp_load_and_formation_upload_give_the_same_mission(two_uploads):
 def test_fence_load_and_formation_upload_give_the_same_fence(two_uploads):
     run = two_uploads
     assert run.fence_wpl.exists(), "the export wrote no fence file for a scenario with obstacles"
-    assert run.fence_ack and run.fence_ack.group(1) == "ACCEPTED", (run.fence_output,
-                                                                    _explain(run))
+    assert run.fence_ack is not None and run.fence_ack.type == MAV_MISSION_ACCEPTED, (
+        run.fence_ack, run.fence_output, _explain(run))
     assert len(run.fence_b) >= 1
     assert _differences(run.fence_a, run.fence_b) == []
     print(f"fence: {len(run.fence_a)} items identical; MAVProxy: {run.fence_output}")
