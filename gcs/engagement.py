@@ -50,8 +50,8 @@ class Engagement:
 
     def note_formation(self, fid: int) -> None:
         """At a formation change, tell the controller which followers' slot set-points stepped
-        (x, y, z channels of the error matrix) so that their integrators wait out the approach
-        (gcs/pid.py, "Set-point steps")."""
+        (x, y, z channels of the error matrix) so that their integrators wait out the approach,
+        and their other position channels while it lasts (gcs/pid.py, "Set-point steps")."""
         if fid == self._fid:
             return
         old, self._fid = self._fid, fid
@@ -64,4 +64,8 @@ class Engagement:
                 stepped[i, :3] = (a[s].dx_m != b[s].dx_m, a[s].dy_m != b[s].dy_m,
                                   a[s].dh_m != b[s].dh_m)
         if stepped.any():
-            self.controller.begin_approach(stepped)
+            # the position channels of a follower whose slot moved are disturbed by its
+            # manoeuvre whether or not their own offset changed (gcs/pid.py, "Set-point steps")
+            coupled = np.zeros_like(stepped)
+            coupled[:, :3] = stepped[:, :3].any(axis=1, keepdims=True)
+            self.controller.begin_approach(stepped, coupled)

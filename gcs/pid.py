@@ -9,25 +9,36 @@
   output jump, and a hand-over is exact on the next step).
 - Anti-windup: conditional integration. An increment is refused when it would push further
   into a saturated channel, a saturated output, or past ``|I| <= i_limit``, and while the
-  error moves faster than the integral's own time scale: ``|ec| * T_i > |e|`` with
-  ``T_i = kp / ki`` of the gains in force. A steady error (``ec`` ~ 0) of any size is always
-  integrated away; a transient -- an error opening in a manoeuvre, or closing under the
-  proportional action -- does not charge the integrator, so it does not overshoot afterwards
-  (docs/turns.md, "Integral action"). No zone in error units: a bound in metres would belong
-  to one flight condition.
+  error moves faster than the integral's own time scale, ``|ec| * T_i > |e|`` with
+  ``T_i = kp / ki`` of the gains in force, as read on either of two rates: the slow rate
+  ``ec_slow`` (first-order low-pass over a tenth of the channel's base integral time
+  ``kp0 / ki0``), or the rate of this tick less three standard deviations of its noise (the
+  RMS, over the same time, of ``ec`` less its mean over the derivative filter's
+  ``d_filter_tau_s``: a smooth transient adds little to it, noise most of its variance). A sustained transient is caught by the first, a
+  fast one at once by the second, while the noise of a measured rate (GNSS, 0.1-0.3 m/s) is
+  caught by neither -- read raw, it exceeded ``|e| / T_i`` (0.04 m/s for a 3 m error at
+  ``T_i`` = 69 s) on 9 ticks in 10, froze the integrator, and left a steady offset in place.
+  A steady error (``ec`` ~ 0) of any size is always integrated away; a
+  transient -- an error opening in a manoeuvre, or closing under the proportional action --
+  does not charge the integrator, so it does not overshoot afterwards (docs/turns.md,
+  "Integral action"). No zone in error units: a bound in metres would belong to one flight
+  condition.
 - Set-point steps: ``begin_approach(mask)`` marks channels whose set-point has just stepped
   (a formation change). At the onset of a step the error is large and not yet moving (the
   aircraft has not responded), so the rule above would read it as steady and charge the
   integrator with the step itself; the overshoot this leaves decays only at ``T_i``. A marked
   channel therefore does not integrate until its first approach ends: the error has closed
-  faster than ``T_i`` (moving, and ``e * ec < 0``) and then stops doing so; at the latest after
-  one integral time ``kp / ki`` of the base gains (a channel that cannot close still gets its
-  integral action).
+  faster than ``T_i`` (moving on the slow rate, and ``e * ec_slow < 0``) and then stops doing
+  so; at the latest after one integral time ``kp / ki`` of the base gains (a channel that
+  cannot close still gets its integral action). ``begin_approach(mask, coupled)`` may also name channels of the same rows
+  whose set-points did not step but which the manoeuvre disturbs (a follower dropping back
+  in x swings a metre or more in y): they do not integrate while any marked channel of their
+  row is still approaching, so the coupling is not taken for a trim.
 - Derivative: of the error rate ``ec``, either supplied by the caller (derivative on
   measurement, e.g. relative velocities: no set-point kick) or estimated by a first-order
   filtered difference (time constant ``d_filter_tau_s``); the raw difference is clipped to
   ``+-rate_limit`` first, so a set-point step gives a bounded kick.
-- ``reset(mask)`` clears integrators and derivative state; ``handover(target, ...)`` sets the
+- ``reset(mask)`` clears integrators, derivative and slow-rate state; ``handover(target, ...)`` sets the
   integrators so that the outputs equal ``target`` for the current errors (bumpless transfer).
 - Hand-over offset decay (``handover_decay_s``, per channel): a channel with it set takes its
   hand-over residual into a separate *transfer* term that decays exponentially with that time
@@ -47,6 +58,12 @@ import numpy as np
 
 from mission.configio import rng
 from mission.jit import kernel
+
+#: the slow rate of the anti-windup test is averaged over this fraction of the channel's base
+#: integral time (module doc): short against T_i, so a transient within T_i reads as moving
+SLOW_RATE_FRACTION = 0.1
+#: a tick's rate counts as moving only beyond this many standard deviations of its noise
+NOISE_SIGMAS = 3.0
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -111,7 +128,7 @@ class PIDBank:
         self.has_decay = np.isfinite(self.decay_s)
         self._any_decay = bool(self.has_decay.any())
         self._dt_s = None  # the step the per-step constants below were computed for
-        self._alpha = self._decay = None
+        self._alpha = self._slow_alpha = self._decay = None
         self.out_min = np.asarray(out_min, dtype=np.float64)
         self.out_max = np.asarray(out_max, dtype=np.float64)
         self.handover_order = tuple(tuple(int(j) for j in o) for o in handover_order)
@@ -126,8 +143,14 @@ class PIDBank:
         self.approach = np.zeros((self.n, self.m), dtype=bool)
         self.approach_closed = np.zeros((self.n, self.m), dtype=bool)
         self.approach_age_s = np.zeros((self.n, self.m))
+        self.coupled = np.zeros((self.n, self.m), dtype=bool)  # held while the row approaches
         self.approach_max_s = np.divide(self.kp0, self.ki0, out=np.full(self.m, np.inf),
                                         where=self.ki0 > 0.0)   # one base integral time T_i
+        # the anti-windup's slow rate: averaged over SLOW_RATE_FRACTION of T_i (module doc)
+        self.ec_slow = np.zeros((self.n, self.m))
+        self.ec_mid = np.zeros((self.n, self.m))        # ec over d_filter_tau_s
+        self.ec_noise_var = np.zeros((self.n, self.m))  # mean square of ec - ec_mid
+        self.slow_tau_s = SLOW_RATE_FRACTION * self.approach_max_s
 
     # -- state -------------------------------------------------------------------------------
     def reset(self, mask: np.ndarray | Sequence[bool] | None = None) -> None:
@@ -136,23 +159,32 @@ class PIDBank:
         self.integ[m] = 0.0
         self.xfer[m] = 0.0
         self.ec_filt[m] = 0.0
+        self.ec_slow[m] = 0.0
+        self.ec_noise_var[m] = 0.0
+        self.ec_mid[m] = 0.0
         self.e_prev[m] = 0.0
         self.primed[m] = False
         self.approach[m] = False
+        self.coupled[m] = False
 
-    def begin_approach(self, mask: np.ndarray) -> None:
+    def begin_approach(self, mask: np.ndarray, coupled: np.ndarray | None = None) -> None:
         """Mark the channels in ``mask`` (n, m bool) as just given a set-point step: they do
-        not integrate until their first approach ends (module doc, "Set-point steps")."""
+        not integrate until their first approach ends; the channels in ``coupled`` (n, m)
+        do not integrate until every marked channel of their row has ended its approach
+        (module doc, "Set-point steps")."""
         m = np.asarray(mask, dtype=bool)
-        if m.shape != (self.n, self.m):
-            raise ValueError(f"mask must have shape ({self.n}, {self.m})")
+        c = np.zeros_like(m) if coupled is None else np.asarray(coupled, dtype=bool)
+        if m.shape != (self.n, self.m) or c.shape != (self.n, self.m):
+            raise ValueError(f"mask and coupled must have shape ({self.n}, {self.m})")
         self.approach |= m
         self.approach_closed[m] = False
         self.approach_age_s[m] = 0.0
+        self.coupled |= c & ~m
 
     def _state(self) -> tuple[np.ndarray, ...]:
         return (self.integ, self.e_prev, self.ec_filt, self.primed, self.xfer, self.approach,
-                self.approach_closed, self.approach_age_s)
+                self.approach_closed, self.approach_age_s, self.ec_slow, self.ec_noise_var,
+                self.coupled, self.ec_mid)
 
     def snapshot(self) -> tuple[np.ndarray, ...]:
         return tuple(a.copy() for a in self._state())
@@ -186,12 +218,16 @@ class PIDBank:
         if dt_s != self._dt_s:
             self._dt_s = dt_s
             self._alpha = dt_s / (self.tau_s + dt_s)
+            self._slow_alpha = dt_s / (self.slow_tau_s + dt_s)  # 0 where T_i is infinite
             self._decay = np.exp(-dt_s / self.decay_s)
 
     def prime(self, e: np.ndarray, rows: np.ndarray) -> None:
         """Restart the derivative estimate of ``rows`` at errors ``e`` with zero rate."""
         self.e_prev[rows] = e[rows]
         self.ec_filt[rows] = 0.0
+        self.ec_slow[rows] = 0.0
+        self.ec_noise_var[rows] = 0.0
+        self.ec_mid[rows] = 0.0
         self.primed[rows] = True
 
     # -- output ------------------------------------------------------------------------------
@@ -208,9 +244,10 @@ class PIDBank:
         out = np.empty((self.n, self.k))
         pid_step(_rows(e), _rows(ec), _rows(kp), _rows(ki), _rows(kd), _rows(bias), dt_s,
                  self.ch_min, self.ch_max, self.out_index, self.out_min, self.out_max,
-                 self.i_bound, self.approach_max_s, self._decay, self._any_decay,
-                 self.integ, self.xfer, self.approach, self.approach_closed,
-                 self.approach_age_s, out)
+                 self.i_bound, self.approach_max_s, self._alpha, self._slow_alpha, self._decay,
+                 self._any_decay, self.integ, self.xfer, self.approach, self.approach_closed,
+                 self.approach_age_s, self.ec_slow, self.ec_mid, self.ec_noise_var, self.coupled,
+                 out)
         return out
 
     def handover(self, target: np.ndarray, e: np.ndarray, ec: np.ndarray, kp: np.ndarray,
@@ -291,23 +328,29 @@ def _example_pid():
     z = np.zeros((n, m))
     return (z, z, z, z, z, np.zeros((1, k)), 0.02, -np.ones(m), np.ones(m),
             np.array([0, 1, 1], dtype=np.intp), -np.ones(k), np.ones(k), np.ones(m),
-            np.full(m, np.inf), np.ones(m), False, np.zeros((n, m)), np.zeros((n, m)),
-            np.zeros((n, m), dtype=np.bool_), np.zeros((n, m), dtype=np.bool_),
-            np.zeros((n, m)), np.zeros((n, k)))
+            np.full(m, np.inf), np.ones(m), np.zeros(m), np.ones(m), False, np.zeros((n, m)),
+            np.zeros((n, m)), np.zeros((n, m), dtype=np.bool_),
+            np.zeros((n, m), dtype=np.bool_), np.zeros((n, m)), np.zeros((n, m)),
+            np.zeros((n, m)), np.zeros((n, m)), np.zeros((n, m), dtype=np.bool_),
+            np.zeros((n, k)))
 
 
 @kernel(_example_pid)
 def pid_step(e, ec, kp, ki, kd, bias, dt_s, ch_min, ch_max, out_index, out_min, out_max,
-             i_bound, approach_max_s, decay, any_decay, integ, xfer, approach, approach_closed,
-             approach_age_s, out):
+             i_bound, approach_max_s, mid_alpha, slow_alpha, decay, any_decay, integ, xfer,
+             approach, approach_closed, approach_age_s, ec_slow, ec_mid, ec_noise_var, coupled,
+             out):
     """One step of the bank (module doc): outputs into ``out`` (n, k), then the integration
     with its anti-windup, the set-point-step approaches and the hand-over decay, in place.
 
     ``e``, ``ec``, the gains ``kp``/``ki``/``kd`` (n, m) or (1, m) for every row, ``bias``
     (n, k) or (1, k); the channel limits (m,), ``out_index`` (m,) the output of each channel,
     the output limits (k,), ``i_bound`` (m,) |I| bounds, ``approach_max_s`` (m,) one base
-    integral time (s), ``decay`` (m,) the hand-over offsets' factor for one step; the state
-    ``integ``, ``xfer``, ``approach``, ``approach_closed``, ``approach_age_s`` (n, m)."""
+    integral time (s), ``mid_alpha`` and ``slow_alpha`` (m,) the weights for one step of the
+    filters over ``d_filter_tau_s`` and over a tenth of ``T_i``,
+    ``decay`` (m,) the hand-over offsets' factor for one step; the state ``integ``, ``xfer``,
+    ``approach``, ``approach_closed``, ``approach_age_s``, ``ec_slow``, ``ec_mid``,
+    ``ec_noise_var``, ``coupled`` (n, m)."""
     n, m = integ.shape
     k = out.shape[1]
     ch_raw = np.empty(m)
@@ -338,19 +381,35 @@ def pid_step(e, ec, kp, ki, kd, bias, dt_s, ch_min, ch_max, out_index, out_min, 
             if v > out_max[o]:
                 v = out_max[o]
             out[i, o] = v
+        row_approaching = False
+        for j in range(m):
+            if approach[i, j]:
+                row_approaching = True
         for j in range(m):
             ej, ecj = e[ie, j], ec[iec, j]
+            a = slow_alpha[j]
+            slow = ec_slow[i, j] + a * (ecj - ec_slow[i, j])
+            mid = ec_mid[i, j] + mid_alpha[j] * (ecj - ec_mid[i, j])
+            dev = ecj - mid
+            var = ec_noise_var[i, j] + a * (dev * dev - ec_noise_var[i, j])
+            ec_slow[i, j] = slow
+            ec_mid[i, j] = mid
+            ec_noise_var[i, j] = var
+            # the tick's rate beyond its noise (module doc), and the slow rate
+            fast = abs(ecj) - NOISE_SIGMAS * np.sqrt(var)
             d_i = ki[ii, j] * ej * dt_s
             o = out_index[j]
             hi = ch_raw[j] >= ch_max[j] or out_raw[o] >= out_max[o]
             lo = ch_raw[j] <= ch_min[j] or out_raw[o] <= out_min[o]
             new = integ[i, j] + d_i
-            # moving faster than the integral's time scale: |ec| T_i > |e|, T_i = kp / ki
-            moving = kp[ip, j] * abs(ecj) > ki[ii, j] * abs(ej)
+            # moving faster than the integral's time scale: |ec_slow| T_i > |e|, T_i = kp / ki
+            moving_slow = kp[ip, j] * abs(slow) > ki[ii, j] * abs(ej)
+            moving_fast = kp[ip, j] * fast > ki[ii, j] * abs(ej)
+            moving = moving_slow or moving_fast
             blocked = ((d_i > 0 and (hi or new > i_bound[j]))
                        or (d_i < 0 and (lo or new < -i_bound[j])) or moving)
             if approach[i, j]:  # a set-point step: hold until the first approach ends
-                if moving and ej * ecj < 0.0:
+                if moving_slow and ej * slow < 0.0:  # closed: on the rate that lasts
                     approach_closed[i, j] = True
                 approach_age_s[i, j] += dt_s
                 if ((approach_closed[i, j] and not moving)
@@ -360,6 +419,11 @@ def pid_step(e, ec, kp, ki, kd, bias, dt_s, ch_min, ch_max, out_index, out_min, 
                     blocked = True
             else:
                 approach_age_s[i, j] = 0.0
+            if coupled[i, j]:  # disturbed by the row's approach: hold until it has ended
+                if row_approaching:
+                    blocked = True
+                else:
+                    coupled[i, j] = False
             if not blocked:
                 integ[i, j] = new
             if any_decay:

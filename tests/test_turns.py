@@ -33,28 +33,67 @@ def test_a_steady_error_of_any_size_is_integrated(error):
     np.testing.assert_allclose(bank.integ[0, 0], 100 * 0.001 * error * DT, rtol=1e-12)
 
 
+def _hold(bank, e, ec, seconds):
+    """``seconds`` of steps at error ``e`` and rate ``ec``; returns the I-term's change."""
+    i0 = bank.integ[0, 0]
+    for _ in range(int(round(seconds / DT))):
+        _step(bank, e, ec)
+    return bank.integ[0, 0] - i0
+
+
 def test_an_error_moving_faster_than_the_integral_time_is_not_integrated():
-    bank = _bank(kp=0.01, ki=0.001)  # T_i = kp / ki = 10 s
-    _step(bank, 100.0, -20.0)        # closing in 5 s < T_i: frozen
-    _step(bank, 100.0, +20.0)        # opening as fast: frozen too
-    assert bank.integ[0, 0] == 0.0
-    _step(bank, 100.0, -5.0)         # 20 s > T_i: integrated
-    _step(bank, 100.0, +5.0)
-    np.testing.assert_allclose(bank.integ[0, 0], 2 * 0.001 * 100.0 * DT)
+    bank = _bank(kp=0.01, ki=0.001)  # T_i = kp / ki = 10 s; the slow rate averages over 1 s
+    _hold(bank, 100.0, -20.0, 3.0)   # closing in 5 s < T_i: frozen once the slow rate has it
+    assert _hold(bank, 100.0, -20.0, 2.0) == 0.0
+    _hold(bank, 100.0, +20.0, 3.0)   # opening as fast: frozen too
+    assert _hold(bank, 100.0, +20.0, 2.0) == 0.0
+    _hold(bank, 100.0, -5.0, 3.0)    # 20 s > T_i: integrated
+    np.testing.assert_allclose(_hold(bank, 100.0, -5.0, 2.0), 0.001 * 100.0 * 2.0)
+
+
+def test_the_moving_test_reads_the_rate_averaged_not_its_noise():
+    """A steady error whose measured rate is noise (zero mean, 5 times |e| / T_i per tick)
+    is integrated as if the rate were 0."""
+    rng = np.random.default_rng(0)
+    bank = _bank(kp=0.01, ki=0.001)  # T_i = 10 s: |e| / T_i = 0.1 m/s for e = 1 m
+    i0 = bank.integ[0, 0]
+    n = 5000
+    for noise in rng.normal(0.0, 0.5, n):
+        _step(bank, 1.0, noise)
+    np.testing.assert_allclose(bank.integ[0, 0] - i0, n * 0.001 * 1.0 * DT, rtol=0.1)
 
 
 def test_a_set_point_step_is_not_integrated_until_its_approach_ends():
     bank = _bank(kp=0.01, ki=0.001)  # T_i = 10 s
     bank.begin_approach(np.array([[True]]))
-    for _ in range(50):
-        _step(bank, 90.0, 0.0)       # the step's onset: large, not yet moving -- held
-    _step(bank, 80.0, +20.0)         # opening fast: not the approach
-    _step(bank, 60.0, -20.0)         # closing faster than T_i: the approach
-    assert bank.integ[0, 0] == 0.0 and bank.approach[0, 0]
-    _step(bank, 5.0, -0.1)           # closing slower than T_i: the approach has ended
+    assert _hold(bank, 90.0, 0.0, 1.0) == 0.0   # the step's onset: large, not yet moving
+    assert _hold(bank, 80.0, +20.0, 3.0) == 0.0  # opening fast: not the approach
+    assert _hold(bank, 60.0, -20.0, 3.0) == 0.0  # closing faster than T_i: the approach
+    assert bank.approach[0, 0]
+    _hold(bank, 5.0, -0.1, 5.0)      # closing slower than T_i: the approach has ended
     assert not bank.approach[0, 0]
-    _step(bank, 5.0, 0.0)
-    np.testing.assert_allclose(bank.integ[0, 0], 2 * 0.001 * 5.0 * DT)
+    np.testing.assert_allclose(_hold(bank, 5.0, 0.0, 1.0), 0.001 * 5.0 * 1.0)
+
+
+def test_a_coupled_channel_waits_for_its_rows_approach():
+    """A channel named coupled (its set-point did not step, the manoeuvre disturbs it) does not
+    integrate while a stepped channel of its row approaches, and integrates once it has ended;
+    another row is not held."""
+    ch = PIDChannelConfig(kp=0.01, ki=0.001, out_min=-10.0, out_max=10.0, rate_limit=1e3)
+    bank = PIDBank(2, [ch, ch], [0, 0], [-10.0], [10.0], [[0, 1]])
+    bank.begin_approach(np.array([[True, False], [False, False]]),
+                        coupled=np.array([[True, True], [True, True]]))
+
+    def hold(e0, ec0, seconds):
+        for _ in range(int(round(seconds / DT))):
+            bank.compute(np.array([[e0, 2.0], [0.0, 2.0]]), np.array([[ec0, 0.0], [0.0, 0.0]]),
+                         bank.kp0, bank.ki0, bank.kd0, np.zeros(1), DT)
+
+    hold(60.0, -20.0, 3.0)           # row 0's stepped channel closing fast: the approach
+    assert bank.approach[0, 0] and bank.integ[0, 1] == 0.0   # its steady coupled channel held
+    assert bank.integ[1, 1] > 0.0                            # the other row integrates
+    hold(5.0, -0.1, 5.0)             # the approach has ended: the coupled channel integrates
+    assert not bank.approach[0, 0] and bank.integ[0, 1] > 0.0 and not bank.coupled.any()
 
 
 def test_an_approach_that_never_closes_ends_after_one_integral_time():
