@@ -271,14 +271,16 @@ class FormationController(abc.ABC):
         self.bank.reset(mask)
         self._pending[_mask(mask, self.n_followers)] = False
 
-    def begin_approach(self, stepped: np.ndarray, coupled: np.ndarray | None = None) -> None:
+    def begin_approach(self, stepped: np.ndarray, coupled: np.ndarray | None = None,
+                       restart: bool = True) -> None:
         """Tell the controller that set-points stepped: ``stepped`` (n, 7) bool, True where
         a follower's channel was given a new set-point (a formation change moves its slot).
         Those channels hold their integrators until the first approach ends, and the channels
         in ``coupled`` (n, 7) until every stepped channel of their row has (gcs/pid.py,
-        "Set-point steps")."""
+        "Set-point steps"); ``restart=False`` leaves channels already approaching alone."""
         self.bank.begin_approach(np.asarray(stepped, dtype=bool),
-                                 None if coupled is None else np.asarray(coupled, dtype=bool))
+                                 None if coupled is None else np.asarray(coupled, dtype=bool),
+                                 restart)
 
     def handover(self, current_outputs: np.ndarray, mask: np.ndarray | None = None, *,
                  errors: np.ndarray | None = None, error_rates: np.ndarray | None = None,

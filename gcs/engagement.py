@@ -23,6 +23,7 @@ class Engagement:
         self.bumpless_max_error_m = bumpless_max_error_m
         self.engaged: set[int] = set()
         self._fid: int | None = None  # the formation the followers were last guided to
+        self._shifts: np.ndarray | None = None  # the avoidance's slot shifts last step (n, 3)
 
     def release(self, sysid: int) -> None:
         """``sysid`` is no longer flown (its link was lost): the next take-over engages it."""
@@ -64,8 +65,30 @@ class Engagement:
                 stepped[i, :3] = (a[s].dx_m != b[s].dx_m, a[s].dy_m != b[s].dy_m,
                                   a[s].dh_m != b[s].dh_m)
         if stepped.any():
+            self._begin(stepped)
+
+    def note_shifts(self, ddx_m: np.ndarray, ddy_m: np.ndarray, ddh_m: np.ndarray) -> None:
+        """The avoidance's slot shifts (m, one per follower) of this guidance step. A shift
+        that changed is a set-point step of that channel, as a formation change is: its
+        integrator, and the follower's other position channels, wait out the approach
+        (gcs/pid.py, "Set-point steps"), so an avoidance manoeuvre, and the return to the
+        slot after it, are not integrated as trim. A channel still approaching an earlier
+        change is not restarted, so a shift that keeps moving does not hold it for ever."""
+        shifts = np.column_stack([ddx_m, ddy_m, ddh_m]).astype(np.float64)
+        prev, self._shifts = self._shifts, shifts
+        if prev is None or prev.shape != shifts.shape:
+            prev = np.zeros_like(shifts)
+        changed = shifts != prev
+        if not changed.any():
+            return
+        stepped = np.zeros((len(self.follower_ids), N_ERRORS), dtype=bool)
+        stepped[:, :3] = changed
+        self._begin(stepped, restart=False)
+
+    def _begin(self, stepped: np.ndarray, restart: bool = True) -> None:
+        if stepped.any():
             # the position channels of a follower whose slot moved are disturbed by its
             # manoeuvre whether or not their own offset changed (gcs/pid.py, "Set-point steps")
             coupled = np.zeros_like(stepped)
             coupled[:, :3] = stepped[:, :3].any(axis=1, keepdims=True)
-            self.controller.begin_approach(stepped, coupled)
+            self.controller.begin_approach(stepped, coupled, restart)

@@ -202,54 +202,103 @@ class FormationTurnConfig:
     max_roll_rate_deg_s: float = field(metadata=rng(1.0, 360.0))  # the leader alone
 
 
-def min_turn_radius_m(slots: list[tuple[float, float]], k_min: float, k_max: float) -> float:
+@dataclass(frozen=True)
+class RadiusBinding:
+    """The smallest turn radius of a formation and what sets it: ``slot`` (an index into the
+    slots given; None if none binds), ``side`` ("fast": the slot would exceed ``k_max`` V,
+    "slow": it would fall below ``k_min`` V) and ``turn`` (+1 right, -1 left)."""
+
+    radius_m: float
+    slot: int | None = None
+    side: str = ""
+    turn: int = 0
+
+
+def min_turn_radius_binding(slots: list[tuple[float, float]], k_min: float,
+                            k_max: float) -> RadiusBinding:
     """Smallest radius (m) at which every slot (dx, dy) m, turning either way, moves at
-    between ``k_min`` and ``k_max`` times the leader's speed (module doc); 0 if none binds."""
-    r_min = 0.0
+    between ``k_min`` and ``k_max`` times the leader's speed (module doc), and the slot, side
+    and direction that set it; radius 0 if none binds, infinite if the speed range itself
+    excludes the leader's speed."""
+    best = RadiusBinding(0.0)
     a_out = k_max * k_max - 1.0
     a_in = 1.0 - k_min * k_min
-    for dx, dy in slots:
+    if not (a_out > 0.0 and a_in > 0.0):
+        return RadiusBinding(math.inf)
+    for i, (dx, dy) in enumerate(slots):
         c = dx * dx + dy * dy
         for s in (1.0, -1.0):
             # outside: (k_max^2 - 1) R^2 + 2 s dy R - c >= 0
-            if a_out > 0.0:
-                b = 2.0 * s * dy
-                r_min = max(r_min, (-b + math.sqrt(b * b + 4.0 * a_out * c)) / (2.0 * a_out))
-            else:
-                return math.inf
+            b = 2.0 * s * dy
+            r = (-b + math.sqrt(b * b + 4.0 * a_out * c)) / (2.0 * a_out)
+            if r > best.radius_m:
+                best = RadiusBinding(r, i, "fast", int(s))
             # inside: (1 - k_min^2) R^2 - 2 s dy R + c >= 0
-            if a_in > 0.0:
-                disc = dy * dy - a_in * c
-                if disc >= 0.0:
-                    r_min = max(r_min, (s * dy + math.sqrt(disc)) / a_in)
-            else:
-                return math.inf
-    return r_min
+            disc = dy * dy - a_in * c
+            if disc >= 0.0:
+                r = (s * dy + math.sqrt(disc)) / a_in
+                if r > best.radius_m:
+                    best = RadiusBinding(r, i, "slow", int(s))
+    return best
 
 
-def turn_limits(cfg: FormationTurnConfig, envelope: Envelope, aircraft_max_bank_rad: float,
-                slots: list[tuple[float, float]], speed_m_s: float, alt_m: float) -> TurnLimits:
+def min_turn_radius_m(slots: list[tuple[float, float]], k_min: float, k_max: float) -> float:
+    """:func:`min_turn_radius_binding`'s radius (m)."""
+    return min_turn_radius_binding(slots, k_min, k_max).radius_m
+
+
+@dataclass(frozen=True)
+class TurnLimitsBasis:
+    """:func:`turn_limits` with what set them: the speed factors ``k_min``/``k_max`` (of the
+    leader's speed), the radius ``binding`` (:class:`RadiusBinding`; the bank is the
+    aircraft's own limit where ``bank_by_aircraft``), and the slot (index) farthest from the
+    leader with the acceleration ``accel_m_s2`` its turn-rate changes may ask of it."""
+
+    limits: TurnLimits
+    k_min: float = math.nan
+    k_max: float = math.nan
+    binding: RadiusBinding = RadiusBinding(0.0)
+    bank_by_aircraft: bool = True
+    far_slot: int | None = None
+    accel_m_s2: float = math.nan
+
+
+def turn_limits_basis(cfg: FormationTurnConfig, envelope: Envelope,
+                      aircraft_max_bank_rad: float, slots: list[tuple[float, float]],
+                      speed_m_s: float, alt_m: float) -> TurnLimitsBasis:
     """The leader's bank and turn-rate acceleration limits for a formation with ``slots``
-    (dx, dy) m flying at ``speed_m_s`` and ``alt_m`` (module doc)."""
+    (dx, dy) m flying at ``speed_m_s`` and ``alt_m`` (module doc), and what set them."""
     v = max(speed_m_s, 1.0)
     alone = math.radians(cfg.max_roll_rate_deg_s) * G0_M_S2 / v
     if not slots:
-        return TurnLimits(aircraft_max_bank_rad, alone)
+        return TurnLimitsBasis(TurnLimits(aircraft_max_bank_rad, alone))
     v_lo, v_hi = envelope.speed_range(alt_m)
     n_turn = 1.0 / math.cos(aircraft_max_bank_rad)  # the inner slot flies banked too
     k_min = v_lo * math.sqrt(n_turn) * (1.0 + cfg.speed_margin) / v
     k_max = v_hi * (1.0 - cfg.speed_margin) / v
     if not k_min < 1.0 < k_max:  # the formation's own speed is at the envelope's edge
-        return TurnLimits(0.0, alone)
-    r_min = min_turn_radius_m(slots, k_min, k_max)
-    bank = aircraft_max_bank_rad if r_min <= 0.0 else min(
-        aircraft_max_bank_rad, bank_for_radius_rad(v, r_min))
+        return TurnLimitsBasis(TurnLimits(0.0, alone), k_min, k_max, RadiusBinding(math.inf),
+                               False)
+    binding = min_turn_radius_binding(slots, k_min, k_max)
+    by_slot = binding.radius_m > 0.0 and bank_for_radius_rad(v, binding.radius_m) < \
+        aircraft_max_bank_rad
+    bank = bank_for_radius_rad(v, binding.radius_m) if by_slot else aircraft_max_bank_rad
     acc, dec = envelope.accelerations(alt_m, v)
     a = cfg.accel_share * min(acc, -dec)
-    r_far = max(math.hypot(dx, dy) for dx, dy in slots)
-    if not (a > 0.0 and r_far > 0.0):
-        return TurnLimits(bank, alone)
-    return TurnLimits(bank, min(a / r_far, alone))
+    dist = [math.hypot(dx, dy) for dx, dy in slots]
+    far = int(np.argmax(dist))
+    basis = dict(k_min=k_min, k_max=k_max, binding=binding, bank_by_aircraft=not by_slot,
+                 far_slot=far, accel_m_s2=a)
+    if not (a > 0.0 and dist[far] > 0.0):
+        return TurnLimitsBasis(TurnLimits(bank, alone), **basis)
+    return TurnLimitsBasis(TurnLimits(bank, min(a / dist[far], alone)), **basis)
+
+
+def turn_limits(cfg: FormationTurnConfig, envelope: Envelope, aircraft_max_bank_rad: float,
+                slots: list[tuple[float, float]], speed_m_s: float, alt_m: float) -> TurnLimits:
+    """The leader's bank and turn-rate acceleration limits (:func:`turn_limits_basis`)."""
+    return turn_limits_basis(cfg, envelope, aircraft_max_bank_rad, slots, speed_m_s,
+                             alt_m).limits
 
 
 class FormationTurnLimits:

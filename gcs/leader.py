@@ -113,6 +113,13 @@ def plan_turn(corner_x_m: float, corner_y_m: float, c0_rad: float, c1_rad: float
     return TurnPath(x0 + px, y0 + py, chi, w, c1_rad)
 
 
+def planned_turn_rate_rad_s(speed_m_s: float, limits: TurnLimits, bank_reserve: float) -> float:
+    """Turn rate (rad/s) of planned turns: the bank ``limits`` allow, less the share
+    ``bank_reserve`` of its tan kept for path corrections."""
+    tan_mu = math.tan(limits.max_bank_rad) * (1.0 - bank_reserve)
+    return turn_rate_of_tan_rad_s(speed_m_s, max(tan_mu, 1e-3))
+
+
 GAMMA, SPEED = 0, 1  # the loops' channels, and their outputs (alpha rad, thrust 0..1)
 
 
@@ -172,19 +179,14 @@ class LeaderGuidance:
         self._thrust_0 = thrust
         self.loops.reset()
 
-    def _omega_max(self, speed_m_s: float, limits: TurnLimits) -> float:
-        """Turn rate (rad/s) of planned turns: the bank allowed, less the share
-        ``turn_bank_reserve`` of its tan kept for path corrections."""
-        tan_mu = math.tan(limits.max_bank_rad) * (1.0 - self.cfg.turn_bank_reserve)
-        return turn_rate_of_tan_rad_s(speed_m_s, max(tan_mu, 1e-3))
-
     def _corner_plan(self, wp: Waypoint, nxt: Waypoint, c0: float, speed_m_s: float,
                      limits: TurnLimits) -> TurnPath:
         key = (self.index, limits, round(speed_m_s))
         if self._plan is None or self._plan[0] != key:
             c1 = math.atan2(nxt.y_m - wp.y_m, nxt.x_m - wp.x_m)
             self._plan = key, plan_turn(wp.x_m, wp.y_m, c0, c1, speed_m_s,
-                                        self._omega_max(speed_m_s, limits),
+                                        planned_turn_rate_rad_s(speed_m_s, limits,
+                                                                self.cfg.turn_bank_reserve),
                                         limits.max_turn_accel_rad_s2)
         return self._plan[1]
 

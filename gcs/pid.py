@@ -29,8 +29,10 @@
   integrator with the step itself; the overshoot this leaves decays only at ``T_i``. A marked
   channel therefore does not integrate until its first approach ends: the error has closed
   faster than ``T_i`` (moving on the slow rate, and ``e * ec_slow < 0``) and then stops doing
-  so; at the latest after one integral time ``kp / ki`` of the base gains (a channel that
-  cannot close still gets its integral action). ``begin_approach(mask, coupled)`` may also name channels of the same rows
+  so -- no longer moving, or its slow rate down to ``APPROACH_END_FRACTION`` of its peak in
+  this approach (the slow rate of a channel with a long ``T_i`` decays over minutes, long after
+  the approach itself) -- at the latest after one integral time ``kp / ki`` of the base gains
+  (a channel that cannot close still gets its integral action). ``begin_approach(mask, coupled)`` may also name channels of the same rows
   whose set-points did not step but which the manoeuvre disturbs (a follower dropping back
   in x swings a metre or more in y): they do not integrate while any marked channel of their
   row is still approaching, so the coupling is not taken for a trim.
@@ -64,6 +66,8 @@ from mission.jit import kernel
 SLOW_RATE_FRACTION = 0.1
 #: a tick's rate counts as moving only beyond this many standard deviations of its noise
 NOISE_SIGMAS = 3.0
+#: an approach has ended once its slow closing rate is down to this share of its peak (1/e)
+APPROACH_END_FRACTION = float(np.exp(-1.0))
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -144,6 +148,7 @@ class PIDBank:
         self.approach_closed = np.zeros((self.n, self.m), dtype=bool)
         self.approach_age_s = np.zeros((self.n, self.m))
         self.coupled = np.zeros((self.n, self.m), dtype=bool)  # held while the row approaches
+        self.approach_peak = np.zeros((self.n, self.m))  # largest slow closing rate so far
         self.approach_max_s = np.divide(self.kp0, self.ki0, out=np.full(self.m, np.inf),
                                         where=self.ki0 > 0.0)   # one base integral time T_i
         # the anti-windup's slow rate: averaged over SLOW_RATE_FRACTION of T_i (module doc)
@@ -167,24 +172,29 @@ class PIDBank:
         self.approach[m] = False
         self.coupled[m] = False
 
-    def begin_approach(self, mask: np.ndarray, coupled: np.ndarray | None = None) -> None:
+    def begin_approach(self, mask: np.ndarray, coupled: np.ndarray | None = None,
+                       restart: bool = True) -> None:
         """Mark the channels in ``mask`` (n, m bool) as just given a set-point step: they do
         not integrate until their first approach ends; the channels in ``coupled`` (n, m)
         do not integrate until every marked channel of their row has ended its approach
-        (module doc, "Set-point steps")."""
+        (module doc, "Set-point steps"). ``restart=False`` leaves a channel already
+        approaching as it is (a set-point that keeps moving does not hold it for ever)."""
         m = np.asarray(mask, dtype=bool)
         c = np.zeros_like(m) if coupled is None else np.asarray(coupled, dtype=bool)
         if m.shape != (self.n, self.m) or c.shape != (self.n, self.m):
             raise ValueError(f"mask and coupled must have shape ({self.n}, {self.m})")
+        if not restart:
+            m = m & ~self.approach
         self.approach |= m
         self.approach_closed[m] = False
         self.approach_age_s[m] = 0.0
+        self.approach_peak[m] = 0.0
         self.coupled |= c & ~m
 
     def _state(self) -> tuple[np.ndarray, ...]:
         return (self.integ, self.e_prev, self.ec_filt, self.primed, self.xfer, self.approach,
                 self.approach_closed, self.approach_age_s, self.ec_slow, self.ec_noise_var,
-                self.coupled, self.ec_mid)
+                self.coupled, self.ec_mid, self.approach_peak)
 
     def snapshot(self) -> tuple[np.ndarray, ...]:
         return tuple(a.copy() for a in self._state())
@@ -246,8 +256,8 @@ class PIDBank:
                  self.ch_min, self.ch_max, self.out_index, self.out_min, self.out_max,
                  self.i_bound, self.approach_max_s, self._alpha, self._slow_alpha, self._decay,
                  self._any_decay, self.integ, self.xfer, self.approach, self.approach_closed,
-                 self.approach_age_s, self.ec_slow, self.ec_mid, self.ec_noise_var, self.coupled,
-                 out)
+                 self.approach_age_s, self.approach_peak, self.ec_slow, self.ec_mid,
+                 self.ec_noise_var, self.coupled, out)
         return out
 
     def handover(self, target: np.ndarray, e: np.ndarray, ec: np.ndarray, kp: np.ndarray,
@@ -331,15 +341,15 @@ def _example_pid():
             np.full(m, np.inf), np.ones(m), np.zeros(m), np.ones(m), False, np.zeros((n, m)),
             np.zeros((n, m)), np.zeros((n, m), dtype=np.bool_),
             np.zeros((n, m), dtype=np.bool_), np.zeros((n, m)), np.zeros((n, m)),
-            np.zeros((n, m)), np.zeros((n, m)), np.zeros((n, m), dtype=np.bool_),
-            np.zeros((n, k)))
+            np.zeros((n, m)), np.zeros((n, m)), np.zeros((n, m)),
+            np.zeros((n, m), dtype=np.bool_), np.zeros((n, k)))
 
 
 @kernel(_example_pid)
 def pid_step(e, ec, kp, ki, kd, bias, dt_s, ch_min, ch_max, out_index, out_min, out_max,
              i_bound, approach_max_s, mid_alpha, slow_alpha, decay, any_decay, integ, xfer,
-             approach, approach_closed, approach_age_s, ec_slow, ec_mid, ec_noise_var, coupled,
-             out):
+             approach, approach_closed, approach_age_s, approach_peak, ec_slow, ec_mid,
+             ec_noise_var, coupled, out):
     """One step of the bank (module doc): outputs into ``out`` (n, k), then the integration
     with its anti-windup, the set-point-step approaches and the hand-over decay, in place.
 
@@ -349,8 +359,8 @@ def pid_step(e, ec, kp, ki, kd, bias, dt_s, ch_min, ch_max, out_index, out_min, 
     integral time (s), ``mid_alpha`` and ``slow_alpha`` (m,) the weights for one step of the
     filters over ``d_filter_tau_s`` and over a tenth of ``T_i``,
     ``decay`` (m,) the hand-over offsets' factor for one step; the state ``integ``, ``xfer``,
-    ``approach``, ``approach_closed``, ``approach_age_s``, ``ec_slow``, ``ec_mid``,
-    ``ec_noise_var``, ``coupled`` (n, m)."""
+    ``approach``, ``approach_closed``, ``approach_age_s``, ``approach_peak``, ``ec_slow``,
+    ``ec_mid``, ``ec_noise_var``, ``coupled`` (n, m)."""
     n, m = integ.shape
     k = out.shape[1]
     ch_raw = np.empty(m)
@@ -411,8 +421,11 @@ def pid_step(e, ec, kp, ki, kd, bias, dt_s, ch_min, ch_max, out_index, out_min, 
             if approach[i, j]:  # a set-point step: hold until the first approach ends
                 if moving_slow and ej * slow < 0.0:  # closed: on the rate that lasts
                     approach_closed[i, j] = True
+                    if abs(slow) > approach_peak[i, j]:
+                        approach_peak[i, j] = abs(slow)
                 approach_age_s[i, j] += dt_s
-                if ((approach_closed[i, j] and not moving)
+                if ((approach_closed[i, j]
+                     and (not moving or abs(slow) < APPROACH_END_FRACTION * approach_peak[i, j]))
                         or approach_age_s[i, j] > approach_max_s[j]):
                     approach[i, j] = False
                 else:

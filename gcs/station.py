@@ -373,6 +373,9 @@ class GroundStation:
             if ok[i] and s not in self.engagement.engaged:
                 self.engagement.engage(i, s, fs[i], E, rates, ff, self._thrust_flown)
         self.engagement.note_formation(snap.formation_id)
+        if self.avoidance is not None:
+            b = self._bias
+            self.engagement.note_shifts(b.ddx_m, b.ddy_m, b.ddh_m)
         out = self.controller.update(E, step_s, error_rates=rates, feedforward=ff).tolist()
         self.last_errors = E
         for i, s in enumerate(snap.follower_ids):

@@ -96,6 +96,54 @@ def test_a_coupled_channel_waits_for_its_rows_approach():
     assert not bank.approach[0, 0] and bank.integ[0, 1] > 0.0 and not bank.coupled.any()
 
 
+def test_an_approach_ends_when_its_closing_rate_has_decayed_not_its_error_rate():
+    """A channel with a long T_i (200 s; its slow rate averages over 20 s): the approach ends
+    about one averaging time after the closing stops, not when the slow rate has decayed to
+    |e| / T_i of a nearly closed error (minutes later)."""
+    bank = _bank(kp=0.01, ki=0.00005)
+    bank.begin_approach(np.array([[True]]))
+    e = 200.0
+    for _ in range(int(round(40.0 / DT))):  # closes 200 m at 5 m/s
+        e -= 5.0 * DT
+        _step(bank, e, -5.0)
+    assert bank.approach[0, 0] and bank.approach_closed[0, 0]
+    assert _hold(bank, 0.5, 0.0, 5.0) == 0.0 and bank.approach[0, 0]  # just stopped: held
+    _hold(bank, 0.5, 0.0, 30.0)
+    assert not bank.approach[0, 0]
+
+
+def test_a_new_step_without_restart_leaves_an_approach_in_progress_alone():
+    bank = _bank(kp=0.01, ki=0.001)  # T_i = 10 s
+    bank.begin_approach(np.array([[True]]))
+    _hold(bank, 30.0, 0.0, 6.0)
+    bank.begin_approach(np.array([[True]]), restart=False)
+    assert bank.approach_age_s[0, 0] == pytest.approx(6.0)  # not restarted
+    bank.begin_approach(np.array([[True]]))
+    assert bank.approach_age_s[0, 0] == 0.0
+
+
+def test_a_changed_avoidance_shift_is_a_set_point_step_and_a_moving_one_no_restart():
+    from gcs.engagement import Engagement
+    calls = []
+
+    class Ctrl:
+        def begin_approach(self, stepped, coupled=None, restart=True):
+            calls.append((stepped.copy(), coupled.copy(), restart))
+
+    eng = Engagement(Ctrl(), (2, 3), {}, 50.0)
+    zero = np.zeros(2)
+    eng.note_shifts(zero, zero, zero)
+    assert calls == []                                   # no shift, nothing to wait out
+    eng.note_shifts(zero, np.array([0.0, -40.0]), zero)  # follower 3 gives way in y
+    (stepped, coupled, restart), = calls
+    assert stepped[:, :3].tolist() == [[False, False, False], [False, True, False]]
+    assert coupled[:, :3].tolist() == [[False, False, False], [True, True, True]]
+    assert not restart and not stepped[:, 3:].any()
+    eng.note_shifts(zero, np.array([0.0, -40.0]), zero)  # held: no change, no call
+    eng.note_shifts(zero, zero, zero)                    # the return to the slot: a step too
+    assert len(calls) == 2 and calls[1][0][1, 1]
+
+
 def test_an_approach_that_never_closes_ends_after_one_integral_time():
     bank = _bank(kp=0.01, ki=0.001)  # T_i = 10 s
     bank.begin_approach(np.array([[True]]))

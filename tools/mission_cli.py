@@ -56,6 +56,9 @@ def add_parser(subparsers) -> argparse.ArgumentParser:
     p.add_argument("file", metavar="FILE", type=Path,
                    help="scenario .yaml, .waypoints/.txt (QGC WPL 110) or .plan")
     _add_link_args(p)
+    p.add_argument("--force", action="store_true",
+                   help="upload a route this formation cannot fly as written (the turns of two "
+                        "corners overlap; docs/turns.md, \"Routes\") instead of refusing it")
     p.set_defaults(func=cmd_upload)
 
     p = sub.add_parser(
@@ -120,6 +123,10 @@ def _usage(parser: argparse.ArgumentParser) -> int:
 def cmd_upload(args) -> int:
     mission_set = _read(args.file)
     if mission_set is None:
+        return 2
+    from tools.route_gate import refuse_mission
+
+    if refuse_mission(mission_set, args.file, args.force, "formation mission upload"):
         return 2
 
     def work(client) -> str:

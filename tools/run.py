@@ -37,6 +37,7 @@ from mission.scenario import load_scenario
 from mission.signing import SigningKeyError, add_signing_args, key_from_args
 
 from tools.report.run_report import write_report
+from tools.route_gate import refuse_route
 from tools.runtime.launcher import LaunchOptions, launch
 
 
@@ -56,6 +57,9 @@ def add_parser(sub) -> argparse.ArgumentParser:
                    help=f"vehicle N listens on udpin:127.0.0.1:PORT+N (default {BASE_PORT}); "
                         "another base lets two runs share a machine, as SITL's --instance does")
     add_signing_args(p, "every vehicle and the GCS")
+    p.add_argument("--force", action="store_true",
+                   help="fly a route this formation cannot fly as written (the turns of two "
+                        "corners overlap; docs/turns.md, \"Routes\") instead of refusing it")
     p.set_defaults(func=run)
     return p
 
@@ -71,6 +75,8 @@ def run(args) -> int:
         print(f"formation run: {exc}", file=sys.stderr)
         return 2
     scenario = load_scenario(args.scenario)
+    if refuse_route(scenario, args.scenario, args.force, "formation run"):
+        return 2
     kind = args.controller or scenario.guidance.controller
     out = Path(args.out or f"runs/{scenario.name}-{kind}-{time.strftime('%Y%m%d-%H%M%S')}")
     opts = LaunchOptions(args.scenario, kind, args.apf, args.speedup, args.seed, args.duration,

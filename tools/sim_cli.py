@@ -13,6 +13,7 @@ from mission.cliargs import add_flight_args
 from mission.scenario import load_scenario, with_sensors
 
 from tools.report.run_report import write_report
+from tools.route_gate import refuse_route
 from tools.runtime.lockstep import simulate
 
 
@@ -29,12 +30,17 @@ def add_parser(sub) -> argparse.ArgumentParser:
                    help="run folder (default runs/<scenario>-<controller>-<time>)")
     p.add_argument("--quiet", action="store_true", help="no progress display")
     p.add_argument("--no-report", action="store_true", help="skip report.md and the plots")
+    p.add_argument("--force", action="store_true",
+                   help="fly a route this formation cannot fly as written (the turns of two "
+                        "corners overlap; docs/turns.md, \"Routes\") instead of refusing it")
     p.set_defaults(func=run)
     return p
 
 
 def run(args) -> int:
     scenario = with_sensors(load_scenario(args.scenario), args.sensors)
+    if refuse_route(scenario, args.scenario, args.force, "formation sim"):
+        return 2
     kind = args.controller or scenario.guidance.controller
     out = Path(args.out or f"runs/{scenario.name}-{kind}-{time.strftime('%Y%m%d-%H%M%S')}")
     limit = args.duration or scenario.route.time_limit_s
