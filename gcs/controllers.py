@@ -235,13 +235,16 @@ class FormationController(abc.ABC):
         return np.where(np.isfinite(ff), ff, 0.0)
 
     def update(self, errors: np.ndarray, dt_s: float, *, error_rates: np.ndarray | None = None,
-               feedforward: np.ndarray | None = None) -> np.ndarray:
+               feedforward: np.ndarray | None = None,
+               gain_scales: np.ndarray | None = None) -> np.ndarray:
         """Commands (n, 3) = (alpha_c rad, T_c 0..1, mu_c rad) for ``errors`` (n, 7).
 
         ``dt_s`` (s) is the time since the previous call. ``error_rates`` (n, 7, error units/s;
         NaN = not known) replaces the filtered difference where finite. ``feedforward`` (n, 3) is
-        the bias each command's channels add to (0 where not finite). Rows with a non-finite error give NaN
-        commands and leave their state untouched.
+        the bias each command's channels add to (0 where not finite). ``gain_scales`` (n, 7)
+        multiplies each follower's scheduled gains per channel (a follower of another aircraft
+        type than the gains were tuned on, :mod:`gcs.type_trims`). Rows with a non-finite error
+        give NaN commands and leave their state untouched.
         """
         e = _as_errors(errors, self.n_followers)
         bad = ~np.isfinite(e).all(axis=1)
@@ -253,8 +256,10 @@ class FormationController(abc.ABC):
             self.bank.prime(e, pend)
         ec = self.bank.update_rate(e, float(dt_s), error_rates)
         kp, ki, kd = self.gains(e, ec)
-        self.last_gains = (kp, ki, kd)
         self.observe(e, ec, kp, ki, kd, ~bad)
+        if gain_scales is not None:
+            kp, ki, kd = kp * gain_scales, ki * gain_scales, kd * gain_scales
+        self.last_gains = (kp, ki, kd)
         bias = self._bias(feedforward)
         if pend is not None:
             self.bank.handover(self._pending_target, e, ec, kp, kd, bias, pend)

@@ -376,7 +376,9 @@ class GroundStation:
         if self.avoidance is not None:
             b = self._bias
             self.engagement.note_shifts(b.ddx_m, b.ddy_m, b.ddh_m)
-        out = self.controller.update(E, step_s, error_rates=rates, feedforward=ff).tolist()
+        out = self.controller.update(
+            E, step_s, error_rates=rates, feedforward=ff,
+            gain_scales=self.trims.gain_scales(leader.h_m, leader.speed_m_s)).tolist()
         self.last_errors = E
         for i, s in enumerate(snap.follower_ids):
             if ok[i]:
