@@ -21,8 +21,10 @@
   A steady error (``ec`` ~ 0) of any size is always integrated away; a
   transient -- an error opening in a manoeuvre, or closing under the proportional action --
   does not charge the integrator, so it does not overshoot afterwards (docs/turns.md,
-  "Integral action"). No zone in error units: a bound in metres would belong to one flight
-  condition.
+  "Integral action"). A moving error may still *unwind* it (an increment of the opposite sign
+  to the I-term): after a turn, the integral charged while the turn's lag was steady is worked
+  off while the error it causes closes, not only once that error has stopped moving. No zone in
+  error units: a bound in metres would belong to one flight condition.
 - Set-point steps: ``begin_approach(mask)`` marks channels whose set-point has just stepped
   (a formation change). At the onset of a step the error is large and not yet moving (the
   aircraft has not responded), so the rule above would read it as steady and charge the
@@ -416,8 +418,10 @@ def pid_step(e, ec, kp, ki, kd, bias, dt_s, ch_min, ch_max, out_index, out_min, 
             moving_slow = kp[ip, j] * abs(slow) > ki[ii, j] * abs(ej)
             moving_fast = kp[ip, j] * fast > ki[ii, j] * abs(ej)
             moving = moving_slow or moving_fast
+            # moving: no charge; an increment that unwinds the integrator is let through
             blocked = ((d_i > 0 and (hi or new > i_bound[j]))
-                       or (d_i < 0 and (lo or new < -i_bound[j])) or moving)
+                       or (d_i < 0 and (lo or new < -i_bound[j]))
+                       or (moving and d_i * integ[i, j] >= 0.0))
             if approach[i, j]:  # a set-point step: hold until the first approach ends
                 if moving_slow and ej * slow < 0.0:  # closed: on the rate that lasts
                     approach_closed[i, j] = True

@@ -51,6 +51,17 @@ def test_an_error_moving_faster_than_the_integral_time_is_not_integrated():
     np.testing.assert_allclose(_hold(bank, 100.0, -5.0, 2.0), 0.001 * 100.0 * 2.0)
 
 
+def test_a_moving_error_may_unwind_the_integrator_but_not_charge_it():
+    bank = _bank(kp=0.01, ki=0.001)  # T_i = 10 s
+    bank.integ[0, 0] = 0.05          # charged, e.g. in a turn
+    _hold(bank, -5.0, 20.0, 3.0)     # opening fast on the other side: would charge more
+    i0 = bank.integ[0, 0]
+    np.testing.assert_allclose(_hold(bank, -5.0, 20.0, 1.0), -0.001 * 5.0 * 1.0)  # unwinds
+    bank.integ[0, 0] = -0.05
+    _hold(bank, -5.0, 20.0, 1.0)
+    assert _hold(bank, -5.0, 20.0, 1.0) == 0.0 and i0 > 0.0  # same sign as the I-term: held
+
+
 def test_the_moving_test_reads_the_rate_averaged_not_its_noise():
     """A steady error whose measured rate is noise (zero mean, 5 times |e| / T_i per tick)
     is integrated as if the rate were 0."""
