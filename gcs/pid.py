@@ -14,13 +14,13 @@
   ``ec_slow`` (first-order low-pass over a tenth of the channel's base integral time
   ``kp0 / ki0``), or the rate of this tick less three standard deviations of its noise (the
   RMS, over the same time, of ``ec`` less its mean over the derivative filter's
-  ``d_filter_tau_s``: a smooth transient adds little to it, noise most of its variance). A sustained transient is caught by the first, a
-  fast one at once by the second, while the noise of a measured rate (GNSS, 0.1-0.3 m/s) is
-  caught by neither -- read raw, it exceeded ``|e| / T_i`` (0.04 m/s for a 3 m error at
-  ``T_i`` = 69 s) on 9 ticks in 10, froze the integrator, and left a steady offset in place.
-  A steady error (``ec`` ~ 0) of any size is always integrated away; a
-  transient -- an error opening in a manoeuvre, or closing under the proportional action --
-  does not charge the integrator, so it does not overshoot afterwards (docs/turns.md,
+  ``d_filter_tau_s``: a smooth transient adds little to it, noise most of its variance). A
+  sustained transient is caught by the first, a fast one at once by the second, while the
+  noise of a measured rate (GNSS, 0.1-0.3 m/s) is caught by neither -- read raw, it exceeded
+  ``|e| / T_i`` (0.04 m/s for a 3 m error at ``T_i`` = 69 s) on 9 ticks in 10, froze the
+  integrator, and left a steady offset in place. A steady error (``ec`` ~ 0) of any size is
+  always integrated away; a transient -- an error opening in a manoeuvre, or closing under the
+  proportional action -- does not charge the integrator, so it does not overshoot afterwards (docs/turns.md,
   "Integral action"). A moving error may still *unwind* it (an increment of the opposite sign
   to the I-term): after a turn, the integral charged while the turn's lag was steady is worked
   off while the error it causes closes, not only once that error has stopped moving. No zone in
@@ -34,16 +34,18 @@
   so -- no longer moving, or its slow rate down to ``APPROACH_END_FRACTION`` of its peak in
   this approach (the slow rate of a channel with a long ``T_i`` decays over minutes, long after
   the approach itself) -- at the latest after one integral time ``kp / ki`` of the base gains
-  (a channel that cannot close still gets its integral action). ``begin_approach(mask, coupled)`` may also name channels of the same rows
-  whose set-points did not step but which the manoeuvre disturbs (a follower dropping back
-  in x swings a metre or more in y): they do not integrate while any marked channel of their
-  row is still approaching, so the coupling is not taken for a trim.
+  (a channel that cannot close still gets its integral action). ``begin_approach(mask,
+  coupled)`` may also name channels of the same rows whose set-points did not step but which
+  the manoeuvre disturbs (a follower dropping back in x swings a metre or more in y): they do
+  not integrate while any marked channel of their row is still approaching, so the coupling
+  is not taken for a trim.
 - Derivative: of the error rate ``ec``, either supplied by the caller (derivative on
   measurement, e.g. relative velocities: no set-point kick) or estimated by a first-order
   filtered difference (time constant ``d_filter_tau_s``); the raw difference is clipped to
   ``+-rate_limit`` first, so a set-point step gives a bounded kick.
-- ``reset(mask)`` clears integrators, derivative and slow-rate state; ``handover(target, ...)`` sets the
-  integrators so that the outputs equal ``target`` for the current errors (bumpless transfer).
+- ``reset(mask)`` clears integrators, derivative and slow-rate state; ``handover(target,
+  ...)`` sets the integrators so that the outputs equal ``target`` for the current errors
+  (bumpless transfer).
 - Hand-over offset decay (``handover_decay_s``, per channel): a channel with it set takes its
   hand-over residual into a separate *transfer* term that decays exponentially with that time
   constant (after each output is formed, so the first output is still exact), instead of into
@@ -153,7 +155,8 @@ class PIDBank:
         self.approach_peak = np.zeros((self.n, self.m))  # largest slow closing rate so far
         self.approach_max_s = np.divide(self.kp0, self.ki0, out=np.full(self.m, np.inf),
                                         where=self.ki0 > 0.0)   # one base integral time T_i
-        # the anti-windup's slow rate: averaged over SLOW_RATE_FRACTION of T_i (module doc)
+        # the anti-windup's rates (module doc): the slow one, averaged over SLOW_RATE_FRACTION
+        # of T_i, and the noise of the tick's one
         self.ec_slow = np.zeros((self.n, self.m))
         self.ec_mid = np.zeros((self.n, self.m))        # ec over d_filter_tau_s
         self.ec_noise_var = np.zeros((self.n, self.m))  # mean square of ec - ec_mid
@@ -414,7 +417,8 @@ def pid_step(e, ec, kp, ki, kd, bias, dt_s, ch_min, ch_max, out_index, out_min, 
             hi = ch_raw[j] >= ch_max[j] or out_raw[o] >= out_max[o]
             lo = ch_raw[j] <= ch_min[j] or out_raw[o] <= out_min[o]
             new = integ[i, j] + d_i
-            # moving faster than the integral's time scale: |ec_slow| T_i > |e|, T_i = kp / ki
+            # moving faster than the integral's time scale, |ec| T_i > |e| with T_i = kp / ki,
+            # on the slow rate or on the tick's rate beyond its noise
             moving_slow = kp[ip, j] * abs(slow) > ki[ii, j] * abs(ej)
             moving_fast = kp[ip, j] * fast > ki[ii, j] * abs(ej)
             moving = moving_slow or moving_fast

@@ -60,21 +60,19 @@ def corner_turns(route: tuple[Waypoint, ...], speed_m_s: float,
     """The most demanding planned turn (largest ``lead_in + lead_out``) over ``formations`` at
     every corner of ``route`` whose course changes by at least the leader's smallest planned
     turn, flown at ``speed_m_s``."""
-    out = []
-    for k in range(1, len(route) - 1):
-        prev, wp, nxt = route[k - 1], route[k], route[k + 1]
-        out.extend(_corner(k, prev, wp, nxt, speed_m_s, formations, cfg, envelope,
-                           max_bank_rad, bank_reserve))
-    return out
+    turns = (_corner(k, route[k - 1], route[k], route[k + 1], speed_m_s, formations, cfg,
+                     envelope, max_bank_rad, bank_reserve) for k in range(1, len(route) - 1))
+    return [t for t in turns if t is not None]
 
 
 def _corner(k, prev, wp, nxt, speed_m_s, formations, cfg, envelope, max_bank_rad,
-            bank_reserve) -> list[CornerTurn]:
+            bank_reserve) -> CornerTurn | None:
+    """:func:`corner_turns` at ``route[k]`` = ``wp``; None where it is no planned turn."""
     c0 = math.atan2(wp.y_m - prev.y_m, wp.x_m - prev.x_m)
     c1 = math.atan2(nxt.y_m - wp.y_m, nxt.x_m - wp.x_m)
     dchi = wrap_pi(c1 - c0)
     if abs(dchi) < math.radians(MIN_TURN_DEG):
-        return []
+        return None
     best = None
     for name, formation in formations.items():
         slots = tuple((sid, s.dx_m, s.dy_m) for sid, s in sorted(formation.slots.items()))
@@ -91,7 +89,7 @@ def _corner(k, prev, wp, nxt, speed_m_s, formations, cfg, envelope, max_bank_rad
         turn = CornerTurn(k, name, lead_in, lead_out, math.degrees(dchi), basis, slots)
         if best is None or lead_in + lead_out > best.lead_in_m + best.lead_out_m:
             best = turn
-    return [best] if best is not None else []
+    return best
 
 
 def route_problems(start_xy_m: tuple[float, float], route: tuple[Waypoint, ...],
