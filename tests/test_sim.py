@@ -99,8 +99,8 @@ def test_a_formation_change_marks_the_slot_channels_that_stepped():
     def factory(n):
         ctrl = make_controller("pid", n)
         inner = ctrl.begin_approach
-        ctrl.begin_approach = lambda stepped, coupled=None: (calls.append(np.array(stepped)),
-                                                             inner(stepped, coupled))
+        ctrl.begin_approach = lambda stepped, *rest: (calls.append(np.array(stepped)),
+                                                      inner(stepped, *rest))
         return ctrl
 
     world = build_world(QUICK, controller=factory)
