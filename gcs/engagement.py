@@ -64,8 +64,7 @@ class Engagement:
             if s in a and s in b:
                 stepped[i, :3] = (a[s].dx_m != b[s].dx_m, a[s].dy_m != b[s].dy_m,
                                   a[s].dh_m != b[s].dh_m)
-        if stepped.any():
-            self._begin(stepped)
+        self._begin(stepped)
 
     def note_shifts(self, ddx_m: np.ndarray, ddy_m: np.ndarray, ddh_m: np.ndarray) -> None:
         """The avoidance's slot shifts (m, one per follower) of this guidance step. A shift
@@ -79,8 +78,6 @@ class Engagement:
         if prev is None or prev.shape != shifts.shape:
             prev = np.zeros_like(shifts)
         changed = shifts != prev
-        if not changed.any():
-            return
         stepped = np.zeros((len(self.follower_ids), N_ERRORS), dtype=bool)
         stepped[:, :3] = changed
         self._begin(stepped, restart=False)

@@ -36,7 +36,12 @@ import numpy as np
 from mission.angles import G0_M_S2
 from mission.scenario import DEFAULT_MODEL
 
+from .controllers import CHANNELS
 from .formation_turns import Envelope, load_envelope
+
+# the error-matrix columns each authority ratio scales (module doc)
+_THRUST_COLUMNS = [CHANNELS.index("x"), CHANNELS.index("v")]
+_ALPHA_COLUMNS = [CHANNELS.index("z"), CHANNELS.index("gamma")]
 
 
 #: the aircraft type the installed controller gains were tuned on (the training set's)
@@ -106,15 +111,15 @@ class TypeTrims:
         if self._scales is not None and self._scales[0] == key:
             return self._scales[1]
         tuned = control_authority(self._own[TUNED_MODEL], alt_m, speed_m_s)
-        out = np.ones((len(self.follower_models), 7))
+        out = np.ones((len(self.follower_models), len(CHANNELS)))
         for i, m in enumerate(self.follower_models):
             if m == TUNED_MODEL:
                 continue
             own = control_authority(self._own[m], alt_m, speed_m_s)
             sx, sz = (t / o if math.isfinite(t) and math.isfinite(o) and o > 0.0 else 1.0
                       for t, o in zip(tuned, own))
-            out[i, [0, 3]] = sx
-            out[i, [2, 4]] = sz
+            out[i, _THRUST_COLUMNS] = sx
+            out[i, _ALPHA_COLUMNS] = sz
         self._scales = key, out
         return out
 
