@@ -287,6 +287,12 @@ class FormationController(abc.ABC):
                                  None if coupled is None else np.asarray(coupled, dtype=bool),
                                  restart)
 
+    def hold(self, held: np.ndarray) -> None:
+        """Hold the channels in ``held`` (n, 7) bool from the next :meth:`update` on, until
+        called again: no integration while the formation's set-points move in a known way
+        (a planned turn; gcs/pid.py, "Holds")."""
+        self.bank.set_hold(held)
+
     def handover(self, current_outputs: np.ndarray, mask: np.ndarray | None = None, *,
                  errors: np.ndarray | None = None, error_rates: np.ndarray | None = None,
                  feedforward: np.ndarray | None = None) -> None:

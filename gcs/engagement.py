@@ -24,6 +24,7 @@ class Engagement:
         self.engaged: set[int] = set()
         self._fid: int | None = None  # the formation the followers were last guided to
         self._shifts: np.ndarray | None = None  # the avoidance's slot shifts last step (n, 3)
+        self._turning = False  # the leader is flying a planned turn (position channels held)
 
     def release(self, sysid: int) -> None:
         """``sysid`` is no longer flown (its link was lost): the next take-over engages it."""
@@ -81,6 +82,16 @@ class Engagement:
         stepped = np.zeros((len(self.follower_ids), N_ERRORS), dtype=bool)
         stepped[:, :3] = changed
         self._begin(stepped, restart=False)
+
+    def note_turn(self, turning: bool) -> None:
+        """While the leader flies a planned turn every slot's path curves, and the followers'
+        lag behind it is a transient, not a trim: their position channels are held for as
+        long as the turn lasts (gcs/pid.py, "Holds"; docs/turns.md, "Integral action")."""
+        if turning != self._turning:
+            self._turning = turning
+            held = np.zeros((len(self.follower_ids), N_ERRORS), dtype=bool)
+            held[:, :3] = turning
+            self.controller.hold(held)
 
     def _begin(self, stepped: np.ndarray, restart: bool = True) -> None:
         if stepped.any():

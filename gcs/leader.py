@@ -163,6 +163,11 @@ class LeaderGuidance:
         return self._alpha_1g is not None
 
     @property
+    def turning(self) -> bool:
+        """True while a planned corner turn is being flown."""
+        return self.turn is not None
+
+    @property
     def finished(self) -> bool:
         return self.index >= len(self.route)
 

@@ -39,6 +39,9 @@
   the manoeuvre disturbs (a follower dropping back in x swings a metre or more in y): they do
   not integrate while any marked channel of their row is still approaching, so the coupling
   is not taken for a trim.
+- Holds: ``set_hold(mask)`` holds channels from the next step on, until set again: they do
+  not integrate (the followers' position channels while the leader flies a planned turn:
+  docs/turns.md, "Integral action").
 - Derivative: of the error rate ``ec``, either supplied by the caller (derivative on
   measurement, e.g. relative velocities: no set-point kick) or estimated by a first-order
   filtered difference (time constant ``d_filter_tau_s``); the raw difference is clipped to
@@ -152,6 +155,7 @@ class PIDBank:
         self.approach_closed = np.zeros((self.n, self.m), dtype=bool)
         self.approach_age_s = np.zeros((self.n, self.m))
         self.coupled = np.zeros((self.n, self.m), dtype=bool)  # held while the row approaches
+        self.hold = np.zeros((self.n, self.m), dtype=bool)     # held by the caller (set_hold)
         self.approach_peak = np.zeros((self.n, self.m))  # largest slow closing rate so far
         self.approach_max_s = np.divide(self.kp0, self.ki0, out=np.full(self.m, np.inf),
                                         where=self.ki0 > 0.0)   # one base integral time T_i
@@ -176,6 +180,14 @@ class PIDBank:
         self.primed[m] = False
         self.approach[m] = False
         self.coupled[m] = False
+
+    def set_hold(self, mask: np.ndarray) -> None:
+        """Hold the channels in ``mask`` (n, m bool) from the next step on, until set again:
+        they do not integrate (module doc, "Holds")."""
+        m = np.asarray(mask, dtype=bool)
+        if m.shape != (self.n, self.m):
+            raise ValueError(f"mask must have shape ({self.n}, {self.m})")
+        self.hold[...] = m
 
     def begin_approach(self, mask: np.ndarray, coupled: np.ndarray | None = None,
                        restart: bool = True) -> None:
@@ -262,7 +274,7 @@ class PIDBank:
                  self.i_bound, self.approach_max_s, self._alpha, self._slow_alpha, self._decay,
                  self._any_decay, self.integ, self.xfer, self.approach, self.approach_closed,
                  self.approach_age_s, self.approach_peak, self.ec_slow, self.ec_mid,
-                 self.ec_noise_var, self.coupled, out)
+                 self.ec_noise_var, self.coupled, self.hold, out)
         return out
 
     def handover(self, target: np.ndarray, e: np.ndarray, ec: np.ndarray, kp: np.ndarray,
@@ -347,14 +359,15 @@ def _example_pid():
             np.zeros((n, m)), np.zeros((n, m), dtype=np.bool_),
             np.zeros((n, m), dtype=np.bool_), np.zeros((n, m)), np.zeros((n, m)),
             np.zeros((n, m)), np.zeros((n, m)), np.zeros((n, m)),
-            np.zeros((n, m), dtype=np.bool_), np.zeros((n, k)))
+            np.zeros((n, m), dtype=np.bool_), np.zeros((n, m), dtype=np.bool_),
+            np.zeros((n, k)))
 
 
 @kernel(_example_pid)
 def pid_step(e, ec, kp, ki, kd, bias, dt_s, ch_min, ch_max, out_index, out_min, out_max,
              i_bound, approach_max_s, mid_alpha, slow_alpha, decay, any_decay, integ, xfer,
              approach, approach_closed, approach_age_s, approach_peak, ec_slow, ec_mid,
-             ec_noise_var, coupled, out):
+             ec_noise_var, coupled, hold, out):
     """One step of the bank (module doc): outputs into ``out`` (n, k), then the integration
     with its anti-windup, the set-point-step approaches and the hand-over decay, in place.
 
@@ -365,7 +378,8 @@ def pid_step(e, ec, kp, ki, kd, bias, dt_s, ch_min, ch_max, out_index, out_min, 
     filters over ``d_filter_tau_s`` and over a tenth of ``T_i``,
     ``decay`` (m,) the hand-over offsets' factor for one step; the state ``integ``, ``xfer``,
     ``approach``, ``approach_closed``, ``approach_age_s``, ``approach_peak``, ``ec_slow``,
-    ``ec_mid``, ``ec_noise_var``, ``coupled`` (n, m)."""
+    ``ec_mid``, ``ec_noise_var``, ``coupled`` (n, m); ``hold`` (n, m) the channels the
+    caller holds."""
     n, m = integ.shape
     k = out.shape[1]
     ch_raw = np.empty(m)
@@ -440,6 +454,8 @@ def pid_step(e, ec, kp, ki, kd, bias, dt_s, ch_min, ch_max, out_index, out_min, 
                     blocked = True
             else:
                 approach_age_s[i, j] = 0.0
+            if hold[i, j]:  # held by the caller from this step on (a planned turn)
+                blocked = True
             if coupled[i, j]:  # disturbed by the row's approach: hold until it has ended
                 if row_approaching:
                     blocked = True

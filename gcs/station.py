@@ -373,6 +373,7 @@ class GroundStation:
             if ok[i] and s not in self.engagement.engaged:
                 self.engagement.engage(i, s, fs[i], E, rates, ff, self._thrust_flown)
         self.engagement.note_formation(snap.formation_id)
+        self.engagement.note_turn(self.leader.turning)
         if self.avoidance is not None:
             b = self._bias
             self.engagement.note_shifts(b.ddx_m, b.ddy_m, b.ddh_m)

@@ -155,6 +155,32 @@ def test_a_changed_avoidance_shift_is_a_set_point_step_and_a_moving_one_no_resta
     assert len(calls) == 2 and calls[1][0][1, 1]
 
 
+def test_a_planned_turn_holds_every_followers_position_channels_while_it_lasts():
+    from gcs.engagement import Engagement
+    calls = []
+
+    class Ctrl:
+        def hold(self, held):
+            calls.append(held.copy())
+
+    eng = Engagement(Ctrl(), (2, 3), {}, 50.0)
+    eng.note_turn(False)
+    assert calls == []                      # straight flight: nothing held
+    eng.note_turn(True)
+    eng.note_turn(True)                     # set once for the turn
+    assert len(calls) == 1 and calls[0][:, :3].all() and not calls[0][:, 3:].any()
+    eng.note_turn(False)                    # the turn's end: released
+    assert len(calls) == 2 and not calls[1].any()
+
+
+def test_a_held_channel_does_not_integrate_until_released():
+    bank = _bank(kp=0.01, ki=0.001)
+    bank.set_hold(np.array([[True]]))
+    assert _hold(bank, 5.0, 0.0, 2.0) == 0.0
+    bank.set_hold(np.array([[False]]))
+    np.testing.assert_allclose(_hold(bank, 5.0, 0.0, 2.0), 0.001 * 5.0 * 2.0)
+
+
 def test_an_approach_that_never_closes_ends_after_one_integral_time():
     bank = _bank(kp=0.01, ki=0.001)  # T_i = 10 s
     bank.begin_approach(np.array([[True]]))
