@@ -20,11 +20,11 @@
   ``|e| / T_i`` (0.04 m/s for a 3 m error at ``T_i`` = 69 s) on 9 ticks in 10, froze the
   integrator, and left a steady offset in place. A steady error (``ec`` ~ 0) of any size is
   always integrated away; a transient -- an error opening in a manoeuvre, or closing under the
-  proportional action -- does not charge the integrator, so it does not overshoot afterwards (docs/turns.md,
-  "Integral action"). A moving error may still *unwind* it (an increment of the opposite sign
-  to the I-term): after a turn, the integral charged while the turn's lag was steady is worked
-  off while the error it causes closes, not only once that error has stopped moving. No zone in
-  error units: a bound in metres would belong to one flight condition.
+  proportional action -- does not charge the integrator, so it does not overshoot afterwards
+  (docs/turns.md, "Integral action"). A moving error may still *unwind* it (an increment of
+  the opposite sign to the I-term): a charge left by a disturbance is worked off while the
+  error it causes closes, not only once that error has stopped moving. No zone in error units:
+  a bound in metres would belong to one flight condition.
 - Set-point steps: ``begin_approach(mask)`` marks channels whose set-point has just stepped
   (a formation change). At the onset of a step the error is large and not yet moving (the
   aircraft has not responded), so the rule above would read it as steady and charge the
