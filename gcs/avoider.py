@@ -9,13 +9,15 @@ One class per mode implements it (:class:`gcs.apf_paper.PaperAvoider`,
 - static obstacles from the downloaded FENCE, moving ones from ADS-B traffic (a
   ground-to-reported-altitude cylinder of ``traffic_radius_m``, advanced to the tick time), the
   other aircraft from their states;
-- the followers' paths are their slot references moving with the leader; the leader's path is
+- the followers' paths are their slot references (laid out on the formation's frame) moving
+  with the leader; the leader's path is
   its position moving along its reference course (the route leg or planned turn it flies, from
   the leader guidance; else the course to the next route point);
 - an aircraft whose navigation is inaccurate or degraded is a wider threat: a disc of its
   ``nav_margin_m`` (:mod:`gcs.nav_health`) instead of a point;
-- the other aircraft, as obstacles, move with their velocities relative to the leader's turning
-  track frame (``v - omega x r``, omega the leader's turn rate, r from the leader): a formation
+- the other aircraft, as obstacles, move with their velocities relative to the formation's
+  turning frame (``v - omega x r``, omega the frame's turn rate, :mod:`gcs.formation_frame`; r
+  from the leader): a formation
   turning as a rigid body keeps its geometry in the straight-line prediction, so a turn is no
   threat, while any real closing motion is (docs/turns.md, "Avoidance in turns");
 - the leader's lateral shift becomes a course bias by the inverse of its cross-track law
@@ -35,7 +37,7 @@ from mission.pathlaw import intercept_offset_rad
 from .apf_kernel import AvoidanceCommand
 from .obstacles import KIND_AIRCRAFT, ObstacleSet, moving_obstacles, static_obstacles, track_axes
 from .snapshot import FormationSnapshot
-from .state import AircraftState, turn_rate_rad_s
+from .state import AircraftState
 
 
 @dataclass(frozen=True)
@@ -119,7 +121,8 @@ class StationScene:
         st = (leader,) + tuple(states[s] for s in sys_ids[1:])
         pos = np.array([(s.x_m, s.y_m, s.h_m) for s in st])
         vel = np.array([(s.vn_m_s, s.ve_m_s, -s.vd_m_s) for s in st])
-        omega = turn_rate_rad_s(leader)
+        frame = snap.slot_frame
+        omega = frame.rate_rad_s
         rel = pos[:, :2] - pos[0, :2]
         vel[:, 0] += omega * rel[:, 1]  # v - omega x r, omega about the down axis
         vel[:, 1] -= omega * rel[:, 0]
@@ -130,7 +133,7 @@ class StationScene:
             if np.hypot(*dxy) > wp.acceptance_radius_m and dxy @ vel[0, :2] > 0:
                 chi_l = math.atan2(dxy[1], dxy[0])
                 break
-        t_hat, n_hat = track_axes(leader.chi_rad)
+        t_hat, n_hat = track_axes(frame.course_rad)
         slots = snap.slots
         where = {s: n for n, s in enumerate(snap.follower_ids)}
         k = np.array([where[s] for s in sys_ids[1:]], dtype=int)
@@ -141,7 +144,7 @@ class StationScene:
         v_l = math.hypot(vel[0, 0], vel[0, 1])
         pvel = np.tile(vel[0], (len(st), 1))
         pvel[0, :2] = v_l * np.array([math.cos(chi_l), math.sin(chi_l)])
-        course = np.r_[chi_l, np.full(len(st) - 1, leader.chi_rad)]
+        course = np.r_[chi_l, np.full(len(st) - 1, frame.course_rad)]
         hint = np.r_[0.0, np.sign(dy)]
         movers = snap.traffic
         xy = [m.position_at(snap.t_s) for m in movers]
@@ -157,11 +160,10 @@ class StationScene:
                      np.column_stack([dx, dy, dh]), ObstacleSet.concat(self.static, mov), goal_m,
                      radius)
 
-    def bias(self, snap: FormationSnapshot, sc: Scene, cmd: AvoidanceCommand,
-             slot_shift_m=(0.0, 0.0, 0.0)) -> AvoidanceBias:
+    def bias(self, snap: FormationSnapshot, sc: Scene, cmd: AvoidanceCommand) -> AvoidanceBias:
         """The bias of ``cmd`` (rows of ``sc``): the leader's lateral shift as a course bias,
-        its vertical shift as an altitude bias, the followers' shifts plus ``slot_shift_m``
-        (forward, right, up; m) as slot shifts (0 for a follower without a state)."""
+        its vertical shift as an altitude bias, the followers' shifts as slot shifts (0 for a
+        follower without a state)."""
         lat = float(cmd.lateral_m[0])
         course = intercept_offset_rad(lat, self.max_intercept_rad, self.cross_track_gain_1_m)
         index = {s: n for n, s in enumerate(sc.sys_ids)}
@@ -171,9 +173,7 @@ class StationScene:
         for n, s in enumerate(ids):
             if s in index:
                 k = index[s]
-                ddx[n], ddy[n], ddh[n] = (cmd.along_m[k] + slot_shift_m[0],
-                                          cmd.lateral_m[k] + slot_shift_m[1],
-                                          up[k] + slot_shift_m[2])
+                ddx[n], ddy[n], ddh[n] = cmd.along_m[k], cmd.lateral_m[k], up[k]
         kind = np.asarray(cmd.threat_kind)
         obstacle = bool(np.any((kind >= 0) & (kind != KIND_AIRCRAFT)))
         return AvoidanceBias(course, float(up[0]), ddx, ddy, ddh, obstacle)

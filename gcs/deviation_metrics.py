@@ -5,8 +5,9 @@ From the recorded series (:mod:`gcs.recorder`; the truth's or the estimate's ali
 scenario:
 
 - The **slot path** of a follower: its nominal slot of the formation in force
-  (:func:`gcs.tracking_metrics.nominal_slots`) placed on the leader's actual position and track
-  (the frame of ``r_x``, ``r_y``, ``r_z``), so that the leader's own avoidance moves it.
+  (:func:`gcs.tracking_metrics.nominal_slots`) placed on the leader's actual position in the
+  slots' frame (``frame_chi``, the frame of ``r_x``, ``r_y``, ``r_z``; the leader's track in a
+  series without it), so that the leader's own avoidance moves it.
 - Per follower and obstacle the slot path's closest approach to the threat surface
   (:func:`gcs.obstacle_geometry.cylinder_distance`; moving obstacles where they are at each tick),
   ``miss_m``. The field passes a threat about its influence radius ``d0`` from the surface
@@ -36,9 +37,10 @@ REFORM_HOLD_S = 10.0   # ... for this long (s): the formation has re-formed
 
 def slot_paths(series: dict, scenario) -> np.ndarray:
     """(n_t, n_followers, 3) local (x north, y east, h up; m) positions of the nominal slots on
-    the leader's position and track."""
+    the leader's position in the slots' frame (module doc)."""
     slots = nominal_slots(series, scenario)
-    c = np.asarray(series["chi"], dtype=float)[:, 0]
+    c = np.asarray(series["frame_chi"] if "frame_chi" in series else series["chi"][:, 0],
+                   dtype=float)
     cos, sin = np.cos(c)[:, None], np.sin(c)[:, None]
     x0 = np.asarray(series["x"], dtype=float)[:, [0]]
     y0 = np.asarray(series["y"], dtype=float)[:, [0]]

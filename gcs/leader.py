@@ -212,15 +212,22 @@ class LeaderGuidance:
         v = max(s.speed_m_s, 50.0)
         return course, coordinated_bank_rad(v, float(path.omega_rad_s[k]))
 
-    def _reference_course(self, s: AircraftState) -> float:
-        """The track of the path being flown (rad): the planned turn's at its nearest point,
-        else the leg's."""
+    def _reference_course(self, s: AircraftState) -> tuple[float, float]:
+        """The track (rad) and turn rate (rad/s) of the path being flown: the planned turn's
+        at the leader, from its nearest point advanced by the leader's offset along it (within
+        half a point's spacing either way, so the course is continuous from point to point),
+        else the leg's (rate 0)."""
         if self.turn is not None:
-            return float(self.turn.chi_rad[self._turn_k])
+            path, k = self.turn, self._turn_k
+            chi, w = float(path.chi_rad[k]), float(path.omega_rad_s[k])
+            along_m = ((s.x_m - path.x_m[k]) * math.cos(chi)
+                       + (s.y_m - path.y_m[k]) * math.sin(chi))
+            dt = max(-0.5 * PLAN_DT_S, min(0.5 * PLAN_DT_S, along_m / max(s.speed_m_s, 50.0)))
+            return chi + w * dt, w
         if self.finished or self._leg_start is None:
-            return s.chi_rad
+            return s.chi_rad, 0.0
         wp = self.route[self.index]
-        return math.atan2(wp.y_m - self._leg_start[1], wp.x_m - self._leg_start[0])
+        return math.atan2(wp.y_m - self._leg_start[1], wp.x_m - self._leg_start[0]), 0.0
 
     def route_course(self, s: AircraftState, limits: TurnLimits) -> tuple[float, float, float]:
         """(course rad, target altitude m, bank feed-forward rad) from the current position."""
@@ -266,8 +273,9 @@ class LeaderGuidance:
         """What the route asks of the leader at state ``s`` (legs reached and turns begun or
         ended on the way), with the line it flies."""
         course, h_c, bank_ff = self.route_course(s, limits)
+        ref_course, ref_rate = self._reference_course(s)
         return RouteCommand(course, h_c, bank_ff,
-                            LeaderReference(self._reference_course(s), self.cross_track_m, h_c))
+                            LeaderReference(ref_course, self.cross_track_m, h_c, ref_rate))
 
     def update(self, s: AircraftState, dt_s: float, limits: TurnLimits, route: RouteCommand,
                course_bias_rad: float = 0.0, h_bias_m: float = 0.0) -> WindCommand:

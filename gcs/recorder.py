@@ -24,7 +24,7 @@ from mission.atomicio import atomic_open
 from mission.formation import relative_in_track_frame_1
 
 TRUTH_FIELDS = ("truth_x", "truth_y", "truth_h", "truth_r_x", "truth_r_y", "truth_r_z")
-# the avoidance's output in force: follower slot shifts (m, leader's track frame), the leader's
+# the avoidance's output in force: follower slot shifts (m, the slots' frame), the leader's
 # course bias (rad) and altitude bias (m), and whether an obstacle (not an aircraft) is avoided (0/1)
 AVOID_FIELDS = ("avoid_dx", "avoid_dy", "avoid_dh", "avoid_course", "avoid_h", "avoid_obstacle")
 _AC_FIELDS = ("x", "y", "h", "V", "roll", "pitch", "yaw", "gamma", "chi", "alpha", "mu")
@@ -41,7 +41,7 @@ class Recorder:
         self.every = every_n_ticks
         self._n = 0
         self.rows: dict[str, list] = {k: [] for k in ("t", "formation", *_AC_FIELDS, "e_x", "e_y",
-                                                       "e_z", "r_x", "r_y", "r_z", "cmd_alpha",
+                                                       "e_z", "r_x", "r_y", "r_z", "frame_chi", "cmd_alpha",
                                                        "cmd_mu", "cmd_thrust", *AVOID_FIELDS)}
         self.follower_ids: tuple[int, ...] = ()
         self.stale_s = stale_s  # states predicted further than this are not data: NaN
@@ -57,9 +57,11 @@ class Recorder:
         self.rows.update({k: [] for k in TRUTH_FIELDS})
 
     def record(self, t: float, states: dict, errors: np.ndarray, follower_ids, commands: dict,
-               formation_id: int, bias=None) -> None:
+               formation_id: int, bias=None, frame_course_rad: float | None = None) -> None:
         """One row; ``bias``: the avoidance's :class:`gcs.avoider.AvoidanceBias` in force (None:
-        no avoidance, recorded as zero shifts)."""
+        no avoidance, recorded as zero shifts); ``frame_course_rad``: the course of the slots'
+        frame (:mod:`gcs.formation_frame`; None: the leader's track), recorded as ``frame_chi``
+        and the frame of ``r_*`` and ``truth_r_*``."""
         self._n += 1
         if (self._n - 1) % self.every:
             return
@@ -76,20 +78,23 @@ class Recorder:
         r["e_y"].append(errors[:, 1].copy())
         r["e_z"].append(errors[:, 2].copy())
         lead = states.get(self.leader)
+        chi_f = frame_course_rad if frame_course_rad is not None else (
+            lead.chi_rad if lead is not None else nan)
+        r["frame_chi"].append(chi_f)
         rel = []
         for s in self.follower_ids:
             f = states.get(s)
             if lead is None or f is None:
                 rel.append((nan, nan, nan))
             else:
-                rel.append(relative_in_track_frame_1(lead.x_m, lead.y_m, lead.h_m, lead.chi_rad,
+                rel.append(relative_in_track_frame_1(lead.x_m, lead.y_m, lead.h_m, chi_f,
                                                      f.x_m, f.y_m, f.h_m))
         rel = np.asarray(rel, dtype=float).reshape(len(self.follower_ids), 3)
         r["r_x"].append(rel[:, 0])
         r["r_y"].append(rel[:, 1])
         r["r_z"].append(rel[:, 2])
         if self.truth is not None:
-            self._record_truth(self.truth())
+            self._record_truth(self.truth(), frame_course_rad)
         for key, attr in (("cmd_alpha", "alpha_rad"), ("cmd_mu", "mu_rad"), ("cmd_thrust", "thrust")):
             r[key].append([getattr(commands[s], attr) if s in commands else nan for s in self.sysids])
         self._record_bias(bias)
@@ -104,13 +109,14 @@ class Recorder:
         r["avoid_h"].append(0.0 if bias is None else float(bias.leader_h_m))
         r["avoid_obstacle"].append(float(bool(getattr(bias, "obstacle_acting", False))))
 
-    def _record_truth(self, truth: dict) -> None:
+    def _record_truth(self, truth: dict, frame_course_rad: float | None) -> None:
         nan = float("nan")
         r = self.rows
         for k, key in enumerate(("truth_x", "truth_y", "truth_h")):
             r[key].append([truth[s][k] if s in truth else nan for s in self.sysids])
         lead = truth.get(self.leader)
-        rel = [relative_in_track_frame_1(lead[0], lead[1], lead[2], lead[3], *truth[s][:3])
+        chi_f = lead[3] if frame_course_rad is None and lead is not None else frame_course_rad
+        rel = [relative_in_track_frame_1(lead[0], lead[1], lead[2], chi_f, *truth[s][:3])
                if lead is not None and s in truth else (nan, nan, nan) for s in self.follower_ids]
         rel = np.asarray(rel, dtype=float).reshape(len(self.follower_ids), 3)
         for k, key in enumerate(("truth_r_x", "truth_r_y", "truth_r_z")):

@@ -9,12 +9,16 @@ commanded shift towards the asked one as a time-optimal double integrator would:
 braking at ``a_max`` in steps of ``dt``; then the speed changes towards ``v_des`` by at most
 ``a_max dt``). It takes ``dt_s`` and never reads a clock; state is (n, 3) arrays.
 
-The limits come from the aircraft (:meth:`ShiftLimits.from_aircraft`): sideways, the lateral
-acceleration of its bank limit, ``share g tan(mu_max)``, and the lateral speed of its
-intercept angle, ``V sin(intercept_max)``; up, the climb angle's ``V sin(gamma_max)`` and
-``share g (n_max - 1)``; along track, the speed bias the avoidance may ask and the smaller of
-the envelope's acceleration and deceleration. ``share`` leaves the rest of each for the
-follower's own position corrections.
+The limits are the aircraft's, as the avoidance's own reach has them
+(:meth:`ShiftLimits.from_reach`, docs/avoidance.md, "Shifts flown at the aircraft's rates"):
+sideways, the lateral acceleration of its bank limit ``V^2 / R`` and the lateral speed of
+the intercept angle ``V sin(intercept_max)``, at most ``sqrt((V + b)^2 - V^2)``: a slot moving
+sideways at ``v`` moves at ``sqrt(V^2 + v^2)``, which may exceed ``V`` by no more than the speed
+bias ``b`` the avoidance may ask; up, the climb rate of its climb-angle limit and
+the pull-up of the bank limit's load factor, ``g (n - 1)`` with ``n = sqrt(1 + (V^2 / (R g))^2)``;
+along track, the speed bias the avoidance may ask and the envelope's along-track acceleration.
+These are the manoeuvres the field's reach assumes, so a shift the field projects as flyable
+before an encounter is one the limiter delivers in time.
 """
 
 from __future__ import annotations
@@ -43,17 +47,21 @@ class ShiftLimits:
                 raise ValueError(f"shift limits must be finite and > 0, got {v}")
 
     @classmethod
-    def from_aircraft(cls, speed_m_s: float, max_bank_rad: float, max_intercept_rad: float,
-                      max_gamma_rad: float, max_load_factor: float, along_speed_m_s: float,
-                      along_accel_m_s2: float, share: float) -> ShiftLimits:
-        """The limits of an aircraft at ``speed_m_s`` (module doc); ``share`` in (0, 1]."""
-        if not 0.0 < share <= 1.0:
-            raise ValueError("share must be in (0, 1]")
-        v = max(speed_m_s, 1.0)
-        lat_a = share * G0_M_S2 * math.tan(max_bank_rad)
-        up_a = share * G0_M_S2 * max(max_load_factor - 1.0, 1e-3)
-        return cls((along_speed_m_s, v * math.sin(max_intercept_rad), v * math.sin(max_gamma_rad)),
-                   (share * along_accel_m_s2, lat_a, up_a))
+    def from_reach(cls, reach, max_intercept_rad: float, max_speed_bias_m_s: float) -> ShiftLimits:
+        """The limits of the aircraft whose capability ``reach`` (:class:`gcs.apf_field.Reach`:
+        speed m/s, turn radius m, along-track acceleration m/s^2, climb rate m/s) gives, with
+        the leader's largest intercept angle (rad) and the avoidance's largest speed bias (m/s)
+        (module doc). Zero capabilities become a tiny positive limit: nothing is asked there."""
+        tiny = 1e-3
+        v = max(float(reach.speed_m_s), 1.0)
+        lat_a = v * v / max(float(reach.turn_radius_m), 1.0)
+        n_load = math.hypot(1.0, lat_a / G0_M_S2)
+        b = max(max_speed_bias_m_s, tiny)
+        lat_v = min(v * math.sin(max_intercept_rad), math.sqrt((v + b) ** 2 - v * v))
+        return cls((b, lat_v,
+                    max(float(reach.climb_m_s), tiny)),
+                   (max(float(reach.accel_m_s2), tiny), lat_a,
+                    max(G0_M_S2 * (n_load - 1.0), tiny)))
 
 
 class ShiftLimiter:

@@ -14,6 +14,7 @@ from typing import Mapping
 
 import numpy as np
 
+from .formation_frame import FormationFrame
 from .state import AircraftState
 
 
@@ -38,12 +39,14 @@ class Traffic:
 @dataclass(frozen=True)
 class LeaderReference:
     """The route line the leader flies: its course (rad; None before the leader's guidance has
-    run), the leader's cross-track error from it (m, right positive) and the route's altitude
-    (m; None as the course)."""
+    run), the leader's cross-track error from it (m, right positive), the route's altitude
+    (m; None as the course) and the line's turn rate at the leader (rad/s, positive right: a
+    planned turn's; 0 on a leg)."""
 
     course_rad: float | None = None
     cross_track_m: float = 0.0
     h_m: float | None = None
+    rate_rad_s: float = 0.0
 
 
 @dataclass(frozen=True, eq=False)
@@ -75,7 +78,8 @@ class FormationSnapshot:
     others' rows are left alone by the controller); ``formation_id`` and ``slots``: the
     formation in force and its designed slots; ``nav_margin_m``: sysid -> threat radius
     widening in the avoidance (m; only nonzero ones: empty with ideal sensors); ``nav_held``:
-    the followers held on a safe course for a degraded navigation (:mod:`gcs.nav_health`).
+    the followers held on a safe course for a degraded navigation (:mod:`gcs.nav_health`);
+    ``frame``: the slots' frame of this step.
     """
 
     t_s: float
@@ -90,6 +94,13 @@ class FormationSnapshot:
     traffic: tuple[Traffic, ...]
     nav_margin_m: Mapping[int, float] = field(default_factory=dict)
     nav_held: frozenset[int] = frozenset()
+    frame: FormationFrame | None = None
+
+    @property
+    def slot_frame(self) -> FormationFrame:
+        """The frame the slots are laid out on (:mod:`gcs.formation_frame`; the leader's track
+        where the snapshot has none)."""
+        return self.frame if self.frame is not None else FormationFrame.of_track(self.leader)
 
     def seen(self, max_age_s: float) -> dict[int, AircraftState]:
         """The states predicted no further than ``max_age_s`` (s) from their last sample."""

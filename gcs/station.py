@@ -13,9 +13,11 @@ Each guidance tick (once a second also a heartbeat, TIMESYNC and the link-health
 3. snapshot: every state predicted to the tick, the formation in force, that line, the
    traffic (:class:`gcs.snapshot.FormationSnapshot`);
 4. avoidance, on its grid of simulation time (:class:`gcs.timing.FixedGrid`): the leader's
-   course and altitude bias and the slot shifts (:mod:`gcs.avoider`);
+   course and altitude bias and the slot shifts (:mod:`gcs.avoider`), the shifts flown
+   towards the asked ones at the aircraft's rates (:mod:`gcs.shift_limiter`);
 5. the leader's loops (:meth:`gcs.leader.LeaderGuidance.update`) give its (alpha_c, mu_c, T_c);
-6. slots: each follower's slot error (desired - current, in the leader's track frame) and the
+6. slots: each follower's slot error (desired - current, in the formation's frame: the
+   leader's reference course, :mod:`gcs.formation_frame`) and the
    speed / flight-path / track / bank differences form the error matrix E, one row per
    follower, with its rates and feed-forward (:mod:`gcs.slot_errors`); followers (re)joining
    are taken over (:mod:`gcs.engagement`);
@@ -31,6 +33,7 @@ Each guidance tick (once a second also a heartbeat, TIMESYNC and the link-health
 from __future__ import annotations
 
 import logging
+import dataclasses
 import math
 from collections import Counter
 from dataclasses import dataclass
@@ -41,8 +44,10 @@ from mission.failsafe_event import FailsafeEvent
 from mission.framing import mavlink2
 from mission.geodesy import GeoOrigin
 
+from .avoider import AvoidanceBias
 from .config import GcsConfig
 from .engagement import Engagement
+from .formation_frame import FormationFrame, FrameTracker
 from .formation_turns import FormationTurnLimits
 from .type_trims import TypeTrims
 from .leader import LeaderGuidance, WindCommand
@@ -50,6 +55,7 @@ from .link_policy import LinkSupervisor
 from .mission_knowledge import MissionKnowledge
 from .nav_health import NavMonitor, SafeHold, noise_of, safe_course_command
 from .setpoints import attitude_target
+from .shift_limiter import ShiftLimiter, ShiftLimits
 from .slot_errors import N_ERRORS, AlphaTrim, error_rows
 from .snapshot import FormationSnapshot, LeaderReference, SlotArrays, Traffic
 from .state import AircraftState, StateTracker
@@ -100,7 +106,11 @@ class GroundStation:
         self.last_commands: dict[int, WindCommand] = {}
         self.events: list[tuple[float, str]] = []
         self.counters: Counter[str] = Counter()  # inputs ignored, by reason
-        self._bias = None  # the avoidance's last output, held between its evaluations
+        self._asked = None  # the avoidance's last output, held between its evaluations
+        self._bias = None  # ...with its slot shifts as flown (gcs/shift_limiter.py)
+        self.shifts = ShiftLimiter(len(self.follower_ids))
+        self.frame = FrameTracker(math.radians(cfg.leader.max_bank_deg))
+        self._shift_limits: ShiftLimits | None = None
         self.avoidance_grid = FixedGrid(1.0 / cfg.avoidance_rate_hz)
         self.steps = StepTimer(self.period_s)
         self.trim = AlphaTrim(cfg.trim_filter_s)
@@ -313,9 +323,11 @@ class GroundStation:
         return lt.predict(t)
 
     def _snapshot(self, t: float, leader: AircraftState, fid: int,
-                  reference: LeaderReference) -> FormationSnapshot:
+                  reference: LeaderReference,
+                  frame: FormationFrame | None = None) -> FormationSnapshot:
         """Every state predicted to ``t`` (s) beside the ``leader``'s, the formation ``fid``
-        in force, the line the leader flies this step (``reference``) and the traffic."""
+        in force, the line the leader flies this step (``reference``), the slots' ``frame``
+        (None: the leader's track) and the traffic."""
         for sid, link in self.links.items():  # each vehicle's clock, mapped onto ours
             self.trackers[sid].clock_offset_s = link.health.clock_offset_s
         states = {sid: (leader if sid == self.leader_sysid else self.trackers[sid].predict(t))
@@ -333,7 +345,7 @@ class GroundStation:
         return FormationSnapshot(
             t, leader, states, ids, fs, guided, fid,
             SlotArrays.of(self.knowledge.formations[fid], ids), reference,
-            tuple(self.traffic.values()), margins, frozenset(held))
+            tuple(self.traffic.values()), margins, frozenset(held), frame)
 
     def _guidance(self, t: float) -> None:
         """One guidance step at ``t`` (s): the leader's route, the snapshot, avoidance, slots,
@@ -348,24 +360,24 @@ class GroundStation:
         fid = self.knowledge.formation_at(t)
         limits = self.turns.at(fid, self.leader.speed_m_s, leader.h_m)
         route = self.leader.follow_route(leader, limits)
-        snap = self._snapshot(t, leader, fid, route.reference)
+        step_s = self.steps.step_s(t)
+        frame = self.frame.update(leader, route.reference, step_s)
+        snap = self._snapshot(t, leader, fid, route.reference, frame)
         fs, ok = snap.followers, snap.guided
         dx, dy, dh = snap.slots.dx_m, snap.slots.dy_m, snap.slots.dh_m
         course_bias = h_bias = 0.0
         if self.avoidance is not None:
-            if self.avoidance_grid.due(t):
-                self._bias = self.avoidance.update(snap)
-            b = self._bias
+            b = self._avoid(snap, step_s)
             course_bias, h_bias = b.leader_course_rad, b.leader_h_m
             dx, dy, dh = dx + b.ddx_m, dy + b.ddy_m, dh + b.ddh_m
-        step_s = self.steps.step_s(t)
         alpha_1g = self.trim.update(leader, step_s)
         lead_cmd = self.leader.update(leader, step_s, limits, route, course_bias, h_bias)
         self._send(self.leader_sysid, leader, lead_cmd, t)
         if not snap.follower_ids or self.holding:
             return
         E, rates, ff = error_rows(leader, fs, dx, dy, dh, alpha_1g, self.leader.thrust_trim,
-                                  self.trims.factors(leader.h_m, leader.speed_m_s))
+                                  self.trims.factors(leader.h_m, leader.speed_m_s),
+                                  self.shifts.rate_m_s if self._shift_limits else None, frame)
         lost = [i for i, good in enumerate(ok) if not good]
         if lost:
             E[lost] = np.nan  # lost followers: the controller leaves their rows alone
@@ -390,7 +402,26 @@ class GroundStation:
                     fs[i], self.nav_holds[s], alpha_1g, leader.speed_m_s, self.cfg.leader), t)
         if self.recorder is not None:
             self.recorder.record(t, snap.states, E, snap.follower_ids, self.last_commands,
-                                 snap.formation_id, self._bias if self.avoidance else None)
+                                 snap.formation_id, self._bias if self.avoidance else None,
+                                 frame.course_rad)
+
+    def _avoid(self, snap: FormationSnapshot, step_s: float) -> AvoidanceBias:
+        """The avoidance's bias for this guidance step of ``step_s`` (s): re-evaluated on its
+        grid, held in between; its slot shifts flown towards the asked ones at the rates of
+        the avoider's ``shift_limits`` (:mod:`gcs.shift_limiter`) where it has them, as asked
+        otherwise."""
+        if self.avoidance_grid.due(snap.t_s):
+            self._asked = self.avoidance.update(snap)
+            limits_of = getattr(self.avoidance, "shift_limits", None)
+            self._shift_limits = None if limits_of is None else limits_of(snap.leader)
+        asked = self._asked
+        if self._shift_limits is not None:
+            flown = self.shifts.update(np.column_stack([asked.ddx_m, asked.ddy_m, asked.ddh_m]),
+                                       self._shift_limits, step_s)
+            asked = dataclasses.replace(asked, ddx_m=flown[:, 0], ddy_m=flown[:, 1],
+                                        ddh_m=flown[:, 2])
+        self._bias = asked
+        return asked
 
     def _thrust_flown(self, sysid: int) -> float:
         """The thrust (0..1) vehicle ``sysid`` flies now: our last command, else its VFR_HUD

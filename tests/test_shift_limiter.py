@@ -5,6 +5,7 @@ import math
 import numpy as np
 import pytest
 
+from gcs.apf_field import reach
 from gcs.shift_limiter import ShiftLimiter, ShiftLimits
 
 DT = 0.02
@@ -55,12 +56,18 @@ def test_each_axis_and_row_has_its_own_state_and_a_bad_ask_is_no_shift():
     assert not sl.shift_m[0].any() and sl.rate_m_s[1, 2] != 0.0
 
 
-def test_limits_from_the_aircraft():
-    lim = ShiftLimits.from_aircraft(200.0, math.radians(45.0), math.radians(45.0),
-                                    math.radians(8.0), 2.0, 15.0, 2.4, 0.5)
-    assert lim.accel_m_s2[1] == pytest.approx(0.5 * 9.80665)
-    assert lim.speed_m_s[1] == pytest.approx(200.0 * math.sin(math.radians(45.0)))
-    assert lim.speed_m_s[2] == pytest.approx(200.0 * math.sin(math.radians(8.0)))
-    assert lim.accel_m_s2[0] == pytest.approx(1.2)
+def test_limits_from_the_avoidances_reach():
+    bank, gamma = math.radians(45.0), math.radians(8.0)
+    r = reach(200.0, bank, gamma, 2.4, 400.0, 2.0)
+    lim = ShiftLimits.from_reach(r, math.radians(30.0), 40.0)
+    assert lim.accel_m_s2[1] == pytest.approx(9.80665 * math.tan(bank))
+    assert lim.speed_m_s[1] == pytest.approx(100.0)  # 200 sin 30: the intercept's
+    wide = ShiftLimits.from_reach(r, math.radians(45.0), 15.0)
+    assert wide.speed_m_s[1] == pytest.approx(math.sqrt(215.0 ** 2 - 200.0 ** 2))  # the bias's
+    assert lim.speed_m_s[2] == pytest.approx(200.0 * math.sin(gamma))
+    assert lim.accel_m_s2[2] == pytest.approx(9.80665 * (1.0 / math.cos(bank) - 1.0))
+    assert lim.speed_m_s[0] == 40.0 and lim.accel_m_s2[0] == pytest.approx(2.4)
+    assert ShiftLimits.from_reach(reach(200.0, bank, gamma, 0.0, 400.0, 2.0),
+                                  math.radians(30.0), 15.0).accel_m_s2[0] > 0.0
     with pytest.raises(ValueError):
         ShiftLimits((1.0, 0.0, 1.0), (1.0, 1.0, 1.0))
