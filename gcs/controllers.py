@@ -2,7 +2,8 @@
 
 Every controller maps the error matrix ``errors`` (n_followers, 7), columns in the order of
 the paper's E = (e_x, e_y, e_z, e_V, e_gamma, e_chi, e_mu) (m, m, m, m/s, rad, rad, rad; position
-errors in the leader's track frame, x forward, y right, z up), to commands (n_followers, 3):
+errors in the formation's frame of :mod:`gcs.formation_frame`, x forward, y right, z up), to
+commands (n_followers, 3):
 ``(alpha_c rad, T_c thrust 0..1, mu_c bank rad)``, vectorised over followers, per Eq. 12:
 
     alpha_c = alpha_ff + PID_z(e_z) + PID_gamma(e_gamma)

@@ -1,6 +1,7 @@
 """Metrics of a flight (docs/model.md), from the recorded series and the scenario.
 
-Formation-change response, per follower and axis (dx, dy, dh of the leader's track frame),
+Formation-change response, per follower and axis (dx, dy, dh of the formation's frame,
+:mod:`gcs.formation_frame`),
 measured from the command time t_c of the scenario's first formation change on the follower's
 position relative to the leader, r(t), which moves from the old slot r0 to the new slot r1:
 - rise time t_r: first time r reaches 90 % of the step (null if never, or no step);

@@ -9,7 +9,7 @@ frame); ``cmd_alpha``, ``cmd_mu`` rad and ``cmd_thrust`` 0..1 per aircraft; ``fo
 Where the recorder is given a ``truth`` source (the lockstep sim: the JSBSim plants' own state),
 each row also holds the truth at the same tick: ``truth_x``, ``truth_y``, ``truth_h`` m per
 aircraft (local frame) and ``truth_r_x``, ``truth_r_y``, ``truth_r_z`` m per follower (relative
-to the true leader, in the true leader's track frame). :func:`truth_series` turns such a series
+to the true leader, in the formation's frame of the row, ``frame_chi``). :func:`truth_series` turns such a series
 into one metrics can read as if the GCS had seen the truth (docs/tuning.md, "Truth and estimate").
 """
 

@@ -51,7 +51,7 @@ class LeaderReference:
 
 @dataclass(frozen=True, eq=False)
 class SlotArrays:
-    """The followers' designed slots (m, in the leader's track frame: forward, right, up), one
+    """The followers' designed slots (m, in the formation's frame: forward, right, up), one
     entry per follower in the station's follower order. Arrays are read-only."""
 
     dx_m: np.ndarray

@@ -3,7 +3,7 @@
 From the recorded series (:mod:`gcs.recorder`) and the scenario:
 
 - ``slot_error``, per follower: the 3-D distance (m) from its position relative to the leader
-  (leader's track frame) to its nominal slot of the formation in force: ``mean_last_50s_m``
+  (the formation's frame, ``frame_chi``) to its nominal slot of the formation in force: ``mean_last_50s_m``
   (mean over the last 50 s of the run) and ``max_m`` (largest after the first 30 s, and after
   the first 60 s following each formation change, while the slot moves).
 - ``turns``, one per route corner whose course change is >= 5 degrees: the new leg's course,

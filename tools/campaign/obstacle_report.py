@@ -20,7 +20,7 @@ from tools.campaign.results import read_rows
 CASES = ("slot_line", "gap_pair", "crossing")
 MATCH_KEYS = ("formation", "obstacle_case", "seed", "obstacle_pick", "obstacle_ahead_m",
               "obstacle_offset_m", "obstacle_radius_m", "obstacle_top_m", "obstacle_gap_m",
-              "obstacle_speed_m_s", "obstacle_bearing_deg", "controller")
+              "obstacle_speed_m_s", "obstacle_bearing_deg", "obstacle_detect_s", "controller")
 
 
 def has_obstacles(rows: list[dict]) -> bool:

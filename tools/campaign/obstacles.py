@@ -14,7 +14,9 @@ the run's scenario (docs/avoidance.md, "Random obstacles"):
     cylinders about that point whose threat surfaces leave a gap of ``obstacle_gap_m`` (narrower
     than the formation); ``crossing``: a moving cylinder travelling at ``obstacle_speed_m_s`` on
     the bearing ``obstacle_bearing_deg`` (clockwise from the formation's track), timed to be at
-    that point when the follower is (at the route speed).
+    that point when the follower is (at the route speed); with ``obstacle_detect_s`` it is a
+    pop-up threat, silent until that long before it gets there (``appears_at_s``; None: heard
+    from the start).
 ``obstacle_radius_m``, ``obstacle_top_m``
     Threat radius of the static cylinders, and top height above the formation's altitude
     (negative: below it, a top the formation can pass over). Static obstacles keep a 30 m safe
@@ -90,6 +92,7 @@ def place_obstacles(base: Scenario, p) -> Scenario:
     b = course + math.radians(p.obstacle_bearing_deg)
     vx, vy = p.obstacle_speed_m_s * math.cos(b), p.obstacle_speed_m_s * math.sin(b)
     gcs = load_gcs_config()
+    appears = 0.0 if p.obstacle_detect_s is None else max(0.0, t_meet - p.obstacle_detect_s)
     mover = MovingObstacle(cx - vx * t_meet, cy - vy * t_meet, vx, vy, gcs.adsb_obstacle_radius_m,
-                           top, gcs.adsb_obstacle_safe_distance_m)
+                           top, gcs.adsb_obstacle_safe_distance_m, appears_at_s=appears)
     return dataclasses.replace(scen, moving_obstacles=scen.moving_obstacles + (mover,))

@@ -22,6 +22,7 @@ import numpy as np
 from mission.atomicio import write_text_atomic
 from mission.cliargs import CONTROLLER_CHOICES
 
+from tools.campaign.limits_report import is_limits_campaign, limits_section
 from tools.campaign.obstacle_report import has_obstacles, obstacle_section
 from tools.campaign.results import read_rows
 from tools.runtime.outcome import measured_follower_of
@@ -256,6 +257,8 @@ def write_campaign_report(out_dir: Path, against: Path | None = None) -> Path:
         ("> 1.1", lambda r: (r.get("effectiveness_scale") or 1.0) > 1.1)])
     if has_obstacles(rows):
         lines += obstacle_section(rows, out_dir, None if against is None else Path(against))
+    if is_limits_campaign(rows):
+        lines += limits_section(rows, out_dir)
     bad = [r for r in rows if r.get("status") != "ok"]
     if bad:
         lines += ["", "## Runs that did not finish", "", "| key | controller | status | error |",

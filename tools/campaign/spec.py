@@ -94,6 +94,7 @@ class RunParams:
     obstacle_gap_m: float = field(default=300.0, metadata=rng(0.0, 20_000.0, lo_open=True))
     obstacle_speed_m_s: float = field(default=50.0, metadata=rng(0.0, 1_000.0))
     obstacle_bearing_deg: float = field(default=90.0, metadata=rng(-360.0, 360.0))
+    obstacle_detect_s: float | None = field(default=None, metadata=rng(0.0, 600.0))
 
     def __post_init__(self):
         if self.link_profile is not None and (self.latency_s or self.jitter_s or self.loss_prob

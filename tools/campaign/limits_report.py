@@ -1,0 +1,138 @@
+"""The operating-limit section of `formation campaign-report`: pop-up crossing threats.
+
+For a campaign whose crossing movers are pop-up threats (run parameter ``obstacle_detect_s``,
+config/campaigns/popup_limits.yaml): each run as a point over (threat speed / formation speed,
+warning), safe or not, with the analytic boundary of :mod:`tools.campaign.limits` drawn for a
+path through the threat's axis; a table per cell; and every run's side of the boundary
+(``inside``: every aircraft hears the threat early enough to move out), so that an unsafe run
+inside it stands out.
+"""
+
+from __future__ import annotations
+
+import math
+from collections import defaultdict
+from functools import lru_cache
+from pathlib import Path
+
+import numpy as np
+
+from mission.configio import CONFIG_DIR, from_mapping
+from mission.scenario import load_scenario
+from tools.campaign.limits import Capability, relative_unit, run_inside, warning_needed_s
+from tools.campaign.obstacles import place_obstacles
+from tools.campaign.spec import PARAM_NAMES, RunParams
+
+BEARINGS_DEG = np.arange(30.0, 331.0, 5.0)  # the map's crossing angles (config/campaigns)
+
+
+def is_limits_campaign(rows: list[dict]) -> bool:
+    """True if the runs hold pop-up crossing threats."""
+    return any(r.get("obstacle_case") == "crossing" and r.get("obstacle_detect_s") is not None
+               for r in rows)
+
+
+@lru_cache(maxsize=8)
+def _base(name: str):
+    return load_scenario(CONFIG_DIR / "missions" / f"{name}.yaml")
+
+
+def run_side(row: dict) -> tuple[bool, float]:
+    """(inside, slack_s) of a row (:func:`tools.campaign.limits.run_inside`)."""
+    scen = place_obstacles(_base(str(row["scenario"])), _params(row))
+    lead = scen.leader().initial
+    return run_inside(scen, _capability(scen.route.speed_m_s, lead.h_m))
+
+
+def _params(row: dict) -> RunParams:
+    return from_mapping(RunParams, {k: row[k] for k in PARAM_NAMES if row.get(k) is not None},
+                        f"row {row.get('key')}")
+
+
+@lru_cache(maxsize=8)
+def _capability(speed_m_s: float, alt_m: float) -> Capability:
+    return Capability.of_formation(speed_m_s, alt_m)
+
+
+def _safe(r: dict) -> bool:
+    return r.get("status") == "ok" and bool(r.get("safe"))
+
+
+def limits_section(rows: list[dict], out_dir: Path) -> list[str]:
+    """Markdown lines (and ``campaign_limits.png`` in ``out_dir``) for the pop-up runs."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from matplotlib.figure import Figure
+
+    from tools.report.plots import save_figure
+
+    rows = [r for r in rows if r.get("obstacle_case") == "crossing"
+            and r.get("obstacle_detect_s") is not None and r.get("status") == "ok"]
+    if not rows:
+        return []
+    base = _base(str(rows[0]["scenario"]))
+    speed = base.route.speed_m_s
+    cap = _capability(speed, base.leader().initial.h_m)
+    mover = place_obstacles(base, _params(rows[0])).moving_obstacles[0]
+    need = mover.radius_m + mover.safe_distance_m
+    sides = [run_side(r) for r in rows]
+    gen = np.random.default_rng(0)  # jitter of the points in their cell, for the eye only
+    fig = Figure(figsize=(9, 6))
+    ax = fig.add_subplot(1, 1, 1)
+    for (inside, _), r in zip(sides, rows):
+        x = r["obstacle_speed_m_s"] / speed + gen.uniform(-0.06, 0.06)
+        y = r["obstacle_detect_s"] + gen.uniform(-0.6, 0.6)
+        if _safe(r):
+            ax.plot(x, y, "o", ms=3, color="tab:green" if inside else "tab:olive", alpha=0.6)
+        else:
+            ax.plot(x, y, "x", ms=6, color="tab:red" if not inside else "black")
+    ks = np.linspace(0.25, 2.2, 80)
+    at90 = [warning_needed_s(cap, *relative_unit(k, math.pi / 2), need) for k in ks]
+    worst = [max(warning_needed_s(cap, *relative_unit(k, math.radians(b)), need)
+                 for b in BEARINGS_DEG) for k in ks]
+    ax.plot(ks, at90, "-", color="tab:blue", label="boundary, crossing at 90 deg")
+    ax.plot(ks, np.minimum(worst, 60.0), "--", color="tab:blue",
+            label="boundary, least favourable crossing angle (30-330 deg)")
+    ax.set_xlabel("threat speed / formation speed")
+    ax.set_ylabel("warning: time from first heard to closest approach (s)")
+    ax.set_ylim(0, max(r["obstacle_detect_s"] for r in rows) + 4)
+    ax.grid(True, alpha=0.3)
+    ax.plot([], [], "o", color="tab:green", label="safe, inside its boundary")
+    ax.plot([], [], "o", color="tab:olive", label="safe, outside its boundary")
+    ax.plot([], [], "x", color="tab:red", label="violation, outside its boundary")
+    ax.plot([], [], "x", color="black", label="violation, inside its boundary (a defect)")
+    ax.legend(fontsize=8, loc="upper right")
+    fig.tight_layout()
+    save_figure(fig, out_dir / "campaign_limits.png")
+    inside = [(r, s) for r, (i, s) in zip(rows, sides) if i]
+    outside = [(r, s) for r, (i, s) in zip(rows, sides) if not i]
+    cells: dict = defaultdict(list)
+    for r, (i, _) in zip(rows, sides):
+        cells[(r["obstacle_speed_m_s"], r["obstacle_detect_s"])].append((r, i))
+    lines = ["", "## Operating limits: pop-up crossing threats", "",
+             "Each run's mover is heard only `obstacle_detect_s` before it meets its follower's "
+             "slot; the boundary is the warning a path through the threat's axis needs to move "
+             f"{need:.0f} m (its radius and safe distance) across the relative velocity, after "
+             f"{cap.reaction_s:.2f} s of reaction (docs/avoidance.md, \"Operating limits\"). A run "
+             "is inside its boundary when every aircraft is, from its own geometry.", "",
+             "![limits](campaign_limits.png)", "",
+             f"Inside the boundary: {len(inside)} runs, {sum(_safe(r) for r, _ in inside)} "
+             f"without violation. Outside: {len(outside)} runs, "
+             f"{sum(_safe(r) for r, _ in outside)} without violation.", "",
+             "| threat speed (m/s) | warning (s) | runs | without violation | inside | "
+             "violations inside |", "|---|---|---|---|---|---|"]
+    for (v, t), sel in sorted(cells.items()):
+        lines.append(f"| {v:g} | {t:g} | {len(sel)} | {sum(_safe(r) for r, _ in sel)} | "
+                     f"{sum(i for _, i in sel)} | {sum(i and not _safe(r) for r, i in sel)} |")
+    bad = [(r, s) for r, s in inside if not _safe(r)]
+    if bad:
+        lines += ["", "Violations inside the boundary:", "",
+                  "| key | formation | speed (m/s) | bearing (deg) | warning (s) | slack (s) | "
+                  "min obstacle distance (m) | min separation (m) |", "|---|---|---|---|---|---|---|---|"]
+        for r, s in bad:
+            lines.append(f"| {r.get('key')} | {r.get('formation')} | {r['obstacle_speed_m_s']:g} "
+                         f"| {r['obstacle_bearing_deg']:.0f} | {r['obstacle_detect_s']:g} | "
+                         f"{s:.1f} | {r.get('min_obstacle_distance_overall_m')} | "
+                         f"{r.get('min_separation_overall_m')} |")
+    return lines + [""]
