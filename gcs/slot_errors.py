@@ -7,7 +7,7 @@ y right, z up: :mod:`gcs.formation_frame`, the leader's reference course; its tr
 has none). The reference of the speed, track and bank errors is the slot's own motion: the
 frame turns at omega and the leader moves at V_L, off its x axis by the leader's track less
 the frame's course (delta), so the slot (dx, dy) moves at
-(V_L cos delta - omega dy, V_L sin delta + omega dx) in it, plus the avoidance's shift rate. The feed-forward is the alpha trim (the leader's 1-g alpha
+(V_L cos delta - omega dy, V_L sin delta + omega dx) in it. The feed-forward is the alpha trim (the leader's 1-g alpha
 scaled to the follower's speed and bank), the thrust trim (the leader's) and the slot's bank
 (the leader's trim bank plus the slot's coordinated bank).
 """
@@ -31,17 +31,14 @@ N_ERRORS = 7
 def error_rows(leader: AircraftState, fs: list, dx: list, dy: list, dh: list,
                alpha_1g_rad: float | None, thrust_trim: float,
                trim_factors: list[tuple[float, float]] | None = None,
-               slot_rates_m_s: np.ndarray | None = None, frame: FormationFrame | None = None
+               frame: FormationFrame | None = None
                ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(E, rates, ff): the error matrix (n, 7), the slot-error rates (n, 7; NaN: the
     controller differentiates itself) and the feed-forward (n, 3: alpha rad, thrust 0..1,
     bank rad) for followers ``fs`` (None: no state yet) and their slots (dx, dy, dh) m, given
     the formation's low-passed 1-g alpha (rad; None: not known yet) and thrust trim, each
     follower's moved by its ``trim_factors`` (alpha offset rad, thrust factor; None: 0 and 1,
-    the leader's type; :mod:`gcs.type_trims`). ``slot_rates_m_s`` (n, 3; None: 0): how fast
-    each slot moves in the track frame (forward, right, up; m/s), the avoidance's shifts being
-    flown (:mod:`gcs.shift_limiter`): the slot's velocity, and so the speed, track and climb
-    references and the position-error rates, include it. ``frame``: the slots' frame
+    the leader's type; :mod:`gcs.type_trims`). ``frame``: the slots' frame
     (:mod:`gcs.formation_frame`; None: the leader's track and turn rate); the leader's velocity
     in it is off its x axis by the leader's track less the frame's course.
 
@@ -61,9 +58,7 @@ def error_rows(leader: AircraftState, fs: list, dx: list, dy: list, dh: list,
     alpha_1g = alpha_1g_rad if alpha_1g_rad is not None else nan
     e_rows, r_rows, ff_rows = [], [], []
     factors = trim_factors or [(0.0, 1.0)] * len(fs)
-    moving = ([(0.0, 0.0, 0.0)] * len(fs) if slot_rates_m_s is None
-              else np.asarray(slot_rates_m_s, dtype=float).tolist())
-    for f, sx, sy, sh, (d_alpha, k_thrust), (vx, vy, vz) in zip(fs, dx, dy, dh, factors, moving):
+    for f, sx, sy, sh, (d_alpha, k_thrust) in zip(fs, dx, dy, dh, factors):
         if f is None:
             e_rows.append((0.0,) * N_ERRORS)
             r_rows.append((nan,) * N_ERRORS)
@@ -72,19 +67,18 @@ def error_rows(leader: AircraftState, fs: list, dx: list, dy: list, dh: list,
         rx, ry, rh = relative_in_track_frame_1(lx, ly, lh, lchi, f.x_m, f.y_m, f.h_m)
         ex, ey, ez = sx - rx, sy - ry, sh - rh
         # the slot's velocity in the turning track frame: its speed, track and bank
-        u, w = ul - omega * sy + vx, wl + omega * sx + vy
+        u, w = ul - omega * sy, wl + omega * sx
         k_speed = math.hypot(u, w) / v_l
         v_slot = k_speed * leader.speed_m_s
         mu_slot = mu_trim + coordinated_bank_rad(v_slot, omega)
         e_chi = wrap_pi(lchi + math.atan2(w, u) - f.chi_rad)
-        gamma_slot = leader.gamma_rad + math.atan2(vz, max(v_slot, 50.0))
         e_rows.append((ex, ey, ez, v_slot - f.speed_m_s,
-                       gamma_slot - f.gamma_rad, e_chi, mu_slot - f.mu_rad))
+                       leader.gamma_rad - f.gamma_rad, e_chi, mu_slot - f.mu_rad))
         dvn, dve = f.vn_m_s - leader.vn_m_s, f.ve_m_s - leader.ve_m_s
         qx, qy = sx - ex, sy - ey  # (rx, ry) again, as the slot minus the error
-        r_rows.append((vx - (c * dvn + sn * dve + omega * qy),
-                       vy - (-sn * dvn + c * dve - omega * qx),
-                       vz - (leader.vd_m_s - f.vd_m_s), nan, nan, nan, nan))
+        r_rows.append((-(c * dvn + sn * dve + omega * qy),
+                       -(-sn * dvn + c * dve - omega * qx),
+                       -(leader.vd_m_s - f.vd_m_s), nan, nan, nan, nan))
         # 1-g alpha scales with 1 / dynamic pressure (same air) and with the load factor
         v_f = max(f.speed_m_s, 50.0)
         ff_rows.append((alpha_1g * (v_l / v_f) ** 2 / max(math.cos(f.mu_rad), 0.5) + d_alpha,

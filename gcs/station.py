@@ -10,8 +10,8 @@ Each guidance tick (once a second also a heartbeat, TIMESYNC and the link-health
    jumps), the link policy and the traffic;
 2. the leader's route (:meth:`gcs.leader.LeaderGuidance.follow_route`): legs and planned turns
    advanced to the leader's predicted state, the line it flies this step;
-3. snapshot: every state predicted to the tick, the formation in force, that line, the
-   traffic (:class:`gcs.snapshot.FormationSnapshot`);
+3. snapshot: every state predicted to the tick, the formation in force, that line, the slots'
+   frame on it (:mod:`gcs.formation_frame`), the traffic (:class:`gcs.snapshot.FormationSnapshot`);
 4. avoidance, on its grid of simulation time (:class:`gcs.timing.FixedGrid`): the leader's
    course and altitude bias and the slot shifts (:mod:`gcs.avoider`), the shifts flown
    towards the asked ones at the aircraft's rates (:mod:`gcs.shift_limiter`);
@@ -33,10 +33,9 @@ Each guidance tick (once a second also a heartbeat, TIMESYNC and the link-health
 from __future__ import annotations
 
 import logging
-import dataclasses
 import math
 from collections import Counter
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -376,8 +375,7 @@ class GroundStation:
         if not snap.follower_ids or self.holding:
             return
         E, rates, ff = error_rows(leader, fs, dx, dy, dh, alpha_1g, self.leader.thrust_trim,
-                                  self.trims.factors(leader.h_m, leader.speed_m_s),
-                                  self.shifts.rate_m_s if self._shift_limits else None, frame)
+                                  self.trims.factors(leader.h_m, leader.speed_m_s), frame)
         lost = [i for i, good in enumerate(ok) if not good]
         if lost:
             E[lost] = np.nan  # lost followers: the controller leaves their rows alone
@@ -418,8 +416,7 @@ class GroundStation:
         if self._shift_limits is not None:
             flown = self.shifts.update(np.column_stack([asked.ddx_m, asked.ddy_m, asked.ddh_m]),
                                        self._shift_limits, step_s)
-            asked = dataclasses.replace(asked, ddx_m=flown[:, 0], ddy_m=flown[:, 1],
-                                        ddh_m=flown[:, 2])
+            asked = replace(asked, ddx_m=flown[:, 0], ddy_m=flown[:, 1], ddh_m=flown[:, 2])
         self._bias = asked
         return asked
 

@@ -56,13 +56,3 @@ def test_a_leader_off_its_course_translates_the_slots_instead_of_rotating_them()
     assert E[0, 5] == pytest.approx(0.0, abs=1e-12)  # its track is the leader's: no track error
     E_track, _, _ = error_rows(lead, [f], [-1000.0], [0.0], [0.0], 0.05, 0.6)
     assert abs(E_track[0, 1]) == pytest.approx(1000.0 * math.sin(math.radians(20.0)), rel=1e-6)
-
-
-def test_a_moving_shift_is_the_slots_velocity():
-    lead = _state()
-    f = _state(x=-500.0, sysid=2)
-    E, rates, _ = error_rows(lead, [f], [-500.0], [0.0], [0.0], 0.05, 0.6,
-                             slot_rates_m_s=np.array([[0.0, 50.0, 0.0]]))
-    assert rates[0, 1] == pytest.approx(50.0)
-    assert E[0, 5] == pytest.approx(math.atan2(50.0, 200.0))
-    assert E[0, 3] == pytest.approx(math.hypot(200.0, 50.0) - 200.0)
