@@ -5,12 +5,14 @@ of which runs were safe."""
 
 from __future__ import annotations
 
+import json
 import shutil
 from pathlib import Path
 
 import pytest
 
 from tools.campaign.report import write_campaign_report
+from tools.campaign.results import publish_rows
 
 ROOT = Path(__file__).resolve().parents[1]
 SETS = sorted(p.parent for p in (ROOT / "docs" / "results" / "data" / "campaigns").glob(
@@ -28,3 +30,20 @@ def test_a_committed_campaign_report_renders_from_its_rows(folder, tmp_path):
     assert made.read_text(encoding="utf-8") == (folder / "report.md").read_text(encoding="utf-8")
     for png in ("campaign_obstacles.png", "campaign_limits.png"):
         assert (tmp_path / png).exists() == (folder / png).exists(), png
+
+
+def test_publishing_drops_only_columns_no_report_reads(tmp_path):
+    src = tmp_path / "src"
+    src.mkdir()
+    row = {"key": "k1", "status": "ok", "safe": True, "controller": "affc", "latency_s": 0.0,
+           "loss_prob": 0.0, "min_separation_overall_m": 300.0, "min_separation_m.1-2": 300.0,
+           "links.2.loss_pct": 0.0, "fuzzy_activity.2.x": 0.1, "started_at": 1.0}
+    (src / "rows.jsonl").write_text(json.dumps(row) + "\n", encoding="utf-8")
+    dest = publish_rows(src, tmp_path / "dest")
+    (kept,) = [json.loads(line) for line in (dest / "rows.jsonl").read_text().splitlines()]
+    assert kept == {k: v for k, v in row.items() if k in (
+        "key", "status", "safe", "controller", "latency_s", "loss_prob",
+        "min_separation_overall_m")}
+    a = write_campaign_report(src).read_text(encoding="utf-8")
+    b = write_campaign_report(dest).read_text(encoding="utf-8")
+    assert a == b

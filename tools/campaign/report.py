@@ -24,7 +24,7 @@ from mission.cliargs import CONTROLLER_CHOICES
 
 from tools.campaign.limits_report import is_limits_campaign, limits_section
 from tools.campaign.obstacle_report import has_obstacles, obstacle_section
-from tools.campaign.results import read_rows
+from tools.campaign.results import publish_rows, read_rows
 from tools.runtime.outcome import measured_follower_of
 
 BOX_METRICS = (("f2_dx_ess", "F2 dx e_ss (m)"), ("f2_dy_ess", "F2 dy e_ss (m)"),
@@ -44,12 +44,19 @@ def add_parser(sub) -> argparse.ArgumentParser:
     p.add_argument("--against", metavar="DIR2",
                    help="another results folder of the same campaign (e.g. `formation campaign "
                         "--apf paper`): its obstacle distributions drawn beside DIR's")
+    p.add_argument("--publish", metavar="DEST",
+                   help="write DIR's rows, without the columns no report reads, to "
+                        "DEST/rows.jsonl and the report there (committed evidence: "
+                        "docs/results/data/campaigns/)")
     p.set_defaults(func=run)
     return p
 
 
 def run(args) -> int:
-    path = write_campaign_report(Path(args.dir), getattr(args, "against", None))
+    src = Path(args.dir)
+    if getattr(args, "publish", None):
+        src = publish_rows(src, Path(args.publish))
+    path = write_campaign_report(src, getattr(args, "against", None))
     print(f"wrote {path}")
     return 0
 

@@ -113,3 +113,27 @@ def write_tables(out_dir: Path, rows: list[dict]) -> None:
     sink = pa.BufferOutputStream()
     pq.write_table(table, sink)
     write_bytes_atomic(out_dir / PARQUET, sink.getvalue().to_pybytes())
+
+
+# row columns no report reads: per-pair distances (the reports read the overall ones), the
+# per-follower slot errors (the overall largest is kept), the fuzzy layers' activity, link
+# statistics and the run's wall-clock stamps
+UNPUBLISHED_PREFIXES = ("fuzzy_activity.", "truth.fuzzy_activity.", "links.", "min_separation_m.",
+                        "truth.min_separation_m.", "min_obstacle_distance_m.",
+                        "truth.min_obstacle_distance_m.", "started_at", "finished_at",
+                        "worker_fingerprint", "slot_error.", "truth.slot_error.")
+
+
+def publish_rows(src_dir: Path, dest_dir: Path) -> Path:
+    """Write ``src_dir``'s rows (latest per key, in journal order) to ``dest_dir``'s journal
+    without the :data:`UNPUBLISHED_PREFIXES` columns, atomically; returns ``dest_dir``."""
+    rows = read_rows(src_dir)
+    if not rows:
+        raise FileNotFoundError(f"{src_dir}: no rows ({JOURNAL}) to publish")
+    dest_dir = Path(dest_dir)
+    dest_dir.mkdir(parents=True, exist_ok=True)
+    text = "".join(json.dumps({k: v for k, v in r.items()
+                               if not k.startswith(UNPUBLISHED_PREFIXES)}, sort_keys=True) + "\n"
+                   for r in rows)
+    write_bytes_atomic(dest_dir / JOURNAL, text.encode("utf-8"))
+    return dest_dir
