@@ -12,11 +12,9 @@ the cross-track law settles on; the slots move with the leader's reference motio
 One evaluation:
 
 1. the leader, on its own: its followers give way to it;
-2. the followers, their slots predicted where the leader's shift will put them: the part of
-   that shift (lateral, up) the leader has not flown yet moves every slot's predicted path now,
-   so that a follower's field sees the threats of where its slot is going. Its command is its
-   own shift only: the slot itself moves with the leader as it flies its shift (the slots'
-   frame translates with the leader, :mod:`gcs.formation_frame`).
+2. the followers, their slots where the leader's shift will put them: the part of that shift
+   (lateral, up) the leader has not flown yet moves every slot now, so that a follower's own
+   field, not the leader's progress along its shift, decides where its slot goes.
 """
 
 from __future__ import annotations
@@ -36,7 +34,6 @@ from .avoider import AvoidanceBias, Scene, StationScene
 from .config import LeaderGuidanceConfig
 from .formation_turns import Envelope
 from .obstacles import KIND_AIRCRAFT, ObstacleSet, track_axes
-from .shift_limiter import ShiftLimits
 from .snapshot import FormationSnapshot
 
 if TYPE_CHECKING:
@@ -117,9 +114,12 @@ class PredictiveAvoider:
         flown = np.array([snap.reference.cross_track_m, pos[0, 2] - path[0, 2]])
         rest = plan[1:] - np.clip(flown, np.minimum(plan[1:], 0.0), np.maximum(plan[1:], 0.0))
         _, n_l = track_axes(sc.leader_course_rad)
+        t_hat, n_hat = track_axes(snap.slot_frame.course_rad)
+        comp_xy = n_l[0] * rest[0]
         slot_path = path.copy()
-        slot_path[1:, :2] += n_l[0] * rest[0]
+        slot_path[1:, :2] += comp_xy
         slot_path[1:, 2] += rest[1]
+        comp = np.array([comp_xy @ t_hat[0], comp_xy @ n_hat[0], rest[1]])
         th, nh = track_axes(course)
         planned = np.column_stack([th * warm[:, :1] + nh * warm[:, 1:2], warm[:, 2]])
         # the formation's designed geometry: the leader at the origin, the slots
@@ -136,15 +136,7 @@ class PredictiveAvoider:
         cmd = cmd.with_first_row(lead)  # the leader's row is stage 1's
         self._shift = {s: np.array([cmd.along_m[n], cmd.lateral_m[n], cmd.up_m[n]])
                        for n, s in enumerate(sc.sys_ids)}
-        return self.scene.bias(snap, sc, cmd)
-
-    def shift_limits(self, leader) -> ShiftLimits:
-        """The rates at which the slot shifts are flown (:mod:`gcs.shift_limiter`): the
-        formation's :meth:`reach` at the leader's speed and altitude, the leader's largest
-        intercept angle and the largest speed bias."""
-        return ShiftLimits.from_reach(self.reach(leader, ObstacleSet.empty()),
-                                      math.radians(self.leader_cfg.max_intercept_deg),
-                                      self.cfg.limits.max_speed_bias_m_s)
+        return self.scene.bias(snap, sc, cmd, comp)
 
     def reach(self, leader, obstacles: ObstacleSet) -> Reach:
         """The formation's :class:`gcs.apf_field.Reach` at the leader's speed and altitude: bank

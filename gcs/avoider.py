@@ -160,10 +160,11 @@ class StationScene:
                      np.column_stack([dx, dy, dh]), ObstacleSet.concat(self.static, mov), goal_m,
                      radius)
 
-    def bias(self, snap: FormationSnapshot, sc: Scene, cmd: AvoidanceCommand) -> AvoidanceBias:
+    def bias(self, snap: FormationSnapshot, sc: Scene, cmd: AvoidanceCommand,
+             slot_shift_m=(0.0, 0.0, 0.0)) -> AvoidanceBias:
         """The bias of ``cmd`` (rows of ``sc``): the leader's lateral shift as a course bias,
-        its vertical shift as an altitude bias, the followers' shifts as slot shifts (0 for a
-        follower without a state)."""
+        its vertical shift as an altitude bias, the followers' shifts plus ``slot_shift_m``
+        (forward, right, up; m) as slot shifts (0 for a follower without a state)."""
         lat = float(cmd.lateral_m[0])
         course = intercept_offset_rad(lat, self.max_intercept_rad, self.cross_track_gain_1_m)
         index = {s: n for n, s in enumerate(sc.sys_ids)}
@@ -173,7 +174,9 @@ class StationScene:
         for n, s in enumerate(ids):
             if s in index:
                 k = index[s]
-                ddx[n], ddy[n], ddh[n] = cmd.along_m[k], cmd.lateral_m[k], up[k]
+                ddx[n], ddy[n], ddh[n] = (cmd.along_m[k] + slot_shift_m[0],
+                                          cmd.lateral_m[k] + slot_shift_m[1],
+                                          up[k] + slot_shift_m[2])
         kind = np.asarray(cmd.threat_kind)
         obstacle = bool(np.any((kind >= 0) & (kind != KIND_AIRCRAFT)))
         return AvoidanceBias(course, float(up[0]), ddx, ddy, ddh, obstacle)

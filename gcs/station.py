@@ -13,8 +13,7 @@ Each guidance tick (once a second also a heartbeat, TIMESYNC and the link-health
 3. snapshot: every state predicted to the tick, the formation in force, that line, the slots'
    frame on it (:mod:`gcs.formation_frame`), the traffic (:class:`gcs.snapshot.FormationSnapshot`);
 4. avoidance, on its grid of simulation time (:class:`gcs.timing.FixedGrid`): the leader's
-   course and altitude bias and the slot shifts (:mod:`gcs.avoider`), the shifts flown
-   towards the asked ones at the aircraft's rates (:mod:`gcs.shift_limiter`);
+   course and altitude bias and the slot shifts (:mod:`gcs.avoider`);
 5. the leader's loops (:meth:`gcs.leader.LeaderGuidance.update`) give its (alpha_c, mu_c, T_c);
 6. slots: each follower's slot error (desired - current, in the formation's frame: the
    leader's reference course, :mod:`gcs.formation_frame`) and the
@@ -35,7 +34,7 @@ from __future__ import annotations
 import logging
 import math
 from collections import Counter
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -43,7 +42,6 @@ from mission.failsafe_event import FailsafeEvent
 from mission.framing import mavlink2
 from mission.geodesy import GeoOrigin
 
-from .avoider import AvoidanceBias
 from .config import GcsConfig
 from .engagement import Engagement
 from .formation_frame import FormationFrame, FrameTracker
@@ -54,7 +52,6 @@ from .link_policy import LinkSupervisor
 from .mission_knowledge import MissionKnowledge
 from .nav_health import NavMonitor, SafeHold, noise_of, safe_course_command
 from .setpoints import attitude_target
-from .shift_limiter import ShiftLimiter, ShiftLimits
 from .slot_errors import N_ERRORS, AlphaTrim, error_rows
 from .snapshot import FormationSnapshot, LeaderReference, SlotArrays, Traffic
 from .state import AircraftState, StateTracker
@@ -105,11 +102,8 @@ class GroundStation:
         self.last_commands: dict[int, WindCommand] = {}
         self.events: list[tuple[float, str]] = []
         self.counters: Counter[str] = Counter()  # inputs ignored, by reason
-        self._asked = None  # the avoidance's last output, held between its evaluations
-        self._bias = None  # ...with its slot shifts as flown (gcs/shift_limiter.py)
-        self.shifts = ShiftLimiter(len(self.follower_ids))
+        self._bias = None  # the avoidance's last output, held between its evaluations
         self.frame = FrameTracker(math.radians(cfg.leader.max_bank_deg))
-        self._shift_limits: ShiftLimits | None = None
         self.avoidance_grid = FixedGrid(1.0 / cfg.avoidance_rate_hz)
         self.steps = StepTimer(self.period_s)
         self.trim = AlphaTrim(cfg.trim_filter_s)
@@ -366,7 +360,9 @@ class GroundStation:
         dx, dy, dh = snap.slots.dx_m, snap.slots.dy_m, snap.slots.dh_m
         course_bias = h_bias = 0.0
         if self.avoidance is not None:
-            b = self._avoid(snap, step_s)
+            if self.avoidance_grid.due(t):
+                self._bias = self.avoidance.update(snap)
+            b = self._bias
             course_bias, h_bias = b.leader_course_rad, b.leader_h_m
             dx, dy, dh = dx + b.ddx_m, dy + b.ddy_m, dh + b.ddh_m
         alpha_1g = self.trim.update(leader, step_s)
@@ -402,23 +398,6 @@ class GroundStation:
             self.recorder.record(t, snap.states, E, snap.follower_ids, self.last_commands,
                                  snap.formation_id, self._bias if self.avoidance else None,
                                  frame.course_rad)
-
-    def _avoid(self, snap: FormationSnapshot, step_s: float) -> AvoidanceBias:
-        """The avoidance's bias for this guidance step of ``step_s`` (s): re-evaluated on its
-        grid, held in between; its slot shifts flown towards the asked ones at the rates of
-        the avoider's ``shift_limits`` (:mod:`gcs.shift_limiter`) where it has them, as asked
-        otherwise."""
-        if self.avoidance_grid.due(snap.t_s):
-            self._asked = self.avoidance.update(snap)
-            limits_of = getattr(self.avoidance, "shift_limits", None)
-            self._shift_limits = None if limits_of is None else limits_of(snap.leader)
-        asked = self._asked
-        if self._shift_limits is not None:
-            flown = self.shifts.update(np.column_stack([asked.ddx_m, asked.ddy_m, asked.ddh_m]),
-                                       self._shift_limits, step_s)
-            asked = replace(asked, ddx_m=flown[:, 0], ddy_m=flown[:, 1], ddh_m=flown[:, 2])
-        self._bias = asked
-        return asked
 
     def _thrust_flown(self, sysid: int) -> float:
         """The thrust (0..1) vehicle ``sysid`` flies now: our last command, else its VFR_HUD

@@ -280,10 +280,9 @@ def test_within_is_the_manoeuvre_in_the_time_to_go(rch):
     assert np.allclose(w[2], rch.lengths_m) and np.allclose(w[3], rch.lengths_m)
 
 
-def test_the_leaders_unflown_shift_is_not_added_to_the_slot_commands(cfg):
-    """The part of the leader's planned shift it has not flown yet moves the followers'
-    predicted slot paths, not their commands: a follower whose own path needs nothing keeps
-    its slot, which moves with the leader as it flies; no shift, no move."""
+def test_station_moves_the_slots_by_the_leaders_unflown_shift(cfg):
+    """The part of the leader's planned shift it has not flown yet moves every follower's slot
+    command at once; flown, it is in the slot through the leader; no shift, no move."""
     tall = StaticObstacle(x_m=6000.0, y_m=0.0, height_m=ALT_M + 1000.0, threat_radius_m=200.0)
     slots = ([-500.0], [-500.0], [0.0])
     plan = None
@@ -294,7 +293,7 @@ def test_the_leaders_unflown_shift_is_not_added_to_the_slot_commands(cfg):
                             course_rad=0.0, cross_track_m=e, h_m=ALT_M))
         plan = av._shift[1][1] if plan is None else plan
         assert abs(plan) > 200.0
-        assert b.ddy_m[0] == pytest.approx(0.0, abs=2.0)
+        assert b.ddy_m[0] == pytest.approx((1.0 - frac) * plan, abs=2.0)
     b = _avoider(cfg, [], WP).update(_snap(_state(1, 0.0, 0.0), [_state(2, -500.0, -500.0)],
                                            slots, course_rad=0.0, h_m=ALT_M))
     assert b.ddy_m[0] == 0.0 and b.leader_course_rad == 0.0

@@ -1,6 +1,7 @@
 """README.md and docs/ as documentation: every relative link and #anchor resolves, the README
 stays short, and no page cites the project's work history (commit hashes only in the header
-lines of docs/results/ pages, no tracker tickets)."""
+lines of docs/results/ pages, no tracker tickets; the rendered evidence under
+docs/results/data/ is the renderer's text)."""
 
 import re
 from pathlib import Path
@@ -9,6 +10,9 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
 PAGES = [ROOT / "README.md", *sorted((ROOT / "docs").rglob("*.md"))]
+# rendered evidence (a campaign's report.md names its runs' keys and the config's hash): its
+# links are checked, its text is the renderer's, not prose
+DATA = ROOT / "docs" / "results" / "data"
 LINK = re.compile(r"\]\(([^)\s]+)\)")
 FENCE = re.compile(r"^(```|~~~)")
 HASH = re.compile(r"\b(?=[0-9a-f]*[a-f])(?=[0-9a-f]*[0-9])[0-9a-f]{7,40}\b")
@@ -62,7 +66,7 @@ def test_readme_is_short():
     assert len((ROOT / "README.md").read_text().splitlines()) <= 130
 
 
-@pytest.mark.parametrize("page", PAGES, ids=_rel)
+@pytest.mark.parametrize("page", [p for p in PAGES if DATA not in p.parents], ids=_rel)
 def test_no_work_history(page):
     results = page.parent.name == "results"
     bad = []
