@@ -8,7 +8,8 @@ for every follower in every formation, a valid schedule of formation changes...)
 e.g. ``config/missions/x.yaml: formations.wedge.slots.4: expected a slot for follower 4``.
 
 Frames: local x north, y east, h up (metres) about :attr:`Scenario.origin`; formation offsets
-(dx forward along the leader's ground track, dy right, dh up) are in the leader's track frame.
+(dx forward along the leader's reference course, dy right, dh up) are in the formation's frame
+(docs/avoidance.md, "The formation's frame").
 The schema with units, defaults and ranges is documented in ``docs/missions.md``.
 """
 
@@ -116,7 +117,8 @@ class AircraftSpec:
 
 @dataclass(frozen=True)
 class Slot:
-    """A follower's offset from the leader in the leader's track frame (m): forward, right, up."""
+    """A follower's offset from the leader in the formation's frame (m; on the leader's
+    reference course): forward, right, up."""
 
     dx_m: float = field(metadata=_OFFSET_M)
     dy_m: float = field(metadata=_OFFSET_M)

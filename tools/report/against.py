@@ -67,7 +67,7 @@ def avoidance_period_s() -> float:
 
 def slot_jumps(data: RunData, sysid: int, hold_s: float) -> list[tuple[float, float, np.ndarray]]:
     """The jumps of follower ``sysid``'s commanded slot (slot error plus relative position:
-    the slot with the avoidance's shift, in the leader's track frame) within one formation:
+    the slot with the avoidance's shift, in the formation's frame) within one formation:
     (time before, time after, the jump's vector, m) wherever it moves between two ticks by
     more than the follower flies in ``hold_s`` (one evaluation of the avoidance: a slot that
     moves that fast is no path to fly, it is a new decision)."""

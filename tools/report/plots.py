@@ -2,9 +2,10 @@
 
 Drawn with matplotlib's object API on the Agg canvas (no pyplot, no screen, no global state),
 saved atomically (temp file + rename). Frames: x north, y east, h up (m); offsets dx forward,
-dy right, dh up in the leader's track frame. Top views are true views from above with north to
-the right, so east (the right of the track) is *down* the page. Every time plot marks the
-formation change(s) (grey dashed) and each obstacle's closest approach (red dotted).
+dy right, dh up in the formation's frame (the leader's reference course). Top views are true
+views from above with north to the right, so east (the right of the track) is *down* the page.
+Every time plot marks the formation change(s) (grey dashed) and each obstacle's closest
+approach (red dotted).
 """
 
 from __future__ import annotations
@@ -287,7 +288,7 @@ def fig_relative_tracking(run: RunData, path: Path) -> Path:
     axs[0, 0].legend(loc="best", fontsize=7)
     for ax in axs[-1]:
         ax.set_xlabel("t (s)")
-    fig.suptitle("Relative position tracking (leader's track frame: dx forward, dy right)")
+    fig.suptitle("Relative position tracking (formation's frame: dx forward, dy right)")
     return save_figure(fig, path)
 
 
@@ -387,7 +388,7 @@ def fig_offset_errors(run: RunData, path: Path) -> Path:
     fig.legend(*axs[0].get_legend_handles_labels(), loc="outside lower center", fontsize=8,
                ncol=len(run.followers))
     axs[-1].set_xlabel("t (s)")
-    fig.suptitle("Offset errors (commanded slot − actual, leader's track frame; "
+    fig.suptitle("Offset errors (commanded slot − actual, formation's frame; "
                  "symmetric log scale, linear within ±10 m, shaded)")
     return save_figure(fig, path)
 

@@ -190,7 +190,7 @@ def table7_focus(run: RunData) -> str:
             row.append(fmt(paper[axis][key]) if paper else "n/a")
         rows.append(row)
     return (f"## Table 7: {run.label(sysid)} after the formation change\n\n"
-            "Measured from the change command on the offset in the leader's track frame: t_r = "
+            "Measured from the change command on the offset in the formation's frame: t_r = "
             "first reach of 90 % of the step, t_s = stays within ±2 % of the step, overshoot in % "
             "of the step, e_ss = mean |error| 90-100 s after the change (the paper's [140, 150] s). "
             "A dash: undefined (no step on that axis, never reached, not settled within 100 s, or "
