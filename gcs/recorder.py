@@ -9,8 +9,9 @@ frame); ``cmd_alpha``, ``cmd_mu`` rad and ``cmd_thrust`` 0..1 per aircraft; ``fo
 Where the recorder is given a ``truth`` source (the lockstep sim: the JSBSim plants' own state),
 each row also holds the truth at the same tick: ``truth_x``, ``truth_y``, ``truth_h`` m per
 aircraft (local frame) and ``truth_r_x``, ``truth_r_y``, ``truth_r_z`` m per follower (relative
-to the true leader, in the formation's frame of the row, ``frame_chi``). :func:`truth_series` turns such a series
-into one metrics can read as if the GCS had seen the truth (docs/tuning.md, "Truth and estimate").
+to the true leader, in the formation's frame of the row, ``frame_chi``). :func:`truth_series`
+turns such a series into one metrics can read as if the GCS had seen the truth (docs/tuning.md,
+"Truth and estimate").
 """
 
 from __future__ import annotations
@@ -40,9 +41,9 @@ class Recorder:
         self.leader = leader_sysid
         self.every = every_n_ticks
         self._n = 0
-        self.rows: dict[str, list] = {k: [] for k in ("t", "formation", *_AC_FIELDS, "e_x", "e_y",
-                                                       "e_z", "r_x", "r_y", "r_z", "frame_chi", "cmd_alpha",
-                                                       "cmd_mu", "cmd_thrust", *AVOID_FIELDS)}
+        self.rows: dict[str, list] = {k: [] for k in (
+            "t", "formation", *_AC_FIELDS, "e_x", "e_y", "e_z", "r_x", "r_y", "r_z", "frame_chi",
+            "cmd_alpha", "cmd_mu", "cmd_thrust", *AVOID_FIELDS)}
         self.follower_ids: tuple[int, ...] = ()
         self.stale_s = stale_s  # states predicted further than this are not data: NaN
         self.truth = None

@@ -64,7 +64,10 @@ class Capability:
 def relative_unit(speed_ratio: float, bearing_rad: float) -> tuple[float, float]:
     """Unit vector of the threat's velocity relative to the aircraft, in its track frame, for a
     threat at ``speed_ratio`` times its speed on ``bearing_rad`` from its track."""
-    wx, wy = speed_ratio * math.cos(bearing_rad) - 1.0, speed_ratio * math.sin(bearing_rad)
+    return _unit(speed_ratio * math.cos(bearing_rad) - 1.0, speed_ratio * math.sin(bearing_rad))
+
+
+def _unit(wx: float, wy: float) -> tuple[float, float]:
     n = math.hypot(wx, wy)
     return (wx / n, wy / n) if n > 0.0 else (0.0, 0.0)
 
@@ -97,7 +100,7 @@ def run_inside(scenario, cap: Capability) -> tuple[bool, float]:
     vel = np.array([mover.vx_m_s, mover.vy_m_s])
     w = vel - v * t_hat
     w2 = float(w @ w)
-    ux, uy = float(w @ t_hat) / math.sqrt(max(w2, 1e-12)), float(w @ n_hat) / math.sqrt(max(w2, 1e-12))
+    ux, uy = _unit(float(w @ t_hat), float(w @ n_hat))
     need_r = mover.radius_m + mover.safe_distance_m
     slack = math.inf
     for ac in scenario.aircraft:

@@ -20,10 +20,10 @@ import numpy as np
 from mission.configio import CONFIG_DIR, from_mapping
 from mission.scenario import load_scenario
 from tools.campaign.limits import Capability, relative_unit, run_inside, warning_needed_s
+from tools.campaign.obstacle_report import is_safe
 from tools.campaign.obstacles import place_obstacles
 from tools.campaign.spec import PARAM_NAMES, RunParams
 
-BEARINGS_DEG = np.arange(30.0, 331.0, 5.0)  # the map's crossing angles (config/campaigns)
 
 
 def is_limits_campaign(rows: list[dict]) -> bool:
@@ -54,10 +54,6 @@ def _capability(speed_m_s: float, alt_m: float) -> Capability:
     return Capability.of_formation(speed_m_s, alt_m)
 
 
-def _safe(r: dict) -> bool:
-    return r.get("status") == "ok" and bool(r.get("safe"))
-
-
 def limits_section(rows: list[dict], out_dir: Path) -> list[str]:
     """Markdown lines (and ``campaign_limits.png`` in ``out_dir``) for the pop-up runs."""
     import matplotlib
@@ -83,17 +79,20 @@ def limits_section(rows: list[dict], out_dir: Path) -> list[str]:
     for (inside, _), r in zip(sides, rows):
         x = r["obstacle_speed_m_s"] / speed + gen.uniform(-0.06, 0.06)
         y = r["obstacle_detect_s"] + gen.uniform(-0.6, 0.6)
-        if _safe(r):
+        if is_safe(r):
             ax.plot(x, y, "o", ms=3, color="tab:green" if inside else "tab:olive", alpha=0.6)
         else:
             ax.plot(x, y, "x", ms=6, color="tab:red" if not inside else "black")
     ks = np.linspace(0.25, 2.2, 80)
     at90 = [warning_needed_s(cap, *relative_unit(k, math.pi / 2), need) for k in ks]
+    drawn = [r["obstacle_bearing_deg"] for r in rows]  # the crossing angles the runs drew
+    bearings = np.linspace(min(drawn), max(drawn), 61)
     worst = [max(warning_needed_s(cap, *relative_unit(k, math.radians(b)), need)
-                 for b in BEARINGS_DEG) for k in ks]
+                 for b in bearings) for k in ks]
     ax.plot(ks, at90, "-", color="tab:blue", label="boundary, crossing at 90 deg")
     ax.plot(ks, np.minimum(worst, 60.0), "--", color="tab:blue",
-            label="boundary, least favourable crossing angle (30-330 deg)")
+            label=f"boundary, least favourable crossing angle ({min(drawn):.0f}-"
+                  f"{max(drawn):.0f} deg)")
     ax.set_xlabel("threat speed / formation speed")
     ax.set_ylabel("warning: time from first heard to closest approach (s)")
     ax.set_ylim(0, max(r["obstacle_detect_s"] for r in rows) + 4)
@@ -117,15 +116,15 @@ def limits_section(rows: list[dict], out_dir: Path) -> list[str]:
              f"{cap.reaction_s:.2f} s of reaction (docs/avoidance.md, \"Operating limits\"). A run "
              "is inside its boundary when every aircraft is, from its own geometry.", "",
              "![limits](campaign_limits.png)", "",
-             f"Inside the boundary: {len(inside)} runs, {sum(_safe(r) for r, _ in inside)} "
+             f"Inside the boundary: {len(inside)} runs, {sum(is_safe(r) for r, _ in inside)} "
              f"without violation. Outside: {len(outside)} runs, "
-             f"{sum(_safe(r) for r, _ in outside)} without violation.", "",
+             f"{sum(is_safe(r) for r, _ in outside)} without violation.", "",
              "| threat speed (m/s) | warning (s) | runs | without violation | inside | "
              "violations inside |", "|---|---|---|---|---|---|"]
     for (v, t), sel in sorted(cells.items()):
-        lines.append(f"| {v:g} | {t:g} | {len(sel)} | {sum(_safe(r) for r, _ in sel)} | "
-                     f"{sum(i for _, i in sel)} | {sum(i and not _safe(r) for r, i in sel)} |")
-    bad = [(r, s) for r, s in inside if not _safe(r)]
+        lines.append(f"| {v:g} | {t:g} | {len(sel)} | {sum(is_safe(r) for r, _ in sel)} | "
+                     f"{sum(i for _, i in sel)} | {sum(i and not is_safe(r) for r, i in sel)} |")
+    bad = [(r, s) for r, s in inside if not is_safe(r)]
     if bad:
         lines += ["", "Violations inside the boundary:", "",
                   "| key | formation | speed (m/s) | bearing (deg) | warning (s) | slack (s) | "

@@ -32,7 +32,8 @@ def _mode(rows: list[dict]) -> str:
     return ", ".join(sorted({str(r.get("apf")) for r in rows}))
 
 
-def _ok(r: dict) -> bool:
+def is_safe(r: dict) -> bool:
+    """The run finished (status ok) without a safety violation."""
     return r.get("status") == "ok" and bool(r.get("safe"))
 
 
@@ -51,7 +52,7 @@ def _table(rows: list[dict], by: str, keys) -> list[str]:
         d = [r.get("min_obstacle_distance_overall_m") for r in sel]
         s = [r.get("slot_error_max_overall_m") for r in sel]
         dv = [x for x in d if x is not None]
-        lines.append(f"| {k} | {len(sel)} | {100.0 * sum(map(_ok, sel)) / len(sel):.1f} % | "
+        lines.append(f"| {k} | {len(sel)} | {100.0 * sum(map(is_safe, sel)) / len(sel):.1f} % | "
                      f"{(f'{min(dv):.0f}' if dv else '-')} / {_pct(d, 5)} / {_pct(d, 50)} | "
                      f"{_pct(s, 50)} / {_pct(s, 95)} / {_pct(s, 100)} |")
     return lines
@@ -158,9 +159,9 @@ def obstacle_section(rows: list[dict], out_dir: Path, against: Path | None = Non
                and r.get("obstacle_case") != "crossing"]
         if low:
             lines.append(f"Static obstacles whose top is below the formation (a vertical pass "
-                         f"is possible): {len(low)} runs, {sum(map(_ok, low))} without violation.")
+                         f"is possible): {len(low)} runs, {sum(map(is_safe, low))} without violation.")
             lines.append("")
-        bad = [r for r in rs if not _ok(r)]
+        bad = [r for r in rs if not is_safe(r)]
         if bad:
             lines += ["| key | case | formation | status | min obstacle distance (m) | "
                       "min separation (m) |", "|---|---|---|---|---|---|"]
@@ -174,9 +175,9 @@ def obstacle_section(rows: list[dict], out_dir: Path, against: Path | None = Non
         pairs = [(r, index.get(tuple(r.get(k) for k in MATCH_KEYS))) for r in rows]
         pairs = [(a, b) for a, b in pairs if b is not None]
         if pairs:
-            both = sum(_ok(a) and _ok(b) for a, b in pairs)
-            only_a = sum(_ok(a) and not _ok(b) for a, b in pairs)
-            only_b = sum(_ok(b) and not _ok(a) for a, b in pairs)
+            both = sum(is_safe(a) and is_safe(b) for a, b in pairs)
+            only_a = sum(is_safe(a) and not is_safe(b) for a, b in pairs)
+            only_b = sum(is_safe(b) and not is_safe(a) for a, b in pairs)
             lines += [f"Paired on the same draws ({len(pairs)} runs): both without violation "
                       f"{both}, only {sets[0][1]} {only_a}, only {sets[1][1]} {only_b}.", ""]
     return lines
