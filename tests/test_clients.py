@@ -354,8 +354,11 @@ def test_mavsdk_reads_the_autopilot_version(mavsdk_session):
                                 lambda m: m.command == MAV_CMD_REQUEST_MESSAGE
                                 and int(m.param1) == MSG_ID_AUTOPILOT_VERSION)
     assert requests
-    acks = s.sniff.messages("down", "COMMAND_ACK", lambda m: m.command == MAV_CMD_REQUEST_MESSAGE)
-    assert acks and all(a.result == MAV_RESULT_ACCEPTED for a in acks)
+    is_ack = lambda m: m.command == MAV_CMD_REQUEST_MESSAGE  # noqa: E731
+    # bounded wait: on a loaded machine the recording thread may not have run yet
+    assert s.sniff.wait("down", "COMMAND_ACK", is_ack, 0, 5.0, s.obs.idle), s.sniff.summary("down")
+    acks = s.sniff.messages("down", "COMMAND_ACK", is_ack)
+    assert all(a.result == MAV_RESULT_ACCEPTED for a in acks)
 
 
 def test_mavsdk_arms(mavsdk_session):

@@ -37,7 +37,7 @@ from mission.geodesy import GeoOrigin
 from mission.items import MISSION_TYPE_FENCE, MISSION_TYPE_MISSION
 from tests.client_helpers import (MAVPROXY, MavproxySession, Observer, SniffProxy,
                                   plane_mode_number)
-from tests.udp_helpers import ROOT, vehicle_process
+from tests.udp_helpers import ROOT, start_clock, vehicle_process
 
 pytestmark = [pytest.mark.slow, pytest.mark.clients, pytest.mark.udp, pytest.mark.timeout(240)]
 
@@ -129,7 +129,9 @@ def auto_flight(tmp_path_factory):
     wpl = workdir / "route.waypoints"
     run = SimpleNamespace(latlon=write_route_wpl(wpl), samples=[], reached=[], current=[],
                           statustext=[])
-    with vehicle_process(AUTO_SYSID, None, speedup=AUTO_SPEEDUP) as (_proc, port), \
+    # the clock held until AUTO: at 20x, a setup slowed by a loaded machine would otherwise
+    # leave the aircraft, flying north, already at waypoint 1 when AUTO begins
+    with vehicle_process(AUTO_SYSID, None, speedup=AUTO_SPEEDUP, held=True) as (proc, port), \
             SniffProxy(port) as sniff:
         obs = Observer(port, AUTO_SYSID)
         mp = MavproxySession(f"udpout:127.0.0.1:{sniff.port}", workdir).start()
@@ -148,6 +150,7 @@ def auto_flight(tmp_path_factory):
             run.wp_ack = _upload_ack(sniff, at, MISSION_TYPE_MISSION, pump)
             run.downloaded = obs.download_mission()
 
+            start_clock(proc)
             at = sniff.mark()
             since = mp.send("mode AUTO")
             run.mode_cmd = sniff.wait("up", "COMMAND_LONG",

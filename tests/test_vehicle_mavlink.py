@@ -79,6 +79,19 @@ def test_request_message_autopilot_version_and_home():
     assert acks(ls, M.MAV_CMD_REQUEST_MESSAGE)[-1].result == M.MAV_RESULT_UNSUPPORTED
 
 
+def test_a_requested_message_follows_its_ack_as_ardupilot_sends_it():
+    ls = Lockstep()
+    for cmd, param1, reply in ((M.MAV_CMD_REQUEST_MESSAGE, M.MAVLINK_MSG_ID_AUTOPILOT_VERSION,
+                                "AUTOPILOT_VERSION"),
+                               (M.MAV_CMD_REQUEST_AUTOPILOT_CAPABILITIES, 1, "AUTOPILOT_VERSION"),
+                               (M.MAV_CMD_GET_HOME_POSITION, 0, "HOME_POSITION")):
+        n = len(ls.client.received)
+        ls.send(ls.command_long(cmd, param1))
+        kinds = [(m.get_type(), getattr(m, "command", None)) for m in ls.client.received[n:]
+                 if m.get_type() in ("COMMAND_ACK", reply)]
+        assert kinds == [("COMMAND_ACK", cmd), (reply, None)], kinds
+
+
 def test_set_message_interval_and_request_data_stream():
     ls = Lockstep()
     ls.send(ls.command_long(M.MAV_CMD_SET_MESSAGE_INTERVAL, M.MAVLINK_MSG_ID_ATTITUDE, 100000))

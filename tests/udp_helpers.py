@@ -28,12 +28,16 @@ def formation_cmd(*args: str) -> list[str]:
 
 
 @contextmanager
-def vehicle_process(sysid: int = 1, port: int | None = None, *extra: str, speedup: float = 1.0):
-    """Start `formation vehicle` on udpin:127.0.0.1:PORT; yields (proc, port); always stops it."""
+def vehicle_process(sysid: int = 1, port: int | None = None, *extra: str, speedup: float = 1.0,
+                    held: bool = False):
+    """Start `formation vehicle` on udpin:127.0.0.1:PORT; yields (proc, port); always stops it.
+    ``held``: with --hold-clock, the clock starts on :func:`start_clock` (the aircraft waits at
+    its initial state while a client sets it up, however long a loaded machine takes)."""
     port = port or free_udp_port()
     cmd = formation_cmd("vehicle", "--sysid", str(sysid), "--link", f"udpin:127.0.0.1:{port}",
-                        "--speedup", str(speedup), *extra)
+                        "--speedup", str(speedup), *extra, *(["--hold-clock"] if held else []))
     proc = subprocess.Popen(cmd, cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                            stdin=subprocess.PIPE if held else None,
                             text=True, env={**os.environ, "PYTHONPATH": str(ROOT)})
     try:
         line = proc.stdout.readline()  # "vehicle sysid=N link=..." once the socket is open
@@ -49,6 +53,12 @@ def vehicle_process(sysid: int = 1, port: int | None = None, *extra: str, speedu
             except subprocess.TimeoutExpired:
                 proc.kill()
                 proc.wait()
+
+
+def start_clock(proc: subprocess.Popen) -> None:
+    """Start the clock of a vehicle started with ``held=True``."""
+    proc.stdin.write("start\n")
+    proc.stdin.flush()
 
 
 def connect(port: int, timeout_s: float = 10.0):

@@ -81,6 +81,7 @@ class CommandHandler:
         self.nav = nav
         self.autopilot = autopilot
         self.frame = COMMAND_LONG_FRAME  # MAV_FRAME of the position of the command being handled
+        self._after_ack: list = []  # replies ArduPilot defers to its next send slot
 
     def handle(self, msg) -> None:
         kind = msg.get_type()
@@ -98,6 +99,7 @@ class CommandHandler:
             pos = (msg.param5, msg.param6, msg.param7)
             pos_ok = _finite(*pos)
             self.frame = COMMAND_LONG_FRAME
+        self._after_ack = []  # nothing left from a command whose handler raised
         handler = _HANDLERS.get(cmd)
         if handler is None:
             self.counters["command_unsupported"] += 1
@@ -106,10 +108,19 @@ class CommandHandler:
             result = handler(self, p, pos, pos_ok)
         self.counters[f"command_result_{result}"] += 1
         self._ack(cmd, result, msg)
+        replies, self._after_ack = self._after_ack, []
+        for reply in replies:
+            self.send(reply)
 
     def _ack(self, command: int, result: int, msg) -> None:
         self.send(mavlink2.MAVLink_command_ack_message(
             command, result, 0, 0, msg.get_srcSystem(), msg.get_srcComponent()))
+
+    def _send_after_ack(self, msg) -> None:
+        """A requested message goes out after the command's ACK, as ArduPilot queues it
+        (``send_message``) and sends it in its next slot: a client that has the message has
+        its acknowledgement too."""
+        self._after_ack.append(msg)
 
     # -- individual commands ------------------------------------------------------------------
     def _set_mode(self, custom_mode: float, base_mode: float) -> int:
@@ -158,15 +169,15 @@ class CommandHandler:
         msg = self.messages.build(mid)
         if msg is None:
             return UNSUPPORTED
-        self.send(msg)
+        self._send_after_ack(msg)
         return ACCEPTED
 
     def request_autopilot_version(self, p, pos, pos_ok) -> int:
-        self.send(self.messages.build(ID_AUTOPILOT_VERSION))
+        self._send_after_ack(self.messages.build(ID_AUTOPILOT_VERSION))
         return ACCEPTED
 
     def get_home_position(self, p, pos, pos_ok) -> int:
-        self.send(self.messages.build(ID_HOME_POSITION))
+        self._send_after_ack(self.messages.build(ID_HOME_POSITION))
         return ACCEPTED
 
     def mission_start(self, p, pos, pos_ok) -> int:
@@ -186,7 +197,7 @@ class CommandHandler:
             if not pos_ok or not (-90 <= lat <= 90 and -180 <= lon <= 180) or (lat == 0 and lon == 0):
                 return DENIED
             self.home.move(lat, lon, alt)
-        self.send(self.messages.build(ID_HOME_POSITION))
+        self._send_after_ack(self.messages.build(ID_HOME_POSITION))
         return ACCEPTED
 
     def return_to_launch(self, p, pos, pos_ok) -> int:
