@@ -49,6 +49,7 @@ limits:
 predictive:                # the predictive improved field (gcs/apf_field.py, docs/avoidance.md)
   manoeuvre_margin: 2.0    # full weight from 2x the S-turn time that clears the widest threat
   samples: 21              # field samples along [-hold, horizon], plus the closest approach
+  encounter_samples: 41    # and over each encounter: t* +- (radius + d0 + reach) / closing speed
   floor: 0.05              # below 0.05 d0 from the surface the repulsion continues linearly (C1)
   iterations: 25           # descent steps from each start, at most...
   tolerance_m: 1.0         # ...until no step moves a shift by more than this

@@ -198,27 +198,27 @@ def descend(d, n_ac, pair_i, axes, geo, valid, const, lengths, k_att, k_rep, zet
 
 def _sample_examples():
     one = np.zeros(1)
-    return (np.zeros(1, dtype=np.intp), np.zeros(1, dtype=np.intp), np.linspace(-10.0, 30.0, 3),
-            one, one, np.ones(1), np.zeros((1, 3)), np.ones((1, 3)), np.zeros((1, 2)),
-            np.ones((1, 2)), one, one, one, np.zeros(3))
+    return (np.zeros(1, dtype=np.intp), np.zeros(1, dtype=np.intp),
+            np.linspace(-10.0, 30.0, 3).reshape(1, 3), one, one, np.zeros((1, 3)),
+            np.ones((1, 3)), np.zeros((1, 2)), np.ones((1, 2)), one, one, one, np.zeros(3))
 
 
 @kernel(_sample_examples)
-def pair_samples(pair_i, pair_j, t_grid, t_star, t_lo, t_hi, path_pos, path_vel, rel0, vrel,
-                 vh, bottom, top, goal):
-    """The pairs' unshifted samples at the times ``t_grid`` (S,) and each pair's ``t_star`` (s):
-    ``geo`` (8, P, S + 1) (module doc) and ``valid`` (P, S + 1), the samples within the pair's
-    window ``t_lo .. t_hi`` (s). ``path_pos``, ``path_vel`` (N, 3): the aircraft's paths (m,
-    m/s); ``rel0``, ``vrel`` (P, 2): aircraft minus threat, position and velocity (m, m/s);
-    ``vh``, ``bottom``, ``top`` (M,): the threats' climb rate and extent (m/s, m); ``goal`` (m)."""
+def pair_samples(pair_i, pair_j, times, t_lo, t_hi, path_pos, path_vel, rel0, vrel, vh, bottom,
+                 top, goal):
+    """The pairs' unshifted samples at their times ``times`` (P, S; s): ``geo`` (8, P, S)
+    (module doc) and ``valid`` (P, S), the samples within the pair's window ``t_lo .. t_hi``
+    (s). ``path_pos``, ``path_vel`` (N, 3): the aircraft's paths (m, m/s); ``rel0``, ``vrel``
+    (P, 2): aircraft minus threat, position and velocity (m, m/s); ``vh``, ``bottom``, ``top``
+    (M,): the threats' climb rate and extent (m/s, m); ``goal`` (m)."""
     n_pairs = pair_i.shape[0]
-    n_s = t_grid.shape[0] + 1
+    n_s = times.shape[1]
     geo = np.empty((8, n_pairs, n_s))
     valid = np.empty((n_pairs, n_s), dtype=np.bool_)
     for p in range(n_pairs):
         i, j = pair_i[p], pair_j[p]
         for s in range(n_s):
-            t = t_grid[s] if s < n_s - 1 else t_star[p]
+            t = times[p, s]
             vh_t = vh[j] * t
             h = path_pos[i, 2] + path_vel[i, 2] * t
             geo[0, p, s] = rel0[p, 0] + vrel[p, 0] * t
@@ -231,6 +231,32 @@ def pair_samples(pair_i, pair_j, t_grid, t_star, t_lo, t_hi, path_pos, path_vel,
             geo[7, p, s] = h - goal[2]
             valid[p, s] = (t >= t_lo[p] - 1e-9) and (t <= t_hi[p] + 1e-9)
     return geo, valid
+
+
+@kernel(lambda: (np.linspace(-10.0, 30.0, 3), np.zeros(1), np.full(1, 500.0), np.ones((1, 2)),
+                 5))
+def sample_times(t_grid, t_star, reach_m, vrel, encounter):
+    """Each pair's sample times (P, S + ``encounter`` + 1; s): the window's grid ``t_grid``
+    (S,), ``encounter`` times over the encounter -- the interval about the closest approach
+    ``t_star`` (P,) in which a shift of the path by up to ``reach_m`` (P,; m, the threat's
+    extent plus the shift's) can put the closest approach at the relative speed ``|vrel|``
+    ((P, 2); m/s) -- and ``t_star`` itself. A grid alone is too coarse for a fast encounter: at
+    600 m/s of closing speed its 2-s spacing is 1.2 km of relative path, and a shift that
+    moves the closest approach between two samples would seem to clear a threat it meets."""
+    n_pairs = t_star.shape[0]
+    n_g = t_grid.shape[0]
+    times = np.empty((n_pairs, n_g + encounter + 1))
+    for p in range(n_pairs):
+        for s in range(n_g):
+            times[p, s] = t_grid[s]
+        v = math.hypot(vrel[p, 0], vrel[p, 1])
+        half = reach_m[p] / v if v > 0.0 else 0.0
+        half = min(half, t_grid[n_g - 1] - t_grid[0])
+        for s in range(encounter):
+            f = -1.0 + 2.0 * s / (encounter - 1) if encounter > 1 else 0.0
+            times[p, n_g + s] = t_star[p] + f * half
+        times[p, n_g + encounter] = t_star[p]
+    return times
 
 
 @kernel(lambda: (np.zeros(2, dtype=np.int8), np.array([0.0, 300.0]), np.zeros(2), np.ones(2),
@@ -301,21 +327,22 @@ def _geometry_examples():
     m = np.zeros(2)
     return (np.zeros(1, dtype=np.intp), np.zeros(1, dtype=np.intp), np.zeros((1, 3)),
             np.ones((1, 3)), np.zeros(2, dtype=np.int8), m, m, m, m, m, m, m, m, np.ones(2),
-            np.ones(2), np.linspace(-10.0, 30.0, 3), -10.0, 30.0, 10.0, 30.0, 20.0, 10.0,
+            np.ones(2), np.linspace(-10.0, 30.0, 3), 5, -10.0, 30.0, 10.0, 30.0, 20.0, 10.0,
             np.zeros(3), np.zeros(1), 200.0, 4000.0, 2.0)
 
 
 @kernel(_geometry_examples)
 def pair_geometry(pair_i, pair_j, path_pos, path_vel, kind, ox, oy, ovx, ovy, ovh, bottom, top,
-                  radius, d0, ext, t_grid, t_lo, t_hi, t_manoeuvre, horizon, full, hold, goal,
-                  slack, speed, turn_radius, margin):
+                  radius, d0, ext, t_grid, encounter, t_lo, t_hi, t_manoeuvre, horizon, full,
+                  hold, goal, slack, speed, turn_radius, margin):
     """The pairs (aircraft ``pair_i``, threat ``pair_j``) that can act: weighted by the time to
     go to the closest approach of the unshifted paths (another aircraft at full weight over
     its next ``t_manoeuvre`` s only) and passing within ``ext`` (M,; m) of the threat's axis.
 
     ``path_pos``, ``path_vel`` (N, 3): the aircraft's paths (m, m/s); threats (M,): ``kind``,
     axis ``ox, oy`` (m), velocity ``ovx, ovy, ovh`` (m/s), ``bottom, top, radius, d0`` (m);
-    the window ``t_lo .. t_hi`` (s) sampled at ``t_grid`` (s), the weight's ``horizon, full,
+    the window ``t_lo .. t_hi`` (s) sampled at ``t_grid`` (s) and over the encounter
+    (:func:`sample_times`, ``encounter`` samples within ``ext`` of the axis), the weight's ``horizon, full,
     hold`` (s; :func:`gcs.apf_kernel.time_weight_point`), ``goal`` (3,; m).
 
     An obstacle pair's weight ramps in over its own window (:func:`pair_window`): the S-turn
@@ -366,7 +393,8 @@ def pair_geometry(pair_i, pair_j, path_pos, path_vel, kind, ox, oy, ovx, ovy, ov
         near[p] = w[p] > 0 and miss[p] < ext[pair_j[p]]
     k = np.flatnonzero(near)
     i_k, j_k = pair_i[k], pair_j[k]
-    geo, valid = pair_samples(i_k, j_k, t_grid, t_star[k], lo[k], hi[k], path_pos, path_vel,
+    times = sample_times(t_grid, t_star[k], ext[j_k], rel[k, 2:], encounter)
+    geo, valid = pair_samples(i_k, j_k, times, lo[k], hi[k], path_pos, path_vel,
                               rel[k, :2], rel[k, 2:], ovh, bottom, top, goal)
     return i_k, j_k, geo, valid, radius[j_k], d0[j_k], w[k], t_star[k]
 

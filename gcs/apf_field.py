@@ -20,7 +20,8 @@ as in the ``d0`` choice of ``exponent_distance``, the goal factor normalised by 
 distance ``D_r``, saturating at 1 so that it only acts, as in the paper, near the goal).
 ``rho_ij(t; d)`` is the 3-D distance from the shifted path point at ``t`` to threat ``j``'s
 surface at ``t`` (moving obstacles and other aircraft on their predicted straight paths), sampled
-over ``t in [-hold_s, horizon_s]`` and at the closest approach of the unshifted paths; the
+over ``t in [-hold_s, horizon_s]``, densely over the encounter (``encounter_samples`` about the
+closest approach of the unshifted paths, as far as a shift can move it) and at it; the
 pair's term is the largest sample (the worst point of the
 predicted encounter). Below ``floor * d0`` the repulsion continues linearly with its slope at the
 floor, so that E is C1 everywhere, also inside an obstacle, and its gradient points out.
@@ -94,6 +95,7 @@ class FieldConfig:
 
     manoeuvre_margin: float = field(default=2.0, metadata=rng(1.0, 10.0))
     samples: int = field(default=41, metadata=rng(2, 2000))
+    encounter_samples: int = field(default=41, metadata=rng(1, 2000))
     floor: float = field(default=0.05, metadata=rng(0.0, 1.0, lo_open=True))
     iterations: int = field(default=25, metadata=rng(1, 1000))
     tolerance_m: float = field(default=1.0, metadata=rng(0.0, None, lo_open=True))
@@ -209,7 +211,8 @@ def _pairs(cfg: ApfConfig, fc: FieldConfig, r: Reach, path_pos, path_vel, obs: O
     return _Pairs(*apf_descent.pair_geometry(
         i.astype(np.intp), j.astype(np.intp), path_pos, path_vel, obs.kind, obs.x_m, obs.y_m,
         obs.vx_m_s, obs.vy_m_s, obs.vh_m_s, obs.bottom_m, obs.top_m, obs.radius_m, d0_all, ext,
-        np.linspace(t_lo, t_hi, fc.samples), float(t_lo), float(t_hi), float(r.t_manoeuvre_s),
+        np.linspace(t_lo, t_hi, fc.samples), int(fc.encounter_samples), float(t_lo),
+        float(t_hi), float(r.t_manoeuvre_s),
         float(r.horizon_s), float(r.t_full_s), float(r.hold_s), np.asarray(goal, dtype=float),
         np.zeros(len(path_pos)) if slack_m is None else np.asarray(slack_m, dtype=float),
         float(r.speed_m_s), float(r.turn_radius_m), float(fc.manoeuvre_margin)))

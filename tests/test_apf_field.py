@@ -195,6 +195,20 @@ def test_crossing_mover_passes_with_clearance(cfg, rch):
     assert c.predicted_rho_m[0] > 30.0
 
 
+def test_a_fast_mover_closing_sideways_is_cleared_on_its_true_closest_approach(cfg, rch):
+    """A mover at 2 V whose relative velocity is nearly square to the track (a lateral shift
+    buys a quarter of its length in miss): the shift is judged at the shifted path's own
+    closest approach, not only at the grid's samples, which at 400 m/s of closing speed lie
+    800 m of relative path apart."""
+    t_meet, vx, vy, radius = 22.0, 94.0, -389.0, 150.0
+    obs = moving_obstacles([(V_M_S - vx) * t_meet], [-vy * t_meet], [vx], [vy], radius, 5000.0)
+    c = _cmd(cfg, rch, [[0.0, 0.0, ALT_M]], [[V_M_S, 0.0, 0.0]], obs, hint=[1.0])
+    t = np.linspace(0.0, 2 * t_meet, 20001)
+    gap = np.hypot(c.along_m[0] + (V_M_S - vx) * t - (V_M_S - vx) * t_meet,
+                   c.lateral_m[0] - vy * t + vy * t_meet)
+    assert gap.min() - radius > 30.0, (c.along_m[0], c.lateral_m[0], gap.min() - radius)
+
+
 def test_station_outputs_ddh_and_leader_altitude_bias(cfg):
     """The predictive avoider turns the field's dh into the follower's ddh and the leader's
     altitude bias."""

@@ -155,3 +155,20 @@ def test_compare_family_flies_its_conditions_and_renders_from_its_data_set(tmp_p
     again = render_from(out / "data", tmp_path / "again")
     assert again.read_text() == text
     assert (tmp_path / "again" / "stats.json").read_bytes() == (out / "stats.json").read_bytes()
+
+
+def test_draws_keeps_the_first_draws_of_every_grid_point():
+    """--draws N: the runs of the first N draws, keyed as in the whole campaign (a paired
+    subset); fewer than one draw is refused."""
+    from tools.campaign.engine import _overridden
+
+    path = Path("config/campaigns/popup_limits.yaml")
+    camp = load_campaign(path)
+    whole = {s.key: s for s in expand(camp, path)}
+    part = expand(_overridden(camp, "paper", 2), path)
+    assert len(part) == len(whole) * 2 // camp.random.draws
+    paired = expand(_overridden(camp, None, 2), path)
+    assert {s.key for s in paired} <= set(whole)
+    assert all(s.params == whole[s.key].params for s in paired)
+    with pytest.raises(ValueError, match="--draws"):
+        _overridden(camp, None, 0)

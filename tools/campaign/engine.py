@@ -73,6 +73,9 @@ def add_parser(sub) -> argparse.ArgumentParser:
     p.add_argument("--retry-failed", action="store_true",
                    help="fly runs whose earlier row is failed or timeout again")
     p.add_argument("--limit", type=int, metavar="N", help="fly at most N of the pending runs")
+    p.add_argument("--draws", type=int, metavar="N",
+                   help="fly only the first N random draws of each grid point (the same draws "
+                        "as the whole campaign's: a paired subset, e.g. for a second --apf)")
     p.add_argument("--one-worker-first", type=int, metavar="N",
                    help="scaling check: fly the first N pending runs on one worker only, then the "
                         "rest on all workers; writes OUT/throughput.json (runs/s of each phase)")
@@ -87,8 +90,7 @@ def run(args) -> int:
     camp = load_campaign(args.campaign)
     apf = getattr(args, "apf", None)
     out = Path(args.out or f"runs/campaigns/{camp.name}" + (f"-{apf}" if apf else ""))
-    if apf:
-        camp = dataclasses.replace(camp, apf=apf)
+    camp = _overridden(camp, apf, args.draws)
     if args.dry_run:
         runs = expand(camp, campaign_file(args.campaign))
         done = {r["key"] for r in read_rows(out)}
@@ -98,7 +100,7 @@ def run(args) -> int:
         print(f"{len(runs)} runs, {sum(s.key in done for s in runs)} done in {out}")
         return 0
     s = run_campaign(args.campaign, out, scheduler=args.scheduler, workers=args.workers,
-                     retry_failed=args.retry_failed, limit=args.limit, apf=apf,
+                     retry_failed=args.retry_failed, limit=args.limit, apf=apf, draws=args.draws,
                      one_worker_first=args.one_worker_first, show_progress=not args.quiet)
     print(f"campaign {camp.name}: {s.planned} runs planned, {s.skipped} done before, "
           f"{s.flown} flown now ({s.ok} ok, {s.failed} failed, {s.timeout} timeout) in "
@@ -109,6 +111,18 @@ def run(args) -> int:
     if len(s.phases) == 2 and s.phases[0]["runs_per_s"] > 0:
         print(f"  speed-up {s.phases[1]['runs_per_s'] / s.phases[0]['runs_per_s']:.2f}x")
     return 0
+
+
+def _overridden(camp, apf: str | None, draws: int | None):
+    """``camp`` with the command line's avoidance mode and number of random draws."""
+    if apf:
+        camp = dataclasses.replace(camp, apf=apf)
+    if draws is not None:
+        if draws < 1:
+            raise ValueError(f"--draws: expected a positive number of draws, got {draws}")
+        camp = dataclasses.replace(camp, random=dataclasses.replace(
+            camp.random, draws=min(draws, camp.random.draws)))
+    return camp
 
 
 @contextmanager
@@ -155,16 +169,15 @@ def warm_up(scenario_data: dict, name: str) -> str:
 def run_campaign(campaign_path, out_dir: Path, *, scheduler: str | None = None,
                  workers: int | None = None, retry_failed: bool = False, limit: int | None = None,
                  one_worker_first: int | None = None, show_progress: bool = False,
-                 on_row=None, apf: str | None = None) -> CampaignSummary:
+                 on_row=None, apf: str | None = None,
+                 draws: int | None = None) -> CampaignSummary:
     """Fly the campaign's pending runs; returns a :class:`CampaignSummary` (see module doc).
 
     ``on_row(row)`` is called on the client after each row is stored (tests use it); ``apf``
-    replaces the file's avoidance mode.
+    replaces the file's avoidance mode; ``draws`` keeps the first that many random draws.
     """
     campaign_path = campaign_file(campaign_path)
-    camp = load_campaign(campaign_path)
-    if apf:
-        camp = dataclasses.replace(camp, apf=apf)
+    camp = _overridden(load_campaign(campaign_path), apf, draws)
     runs = expand(camp, campaign_path)
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
