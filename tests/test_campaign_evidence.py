@@ -11,7 +11,7 @@ from pathlib import Path
 
 import pytest
 
-from tools.campaign.report import write_campaign_report
+from tools.campaign.report import AGAINST_FILE, write_campaign_report
 from tools.campaign.results import publish_rows
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -26,7 +26,11 @@ def test_there_is_campaign_evidence():
 @pytest.mark.parametrize("folder", SETS, ids=[p.name for p in SETS])
 def test_a_committed_campaign_report_renders_from_its_rows(folder, tmp_path):
     shutil.copy(folder / "rows.jsonl", tmp_path / "rows.jsonl")
-    made = write_campaign_report(tmp_path)
+    named = folder / AGAINST_FILE
+    against = (folder / named.read_text(encoding="utf-8").strip()).resolve() if named.exists() \
+        else None
+    assert against is None or (against / "rows.jsonl").exists(), against
+    made = write_campaign_report(tmp_path, against)
     assert made.read_text(encoding="utf-8") == (folder / "report.md").read_text(encoding="utf-8")
     for png in ("campaign_obstacles.png", "campaign_limits.png"):
         assert (tmp_path / png).exists() == (folder / png).exists(), png

@@ -70,3 +70,22 @@ def test_the_report_section_draws_every_run_and_names_a_violation_inside(tmp_pat
     assert (tmp_path / "campaign_limits.png").exists()
     assert "Inside the boundary: 2 runs, 1 without violation. Outside: 1 runs, 0" in text
     assert "| r1 | column | 300 | 90 | 40 |" in text
+
+
+def test_another_mode_is_compared_draw_by_draw_over_the_draws_both_flew(tmp_path):
+    def row(key, apf, detect, safe):
+        return {"key": key, "apf": apf, "status": "ok", "safe": safe,
+                "scenario": "obstacle_field", "formation": "column", "obstacle_case": "crossing",
+                "obstacle_pick": 0.0, "obstacle_ahead_m": 8000.0, "obstacle_offset_m": 0.0,
+                "obstacle_top_m": 1500.0, "obstacle_speed_m_s": 300.0,
+                "obstacle_bearing_deg": 90.0, "obstacle_detect_s": detect}
+    ours = [row("a1", "predictive", 40.0, True), row("a2", "predictive", 30.0, True),
+            row("a3", "predictive", 3.0, False)]
+    # the paper's field flew two of the three draws (--draws), unsafe in one of them
+    theirs = [row("b1", "paper", 40.0, False), row("b3", "paper", 3.0, False)]
+    text = "\n".join(limits_section(ours, tmp_path, theirs))
+    assert "2 runs flown with both `predictive` and `paper`" in text
+    assert "Inside the boundary: 1 pairs, 1 without violation with `predictive`, 0 with " \
+           "`paper`" in text
+    assert "| 300 | 40 | 1 | 1 | 0 | 1 | 0 |" in text
+    assert "| 300 | 3 | 1 | 0 | 0 | 0 | 0 |" in text

@@ -54,8 +54,50 @@ def _capability(speed_m_s: float, alt_m: float) -> Capability:
     return Capability.of_formation(speed_m_s, alt_m)
 
 
-def limits_section(rows: list[dict], out_dir: Path) -> list[str]:
-    """Markdown lines (and ``campaign_limits.png`` in ``out_dir``) for the pop-up runs."""
+def _popup_rows(rows: list[dict]) -> list[dict]:
+    return [r for r in rows if r.get("obstacle_case") == "crossing"
+            and r.get("obstacle_detect_s") is not None and r.get("status") == "ok"]
+
+
+def _draw_of(row: dict) -> tuple:
+    """What a run drew and flew, its avoidance mode aside: the pairing of two modes' runs."""
+    return (row.get("scenario"), *(row.get(k) for k in PARAM_NAMES))
+
+
+def paired_lines(rows: list[dict], other: list[dict]) -> list[str]:
+    """Markdown lines comparing ``rows`` with ``other``, the same campaign flown with another
+    avoidance mode (`formation campaign --apf MODE`, possibly ``--draws N``), run by run over
+    the draws both flew."""
+    mine = {_draw_of(r): r for r in _popup_rows(rows)}
+    pairs = [(mine[k], r) for k, r in ((_draw_of(r), r) for r in _popup_rows(other)) if k in mine]
+    if not pairs:
+        return []
+    ours, theirs = pairs[0][0].get("apf"), pairs[0][1].get("apf")
+    cells: dict = defaultdict(list)
+    for a, b in pairs:
+        cells[(a["obstacle_speed_m_s"], a["obstacle_detect_s"])].append((a, b))
+    inside = [(a, b) for a, b in pairs if run_side(a)[0]]
+    lines = ["", f"### The same draws with `apf: {theirs}`", "",
+             f"{len(pairs)} runs flown with both `{ours}` and `{theirs}` avoidance (the same "
+             f"draws: `formation campaign --apf {theirs} --draws N`). Inside the boundary: "
+             f"{len(inside)} pairs, {sum(is_safe(a) for a, _ in inside)} without violation with "
+             f"`{ours}`, {sum(is_safe(b) for _, b in inside)} with `{theirs}`.", "",
+             f"| threat speed (m/s) | warning (s) | pairs | without violation, {ours} | "
+             f"without violation, {theirs} | only {ours} | only {theirs} |",
+             "|---|---|---|---|---|---|---|"]
+    for (v, t), sel in sorted(cells.items()):
+        sa = [is_safe(a) for a, _ in sel]
+        sb = [is_safe(b) for _, b in sel]
+        lines.append(f"| {v:g} | {t:g} | {len(sel)} | {sum(sa)} | {sum(sb)} | "
+                     f"{sum(x and not y for x, y in zip(sa, sb))} | "
+                     f"{sum(y and not x for x, y in zip(sa, sb))} |")
+    return lines + [""]
+
+
+def limits_section(rows: list[dict], out_dir: Path, against: list[dict] | None = None) -> list[str]:
+    """Markdown lines (and ``campaign_limits.png`` in ``out_dir``) for the pop-up runs;
+    ``against``: the rows of the same campaign flown in another avoidance mode
+    (:func:`paired_lines`)."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -63,8 +105,7 @@ def limits_section(rows: list[dict], out_dir: Path) -> list[str]:
 
     from tools.report.plots import save_figure
 
-    rows = [r for r in rows if r.get("obstacle_case") == "crossing"
-            and r.get("obstacle_detect_s") is not None and r.get("status") == "ok"]
+    rows = _popup_rows(rows)
     if not rows:
         return []
     base = _base(str(rows[0]["scenario"]))
@@ -134,4 +175,6 @@ def limits_section(rows: list[dict], out_dir: Path) -> list[str]:
                          f"| {r['obstacle_bearing_deg']:.0f} | {r['obstacle_detect_s']:g} | "
                          f"{s:.1f} | {r.get('min_obstacle_distance_overall_m')} | "
                          f"{r.get('min_separation_overall_m')} |")
+    if against:
+        lines += paired_lines(rows, against)
     return lines + [""]

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import argparse
 import math
+import os
 from collections import defaultdict
 from pathlib import Path
 
@@ -43,20 +44,31 @@ def add_parser(sub) -> argparse.ArgumentParser:
     p.add_argument("dir", metavar="DIR", help="campaign results folder (`formation campaign --out`)")
     p.add_argument("--against", metavar="DIR2",
                    help="another results folder of the same campaign (e.g. `formation campaign "
-                        "--apf paper`): its obstacle distributions drawn beside DIR's")
+                        "--apf paper`): its obstacle distributions drawn beside DIR's; on a "
+                        "pop-up map, its runs compared with DIR's draw by draw")
     p.add_argument("--publish", metavar="DEST",
                    help="write DIR's rows, without the columns no report reads, to "
                         "DEST/rows.jsonl and the report there (committed evidence: "
-                        "docs/results/data/campaigns/)")
+                        "docs/results/data/campaigns/); with --against, DIR2 should be "
+                        "a published folder too: its path is kept in DEST/against.txt")
     p.set_defaults(func=run)
     return p
 
 
+AGAINST_FILE = "against.txt"  # in a published folder: the folder its report was drawn against
+
+
 def run(args) -> int:
     src = Path(args.dir)
+    against = getattr(args, "against", None)
     if getattr(args, "publish", None):
         src = publish_rows(src, Path(args.publish))
-    path = write_campaign_report(src, getattr(args, "against", None))
+        if against is not None:
+            # the evidence names its comparison, relative to itself, so that the report can be
+            # rendered again from the committed rows alone
+            rel = os.path.relpath(Path(against).resolve(), src.resolve())
+            write_text_atomic(src / AGAINST_FILE, rel + "\n")
+    path = write_campaign_report(src, against)
     print(f"wrote {path}")
     return 0
 
@@ -265,7 +277,8 @@ def write_campaign_report(out_dir: Path, against: Path | None = None) -> Path:
     if has_obstacles(rows):
         lines += obstacle_section(rows, out_dir, None if against is None else Path(against))
     if is_limits_campaign(rows):
-        lines += limits_section(rows, out_dir)
+        lines += limits_section(rows, out_dir,
+                                None if against is None else read_rows(Path(against)))
     bad = [r for r in rows if r.get("status") != "ok"]
     if bad:
         lines += ["", "## Runs that did not finish", "", "| key | controller | status | error |",
