@@ -1,6 +1,7 @@
 # Random obstacles on the formation's path (docs/avoidance.md, "Random obstacles"): 210 runs of
-# 100 s on obstacle_field (5 aircraft, 3000 m, 200 m/s), ~45 min on 2 workers: obstacles met 40-55 s in,
-# then 30 s to re-form and the 10 s that re-forming must hold (docs/avoidance.md, "Deviation metrics").
+# 110 s on obstacle_field (5 aircraft, 3000 m, 200 m/s), ~50 min on 2 workers: the last threat is
+# passed 40-62 s in, then 30 s to re-form and the 10 s that re-forming must hold (docs/avoidance.md,
+# "Deviation metrics").
 #   formation campaign config/campaigns/obstacles.yaml --workers 2             # predictive field
 #   formation campaign config/campaigns/obstacles.yaml --workers 2 --apf paper # same draws, Eq. 23 literally
 #   formation campaign-report runs/campaigns/obstacles
@@ -8,7 +9,7 @@
 name: obstacles
 description: static cylinders on a random follower's slot line, pairs with a gap narrower than the formation, movers crossing at 30-100 m/s from random bearings; 5 formations, 2 seeds x 7 draws
 scenario: obstacle_field
-duration_s: 100
+duration_s: 110
 timeout_s: 600
 apf: predictive
 seeds: [0, 1]
