@@ -342,8 +342,8 @@ def pair_geometry(pair_i, pair_j, path_pos, path_vel, kind, ox, oy, ovx, ovy, ov
     ``path_pos``, ``path_vel`` (N, 3): the aircraft's paths (m, m/s); threats (M,): ``kind``,
     axis ``ox, oy`` (m), velocity ``ovx, ovy, ovh`` (m/s), ``bottom, top, radius, d0`` (m);
     the window ``t_lo .. t_hi`` (s) sampled at ``t_grid`` (s) and over the encounter
-    (:func:`sample_times`, ``encounter`` samples within ``ext`` of the axis), the weight's ``horizon, full,
-    hold`` (s; :func:`gcs.apf_kernel.time_weight_point`), ``goal`` (3,; m).
+    (:func:`sample_times`, ``encounter`` samples within ``ext`` of the axis), the weight's
+    ``horizon, full, hold`` (s; :func:`gcs.apf_kernel.time_weight_point`), ``goal`` (3,; m).
 
     An obstacle pair's weight ramps in over its own window (:func:`pair_window`): the S-turn
     that clears what the path lacks of the threat's cluster (:func:`path_lacks`; ``slack``

@@ -94,7 +94,8 @@ def paired_lines(rows: list[dict], other: list[dict]) -> list[str]:
     return lines + [""]
 
 
-def limits_section(rows: list[dict], out_dir: Path, against: list[dict] | None = None) -> list[str]:
+def limits_section(rows: list[dict], out_dir: Path,
+                   against: list[dict] | None = None) -> list[str]:
     """Markdown lines (and ``campaign_limits.png`` in ``out_dir``) for the pop-up runs;
     ``against``: the rows of the same campaign flown in another avoidance mode
     (:func:`paired_lines`)."""
