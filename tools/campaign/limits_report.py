@@ -116,7 +116,7 @@ def limits_section(rows: list[dict], out_dir: Path,
     need = mover.radius_m + mover.safe_distance_m
     sides = [run_side(r) for r in rows]
     gen = np.random.default_rng(0)  # jitter of the points in their cell, for the eye only
-    fig = Figure(figsize=(9, 6))
+    fig = Figure(figsize=(9, 7))
     ax = fig.add_subplot(1, 1, 1)
     for (inside, _), r in zip(sides, rows):
         x = r["obstacle_speed_m_s"] / speed + gen.uniform(-0.06, 0.06)
@@ -124,7 +124,9 @@ def limits_section(rows: list[dict], out_dir: Path,
         if is_safe(r):
             ax.plot(x, y, "o", ms=3, color="tab:green" if inside else "tab:olive", alpha=0.6)
         else:
-            ax.plot(x, y, "x", ms=6, color="tab:red" if not inside else "black")
+            # a violation inside the boundary drawn large and on top: it is a defect
+            ax.plot(x, y, "x", ms=10 if inside else 6, mew=2.5 if inside else 1.0,
+                    zorder=5 if inside else 2, color="black" if inside else "tab:red")
     ks = np.linspace(0.25, 2.2, 80)
     at90 = [warning_needed_s(cap, *relative_unit(k, math.pi / 2), need) for k in ks]
     drawn = [r["obstacle_bearing_deg"] for r in rows]  # the crossing angles the runs drew
@@ -142,8 +144,10 @@ def limits_section(rows: list[dict], out_dir: Path,
     ax.plot([], [], "o", color="tab:green", label="safe, inside its boundary")
     ax.plot([], [], "o", color="tab:olive", label="safe, outside its boundary")
     ax.plot([], [], "x", color="tab:red", label="violation, outside its boundary")
-    ax.plot([], [], "x", color="black", label="violation, inside its boundary (a defect)")
-    ax.legend(fontsize=8, loc="upper right")
+    ax.plot([], [], "x", ms=10, mew=2.5, color="black",
+            label="violation, inside its boundary (a defect)")
+    # below the axes: inside them it would hide the runs of the longest warning
+    ax.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.1), ncol=3)
     fig.tight_layout()
     save_figure(fig, out_dir / "campaign_limits.png")
     inside = [(r, s) for r, (i, s) in zip(rows, sides) if i]
