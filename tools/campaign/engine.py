@@ -53,6 +53,16 @@ class CampaignSummary:
     phases: list[dict] = field(default_factory=list)
 
 
+def _positive_int(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        value = 0
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"expected a positive whole number, got {text!r}")
+    return value
+
+
 def add_parser(sub) -> argparse.ArgumentParser:
     p = sub.add_parser(
         "campaign", help="fly many `formation sim` runs on dask.distributed (grid + random)",
@@ -73,7 +83,7 @@ def add_parser(sub) -> argparse.ArgumentParser:
     p.add_argument("--retry-failed", action="store_true",
                    help="fly runs whose earlier row is failed or timeout again")
     p.add_argument("--limit", type=int, metavar="N", help="fly at most N of the pending runs")
-    p.add_argument("--draws", type=int, metavar="N",
+    p.add_argument("--draws", type=_positive_int, metavar="N",
                    help="fly only the first N random draws of each grid point (the same draws "
                         "as the whole campaign's: a paired subset, e.g. for a second --apf)")
     p.add_argument("--one-worker-first", type=int, metavar="N",
