@@ -52,6 +52,7 @@ class AvoidanceBias:
     ddy_m: np.ndarray
     ddh_m: np.ndarray
     obstacle_acting: bool = False  # an obstacle (not another aircraft) is some row's threat
+    leader_speed_m_s: float = 0.0  # leader speed bias (m/s): its along-track shift over time to go
 
 
 @runtime_checkable
@@ -179,4 +180,6 @@ class StationScene:
                                           up[k] + slot_shift_m[2])
         kind = np.asarray(cmd.threat_kind)
         obstacle = bool(np.any((kind >= 0) & (kind != KIND_AIRCRAFT)))
-        return AvoidanceBias(course, float(up[0]), ddx, ddy, ddh, obstacle)
+        speed = 0.0 if cmd.speed_bias_m_s is None else float(cmd.speed_bias_m_s[0])
+        speed = speed if math.isfinite(speed) else 0.0
+        return AvoidanceBias(course, float(up[0]), ddx, ddy, ddh, obstacle, speed)

@@ -278,7 +278,8 @@ class LeaderGuidance:
                             LeaderReference(ref_course, self.cross_track_m, h_c, ref_rate))
 
     def update(self, s: AircraftState, dt_s: float, limits: TurnLimits, route: RouteCommand,
-               course_bias_rad: float = 0.0, h_bias_m: float = 0.0) -> WindCommand:
+               course_bias_rad: float = 0.0, h_bias_m: float = 0.0,
+               speed_bias_m_s: float = 0.0) -> WindCommand:
         """Commands for the leader at state ``s`` flying ``route`` (:meth:`follow_route` of
         this step) plus the avoidance's biases; call :meth:`handover` first. The planned turns
         respect the formation's turn-rate acceleration; the path corrections on top of them
@@ -292,7 +293,7 @@ class LeaderGuidance:
         mu_c = clip(bank_ff + coordinated_bank_rad(v, turn_rate_c), mu_max)
         gamma_c = clip(altitude_gamma_rad(h_c + h_bias_m - s.h_m, v, cfg.altitude_time_constant_s),
                        math.radians(cfg.max_gamma_deg))
-        e = np.array([[gamma_c - s.gamma_rad, self.speed_m_s - s.speed_m_s]])
+        e = np.array([[gamma_c - s.gamma_rad, self.speed_m_s + speed_bias_m_s - s.speed_m_s]])
         # the 1-g alpha at this bank (its load factor), and the take-over thrust
         bias = np.array([[self._alpha_1g / max(math.cos(s.mu_rad), self._cos_bank_min),
                           self._thrust_0]])

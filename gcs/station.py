@@ -358,15 +358,16 @@ class GroundStation:
         snap = self._snapshot(t, leader, fid, route.reference, frame)
         fs, ok = snap.followers, snap.guided
         dx, dy, dh = snap.slots.dx_m, snap.slots.dy_m, snap.slots.dh_m
-        course_bias = h_bias = 0.0
+        course_bias = h_bias = speed_bias = 0.0
         if self.avoidance is not None:
             if self.avoidance_grid.due(t):
                 self._bias = self.avoidance.update(snap)
             b = self._bias
-            course_bias, h_bias = b.leader_course_rad, b.leader_h_m
+            course_bias, h_bias, speed_bias = b.leader_course_rad, b.leader_h_m, b.leader_speed_m_s
             dx, dy, dh = dx + b.ddx_m, dy + b.ddy_m, dh + b.ddh_m
         alpha_1g = self.trim.update(leader, step_s)
-        lead_cmd = self.leader.update(leader, step_s, limits, route, course_bias, h_bias)
+        lead_cmd = self.leader.update(leader, step_s, limits, route, course_bias, h_bias,
+                                      speed_bias)
         self._send(self.leader_sysid, leader, lead_cmd, t)
         if not snap.follower_ids or self.holding:
             return

@@ -71,6 +71,9 @@ def test_each_mode_gives_one_bias_per_follower(mode):
         assert a.shape == (len(snap.follower_ids),) and np.all(np.isfinite(a))
     assert b.ddx_m[1] == b.ddy_m[1] == b.ddh_m[1] == 0.0  # no state: left alone
     assert np.isfinite(b.leader_course_rad) and np.isfinite(b.leader_h_m)
+    assert np.isfinite(b.leader_speed_m_s)
+    if mode == "paper":
+        assert b.leader_speed_m_s == 0.0  # Eq. 23 has no along-track term
 
 
 def test_the_field_pushes_the_follower_off_the_obstacle():

@@ -19,17 +19,19 @@ FLIGHT_S = 8.0
 
 
 class ConstantCourseBias:
-    """Steers the leader a constant angle right of its route; leaves the slots alone. Keeps
-    the snapshots it was given."""
+    """Steers the leader a constant angle right of its route (and, given ``speed_m_s``, that
+    much faster than the formation's speed); leaves the slots alone. Keeps the snapshots it
+    was given."""
 
-    def __init__(self, bias_rad: float):
-        self.bias_rad = bias_rad
+    def __init__(self, bias_rad: float, speed_m_s: float = 0.0):
+        self.bias_rad, self.speed_m_s = bias_rad, speed_m_s
         self.seen: list[FormationSnapshot] = []
 
     def update(self, snap: FormationSnapshot) -> AvoidanceBias:
         self.seen.append(snap)
         n = len(snap.follower_ids)
-        return AvoidanceBias(self.bias_rad, 0.0, np.zeros(n), np.zeros(n), np.zeros(n))
+        return AvoidanceBias(self.bias_rad, 0.0, np.zeros(n), np.zeros(n), np.zeros(n),
+                             leader_speed_m_s=self.speed_m_s)
 
 
 def _flown(apf):
@@ -58,6 +60,18 @@ def test_the_lockstep_sim_flies_a_third_party_avoider():
     assert abs(off.cross_track_m) < 5.0
     assert lead.cross_track_m > 50.0
     assert math.isclose(world.station._bias.leader_course_rad, BIAS_RAD)
+
+
+def test_the_leader_flies_the_avoiders_speed_bias():
+    # an along-track shift of the leader reaches it as a speed bias (the predictive field's
+    # leader_speed_m_s); the followers keep station on the leader, so only its speed is checked
+    bias_m_s = 10.0
+    def leader_tas_m_s(world):
+        return world.vehicles[world.scenario.leader().sysid].plant.state.tas_m_s
+
+    gained_m_s = (leader_tas_m_s(_flown(ConstantCourseBias(0.0, bias_m_s)))
+                  - leader_tas_m_s(_flown("off")))
+    assert 0.3 * bias_m_s < gained_m_s < 1.5 * bias_m_s
 
 
 def test_simulate_takes_an_avoider_object():
