@@ -229,7 +229,9 @@ def pair_samples(pair_i, pair_j, times, t_lo, t_hi, path_pos, path_vel, rel0, vr
             geo[5, p, s] = path_pos[i, 0] + path_vel[i, 0] * t - goal[0]
             geo[6, p, s] = path_pos[i, 1] + path_vel[i, 1] * t - goal[1]
             geo[7, p, s] = h - goal[2]
-            valid[p, s] = (t >= t_lo[p] - 1e-9) and (t <= t_hi[p] + 1e-9)
+            # never the path already flown: a shift held for it would keep the formation
+            # apart after the threat has passed (docs/avoidance.md, "Re-forming")
+            valid[p, s] = (t >= max(t_lo[p], 0.0) - 1e-9) and (t <= t_hi[p] + 1e-9)
     return geo, valid
 
 
@@ -470,12 +472,13 @@ def pack(pair_i, t_hat, n_hat, radius, d0, w, floor):
 
 
 @kernel(lambda: (np.zeros((2, 3)), np.ones((2, 3)), np.ones(3), True, np.ones(2), np.ones(2),
-                 np.ones(2)))
-def start_shifts(warm, slack, hi, has_warm, side_n, lat, up):
+                 np.ones(2), np.full(2, -np.inf), np.full(2, np.inf)))
+def start_shifts(warm, slack, hi, has_warm, side_n, lat, up, lane_lo, lane_hi):
     """The descent's starts (4 N, 3) and their box (two (4 N, 3); m), start by start: the
     previous shift ``warm`` (N, 3), ``lat`` (N,) to the preferred side ``side_n`` and to the
     other, a climb by ``up`` (N,); the box within ``hi`` (3,) and, with ``has_warm``, within
-    ``slack`` (N, 3) of ``warm``; every start inside it."""
+    ``slack`` (N, 3) of ``warm``, its lateral side within the lane ``lane_lo .. lane_hi`` (N,;
+    m) as far as the lane overlaps it; every start inside it."""
     n_ac = warm.shape[0]
     box_lo = np.empty((4 * n_ac, 3))
     box_hi = np.empty((4 * n_ac, 3))
@@ -484,6 +487,9 @@ def start_shifts(warm, slack, hi, has_warm, side_n, lat, up):
         for c in range(3):
             lo = max(-hi[c], warm[a, c] - slack[a, c] if has_warm else -np.inf)
             top = min(hi[c], warm[a, c] + slack[a, c] if has_warm else np.inf)
+            if c == 1:
+                # the lane where it overlaps what is flyable (what is flyable wins)
+                lo, top = min(max(lo, lane_lo[a]), top), max(min(top, lane_hi[a]), lo)
             for s in range(4):
                 box_lo[s * n_ac + a, c] = lo
                 box_hi[s * n_ac + a, c] = top

@@ -169,6 +169,47 @@ def reach(speed_m_s: float, bank_rad: float, gamma_rad: float, accel_m_s2: float
                  v * (t_full + t_m), v, radius, accel_m_s2, v * math.sin(gamma_rad))
 
 
+def lane_bounds(pos_m, path_pos_m, course_rad, shift_m, d0_m, clearance_m, gives_way
+                ) -> tuple[np.ndarray, np.ndarray]:
+    """Each aircraft's lateral lane (lo, hi; (N,) m of shift right of its path): it stays on its
+    side of every level neighbour abreast of it (docs/avoidance.md, "Aircraft repel each other").
+
+    ``pos_m``, ``path_pos_m`` (N, 3): where the aircraft are and their reference paths (m);
+    ``course_rad`` (N,): their track frames; ``shift_m`` (N, 3): their planned shifts (along,
+    lateral, up; m); ``d0_m`` (N, N): the pairs' influence radius (m); ``clearance_m``: the
+    clearance aimed for (m); ``gives_way`` (N,) bool: the aircraft that are bounded. A
+    neighbour ``j`` bounds ``i`` when, now, it is within ``d0`` along ``i``'s track and in
+    height, and on the same side of ``i`` now as on their paths: ``i``'s shifted path then
+    stays short of ``j``'s by ``min(clearance, |lateral now|, |lateral on the paths|)``, and
+    never nearer its own path than 0 (a shift of 0 is always in the lane)."""
+    pos = np.asarray(pos_m, dtype=float).reshape(-1, 3)
+    path = np.asarray(path_pos_m, dtype=float).reshape(-1, 3)
+    n_ac = pos.shape[0]
+    lo, hi = np.full(n_ac, -np.inf), np.full(n_ac, np.inf)
+    if n_ac < 2:
+        return lo, hi
+    t_hat, n_hat = track_axes(np.broadcast_to(np.asarray(course_rad, dtype=float), (n_ac,)))
+    shift = np.asarray(shift_m, dtype=float).reshape(-1, 3)
+    rel = pos[None, :, :2] - pos[:, None, :2]            # [i, j]: j minus i, now
+    rel_path = path[None, :, :2] - path[:, None, :2]     # on the paths
+    along = np.einsum("ijk,ik->ij", rel, t_hat)
+    lat = np.einsum("ijk,ik->ij", rel, n_hat)
+    lat_path = np.einsum("ijk,ik->ij", rel_path, n_hat)
+    dh = pos[None, :, 2] - pos[:, None, 2]
+    d0 = np.asarray(d0_m, dtype=float)
+    bound = ((np.abs(along) < d0) & (np.abs(dh) < d0) & (np.sign(lat) == np.sign(lat_path))
+             & (lat != 0.0) & np.asarray(gives_way, dtype=bool)[:, None])
+    np.fill_diagonal(bound, False)
+    gap = np.minimum(np.minimum(clearance_m, np.abs(lat)), np.abs(lat_path))
+    # j's lane edge in i's path frame: j's path plus j's planned lateral shift
+    edge = lat_path + shift[None, :, 1]
+    right = bound & (lat > 0.0)
+    left = bound & (lat < 0.0)
+    hi = np.maximum(np.min(np.where(right, edge - gap, np.inf), axis=1), 0.0)
+    lo = np.minimum(np.max(np.where(left, edge + gap, -np.inf), axis=1), 0.0)
+    return lo, hi
+
+
 @dataclass(frozen=True, eq=False)
 class _Pairs:
     """Per (aircraft, threat) pair: the sampled unshifted geometry and the pair's constants."""
@@ -314,8 +355,13 @@ def solve_field(cfg: ApfConfig, fc: FieldConfig, r: Reach, pos_m, vel_m_s,
         min(float(r.speed_m_s), 1e9), float(hi[1]), float(hi[2]))
     slack = np.where(np.isfinite(t_go)[:, None], r.within_m(np.where(np.isfinite(t_go), t_go,
                                                                        0.0)), np.inf)
+    lane_lo, lane_hi = lane_bounds(
+        pos, path_pos, chi, warm, _aircraft_d0(cfg, n_ac, design_sep_m),
+        float(cfg.aircraft.clearance_m),
+        np.ones(n_ac, dtype=bool) if gives_way is None else gives_way)
     start, lo_k, hi_k = apf_descent.start_shifts(
-        warm, slack, hi, warm_m is not None, np.asarray(side_n, dtype=float), lat, up)
+        warm, slack, hi, warm_m is not None, np.asarray(side_n, dtype=float), lat, up,
+        lane_lo, lane_hi)
     k = 4
     packed = _packed(fc, pr, t_hat, n_hat)
     # no step longer than half the smallest influence radius: a step must not jump over a
@@ -330,6 +376,13 @@ def solve_field(cfg: ApfConfig, fc: FieldConfig, r: Reach, pos_m, vel_m_s,
                                  float(fc.tie_fraction))
     shift = d[best, np.arange(n_ac)]
     return _result(cfg, pr, packed, shift, e[best, np.arange(n_ac)], r, threats, n_ac)
+
+
+def _aircraft_d0(cfg: ApfConfig, n_ac: int, design_sep_m) -> np.ndarray:
+    """(N, N) influence radius (m) of each aircraft pair: the config's, at most the pair's
+    designed separation."""
+    d0 = np.full((n_ac, n_ac), float(cfg.aircraft.influence_m))
+    return d0 if design_sep_m is None else np.minimum(d0, np.asarray(design_sep_m, dtype=float))
 
 
 def _result(cfg: ApfConfig, pr, packed, shift, energy, r, threats, n_ac) -> FieldResult:

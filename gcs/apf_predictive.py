@@ -136,7 +136,7 @@ class PredictiveAvoider:
         cmd = cmd.with_first_row(lead)  # the leader's row is stage 1's
         self._shift = {s: np.array([cmd.along_m[n], cmd.lateral_m[n], cmd.up_m[n]])
                        for n, s in enumerate(sc.sys_ids)}
-        return self.scene.bias(snap, sc, cmd, comp)
+        return self.scene.bias(snap, sc, cmd, comp, float(self.cfg.predictive.tolerance_m))
 
     def reach(self, leader, obstacles: ObstacleSet) -> Reach:
         """The formation's :class:`gcs.apf_field.Reach` at the leader's speed and altitude: bank

@@ -53,6 +53,7 @@ class AvoidanceBias:
     ddh_m: np.ndarray
     obstacle_acting: bool = False  # an obstacle (not another aircraft) is some row's threat
     leader_speed_m_s: float = 0.0  # leader speed bias (m/s): its along-track shift over time to go
+    leader_lateral_m: float = 0.0  # the leader's lateral shift (m, right): 0 once released
 
 
 @runtime_checkable
@@ -162,11 +163,14 @@ class StationScene:
                      radius)
 
     def bias(self, snap: FormationSnapshot, sc: Scene, cmd: AvoidanceCommand,
-             slot_shift_m=(0.0, 0.0, 0.0)) -> AvoidanceBias:
+             slot_shift_m=(0.0, 0.0, 0.0), resolution_m: float = 0.0) -> AvoidanceBias:
         """The bias of ``cmd`` (rows of ``sc``): the leader's lateral shift as a course bias,
         its vertical shift as an altitude bias, the followers' shifts plus ``slot_shift_m``
-        (forward, right, up; m) as slot shifts (0 for a follower without a state)."""
+        (forward, right, up; m) as slot shifts (0 for a follower without a state). A leader's
+        lateral shift smaller than ``resolution_m`` (m: the solver's tolerance) is 0: the
+        station resumes the leg when it returns to 0 (docs/avoidance.md, "Re-forming")."""
         lat = float(cmd.lateral_m[0])
+        lat = lat if math.isfinite(lat) and abs(lat) >= resolution_m else 0.0
         course = intercept_offset_rad(lat, self.max_intercept_rad, self.cross_track_gain_1_m)
         index = {s: n for n, s in enumerate(sc.sys_ids)}
         up = np.zeros(len(index)) if cmd.up_m is None else cmd.up_m
@@ -182,4 +186,4 @@ class StationScene:
         obstacle = bool(np.any((kind >= 0) & (kind != KIND_AIRCRAFT)))
         speed = 0.0 if cmd.speed_bias_m_s is None else float(cmd.speed_bias_m_s[0])
         speed = speed if math.isfinite(speed) else 0.0
-        return AvoidanceBias(course, float(up[0]), ddx, ddy, ddh, obstacle, speed)
+        return AvoidanceBias(course, float(up[0]), ddx, ddy, ddh, obstacle, speed, lat)

@@ -184,6 +184,17 @@ class LeaderGuidance:
         self._thrust_0 = thrust
         self.loops.reset()
 
+    def rejoin(self, s: AircraftState) -> None:
+        """Resume the leg from where the aircraft is at state ``s``, as ArduPlane does on
+        resuming a mission (its previous waypoint becomes the current location): after an
+        avoidance has moved the leader off its leg, it flies straight to the leg's waypoint
+        instead of back to the old line, and the next corner is planned again from the new
+        leg (docs/avoidance.md, "Re-forming"). Ignored while a planned turn is flown."""
+        if self.turn is not None or self.finished:
+            return
+        self._leg_start = (s.x_m, s.y_m)
+        self._plan = None
+
     def _corner_plan(self, wp: Waypoint, nxt: Waypoint, c0: float, speed_m_s: float,
                      limits: TurnLimits) -> TurnPath:
         key = (self.index, limits, round(speed_m_s))

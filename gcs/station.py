@@ -361,7 +361,12 @@ class GroundStation:
         course_bias = h_bias = speed_bias = 0.0
         if self.avoidance is not None:
             if self.avoidance_grid.due(t):
+                before = self._bias.leader_lateral_m if self._bias is not None else 0.0
                 self._bias = self.avoidance.update(snap)
+                if before != 0.0 and self._bias.leader_lateral_m == 0.0:
+                    # the leader's shift released: it resumes its leg from where it is
+                    self.leader.rejoin(leader)
+                    route = self.leader.follow_route(leader, limits)
             b = self._bias
             course_bias, h_bias, speed_bias = b.leader_course_rad, b.leader_h_m, b.leader_speed_m_s
             dx, dy, dh = dx + b.ddx_m, dy + b.ddy_m, dh + b.ddh_m
