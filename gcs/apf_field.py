@@ -20,7 +20,7 @@ as in the ``d0`` choice of ``exponent_distance``, the goal factor normalised by 
 distance ``D_r``, saturating at 1 so that it only acts, as in the paper, near the goal).
 ``rho_ij(t; d)`` is the 3-D distance from the shifted path point at ``t`` to threat ``j``'s
 surface at ``t`` (moving obstacles and other aircraft on their predicted straight paths), sampled
-over ``t in [-hold_s, horizon_s]``, densely over the encounter (``encounter_samples`` about the
+over ``t in [-hold_s, horizon_s]`` (only ``t >= 0`` counts: the path ahead), densely over the encounter (``encounter_samples`` about the
 closest approach of the unshifted paths, as far as a shift can move it) and at it; the
 pair's term is the largest sample (the worst point of the
 predicted encounter). Below ``floor * d0`` the repulsion continues linearly with its slope at the
@@ -179,9 +179,10 @@ def lane_bounds(pos_m, path_pos_m, course_rad, shift_m, d0_m, clearance_m, gives
     lateral, up; m); ``d0_m`` (N, N): the pairs' influence radius (m); ``clearance_m``: the
     clearance aimed for (m); ``gives_way`` (N,) bool: the aircraft that are bounded. A
     neighbour ``j`` bounds ``i`` when, now, it is within ``d0`` along ``i``'s track and in
-    height, and on the same side of ``i`` now as on their paths: ``i``'s shifted path then
-    stays short of ``j``'s by ``min(clearance, |lateral now|, |lateral on the paths|)``, and
-    never nearer its own path than 0 (a shift of 0 is always in the lane)."""
+    height, and its planned path (its reference plus its planned shift) is on the same side of
+    ``i``'s reference as ``j`` is of ``i`` now: ``i``'s shifted path then stays short of
+    ``j``'s planned path by ``min(clearance, |lateral now|)``, and the lane never excludes
+    ``i``'s own reference (a shift of 0 is always in it)."""
     pos = np.asarray(pos_m, dtype=float).reshape(-1, 3)
     path = np.asarray(path_pos_m, dtype=float).reshape(-1, 3)
     n_ac = pos.shape[0]
@@ -197,12 +198,14 @@ def lane_bounds(pos_m, path_pos_m, course_rad, shift_m, d0_m, clearance_m, gives
     lat_path = np.einsum("ijk,ik->ij", rel_path, n_hat)
     dh = pos[None, :, 2] - pos[:, None, 2]
     d0 = np.asarray(d0_m, dtype=float)
-    bound = ((np.abs(along) < d0) & (np.abs(dh) < d0) & (np.sign(lat) == np.sign(lat_path))
+    # j's planned path in i's reference frame: its reference plus its planned lateral shift
+    # (the leader's reference is its route line, its followers' ride on where it is: the
+    # references alone can put them on either side of each other)
+    edge = lat_path + shift[None, :, 1]
+    bound = ((np.abs(along) < d0) & (np.abs(dh) < d0) & (np.sign(lat) == np.sign(edge))
              & (lat != 0.0) & np.asarray(gives_way, dtype=bool)[:, None])
     np.fill_diagonal(bound, False)
-    gap = np.minimum(np.minimum(clearance_m, np.abs(lat)), np.abs(lat_path))
-    # j's lane edge in i's path frame: j's path plus j's planned lateral shift
-    edge = lat_path + shift[None, :, 1]
+    gap = np.minimum(clearance_m, np.abs(lat))
     right = bound & (lat > 0.0)
     left = bound & (lat < 0.0)
     hi = np.maximum(np.min(np.where(right, edge - gap, np.inf), axis=1), 0.0)

@@ -337,3 +337,74 @@ def test_pair_window_follows_what_the_path_lacks():
     lack = path_lacks(i, j, labels, oy - 0.0, r + d0, np.ones(3, dtype=np.bool_), np.zeros(1))
     assert lack[0] == pytest.approx(262.0 + 358.0) and lack[1] == pytest.approx(620.0)
     assert lack[2] == pytest.approx(358.0)     # straight at the lone one
+
+
+def test_a_shift_is_released_once_the_path_ahead_is_clear(cfg, rch):
+    """A cylinder passed by more than its extent plus d0: the path already flown is not held,
+    so a shift planned for it returns to the slot; just before that it is still held (frozen,
+    the time to go is 0)."""
+    obs = static_obstacles([-700.0], [0.0], 200.0, ALT_M + 1000.0)  # 700 m behind
+    warm = np.array([[0.0, 420.0, 0.0]])
+    c = _cmd(cfg, rch, [[0.0, 0.0, ALT_M]], [[V_M_S, 0.0, 0.0]], obs, hint=[1.0], warm_m=warm)
+    assert abs(c.lateral_m[0]) < cfg.predictive.tolerance_m
+    beside = static_obstacles([0.0], [0.0], 200.0, ALT_M + 1000.0)  # abeam: not passed yet
+    c = _cmd(cfg, rch, [[0.0, 0.0, ALT_M]], [[V_M_S, 0.0, 0.0]], beside, hint=[1.0],
+             warm_m=warm)
+    assert c.lateral_m[0] == pytest.approx(420.0, abs=1e-6)
+
+
+def test_lane_bounds_keep_an_aircraft_on_its_side_of_a_level_abreast_neighbour():
+    """A neighbour abreast and level bounds the shift towards it, by its planned shift and
+    the gap; one ahead, above, already crossed, or an aircraft that does not give way is not
+    bounded; a shift of 0 is always in the lane."""
+    from gcs.apf_field import lane_bounds
+    pos = np.array([[0.0, 0.0, ALT_M], [0.0, 400.0, ALT_M], [0.0, -400.0, ALT_M]])
+    d0 = np.full((3, 3), 300.0)
+    lo, hi = lane_bounds(pos, pos, np.zeros(3), np.zeros((3, 3)), d0, 200.0, np.ones(3, bool))
+    assert (lo[0], hi[0]) == (-200.0, 200.0)
+    plan = np.zeros((3, 3))
+    plan[1, 1] = -150.0  # the right neighbour moves 150 m towards it
+    _, hi = lane_bounds(pos, pos, np.zeros(3), plan, d0, 200.0, np.ones(3, bool))
+    assert hi[0] == pytest.approx(50.0)
+    plan[1, 1] = -350.0  # nearer its path than the gap: the lane never excludes 0
+    _, hi = lane_bounds(pos, pos, np.zeros(3), plan, d0, 200.0, np.ones(3, bool))
+    assert hi[0] == 0.0
+    # the leader's reference is its route line, a follower's rides on where the leader is: a
+    # leader 480 m left of its line and a follower whose slot is 500 m right of the leader
+    # (its reference 20 m right of the line) are kept 200 m apart, not 20
+    lead = np.array([[0.0, -346.0, ALT_M], [0.0, 73.0, ALT_M]])
+    refs = np.array([[0.0, 0.0, ALT_M], [0.0, 20.0, ALT_M]])
+    plan = np.array([[0.0, -480.0, 0.0], [0.0, 0.0, 0.0]])
+    lo, _ = lane_bounds(lead, refs, np.zeros(2), plan, np.full((2, 2), 300.0), 200.0,
+                        np.array([False, True]))
+    assert lo[1] == pytest.approx(-500.0 + 200.0)
+    for moved in ([500.0, 400.0, ALT_M], [0.0, 400.0, ALT_M + 400.0], [0.0, -50.0, ALT_M]):
+        now = pos.copy()
+        now[1] = moved  # ahead by more than d0, above it, on the other side now
+        _, hi = lane_bounds(now, pos, np.zeros(3), np.zeros((3, 3)), d0, 200.0,
+                            np.ones(3, bool))
+        assert hi[0] == math.inf
+    lo, hi = lane_bounds(pos, pos, np.zeros(3), np.zeros((3, 3)), d0, 200.0,
+                         np.array([False, True, True]))
+    assert (lo[0], hi[0]) == (-math.inf, math.inf)
+    near = pos.copy()
+    near[1, 1] = 120.0  # closer than the clearance: the gap is what there is
+    _, hi = lane_bounds(near, pos, np.zeros(3), np.zeros((3, 3)), d0, 200.0, np.ones(3, bool))
+    assert hi[0] == pytest.approx(400.0 - 120.0)
+
+
+def test_a_shift_does_not_cross_a_level_neighbours_lane(cfg, rch):
+    """A cylinder just left of an aircraft's path, its preferred side right, a level neighbour
+    400 m abreast on the right whose field is off (designed 1 m apart: no repulsion): the
+    shift stays short of the neighbour's path by the clearance, so it passes left; with the
+    neighbour 1 km ahead it passes right."""
+    obs = static_obstacles([5000.0], [-60.0], 200.0, ALT_M + 1000.0)
+    vel = np.array([[V_M_S, 0.0, 0.0], [V_M_S, 0.0, 0.0]])
+    kw = dict(hint=[1.0, 1.0], gives_way=np.array([True, False]),
+              design_sep_m=np.array([[0.0, 1.0], [1.0, 0.0]]))
+    abreast = np.array([[0.0, 0.0, ALT_M], [0.0, 400.0, ALT_M]])
+    c = _cmd(cfg, rch, abreast, vel, obs, **kw)
+    assert c.lateral_m[0] < -200.0
+    ahead = np.array([[0.0, 0.0, ALT_M], [1000.0, 400.0, ALT_M]])
+    free = _cmd(cfg, rch, ahead, vel, obs, **kw)
+    assert free.lateral_m[0] > 400.0 - cfg.aircraft.clearance_m
