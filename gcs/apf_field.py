@@ -20,9 +20,9 @@ as in the ``d0`` choice of ``exponent_distance``, the goal factor normalised by 
 distance ``D_r``, saturating at 1 so that it only acts, as in the paper, near the goal).
 ``rho_ij(t; d)`` is the 3-D distance from the shifted path point at ``t`` to threat ``j``'s
 surface at ``t`` (moving obstacles and other aircraft on their predicted straight paths), sampled
-over ``t in [-hold_s, horizon_s]`` (only ``t >= 0`` counts: the path ahead), densely over the encounter (``encounter_samples`` about the
-closest approach of the unshifted paths, as far as a shift can move it) and at it; the
-pair's term is the largest sample (the worst point of the
+over ``t in [-hold_s, horizon_s]`` (only ``t >= 0`` counts: the path ahead), densely over the
+encounter (``encounter_samples`` about the closest approach of the unshifted paths, as far as a
+shift can move it) and at it; the pair's term is the largest sample (the worst point of the
 predicted encounter). Below ``floor * d0`` the repulsion continues linearly with its slope at the
 floor, so that E is C1 everywhere, also inside an obstacle, and its gradient points out.
 ``w(t*)`` weights a pair by the time to go to its closest approach on the *unshifted* reference
