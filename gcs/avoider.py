@@ -54,6 +54,7 @@ class AvoidanceBias:
     obstacle_acting: bool = False  # an obstacle (not another aircraft) is some row's threat
     leader_speed_m_s: float = 0.0  # leader speed bias (m/s): its along-track shift over time to go
     leader_lateral_m: float = 0.0  # the leader's lateral shift (m, right): 0 once released
+    resolution_m: float = 0.0  # what the shifts resolve (m): a smaller change is no step
 
 
 @runtime_checkable
@@ -186,4 +187,5 @@ class StationScene:
         obstacle = bool(np.any((kind >= 0) & (kind != KIND_AIRCRAFT)))
         speed = 0.0 if cmd.speed_bias_m_s is None else float(cmd.speed_bias_m_s[0])
         speed = speed if math.isfinite(speed) else 0.0
-        return AvoidanceBias(course, float(up[0]), ddx, ddy, ddh, obstacle, speed, lat)
+        return AvoidanceBias(course, float(up[0]), ddx, ddy, ddh, obstacle, speed, lat,
+                             resolution_m)

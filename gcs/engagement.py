@@ -67,18 +67,24 @@ class Engagement:
                                   a[s].dh_m != b[s].dh_m)
         self._begin(stepped)
 
-    def note_shifts(self, ddx_m: np.ndarray, ddy_m: np.ndarray, ddh_m: np.ndarray) -> None:
+    def note_shifts(self, ddx_m: np.ndarray, ddy_m: np.ndarray, ddh_m: np.ndarray,
+                    resolution_m: float = 0.0) -> None:
         """The avoidance's slot shifts (m, one per follower) of this guidance step. A shift
-        that changed is a set-point step of that channel, as a formation change is: its
-        integrator, and the follower's other position channels, wait out the approach
-        (gcs/pid.py, "Set-point steps"), so an avoidance manoeuvre, and the return to the
-        slot after it, are not integrated as trim. A channel still approaching an earlier
-        change is not restarted, so a shift that keeps moving does not hold it for ever."""
+        that changed by more than ``resolution_m`` (m: what the avoidance resolves, its
+        solver's tolerance) since the last change counted is a set-point step of that
+        channel, as a formation change is: its integrator, and the follower's other position
+        channels, wait out the approach (gcs/pid.py, "Set-point steps"), so an avoidance
+        manoeuvre, and the return to the slot after it, are not integrated as trim. A channel
+        still approaching an earlier change is not restarted, so a shift that keeps moving
+        does not hold it for ever; nor does a shift that settles by a fraction of a metre a
+        step, or rounding noise (1e-14 m) on an along-track shift of 0: they are no step, and
+        the position channels integrate a trim error while the shift is held."""
         shifts = np.column_stack([ddx_m, ddy_m, ddh_m]).astype(np.float64)
-        prev, self._shifts = self._shifts, shifts
+        prev = self._shifts
         if prev is None or prev.shape != shifts.shape:
             prev = np.zeros_like(shifts)
-        changed = shifts != prev
+        changed = np.abs(shifts - prev) > resolution_m
+        self._shifts = np.where(changed, shifts, prev)
         stepped = np.zeros((len(self.follower_ids), N_ERRORS), dtype=bool)
         stepped[:, :3] = changed
         self._begin(stepped, restart=False)

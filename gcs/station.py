@@ -388,7 +388,7 @@ class GroundStation:
         self.engagement.note_turn(self.leader.turning)
         if self.avoidance is not None:
             b = self._bias
-            self.engagement.note_shifts(b.ddx_m, b.ddy_m, b.ddh_m)
+            self.engagement.note_shifts(b.ddx_m, b.ddy_m, b.ddh_m, b.resolution_m)
         out = self.controller.update(
             E, step_s, error_rates=rates, feedforward=ff,
             gain_scales=self.trims.gain_scales(leader.h_m, leader.speed_m_s)).tolist()

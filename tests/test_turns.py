@@ -155,6 +155,26 @@ def test_a_changed_avoidance_shift_is_a_set_point_step_and_a_moving_one_no_resta
     assert len(calls) == 2 and calls[1][0][1, 1]
 
 
+def test_a_shift_change_within_the_avoidances_resolution_is_no_step():
+    from gcs.engagement import Engagement
+    calls = []
+
+    class Ctrl:
+        def begin_approach(self, stepped, coupled=None, restart=True):
+            calls.append(stepped.copy())
+
+    eng = Engagement(Ctrl(), (2,), {}, 50.0)
+    eng.note_shifts(np.array([1e-14]), np.zeros(1), np.zeros(1), 1.0)  # rounding noise
+    assert calls == []
+    eng.note_shifts(np.zeros(1), np.array([-400.0]), np.zeros(1), 1.0)  # a step
+    assert len(calls) == 1 and calls[0][0, 1]
+    for y in (-400.4, -400.8, -400.9):  # settling by fractions of a metre: no step ...
+        eng.note_shifts(np.zeros(1), np.array([y]), np.zeros(1), 1.0)
+    assert len(calls) == 1
+    eng.note_shifts(np.zeros(1), np.array([-401.2]), np.zeros(1), 1.0)  # ... until 1 m is
+    assert len(calls) == 2                                             # passed in all
+
+
 def test_a_planned_turn_holds_every_followers_position_channels_while_it_lasts():
     from gcs.engagement import Engagement
     calls = []
