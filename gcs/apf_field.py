@@ -178,8 +178,8 @@ def lane_bounds(pos_m, path_pos_m, course_rad, shift_m, d0_m, clearance_m, gives
     ``course_rad`` (N,): their track frames; ``shift_m`` (N, 3): their planned shifts (along,
     lateral, up; m); ``d0_m`` (N, N): the pairs' influence radius (m); ``clearance_m``: the
     clearance aimed for (m); ``gives_way`` (N,) bool: the aircraft that are bounded. A
-    neighbour ``j`` bounds ``i`` when, now, it is within ``d0`` along ``i``'s track and in
-    height, and its planned path (its reference plus its planned shift) is on the same side of
+    neighbour ``j`` bounds ``i`` when it is within ``d0`` along ``i``'s track now and on their
+    reference paths, and in height now, and its planned path (its reference plus its planned shift) is on the same side of
     ``i``'s reference as ``j`` is of ``i`` now: ``i``'s shifted path then stays short of
     ``j``'s planned path by ``min(clearance, |lateral now|)``, and the lane never excludes
     ``i``'s own reference (a shift of 0 is always in it)."""
@@ -194,6 +194,7 @@ def lane_bounds(pos_m, path_pos_m, course_rad, shift_m, d0_m, clearance_m, gives
     rel = pos[None, :, :2] - pos[:, None, :2]            # [i, j]: j minus i, now
     rel_path = path[None, :, :2] - path[:, None, :2]     # on the paths
     along = np.einsum("ijk,ik->ij", rel, t_hat)
+    along_path = np.einsum("ijk,ik->ij", rel_path, t_hat)
     lat = np.einsum("ijk,ik->ij", rel, n_hat)
     lat_path = np.einsum("ijk,ik->ij", rel_path, n_hat)
     dh = pos[None, :, 2] - pos[:, None, 2]
@@ -202,8 +203,11 @@ def lane_bounds(pos_m, path_pos_m, course_rad, shift_m, d0_m, clearance_m, gives
     # (the leader's reference is its route line, its followers' ride on where it is: the
     # references alone can put them on either side of each other)
     edge = lat_path + shift[None, :, 1]
-    bound = ((np.abs(along) < d0) & (np.abs(dh) < d0) & (np.sign(lat) == np.sign(edge))
-             & (lat != 0.0) & np.asarray(gives_way, dtype=bool)[:, None])
+    # abreast now and on the paths: two aircraft whose paths are d0 apart along track can
+    # share a lateral (one in trail of the other) however they pass each other on the way
+    bound = ((np.abs(along) < d0) & (np.abs(along_path) < d0) & (np.abs(dh) < d0)
+             & (np.sign(lat) == np.sign(edge)) & (lat != 0.0)
+             & np.asarray(gives_way, dtype=bool)[:, None])
     np.fill_diagonal(bound, False)
     gap = np.minimum(clearance_m, np.abs(lat))
     right = bound & (lat > 0.0)

@@ -355,8 +355,8 @@ def test_a_shift_is_released_once_the_path_ahead_is_clear(cfg, rch):
 
 def test_lane_bounds_keep_an_aircraft_on_its_side_of_a_level_abreast_neighbour():
     """A neighbour abreast and level bounds the shift towards it, by its planned shift and
-    the gap; one ahead, above, already crossed, or an aircraft that does not give way is not
-    bounded; a shift of 0 is always in the lane."""
+    the gap; one ahead, above, already crossed, in trail on the paths, or an aircraft that
+    does not give way is not bounded; a shift of 0 is always in the lane."""
     from gcs.apf_field import lane_bounds
     pos = np.array([[0.0, 0.0, ALT_M], [0.0, 400.0, ALT_M], [0.0, -400.0, ALT_M]])
     d0 = np.full((3, 3), 300.0)
@@ -391,6 +391,12 @@ def test_lane_bounds_keep_an_aircraft_on_its_side_of_a_level_abreast_neighbour()
     near[1, 1] = 120.0  # closer than the clearance: the gap is what there is
     _, hi = lane_bounds(near, pos, np.zeros(3), np.zeros((3, 3)), d0, 200.0, np.ones(3, bool))
     assert hi[0] == pytest.approx(400.0 - 120.0)
+    # abreast now while one lags its slot, but their paths 500 m apart along track (one in
+    # trail of the other on them): no lane, the two may share a lateral
+    trail = pos.copy()
+    trail[1, 0] = -500.0
+    _, hi = lane_bounds(pos, trail, np.zeros(3), np.zeros((3, 3)), d0, 200.0, np.ones(3, bool))
+    assert hi[0] == math.inf
 
 
 def test_a_shift_does_not_cross_a_level_neighbours_lane(cfg, rch):
