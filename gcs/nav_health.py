@@ -31,6 +31,7 @@ from dataclasses import dataclass, field
 from typing import Callable
 
 from mission.framing import mavlink2
+from mission.pathlaw import altitude_gamma_rad
 
 from .config import LeaderGuidanceConfig, NavConfig
 from .leader import WindCommand
@@ -202,12 +203,15 @@ def safe_course_command(f: AircraftState, hold: SafeHold, alpha_1g_rad: float | 
                         leader_speed_m_s: float, lcfg: LeaderGuidanceConfig) -> WindCommand:
     """The safe-course setpoint of a held follower flying ``f``: wings level (mu_c = 0; the
     setpoint keeps its yaw, so it flies on along its track), the flight path that brings it
-    back to ``hold.h_m`` with the leader's altitude law (``altitude_time_constant_s``, at most
+    back to ``hold.h_m`` with the leader's altitude law
+    (:func:`mission.pathlaw.altitude_gamma_rad` at ``altitude_time_constant_s``, at most
     ``max_gamma_deg``, ``k_gamma``) about the formation's 1-g alpha trim scaled to its speed
     (its own alpha before the trim is known), alpha within the leader's limits, the thrust it
     had."""
     max_gamma = math.radians(lcfg.max_gamma_deg)
-    gamma_c = max(-max_gamma, min(max_gamma, (hold.h_m - f.h_m) / lcfg.altitude_time_constant_s))
+    gamma_c = altitude_gamma_rad(hold.h_m - f.h_m, max(f.speed_m_s, 50.0),
+                                 lcfg.altitude_time_constant_s)
+    gamma_c = max(-max_gamma, min(max_gamma, gamma_c))
     if alpha_1g_rad is not None and math.isfinite(alpha_1g_rad):
         trim = alpha_1g_rad * (max(leader_speed_m_s, 50.0) / max(f.speed_m_s, 50.0)) ** 2
     else:

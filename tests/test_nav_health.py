@@ -429,3 +429,23 @@ def test_the_filter_ignores_a_sample_older_than_its_own():
     s = tr.state
     tr.on_message(_gpi(960, 4.0 * 48, 0.0, 3000.0, 200.0, 0.0, 0.0))  # a reordered one
     assert tr.state.t_s == s.t_s and tr.state.x_m == s.x_m and tr.jumps == 0
+
+
+def test_the_safe_course_closes_an_altitude_error_with_the_leaders_flight_path_law():
+    """The held follower's flight-path command is the leader's altitude law: a climb angle
+    atan2(dh, V tau), not a rate in m/s taken for an angle (1 m off would then ask ~5 degrees)."""
+    from gcs.config import load_gcs_config
+    from gcs.nav_health import SafeHold
+    from gcs.state import AircraftState
+    from mission.pathlaw import altitude_gamma_rad
+
+    lcfg = load_gcs_config().leader
+    f = AircraftState(5, 0.0, 0.0, 0.0, 3000.0, SPEED, 0.0, 0.0, 0.0, ALPHA, 0.0, SPEED, 0.0,
+                      0.0, ALPHA, 0.0, 0.0)
+    for dh_m in (1.0, -1.0, 30.0):
+        cmd = safe_course_command(f, SafeHold(3000.0 + dh_m, 0.3), ALPHA, SPEED, lcfg)
+        gamma_c = altitude_gamma_rad(dh_m, SPEED, lcfg.altitude_time_constant_s)
+        assert cmd.alpha_rad == pytest.approx(ALPHA + lcfg.k_gamma * gamma_c)
+        assert abs(cmd.alpha_rad - ALPHA) < math.radians(lcfg.max_gamma_deg) * lcfg.k_gamma
+    small = safe_course_command(f, SafeHold(3001.0, 0.3), ALPHA, SPEED, lcfg)
+    assert abs(small.alpha_rad - ALPHA) < math.radians(0.1)  # 1 m asks a few hundredths of a degree
