@@ -210,3 +210,23 @@ def test_plant_truth_through_the_tracker_is_dead_reckoned_exactly():
                                                         tr))))
     assert abs(math.degrees(tr.roll_rad)) > 3.0
     assert worst < 1e-3
+
+
+def test_an_in_flight_start_does_not_reject_the_receivers_first_fixes():
+    """start_at aligns at the truth: the receiver's wander, a few metres at the start, is
+    unknown to the filter and must not read as a glitch (it did for ~1 aircraft in 20)."""
+    from vehicle_sim.sensors.gnss import GnssFix
+    rejected = 0
+    for seed in range(40):
+        suite = SensorSuite(SensorSettings(DEFAULT), seed, sky_seed=seed // 7)
+        nav = NavFilter(NavFilterConfig.matched(DEFAULT))
+        for tr in level_flight(10.0):
+            r = suite.step(tr)
+            if not nav.initialised:
+                nav.start_at(GnssFix(tr.t_s, tr.t_s, tr.lat_deg, tr.lon_deg, tr.alt_m,
+                                     tr.vn_m_s, tr.ve_m_s, tr.vd_m_s, 3, 16, 1.0, 1.0,
+                                     1.5, 2.1, 0.1), r)
+            else:
+                nav.step(r)
+        rejected += nav.counters["gnss_pos_rejected"] + nav.counters["gnss_vel_rejected"]
+    assert rejected == 0

@@ -207,14 +207,20 @@ class NavFilter:
     # -- initialisation ---------------------------------------------------------------------
     def start_at(self, fix: GnssFix, r: SensorReadings) -> None:
         """Start converged at ``fix`` now (an aircraft that starts in flight, its navigation
-        aligned before), instead of waiting for the receiver's first 3-D fix."""
+        aligned before), instead of waiting for the receiver's first 3-D fix. ``fix`` is the
+        truth (the alignment knows where the aircraft is); the receiver's wander is not in it,
+        so the wander starts unknown (its full variance) and uncorrelated with the position
+        error, and the first fixes are judged against that (a start that took the wander as
+        known rejected the first fixes of a receiver whose wander started a few metres out)."""
         self.t_s = r.t_s
-        self._initialise(fix, r)
+        self._initialise(fix, r, wander_in_fix=False)
         if r.baro_alt_m is not None:
             self._init_baro(r.baro_alt_m)
 
-    def _initialise(self, fix: GnssFix, r: SensorReadings) -> None:
-        """Start at the fix, carried from its epoch to now with the present acceleration."""
+    def _initialise(self, fix: GnssFix, r: SensorReadings, wander_in_fix: bool = True) -> None:
+        """Start at the fix, carried from its epoch to now with the present acceleration.
+        ``wander_in_fix``: the fix is a receiver's, so the position error is the wander's
+        opposite (fully correlated); False for a fix without wander (:meth:`start_at`)."""
         c = self.cfg
         t_s = r.t_s
         lag = t_s - fix.time_s
@@ -232,9 +238,9 @@ class NavFilter:
         white = np.array([c.gnss_white_h_m, c.gnss_white_h_m, c.gnss_white_v_m]) ** 2
         vel = c.gnss_vel_m_s ** 2
         for i in range(3):
-            P[i, i] = w[i] + white[i] + vel * lag * lag
+            P[i, i] = (w[i] if wander_in_fix else 0.0) + white[i] + vel * lag * lag
             P[9 + i, 9 + i] = w[i]
-            P[i, 9 + i] = P[9 + i, i] = -w[i]
+            P[i, 9 + i] = P[9 + i, i] = -w[i] if wander_in_fix else 0.0
             P[3 + i, 3 + i] = vel
             P[6 + i, 6 + i] = c.acc_bias_init_m_s2 ** 2
         self.P = P
