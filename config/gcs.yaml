@@ -9,7 +9,12 @@ leader_dead_reckon_s: 10.0    # leader lost: dead-reckon it this long, then comm
 lost_obstacle_s: 60.0         # a lost aircraft stays an obstacle (dead-reckoned) this long
 trim_filter_s: 5.0            # followers' alpha trim: the leader's 1-g alpha, low-passed this long
 bumpless_max_error_m: 30.0    # take-over within this of the slot is bumpless; farther: fresh start
-adsb_obstacle_radius_m: 150.0 # ADS-B carries no size: threat radius assumed for traffic
+adsb_obstacle_radius_m: 150.0 # threat radius assumed for ADS-B traffic of a category not below
+adsb_emitter_radius_m:        # by ADSB_VEHICLE emitter category (a weight class): an operator's
+  LIGHT: 100.0                #   choice, docs/avoidance.md "Pop-up threats"
+  SMALL: 100.0
+  HIGH_VORTEX_LARGE: 300.0
+  HEAVY: 300.0
 adsb_obstacle_safe_distance_m: 30.0
 adsb_obstacle_height_m: 5000.0
 leader:

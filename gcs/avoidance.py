@@ -39,8 +39,7 @@ def make_avoider(mode: str | None, knowledge, gcs_cfg: GcsConfig | None = None,
     apf_cfg = load_apf_config() if apf_cfg is None else apf_cfg
     gcs_cfg = load_gcs_config() if gcs_cfg is None else gcs_cfg
     lc = gcs_cfg.leader
-    scene = StationScene(knowledge, gcs_cfg.adsb_obstacle_radius_m,
-                         gcs_cfg.adsb_obstacle_safe_distance_m, gcs_cfg.lost_obstacle_s,
+    scene = StationScene(knowledge, gcs_cfg.adsb_obstacle_safe_distance_m, gcs_cfg.lost_obstacle_s,
                          math.radians(lc.max_intercept_deg), lc.cross_track_gain_1_m)
     if mode == "paper":
         return PaperAvoider(apf_cfg, scene)

@@ -7,8 +7,8 @@ One class per mode implements it (:class:`gcs.apf_paper.PaperAvoider`,
 ``update`` is an avoider too. The modes share what the station knows (:class:`StationScene`):
 
 - static obstacles from the downloaded FENCE, moving ones from ADS-B traffic (a
-  ground-to-reported-altitude cylinder of ``traffic_radius_m``, advanced to the tick time), the
-  other aircraft from their states;
+  ground-to-reported-altitude cylinder of the radius its emitter category is given, advanced to
+  the tick time), the other aircraft from their states;
 - the followers' paths are their slot references (laid out on the formation's frame) moving
   with the leader; the leader's path is
   its position moving along its reference course (the route leg or planned turn it flies, from
@@ -99,19 +99,20 @@ class StationScene:
     """What the station knows besides the tick (module doc): its :meth:`scene` of a snapshot
     and the :meth:`bias` of a command for it.
 
-    ``knowledge``: the downloaded mission (``static_obstacles``, ``route``); ``traffic_radius_m``
-    and ``traffic_safe_m``: an ADS-B target's assumed threat radius and safe distance (m);
+    ``knowledge``: the downloaded mission (``static_obstacles``, ``route``); ``traffic_safe_m``:
+    an ADS-B target's safe distance (m; its threat radius comes with it,
+    :class:`gcs.snapshot.Traffic`);
     ``lost_obstacle_s``: a lost aircraft stays an obstacle at its dead-reckoned position this
     long (s); ``max_intercept_rad``, ``cross_track_gain_1_m``: the leader's cross-track law.
     """
 
-    def __init__(self, knowledge, traffic_radius_m: float, traffic_safe_m: float,
+    def __init__(self, knowledge, traffic_safe_m: float,
                  lost_obstacle_s: float, max_intercept_rad: float, cross_track_gain_1_m: float):
         self.route = tuple(knowledge.route)
         self.static = ObstacleSet.concat(*(
             static_obstacles(o.x_m, o.y_m, o.threat_radius_m, o.height_m, o.safe_distance_m,
                              ident=[k + 1]) for k, o in enumerate(knowledge.static_obstacles)))
-        self.traffic_radius_m, self.traffic_safe_m = traffic_radius_m, traffic_safe_m
+        self.traffic_safe_m = traffic_safe_m
         self.lost_obstacle_s = lost_obstacle_s
         self.max_intercept_rad, self.cross_track_gain_1_m = max_intercept_rad, cross_track_gain_1_m
 
@@ -153,7 +154,7 @@ class StationScene:
         xy = [m.position_at(snap.t_s) for m in movers]
         mov = ObstacleSet.empty() if not movers else moving_obstacles(
             [p[0] for p in xy], [p[1] for p in xy], [m.vn_m_s for m in movers],
-            [m.ve_m_s for m in movers], self.traffic_radius_m, [m.h_m for m in movers],
+            [m.ve_m_s for m in movers], [m.radius_m for m in movers], [m.h_m for m in movers],
             self.traffic_safe_m, ident=np.arange(100, 100 + len(movers)))
         goal = self.route[-1] if self.route else None
         goal_m = None if goal is None else np.array([goal.x_m, goal.y_m, goal.h_m])

@@ -6,6 +6,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from mission.configio import config_path, load_yaml, rng
+from mission.adsb_emitter import EMITTER_TYPES, emitter_name
 
 from .formation_turns import FormationTurnConfig
 
@@ -64,6 +65,10 @@ class GcsConfig:
     leader: LeaderGuidanceConfig
     formation_turns: FormationTurnConfig
     unused_streams: tuple[str, ...] = ()  # MAVLink message names turned off on every vehicle
+    # by emitter category (mission.adsb_emitter names): the threat radius (m) assumed for an
+    # ADS-B target of that category; any other category: adsb_obstacle_radius_m
+    adsb_emitter_radius_m: dict[str, float] = field(default_factory=dict,
+                                                    metadata=rng(1.0, 10000.0))
     # GPS_RAW_INT and EKF_STATUS_REPORT requested from every vehicle (the navigation health)
     nav_report_rate_hz: float = field(default=5.0, metadata=rng(0.5, 50.0))
     nav: NavConfig = field(default_factory=NavConfig)
@@ -74,6 +79,16 @@ class GcsConfig:
         for name in self.unused_streams:
             if not hasattr(mavlink2, f"MAVLINK_MSG_ID_{name}"):
                 raise ValueError(f"unused_streams: {name!r} is not a MAVLink message name")
+        for name in self.adsb_emitter_radius_m:
+            if name not in EMITTER_TYPES:
+                raise ValueError(f"adsb_emitter_radius_m: {name!r} is not an ADS-B emitter "
+                                 f"category (one of {', '.join(EMITTER_TYPES)})")
+
+    def traffic_radius_m(self, emitter: int | str) -> float:
+        """The threat radius (m) assumed for an ADS-B target of emitter category ``emitter``
+        (an ADSB_EMITTER_TYPE value or its name)."""
+        name = emitter if isinstance(emitter, str) else emitter_name(emitter)
+        return self.adsb_emitter_radius_m.get(name, self.adsb_obstacle_radius_m)
 
 
 def load_gcs_config(path: str | Path | None = None) -> GcsConfig:

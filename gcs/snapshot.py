@@ -21,7 +21,8 @@ from .state import AircraftState
 @dataclass(frozen=True)
 class Traffic:
     """One ADS-B target as last reported: ``t_s`` the report's time (s, on its sender's clock),
-    position in the local frame (m; ``h_m`` its reported altitude) and ground velocity (m/s)."""
+    position in the local frame (m; ``h_m`` its reported altitude), ground velocity (m/s) and
+    the threat radius (m) the station assumes for its emitter category."""
 
     icao: int
     t_s: float
@@ -30,6 +31,7 @@ class Traffic:
     h_m: float
     vn_m_s: float
     ve_m_s: float
+    radius_m: float
 
     def position_at(self, t_s: float) -> tuple[float, float]:
         """(x_m, y_m) advanced on its reported velocity to ``t_s`` (s)."""

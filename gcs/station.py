@@ -190,7 +190,8 @@ class GroundStation:
         sender = self.trackers[sysid].state
         t = sender.t_s if sender is not None else 0.0
         self.traffic[msg.ICAO_address] = Traffic(msg.ICAO_address, t, x, y, h, v * math.cos(hdg),
-                                                 v * math.sin(hdg))
+                                                 v * math.sin(hdg),
+                                                 self.cfg.traffic_radius_m(msg.emitter_type))
         if len(self.traffic) > MAX_TRAFFIC:  # a flood of ICAO addresses: keep the freshest
             for icao, _ in sorted(self.traffic.items(), key=lambda kv: kv[1].t_s)[:-MAX_TRAFFIC]:
                 del self.traffic[icao]

@@ -20,6 +20,7 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Literal
 
+from mission.adsb_emitter import DEFAULT_EMITTER, EMITTER_TYPES
 from mission.configio import ConfigError, config_path, from_mapping, read_yaml, rng
 from mission.geodesy import GeoOrigin
 from mission.sensorsel import DEFAULT_SENSORS, sensors_choice
@@ -229,6 +230,8 @@ class MovingObstacle:
     ``appears_at_s`` (s of simulation time), and an aircraft hears it only within
     ``detect_range_m`` (m, horizontal; None: the world's ``adsb_range_m``). It moves and counts
     for the safety metrics all along: only what the GCS can know of it changes.
+    ``adsb_emitter``: the emitter category its ADSB_VEHICLE reports (:mod:`mission.adsb_emitter`;
+    the GCS assumes a threat radius per category, config/gcs.yaml ``adsb_emitter_radius_m``).
     """
 
     x_m: float = field(metadata=_POS_M)
@@ -241,6 +244,12 @@ class MovingObstacle:
     h_m: float | None = field(default=None, metadata=rng(-1_000.0, 30_000.0))
     appears_at_s: float = field(default=0.0, metadata=rng(0.0, 86_400.0))
     detect_range_m: float | None = field(default=None, metadata=rng(0.0, 500_000.0, lo_open=True))
+    adsb_emitter: str = DEFAULT_EMITTER
+
+    def __post_init__(self):
+        if self.adsb_emitter not in EMITTER_TYPES:
+            raise ScenarioValueError("adsb_emitter", "an ADS-B emitter category, one of "
+                                     + ", ".join(EMITTER_TYPES))
 
     @property
     def report_h_m(self) -> float:

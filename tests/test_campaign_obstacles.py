@@ -3,6 +3,7 @@ file: placement geometry, formation start, validation, expansion, report section
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import math
 
@@ -68,6 +69,10 @@ def test_crossing_mover_meets_the_follower(base):
     assert math.hypot(mv.vx_m_s, mv.vy_m_s) == pytest.approx(70.0)
     assert math.degrees(math.atan2(mv.vy_m_s, mv.vx_m_s)) == pytest.approx(120.0)
     assert mv.radius_m == load_gcs_config().adsb_obstacle_radius_m
+    assert mv.adsb_emitter == "POINT_OBSTACLE"
+    heavy = place_obstacles(base, dataclasses.replace(p, obstacle_emitter="HEAVY"))
+    (mv,) = heavy.moving_obstacles
+    assert (mv.adsb_emitter, mv.radius_m) == ("HEAVY", load_gcs_config().traffic_radius_m("HEAVY"))
 
 
 def test_bad_inputs_are_rejected(base):
@@ -77,6 +82,8 @@ def test_bad_inputs_are_rejected(base):
         place_obstacles(base, _params(obstacle_case="slot_line", obstacle_top_m=-5000.0))
     with pytest.raises(ConfigError):
         _params(obstacle_case="tornado")
+    with pytest.raises((ConfigError, ValueError), match="emitter"):
+        _params(obstacle_emitter="BLIMP")
     with pytest.raises(ConfigError):
         _params(obstacle_pick=1.5)
 

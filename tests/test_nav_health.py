@@ -379,7 +379,7 @@ def test_a_degraded_follower_is_a_wider_threat_in_the_avoidance():
     assert snap.nav_margin_m == {2: st.cfg.nav.degraded_margin_m} and snap.nav_held == {2}
     assert snap.guided == (False, True)
     from gcs.avoider import StationScene
-    sc = StationScene(st.knowledge, 150.0, 30.0, 60.0, 0.7, 0.002).scene(snap)
+    sc = StationScene(st.knowledge, 30.0, 60.0, 0.7, 0.002).scene(snap)
     radius = dict(zip(sc.sys_ids, sc.aircraft_radius_m))
     assert radius == {1: 0.0, 2: st.cfg.nav.degraded_margin_m, 3: 0.0}
     # as an obstacle its threat surface is that much nearer to the others

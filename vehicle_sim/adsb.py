@@ -18,7 +18,8 @@ ADSB_FLAGS = (mavlink2.ADSB_FLAGS_VALID_COORDS | mavlink2.ADSB_FLAGS_VALID_ALTIT
 @dataclass(frozen=True)
 class Traffic:
     """A moving obstacle broadcasting ADS-B: local start (m), velocity (m/s), top height (m);
-    silent before ``appears_at_s`` (s), heard within ``range_m`` (m; None: the receiver's)."""
+    silent before ``appears_at_s`` (s), heard within ``range_m`` (m; None: the receiver's);
+    ``emitter_type`` its ADSB_EMITTER_TYPE."""
 
     icao: int
     callsign: str
@@ -29,6 +30,7 @@ class Traffic:
     vy_m_s: float
     appears_at_s: float = 0.0
     range_m: float | None = None
+    emitter_type: int = mavlink2.ADSB_EMITTER_TYPE_POINT_OBSTACLE
 
 
 class AdsbReceiver:
@@ -57,6 +59,6 @@ class AdsbReceiver:
                 tr.icao, i32(lat * 1e7), i32(lon * 1e7), mavlink2.ADSB_ALTITUDE_TYPE_GEOMETRIC,
                 i32(alt * 1000), int(heading * 100) % 36000,
                 min(int(math.hypot(tr.vx_m_s, tr.vy_m_s) * 100), 65535), 0,
-                tr.callsign.encode()[:8], mavlink2.ADSB_EMITTER_TYPE_POINT_OBSTACLE, 1,
+                tr.callsign.encode()[:8], tr.emitter_type, 1,
                 ADSB_FLAGS, 0)))
         return out

@@ -9,6 +9,7 @@ import math
 import sys
 import time
 
+from mission.adsb_emitter import emitter_type
 from mission.cliargs import add_flight_args
 from mission.configio import ConfigError
 from mission.atomicio import write_json_atomic
@@ -46,7 +47,8 @@ def spec_from_scenario(scenario, sysid: int, seed: int, sensors: str | None = No
     traffic = tuple(
         Traffic(icao=0xF00000 + k, callsign=f"OBST{k + 1 + len(sc.static_obstacles)}",
                 x_m=o.x_m, y_m=o.y_m, h_m=o.report_h_m, vx_m_s=o.vx_m_s, vy_m_s=o.vy_m_s,
-                appears_at_s=o.appears_at_s, range_m=o.detect_range_m)
+                appears_at_s=o.appears_at_s, range_m=o.detect_range_m,
+                emitter_type=emitter_type(o.adsb_emitter))
         for k, o in enumerate(sc.moving_obstacles))
     origin = sc.origin.geo() if hasattr(sc.origin, "geo") else sc.origin
     lat0, _, alt0 = origin.to_geodetic(i.x_m, i.y_m, i.h_m)

@@ -60,8 +60,15 @@ def _popup_rows(rows: list[dict]) -> list[dict]:
 
 
 def _draw_of(row: dict) -> tuple:
-    """What a run drew and flew, its avoidance mode aside: the pairing of two modes' runs."""
-    return (row.get("scenario"), *(row.get(k) for k in PARAM_NAMES))
+    """What a run drew and flew, its avoidance mode aside: the pairing of two modes' runs (a
+    parameter a row lacks counts at its default)."""
+    p = _params(row)
+    return (row.get("scenario"), *(getattr(p, k) for k in PARAM_NAMES))
+
+
+def _mover(row: dict):
+    """The run's pop-up mover (:class:`mission.scenario.MovingObstacle`)."""
+    return place_obstacles(_base(str(row["scenario"])), _params(row)).moving_obstacles[0]
 
 
 def paired_lines(rows: list[dict], other: list[dict]) -> list[str]:
@@ -112,8 +119,10 @@ def limits_section(rows: list[dict], out_dir: Path,
     base = _base(str(rows[0]["scenario"]))
     speed = base.route.speed_m_s
     cap = _capability(speed, base.leader().initial.h_m)
-    mover = place_obstacles(base, _params(rows[0])).moving_obstacles[0]
-    need = mover.radius_m + mover.safe_distance_m
+    movers = [_mover(r) for r in rows]
+    sizes: dict = defaultdict(list)  # (emitter, radius, safe distance) -> run indices
+    for i, m in enumerate(movers):
+        sizes[(m.adsb_emitter, m.radius_m, m.safe_distance_m)].append(i)
     sides = [run_side(r) for r in rows]
     gen = np.random.default_rng(0)  # jitter of the points in their cell, for the eye only
     fig = Figure(figsize=(9, 7))
@@ -128,15 +137,20 @@ def limits_section(rows: list[dict], out_dir: Path,
             ax.plot(x, y, "x", ms=10 if inside else 6, mew=2.5 if inside else 1.0,
                     zorder=5 if inside else 2, color="black" if inside else "tab:red")
     ks = np.linspace(0.25, 2.2, 80)
-    at90 = [warning_needed_s(cap, *relative_unit(k, math.pi / 2), need) for k in ks]
     drawn = [r["obstacle_bearing_deg"] for r in rows]  # the crossing angles the runs drew
     bearings = np.linspace(min(drawn), max(drawn), 61)
-    worst = [max(warning_needed_s(cap, *relative_unit(k, math.radians(b)), need)
-                 for b in bearings) for k in ks]
-    ax.plot(ks, at90, "-", color="tab:blue", label="boundary, crossing at 90 deg")
-    ax.plot(ks, np.minimum(worst, 60.0), "--", color="tab:blue",
-            label=f"boundary, least favourable crossing angle ({min(drawn):.0f}-"
-                  f"{max(drawn):.0f} deg)")
+    shades = ("tab:blue", "tab:purple", "tab:cyan", "tab:gray")
+    for n, (emitter, radius, safe) in enumerate(sorted(sizes, key=lambda z: z[1])):
+        need = radius + safe
+        at90 = [warning_needed_s(cap, *relative_unit(k, math.pi / 2), need) for k in ks]
+        worst = [max(warning_needed_s(cap, *relative_unit(k, math.radians(b)), need)
+                     for b in bearings) for k in ks]
+        colour = shades[n % len(shades)]
+        what = f" ({radius:.0f} m, {emitter})" if len(sizes) > 1 else ""
+        ax.plot(ks, at90, "-", color=colour, label=f"boundary, crossing at 90 deg{what}")
+        ax.plot(ks, np.minimum(worst, 60.0), "--", color=colour,
+                label=f"boundary, least favourable crossing angle ({min(drawn):.0f}-"
+                      f"{max(drawn):.0f} deg){what}")
     ax.set_xlabel("threat speed / formation speed")
     ax.set_ylabel("warning: time from first heard to closest approach (s)")
     ax.set_ylim(0, max(r["obstacle_detect_s"] for r in rows) + 4)
@@ -155,12 +169,17 @@ def limits_section(rows: list[dict], out_dir: Path,
     cells: dict = defaultdict(list)
     for r, (i, _) in zip(rows, sides):
         cells[(r["obstacle_speed_m_s"], r["obstacle_detect_s"])].append((r, i))
+    needs = " / ".join(f"{radius + safe:.0f} m" for _, radius, safe in
+                       sorted(sizes, key=lambda z: z[1]))
+    by_size = (" by the mover's ADS-B emitter category (the threat radius the station assumes "
+               "for it)" if len(sizes) > 1 else "")
     lines = ["", "## Operating limits: pop-up crossing threats", "",
              "Each run's mover is heard only `obstacle_detect_s` before it meets its follower's "
              "slot; the boundary is the warning a path through the threat's axis needs to move "
-             f"{need:.0f} m (its radius and safe distance) across the relative velocity, after "
-             f"{cap.reaction_s:.2f} s of reaction (docs/avoidance.md, \"Operating limits\"). A run "
-             "is inside its boundary when every aircraft is, from its own geometry.", "",
+             f"{needs} (its radius and safe distance{by_size}) across the relative velocity, "
+             f"after {cap.reaction_s:.2f} s of reaction (docs/avoidance.md, \"Operating "
+             "limits\"). A run is inside its boundary when every aircraft is, from its own "
+             "geometry.", "",
              "![limits](campaign_limits.png)", "",
              f"Inside the boundary: {len(inside)} runs, {sum(is_safe(r) for r, _ in inside)} "
              f"without violation. Outside: {len(outside)} runs, "
@@ -170,6 +189,14 @@ def limits_section(rows: list[dict], out_dir: Path,
     for (v, t), sel in sorted(cells.items()):
         lines.append(f"| {v:g} | {t:g} | {len(sel)} | {sum(is_safe(r) for r, _ in sel)} | "
                      f"{sum(i for _, i in sel)} | {sum(i and not is_safe(r) for r, i in sel)} |")
+    if len(sizes) > 1:
+        lines += ["", "| emitter category | threat radius (m) | runs | without violation | "
+                  "inside | violations inside |", "|---|---|---|---|---|---|"]
+        for (emitter, radius, _), idx in sorted(sizes.items(), key=lambda kv: kv[0][1]):
+            sel = [(rows[i], sides[i][0]) for i in idx]
+            lines.append(f"| {emitter} | {radius:g} | {len(sel)} | "
+                         f"{sum(is_safe(r) for r, _ in sel)} | {sum(i for _, i in sel)} | "
+                         f"{sum(i and not is_safe(r) for r, i in sel)} |")
     bad = [(r, s) for r, s in inside if not is_safe(r)]
     if bad:
         lines += ["", "Violations inside the boundary:", "",

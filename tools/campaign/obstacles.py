@@ -20,9 +20,13 @@ the run's scenario (docs/avoidance.md, "Random obstacles"):
 ``obstacle_radius_m``, ``obstacle_top_m``
     Threat radius of the static cylinders, and top height above the formation's altitude
     (negative: below it, a top the formation can pass over). Static obstacles keep a 30 m safe
-    distance. A mover's radius and safe distance are those the GCS assumes for ADS-B traffic
-    (``config/gcs.yaml`` ``adsb_obstacle_radius_m``, ``adsb_obstacle_safe_distance_m``): ADS-B
-    carries no size, so a larger mover would be a knowledge error, not an avoidance one.
+    distance.
+``obstacle_emitter``
+    A mover's ADS-B emitter category (:mod:`mission.adsb_emitter`). Its radius and safe distance
+    are those the GCS assumes for ADS-B traffic of that category (``config/gcs.yaml``
+    ``adsb_emitter_radius_m``, else ``adsb_obstacle_radius_m``; ``adsb_obstacle_safe_distance_m``):
+    ADS-B carries a size class, not a size, so a mover larger than its class's radius would be a
+    knowledge error, not an avoidance one.
 """
 
 from __future__ import annotations
@@ -93,6 +97,8 @@ def place_obstacles(base: Scenario, p) -> Scenario:
     vx, vy = p.obstacle_speed_m_s * math.cos(b), p.obstacle_speed_m_s * math.sin(b)
     gcs = load_gcs_config()
     appears = 0.0 if p.obstacle_detect_s is None else max(0.0, t_meet - p.obstacle_detect_s)
-    mover = MovingObstacle(cx - vx * t_meet, cy - vy * t_meet, vx, vy, gcs.adsb_obstacle_radius_m,
-                           top, gcs.adsb_obstacle_safe_distance_m, appears_at_s=appears)
+    mover = MovingObstacle(cx - vx * t_meet, cy - vy * t_meet, vx, vy,
+                           gcs.traffic_radius_m(p.obstacle_emitter), top,
+                           gcs.adsb_obstacle_safe_distance_m, appears_at_s=appears,
+                           adsb_emitter=p.obstacle_emitter)
     return dataclasses.replace(scen, moving_obstacles=scen.moving_obstacles + (mover,))

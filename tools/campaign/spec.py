@@ -42,6 +42,7 @@ from typing import Any, Literal
 import numpy as np
 
 from mission.configio import CONFIG_DIR, ConfigError, from_mapping, read_yaml, rng, to_mapping
+from mission.adsb_emitter import DEFAULT_EMITTER, emitter_type
 from mission.scenario import resolve_scenario_path, scenario_from_mapping
 from mission.sensorsel import sensors_choice
 from tools.runtime.impairment import GilbertElliott
@@ -95,6 +96,7 @@ class RunParams:
     obstacle_speed_m_s: float = field(default=50.0, metadata=rng(0.0, 1_000.0))
     obstacle_bearing_deg: float = field(default=90.0, metadata=rng(-360.0, 360.0))
     obstacle_detect_s: float | None = field(default=None, metadata=rng(0.0, 600.0))
+    obstacle_emitter: str = DEFAULT_EMITTER
 
     def __post_init__(self):
         if self.link_profile is not None and (self.latency_s or self.jitter_s or self.loss_prob
@@ -103,6 +105,7 @@ class RunParams:
                              "set one or the other")
         if self.sensors is not None:
             sensors_choice(self.sensors)  # ValueError naming what was looked for
+        emitter_type(self.obstacle_emitter)  # ValueError naming the categories
 
 
 PARAM_NAMES = tuple(f.name for f in dataclasses.fields(RunParams))
