@@ -5,8 +5,8 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from mission.configio import config_path, load_yaml, rng
 from mission.adsb_emitter import EMITTER_TYPES, emitter_name
+from mission.configio import config_path, load_yaml, rng
 
 from .formation_turns import FormationTurnConfig
 

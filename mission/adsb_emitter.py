@@ -1,7 +1,7 @@
 """ADS-B emitter categories by name: MAVLink's ADSB_EMITTER_TYPE without its prefix
 (``LIGHT``, ``SMALL``, ``LARGE``, ``HIGH_VORTEX_LARGE``, ``HEAVY``, ..., ``POINT_OBSTACLE``), as
 a scenario names a mover's and config/gcs.yaml the threat radius it assumes for each
-(docs/avoidance.md, "Pop-up threats")."""
+(docs/avoidance.md, "A threat's size")."""
 
 from __future__ import annotations
 
