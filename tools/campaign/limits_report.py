@@ -125,7 +125,7 @@ def limits_section(rows: list[dict], out_dir: Path,
         sizes[(m.adsb_emitter, m.radius_m, m.safe_distance_m)].append(i)
     sides = [run_side(r) for r in rows]
     gen = np.random.default_rng(0)  # jitter of the points in their cell, for the eye only
-    fig = Figure(figsize=(9, 7))
+    fig = Figure(figsize=(9, 8))
     ax = fig.add_subplot(1, 1, 1)
     for (inside, _), r in zip(sides, rows):
         x = r["obstacle_speed_m_s"] / speed + gen.uniform(-0.06, 0.06)
@@ -146,11 +146,11 @@ def limits_section(rows: list[dict], out_dir: Path,
         worst = [max(warning_needed_s(cap, *relative_unit(k, math.radians(b)), need)
                      for b in bearings) for k in ks]
         colour = shades[n % len(shades)]
-        what = f" ({radius:.0f} m, {emitter})" if len(sizes) > 1 else ""
-        ax.plot(ks, at90, "-", color=colour, label=f"boundary, crossing at 90 deg{what}")
+        what = f", {radius:.0f} m ({emitter})" if len(sizes) > 1 else ""
+        ax.plot(ks, at90, "-", color=colour, label=f"boundary at 90 deg{what}")
         ax.plot(ks, np.minimum(worst, 60.0), "--", color=colour,
-                label=f"boundary, least favourable crossing angle ({min(drawn):.0f}-"
-                      f"{max(drawn):.0f} deg){what}")
+                label=f"boundary at the least favourable angle{what}")
+    ax.set_title(f"crossing angles drawn {min(drawn):.0f}-{max(drawn):.0f} deg", fontsize=9)
     ax.set_xlabel("threat speed / formation speed")
     ax.set_ylabel("warning: time from first heard to closest approach (s)")
     ax.set_ylim(0, max(r["obstacle_detect_s"] for r in rows) + 4)
@@ -161,7 +161,7 @@ def limits_section(rows: list[dict], out_dir: Path,
     ax.plot([], [], "x", ms=10, mew=2.5, color="black",
             label="violation, inside its boundary (a defect)")
     # below the axes: inside them it would hide the runs of the longest warning
-    ax.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.1), ncol=3)
+    ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.1), ncol=2)
     fig.tight_layout()
     save_figure(fig, out_dir / "campaign_limits.png")
     inside = [(r, s) for r, (i, s) in zip(rows, sides) if i]
@@ -171,8 +171,8 @@ def limits_section(rows: list[dict], out_dir: Path,
         cells[(r["obstacle_speed_m_s"], r["obstacle_detect_s"])].append((r, i))
     needs = " / ".join(f"{radius + safe:.0f} m" for _, radius, safe in
                        sorted(sizes, key=lambda z: z[1]))
-    by_size = (" by the mover's ADS-B emitter category (the threat radius the station assumes "
-               "for it)" if len(sizes) > 1 else "")
+    by_size = ("; the radius by the mover's ADS-B emitter category, as the station assumes it"
+               if len(sizes) > 1 else "")
     lines = ["", "## Operating limits: pop-up crossing threats", "",
              "Each run's mover is heard only `obstacle_detect_s` before it meets its follower's "
              "slot; the boundary is the warning a path through the threat's axis needs to move "
