@@ -12,6 +12,7 @@ _PREFIX = "ADSB_EMITTER_TYPE_"
 EMITTER_TYPES: dict[str, int] = {
     k[len(_PREFIX):]: v for k, v in vars(mavlink2).items()
     if k.startswith(_PREFIX) and k != _PREFIX + "ENUM_END"}
+_NAMES = {v: k for k, v in EMITTER_TYPES.items()}
 #: what a mover broadcasts unless its scenario names another category
 DEFAULT_EMITTER = "POINT_OBSTACLE"
 
@@ -27,7 +28,4 @@ def emitter_type(name: str) -> int:
 
 def emitter_name(value: int) -> str | None:
     """The category name of ADSB_EMITTER_TYPE ``value``; None for a value outside the enum."""
-    for name, v in EMITTER_TYPES.items():
-        if v == value:
-            return name
-    return None
+    return _NAMES.get(value)

@@ -5,6 +5,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from mission.adsb_emitter import DEFAULT_EMITTER, EMITTER_TYPES
 from mission.framing import mavlink2
 from mission.geodesy import GeoOrigin
 
@@ -30,7 +31,7 @@ class Traffic:
     vy_m_s: float
     appears_at_s: float = 0.0
     range_m: float | None = None
-    emitter_type: int = mavlink2.ADSB_EMITTER_TYPE_POINT_OBSTACLE
+    emitter_type: int = EMITTER_TYPES[DEFAULT_EMITTER]
 
 
 class AdsbReceiver:
