@@ -472,13 +472,17 @@ def pack(pair_i, t_hat, n_hat, radius, d0, w, floor):
 
 
 @kernel(lambda: (np.zeros((2, 3)), np.ones((2, 3)), np.ones(3), True, np.ones(2), np.ones(2),
-                 np.ones(2), np.full(2, -np.inf), np.full(2, np.inf)))
-def start_shifts(warm, slack, hi, has_warm, side_n, lat, up, lane_lo, lane_hi):
+                 np.ones(2), np.full(2, -np.inf), np.full(2, np.inf), np.full(2, -np.inf),
+                 np.full(2, np.inf)))
+def start_shifts(warm, slack, hi, has_warm, side_n, lat, up, lane_lo, lane_hi, stop_lo,
+                 stop_hi):
     """The descent's starts (4 N, 3) and their box (two (4 N, 3); m), start by start: the
     previous shift ``warm`` (N, 3), ``lat`` (N,) to the preferred side ``side_n`` and to the
     other, a climb by ``up`` (N,); the box within ``hi`` (3,) and, with ``has_warm``, within
     ``slack`` (N, 3) of ``warm``, its lateral side within the lane ``lane_lo .. lane_hi`` (N,;
-    m) as far as the lane overlaps it; every start inside it."""
+    m) as far as the lane overlaps it, and beyond the aircraft's stopping point ``stop_lo ..
+    stop_hi`` (N,; m: where its lateral motion takes it however it turns back), which wins
+    over both (it is where the aircraft will be); every start inside it."""
     n_ac = warm.shape[0]
     box_lo = np.empty((4 * n_ac, 3))
     box_hi = np.empty((4 * n_ac, 3))
@@ -490,6 +494,10 @@ def start_shifts(warm, slack, hi, has_warm, side_n, lat, up, lane_lo, lane_hi):
             if c == 1:
                 # the lane where it overlaps what is flyable (what is flyable wins)
                 lo, top = min(max(lo, lane_lo[a]), top), max(min(top, lane_hi[a]), lo)
+                stop_a = min(max(stop_lo[a], -hi[c]), hi[c])
+                stop_b = max(min(stop_hi[a], hi[c]), -hi[c])
+                lo, top = max(lo, stop_a), min(top, stop_b)
+                lo, top = min(lo, stop_b), max(top, stop_a)
             for s in range(4):
                 box_lo[s * n_ac + a, c] = lo
                 box_hi[s * n_ac + a, c] = top

@@ -77,7 +77,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from mission.configio import rng
-from mission.flightmech import s_turn_shift_m, s_turn_time_s, turn_radius_m
+from mission.flightmech import back_edge_m, s_turn_shift_m, s_turn_time_s, turn_radius_m
 from mission.jit import kernel
 
 from . import apf_descent
@@ -214,6 +214,31 @@ def lane_bounds(pos_m, path_pos_m, course_rad, shift_m, d0_m, clearance_m, gives
     left = bound & (lat < 0.0)
     hi = np.maximum(np.min(np.where(right, edge - gap, np.inf), axis=1), 0.0)
     lo = np.minimum(np.max(np.where(left, edge + gap, -np.inf), axis=1), 0.0)
+    return lo, hi
+
+
+def stopping_bounds(pos_m, vel_m_s, path_pos_m, path_vel_m_s, n_hat, r: Reach, t_go_s
+                    ) -> tuple[np.ndarray, np.ndarray]:
+    """Each aircraft's lateral shift bound (lo, hi; (N,) m right of its path) from its own
+    motion (docs/avoidance.md, "A shift cannot undo the aircraft's motion"): an aircraft moving
+    sideways off its reference path that meets an obstacle in ``t_go_s`` (N,; s, inf: none)
+    can be no further back, then, than :func:`mission.flightmech.back_edge_m` of its offset and
+    lateral rate now at the bank limit of ``r``; its shift is bounded there on the side it comes
+    from (the other bound, and every bound without an obstacle ahead, is infinite)."""
+    n_ac = len(pos_m)
+    lo, hi = np.full(n_ac, -np.inf), np.full(n_ac, np.inf)
+    if not math.isfinite(r.turn_radius_m):
+        return lo, hi
+    off = np.einsum("ij,ij->i", (pos_m - path_pos_m)[:, :2], n_hat)
+    rate = np.einsum("ij,ij->i", (vel_m_s - path_vel_m_s)[:, :2], n_hat)
+    speed = np.hypot(vel_m_s[:, 0], vel_m_s[:, 1])
+    for i in np.flatnonzero(np.isfinite(t_go_s) & (rate != 0.0)):
+        edge = off[i] + np.sign(rate[i]) * back_edge_m(
+            float(t_go_s[i]), abs(float(rate[i])), float(speed[i]), r.turn_radius_m)
+        if rate[i] > 0.0:
+            lo[i] = edge
+        else:
+            hi[i] = edge
     return lo, hi
 
 
@@ -366,9 +391,10 @@ def solve_field(cfg: ApfConfig, fc: FieldConfig, r: Reach, pos_m, vel_m_s,
         pos, path_pos, chi, warm, _aircraft_d0(cfg, n_ac, design_sep_m),
         float(cfg.aircraft.clearance_m),
         np.ones(n_ac, dtype=bool) if gives_way is None else gives_way)
+    stop_lo, stop_hi = stopping_bounds(pos, vel, path_pos, path_vel, n_hat, r, t_go)
     start, lo_k, hi_k = apf_descent.start_shifts(
         warm, slack, hi, warm_m is not None, np.asarray(side_n, dtype=float), lat, up,
-        lane_lo, lane_hi)
+        lane_lo, lane_hi, stop_lo, stop_hi)
     k = 4
     packed = _packed(fc, pr, t_hat, n_hat)
     # no step longer than half the smallest influence radius: a step must not jump over a
