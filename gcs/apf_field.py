@@ -52,7 +52,9 @@ The descent is projected on what the aircraft can still fly: before its next obs
 encounter (time to go ``t_go``, until the obstacle's extent plus d0 is passed) a shift moves from
 the previous one by no more than :meth:`Reach.within_m` of ``t_go`` (the S-turn, the climb and
 the along-track manoeuvre of the attraction lengths, flown in ``t_go``), so a side chosen late
-is kept.
+is kept; and its lateral shift is no further back than where the aircraft's own sideways motion
+still takes it by then (:func:`stopping_bounds`), so a shift asked smaller than the aircraft can
+stop in is not asked.
 
 Other aircraft are point threats flying, from where they are, to their reference path plus
 their own planned shift of the previous evaluation (``neighbour_shift_m``) within

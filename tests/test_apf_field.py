@@ -11,12 +11,12 @@ import numpy as np
 import pytest
 
 from gcs.apf import load_apf_config
-from gcs.apf_field import _pairs, field_energy, reach
+from gcs.apf_field import _pairs, field_energy, reach, stopping_bounds
 from gcs.apf_predictive import predictive_commands
 from gcs.avoidance import make_avoider
 from gcs.obstacles import ObstacleSet, moving_obstacles, static_obstacles, track_axes
 from gcs.snapshot import FormationSnapshot, LeaderReference, SlotArrays
-from mission.flightmech import s_turn_shift_m, s_turn_time_s
+from mission.flightmech import back_edge_m, s_turn_shift_m, s_turn_time_s, turn_radius_m
 from mission.scenario import StaticObstacle
 
 V_M_S = 200.0
@@ -414,3 +414,50 @@ def test_a_shift_does_not_cross_a_level_neighbours_lane(cfg, rch):
     ahead = np.array([[0.0, 0.0, ALT_M], [1000.0, 400.0, ALT_M]])
     free = _cmd(cfg, rch, ahead, vel, obs, **kw)
     assert free.lateral_m[0] > 400.0 - cfg.aircraft.clearance_m
+
+
+def test_back_edge_is_the_turn_back_then_an_s_turn():
+    """Where sideways motion still takes an aircraft: the arc back parallel to its track (its
+    lateral displacement integrated), its stopping distance at the end of it, then the S-turn
+    back; from rest, the S-turn alone."""
+    radius = turn_radius_m(V_M_S, BANK_RAD)
+    w = 80.0
+    theta0 = math.asin(w / V_M_S)
+    t_stop = theta0 * radius / V_M_S
+    assert back_edge_m(0.0, w, V_M_S, radius) == 0.0
+    t = np.linspace(0.0, t_stop, 20001)
+    lateral = np.concatenate([[0.0], np.cumsum(0.5 * np.diff(t) * (
+        np.sin(theta0 - V_M_S * t[1:] / radius) + np.sin(theta0 - V_M_S * t[:-1] / radius)))])
+    for k in (2000, 10000, 20000):
+        assert back_edge_m(float(t[k]), w, V_M_S, radius) == pytest.approx(
+            V_M_S * lateral[k], rel=1e-6)
+    assert back_edge_m(t_stop, w, V_M_S, radius) == pytest.approx(
+        radius * (1.0 - math.cos(theta0)))
+    later = back_edge_m(t_stop + 6.0, w, V_M_S, radius)
+    assert later == pytest.approx(radius * (1.0 - math.cos(theta0))
+                                  - s_turn_shift_m(6.0, V_M_S, radius))
+    assert back_edge_m(6.0, 0.0, V_M_S, radius) == pytest.approx(
+        -s_turn_shift_m(6.0, V_M_S, radius))
+
+
+def test_a_shift_does_not_ask_an_aircraft_back_past_where_its_motion_takes_it(cfg, rch):
+    """An aircraft crossing its path to the left at 80 m/s, a cylinder on its path 8 s ahead:
+    free of motion it would pass on the right (its side hint); moving, it cannot turn back in
+    time, so its shift is no further right than where its motion takes it by the encounter,
+    and it passes on the left. Without an obstacle ahead its motion bounds nothing."""
+    t_go, w = 8.0, 80.0
+    obs = static_obstacles([V_M_S * t_go], [0.0], 200.0, ALT_M + 1000.0)
+    pos = [[0.0, 0.0, ALT_M]]
+    moving = [[math.sqrt(V_M_S ** 2 - w ** 2), -w, 0.0]]
+    path = dict(path_pos_m=np.array(pos), path_vel_m_s=np.array([[V_M_S, 0.0, 0.0]]),
+                ref_course_rad=np.zeros(1))
+    free = _cmd(cfg, rch, pos, [[V_M_S, 0.0, 0.0]], obs, hint=[1.0], **path)
+    assert free.lateral_m[0] > 0.0
+    c = _cmd(cfg, rch, pos, moving, obs, hint=[1.0], **path)
+    edge = -back_edge_m(t_go, w, V_M_S, rch.turn_radius_m)
+    assert edge < -300.0
+    assert c.lateral_m[0] <= edge + 1e-6
+    _, n_hat = track_axes(np.zeros(1))
+    lo, hi = stopping_bounds(np.array(pos), np.array(moving), np.array(pos),
+                             np.array([[V_M_S, 0.0, 0.0]]), n_hat, rch, np.array([np.inf]))
+    assert np.isneginf(lo).all() and np.isposinf(hi).all()
