@@ -6,8 +6,10 @@ Arrays (built once per solve by :mod:`gcs.apf_field`): P pairs of S samples each
 
 - ``pair_i`` (P,) int: the pair's aircraft;
 - ``axes`` (4, P): the aircraft's track axes, forward (x, y) and right (x, y);
-- ``geo`` (8, P, S): the unshifted samples' rx, ry (aircraft minus threat axis, m), h (aircraft
-  altitude, m), bottom, top (threat extent, m) and gx, gy, gh (aircraft minus goal, m);
+- ``geo`` (10, P, S): the unshifted samples' rx, ry (aircraft minus threat axis, m), h (aircraft
+  altitude, m), bottom, top (threat extent, m), gx, gy, gh (aircraft minus goal, m) and the
+  lateral shift's bounds lo, hi (m right of the path: where the aircraft's own sideways motion
+  still keeps it at that time, :func:`motion_edges`; -inf, inf where it does not bound it);
 - ``valid`` (P, S) bool: the samples inside the pair's window;
 - ``const`` (4, P): radius, d0, floor x d0 (m) and the time weight.
 
@@ -24,7 +26,7 @@ import math
 
 import numpy as np
 
-from mission.flightmech import s_turn_time_s
+from mission.flightmech import back_edge_m, s_turn_time_s
 from mission.jit import kernel
 
 from .apf_kernel import eq23_point, time_weight_point
@@ -62,11 +64,11 @@ def _sample(p, s, sx, sy, su, geo, radius, d0, floor_m, k_rep, zeta, n, reach_m)
 def pair_term(p, a, l, u, axes, geo, valid, const, k_rep, zeta, n, reach_m):
     """Pair ``p``'s term w max_t E_rep G at the shift (a, l, u) (m, track frame), its gradient
     (along, lateral, up) and rho (m) at the worst sample (the first of the largest; a row whose
-    terms are all 0 takes its first sample)."""
+    terms are all 0 takes its first sample). At each sample the lateral shift is taken within
+    that sample's bounds (``geo`` rows 8, 9): where the aircraft's motion keeps it, whatever is
+    asked; there the term does not depend on ``l``."""
     tx, ty, nx, ny = axes[0, p], axes[1, p], axes[2, p], axes[3, p]
     radius, d0, floor_m, w = const[0, p], const[1, p], const[2, p], const[3, p]
-    sx = tx * a + nx * l
-    sy = ty * a + ny * l
     sel = 0
     best = 0.0
     for s in range(geo.shape[2]):
@@ -74,6 +76,9 @@ def pair_term(p, a, l, u, axes, geo, valid, const, k_rep, zeta, n, reach_m):
         # the first sample starts with): only the others are evaluated in full
         if not valid[p, s]:
             continue
+        l_s = min(max(l, geo[8, p, s]), geo[9, p, s])
+        sx = tx * a + nx * l_s
+        sy = ty * a + ny * l_s
         rho = surface_point(geo[0, p, s] + sx, geo[1, p, s] + sy, geo[2, p, s] + u, 0.0, 0.0,
                             radius, geo[3, p, s], geo[4, p, s])[0]
         if rho >= d0:
@@ -82,6 +87,10 @@ def pair_term(p, a, l, u, axes, geo, valid, const, k_rep, zeta, n, reach_m):
         e = smp[4] * smp[11]
         if s == 0 or e > best:
             sel, best = s, e
+    l_s = min(max(l, geo[8, p, sel]), geo[9, p, sel])
+    free = 1.0 if geo[8, p, sel] < l < geo[9, p, sel] else 0.0
+    sx = tx * a + nx * l_s
+    sy = ty * a + ny * l_s
     (rho, drx, dry, drh, e_s, de_s, gx, gy, gh, rho_g, ratio_s,
      bg_s) = _sample(p, sel, sx, sy, u, geo, radius, d0, floor_m, k_rep, zeta, n, reach_m)
     # d G / d p = n ratio^(n-1) / reach * (p - goal) / rho_g, inside the reach
@@ -89,16 +98,18 @@ def pair_term(p, a, l, u, axes, geo, valid, const, k_rep, zeta, n, reach_m):
     wx = de_s * bg_s * drx + e_s * dg * gx
     wy = de_s * bg_s * dry + e_s * dg * gy
     wh = de_s * bg_s * drh + e_s * dg * gh
-    return w * best, w * (wx * tx + wy * ty), w * (wx * nx + wy * ny), w * wh, rho
+    return (w * best, w * (wx * tx + wy * ty), free * w * (wx * nx + wy * ny), w * wh, rho)
 
 
 def _examples(rows: int = 2):
     """One set of arguments of the types :mod:`gcs.apf_field` passes (one pair, three samples)."""
-    geo = np.zeros((8, 1, 3))
+    geo = np.zeros((10, 1, 3))
     geo[0] = 500.0
     geo[3] = -np.inf
     geo[4] = 4000.0
-    geo[5:] = -1e5
+    geo[5:8] = -1e5
+    geo[8] = -np.inf
+    geo[9] = np.inf
     const = np.array([[200.0], [800.0], [40.0], [1.0]])
     axes = np.array([[1.0], [0.0], [0.0], [1.0]])
     return (np.zeros((rows, 3)), 1, np.zeros(1, dtype=np.intp), axes, geo,
@@ -200,20 +211,39 @@ def _sample_examples():
     one = np.zeros(1)
     return (np.zeros(1, dtype=np.intp), np.zeros(1, dtype=np.intp),
             np.linspace(-10.0, 30.0, 3).reshape(1, 3), one, one, np.zeros((1, 3)),
-            np.ones((1, 3)), np.zeros((1, 2)), np.ones((1, 2)), one, one, one, np.zeros(3))
+            np.ones((1, 3)), np.zeros((1, 2)), np.ones((1, 2)), one, one, one, np.zeros(3),
+            np.array([[0.0, 0.0, 200.0]]), np.ones(1, dtype=np.bool_), 4000.0, 2.0)
+
+
+@kernel(lambda: (0.0, 10.0, 0.0, 200.0, 4000.0, 2.0))
+def motion_edges(t_s, offset_m, rate_m_s, speed_m_s, radius_m, delay_s):
+    """The lateral shift's bounds (lo, hi; m right of the path) at ``t_s`` (s) ahead of an
+    aircraft ``offset_m`` right of its path now and crossing it at ``rate_m_s`` (m/s, right +)
+    at ``speed_m_s``: it is no further back, on the side it comes from, than
+    :func:`mission.flightmech.back_edge_m` beyond ``offset_m`` (turning back at ``radius_m``,
+    the bank limit, after the roll-in ``delay_s``); the other side is unbounded (-inf / inf)."""
+    if rate_m_s == 0.0 or t_s < 0.0:
+        return -np.inf, np.inf
+    edge = back_edge_m(t_s, abs(rate_m_s), speed_m_s, radius_m, delay_s)
+    if rate_m_s > 0.0:
+        return offset_m + edge, np.inf
+    return -np.inf, offset_m - edge
 
 
 @kernel(_sample_examples)
 def pair_samples(pair_i, pair_j, times, t_lo, t_hi, path_pos, path_vel, rel0, vrel, vh, bottom,
-                 top, goal):
-    """The pairs' unshifted samples at their times ``times`` (P, S; s): ``geo`` (8, P, S)
+                 top, goal, motion, moving, turn_radius, roll_in):
+    """The pairs' unshifted samples at their times ``times`` (P, S; s): ``geo`` (10, P, S)
     (module doc) and ``valid`` (P, S), the samples within the pair's window ``t_lo .. t_hi``
     (s). ``path_pos``, ``path_vel`` (N, 3): the aircraft's paths (m, m/s); ``rel0``, ``vrel``
     (P, 2): aircraft minus threat, position and velocity (m, m/s); ``vh``, ``bottom``, ``top``
-    (M,): the threats' climb rate and extent (m/s, m); ``goal`` (m)."""
+    (M,): the threats' climb rate and extent (m/s, m); ``goal`` (m). ``motion`` (N, 3): each
+    aircraft's offset right of its path (m), its rate across it (m/s) and its speed (m/s);
+    ``moving`` (N,) bool: the aircraft whose motion bounds their shift (:func:`motion_edges`
+    at ``turn_radius``, m, after ``roll_in``, s)."""
     n_pairs = pair_i.shape[0]
     n_s = times.shape[1]
-    geo = np.empty((8, n_pairs, n_s))
+    geo = np.empty((10, n_pairs, n_s))
     valid = np.empty((n_pairs, n_s), dtype=np.bool_)
     for p in range(n_pairs):
         i, j = pair_i[p], pair_j[p]
@@ -229,6 +259,10 @@ def pair_samples(pair_i, pair_j, times, t_lo, t_hi, path_pos, path_vel, rel0, vr
             geo[5, p, s] = path_pos[i, 0] + path_vel[i, 0] * t - goal[0]
             geo[6, p, s] = path_pos[i, 1] + path_vel[i, 1] * t - goal[1]
             geo[7, p, s] = h - goal[2]
+            geo[8, p, s], geo[9, p, s] = -np.inf, np.inf
+            if moving[i]:
+                geo[8, p, s], geo[9, p, s] = motion_edges(t, motion[i, 0], motion[i, 1],
+                                                          motion[i, 2], turn_radius, roll_in)
             # never the path already flown: a shift held for it would keep the formation
             # apart after the threat has passed (docs/avoidance.md, "Re-forming")
             valid[p, s] = (t >= max(t_lo[p], 0.0) - 1e-9) and (t <= t_hi[p] + 1e-9)
@@ -330,13 +364,13 @@ def _geometry_examples():
     return (np.zeros(1, dtype=np.intp), np.zeros(1, dtype=np.intp), np.zeros((1, 3)),
             np.ones((1, 3)), np.zeros(2, dtype=np.int8), m, m, m, m, m, m, m, m, np.ones(2),
             np.ones(2), np.linspace(-10.0, 30.0, 3), 5, -10.0, 30.0, 10.0, 30.0, 20.0, 10.0,
-            np.zeros(3), np.zeros(1), 200.0, 4000.0, 2.0)
+            np.zeros(3), np.zeros(1), 200.0, 4000.0, 2.0, np.array([[0.0, 0.0, 200.0]]), 2.0)
 
 
 @kernel(_geometry_examples)
 def pair_geometry(pair_i, pair_j, path_pos, path_vel, kind, ox, oy, ovx, ovy, ovh, bottom, top,
                   radius, d0, ext, t_grid, encounter, t_lo, t_hi, t_manoeuvre, horizon, full,
-                  hold, goal, slack, speed, turn_radius, margin):
+                  hold, goal, slack, speed, turn_radius, margin, motion, roll_in):
     """The pairs (aircraft ``pair_i``, threat ``pair_j``) that can act: weighted by the time to
     go to the closest approach of the unshifted paths (another aircraft at full weight over
     its next ``t_manoeuvre`` s only) and passing within ``ext`` (M,; m) of the threat's axis.
@@ -352,6 +386,11 @@ def pair_geometry(pair_i, pair_j, path_pos, path_vel, kind, ox, oy, ovx, ovy, ov
     (N,; m), each aircraft's lateral shift already planned, counted as lacking), at ``speed``
     (m/s) and ``turn_radius`` (m), full weight ``margin`` times that S-turn's time to go
     (docs/avoidance.md, "When a threat starts to act").
+
+    ``motion`` (N, 3): each aircraft's offset right of its path (m), rate across it (m/s) and
+    speed (m/s); an aircraft with an obstacle pair that acts has its samples' lateral shift
+    bounded by where that motion keeps it (:func:`motion_edges`, rolling into the turn back in
+    ``roll_in`` s; docs/avoidance.md, "A shift can only change by what is still flyable").
 
     Returns the kept pairs' ``i, j``, :func:`pair_samples`' ``geo`` and ``valid``, and their
     radius, d0, weight and time to go (s)."""
@@ -395,9 +434,14 @@ def pair_geometry(pair_i, pair_j, path_pos, path_vel, kind, ox, oy, ovx, ovy, ov
         near[p] = w[p] > 0 and miss[p] < ext[pair_j[p]]
     k = np.flatnonzero(near)
     i_k, j_k = pair_i[k], pair_j[k]
+    moving = np.zeros(path_pos.shape[0], dtype=np.bool_)
+    for p in k:
+        if obstacle[p]:
+            moving[pair_i[p]] = True
     times = sample_times(t_grid, t_star[k], ext[j_k], rel[k, 2:], encounter)
     geo, valid = pair_samples(i_k, j_k, times, lo[k], hi[k], path_pos, path_vel,
-                              rel[k, :2], rel[k, 2:], ovh, bottom, top, goal)
+                              rel[k, :2], rel[k, 2:], ovh, bottom, top, goal, motion, moving,
+                              turn_radius, roll_in)
     return i_k, j_k, geo, valid, radius[j_k], d0[j_k], w[k], t_star[k]
 
 
@@ -472,17 +516,13 @@ def pack(pair_i, t_hat, n_hat, radius, d0, w, floor):
 
 
 @kernel(lambda: (np.zeros((2, 3)), np.ones((2, 3)), np.ones(3), True, np.ones(2), np.ones(2),
-                 np.ones(2), np.full(2, -np.inf), np.full(2, np.inf), np.full(2, -np.inf),
-                 np.full(2, np.inf)))
-def start_shifts(warm, slack, hi, has_warm, side_n, lat, up, lane_lo, lane_hi, stop_lo,
-                 stop_hi):
+                 np.ones(2), np.full(2, -np.inf), np.full(2, np.inf)))
+def start_shifts(warm, slack, hi, has_warm, side_n, lat, up, lane_lo, lane_hi):
     """The descent's starts (4 N, 3) and their box (two (4 N, 3); m), start by start: the
     previous shift ``warm`` (N, 3), ``lat`` (N,) to the preferred side ``side_n`` and to the
     other, a climb by ``up`` (N,); the box within ``hi`` (3,) and, with ``has_warm``, within
     ``slack`` (N, 3) of ``warm``, its lateral side within the lane ``lane_lo .. lane_hi`` (N,;
-    m) as far as the lane overlaps it, and beyond the aircraft's stopping point ``stop_lo ..
-    stop_hi`` (N,; m: where its lateral motion takes it however it turns back), which wins
-    over both (it is where the aircraft will be); every start inside it."""
+    m) as far as the lane overlaps it; every start inside it."""
     n_ac = warm.shape[0]
     box_lo = np.empty((4 * n_ac, 3))
     box_hi = np.empty((4 * n_ac, 3))
@@ -494,10 +534,6 @@ def start_shifts(warm, slack, hi, has_warm, side_n, lat, up, lane_lo, lane_hi, s
             if c == 1:
                 # the lane where it overlaps what is flyable (what is flyable wins)
                 lo, top = min(max(lo, lane_lo[a]), top), max(min(top, lane_hi[a]), lo)
-                stop_a = min(max(stop_lo[a], -hi[c]), hi[c])
-                stop_b = max(min(stop_hi[a], hi[c]), -hi[c])
-                lo, top = max(lo, stop_a), min(top, stop_b)
-                lo, top = min(lo, stop_b), max(top, stop_a)
             for s in range(4):
                 box_lo[s * n_ac + a, c] = lo
                 box_hi[s * n_ac + a, c] = top

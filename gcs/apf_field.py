@@ -52,9 +52,10 @@ The descent is projected on what the aircraft can still fly: before its next obs
 encounter (time to go ``t_go``, until the obstacle's extent plus d0 is passed) a shift moves from
 the previous one by no more than :meth:`Reach.within_m` of ``t_go`` (the S-turn, the climb and
 the along-track manoeuvre of the attraction lengths, flown in ``t_go``), so a side chosen late
-is kept; and its lateral shift is no further back than where the aircraft's own sideways motion
-still takes it by then (:func:`stopping_bounds`), so a shift asked smaller than the aircraft can
-stop in is not asked.
+is kept. And each sample of an aircraft with an obstacle ahead takes its lateral shift no
+further back than where the aircraft's own sideways motion still keeps it at that time
+(:func:`lateral_motion`, :func:`gcs.apf_descent.motion_edges`): a shift asked smaller than the
+aircraft can stop in is weighed where the aircraft will be, not where it is asked to be.
 
 Other aircraft are point threats flying, from where they are, to their reference path plus
 their own planned shift of the previous evaluation (``neighbour_shift_m``) within
@@ -79,7 +80,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from mission.configio import rng
-from mission.flightmech import back_edge_m, s_turn_shift_m, s_turn_time_s, turn_radius_m
+from mission.flightmech import s_turn_shift_m, s_turn_time_s, turn_radius_m
 from mission.jit import kernel
 
 from . import apf_descent
@@ -114,7 +115,8 @@ class Reach:
     t_manoeuvre, out over ``hold_s`` = t_manoeuvre after the closest approach. ``along_m``,
     ``lateral_m``, ``up_m``: the displacement the aircraft can make in ``t_full_s`` along track
     (accelerate then decelerate), sideways (S-turn at the bank limit) and up (at the climb
-    angle limit). ``reaction_m``: the distance flown over the horizon.
+    angle limit). ``reaction_m``: the distance flown over the horizon. ``roll_in_s``: the
+    roll from wings level to the bank limit (s; 0: at once).
     """
 
     t_manoeuvre_s: float
@@ -129,6 +131,7 @@ class Reach:
     turn_radius_m: float = math.inf
     accel_m_s2: float = math.inf
     climb_m_s: float = math.inf
+    roll_in_s: float = 0.0
 
     @property
     def lengths_m(self) -> np.ndarray:
@@ -159,16 +162,18 @@ def _within(t_s, speed_m_s, radius_m, accel_m_s2, climb_m_s, lengths_m):
 
 
 def reach(speed_m_s: float, bank_rad: float, gamma_rad: float, accel_m_s2: float,
-          shift_m: float, margin: float) -> Reach:
+          shift_m: float, margin: float, roll_rate_rad_s: float = math.inf) -> Reach:
     """:class:`Reach` of an aircraft at ``speed_m_s`` with its bank, climb-angle and along-track
-    acceleration limits (rad, rad, m/s^2), for a sideways shift ``shift_m`` (m)."""
+    acceleration limits (rad, rad, m/s^2), for a sideways shift ``shift_m`` (m); its roll-in
+    to the bank limit at ``roll_rate_rad_s`` (default: at once)."""
     v = max(speed_m_s, 1.0)
     radius = turn_radius_m(v, bank_rad)
     t_m = s_turn_time_s(shift_m, v, radius)
     t_full = margin * t_m
     return Reach(t_m, t_full, t_full + t_m, t_m, 0.25 * accel_m_s2 * t_full ** 2,
                  s_turn_shift_m(t_full, v, radius), v * math.sin(gamma_rad) * t_full,
-                 v * (t_full + t_m), v, radius, accel_m_s2, v * math.sin(gamma_rad))
+                 v * (t_full + t_m), v, radius, accel_m_s2, v * math.sin(gamma_rad),
+                 bank_rad / roll_rate_rad_s)
 
 
 def lane_bounds(pos_m, path_pos_m, course_rad, shift_m, d0_m, clearance_m, gives_way
@@ -219,29 +224,13 @@ def lane_bounds(pos_m, path_pos_m, course_rad, shift_m, d0_m, clearance_m, gives
     return lo, hi
 
 
-def stopping_bounds(pos_m, vel_m_s, path_pos_m, path_vel_m_s, n_hat, r: Reach, t_go_s
-                    ) -> tuple[np.ndarray, np.ndarray]:
-    """Each aircraft's lateral shift bound (lo, hi; (N,) m right of its path) from its own
-    motion (docs/avoidance.md, "A shift cannot undo the aircraft's motion"): an aircraft moving
-    sideways off its reference path that meets an obstacle in ``t_go_s`` (N,; s, inf: none)
-    can be no further back, then, than :func:`mission.flightmech.back_edge_m` of its offset and
-    lateral rate now at the bank limit of ``r``; its shift is bounded there on the side it comes
-    from (the other bound, and every bound without an obstacle ahead, is infinite)."""
-    n_ac = len(pos_m)
-    lo, hi = np.full(n_ac, -np.inf), np.full(n_ac, np.inf)
-    if not math.isfinite(r.turn_radius_m):
-        return lo, hi
+def lateral_motion(pos_m, vel_m_s, path_pos_m, path_vel_m_s, n_hat) -> np.ndarray:
+    """(N, 3) each aircraft's offset right of its reference path (m), its rate across it (its
+    velocity less its path's, m/s) and its ground speed (m/s); ``n_hat`` (N, 2): the paths'
+    right normals."""
     off = np.einsum("ij,ij->i", (pos_m - path_pos_m)[:, :2], n_hat)
     rate = np.einsum("ij,ij->i", (vel_m_s - path_vel_m_s)[:, :2], n_hat)
-    speed = np.hypot(vel_m_s[:, 0], vel_m_s[:, 1])
-    for i in np.flatnonzero(np.isfinite(t_go_s) & (rate != 0.0)):
-        edge = off[i] + np.sign(rate[i]) * back_edge_m(
-            float(t_go_s[i]), abs(float(rate[i])), float(speed[i]), r.turn_radius_m)
-        if rate[i] > 0.0:
-            lo[i] = edge
-        else:
-            hi[i] = edge
-    return lo, hi
+    return np.column_stack([off, rate, np.hypot(vel_m_s[:, 0], vel_m_s[:, 1])])
 
 
 @dataclass(frozen=True, eq=False)
@@ -250,7 +239,7 @@ class _Pairs:
 
     i: np.ndarray          # aircraft index (P,)
     j: np.ndarray          # threat index (P,)
-    geo: np.ndarray        # (8, P, S) unshifted samples (gcs.apf_descent's doc; m)
+    geo: np.ndarray        # (10, P, S) unshifted samples (gcs.apf_descent's doc; m)
     valid: np.ndarray      # (P, S) samples inside the pair's window
     radius: np.ndarray     # (P,)
     d0: np.ndarray
@@ -274,9 +263,10 @@ class _Pairs:
 
 
 def _pairs(cfg: ApfConfig, fc: FieldConfig, r: Reach, path_pos, path_vel, obs: ObstacleSet,
-           goal, slack_m=None) -> _Pairs:
+           goal, slack_m=None, motion=None) -> _Pairs:
     """The pairs that can act (:func:`gcs.apf_descent.pair_geometry`); ``slack_m`` (N,): each
-    aircraft's planned lateral shift (m; default none)."""
+    aircraft's planned lateral shift (m; default none); ``motion`` (N, 3): its
+    :func:`lateral_motion` (default: on its path, not crossing it)."""
     t_lo, t_hi = -r.hold_s, r.horizon_s
     d0_all = cfg.d0_by_kind()[obs.kind]
     ext = obs.radius_m + d0_all + r.lateral_m
@@ -290,7 +280,9 @@ def _pairs(cfg: ApfConfig, fc: FieldConfig, r: Reach, path_pos, path_vel, obs: O
         float(t_hi), float(r.t_manoeuvre_s),
         float(r.horizon_s), float(r.t_full_s), float(r.hold_s), np.asarray(goal, dtype=float),
         np.zeros(len(path_pos)) if slack_m is None else np.asarray(slack_m, dtype=float),
-        float(r.speed_m_s), float(r.turn_radius_m), float(fc.manoeuvre_margin)))
+        float(r.speed_m_s), float(r.turn_radius_m), float(fc.manoeuvre_margin),
+        np.zeros((len(path_pos), 3)) if motion is None else np.asarray(motion, dtype=float),
+        float(r.roll_in_s)))
 
 
 def _packed(fc: FieldConfig, pr: _Pairs, t_hat, n_hat) -> tuple:
@@ -366,7 +358,8 @@ def solve_field(cfg: ApfConfig, fc: FieldConfig, r: Reach, pos_m, vel_m_s,
     # no goal known: far away, the goal factor is 1
     goal = path_pos.mean(axis=0) + 1e12 if goal_m is None else np.asarray(goal_m, dtype=float)
     slack = None if warm_m is None else np.abs(np.asarray(warm_m, dtype=float)[:, 1])
-    pr = _pairs(cfg, fc, r, path_pos, path_vel, threats, goal, slack)
+    pr = _pairs(cfg, fc, r, path_pos, path_vel, threats, goal, slack,
+                lateral_motion(pos, vel, path_pos, path_vel, n_hat))
     if gives_way is not None and pr.i.size:
         yields = np.asarray(gives_way, dtype=bool)[pr.i] | (threats.kind[pr.j] != KIND_AIRCRAFT)
         pr = pr.subset(yields)
@@ -393,10 +386,9 @@ def solve_field(cfg: ApfConfig, fc: FieldConfig, r: Reach, pos_m, vel_m_s,
         pos, path_pos, chi, warm, _aircraft_d0(cfg, n_ac, design_sep_m),
         float(cfg.aircraft.clearance_m),
         np.ones(n_ac, dtype=bool) if gives_way is None else gives_way)
-    stop_lo, stop_hi = stopping_bounds(pos, vel, path_pos, path_vel, n_hat, r, t_go)
     start, lo_k, hi_k = apf_descent.start_shifts(
         warm, slack, hi, warm_m is not None, np.asarray(side_n, dtype=float), lat, up,
-        lane_lo, lane_hi, stop_lo, stop_hi)
+        lane_lo, lane_hi)
     k = 4
     packed = _packed(fc, pr, t_hat, n_hat)
     # no step longer than half the smallest influence radius: a step must not jump over a

@@ -78,9 +78,10 @@ class PredictiveAvoider:
     """
 
     def __init__(self, cfg: ApfConfig, scene: StationScene, leader_cfg: LeaderGuidanceConfig,
-                 envelope: Envelope, stale_s: float):
+                 envelope: Envelope, stale_s: float, roll_rate_rad_s: float = math.inf):
         self.cfg, self.scene = cfg, scene
         self.leader_cfg, self.envelope, self.stale_s = leader_cfg, envelope, stale_s
+        self.roll_rate_rad_s = roll_rate_rad_s
         self._shift: dict[int, np.ndarray] = {}  # sysid -> last (along, lateral, up) shift, m
 
     def _reference(self, snap: FormationSnapshot, sc: Scene) -> Scene:
@@ -155,4 +156,4 @@ class PredictiveAvoider:
         shift = (float(np.max(obstacles.radius_m[keep] + d0[obstacles.kind[keep]]))
                  if keep.any() else float(d0[KIND_AIRCRAFT]))
         return reach(v, math.radians(lc.max_bank_deg), gamma, min(a_up, -a_down) if a_down < 0
-                     else 0.0, shift, cfg.predictive.manoeuvre_margin)
+                     else 0.0, shift, cfg.predictive.manoeuvre_margin, self.roll_rate_rad_s)

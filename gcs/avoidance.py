@@ -46,4 +46,5 @@ def make_avoider(mode: str | None, knowledge, gcs_cfg: GcsConfig | None = None,
     if mode == "lookahead":
         return LookaheadAvoider(apf_cfg, scene)
     return PredictiveAvoider(apf_cfg, scene, lc, load_envelope() if envelope is None else envelope,
-                             gcs_cfg.heartbeat_timeout_s)
+                             gcs_cfg.heartbeat_timeout_s,
+                             math.radians(gcs_cfg.formation_turns.max_roll_rate_deg_s))

@@ -59,20 +59,27 @@ def s_turn_shift_m(t_s: float, speed_m_s: float, radius_m: float) -> float:
     return 2.0 * radius_m + speed_m_s * t_s - math.pi * radius_m
 
 
-def back_edge_m(t_s: float, lateral_speed_m_s: float, speed_m_s: float, radius_m: float
-                ) -> float:
+@kernel(lambda: (5.0, 80.0, 200.0, 4000.0, 2.0))
+def back_edge_m(t_s: float, lateral_speed_m_s: float, speed_m_s: float, radius_m: float,
+                delay_s: float) -> float:
     """How far (m) an aircraft at ``speed_m_s`` crossing its track at ``lateral_speed_m_s``
     (>= 0) is, after ``t_s`` (s), at least still beyond where it is now in the direction it
-    crosses (negative: back on the other side), turning back on arcs of ``radius_m``: first
-    parallel to the track (heading back from asin(w / V) at V / R: R (cos(theta0 - V t / R) -
+    crosses (negative: back on the other side), turning back on arcs of ``radius_m`` after
+    ``delay_s`` (s, its roll into the turn) at the same crossing rate: first parallel to the
+    track (heading back from theta0 = asin(w / V) at V / R: R (cos(theta0 - V t / R) -
     cos(theta0)), at most its stopping distance R (1 - cos(theta0))), then an S-turn back
     (:func:`s_turn_shift_m` of the time left)."""
+    if t_s <= delay_s:
+        return lateral_speed_m_s * t_s
+    t = t_s - delay_s
     theta0 = math.asin(min(lateral_speed_m_s / max(speed_m_s, 1e-9), 1.0))
     t_stop = theta0 * radius_m / max(speed_m_s, 1e-9)
-    if t_s <= t_stop:
-        return radius_m * (math.cos(theta0 - speed_m_s * t_s / radius_m) - math.cos(theta0))
-    return (radius_m * (1.0 - math.cos(theta0))
-            - s_turn_shift_m(t_s - t_stop, speed_m_s, radius_m))
+    if t <= t_stop:
+        arc = radius_m * (math.cos(theta0 - speed_m_s * t / radius_m) - math.cos(theta0))
+    else:
+        arc = radius_m * (1.0 - math.cos(theta0)) - s_turn_shift_m(t - t_stop, speed_m_s,
+                                                                    radius_m)
+    return lateral_speed_m_s * delay_s + arc
 
 
 @kernel(lambda: (1.0, 0.0, 0.0, 0.0))

@@ -11,10 +11,11 @@ import numpy as np
 import pytest
 
 from gcs.apf import load_apf_config
-from gcs.apf_field import _pairs, field_energy, reach, stopping_bounds
+from gcs.apf_field import _pairs, field_energy, lateral_motion, reach
 from gcs.apf_predictive import predictive_commands
 from gcs.avoidance import make_avoider
-from gcs.obstacles import ObstacleSet, moving_obstacles, static_obstacles, track_axes
+from gcs.obstacles import (ObstacleSet, aircraft_obstacles, moving_obstacles, static_obstacles,
+                           track_axes)
 from gcs.snapshot import FormationSnapshot, LeaderReference, SlotArrays
 from mission.flightmech import back_edge_m, s_turn_shift_m, s_turn_time_s, turn_radius_m
 from mission.scenario import StaticObstacle
@@ -416,48 +417,58 @@ def test_a_shift_does_not_cross_a_level_neighbours_lane(cfg, rch):
     assert free.lateral_m[0] > 400.0 - cfg.aircraft.clearance_m
 
 
-def test_back_edge_is_the_turn_back_then_an_s_turn():
-    """Where sideways motion still takes an aircraft: the arc back parallel to its track (its
-    lateral displacement integrated), its stopping distance at the end of it, then the S-turn
-    back; from rest, the S-turn alone."""
+def test_back_edge_is_the_roll_in_then_the_turn_back_then_an_s_turn():
+    """Where sideways motion still takes an aircraft: straight on through its roll-in, then the
+    arc back parallel to its track (its lateral displacement integrated), its stopping distance
+    at the end of it, then the S-turn back; from rest, the S-turn alone."""
     radius = turn_radius_m(V_M_S, BANK_RAD)
-    w = 80.0
+    w, delay = 80.0, 2.0
     theta0 = math.asin(w / V_M_S)
     t_stop = theta0 * radius / V_M_S
-    assert back_edge_m(0.0, w, V_M_S, radius) == 0.0
+    assert back_edge_m(0.0, w, V_M_S, radius, delay) == 0.0
+    assert back_edge_m(delay, w, V_M_S, radius, delay) == pytest.approx(w * delay)
     t = np.linspace(0.0, t_stop, 20001)
     lateral = np.concatenate([[0.0], np.cumsum(0.5 * np.diff(t) * (
         np.sin(theta0 - V_M_S * t[1:] / radius) + np.sin(theta0 - V_M_S * t[:-1] / radius)))])
     for k in (2000, 10000, 20000):
-        assert back_edge_m(float(t[k]), w, V_M_S, radius) == pytest.approx(
-            V_M_S * lateral[k], rel=1e-6)
-    assert back_edge_m(t_stop, w, V_M_S, radius) == pytest.approx(
-        radius * (1.0 - math.cos(theta0)))
-    later = back_edge_m(t_stop + 6.0, w, V_M_S, radius)
-    assert later == pytest.approx(radius * (1.0 - math.cos(theta0))
-                                  - s_turn_shift_m(6.0, V_M_S, radius))
-    assert back_edge_m(6.0, 0.0, V_M_S, radius) == pytest.approx(
+        assert back_edge_m(float(t[k]) + delay, w, V_M_S, radius, delay) == pytest.approx(
+            w * delay + V_M_S * lateral[k], rel=1e-6)
+    stop = radius * (1.0 - math.cos(theta0))
+    assert back_edge_m(t_stop, w, V_M_S, radius, 0.0) == pytest.approx(stop)
+    assert back_edge_m(t_stop + 6.0, w, V_M_S, radius, 0.0) == pytest.approx(
+        stop - s_turn_shift_m(6.0, V_M_S, radius))
+    assert back_edge_m(6.0, 0.0, V_M_S, radius, 0.0) == pytest.approx(
         -s_turn_shift_m(6.0, V_M_S, radius))
 
 
-def test_a_shift_does_not_ask_an_aircraft_back_past_where_its_motion_takes_it(cfg, rch):
-    """An aircraft crossing its path to the left at 80 m/s, a cylinder on its path 8 s ahead:
-    free of motion it would pass on the right (its side hint); moving, it cannot turn back in
-    time, so its shift is no further right than where its motion takes it by the encounter,
-    and it passes on the left. Without an obstacle ahead its motion bounds nothing."""
-    t_go, w = 8.0, 80.0
-    obs = static_obstacles([V_M_S * t_go], [0.0], 200.0, ALT_M + 1000.0)
-    pos = [[0.0, 0.0, ALT_M]]
-    moving = [[math.sqrt(V_M_S ** 2 - w ** 2), -w, 0.0]]
-    path = dict(path_pos_m=np.array(pos), path_vel_m_s=np.array([[V_M_S, 0.0, 0.0]]),
-                ref_course_rad=np.zeros(1))
-    free = _cmd(cfg, rch, pos, [[V_M_S, 0.0, 0.0]], obs, hint=[1.0], **path)
-    assert free.lateral_m[0] > 0.0
-    c = _cmd(cfg, rch, pos, moving, obs, hint=[1.0], **path)
-    edge = -back_edge_m(t_go, w, V_M_S, rch.turn_radius_m)
-    assert edge < -300.0
-    assert c.lateral_m[0] <= edge + 1e-6
-    _, n_hat = track_axes(np.zeros(1))
-    lo, hi = stopping_bounds(np.array(pos), np.array(moving), np.array(pos),
-                             np.array([[V_M_S, 0.0, 0.0]]), n_hat, rch, np.array([np.inf]))
-    assert np.isneginf(lo).all() and np.isposinf(hi).all()
+def test_a_shift_asked_back_past_the_aircrafts_motion_is_weighed_where_the_aircraft_will_be(
+        cfg, rch):
+    """An aircraft crossing its path to the left at 80 m/s, a cylinder 250 m left of the path 6 s
+    ahead: on its path (shift 0) it would pass 150 m from the surface; moving, it cannot turn
+    back before it is there, so the shift 0 is weighed closer, and asking for a shift to the
+    right does not change that (no lateral gradient). The climb still acts. An aircraft with
+    only other aircraft near is weighed on its path."""
+    obs = static_obstacles([V_M_S * 6.0], [-250.0], 100.0, ALT_M - 50.0)  # its top below
+    pos = np.array([[0.0, 0.0, ALT_M]])
+    path_vel = np.array([[V_M_S, 0.0, 0.0]])
+    goal = np.array([70000.0, 0.0, ALT_M])
+    t_hat, n_hat = track_axes(np.zeros(1))
+    still = lateral_motion(pos, path_vel, pos, path_vel, n_hat)
+    moving = lateral_motion(pos, np.array([[math.sqrt(V_M_S ** 2 - 80.0 ** 2), -80.0, 0.0]]),
+                            pos, path_vel, n_hat)
+    assert moving[0, 1] == pytest.approx(-80.0) and moving[0, 2] == pytest.approx(V_M_S)
+    energy = {}
+    for name, motion in (("still", still), ("moving", moving)):
+        pr = _pairs(cfg, cfg.predictive, rch, pos, path_vel, obs, goal, None, motion)
+        e, g = field_energy(cfg, cfg.predictive, pr, t_hat, n_hat, np.zeros((1, 3)), rch, 1)
+        energy[name] = (e[0], g[0])
+    assert 0.0 < energy["still"][0] < energy["moving"][0]
+    assert energy["still"][1][1] < 0.0  # on its path: pushed right, away from the cylinder
+    assert energy["moving"][1][1] == 0.0 and energy["moving"][1][2] < 0.0
+    # no obstacle, a neighbour 400 m ahead: the motion bounds nothing
+    two = np.array([[0.0, 0.0, ALT_M], [400.0, 0.0, ALT_M]])
+    vel2 = np.vstack([path_vel, path_vel])
+    ac = aircraft_obstacles(two, vel2, 100.0, ident=np.arange(2))
+    pr = _pairs(cfg, cfg.predictive, rch, two, vel2, ac, goal, None,
+                np.vstack([moving, moving]))
+    assert pr.i.size and np.isneginf(pr.geo[8]).all() and np.isposinf(pr.geo[9]).all()
