@@ -64,33 +64,38 @@ def _sample(p, s, sx, sy, su, geo, radius, d0, floor_m, k_rep, zeta, n, reach_m)
 def pair_term(p, a, l, u, axes, geo, valid, const, k_rep, zeta, n, reach_m):
     """Pair ``p``'s term w max_t E_rep G at the shift (a, l, u) (m, track frame), its gradient
     (along, lateral, up) and rho (m) at the worst sample (the first of the largest; a row whose
-    terms are all 0 takes its first sample). At each sample the lateral shift is taken within
-    that sample's bounds (``geo`` rows 8, 9): where the aircraft's motion keeps it, whatever is
-    asked; there the term does not depend on ``l``."""
+    terms are all 0 takes its first sample). Where a sample's lateral bounds (``geo`` rows 8,
+    9: where the aircraft's motion keeps it at that time) exclude ``l``, the sample is weighed
+    both at ``l`` (where it is asked to go: what makes it turn back at once) and within the
+    bounds (where it will be, which ``l`` does not change), the worse of the two."""
     tx, ty, nx, ny = axes[0, p], axes[1, p], axes[2, p], axes[3, p]
     radius, d0, floor_m, w = const[0, p], const[1, p], const[2, p], const[3, p]
     sel = 0
+    sel_l = l
     best = 0.0
     for s in range(geo.shape[2]):
         # a sample outside the window, or at d0 or more from the surface, has the term 0 (what
         # the first sample starts with): only the others are evaluated in full
         if not valid[p, s]:
             continue
-        l_s = min(max(l, geo[8, p, s]), geo[9, p, s])
-        sx = tx * a + nx * l_s
-        sy = ty * a + ny * l_s
-        rho = surface_point(geo[0, p, s] + sx, geo[1, p, s] + sy, geo[2, p, s] + u, 0.0, 0.0,
-                            radius, geo[3, p, s], geo[4, p, s])[0]
-        if rho >= d0:
-            continue
-        smp = _sample(p, s, sx, sy, u, geo, radius, d0, floor_m, k_rep, zeta, n, reach_m)
-        e = smp[4] * smp[11]
-        if s == 0 or e > best:
-            sel, best = s, e
-    l_s = min(max(l, geo[8, p, sel]), geo[9, p, sel])
-    free = 1.0 if geo[8, p, sel] < l < geo[9, p, sel] else 0.0
-    sx = tx * a + nx * l_s
-    sy = ty * a + ny * l_s
+        l_b = min(max(l, geo[8, p, s]), geo[9, p, s])
+        for v in range(2):
+            if v == 1 and l_b == l:
+                break
+            l_s = l if v == 0 else l_b
+            sx = tx * a + nx * l_s
+            sy = ty * a + ny * l_s
+            rho = surface_point(geo[0, p, s] + sx, geo[1, p, s] + sy, geo[2, p, s] + u, 0.0,
+                                0.0, radius, geo[3, p, s], geo[4, p, s])[0]
+            if rho >= d0:
+                continue
+            smp = _sample(p, s, sx, sy, u, geo, radius, d0, floor_m, k_rep, zeta, n, reach_m)
+            e = smp[4] * smp[11]
+            if (s == 0 and v == 0) or e > best:
+                sel, sel_l, best = s, l_s, e
+    free = 1.0 if sel_l == l else 0.0
+    sx = tx * a + nx * sel_l
+    sy = ty * a + ny * sel_l
     (rho, drx, dry, drh, e_s, de_s, gx, gy, gh, rho_g, ratio_s,
      bg_s) = _sample(p, sel, sx, sy, u, geo, radius, d0, floor_m, k_rep, zeta, n, reach_m)
     # d G / d p = n ratio^(n-1) / reach * (p - goal) / rho_g, inside the reach
