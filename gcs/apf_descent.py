@@ -9,7 +9,7 @@ Arrays (built once per solve by :mod:`gcs.apf_field`): P pairs of S samples each
 - ``geo`` (10, P, S): the unshifted samples' rx, ry (aircraft minus threat axis, m), h (aircraft
   altitude, m), bottom, top (threat extent, m), gx, gy, gh (aircraft minus goal, m) and the
   lateral shift's bounds lo, hi (m right of the path: where the aircraft's own sideways motion
-  still keeps it at that time, :func:`motion_edges`; -inf, inf where it does not bound it);
+  lets it be at that time, :func:`motion_edges`; -inf, inf where it does not bound it);
 - ``valid`` (P, S) bool: the samples inside the pair's window;
 - ``const`` (4, P): radius, d0, floor x d0 (m) and the time weight.
 
@@ -26,7 +26,7 @@ import math
 
 import numpy as np
 
-from mission.flightmech import back_edge_m, s_turn_time_s
+from mission.flightmech import reach_interval_m, s_turn_time_s
 from mission.jit import kernel
 
 from .apf_kernel import eq23_point, time_weight_point
@@ -65,7 +65,7 @@ def pair_term(p, a, l, u, axes, geo, valid, const, k_rep, zeta, n, reach_m):
     """Pair ``p``'s term w max_t E_rep G at the shift (a, l, u) (m, track frame), its gradient
     (along, lateral, up) and rho (m) at the worst sample (the first of the largest; a row whose
     terms are all 0 takes its first sample). Where a sample's lateral bounds (``geo`` rows 8,
-    9: where the aircraft's motion keeps it at that time) exclude ``l``, the sample is weighed
+    9: where the aircraft's motion lets it be at that time) exclude ``l``, the sample is weighed
     both at ``l`` (where it is asked to go: what makes it turn back at once) and within the
     bounds (where it will be, which ``l`` does not change), the worse of the two."""
     tx, ty, nx, ny = axes[0, p], axes[1, p], axes[2, p], axes[3, p]
@@ -224,15 +224,14 @@ def _sample_examples():
 def motion_edges(t_s, offset_m, rate_m_s, speed_m_s, radius_m, delay_s):
     """The lateral shift's bounds (lo, hi; m right of the path) at ``t_s`` (s) ahead of an
     aircraft ``offset_m`` right of its path now and crossing it at ``rate_m_s`` (m/s, right +)
-    at ``speed_m_s``: it is no further back, on the side it comes from, than
-    :func:`mission.flightmech.back_edge_m` beyond ``offset_m`` (turning back at ``radius_m``,
-    the bank limit, after the roll-in ``delay_s``); the other side is unbounded (-inf / inf)."""
-    if rate_m_s == 0.0 or t_s < 0.0:
+    at ``speed_m_s``: where it can be then, :func:`mission.flightmech.reach_interval_m` about
+    ``offset_m`` (turning either way at ``radius_m``, the bank limit, after the roll-in
+    ``delay_s``); unbounded (-inf, inf) before now and for an aircraft whose speed is not given
+    (0)."""
+    if t_s < 0.0 or not speed_m_s > 0.0:
         return -np.inf, np.inf
-    edge = back_edge_m(t_s, abs(rate_m_s), speed_m_s, radius_m, delay_s)
-    if rate_m_s > 0.0:
-        return offset_m + edge, np.inf
-    return -np.inf, offset_m - edge
+    lo, hi = reach_interval_m(t_s, rate_m_s, speed_m_s, radius_m, delay_s)
+    return offset_m + lo, offset_m + hi
 
 
 @kernel(_sample_examples)
@@ -394,7 +393,7 @@ def pair_geometry(pair_i, pair_j, path_pos, path_vel, kind, ox, oy, ovx, ovy, ov
 
     ``motion`` (N, 3): each aircraft's offset right of its path (m), rate across it (m/s) and
     speed (m/s); an aircraft with an obstacle pair that acts has its samples' lateral shift
-    bounded by where that motion keeps it (:func:`motion_edges`, rolling into the turn back in
+    bounded by where that motion lets it be (:func:`motion_edges`, rolling into a turn in
     ``roll_in`` s; docs/avoidance.md, "A shift can only change by what is still flyable").
 
     Returns the kept pairs' ``i, j``, :func:`pair_samples`' ``geo`` and ``valid``, and their

@@ -53,9 +53,10 @@ encounter (time to go ``t_go``, until the obstacle's extent plus d0 is passed) a
 the previous one by no more than :meth:`Reach.within_m` of ``t_go`` (the S-turn, the climb and
 the along-track manoeuvre of the attraction lengths, flown in ``t_go``), so a side chosen late
 is kept. And a sample of an aircraft with an obstacle ahead is weighed both at the asked
-shift and, where that lies further back than the aircraft's own sideways motion still keeps it
-at that time (:func:`lateral_motion`, :func:`gcs.apf_descent.motion_edges`), at that edge: a
-shift asked smaller than the aircraft can stop in is weighed where the aircraft will be too.
+shift and, where that lies outside what the aircraft's own sideways motion lets it reach by
+that time (:func:`lateral_motion`, :func:`gcs.apf_descent.motion_edges`), at that reach's
+nearer end: a shift asked smaller than the aircraft can stop in is weighed where the aircraft
+will be too.
 
 Other aircraft are point threats flying, from where they are, to their reference path plus
 their own planned shift of the previous evaluation (``neighbour_shift_m``) within

@@ -59,27 +59,32 @@ def s_turn_shift_m(t_s: float, speed_m_s: float, radius_m: float) -> float:
     return 2.0 * radius_m + speed_m_s * t_s - math.pi * radius_m
 
 
-@kernel(lambda: (5.0, 80.0, 200.0, 4000.0, 2.0))
-def back_edge_m(t_s: float, lateral_speed_m_s: float, speed_m_s: float, radius_m: float,
-                delay_s: float) -> float:
-    """How far (m) an aircraft at ``speed_m_s`` crossing its track at ``lateral_speed_m_s``
-    (>= 0) is, after ``t_s`` (s), at least still beyond where it is now in the direction it
-    crosses (negative: back on the other side), turning back on arcs of ``radius_m`` after
-    ``delay_s`` (s, its roll into the turn) at the same crossing rate: first parallel to the
-    track (heading back from theta0 = asin(w / V) at V / R: R (cos(theta0 - V t / R) -
-    cos(theta0)), at most its stopping distance R (1 - cos(theta0))), then an S-turn back
-    (:func:`s_turn_shift_m` of the time left)."""
-    if t_s <= delay_s:
-        return lateral_speed_m_s * t_s
-    t = t_s - delay_s
-    theta0 = math.asin(min(lateral_speed_m_s / max(speed_m_s, 1e-9), 1.0))
-    t_stop = theta0 * radius_m / max(speed_m_s, 1e-9)
-    if t <= t_stop:
-        arc = radius_m * (math.cos(theta0 - speed_m_s * t / radius_m) - math.cos(theta0))
-    else:
-        arc = radius_m * (1.0 - math.cos(theta0)) - s_turn_shift_m(t - t_stop, speed_m_s,
-                                                                    radius_m)
-    return lateral_speed_m_s * delay_s + arc
+@kernel(lambda: (5.0, 0.3, 200.0, 4000.0))
+def turn_offset_m(t_s: float, heading_rad: float, speed_m_s: float, radius_m: float) -> float:
+    """Sideways displacement (m, right +) after ``t_s`` (s) of an aircraft at ``speed_m_s``
+    flying ``heading_rad`` right of its track (|heading| <= pi/2) that turns left on an arc of
+    ``radius_m`` until it flies square to the track, then straight on:
+    R (cos(heading - V t / R) - cos(heading)), then -V per second."""
+    t_arc = (heading_rad + 0.5 * math.pi) * radius_m / max(speed_m_s, 1e-9)
+    if t_s <= t_arc:
+        return radius_m * (math.cos(heading_rad - speed_m_s * t_s / radius_m)
+                           - math.cos(heading_rad))
+    return -radius_m * math.cos(heading_rad) - speed_m_s * (t_s - t_arc)
+
+
+@kernel(lambda: (5.0, 40.0, 200.0, 4000.0, 2.0))
+def reach_interval_m(t_s: float, lateral_speed_m_s: float, speed_m_s: float, radius_m: float,
+                     delay_s: float) -> tuple[float, float]:
+    """Where (lo, hi; m right of where it is now) an aircraft at ``speed_m_s`` crossing its
+    track at ``lateral_speed_m_s`` (right +) can be after ``t_s`` (s): on at that rate through
+    ``delay_s`` (s, its roll into a turn), then turning either way on arcs of ``radius_m``
+    (:func:`turn_offset_m`, to the left for lo, mirrored for hi)."""
+    ratio = max(-1.0, min(1.0, lateral_speed_m_s / max(speed_m_s, 1e-9)))
+    heading = math.asin(ratio)
+    drift = lateral_speed_m_s * min(t_s, delay_s)
+    t = max(t_s - delay_s, 0.0)
+    return (drift + turn_offset_m(t, heading, speed_m_s, radius_m),
+            drift - turn_offset_m(t, -heading, speed_m_s, radius_m))
 
 
 @kernel(lambda: (1.0, 0.0, 0.0, 0.0))

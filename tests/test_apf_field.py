@@ -17,7 +17,8 @@ from gcs.avoidance import make_avoider
 from gcs.obstacles import (ObstacleSet, aircraft_obstacles, moving_obstacles, static_obstacles,
                            track_axes)
 from gcs.snapshot import FormationSnapshot, LeaderReference, SlotArrays
-from mission.flightmech import back_edge_m, s_turn_shift_m, s_turn_time_s, turn_radius_m
+from mission.flightmech import (reach_interval_m, s_turn_shift_m, s_turn_time_s, turn_offset_m,
+                                turn_radius_m)
 from mission.scenario import StaticObstacle
 
 V_M_S = 200.0
@@ -417,28 +418,32 @@ def test_a_shift_does_not_cross_a_level_neighbours_lane(cfg, rch):
     assert free.lateral_m[0] > 400.0 - cfg.aircraft.clearance_m
 
 
-def test_back_edge_is_the_roll_in_then_the_turn_back_then_an_s_turn():
-    """Where sideways motion still takes an aircraft: straight on through its roll-in, then the
-    arc back parallel to its track (its lateral displacement integrated), its stopping distance
-    at the end of it, then the S-turn back; from rest, the S-turn alone."""
+def test_reach_interval_is_the_roll_in_then_a_turn_either_way():
+    """Where sideways motion lets an aircraft be: straight on through its roll-in, then the arc
+    of the bank limit either way (its lateral displacement integrated) until square to the
+    track, then straight; from rest the two sides are mirror images."""
     radius = turn_radius_m(V_M_S, BANK_RAD)
     w, delay = 80.0, 2.0
     theta0 = math.asin(w / V_M_S)
-    t_stop = theta0 * radius / V_M_S
-    assert back_edge_m(0.0, w, V_M_S, radius, delay) == 0.0
-    assert back_edge_m(delay, w, V_M_S, radius, delay) == pytest.approx(w * delay)
-    t = np.linspace(0.0, t_stop, 20001)
-    lateral = np.concatenate([[0.0], np.cumsum(0.5 * np.diff(t) * (
-        np.sin(theta0 - V_M_S * t[1:] / radius) + np.sin(theta0 - V_M_S * t[:-1] / radius)))])
+    assert reach_interval_m(0.0, w, V_M_S, radius, delay) == (0.0, 0.0)
+    assert reach_interval_m(delay, w, V_M_S, radius, delay) == pytest.approx((w * delay,) * 2)
+    omega = V_M_S / radius
+    t_square = (theta0 + 0.5 * math.pi) / omega
+    t = np.linspace(0.0, t_square, 20001)
+    back = np.concatenate([[0.0], np.cumsum(0.5 * np.diff(t) * V_M_S * (
+        np.sin(theta0 - omega * t[1:]) + np.sin(theta0 - omega * t[:-1])))])
     for k in (2000, 10000, 20000):
-        assert back_edge_m(float(t[k]) + delay, w, V_M_S, radius, delay) == pytest.approx(
-            w * delay + V_M_S * lateral[k], rel=1e-6)
-    stop = radius * (1.0 - math.cos(theta0))
-    assert back_edge_m(t_stop, w, V_M_S, radius, 0.0) == pytest.approx(stop)
-    assert back_edge_m(t_stop + 6.0, w, V_M_S, radius, 0.0) == pytest.approx(
-        stop - s_turn_shift_m(6.0, V_M_S, radius))
-    assert back_edge_m(6.0, 0.0, V_M_S, radius, 0.0) == pytest.approx(
-        -s_turn_shift_m(6.0, V_M_S, radius))
+        lo, _ = reach_interval_m(float(t[k]) + delay, w, V_M_S, radius, delay)
+        assert lo == pytest.approx(w * delay + back[k], rel=1e-6)
+    lo_late, _ = reach_interval_m(t_square + delay + 3.0, w, V_M_S, radius, delay)
+    assert lo_late == pytest.approx(w * delay + back[-1] - 3.0 * V_M_S, rel=1e-6)
+    assert turn_offset_m(t_square, theta0, V_M_S, radius) == pytest.approx(
+        -radius * math.cos(theta0))
+    lo0, hi0 = reach_interval_m(6.0, 0.0, V_M_S, radius, delay)
+    assert lo0 == pytest.approx(-hi0) and hi0 == pytest.approx(
+        radius * (1.0 - math.cos(omega * (6.0 - delay))))
+    lo_r, hi_r = reach_interval_m(6.0, 0.05, V_M_S, radius, delay)
+    assert lo_r == pytest.approx(lo0, abs=1.0) and hi_r == pytest.approx(hi0, abs=1.0)
 
 
 def test_a_shift_asked_back_past_the_aircrafts_motion_is_weighed_where_the_aircraft_will_be(
