@@ -177,20 +177,23 @@ def reach(speed_m_s: float, bank_rad: float, gamma_rad: float, accel_m_s2: float
                  bank_rad / roll_rate_rad_s)
 
 
-def lane_bounds(pos_m, path_pos_m, course_rad, shift_m, d0_m, clearance_m, gives_way
-                ) -> tuple[np.ndarray, np.ndarray]:
+def lane_bounds(pos_m, path_pos_m, course_rad, shift_m, d0_m, clearance_m, gives_way,
+                separation_m=None) -> tuple[np.ndarray, np.ndarray]:
     """Each aircraft's lateral lane (lo, hi; (N,) m of shift right of its path): it stays on its
     side of every level neighbour abreast of it (docs/avoidance.md, "Aircraft repel each other").
 
     ``pos_m``, ``path_pos_m`` (N, 3): where the aircraft are and their reference paths (m);
     ``course_rad`` (N,): their track frames; ``shift_m`` (N, 3): their planned shifts (along,
     lateral, up; m); ``d0_m`` (N, N): the pairs' influence radius (m); ``clearance_m``: the
-    clearance aimed for (m); ``gives_way`` (N,) bool: the aircraft that are bounded. A
+    clearance aimed for (m); ``gives_way`` (N,) bool: the aircraft that are bounded;
+    ``separation_m``: the separation every pair keeps (m; None: the clearance). A
     neighbour ``j`` bounds ``i`` when it is within ``d0`` along ``i``'s track now and on their
     reference paths, and in height now, and its planned path (its reference plus its planned shift) is on the same side of
     ``i``'s reference as ``j`` is of ``i`` now: ``i``'s shifted path then stays short of
-    ``j``'s planned path by ``min(clearance, |lateral now|)``, and the lane never excludes
-    ``i``'s own reference (a shift of 0 is always in it)."""
+    ``j``'s planned path by ``min(gap, |lateral now|)``, and the lane never excludes
+    ``i``'s own reference (a shift of 0 is always in it). The gap is the clearance from a
+    neighbour that does not give way (it keeps its path) and the separation from one that
+    does (it is repelled by ``i``'s plan and moves off: the field keeps the clearance)."""
     pos = np.asarray(pos_m, dtype=float).reshape(-1, 3)
     path = np.asarray(path_pos_m, dtype=float).reshape(-1, 3)
     n_ac = pos.shape[0]
@@ -213,11 +216,12 @@ def lane_bounds(pos_m, path_pos_m, course_rad, shift_m, d0_m, clearance_m, gives
     edge = lat_path + shift[None, :, 1]
     # abreast now and on the paths: two aircraft whose paths are d0 apart along track can
     # share a lateral (one in trail of the other) however they pass each other on the way
+    yields = np.asarray(gives_way, dtype=bool)
     bound = ((np.abs(along) < d0) & (np.abs(along_path) < d0) & (np.abs(dh) < d0)
-             & (np.sign(lat) == np.sign(edge)) & (lat != 0.0)
-             & np.asarray(gives_way, dtype=bool)[:, None])
+             & (np.sign(lat) == np.sign(edge)) & (lat != 0.0) & yields[:, None])
     np.fill_diagonal(bound, False)
-    gap = np.minimum(clearance_m, np.abs(lat))
+    keep = clearance_m if separation_m is None else np.where(yields, separation_m, clearance_m)
+    gap = np.minimum(np.broadcast_to(keep, (n_ac,))[None, :], np.abs(lat))
     right = bound & (lat > 0.0)
     left = bound & (lat < 0.0)
     hi = np.maximum(np.min(np.where(right, edge - gap, np.inf), axis=1), 0.0)
@@ -386,7 +390,8 @@ def solve_field(cfg: ApfConfig, fc: FieldConfig, r: Reach, pos_m, vel_m_s,
     lane_lo, lane_hi = lane_bounds(
         pos, path_pos, chi, warm, _aircraft_d0(cfg, n_ac, design_sep_m),
         float(cfg.aircraft.clearance_m),
-        np.ones(n_ac, dtype=bool) if gives_way is None else gives_way)
+        np.ones(n_ac, dtype=bool) if gives_way is None else gives_way,
+        float(cfg.aircraft.min_separation_m))
     start, lo_k, hi_k = apf_descent.start_shifts(
         warm, slack, hi, warm_m is not None, np.asarray(side_n, dtype=float), lat, up,
         lane_lo, lane_hi)

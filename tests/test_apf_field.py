@@ -401,6 +401,20 @@ def test_lane_bounds_keep_an_aircraft_on_its_side_of_a_level_abreast_neighbour()
     assert hi[0] == math.inf
 
 
+def test_a_lane_keeps_the_separation_from_a_neighbour_that_gives_way_and_the_clearance_from_one_that_does_not():
+    """A neighbour that gives way moves off a plan that comes near it (the field keeps the
+    clearance), so its lane edge is the separation from its planned path; the leader keeps its
+    path, so from it the lane keeps the clearance."""
+    from gcs.apf_field import lane_bounds
+    pos = np.array([[0.0, 0.0, ALT_M], [0.0, 500.0, ALT_M], [0.0, 1000.0, ALT_M]])
+    d0 = np.full((3, 3), 300.0)
+    lo, hi = lane_bounds(pos, pos, np.zeros(3), np.zeros((3, 3)), d0, 200.0,
+                         np.array([False, True, True]), 100.0)
+    assert lo[1] == pytest.approx(-500.0 + 200.0)   # the leader on its left: the clearance
+    assert hi[1] == pytest.approx(500.0 - 100.0)    # a follower on its right: the separation
+    assert lo[2] == pytest.approx(-500.0 + 100.0)
+
+
 def test_a_shift_does_not_cross_a_level_neighbours_lane(cfg, rch):
     """A cylinder just left of an aircraft's path, its preferred side right, a level neighbour
     400 m abreast on the right whose field is off (designed 1 m apart: no repulsion): the
