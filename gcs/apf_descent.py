@@ -103,7 +103,16 @@ def pair_term(p, a, l, u, axes, geo, valid, const, k_rep, zeta, n, reach_m):
     wx = de_s * bg_s * drx + e_s * dg * gx
     wy = de_s * bg_s * dry + e_s * dg * gy
     wh = de_s * bg_s * drh + e_s * dg * gh
-    return (w * best, w * (wx * tx + wy * ty), free * w * (wx * nx + wy * ny), w * wh, rho)
+    gl = free * w * (wx * nx + wy * ny)
+    if free == 0.0:
+        # the lateral gradient of the sample where it is asked (experiment)
+        sx2 = tx * a + nx * l
+        sy2 = ty * a + ny * l
+        (rho2, drx2, dry2, drh2, e2, de2, gx2, gy2, gh2, rho_g2, ratio2,
+         bg2) = _sample(p, sel, sx2, sy2, u, geo, radius, d0, floor_m, k_rep, zeta, n, reach_m)
+        dg2 = n * ratio2 ** (n - 1.0) / reach_m / max(rho_g2, 1e-9) if ratio2 < 1.0 else 0.0
+        gl = w * ((de2 * bg2 * drx2 + e2 * dg2 * gx2) * nx + (de2 * bg2 * dry2 + e2 * dg2 * gy2) * ny)
+    return (w * best, w * (wx * tx + wy * ty), gl, w * wh, rho)
 
 
 def _examples(rows: int = 2):
