@@ -67,7 +67,9 @@ def pair_term(p, a, l, u, axes, geo, valid, const, k_rep, zeta, n, reach_m):
     terms are all 0 takes its first sample). Where a sample's lateral bounds (``geo`` rows 8,
     9: where the aircraft's motion lets it be at that time) exclude ``l``, the sample is weighed
     both at ``l`` (where it is asked to go: what makes it turn back at once) and within the
-    bounds (where it will be, which ``l`` does not change), the worse of the two."""
+    bounds (where it will be, which ``l`` does not change), the worse of the two; the lateral
+    gradient is always the one at ``l`` (docs/avoidance.md, "A shift can only change by what
+    is still flyable")."""
     tx, ty, nx, ny = axes[0, p], axes[1, p], axes[2, p], axes[3, p]
     radius, d0, floor_m, w = const[0, p], const[1, p], const[2, p], const[3, p]
     sel = 0
@@ -93,26 +95,30 @@ def pair_term(p, a, l, u, axes, geo, valid, const, k_rep, zeta, n, reach_m):
             e = smp[4] * smp[11]
             if (s == 0 and v == 0) or e > best:
                 sel, sel_l, best = s, l_s, e
-    free = 1.0 if sel_l == l else 0.0
     sx = tx * a + nx * sel_l
     sy = ty * a + ny * sel_l
+    wx, wy, wh, rho = _shift_gradient(p, sel, sx, sy, u, geo, radius, d0, floor_m, k_rep, zeta,
+                                      n, reach_m)
+    if sel_l != l:
+        # past the reach the lateral gradient is the asked place's: asking further makes the
+        # aircraft fly harder
+        lx, ly, _, _ = _shift_gradient(p, sel, tx * a + nx * l, ty * a + ny * l, u, geo, radius,
+                                       d0, floor_m, k_rep, zeta, n, reach_m)
+    else:
+        lx, ly = wx, wy
+    return (w * best, w * (wx * tx + wy * ty), w * (lx * nx + ly * ny), w * wh, rho)
+
+
+@kernel()
+def _shift_gradient(p, s, sx, sy, su, geo, radius, d0, floor_m, k_rep, zeta, n, reach_m):
+    """The gradient (world frame x, y, up) of E_rep G of sample ``s`` of pair ``p`` shifted by
+    (sx, sy, su) (m), and its rho (m)."""
     (rho, drx, dry, drh, e_s, de_s, gx, gy, gh, rho_g, ratio_s,
-     bg_s) = _sample(p, sel, sx, sy, u, geo, radius, d0, floor_m, k_rep, zeta, n, reach_m)
+     bg_s) = _sample(p, s, sx, sy, su, geo, radius, d0, floor_m, k_rep, zeta, n, reach_m)
     # d G / d p = n ratio^(n-1) / reach * (p - goal) / rho_g, inside the reach
     dg = n * ratio_s ** (n - 1.0) / reach_m / max(rho_g, 1e-9) if ratio_s < 1.0 else 0.0
-    wx = de_s * bg_s * drx + e_s * dg * gx
-    wy = de_s * bg_s * dry + e_s * dg * gy
-    wh = de_s * bg_s * drh + e_s * dg * gh
-    gl = free * w * (wx * nx + wy * ny)
-    if free == 0.0:
-        # the lateral gradient of the sample where it is asked (experiment)
-        sx2 = tx * a + nx * l
-        sy2 = ty * a + ny * l
-        (rho2, drx2, dry2, drh2, e2, de2, gx2, gy2, gh2, rho_g2, ratio2,
-         bg2) = _sample(p, sel, sx2, sy2, u, geo, radius, d0, floor_m, k_rep, zeta, n, reach_m)
-        dg2 = n * ratio2 ** (n - 1.0) / reach_m / max(rho_g2, 1e-9) if ratio2 < 1.0 else 0.0
-        gl = w * ((de2 * bg2 * drx2 + e2 * dg2 * gx2) * nx + (de2 * bg2 * dry2 + e2 * dg2 * gy2) * ny)
-    return (w * best, w * (wx * tx + wy * ty), gl, w * wh, rho)
+    return (de_s * bg_s * drx + e_s * dg * gx, de_s * bg_s * dry + e_s * dg * gy,
+            de_s * bg_s * drh + e_s * dg * gh, rho)
 
 
 def _examples(rows: int = 2):

@@ -465,7 +465,8 @@ def test_a_shift_asked_back_past_the_aircrafts_motion_is_weighed_where_the_aircr
     """An aircraft crossing its path to the left at 80 m/s, a cylinder 250 m left of the path 6 s
     ahead: on its path (shift 0) it would pass 150 m from the surface; moving, it cannot turn
     back before it is there, so the shift 0 is weighed closer, and asking for a shift to the
-    right does not change that (no lateral gradient). The climb still acts. An aircraft with
+    right does not change that; the lateral gradient is the asked place's (pushed right: asked
+    to turn back at its hardest). The climb still acts. An aircraft with
     only other aircraft near is weighed on its path."""
     obs = static_obstacles([V_M_S * 6.0], [-250.0], 100.0, ALT_M - 50.0)  # its top below
     pos = np.array([[0.0, 0.0, ALT_M]])
@@ -483,7 +484,7 @@ def test_a_shift_asked_back_past_the_aircrafts_motion_is_weighed_where_the_aircr
         energy[name] = (e[0], g[0])
     assert 0.0 < energy["still"][0] < energy["moving"][0]
     assert energy["still"][1][1] < 0.0  # on its path: pushed right, away from the cylinder
-    assert energy["moving"][1][1] == 0.0 and energy["moving"][1][2] < 0.0
+    assert energy["moving"][1][1] < 0.0 and energy["moving"][1][2] < 0.0
     # no obstacle, a neighbour 400 m ahead: the motion bounds nothing
     two = np.array([[0.0, 0.0, ALT_M], [400.0, 0.0, ALT_M]])
     vel2 = np.vstack([path_vel, path_vel])
