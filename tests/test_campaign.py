@@ -124,7 +124,7 @@ conditions:
 """
 
 
-def test_compare_family_flies_its_conditions_and_renders_from_its_data_set(tmp_path):
+def test_compare_family_flies_its_conditions_and_renders_from_its_data_set(tmp_path, monkeypatch):
     """compare --family: DIR/<condition>/<scenario>/ run folders, a data set whose rows record
     their condition, sensors and mismatch, and tables that --from renders again unchanged."""
     from tools.compare.evidence import load_data_set, render_from
@@ -155,6 +155,21 @@ def test_compare_family_flies_its_conditions_and_renders_from_its_data_set(tmp_p
     again = render_from(out / "data", tmp_path / "again")
     assert again.read_text() == text
     assert (tmp_path / "again" / "stats.json").read_bytes() == (out / "stats.json").read_bytes()
+    # another sitting, its run folders gone: the data set's runs are kept, none flown again
+    import tools.compare.reuse as reuse
+    from tools.campaign.results import read_rows as rows_in
+
+    before = (out / "data" / "rows.csv").read_text()
+    monkeypatch.setattr(reuse, "same_flight_code", lambda commit, root=None: True)
+    compare_family(fam, tmp_path / "later", workers=1, show_progress=False,
+                   log=lambda *_: None, data_dir=out / "data", limit=2)
+    assert not any(rows_in(tmp_path / "later" / c / "quick_trio") for c in ("clean", "robust"))
+    assert (out / "data" / "rows.csv").read_text() == before
+    # other flight code: nothing kept, and --limit flies only that many
+    monkeypatch.setattr(reuse, "same_flight_code", lambda commit, root=None: False)
+    compare_family(fam, tmp_path / "other", workers=1, show_progress=False,
+                   log=lambda *_: None, data_dir=tmp_path / "other_data", limit=1)
+    assert len(load_data_set(tmp_path / "other_data").rows) == 1
 
 
 def test_draws_keeps_the_first_draws_of_every_grid_point():

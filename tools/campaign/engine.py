@@ -180,11 +180,13 @@ def run_campaign(campaign_path, out_dir: Path, *, scheduler: str | None = None,
                  workers: int | None = None, retry_failed: bool = False, limit: int | None = None,
                  one_worker_first: int | None = None, show_progress: bool = False,
                  on_row=None, apf: str | None = None,
-                 draws: int | None = None) -> CampaignSummary:
+                 draws: int | None = None, skip=None) -> CampaignSummary:
     """Fly the campaign's pending runs; returns a :class:`CampaignSummary` (see module doc).
 
     ``on_row(row)`` is called on the client after each row is stored (tests use it); ``apf``
-    replaces the file's avoidance mode; ``draws`` keeps the first that many random draws.
+    replaces the file's avoidance mode; ``draws`` keeps the first that many random draws;
+    ``skip(spec)`` true: the run is not flown (its row is kept elsewhere, e.g.
+    :mod:`tools.compare.reuse`).
     """
     campaign_path = campaign_file(campaign_path)
     camp = _overridden(load_campaign(campaign_path), apf, draws)
@@ -196,6 +198,8 @@ def run_campaign(campaign_path, out_dir: Path, *, scheduler: str | None = None,
     done = {r["key"]: r for r in read_rows(out_dir)}
     todo = [s for s in runs if s.key not in done
             or (retry_failed and done[s.key].get("status") != "ok")]
+    if skip is not None:
+        todo = [s for s in todo if not skip(s)]
     if limit is not None:
         todo = todo[:limit]
     summary = CampaignSummary(out_dir, planned=len(runs), skipped=len(runs) - len(todo))

@@ -55,13 +55,22 @@ def campaign_mapping(family: Family, scenario: str, condition: str | None = None
 
 
 def fly_family(family: Family, out_dir: Path, *, workers=None, scheduler=None,
-               show_progress=True, log=print) -> dict[tuple[str, str], Path]:
+               show_progress=True, log=print, kept: dict | None = None,
+               limit: int | None = None, used: set | None = None
+               ) -> dict[tuple[str, str], Path]:
     """Fly (or resume) every condition's and scenario's campaign; (condition, scenario name) ->
-    its folder ``out_dir/<condition>/<scenario>/``."""
+    its folder ``out_dir/<condition>/<scenario>/``. ``kept``: data-set rows by
+    :func:`tools.compare.reuse.run_id` whose runs are not flown where their draws are the run's
+    (:func:`tools.compare.reuse.same_draws`), their ids added to ``used``; ``limit``: fly at
+    most that many runs in all, in the family's order (the rest another time)."""
     from tools.campaign.engine import run_campaign
+    from tools.campaign.spec import expand, load_campaign
+    from tools.compare.reuse import run_id, same_draws
 
     out_dir = Path(out_dir)
+    kept = kept or {}
     folders = {}
+    left = limit
     for cond in family.conditions:
         for scn in family.scenarios:
             m = campaign_mapping(family, scn, cond)
@@ -69,12 +78,24 @@ def fly_family(family: Family, out_dir: Path, *, workers=None, scheduler=None,
             folder = out_dir / cond / name
             folder.mkdir(parents=True, exist_ok=True)
             (folder / "campaign.yaml").write_text(yaml.safe_dump(m, sort_keys=False))
+            folders[(cond, name)] = folder
+            keep = set()
+            for spec in expand(load_campaign(folder / "campaign.yaml"), folder / "campaign.yaml"):
+                rid = run_id(cond, name, spec.params.controller, spec.params.seed)
+                if rid in kept and same_draws(kept[rid], spec):
+                    keep.add(spec.key)
+                    if used is not None:
+                        used.add(rid)
+            if left is not None and left <= 0:
+                continue
             t0 = time.perf_counter()
             s = run_campaign(folder / "campaign.yaml", folder, scheduler=scheduler,
-                             workers=workers, show_progress=show_progress)
+                             workers=workers, show_progress=show_progress,
+                             skip=lambda spec, keep=keep: spec.key in keep, limit=left)
+            if left is not None:
+                left -= s.flown
             log(f"{cond}/{name}: {s.planned} runs, {s.flown} flown now ({s.failed} failed, "
                 f"{s.timeout} timeout) in {time.perf_counter() - t0:.0f} s")
-            folders[(cond, name)] = folder
     return folders
 
 
@@ -103,19 +124,34 @@ def family_rows(family: Family, folders: dict[tuple[str, str], Path]) -> list[di
 
 
 def compare_family(family_path, out_dir, *, seeds=None, workers=None, scheduler=None,
-                   show_progress=True, log=print, tune_dirs=(), data_dir=None) -> Path:
-    """Fly the family (resuming), write its data set (``data_dir``, default ``out_dir/data``)
-    and render compare.md, stats.json and the figures from it into ``out_dir``; with
-    ``tune_dirs`` (tuning folders) their histories go into the data set too."""
+                   show_progress=True, log=print, tune_dirs=(), data_dir=None,
+                   limit: int | None = None) -> Path:
+    """Fly the family (resuming, and keeping the runs of the data set ``data_dir`` that this
+    checkout would fly the same, :mod:`tools.compare.reuse`), write its data set (``data_dir``,
+    default ``out_dir/data``) and render compare.md, stats.json and the figures from it into
+    ``out_dir``; with ``tune_dirs`` (tuning folders) their histories go into the data set too;
+    ``limit``: fly at most that many runs now, the data set holding what is flown."""
     from tools.compare import evidence
+    from tools.compare.reuse import kept_rows, run_id
 
     family = load_family(family_path)
     if seeds:
         family = dataclasses.replace(family, seeds=seeds)
     out_dir = Path(out_dir)
-    folders = fly_family(family, out_dir, workers=workers, scheduler=scheduler,
-                         show_progress=show_progress, log=log)
-    (out_dir / "family.yaml").write_text(Path(family_path).read_text())
     data = Path(data_dir) if data_dir else out_dir / "data"
-    evidence.write_data_set(data, family, family_path, family_rows(family, folders), tune_dirs)
+    kept = {}
+    if (data / evidence.MANIFEST).exists():
+        held = evidence.load_data_set(data)
+        if evidence.kind_of(held.manifest) == evidence.FAMILY_KIND:
+            kept = kept_rows(held.rows)
+            log(f"{data}: {len(kept)} of its {len(held.rows)} runs kept (flown with this "
+                f"checkout's flight code)")
+    used: set = set()
+    folders = fly_family(family, out_dir, workers=workers, scheduler=scheduler,
+                         show_progress=show_progress, log=log, kept=kept, limit=limit, used=used)
+    (out_dir / "family.yaml").write_text(Path(family_path).read_text())
+    rows = family_rows(family, folders)
+    flown = {run_id(r["condition"], r["scenario"], r["controller"], r["seed"]) for r in rows}
+    rows += [kept[k] for k in sorted(used - flown)]
+    evidence.write_data_set(data, family, family_path, rows, tune_dirs)
     return evidence.render_from(data, out_dir)

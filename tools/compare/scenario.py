@@ -62,6 +62,12 @@ def add_parser(sub) -> argparse.ArgumentParser:
                         "figures into the folder the data set's manifest names (outputs)")
     p.add_argument("--seeds", type=int, metavar="N",
                    help="with --family: seeds 0..N-1 (default: the family file's)")
+    p.add_argument("--limit", type=int, metavar="N",
+                   help="with --family: fly at most N runs now, in the family's order, and write "
+                        "the data set with what is flown; the runs of an existing --data set "
+                        "flown with this checkout's flight code are kept, not flown again "
+                        "(docs/tuning.md, \"Evidence\"), so a family can be flown over several "
+                        "sittings")
     p.add_argument("--workers", type=int, metavar="N",
                    help="with --family: LocalCluster worker processes (default one per core)")
     p.add_argument("--scheduler", metavar="ADDR",
@@ -94,7 +100,8 @@ def run(args) -> int:
         out = Path(args.out or f"runs/compare-{fam.name}-{time.strftime('%Y%m%d-%H%M%S')}")
         path = compare_family(args.family, out, seeds=args.seeds, workers=args.workers,
                               scheduler=args.scheduler, show_progress=not args.quiet,
-                              tune_dirs=args.tuning or (), data_dir=args.data)
+                              tune_dirs=args.tuning or (), data_dir=args.data,
+                              limit=args.limit)
         print(f"comparison: {path}")
         return 0
     if args.tuning:
