@@ -34,6 +34,8 @@ from .avoider import AvoidanceBias, Scene, StationScene
 from .config import LeaderGuidanceConfig
 from .formation_turns import Envelope
 from .obstacles import KIND_AIRCRAFT, ObstacleSet, track_axes
+from .leader_ride import in_slot_frame, leader_flown_m
+from .shift_shaper import ShiftLimits
 from .snapshot import FormationSnapshot
 
 if TYPE_CHECKING:
@@ -112,15 +114,12 @@ class PredictiveAvoider:
         plan = np.array([lead.along_m[0], lead.lateral_m[0], lead.up_m[0]])
         warm[0] = plan
         # 2. the followers' slots where that shift will put them (module doc)
-        flown = np.array([snap.reference.cross_track_m, pos[0, 2] - path[0, 2]])
-        rest = plan[1:] - np.clip(flown, np.minimum(plan[1:], 0.0), np.maximum(plan[1:], 0.0))
-        _, n_l = track_axes(sc.leader_course_rad)
-        t_hat, n_hat = track_axes(snap.slot_frame.course_rad)
-        comp_xy = n_l[0] * rest[0]
+        rest = plan[1:] - leader_flown_m(plan[1:], snap.reference.cross_track_m,
+                                         pos[0, 2] - path[0, 2])
+        comp_xy, comp = in_slot_frame(rest, sc.leader_course_rad, snap.slot_frame.course_rad)
         slot_path = path.copy()
         slot_path[1:, :2] += comp_xy
         slot_path[1:, 2] += rest[1]
-        comp = np.array([comp_xy @ t_hat[0], comp_xy @ n_hat[0], rest[1]])
         th, nh = track_axes(course)
         planned = np.column_stack([th * warm[:, :1] + nh * warm[:, 1:2], warm[:, 2]])
         # the formation's designed geometry: the leader at the origin, the slots
@@ -138,6 +137,14 @@ class PredictiveAvoider:
         self._shift = {s: np.array([cmd.along_m[n], cmd.lateral_m[n], cmd.up_m[n]])
                        for n, s in enumerate(sc.sys_ids)}
         return self.scene.bias(snap, sc, cmd, comp, float(self.cfg.predictive.tolerance_m))
+
+    def shift_limits(self, leader) -> ShiftLimits:
+        """What a follower can fly of its slot's shift (:mod:`gcs.shift_shaper`): the reach's
+        at the leader's speed and altitude, the leader's intercept-angle limit and the
+        avoidance's largest speed bias."""
+        rch = self.reach(leader, ObstacleSet.empty())
+        return ShiftLimits.of(rch, math.radians(self.leader_cfg.max_intercept_deg),
+                              float(self.cfg.limits.max_speed_bias_m_s))
 
     def reach(self, leader, obstacles: ObstacleSet) -> Reach:
         """The formation's :class:`gcs.apf_field.Reach` at the leader's speed and altitude: bank

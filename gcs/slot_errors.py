@@ -7,9 +7,10 @@ y right, z up: :mod:`gcs.formation_frame`, the leader's reference course; its tr
 has none). The reference of the speed, track and bank errors is the slot's own motion: the
 frame turns at omega and the leader moves at V_L, off its x axis by the leader's track less
 the frame's course (delta), so the slot (dx, dy) moves at
-(V_L cos delta - omega dy, V_L sin delta + omega dx) in it. The feed-forward is the alpha trim (the leader's 1-g alpha
-scaled to the follower's speed and bank), the thrust trim (the leader's) and the slot's bank
-(the leader's trim bank plus the slot's coordinated bank).
+(V_L cos delta - omega dy, V_L sin delta + omega dx) in it, plus the avoidance's shift rate. The
+feed-forward is the alpha trim (the leader's 1-g alpha scaled to the follower's speed and bank),
+the thrust trim (the leader's) and the slot's bank (the leader's trim bank plus the slot's
+coordinated bank plus the bank of the shift's sideways acceleration).
 """
 
 from __future__ import annotations
@@ -18,7 +19,7 @@ import math
 
 import numpy as np
 
-from mission.angles import wrap_pi
+from mission.angles import G0_M_S2, wrap_pi
 from mission.flightmech import coordinated_bank_rad
 from mission.formation import relative_in_track_frame_1
 
@@ -31,7 +32,8 @@ N_ERRORS = 7
 def error_rows(leader: AircraftState, fs: list, dx: list, dy: list, dh: list,
                alpha_1g_rad: float | None, thrust_trim: float,
                trim_factors: list[tuple[float, float]] | None = None,
-               frame: FormationFrame | None = None
+               frame: FormationFrame | None = None, slot_rates_m_s: np.ndarray | None = None,
+               slot_accel_m_s2: np.ndarray | None = None
                ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(E, rates, ff): the error matrix (n, 7), the slot-error rates (n, 7; NaN: the
     controller differentiates itself) and the feed-forward (n, 3: alpha rad, thrust 0..1,
@@ -41,6 +43,11 @@ def error_rows(leader: AircraftState, fs: list, dx: list, dy: list, dh: list,
     the leader's type; :mod:`gcs.type_trims`). ``frame``: the slots' frame
     (:mod:`gcs.formation_frame`; None: the leader's track and turn rate); the leader's velocity
     in it is off its x axis by the leader's track less the frame's course.
+    ``slot_rates_m_s``, ``slot_accel_m_s2`` (n, 3; None: 0): how fast each slot moves in the
+    frame (forward, right, up; m/s) and accelerates (m/s^2), the avoidance's shifts being
+    flown (:mod:`gcs.shift_shaper`): the slot's velocity, and so the speed, track and climb
+    references and the position-error rates, include the rate, and its bank the sideways
+    acceleration's ``atan(a / g)``.
 
     Plain floats per follower (a few numbers each: one array built at the end is ~5x cheaper
     than numpy on (n,) arrays at this size); the position error is the arithmetic of
@@ -58,7 +65,12 @@ def error_rows(leader: AircraftState, fs: list, dx: list, dy: list, dh: list,
     alpha_1g = alpha_1g_rad if alpha_1g_rad is not None else nan
     e_rows, r_rows, ff_rows = [], [], []
     factors = trim_factors or [(0.0, 1.0)] * len(fs)
-    for f, sx, sy, sh, (d_alpha, k_thrust) in zip(fs, dx, dy, dh, factors):
+    moving = ([(0.0, 0.0, 0.0)] * len(fs) if slot_rates_m_s is None
+              else np.asarray(slot_rates_m_s, dtype=float).tolist())
+    sideways = ([0.0] * len(fs) if slot_accel_m_s2 is None
+                else np.asarray(slot_accel_m_s2, dtype=float)[:, 1].tolist())
+    for f, sx, sy, sh, (d_alpha, k_thrust), (vx, vy, vz), a_y in zip(
+            fs, dx, dy, dh, factors, moving, sideways):
         if f is None:
             e_rows.append((0.0,) * N_ERRORS)
             r_rows.append((nan,) * N_ERRORS)
@@ -67,18 +79,20 @@ def error_rows(leader: AircraftState, fs: list, dx: list, dy: list, dh: list,
         rx, ry, rh = relative_in_track_frame_1(lx, ly, lh, lchi, f.x_m, f.y_m, f.h_m)
         ex, ey, ez = sx - rx, sy - ry, sh - rh
         # the slot's velocity in the turning track frame: its speed, track and bank
-        u, w = ul - omega * sy, wl + omega * sx
+        u, w = ul - omega * sy + vx, wl + omega * sx + vy
         k_speed = math.hypot(u, w) / v_l
         v_slot = k_speed * leader.speed_m_s
-        mu_slot = mu_trim + coordinated_bank_rad(v_slot, omega)
+        mu_slot = (mu_trim + coordinated_bank_rad(v_slot, omega)
+                   + math.atan2(a_y, G0_M_S2))
         e_chi = wrap_pi(lchi + math.atan2(w, u) - f.chi_rad)
+        gamma_slot = leader.gamma_rad + math.atan2(vz, max(v_slot, 50.0))
         e_rows.append((ex, ey, ez, v_slot - f.speed_m_s,
-                       leader.gamma_rad - f.gamma_rad, e_chi, mu_slot - f.mu_rad))
+                       gamma_slot - f.gamma_rad, e_chi, mu_slot - f.mu_rad))
         dvn, dve = f.vn_m_s - leader.vn_m_s, f.ve_m_s - leader.ve_m_s
         qx, qy = sx - ex, sy - ey  # (rx, ry) again, as the slot minus the error
-        r_rows.append((-(c * dvn + sn * dve + omega * qy),
-                       -(-sn * dvn + c * dve - omega * qx),
-                       -(leader.vd_m_s - f.vd_m_s), nan, nan, nan, nan))
+        r_rows.append((vx - (c * dvn + sn * dve + omega * qy),
+                       vy - (-sn * dvn + c * dve - omega * qx),
+                       vz - (leader.vd_m_s - f.vd_m_s), nan, nan, nan, nan))
         # 1-g alpha scales with 1 / dynamic pressure (same air) and with the load factor
         v_f = max(f.speed_m_s, 50.0)
         ff_rows.append((alpha_1g * (v_l / v_f) ** 2 / max(math.cos(f.mu_rad), 0.5) + d_alpha,

@@ -13,7 +13,8 @@ Each guidance tick (once a second also a heartbeat, TIMESYNC and the link-health
 3. snapshot: every state predicted to the tick, the formation in force, that line, the slots'
    frame on it (:mod:`gcs.formation_frame`), the traffic (:class:`gcs.snapshot.FormationSnapshot`);
 4. avoidance, on its grid of simulation time (:class:`gcs.timing.FixedGrid`): the leader's
-   course and altitude bias and the slot shifts (:mod:`gcs.avoider`);
+   course and altitude bias and the slot shifts (:mod:`gcs.avoider`), the shifts flown
+   towards the asked ones as trajectories the aircraft can fly (:mod:`gcs.shift_shaper`);
 5. the leader's loops (:meth:`gcs.leader.LeaderGuidance.update`) give its (alpha_c, mu_c, T_c);
 6. slots: each follower's slot error (desired - current, in the formation's frame: the
    leader's reference course, :mod:`gcs.formation_frame`) and the
@@ -34,7 +35,7 @@ from __future__ import annotations
 import logging
 import math
 from collections import Counter
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -42,16 +43,19 @@ from mission.failsafe_event import FailsafeEvent
 from mission.framing import mavlink2
 from mission.geodesy import GeoOrigin
 
+from .avoider import AvoidanceBias
 from .config import GcsConfig
 from .engagement import Engagement
 from .formation_frame import FormationFrame, FrameTracker
 from .formation_turns import FormationTurnLimits
 from .type_trims import TypeTrims
 from .leader import LeaderGuidance, WindCommand
+from .leader_ride import leader_ride
 from .link_policy import LinkSupervisor
 from .mission_knowledge import MissionKnowledge
 from .nav_health import NavMonitor, SafeHold, noise_of, safe_course_command
 from .setpoints import attitude_target
+from .shift_shaper import ShiftLimits, ShiftShaper
 from .slot_errors import N_ERRORS, AlphaTrim, error_rows
 from .snapshot import FormationSnapshot, LeaderReference, SlotArrays, Traffic
 from .state import AircraftState, StateTracker
@@ -102,7 +106,10 @@ class GroundStation:
         self.last_commands: dict[int, WindCommand] = {}
         self.events: list[tuple[float, str]] = []
         self.counters: Counter[str] = Counter()  # inputs ignored, by reason
-        self._bias = None  # the avoidance's last output, held between its evaluations
+        self._asked = None  # the avoidance's last output, held between its evaluations
+        self._bias = None  # ...with its slot shifts as flown (gcs/shift_shaper.py)
+        self.shifts = ShiftShaper(len(self.follower_ids))
+        self._shift_limits: ShiftLimits | None = None
         self.frame = FrameTracker(math.radians(cfg.leader.max_bank_deg))
         self.avoidance_grid = FixedGrid(1.0 / cfg.avoidance_rate_hz)
         self.steps = StepTimer(self.period_s)
@@ -362,13 +369,15 @@ class GroundStation:
         course_bias = h_bias = speed_bias = 0.0
         if self.avoidance is not None:
             if self.avoidance_grid.due(t):
-                before = self._bias.leader_lateral_m if self._bias is not None else 0.0
-                self._bias = self.avoidance.update(snap)
-                if before != 0.0 and self._bias.leader_lateral_m == 0.0:
+                before = self._asked.leader_lateral_m if self._asked is not None else 0.0
+                self._asked = self.avoidance.update(snap)
+                limits_of = getattr(self.avoidance, "shift_limits", None)
+                self._shift_limits = None if limits_of is None else limits_of(leader)
+                if before != 0.0 and self._asked.leader_lateral_m == 0.0:
                     # the leader's shift released: it resumes its leg from where it is
                     self.leader.rejoin(leader)
                     route = self.leader.follow_route(leader, limits)
-            b = self._bias
+            b = self._bias = self._flown(self._asked, snap, step_s)
             course_bias, h_bias, speed_bias = b.leader_course_rad, b.leader_h_m, b.leader_speed_m_s
             dx, dy, dh = dx + b.ddx_m, dy + b.ddy_m, dh + b.ddh_m
         alpha_1g = self.trim.update(leader, step_s)
@@ -377,8 +386,11 @@ class GroundStation:
         self._send(self.leader_sysid, leader, lead_cmd, t)
         if not snap.follower_ids or self.holding:
             return
+        shaped = self.avoidance is not None and self._shift_limits is not None
         E, rates, ff = error_rows(leader, fs, dx, dy, dh, alpha_1g, self.leader.thrust_trim,
-                                  self.trims.factors(leader.h_m, leader.speed_m_s), frame)
+                                  self.trims.factors(leader.h_m, leader.speed_m_s), frame,
+                                  self.shifts.slot_rate_m_s if shaped else None,
+                                  self.shifts.slot_accel_m_s2 if shaped else None)
         lost = [i for i, good in enumerate(ok) if not good]
         if lost:
             E[lost] = np.nan  # lost followers: the controller leaves their rows alone
@@ -405,6 +417,21 @@ class GroundStation:
             self.recorder.record(t, snap.states, E, snap.follower_ids, self.last_commands,
                                  snap.formation_id, self._bias if self.avoidance else None,
                                  frame.course_rad)
+
+    def _flown(self, asked: AvoidanceBias, snap: FormationSnapshot, step_s: float
+               ) -> AvoidanceBias:
+        """``asked`` with its slot shifts as flown this guidance step of ``step_s`` (s): moved
+        towards the asked ones within the avoider's ``shift_limits`` (:mod:`gcs.shift_shaper`)
+        where it has them, as asked otherwise. The slots ride on the leader, so the part of the
+        leader's planned shift it has flown moves them already: the shaper moves each shift off
+        the leader's reference (the asked one plus that part) and the slot is sent that less
+        the part (docs/avoidance.md, "Shifts flown as trajectories")."""
+        if self._shift_limits is None or not len(asked.ddx_m):
+            return asked
+        flown = self.shifts.update(np.column_stack([asked.ddx_m, asked.ddy_m, asked.ddh_m]),
+                                   self._shift_limits, step_s,
+                                   leader_ride(snap, (asked.leader_lateral_m, asked.leader_h_m)))
+        return replace(asked, ddx_m=flown[:, 0], ddy_m=flown[:, 1], ddh_m=flown[:, 2])
 
     def _thrust_flown(self, sysid: int) -> float:
         """The thrust (0..1) vehicle ``sysid`` flies now: our last command, else its VFR_HUD

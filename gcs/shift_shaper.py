@@ -1,0 +1,158 @@
+"""Slot shifts flown as trajectories an aircraft can fly: a jerk-limited shaper per follower and
+axis.
+
+The avoidance asks for a shift of each follower's slot (along track, right, up; m). Handed to
+the controller as asked, a new side or a new threat steps the slot by hundreds of metres in
+one guidance tick. :class:`ShiftShaper` moves each commanded shift towards the asked one on
+the time-optimal profile of bounded rate, acceleration and jerk (Ruckig's online trajectory
+generation, re-planned every guidance step from the shaper's own state, arriving at rest), and
+hands the controller the shift's rate and acceleration with it: the slot's velocity and its
+sideways acceleration (as bank) are fed forward, so the follower flies the profile rather than
+chasing it. A second-order profile (bounded acceleration, unbounded jerk) switches its
+acceleration from full one way to full the other at once, which no aircraft can (it rolls
+through wings level first): fed forward, the follower overshot its arrival
+(docs/avoidance.md, "Shifts flown as trajectories").
+
+The limits are the aircraft's, as the avoidance's reach has them (:meth:`ShiftLimits.of`):
+sideways, the lateral acceleration of the bank limit ``V^2 / R``, reached over the roll-in
+``tau = bank / roll rate`` (jerk ``a / tau``), and the lateral speed of the leader's largest
+intercept angle, at most ``sqrt((V + b)^2 - V^2)`` (a slot moving sideways at ``v`` moves at
+``sqrt(V^2 + v^2)``, which may exceed ``V`` by no more than the speed bias ``b`` the avoidance
+may ask); up, the climb rate of the climb-angle limit and the pull-up of the bank limit's load
+factor, ``g (n - 1)``; along track, the speed bias and the envelope's along-track
+acceleration; up and along reached over the same ``tau``. It takes ``dt_s`` and never reads a
+clock.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from ruckig import InputParameter, Result, Ruckig, Synchronization, Trajectory
+
+from mission.angles import G0_M_S2
+
+from .leader_ride import Ride
+
+N_AXES = 3  # along track, right, up
+
+
+@dataclass(frozen=True)
+class ShiftLimits:
+    """Per-axis limits (along, right, up): ``speed_m_s`` m/s, ``accel_m_s2`` m/s^2 and
+    ``jerk_m_s3`` m/s^3, three finite values > 0 each."""
+
+    speed_m_s: tuple[float, float, float]
+    accel_m_s2: tuple[float, float, float]
+    jerk_m_s3: tuple[float, float, float]
+
+    def __post_init__(self) -> None:
+        for name in ("speed_m_s", "accel_m_s2", "jerk_m_s3"):
+            vals = getattr(self, name)
+            if len(vals) != N_AXES:
+                raise ValueError(f"{name} needs one value per axis (along, right, up)")
+            for v in vals:
+                if not (math.isfinite(v) and v > 0.0):
+                    raise ValueError(f"shift limit {name} must be finite and > 0, got {v}")
+
+    @classmethod
+    def of(cls, reach, max_intercept_rad: float, max_speed_bias_m_s: float) -> ShiftLimits:
+        """The limits of the aircraft whose capability ``reach`` (:class:`gcs.apf_field.Reach`:
+        speed m/s, turn radius m, along-track acceleration m/s^2, climb rate m/s, roll-in s)
+        gives, with the leader's largest intercept angle (rad) and the avoidance's largest speed
+        bias (m/s) (module doc). A zero capability becomes a tiny positive limit: nothing is
+        asked there."""
+        tiny = 1e-3
+        v = max(float(reach.speed_m_s), 1.0)
+        lat_a = v * v / max(float(reach.turn_radius_m), 1.0)
+        n_load = math.hypot(1.0, lat_a / G0_M_S2)
+        b = max(max_speed_bias_m_s, tiny)
+        lat_v = min(v * math.sin(max_intercept_rad), math.sqrt((v + b) ** 2 - v * v))
+        accel = (max(float(reach.accel_m_s2), tiny), lat_a, max(G0_M_S2 * (n_load - 1.0), tiny))
+        tau = max(float(reach.roll_in_s), 1e-3)
+        return cls((b, lat_v, max(float(reach.climb_m_s), tiny)), accel,
+                   tuple(a / tau for a in accel))
+
+
+class ShiftShaper:
+    """``n`` followers' commanded slot shifts (n, 3) with their rates and accelerations, moved
+    towards the asked ones within :class:`ShiftLimits` (module doc)."""
+
+    def __init__(self, n: int):
+        self.n = n
+        self.shift_m = np.zeros((n, N_AXES))
+        self.rate_m_s = np.zeros((n, N_AXES))
+        self.accel_m_s2 = np.zeros((n, N_AXES))
+        self.slot_rate_m_s = np.zeros((n, N_AXES))
+        self.slot_accel_m_s2 = np.zeros((n, N_AXES))
+        self._ride: np.ndarray | None = None
+        self.failures = 0  # profiles Ruckig could not plan (the shift then taken as asked)
+        if n:
+            self._otg = Ruckig(n * N_AXES)
+            self._inp = InputParameter(n * N_AXES)
+            self._inp.synchronization = Synchronization.No
+            self._traj = Trajectory(n * N_AXES)
+
+    def reset(self, rows: np.ndarray | None = None) -> None:
+        """Put the shifts of ``rows`` (bool (n,); default all) back on the slot, at rest."""
+        r = slice(None) if rows is None else np.asarray(rows, dtype=bool)
+        self.shift_m[r] = 0.0
+        self.rate_m_s[r] = 0.0
+        self.accel_m_s2[r] = 0.0
+
+    def update(self, asked_m: np.ndarray, limits: ShiftLimits, dt_s: float,
+               ride: Ride | None = None) -> np.ndarray:
+        """The commanded shifts (n, 3) after ``dt_s`` (s) towards ``asked_m`` (n, 3; a
+        non-finite entry asks for no shift), in the frame of the slots, which ride on the
+        leader. ``ride`` (:class:`gcs.leader_ride.Ride`; None: none): the part of the leader's
+        own planned shift it has flown, which moves the slots already; the shaper then moves
+        each shift off the leader's route line (the asked one plus the ride) and sends it less
+        the ride, and a ride that moves faster than the leader flies (``Ride.speed_m_s``) has moved
+        with the line or the plan (the leader resumed its leg), not with the slots. The slots'
+        own motion, fed forward, is in ``slot_rate_m_s`` (m/s) and ``slot_accel_m_s2``
+        (m/s^2): the shaper's less the ride's. Returns a copy."""
+        if not dt_s > 0.0:
+            raise ValueError("dt_s must be > 0")
+        asked = np.asarray(asked_m, dtype=np.float64)
+        if asked.shape != self.shift_m.shape:
+            raise ValueError(f"asked_m must have shape {self.shift_m.shape}, got {asked.shape}")
+        if not self.n:
+            return self.shift_m.copy()
+        zero = np.zeros(N_AXES)
+        off, rate, accel = ((zero, zero, zero) if ride is None
+                            else (ride.offset_m, ride.rate_m_s, ride.accel_m_s2))
+        if self._ride is not None and ride is not None:
+            jump = off - self._ride
+            moved = np.abs(jump) > max(ride.speed_m_s, 1.0) * dt_s
+            self.shift_m[:, moved] += jump[moved]
+        self._ride = np.array(off, dtype=float)
+        self._plan(np.where(np.isfinite(asked), asked, 0.0) + off, limits, dt_s)
+        self.slot_rate_m_s = self.rate_m_s - rate
+        self.slot_accel_m_s2 = self.accel_m_s2 - accel
+        return self.shift_m - off
+
+    def _plan(self, target: np.ndarray, limits: ShiftLimits, dt_s: float) -> None:
+        """Advance the state ``dt_s`` (s) along the time-optimal profile to ``target`` (n, 3)."""
+        inp = self._inp
+        inp.current_position = self.shift_m.ravel().tolist()
+        inp.current_velocity = self.rate_m_s.ravel().tolist()
+        inp.current_acceleration = self.accel_m_s2.ravel().tolist()
+        inp.target_position = target.ravel().tolist()
+        inp.target_velocity = [0.0] * (self.n * N_AXES)
+        inp.target_acceleration = [0.0] * (self.n * N_AXES)
+        inp.max_velocity = list(limits.speed_m_s) * self.n
+        inp.max_acceleration = list(limits.accel_m_s2) * self.n
+        inp.max_jerk = list(limits.jerk_m_s3) * self.n
+        result = self._otg.calculate(inp, self._traj)
+        if result not in (Result.Working, Result.Finished):
+            self.failures += 1
+            self.shift_m = target.copy()
+            self.rate_m_s = np.zeros_like(target)
+            self.accel_m_s2 = np.zeros_like(target)
+            return
+        pos, vel, acc = self._traj.at_time(min(dt_s, self._traj.duration))
+        self.shift_m = np.asarray(pos, dtype=float).reshape(self.n, N_AXES)
+        self.rate_m_s = np.asarray(vel, dtype=float).reshape(self.n, N_AXES)
+        self.accel_m_s2 = np.asarray(acc, dtype=float).reshape(self.n, N_AXES)

@@ -1,0 +1,90 @@
+"""gcs.shift_shaper: the avoidance's slot shifts flown as jerk-limited trajectories."""
+
+import math
+
+import numpy as np
+import pytest
+
+from gcs.apf_field import reach
+from gcs.leader_ride import Ride
+from gcs.shift_shaper import ShiftLimits, ShiftShaper
+
+DT_S = 0.02
+LIMITS = ShiftLimits((20.0, 90.0, 40.0), (2.0, 9.8, 4.0), (0.9, 4.4, 1.8))
+
+
+def _fly(shaper, asked, seconds, ride=None):
+    rows = []
+    for _ in range(int(round(seconds / DT_S))):
+        cmd = shaper.update(asked, LIMITS, DT_S, ride)
+        rows.append((cmd.copy(), shaper.rate_m_s.copy(), shaper.accel_m_s2.copy()))
+    return rows
+
+
+def test_a_step_asked_is_flown_within_the_limits_and_arrives_at_rest_without_overshoot():
+    shaper = ShiftShaper(2)
+    asked = np.array([[0.0, 500.0, 0.0], [100.0, -300.0, 200.0]])
+    rows = _fly(shaper, asked, 40.0)
+    cmd = np.array([r[0] for r in rows])
+    rate = np.array([r[1] for r in rows])
+    acc = np.array([r[2] for r in rows])
+    steps = np.abs(np.diff(np.concatenate([np.zeros((1, 2, 3)), cmd]), axis=0))
+    assert np.all(steps <= np.array(LIMITS.speed_m_s) * DT_S + 1e-9)  # no step
+    assert np.all(np.abs(rate) <= np.array(LIMITS.speed_m_s) + 1e-6)
+    assert np.all(np.abs(acc) <= np.array(LIMITS.accel_m_s2) + 1e-6)
+    jerk = np.abs(np.diff(acc, axis=0)) / DT_S
+    assert np.all(jerk <= np.array(LIMITS.jerk_m_s3) * 1.01 + 1e-6)
+    assert cmd[-1] == pytest.approx(asked, abs=1e-6)
+    assert np.all(np.abs(rate[-1]) < 1e-6)
+    assert cmd[:, 0, 1].max() <= 500.0 + 1e-6 and cmd[:, 1, 1].min() >= -300.0 - 1e-6
+    assert shaper.failures == 0
+
+
+def test_non_finite_asks_for_no_shift_and_bad_shapes_are_rejected():
+    shaper = ShiftShaper(1)
+    out = shaper.update(np.array([[math.nan, math.inf, 0.0]]), LIMITS, DT_S)
+    assert np.all(np.isfinite(out)) and np.all(out == 0.0)
+    with pytest.raises(ValueError):
+        shaper.update(np.zeros((2, 3)), LIMITS, DT_S)
+    with pytest.raises(ValueError):
+        shaper.update(np.zeros((1, 3)), LIMITS, 0.0)
+    with pytest.raises(ValueError):
+        ShiftLimits((1.0, 1.0, 1.0), (1.0, 0.0, 1.0), (1.0, 1.0, 1.0))
+
+
+def _ride(offset_lat, rate_lat=0.0, accel_lat=0.0, speed=200.0):
+    return Ride(np.array([0.0, offset_lat, 0.0]), np.array([0.0, rate_lat, 0.0]),
+                np.array([0.0, accel_lat, 0.0]), speed)
+
+
+def test_the_leaders_ride_moves_the_slots_already_and_a_jump_of_its_line_does_not_move_them():
+    """The slots sit on the leader: a follower asked to stay beside a leader that flies its
+    own shift is sent the asked shift less the ride once the profile has arrived, its motion
+    fed forward is the shaper's less the ride's, and when the leader resumes its leg (the
+    ride jumps back to 0 with its line) the command does not step."""
+    shaper = ShiftShaper(1)
+    asked = np.array([[0.0, -7.0, 0.0]])  # its own shift plus the leader's unflown part
+    for _ in range(int(30.0 / DT_S)):
+        cmd = shaper.update(asked, LIMITS, DT_S, _ride(-323.0))
+    assert cmd[0, 1] == pytest.approx(-7.0, abs=1e-6)
+    shaper.update(asked, LIMITS, DT_S, _ride(-323.0, rate_lat=-5.0, accel_lat=1.0))
+    assert shaper.slot_rate_m_s[0, 1] == pytest.approx(shaper.rate_m_s[0, 1] + 5.0)
+    assert shaper.slot_accel_m_s2[0, 1] == pytest.approx(shaper.accel_m_s2[0, 1] - 1.0)
+    before = shaper.update(asked, LIMITS, DT_S, _ride(-323.0))[0, 1]
+    after = shaper.update(np.zeros((1, 3)), LIMITS, DT_S, _ride(0.0))[0, 1]
+    assert abs(after - before) <= LIMITS.speed_m_s[1] * DT_S
+
+
+def test_limits_are_the_reach_of_the_aircraft():
+    """Sideways: the bank limit's V^2 / R reached over the roll-in, the intercept angle's speed
+    within the speed bias; up: the climb rate and the bank limit's load factor less 1 g."""
+    v, bank = 200.0, math.radians(45.0)
+    r = reach(v, bank, math.radians(15.0), 5.0, 300.0, 2.0, math.radians(20.0))
+    lim = ShiftLimits.of(r, math.radians(45.0), 20.0)
+    lat_a = v * v / r.turn_radius_m
+    assert lim.accel_m_s2[1] == pytest.approx(lat_a)
+    assert lim.jerk_m_s3[1] == pytest.approx(lat_a / r.roll_in_s)
+    assert lim.speed_m_s[1] == pytest.approx(math.sqrt(220.0 ** 2 - 200.0 ** 2))
+    assert lim.speed_m_s[2] == pytest.approx(r.climb_m_s)
+    assert lim.accel_m_s2[2] == pytest.approx(9.80665 * (math.hypot(1.0, lat_a / 9.80665) - 1.0),
+                                              rel=1e-3)
