@@ -88,3 +88,38 @@ def test_limits_are_the_reach_of_the_aircraft():
     assert lim.speed_m_s[2] == pytest.approx(r.climb_m_s)
     assert lim.accel_m_s2[2] == pytest.approx(9.80665 * (math.hypot(1.0, lat_a / 9.80665) - 1.0),
                                               rel=1e-3)
+
+
+class SteppedShift:
+    """Asks every follower's slot 400 m right from ``at_s``; with ``limits`` it also tells the
+    station what a follower can fly (as the predictive field does)."""
+
+    def __init__(self, at_s: float, limits: ShiftLimits | None):
+        self.at_s, self.limits = at_s, limits
+        if limits is not None:
+            self.shift_limits = lambda leader: limits
+
+    def update(self, snap):
+        from gcs.avoider import AvoidanceBias
+        n = len(snap.follower_ids)
+        dy = np.full(n, 400.0 if snap.t_s >= self.at_s else 0.0)
+        return AvoidanceBias(0.0, 0.0, np.zeros(n), dy, np.zeros(n))
+
+
+def _commanded_dy(limits):
+    from tools.runtime.lockstep import make_world
+    from tools.runtime.world import fly
+    world, _ = make_world("config/missions/quick_trio.yaml", "pid", SteppedShift(1.0, limits))
+    out = []
+    for k in range(1, 41):
+        fly(world, 0.1 * k)
+        out.append(float(world.station._bias.ddy_m[0]))
+    return np.array(out)
+
+
+def test_the_station_flies_a_stepped_shift_when_the_avoider_gives_limits_and_hands_it_over_otherwise():
+    shaped = _commanded_dy(LIMITS)
+    assert np.max(np.abs(np.diff(shaped))) <= LIMITS.speed_m_s[1] * 0.1 + 1e-6
+    assert 0.0 < shaped[-1] < 400.0
+    asked = _commanded_dy(None)
+    assert asked[-1] == 400.0 and np.max(np.diff(asked)) == 400.0
