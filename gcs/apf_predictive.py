@@ -138,13 +138,17 @@ class PredictiveAvoider:
                        for n, s in enumerate(sc.sys_ids)}
         return self.scene.bias(snap, sc, cmd, comp, float(self.cfg.predictive.tolerance_m))
 
-    def shift_limits(self, leader) -> ShiftLimits:
-        """What a follower can fly of its slot's shift (:mod:`gcs.shift_shaper`): the reach's
-        at the leader's speed and altitude, the leader's intercept-angle limit and the
-        avoidance's largest speed bias."""
+    def shift_limits(self, leader, max_bank_rad: float, max_alpha_rad: float,
+                     alpha_1g_rad: float | None) -> ShiftLimits:
+        """What a follower can fly of its slot's shift (:mod:`gcs.shift_shaper`), from the
+        followers' command limits of bank and alpha (rad) and the formation's 1-g alpha (rad;
+        None: unknown), with the reach's speed, along-track acceleration and climb rate at the
+        leader's speed and altitude, the leader's intercept-angle limit, the avoidance's largest
+        speed bias and the formation's roll rate."""
         rch = self.reach(leader, ObstacleSet.empty())
         return ShiftLimits.of(rch, math.radians(self.leader_cfg.max_intercept_deg),
-                              float(self.cfg.limits.max_speed_bias_m_s))
+                              float(self.cfg.limits.max_speed_bias_m_s), max_bank_rad,
+                              max_alpha_rad, alpha_1g_rad, self.roll_rate_rad_s)
 
     def reach(self, leader, obstacles: ObstacleSet) -> Reach:
         """The formation's :class:`gcs.apf_field.Reach` at the leader's speed and altitude: bank

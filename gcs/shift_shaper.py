@@ -13,13 +13,15 @@ acceleration from full one way to full the other at once, which no aircraft can 
 through wings level first): fed forward, the follower overshot its arrival
 (docs/avoidance.md, "Shifts flown as trajectories").
 
-The limits are the aircraft's, as the avoidance's reach has them (:meth:`ShiftLimits.of`):
-sideways, the lateral acceleration of the bank limit ``V^2 / R``, reached over the roll-in
-``tau = bank / roll rate`` (jerk ``a / tau``), and the lateral speed of the leader's largest
-intercept angle, at most ``sqrt((V + b)^2 - V^2)`` (a slot moving sideways at ``v`` moves at
-``sqrt(V^2 + v^2)``, which may exceed ``V`` by no more than the speed bias ``b`` the avoidance
-may ask); up, the climb rate of the climb-angle limit and the pull-up of the bank limit's load
-factor, ``g (n - 1)``; along track, the speed bias and the envelope's along-track
+The limits are the followers' (:meth:`ShiftLimits.of`), since they fly the shifts: their load
+factor ``n`` is the smaller of the controller's bank limit's ``1 / cos(bank)`` and its alpha
+limit over the formation's 1-g alpha (lift linear in alpha, zero at zero alpha); sideways, the
+acceleration ``g sqrt(n^2 - 1)`` of the bank that load factor holds level, reached over the
+roll-in ``tau = bank / roll rate`` at the formation's roll rate (jerk ``a / tau``), and the
+lateral speed of the leader's largest intercept angle, at most ``sqrt((V + b)^2 - V^2)`` (a
+slot moving sideways at ``v`` moves at ``sqrt(V^2 + v^2)``, which may exceed ``V`` by no more
+than the speed bias ``b`` the avoidance may ask); up, the climb rate the field plans with and
+the pull-up ``g (n - 1)``; along track, the speed bias and the envelope's along-track
 acceleration; up and along reached over the same ``tau``. It takes ``dt_s`` and never reads a
 clock.
 """
@@ -58,20 +60,26 @@ class ShiftLimits:
                     raise ValueError(f"shift limit {name} must be finite and > 0, got {v}")
 
     @classmethod
-    def of(cls, reach, max_intercept_rad: float, max_speed_bias_m_s: float) -> ShiftLimits:
-        """The limits of the aircraft whose capability ``reach`` (:class:`gcs.apf_field.Reach`:
-        speed m/s, turn radius m, along-track acceleration m/s^2, climb rate m/s, roll-in s)
-        gives, with the leader's largest intercept angle (rad) and the avoidance's largest speed
-        bias (m/s) (module doc). A zero capability becomes a tiny positive limit: nothing is
-        asked there."""
+    def of(cls, reach, max_intercept_rad: float, max_speed_bias_m_s: float, max_bank_rad: float,
+           max_alpha_rad: float, alpha_1g_rad: float | None,
+           roll_rate_rad_s: float) -> ShiftLimits:
+        """The limits of followers at the formation's capability ``reach``
+        (:class:`gcs.apf_field.Reach`: speed m/s, along-track acceleration m/s^2, climb rate
+        m/s), with the leader's largest intercept angle (rad), the avoidance's largest speed
+        bias (m/s), the followers' command limits of bank and alpha (rad), the formation's 1-g
+        alpha (rad; None or <= 0: unknown, the bank limit alone) and its roll rate (rad/s)
+        (module doc). A zero capability becomes a tiny positive limit: nothing is asked there."""
         tiny = 1e-3
         v = max(float(reach.speed_m_s), 1.0)
-        lat_a = v * v / max(float(reach.turn_radius_m), 1.0)
-        n_load = math.hypot(1.0, lat_a / G0_M_S2)
+        n_load = 1.0 / max(math.cos(min(abs(max_bank_rad), math.radians(89.0))), tiny)
+        if alpha_1g_rad is not None and alpha_1g_rad > 0.0:
+            n_load = min(n_load, max_alpha_rad / alpha_1g_rad)
+        n_load = max(n_load, 1.0 + tiny)
+        lat_a = G0_M_S2 * math.sqrt(n_load * n_load - 1.0)
         b = max(max_speed_bias_m_s, tiny)
         lat_v = min(v * math.sin(max_intercept_rad), math.sqrt((v + b) ** 2 - v * v))
-        accel = (max(float(reach.accel_m_s2), tiny), lat_a, max(G0_M_S2 * (n_load - 1.0), tiny))
-        tau = max(float(reach.roll_in_s), 1e-3)
+        accel = (max(float(reach.accel_m_s2), tiny), lat_a, G0_M_S2 * (n_load - 1.0))
+        tau = max(math.atan(lat_a / G0_M_S2) / roll_rate_rad_s, 1e-3)
         return cls((b, lat_v, max(float(reach.climb_m_s), tiny)), accel,
                    tuple(a / tau for a in accel))
 

@@ -372,7 +372,10 @@ class GroundStation:
                 before = self._asked.leader_lateral_m if self._asked is not None else 0.0
                 self._asked = self.avoidance.update(snap)
                 limits_of = getattr(self.avoidance, "shift_limits", None)
-                self._shift_limits = None if limits_of is None else limits_of(leader)
+                cmd = self.controller.config.commands
+                self._shift_limits = None if limits_of is None else limits_of(
+                    leader, min(abs(cmd.bank_rad.min), abs(cmd.bank_rad.max)),
+                    cmd.alpha_rad.max, self.trim.alpha_1g_rad)
                 if before != 0.0 and self._asked.leader_lateral_m == 0.0:
                     # the leader's shift released: it resumes its leg from where it is
                     self.leader.rejoin(leader)

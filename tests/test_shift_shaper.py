@@ -75,19 +75,29 @@ def test_the_leaders_ride_moves_the_slots_already_and_a_jump_of_its_line_does_no
     assert abs(after - before) <= LIMITS.speed_m_s[1] * DT_S
 
 
-def test_limits_are_the_reach_of_the_aircraft():
-    """Sideways: the bank limit's V^2 / R reached over the roll-in, the intercept angle's speed
-    within the speed bias; up: the climb rate and the bank limit's load factor less 1 g."""
-    v, bank = 200.0, math.radians(45.0)
-    r = reach(v, bank, math.radians(15.0), 5.0, 300.0, 2.0, math.radians(20.0))
-    lim = ShiftLimits.of(r, math.radians(45.0), 20.0)
-    lat_a = v * v / r.turn_radius_m
-    assert lim.accel_m_s2[1] == pytest.approx(lat_a)
-    assert lim.jerk_m_s3[1] == pytest.approx(lat_a / r.roll_in_s)
+def test_limits_are_the_followers_envelope():
+    """The load factor is the smaller of the bank limit's and the alpha limit's over the 1-g
+    alpha; sideways its level-turn acceleration reached over the roll-in at the formation's
+    roll rate, the intercept angle's speed within the speed bias; up the climb rate and the
+    load factor less 1 g."""
+    v, g = 200.0, 9.80665
+    r = reach(v, math.radians(45.0), math.radians(15.0), 5.0, 300.0, 2.0, math.radians(20.0))
+    roll = math.radians(20.0)
+    lim = ShiftLimits.of(r, math.radians(45.0), 20.0, math.radians(60.0), math.radians(10.0),
+                         math.radians(2.5), roll)
+    assert lim.accel_m_s2[1] == pytest.approx(g * math.tan(math.radians(60.0)))
+    assert lim.jerk_m_s3[1] == pytest.approx(lim.accel_m_s2[1] / (math.radians(60.0) / roll))
     assert lim.speed_m_s[1] == pytest.approx(math.sqrt(220.0 ** 2 - 200.0 ** 2))
     assert lim.speed_m_s[2] == pytest.approx(r.climb_m_s)
-    assert lim.accel_m_s2[2] == pytest.approx(9.80665 * (math.hypot(1.0, lat_a / 9.80665) - 1.0),
-                                              rel=1e-3)
+    assert lim.accel_m_s2[2] == pytest.approx(g * (2.0 - 1.0))
+    # a high 1-g alpha: the alpha limit holds the load factor to 10 / 6.25 = 1.6
+    slow = ShiftLimits.of(r, math.radians(45.0), 20.0, math.radians(60.0), math.radians(10.0),
+                          math.radians(6.25), roll)
+    assert slow.accel_m_s2[2] == pytest.approx(g * 0.6)
+    assert slow.accel_m_s2[1] == pytest.approx(g * math.sqrt(1.6 ** 2 - 1.0))
+    # the 1-g alpha not known yet: the bank limit alone
+    assert ShiftLimits.of(r, math.radians(45.0), 20.0, math.radians(60.0), math.radians(10.0),
+                          None, roll) == lim
 
 
 class SteppedShift:
@@ -97,7 +107,7 @@ class SteppedShift:
     def __init__(self, at_s: float, limits: ShiftLimits | None):
         self.at_s, self.limits = at_s, limits
         if limits is not None:
-            self.shift_limits = lambda leader: limits
+            self.shift_limits = lambda *_: limits
 
     def update(self, snap):
         from gcs.avoider import AvoidanceBias
