@@ -35,7 +35,7 @@ from .config import LeaderGuidanceConfig
 from .formation_turns import Envelope
 from .obstacles import KIND_AIRCRAFT, ObstacleSet, track_axes
 from .leader_ride import in_slot_frame, leader_flown_m
-from .shift_shaper import ShiftLimits
+from .shift_shaper import ShiftLimitSet
 from .snapshot import FormationSnapshot
 
 if TYPE_CHECKING:
@@ -139,16 +139,18 @@ class PredictiveAvoider:
         return self.scene.bias(snap, sc, cmd, comp, float(self.cfg.predictive.tolerance_m))
 
     def shift_limits(self, leader, max_bank_rad: float, max_alpha_rad: float,
-                     alpha_1g_rad: float | None) -> ShiftLimits:
+                     alpha_1g_rad: float | None, accel_share: float) -> ShiftLimitSet:
         """What a follower can fly of its slot's shift (:mod:`gcs.shift_shaper`), from the
         followers' command limits of bank and alpha (rad) and the formation's 1-g alpha (rad;
         None: unknown), with the reach's speed, along-track acceleration and climb rate at the
         leader's speed and altitude, the leader's intercept-angle limit, the avoidance's largest
-        speed bias and the formation's roll rate."""
+        speed bias and the formation's roll rate; outward and inward, the inward ones with
+        ``accel_share`` (0..1], the share of the along-track acceleration a shift's sideways
+        speed change may use coming back."""
         rch = self.reach(leader, ObstacleSet.empty())
-        return ShiftLimits.of(rch, math.radians(self.leader_cfg.max_intercept_deg),
+        return ShiftLimitSet.of(rch, math.radians(self.leader_cfg.max_intercept_deg),
                               float(self.cfg.limits.max_speed_bias_m_s), max_bank_rad,
-                              max_alpha_rad, alpha_1g_rad, self.roll_rate_rad_s)
+                              max_alpha_rad, alpha_1g_rad, self.roll_rate_rad_s, accel_share)
 
     def reach(self, leader, obstacles: ObstacleSet) -> Reach:
         """The formation's :class:`gcs.apf_field.Reach` at the leader's speed and altitude: bank

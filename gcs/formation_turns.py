@@ -53,6 +53,7 @@ class EnvelopePoint:
     accel_max_m_s2: float | None = None
     accel_min_m_s2: float | None = None
     trim_alpha_deg: float | None = field(default=None, metadata=rng(-10.0, 45.0))
+    drag_rise: float | None = field(default=None, metadata=rng(0.0, 5.0))
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -117,6 +118,10 @@ class Envelope:
                                 else math.radians(p.trim_alpha_deg),
                                 np.nan if p.trim_throttle is None else p.trim_throttle)
                                for p in a.points] for a in table.altitudes], dtype=float)
+        # the drag's rise with load factor, (D(n) / D(1) - 1) / (n^2 - 1); NaN where unmeasured
+        self.drag = np.array([[np.nan if p.drag_rise is None or p.trim_throttle is None
+                               else p.drag_rise for p in a.points] for a in table.altitudes],
+                             dtype=float)
         inside = np.isfinite(self.accel[..., 0])
         self.v_min_m_s = np.array([self.speeds[row].min() if row.any() else np.inf
                                    for row in inside])
@@ -131,15 +136,28 @@ class Envelope:
     def trims(self, alt_m: float, speed_m_s: float) -> tuple[float, float]:
         """(1-g alpha rad, thrust 0..1) of a level trim at (alt_m, speed_m_s), bilinear over
         the grid; NaN where a neighbouring point is outside or unmeasured."""
+        return (self._bilinear(self.trim[..., 0], alt_m, speed_m_s),
+                self._bilinear(self.trim[..., 1], alt_m, speed_m_s))
+
+    def drag_rise(self, alt_m: float, speed_m_s: float) -> float:
+        """The drag's rise with load factor at (alt_m, speed_m_s): a level turn or pull at load
+        factor ``n`` has the drag ``D(1) (1 + drag_rise (n^2 - 1))`` (measured by
+        tools/dev/envelope.py; docs/turns.md, "Envelope"), bilinear over the grid; NaN where a
+        neighbouring point is outside or unmeasured."""
+        return self._bilinear(self.drag, alt_m, speed_m_s)
+
+    def _bilinear(self, grid: np.ndarray, alt_m: float, speed_m_s: float) -> float:
+        """``grid`` (n_alt, n_speed) at (alt_m, speed_m_s): linear in speed, then in altitude
+        (clipped to the measured altitudes); NaN beside a NaN point."""
         i = int(np.clip(np.searchsorted(self.alt_m, alt_m), 1, max(len(self.alt_m) - 1, 1)))
-        rows = [self.trim[k] for k in ((i - 1, i) if len(self.alt_m) > 1 else (0, 0))]
-        vals = [[float(np.interp(speed_m_s, self.speeds, r[:, j], left=np.nan, right=np.nan))
-                 for j in (0, 1)] for r in rows]
+        rows = [grid[k] for k in ((i - 1, i) if len(self.alt_m) > 1 else (0, 0))]
+        vals = [float(np.interp(speed_m_s, self.speeds, r, left=np.nan, right=np.nan))
+                for r in rows]
         if len(self.alt_m) == 1:
-            return vals[0][0], vals[0][1]
+            return vals[0]
         a0, a1 = self.alt_m[i - 1], self.alt_m[i]
         w = float(np.clip((alt_m - a0) / (a1 - a0), 0.0, 1.0))
-        return ((1 - w) * vals[0][0] + w * vals[1][0], (1 - w) * vals[0][1] + w * vals[1][1])
+        return (1 - w) * vals[0] + w * vals[1]
 
     def accelerations(self, alt_m: float, speed_m_s: float) -> tuple[float, float]:
         """(full-power acceleration > 0, idle deceleration < 0) m/s^2 at (alt_m, speed_m_s),

@@ -22,7 +22,14 @@ lateral speed of the leader's largest intercept angle, at most ``sqrt((V + b)^2 
 slot moving sideways at ``v`` moves at ``sqrt(V^2 + v^2)``, which may exceed ``V`` by no more
 than the speed bias ``b`` the avoidance may ask); up, the climb rate the field plans with and
 the pull-up ``g (n - 1)``; along track, the speed bias and the envelope's along-track
-acceleration; up and along reached over the same ``tau``. It takes ``dt_s`` and never reads a
+acceleration; up and along reached over the same ``tau``. The sideways acceleration is also
+bounded so that the slot's speed, ``sqrt(V^2 + v^2)``, changes at the lateral speed limit
+``v_max`` by no more than the share ``s`` of that along-track acceleration ``a_x`` that a
+formation turn's roll-in may use (``formation_turns.accel_share``, docs/turns.md):
+``a <= s a_x sqrt(V^2 + v_max^2) / v_max``. A follower flies both with one thrust, and its x loop
+keeps the rest to hold its slot; a sideways profile faster than that opens an along-track
+error the x loop closes only after the shift has arrived (docs/avoidance.md, "Shifts flown as
+trajectories"). It takes ``dt_s`` and never reads a
 clock.
 """
 
@@ -62,26 +69,53 @@ class ShiftLimits:
     @classmethod
     def of(cls, reach, max_intercept_rad: float, max_speed_bias_m_s: float, max_bank_rad: float,
            max_alpha_rad: float, alpha_1g_rad: float | None,
-           roll_rate_rad_s: float) -> ShiftLimits:
+           roll_rate_rad_s: float, accel_share: float | None = None) -> ShiftLimits:
         """The limits of followers at the formation's capability ``reach``
         (:class:`gcs.apf_field.Reach`: speed m/s, along-track acceleration m/s^2, climb rate
         m/s), with the leader's largest intercept angle (rad), the avoidance's largest speed
         bias (m/s), the followers' command limits of bank and alpha (rad), the formation's 1-g
-        alpha (rad; None or <= 0: unknown, the bank limit alone) and its roll rate (rad/s)
-        (module doc). A zero capability becomes a tiny positive limit: nothing is asked there."""
+        alpha (rad; None or <= 0: unknown, the bank limit alone), its roll rate (rad/s) and
+        the share (0..1] of the along-track acceleration the sideways motion's speed change may
+        use (None: not bounded so; module doc). A zero capability becomes a tiny positive limit: nothing is asked there."""
         tiny = 1e-3
         v = max(float(reach.speed_m_s), 1.0)
         n_load = 1.0 / max(math.cos(min(abs(max_bank_rad), math.radians(89.0))), tiny)
         if alpha_1g_rad is not None and alpha_1g_rad > 0.0:
             n_load = min(n_load, max_alpha_rad / alpha_1g_rad)
         n_load = max(n_load, 1.0 + tiny)
-        lat_a = G0_M_S2 * math.sqrt(n_load * n_load - 1.0)
         b = max(max_speed_bias_m_s, tiny)
         lat_v = min(v * math.sin(max_intercept_rad), math.sqrt((v + b) ** 2 - v * v))
-        accel = (max(float(reach.accel_m_s2), tiny), lat_a, G0_M_S2 * (n_load - 1.0))
+        along_a = max(float(reach.accel_m_s2), tiny)
+        # the slot's speed sqrt(V^2 + v^2) changes at v a / sqrt(V^2 + v^2): at the lateral
+        # speed limit by no more than its share of the along-track acceleration limit
+        lat_a = G0_M_S2 * math.sqrt(n_load * n_load - 1.0)
+        if accel_share is not None:
+            lat_a = min(lat_a, accel_share * along_a * math.hypot(v, lat_v) / max(lat_v, tiny))
+        accel = (along_a, lat_a, G0_M_S2 * (n_load - 1.0))
         tau = max(math.atan(lat_a / G0_M_S2) / roll_rate_rad_s, 1e-3)
         return cls((b, lat_v, max(float(reach.climb_m_s), tiny)), accel,
                    tuple(a / tau for a in accel))
+
+
+@dataclass(frozen=True)
+class ShiftLimitSet:
+    """The limits a shift moves away from its slot with (``outward``: the followers' envelope,
+    what avoiding a threat may take) and back towards it with (``inward``: within the share of
+    the along-track acceleration, so that the follower re-forms on its slot as it arrives;
+    module doc)."""
+
+    outward: ShiftLimits
+    inward: ShiftLimits
+
+    @classmethod
+    def of(cls, reach, max_intercept_rad: float, max_speed_bias_m_s: float, max_bank_rad: float,
+           max_alpha_rad: float, alpha_1g_rad: float | None, roll_rate_rad_s: float,
+           accel_share: float) -> ShiftLimitSet:
+        """Both from the same arguments as :meth:`ShiftLimits.of`, the inward ones with the
+        along-track ``accel_share`` (0..1]."""
+        args = (reach, max_intercept_rad, max_speed_bias_m_s, max_bank_rad, max_alpha_rad,
+                alpha_1g_rad, roll_rate_rad_s)
+        return cls(ShiftLimits.of(*args), ShiftLimits.of(*args, accel_share=accel_share))
 
 
 class ShiftShaper:
@@ -110,11 +144,14 @@ class ShiftShaper:
         self.rate_m_s[r] = 0.0
         self.accel_m_s2[r] = 0.0
 
-    def update(self, asked_m: np.ndarray, limits: ShiftLimits, dt_s: float,
+    def update(self, asked_m: np.ndarray, limits: ShiftLimits | ShiftLimitSet, dt_s: float,
                ride: Ride | None = None) -> np.ndarray:
         """The commanded shifts (n, 3) after ``dt_s`` (s) towards ``asked_m`` (n, 3; a
         non-finite entry asks for no shift), in the frame of the slots, which ride on the
-        leader. ``ride`` (:class:`gcs.leader_ride.Ride`; None: none): the part of the leader's
+        leader; with a :class:`ShiftLimitSet`, each follower's axis whose asked shift lies
+        between its slot and its commanded one (coming back, not changing side) and that is
+        not still moving away from its slot moves within the inward limits, every other within
+        the outward ones (so an outward motion is stopped with the envelope's authority). ``ride`` (:class:`gcs.leader_ride.Ride`; None: none): the part of the leader's
         own planned shift it has flown, which moves the slots already; the shaper then moves
         each shift off the leader's route line (the asked one plus the ride) and sends it less
         the ride, and a ride that moves faster than the leader flies (``Ride.speed_m_s``) has moved
@@ -136,13 +173,26 @@ class ShiftShaper:
             moved = np.abs(jump) > max(ride.speed_m_s, 1.0) * dt_s
             self.shift_m[:, moved] += jump[moved]
         self._ride = np.array(off, dtype=float)
-        self._plan(np.where(np.isfinite(asked), asked, 0.0) + off, limits, dt_s)
+        asked = np.where(np.isfinite(asked), asked, 0.0)
+        if isinstance(limits, ShiftLimitSet):
+            now = self.shift_m - off
+            inward = ((np.abs(asked) < np.abs(now)) & (asked * now >= 0.0)
+                      & (self.rate_m_s * now <= 0.0))
+            per_dof = [np.where(inward, np.array(getattr(limits.inward, k))[None, :],
+                                np.array(getattr(limits.outward, k))[None, :])
+                       for k in ("speed_m_s", "accel_m_s2", "jerk_m_s3")]
+        else:
+            per_dof = [np.broadcast_to(np.array(getattr(limits, k)), asked.shape)
+                       for k in ("speed_m_s", "accel_m_s2", "jerk_m_s3")]
+        self._plan(asked + off, *per_dof, dt_s)
         self.slot_rate_m_s = self.rate_m_s - rate
         self.slot_accel_m_s2 = self.accel_m_s2 - accel
         return self.shift_m - off
 
-    def _plan(self, target: np.ndarray, limits: ShiftLimits, dt_s: float) -> None:
-        """Advance the state ``dt_s`` (s) along the time-optimal profile to ``target`` (n, 3)."""
+    def _plan(self, target: np.ndarray, speed_m_s: np.ndarray, accel_m_s2: np.ndarray,
+              jerk_m_s3: np.ndarray, dt_s: float) -> None:
+        """Advance the state ``dt_s`` (s) along the time-optimal profile to ``target`` (n, 3)
+        within the per-axis limits (n, 3 each)."""
         inp = self._inp
         inp.current_position = self.shift_m.ravel().tolist()
         inp.current_velocity = self.rate_m_s.ravel().tolist()
@@ -150,9 +200,9 @@ class ShiftShaper:
         inp.target_position = target.ravel().tolist()
         inp.target_velocity = [0.0] * (self.n * N_AXES)
         inp.target_acceleration = [0.0] * (self.n * N_AXES)
-        inp.max_velocity = list(limits.speed_m_s) * self.n
-        inp.max_acceleration = list(limits.accel_m_s2) * self.n
-        inp.max_jerk = list(limits.jerk_m_s3) * self.n
+        inp.max_velocity = speed_m_s.ravel().tolist()
+        inp.max_acceleration = accel_m_s2.ravel().tolist()
+        inp.max_jerk = jerk_m_s3.ravel().tolist()
         result = self._otg.calculate(inp, self._traj)
         if result not in (Result.Working, Result.Finished):
             self.failures += 1

@@ -9,8 +9,9 @@ frame turns at omega and the leader moves at V_L, off its x axis by the leader's
 the frame's course (delta), so the slot (dx, dy) moves at
 (V_L cos delta - omega dy, V_L sin delta + omega dx) in it, plus the avoidance's shift rate. The
 feed-forward is the alpha trim (the leader's 1-g alpha scaled to the follower's speed and bank),
-the thrust trim (the leader's) and the slot's bank (the leader's trim bank plus the slot's
-coordinated bank plus the bank of the shift's sideways acceleration).
+the thrust trim (the leader's, raised by the drag the shift's load factor adds) and the slot's
+bank (the leader's trim bank plus the slot's coordinated bank plus the bank of the shift's
+sideways acceleration).
 """
 
 from __future__ import annotations
@@ -33,7 +34,8 @@ def error_rows(leader: AircraftState, fs: list, dx: list, dy: list, dh: list,
                alpha_1g_rad: float | None, thrust_trim: float,
                trim_factors: list[tuple[float, float]] | None = None,
                frame: FormationFrame | None = None, slot_rates_m_s: np.ndarray | None = None,
-               slot_accel_m_s2: np.ndarray | None = None
+               slot_accel_m_s2: np.ndarray | None = None,
+               drag_rises: list[float] | None = None
                ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(E, rates, ff): the error matrix (n, 7), the slot-error rates (n, 7; NaN: the
     controller differentiates itself) and the feed-forward (n, 3: alpha rad, thrust 0..1,
@@ -47,7 +49,12 @@ def error_rows(leader: AircraftState, fs: list, dx: list, dy: list, dh: list,
     frame (forward, right, up; m/s) and accelerates (m/s^2), the avoidance's shifts being
     flown (:mod:`gcs.shift_shaper`): the slot's velocity, and so the speed, track and climb
     references and the position-error rates, include the rate, and its bank the sideways
-    acceleration's ``atan(a / g)``.
+    acceleration's ``atan(a / g)``. Flying that acceleration takes the load factor
+    ``n^2 = (1 + a_up / g)^2 + (a_right / g)^2``, whose drag the thrust trim does not hold
+    (the leader's trim holds the leader's own turn): each follower's thrust feed-forward is
+    multiplied by ``1 + drag_rise (n^2 - 1)`` with its type's ``drag_rises`` (the drag's rise
+    with load factor at the flight condition, :meth:`gcs.formation_turns.Envelope.drag_rise`;
+    None or NaN: 0).
 
     Plain floats per follower (a few numbers each: one array built at the end is ~5x cheaper
     than numpy on (n,) arrays at this size); the position error is the arithmetic of
@@ -67,10 +74,12 @@ def error_rows(leader: AircraftState, fs: list, dx: list, dy: list, dh: list,
     factors = trim_factors or [(0.0, 1.0)] * len(fs)
     moving = ([(0.0, 0.0, 0.0)] * len(fs) if slot_rates_m_s is None
               else np.asarray(slot_rates_m_s, dtype=float).tolist())
-    sideways = ([0.0] * len(fs) if slot_accel_m_s2 is None
-                else np.asarray(slot_accel_m_s2, dtype=float)[:, 1].tolist())
-    for f, sx, sy, sh, (d_alpha, k_thrust), (vx, vy, vz), a_y in zip(
-            fs, dx, dy, dh, factors, moving, sideways):
+    accel = ([(0.0, 0.0, 0.0)] * len(fs) if slot_accel_m_s2 is None
+             else np.asarray(slot_accel_m_s2, dtype=float).tolist())
+    rises = [r if r is not None and math.isfinite(r) else 0.0
+             for r in (drag_rises or [0.0] * len(fs))]
+    for f, sx, sy, sh, (d_alpha, k_thrust), (vx, vy, vz), (_a_x, a_y, a_z), rise in zip(
+            fs, dx, dy, dh, factors, moving, accel, rises):
         if f is None:
             e_rows.append((0.0,) * N_ERRORS)
             r_rows.append((nan,) * N_ERRORS)
@@ -96,8 +105,14 @@ def error_rows(leader: AircraftState, fs: list, dx: list, dy: list, dh: list,
         # 1-g alpha scales with 1 / dynamic pressure (same air) and with the load factor
         v_f = max(f.speed_m_s, 50.0)
         ff_rows.append((alpha_1g * (v_l / v_f) ** 2 / max(math.cos(f.mu_rad), 0.5) + d_alpha,
-                        thrust_trim * k_thrust, mu_slot))
+                        thrust_trim * k_thrust * (1.0 + rise * _load_factor_sq_less_1(a_y, a_z)),
+                        mu_slot))
     return np.array(e_rows), np.array(r_rows), np.array(ff_rows)
+
+
+def _load_factor_sq_less_1(a_right_m_s2: float, a_up_m_s2: float) -> float:
+    """``n^2 - 1`` of flying a slot's sideways and upward acceleration (m/s^2) level."""
+    return (1.0 + a_up_m_s2 / G0_M_S2) ** 2 + (a_right_m_s2 / G0_M_S2) ** 2 - 1.0
 
 
 class AlphaTrim:

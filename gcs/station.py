@@ -55,7 +55,7 @@ from .link_policy import LinkSupervisor
 from .mission_knowledge import MissionKnowledge
 from .nav_health import NavMonitor, SafeHold, noise_of, safe_course_command
 from .setpoints import attitude_target
-from .shift_shaper import ShiftLimits, ShiftShaper
+from .shift_shaper import ShiftLimitSet, ShiftShaper
 from .slot_errors import N_ERRORS, AlphaTrim, error_rows
 from .snapshot import FormationSnapshot, LeaderReference, SlotArrays, Traffic
 from .state import AircraftState, StateTracker
@@ -109,7 +109,7 @@ class GroundStation:
         self._asked = None  # the avoidance's last output, held between its evaluations
         self._bias = None  # ...with its slot shifts as flown (gcs/shift_shaper.py)
         self.shifts = ShiftShaper(len(self.follower_ids))
-        self._shift_limits: ShiftLimits | None = None
+        self._shift_limits: ShiftLimitSet | None = None
         self.frame = FrameTracker(math.radians(cfg.leader.max_bank_deg))
         self.avoidance_grid = FixedGrid(1.0 / cfg.avoidance_rate_hz)
         self.steps = StepTimer(self.period_s)
@@ -375,7 +375,8 @@ class GroundStation:
                 cmd = self.controller.config.commands
                 self._shift_limits = None if limits_of is None else limits_of(
                     leader, min(abs(cmd.bank_rad.min), abs(cmd.bank_rad.max)),
-                    cmd.alpha_rad.max, self.trim.alpha_1g_rad)
+                    cmd.alpha_rad.max, self.trim.alpha_1g_rad,
+                    self.cfg.formation_turns.accel_share)
                 if before != 0.0 and self._asked.leader_lateral_m == 0.0:
                     # the leader's shift released: it resumes its leg from where it is
                     self.leader.rejoin(leader)
@@ -393,7 +394,9 @@ class GroundStation:
         E, rates, ff = error_rows(leader, fs, dx, dy, dh, alpha_1g, self.leader.thrust_trim,
                                   self.trims.factors(leader.h_m, leader.speed_m_s), frame,
                                   self.shifts.slot_rate_m_s if shaped else None,
-                                  self.shifts.slot_accel_m_s2 if shaped else None)
+                                  self.shifts.slot_accel_m_s2 if shaped else None,
+                                  self.trims.drag_rises(leader.h_m, leader.speed_m_s)
+                                  if shaped else None)
         lost = [i for i, good in enumerate(ok) if not good]
         if lost:
             E[lost] = np.nan  # lost followers: the controller leaves their rows alone

@@ -101,6 +101,12 @@ class TypeTrims:
         return out
 
 
+    def drag_rises(self, alt_m: float, speed_m_s: float) -> list[float]:
+        """Per follower its type's drag rise with load factor at (alt_m, speed_m_s)
+        (:meth:`gcs.formation_turns.Envelope.drag_rise`; NaN where not measured)."""
+        return [(self._own.get(m) or self.envelope).drag_rise(alt_m, speed_m_s)
+                for m in self.follower_models]
+
     def gain_scales(self, alt_m: float, speed_m_s: float) -> np.ndarray | None:
         """Per follower and error channel (n, 7: x y z v gamma chi mu) the factor on the
         tuned gains at (alt_m, speed_m_s) (module doc); None when every follower is of the

@@ -9,7 +9,7 @@ import math
 import pytest
 
 from gcs.formation_turns import load_envelope_table
-from tools.dev.envelope import _accel, _trimmed
+from tools.dev.envelope import DRAG_RISE_AT_N, _accel, _drag_rise, _trimmed
 
 TYPES = ("f15", "A4", "F4N")
 
@@ -46,3 +46,22 @@ def test_a_speed_the_type_cannot_trim_is_outside_its_table():
     for model, inside in (("f15", True), ("A4", False), ("F4N", False)):
         _t, p = _point(model, 3000.0, 400.0)
         assert (p.trim_throttle is not None) is inside, model
+
+
+@pytest.mark.parametrize("model", TYPES)
+def test_the_committed_drag_rise_is_jsbsims_drag_at_the_higher_lift(model):
+    """The drag's rise with load factor is JSBSim's drag re-evaluated at the alpha that lifts
+    1.2 times the trim's lift: what the table holds, and the drag it predicts at that lift."""
+    _table, p = _point(model, 3000.0, 200.0)
+    plant = _trimmed(3000.0, 200.0, model)
+    assert p.drag_rise is not None and 0.0 < p.drag_rise < 1.0
+    assert _drag_rise(plant) == pytest.approx(p.drag_rise, abs=6e-5)
+    plant = _trimmed(3000.0, 200.0, model)
+    lift_1, drag_1 = plant.lift_drag_at_alpha(plant.trim.alpha_rad)
+    lift_2, _ = plant.lift_drag_at_alpha(plant.trim.alpha_rad + math.radians(1.0))
+    alpha_n = plant.trim.alpha_rad + (DRAG_RISE_AT_N - 1.0) * lift_1 * math.radians(1.0) / (
+        lift_2 - lift_1)
+    lift_n, drag_n = plant.lift_drag_at_alpha(alpha_n)
+    n = lift_n / lift_1
+    assert n == pytest.approx(DRAG_RISE_AT_N, abs=0.02)
+    assert drag_n == pytest.approx(drag_1 * (1.0 + p.drag_rise * (n * n - 1.0)), rel=1e-3)

@@ -56,3 +56,19 @@ def test_a_leader_off_its_course_translates_the_slots_instead_of_rotating_them()
     assert E[0, 5] == pytest.approx(0.0, abs=1e-12)  # its track is the leader's: no track error
     E_track, _, _ = error_rows(lead, [f], [-1000.0], [0.0], [0.0], 0.05, 0.6)
     assert abs(E_track[0, 1]) == pytest.approx(1000.0 * math.sin(math.radians(20.0)), rel=1e-6)
+
+
+def test_a_shifts_load_factor_raises_the_thrust_feed_forward_by_its_types_drag_rise():
+    """A slot accelerating sideways at a (a shift being flown) takes the load factor
+    n^2 = 1 + (a / g)^2: its thrust feed-forward is the trim times 1 + drag_rise (n^2 - 1);
+    no acceleration, or no drag rise known, leaves the trim."""
+    lead = _state()
+    fs = [_state(x=-500.0, y=500.0, sysid=2), _state(x=-500.0, y=-500.0, sysid=3)]
+    args = (lead, fs, [-500.0, -500.0], [500.0, -500.0], [0.0, 0.0], 0.05, 0.3)
+    a = 9.80665 * 0.5
+    accel = np.array([[0.0, a, 0.0], [0.0, 0.0, 0.0]])
+    _e, _r, ff = error_rows(*args, slot_accel_m_s2=accel, drag_rises=[0.25, 0.25])
+    assert ff[0, 1] == pytest.approx(0.3 * (1.0 + 0.25 * 0.25))
+    assert ff[1, 1] == pytest.approx(0.3)
+    _e, _r, unknown = error_rows(*args, slot_accel_m_s2=accel, drag_rises=[math.nan, None])
+    assert unknown[0, 1] == pytest.approx(0.3)

@@ -7,7 +7,7 @@ import pytest
 
 from gcs.apf_field import reach
 from gcs.leader_ride import Ride
-from gcs.shift_shaper import ShiftLimits, ShiftShaper
+from gcs.shift_shaper import ShiftLimits, ShiftLimitSet, ShiftShaper
 
 DT_S = 0.02
 LIMITS = ShiftLimits((20.0, 90.0, 40.0), (2.0, 9.8, 4.0), (0.9, 4.4, 1.8))
@@ -81,7 +81,8 @@ def test_limits_are_the_followers_envelope():
     roll rate, the intercept angle's speed within the speed bias; up the climb rate and the
     load factor less 1 g."""
     v, g = 200.0, 9.80665
-    r = reach(v, math.radians(45.0), math.radians(15.0), 5.0, 300.0, 2.0, math.radians(20.0))
+    # along-track acceleration ample: the envelope bounds the sideways acceleration
+    r = reach(v, math.radians(45.0), math.radians(15.0), 20.0, 300.0, 2.0, math.radians(20.0))
     roll = math.radians(20.0)
     lim = ShiftLimits.of(r, math.radians(45.0), 20.0, math.radians(60.0), math.radians(10.0),
                          math.radians(2.5), roll)
@@ -133,3 +134,52 @@ def test_the_station_flies_a_stepped_shift_when_the_avoider_gives_limits_and_han
     assert 0.0 < shaped[-1] < 400.0
     asked = _commanded_dy(None)
     assert asked[-1] == 400.0 and np.max(np.diff(asked)) == 400.0
+
+
+def test_the_sideways_acceleration_changes_the_slots_speed_within_a_share_of_the_along_track_limit():
+    """At the lateral speed limit v the slot moves at sqrt(V^2 + v^2), which a sideways
+    acceleration a changes at v a / sqrt(V^2 + v^2): a is bounded so that this stays within the
+    given share of the along-track acceleration limit, and the jerk follows the smaller acceleration's roll-in."""
+    v, g = 200.0, 9.80665
+    roll = math.radians(20.0)
+    r = reach(v, math.radians(45.0), math.radians(15.0), 2.4, 300.0, 2.0, roll)
+    lim = ShiftLimits.of(r, math.radians(45.0), 20.0, math.radians(60.0), math.radians(10.0),
+                         math.radians(2.5), roll, accel_share=0.5)
+    v_lat = lim.speed_m_s[1]
+    a_lat = lim.accel_m_s2[1]
+    assert a_lat < g * math.tan(math.radians(60.0))
+    assert v_lat * a_lat / math.hypot(v, v_lat) == pytest.approx(0.5 * lim.accel_m_s2[0])
+    assert lim.jerk_m_s3[1] == pytest.approx(a_lat / (math.atan(a_lat / g) / roll))
+
+
+def test_a_shift_moves_out_within_the_outward_limits_and_back_within_the_inward_ones():
+    """Away from the slot (or across it, to the other side) a shift may take the followers'
+    envelope, and an outward motion is stopped with it; coming back towards the slot only the
+    inward limits."""
+    inward = ShiftLimits((20.0, 90.0, 40.0), (2.0, 2.5, 4.0), (0.9, 3.4, 1.8))
+    both = ShiftLimitSet(LIMITS, inward)
+    shaper, outward_only = ShiftShaper(1), ShiftShaper(1)
+    out = np.array([[0.0, 300.0, 0.0]])
+    acc_out = []
+    for _ in range(int(round(3.0 / DT_S))):  # still accelerating outward when called back
+        shaper.update(out, both, DT_S)
+        outward_only.update(out, LIMITS, DT_S)
+        acc_out.append(abs(shaper.accel_m_s2[0, 1]))
+    assert max(acc_out) > inward.accel_m_s2[1] + 1.0
+    far, far_outward_only, acc_back = 0.0, 0.0, []
+    for _ in range(int(round(90.0 / DT_S))):
+        cmd = shaper.update(np.zeros((1, 3)), both, DT_S)
+        far = max(far, cmd[0, 1])
+        far_outward_only = max(far_outward_only,
+                               outward_only.update(np.zeros((1, 3)), LIMITS, DT_S)[0, 1])
+        a_now = abs(shaper.accel_m_s2[0, 1])
+        if acc_back or (shaper.rate_m_s[0, 1] < 0.0 and a_now <= inward.accel_m_s2[1]):
+            acc_back.append(a_now)  # from when it is within the inward limits, it stays
+    assert far == pytest.approx(far_outward_only, abs=1.0)  # stopped as fast as it can be
+    assert acc_back and max(acc_back) <= inward.accel_m_s2[1] + 1e-6
+    assert cmd[0] == pytest.approx(0.0, abs=1e-6)
+    assert shaper.failures == 0
+    # asked to the other side of the slot: outward limits again
+    for _ in range(int(round(3.0 / DT_S))):
+        shaper.update(np.array([[0.0, -300.0, 0.0]]), both, DT_S)
+    assert abs(shaper.accel_m_s2[0, 1]) > inward.accel_m_s2[1] + 1.0

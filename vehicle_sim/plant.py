@@ -51,6 +51,8 @@ P_ALPHA = "aero/alpha-rad"  # rad
 P_BETA = "aero/beta-rad"  # rad
 P_QBAR = "aero/qbar-psf"  # lbf/ft^2
 P_NZ = "accelerations/Nz"  # g (positive up in body)
+P_FWX_AERO = "forces/fwx-aero-lbs"  # lbf, the aerodynamic drag (positive, wind axes)
+P_FWZ_AERO = "forces/fwz-aero-lbs"  # lbf, the aerodynamic lift (positive up, wind axes)
 P_TIME = "simulation/sim-time-sec"  # s
 P_CMD_AIL = "fcs/aileron-cmd-norm"  # -1..1
 P_CMD_ELE = "fcs/elevator-cmd-norm"  # -1..1 (positive: trailing edge down, nose down)
@@ -219,6 +221,20 @@ class Plant:
         self._bind(fdm)
         self._read()
         return self.trim
+
+    def lift_drag_at_alpha(self, alpha_rad: float) -> tuple[float, float]:
+        """(lift, drag) in lbf at the trimmed flight condition (altitude, airspeed, surfaces)
+        with the angle of attack set to ``alpha_rad`` (rad): JSBSim's aerodynamics evaluated at
+        a re-run initial condition, not flown. This re-initialises the plant: measure on a
+        started plant that is not flown afterwards (tools/dev/envelope.py)."""
+        if self._fdm is None:
+            raise PlantError("the plant is not started")
+        fdm = self._fdm
+        fdm["ic/alpha-rad"] = float(alpha_rad)
+        fdm["ic/gamma-deg"] = 0.0
+        if not fdm.run_ic():
+            raise PlantError("JSBSim run_ic() failed re-initialising at another alpha")
+        return fdm[P_FWZ_AERO], fdm[P_FWX_AERO]
 
     def _bind(self, fdm) -> None:
         """Property nodes for the per-step reads and writes (a node access costs ~0.1 us; the

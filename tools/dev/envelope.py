@@ -13,7 +13,11 @@ at idle).
     formation envelope [--model M] [--out config/aircraft/M_envelope.yaml]
 
 writes one row per altitude: the speeds measured and, per speed, the trim throttle (MAVLink
-thrust 0..1), the trim alpha and the two accelerations (null where the aircraft does not trim).
+thrust 0..1), the trim alpha, the two accelerations and the drag's rise with load factor
+(null where the aircraft does not trim). The drag's rise, ``(D(n) / D(1) - 1) / (n^2 - 1)``, is
+JSBSim's aerodynamic drag at the trimmed condition re-evaluated (not flown) at the alpha that
+lifts 1.2 times the trim's lift: what a level turn or pull at load factor ``n`` adds to the drag
+the trim thrust balances.
 """
 
 from __future__ import annotations
@@ -36,6 +40,7 @@ from vehicle_sim.plant import Plant, PlantError, PlantInit
 
 ALTITUDES_M = (500.0, 1500.0, 3000.0, 4500.0, 6000.0, 7500.0, 9000.0, 10500.0, 12000.0)
 SPEEDS_M_S = tuple(float(v) for v in range(80, 421, 20))
+DRAG_RISE_AT_N = 1.2  # the load factor the drag's rise is measured at (a shift's, a turn's)
 
 
 def _trimmed(alt_m: float, speed_m_s: float, model: str) -> Plant | None:
@@ -68,6 +73,21 @@ def _accel(alt_m: float, speed_m_s: float, thrust: float, hold_s: float,
     return (e1 - e0) / (st.t_s - t0) / v_mean
 
 
+def _drag_rise(plant: Plant, n_ref: float = DRAG_RISE_AT_N) -> float | None:
+    """(D(n) / D(1) - 1) / (n^2 - 1) of a trimmed ``plant`` (which it re-initialises) at the
+    alpha that lifts ``n_ref`` times the trim's lift (lift taken linear in alpha over the
+    degree above the trim, then measured there)."""
+    a1 = plant.trim.alpha_rad
+    step = math.radians(1.0)
+    lift_1, drag_1 = plant.lift_drag_at_alpha(a1)
+    lift_2, _ = plant.lift_drag_at_alpha(a1 + step)
+    if not (lift_1 > 0.0 and drag_1 > 0.0 and lift_2 > lift_1):
+        return None
+    lift_n, drag_n = plant.lift_drag_at_alpha(a1 + (n_ref - 1.0) * lift_1 * step / (lift_2 - lift_1))
+    n = lift_n / lift_1
+    return (drag_n / drag_1 - 1.0) / (n * n - 1.0) if n > 1.0 else None
+
+
 def measure(alt_m: float, alpha_max_rad: float, hold_s: float, window_s: float,
             model: str = DEFAULT_MODEL) -> dict:
     rows = []
@@ -83,6 +103,8 @@ def measure(alt_m: float, alpha_max_rad: float, hold_s: float, window_s: float,
             if ok else None,
             "trim_alpha_deg": round(math.degrees(plant.trim.alpha_rad), 3) if ok else None,
         })
+        rise = _drag_rise(plant) if ok else None
+        rows[-1]["drag_rise"] = round(rise, 4) if rise is not None else None
     return {"alt_m": alt_m, "points": rows}
 
 
@@ -120,7 +142,8 @@ def run(a) -> int:
     head = (f"# The JSBSim {a.model}'s envelope, measured by `formation envelope --model {a.model}`\n"
             f"# (tools/dev/envelope.py): level 1-g trims with alpha <= {a.alpha_max_deg} deg; "
             f"accelerations from\n# {a.hold_s} s at full power / idle with the surfaces held, "
-            f"the last {a.window_s} s averaged.\n# docs/turns.md, \"Envelope\".\n")
+            f"the last {a.window_s} s averaged; the drag's rise with load factor at n = "
+            f"{DRAG_RISE_AT_N}.\n# docs/turns.md, \"Envelope\".\n")
     body = yaml.safe_dump({"aircraft": a.model, "alpha_max_deg": a.alpha_max_deg,
                            "altitudes": table}, sort_keys=False, default_flow_style=None)
     out = Path(a.out or envelope_path(a.model))
