@@ -130,6 +130,7 @@ class ShiftShaper:
         self.slot_rate_m_s = np.zeros((n, N_AXES))
         self.slot_accel_m_s2 = np.zeros((n, N_AXES))
         self._ride: np.ndarray | None = None
+        self._inward = np.zeros((n, N_AXES), dtype=bool)  # axes coming back (ShiftLimitSet)
         self.failures = 0  # profiles Ruckig could not plan (the shift then taken as asked)
         if n:
             self._otg = Ruckig(n * N_AXES)
@@ -143,15 +144,18 @@ class ShiftShaper:
         self.shift_m[r] = 0.0
         self.rate_m_s[r] = 0.0
         self.accel_m_s2[r] = 0.0
+        self._inward[r] = False
 
     def update(self, asked_m: np.ndarray, limits: ShiftLimits | ShiftLimitSet, dt_s: float,
                ride: Ride | None = None) -> np.ndarray:
         """The commanded shifts (n, 3) after ``dt_s`` (s) towards ``asked_m`` (n, 3; a
         non-finite entry asks for no shift), in the frame of the slots, which ride on the
-        leader; with a :class:`ShiftLimitSet`, each follower's axis whose asked shift lies
-        between its slot and its commanded one (coming back, not changing side) and that is
-        not still moving away from its slot moves within the inward limits, every other within
-        the outward ones (so an outward motion is stopped with the envelope's authority). ``ride`` (:class:`gcs.leader_ride.Ride`; None: none): the part of the leader's
+        leader; with a :class:`ShiftLimitSet`, each follower's axis moves within the inward
+        limits from when its asked shift lies between its slot and its commanded one (coming
+        back, not changing side) and it is no longer moving away from its slot, until the asked
+        shift is again farther from the slot than the commanded one or on its other side; every
+        other axis within the outward ones (so an outward motion is stopped with the envelope's
+        authority, and a return that passes the slot does not switch the limits back). ``ride`` (:class:`gcs.leader_ride.Ride`; None: none): the part of the leader's
         own planned shift it has flown, which moves the slots already; the shaper then moves
         each shift off the leader's route line (the asked one plus the ride) and sends it less
         the ride, and a ride that moves faster than the leader flies (``Ride.speed_m_s``) has moved
@@ -176,8 +180,11 @@ class ShiftShaper:
         asked = np.where(np.isfinite(asked), asked, 0.0)
         if isinstance(limits, ShiftLimitSet):
             now = self.shift_m - off
-            inward = ((np.abs(asked) < np.abs(now)) & (asked * now >= 0.0)
-                      & (self.rate_m_s * now <= 0.0))
+            back = (np.abs(asked) < np.abs(now)) & (asked * now >= 0.0)
+            stopped = (self.rate_m_s - rate) * now <= 0.0
+            away = (np.abs(asked) > np.abs(now)) | (asked * now < 0.0)
+            self._inward = (self._inward | (back & stopped)) & ~away
+            inward = self._inward
             per_dof = [np.where(inward, np.array(getattr(limits.inward, k))[None, :],
                                 np.array(getattr(limits.outward, k))[None, :])
                        for k in ("speed_m_s", "accel_m_s2", "jerk_m_s3")]

@@ -179,6 +179,13 @@ def test_a_shift_moves_out_within_the_outward_limits_and_back_within_the_inward_
     assert acc_back and max(acc_back) <= inward.accel_m_s2[1] + 1e-6
     assert cmd[0] == pytest.approx(0.0, abs=1e-6)
     assert shaper.failures == 0
+    # a return that has passed the slot (here put 5 m past it, moving away) keeps the inward
+    # limits: switching back to the outward ones there starts a limit cycle about the slot
+    shaper.shift_m[0, 1], shaper.rate_m_s[0, 1] = -5.0, -2.0
+    for _ in range(int(round(30.0 / DT_S))):
+        cmd = shaper.update(np.zeros((1, 3)), both, DT_S)
+        assert abs(shaper.accel_m_s2[0, 1]) <= inward.accel_m_s2[1] + 1e-6
+    assert cmd[0] == pytest.approx(0.0, abs=1e-6)
     # asked to the other side of the slot: outward limits again
     for _ in range(int(round(3.0 / DT_S))):
         shaper.update(np.array([[0.0, -300.0, 0.0]]), both, DT_S)
