@@ -151,11 +151,14 @@ class ShiftShaper:
         """The commanded shifts (n, 3) after ``dt_s`` (s) towards ``asked_m`` (n, 3; a
         non-finite entry asks for no shift), in the frame of the slots, which ride on the
         leader; with a :class:`ShiftLimitSet`, each follower's axis moves within the inward
-        limits from when its asked shift lies between its slot and its commanded one (coming
-        back, not changing side) and it is no longer moving away from its slot, until the asked
-        shift is again farther from the slot than the commanded one or on its other side; every
-        other axis within the outward ones (so an outward motion is stopped with the envelope's
-        authority, and a return that passes the slot does not switch the limits back). ``ride`` (:class:`gcs.leader_ride.Ride`; None: none): the part of the leader's
+        limits from when its asked shift is nearer its slot than its commanded one (coming back,
+        on either side), it is no longer moving away from its slot and its profile within the
+        inward limits, planned then, does not pass the asked shift (too fast to stop on it so,
+        it is braked within the outward ones), until the asked shift is again farther from the
+        slot than the commanded one; every other axis within the outward ones (so an outward
+        motion, or a side change farther out than the shift is now, has the envelope's
+        authority, and a return that has come within the inward limits keeps them).
+        ``ride`` (:class:`gcs.leader_ride.Ride`; None: none): the part of the leader's
         own planned shift it has flown, which moves the slots already; the shaper then moves
         each shift off the leader's route line (the asked one plus the ride) and sends it less
         the ride, and a ride that moves faster than the leader flies (``Ride.speed_m_s``) has moved
@@ -178,28 +181,39 @@ class ShiftShaper:
             self.shift_m[:, moved] += jump[moved]
         self._ride = np.array(off, dtype=float)
         asked = np.where(np.isfinite(asked), asked, 0.0)
+        target = asked + off
         if isinstance(limits, ShiftLimitSet):
             now = self.shift_m - off
-            back = (np.abs(asked) < np.abs(now)) & (asked * now >= 0.0)
-            stopped = (self.rate_m_s - rate) * now <= 0.0
-            away = (np.abs(asked) > np.abs(now)) | (asked * now < 0.0)
-            self._inward = (self._inward | (back & stopped)) & ~away
-            inward = self._inward
-            per_dof = [np.where(inward, np.array(getattr(limits.inward, k))[None, :],
-                                np.array(getattr(limits.outward, k))[None, :])
-                       for k in ("speed_m_s", "accel_m_s2", "jerk_m_s3")]
+            back = (np.abs(asked) < np.abs(now)) & ((self.rate_m_s - rate) * now <= 0.0)
+            away = np.abs(asked) > np.abs(now)
+            entering = back & ~self._inward & ~away
+            self._inward = (self._inward | back) & ~away
+            ok = self._calculate(target, *self._limits(limits))
+            passes = self._passes(target) & entering if ok else np.zeros_like(entering)
+            if passes.any():  # too fast to stop on it within the inward limits: not yet
+                self._inward &= ~passes
+                ok = self._calculate(target, *self._limits(limits))
         else:
-            per_dof = [np.broadcast_to(np.array(getattr(limits, k)), asked.shape)
-                       for k in ("speed_m_s", "accel_m_s2", "jerk_m_s3")]
-        self._plan(asked + off, *per_dof, dt_s)
+            ok = self._calculate(target, *(np.broadcast_to(np.array(getattr(limits, k)),
+                                                           target.shape)
+                                           for k in ("speed_m_s", "accel_m_s2", "jerk_m_s3")))
+        self._advance(target, ok, dt_s)
         self.slot_rate_m_s = self.rate_m_s - rate
         self.slot_accel_m_s2 = self.accel_m_s2 - accel
         return self.shift_m - off
 
-    def _plan(self, target: np.ndarray, speed_m_s: np.ndarray, accel_m_s2: np.ndarray,
-              jerk_m_s3: np.ndarray, dt_s: float) -> None:
-        """Advance the state ``dt_s`` (s) along the time-optimal profile to ``target`` (n, 3)
-        within the per-axis limits (n, 3 each)."""
+    def _limits(self, limits: ShiftLimitSet) -> list[np.ndarray]:
+        """Per axis (n, 3 each) the speed, acceleration and jerk limits: the inward ones for an
+        axis coming back, the outward ones for every other."""
+        return [np.where(self._inward, np.array(getattr(limits.inward, k))[None, :],
+                         np.array(getattr(limits.outward, k))[None, :])
+                for k in ("speed_m_s", "accel_m_s2", "jerk_m_s3")]
+
+    def _calculate(self, target: np.ndarray, speed_m_s: np.ndarray, accel_m_s2: np.ndarray,
+                   jerk_m_s3: np.ndarray) -> bool:
+        """Plan the time-optimal profile from the state to ``target`` (n, 3) at rest within
+        the per-axis limits (n, 3 each); False if Ruckig could not."""
+        per_dof = (speed_m_s, accel_m_s2, jerk_m_s3)
         inp = self._inp
         inp.current_position = self.shift_m.ravel().tolist()
         inp.current_velocity = self.rate_m_s.ravel().tolist()
@@ -207,11 +221,25 @@ class ShiftShaper:
         inp.target_position = target.ravel().tolist()
         inp.target_velocity = [0.0] * (self.n * N_AXES)
         inp.target_acceleration = [0.0] * (self.n * N_AXES)
-        inp.max_velocity = speed_m_s.ravel().tolist()
-        inp.max_acceleration = accel_m_s2.ravel().tolist()
-        inp.max_jerk = jerk_m_s3.ravel().tolist()
-        result = self._otg.calculate(inp, self._traj)
-        if result not in (Result.Working, Result.Finished):
+        inp.max_velocity = per_dof[0].ravel().tolist()
+        inp.max_acceleration = per_dof[1].ravel().tolist()
+        inp.max_jerk = per_dof[2].ravel().tolist()
+        return self._otg.calculate(inp, self._traj) in (Result.Working, Result.Finished)
+
+    def _passes(self, target: np.ndarray) -> np.ndarray:
+        """Per axis (bool (n, 3)): whether the planned profile goes past ``target`` (n, 3),
+        beyond where it starts from (by more than a millimetre)."""
+        ext = self._traj.position_extrema
+        lo = np.array([b.min for b in ext]).reshape(self.n, N_AXES)
+        hi = np.array([b.max for b in ext]).reshape(self.n, N_AXES)
+        tol = 1e-3
+        down = self.shift_m > target
+        return np.where(down, lo < target - tol, hi > target + tol)
+
+    def _advance(self, target: np.ndarray, ok: bool, dt_s: float) -> None:
+        """Move the state ``dt_s`` (s) along the planned profile; where Ruckig could not plan
+        one, onto ``target`` (n, 3) at rest."""
+        if not ok:
             self.failures += 1
             self.shift_m = target.copy()
             self.rate_m_s = np.zeros_like(target)

@@ -100,7 +100,6 @@ class TypeTrims:
                         else 1.0))
         return out
 
-
     def drag_rises(self, alt_m: float, speed_m_s: float) -> list[float]:
         """Per follower its type's drag rise with load factor at (alt_m, speed_m_s)
         (:meth:`gcs.formation_turns.Envelope.drag_rise`; NaN where not measured)."""

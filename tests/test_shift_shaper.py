@@ -186,6 +186,16 @@ def test_a_shift_moves_out_within_the_outward_limits_and_back_within_the_inward_
         cmd = shaper.update(np.zeros((1, 3)), both, DT_S)
         assert abs(shaper.accel_m_s2[0, 1]) <= inward.accel_m_s2[1] + 1e-6
     assert cmd[0] == pytest.approx(0.0, abs=1e-6)
+    # called back while moving fast towards the slot: it brakes with the outward limits and
+    # does not pass the slot by more than the outward-only shaper from the same state
+    fast, fast_outward_only = ShiftShaper(1), ShiftShaper(1)
+    for sh in (fast, fast_outward_only):
+        sh.shift_m[0, 1], sh.rate_m_s[0, 1] = 170.0, -59.0
+    low = min(fast.update(np.zeros((1, 3)), both, DT_S)[0, 1] for _ in range(int(60 / DT_S)))
+    low_outward_only = min(fast_outward_only.update(np.zeros((1, 3)), LIMITS, DT_S)[0, 1]
+                           for _ in range(int(60 / DT_S)))
+    assert low >= low_outward_only - 1.0
+    assert fast.update(np.zeros((1, 3)), both, DT_S)[0, 1] == pytest.approx(0.0, abs=1e-3)
     # asked to the other side of the slot: outward limits again
     for _ in range(int(round(3.0 / DT_S))):
         shaper.update(np.array([[0.0, -300.0, 0.0]]), both, DT_S)
