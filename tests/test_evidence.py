@@ -204,6 +204,24 @@ def test_a_synthetic_family_set_publishes_and_its_check_catches_an_edit(tmp_path
         _check_published(data, tmp_path)
 
 
+def test_a_condition_not_flown_yet_has_no_figure_and_its_old_one_goes(tmp_path):
+    """A family flown in parts: a condition without runs links no figure, and publishing
+    removes the figure an earlier data set left for it."""
+    fam = tmp_path / "synth.yaml"
+    fam.write_text(FAMILY)
+    rows = [_row("clean", s, k, seed) for s in ("quick_trio", "paper_wedge")
+            for k in ("affc", "pid", "fc") for seed in range(5)]
+    data = EV.write_data_set(tmp_path / "data", load_family(fam), fam, rows)
+    old = tmp_path / "docs" / "img" / "synth_robust.png"
+    old.parent.mkdir(parents=True)
+    old.write_bytes(b"an earlier flight")
+    page = EV.publish(data, root=tmp_path)
+    assert not old.exists() and (old.parent / "synth_clean.png").exists()
+    text = page.read_text()
+    assert "synth_clean.png" in text and "synth_robust.png" not in text
+    _check_published(data, tmp_path)
+
+
 # -- a data set of tunings only ---------------------------------------------------------------
 FC_POINT = {"params": {"affc:factor_center": 1.0, "affc:factor_spread": 0.0}, "score": 9.0,
             "admissible": True, "why_not": None}

@@ -421,8 +421,9 @@ def section_text(ds: DataSet, stats: dict, figure_dir: str = "") -> str:
 
     if kind_of(ds.manifest) == TUNING_KIND:
         return render_tuning_section(stats, data_name(ds.folder))
+    flown = {r.get("condition") for r in ds.rows}
     links = {c["name"]: f"{figure_dir}{figure_name(ds, c['name'])}"
-             for c in ds.manifest["conditions"]}
+             for c in ds.manifest["conditions"] if c["name"] in flown}
     return render_section(stats, ds.manifest, links, data_name(ds.folder))
 
 
@@ -479,15 +480,21 @@ def splice(page_text: str, section: str, body: str) -> str:
 
 def publish(folder: Path, root: Path = ROOT) -> Path:
     """Write a data set's rendered section into its page and its figures into its figures
-    folder (the manifest's ``outputs``, under ``root``: the repository); returns the page."""
+    folder (the manifest's ``outputs``, under ``root``: the repository), removing the figure of
+    a condition it holds no run of; returns the page."""
     from tools.compare.report import page_head
 
     ds = load_data_set(folder)
     page, section, body = published_section(ds, data_stats(ds), root)
     fig_dir = Path(root) / ds.manifest["outputs"]["figures"]
-    for name, png in figures(ds).items():
+    pngs = figures(ds)
+    for name, png in pngs.items():
         fig_dir.mkdir(parents=True, exist_ok=True)
         write_bytes_atomic(fig_dir / name, png)
+    for c in ds.manifest.get("conditions") or []:  # a condition with no run has no figure
+        stale = fig_dir / figure_name(ds, c["name"])
+        if stale.name not in pngs and stale.exists():
+            stale.unlink()
     page.parent.mkdir(parents=True, exist_ok=True)
     text = page.read_text() if page.exists() else page_head(ds.manifest, data_name(ds.folder))
     return write_text_atomic(page, splice(text, section, body))
